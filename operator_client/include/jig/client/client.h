@@ -1,0 +1,63 @@
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "jig/core/json_writer.h"
+#include "jig/dds/fixture_session.h"
+
+namespace jig::client {
+
+/** Where the client's results and events go: human text or one JSON object per
+ * line. Thread-safe: events arrive from middleware threads. */
+class Printer {
+ public:
+  using Sink = std::function<void(const std::string& line)>;
+  /** `sink` writes one line (no trailing newline); default: stdout. */
+  explicit Printer(bool json, Sink sink = {});
+
+  bool json() const { return json_; }
+  void Result(const std::string& command, bool ok, const std::string& human,
+              const core::JsonObject& fields, const std::string& error);
+  void Event(const dds::SessionEvent& event);
+  void Text(const std::string& line);
+
+ private:
+  void Emit(const std::string& line);
+  bool json_;
+  Sink sink_;
+  std::mutex mutex_;
+};
+
+/** The `jig` command language, executed against a fixture session. */
+class Client {
+ public:
+  Client(dds::FixtureSession& session, Printer& printer);
+
+  /** Runs one line (empty lines and comments do nothing and succeed).
+   * @return false if the command failed (the reason was printed). */
+  bool Execute(const std::string& line);
+
+  bool quit_requested() const { return quit_; }
+
+  /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
+  void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
+
+  /** Completions of the word being typed (`word`) after `before` (the line up to it). */
+  std::vector<std::string> Complete(const std::string& before, const std::string& word) const;
+
+  /** Help text: the command list, or one command's usage. */
+  static std::string Help(const std::string& command);
+
+ private:
+  bool Run(const std::vector<std::string>& words, const std::string& line);
+  dds::FixtureSession& session_;
+  Printer& printer_;
+  bool quit_ = false;
+  const std::atomic<bool>* interrupt_ = nullptr;
+};
+
+}  // namespace jig::client

@@ -1,0 +1,78 @@
+#include "jig/client/command_line.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace jig::client {
+
+std::vector<std::string> SplitWords(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  bool quoted = false;
+  for (char c : line) {
+    if (quoted) {
+      if (c == '"') {
+        quoted = false;
+      } else {
+        word += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = true;
+      in_word = true;
+    } else if (c == '#' && !in_word) {
+      break;
+    } else if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+      if (in_word) words.push_back(word);
+      word.clear();
+      in_word = false;
+    } else {
+      word += c;
+      in_word = true;
+    }
+  }
+  if (quoted) throw std::invalid_argument("unterminated quote in: " + line);
+  if (in_word) words.push_back(word);
+  return words;
+}
+
+CommandLine CommandLine::Parse(const std::string& line) {
+  CommandLine cmd;
+  for (const std::string& word : SplitWords(line)) {
+    const auto eq = word.find('=');
+    // ">=" belongs to a comparison word such as revision>=3.
+    if (eq == std::string::npos) {
+      cmd.positional.push_back(word);
+      continue;
+    }
+    std::string key = word.substr(0, eq);
+    std::string value = word.substr(eq + 1);
+    if (!key.empty() && key.back() == '>') {
+      key.pop_back();
+      key += ">";
+    }
+    if (key.empty()) throw std::invalid_argument("missing name before '=' in '" + word + "'");
+    if (cmd.options.count(key)) throw std::invalid_argument("'" + key + "' is given twice");
+    cmd.options[key] = value;
+    cmd.option_order.push_back(key);
+  }
+  return cmd;
+}
+
+double ParseSeconds(const std::string& what, const std::string& text) {
+  std::size_t used = 0;
+  double value = NAN;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value) || value < 0) {
+    throw std::invalid_argument(what + " must be a number of seconds >= 0 (got '" + text + "')");
+  }
+  return value;
+}
+
+}  // namespace jig::client

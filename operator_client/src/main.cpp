@@ -1,0 +1,245 @@
+// jig: the operator's terminal client.
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <random>
+#include <string>
+
+#include <editline/readline.h>
+
+#include "jig/client/client.h"
+#include "jig/dds/participant.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+int g_wake[2] = {-1, -1};
+
+void OnSignal(int) {
+  g_stop = true;
+  if (g_wake[1] >= 0) {
+    const char c = 's';
+    [[maybe_unused]] auto n = write(g_wake[1], &c, 1);
+  }
+}
+
+const char* kUsage =
+    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--json]\n"
+    "\n"
+    "The jig operator client: create, edit and watch the fixtures shared by every\n"
+    "operator on a DDS domain.\n"
+    "\n"
+    "  --operator NAME  your operator name (letters, digits, _ and -)\n"
+    "  --domain N       DDS domain id 0..232 (default: $JIG_DOMAIN, else 0)\n"
+    "  --script FILE    run the commands in FILE, one a line, then exit; '-' reads\n"
+    "                   standard input. Exit status 1 if any command failed.\n"
+    "  --json           print one JSON object per line for results and events\n"
+    "  --help           this text\n"
+    "\n"
+    "Environment: JIG_DDS_TRANSPORT=udp|shm|builtin (default udp), JIG_DDS_PEERS=ip,ip\n"
+    "(unicast discovery peers), JIG_DDS_MAX_MESSAGE=bytes.\n"
+    "Type `help` inside the client for its commands.\n";
+
+// ---- Interactive mode: events from middleware threads are queued and printed by
+// the main loop, which redraws the line being typed around them.
+std::mutex g_pending_mutex;
+std::deque<std::string> g_pending;
+jig::client::Client* g_client = nullptr;
+bool g_line_done = false;
+std::string g_line;
+bool g_got_line = false;
+
+void OnReadline(char* line) {
+  if (line == nullptr) {
+    g_line_done = true;
+    return;
+  }
+  g_line = line;
+  g_got_line = true;
+  if (*line) add_history(line);
+  std::free(line);
+}
+
+std::vector<std::string> g_matches;
+char* CompletionGenerator(const char*, int state) {
+  if (state >= static_cast<int>(g_matches.size())) return nullptr;
+  return strdup(g_matches[state].c_str());
+}
+
+char** Complete(const char* text, int start, int) {
+  rl_attempted_completion_over = 1;
+  std::string before(rl_line_buffer, rl_line_buffer + start);
+  g_matches = g_client->Complete(before, text);
+  if (g_matches.size() == 1 && !g_matches[0].empty() && g_matches[0].back() == '=') {
+    rl_completion_append_character = '\0';
+  } else {
+    rl_completion_append_character = ' ';
+  }
+  return rl_completion_matches(text, CompletionGenerator);
+}
+
+void PrintPending(const std::string& prompt) {
+  std::deque<std::string> lines;
+  {
+    std::lock_guard<std::mutex> lock(g_pending_mutex);
+    lines.swap(g_pending);
+  }
+  if (lines.empty()) return;
+  char* saved = rl_copy_text(0, rl_end);
+  int point = rl_point;
+  rl_set_prompt("");
+  rl_replace_line("", 0);
+  rl_redisplay();
+  std::fputs("\r\033[K", stdout);
+  for (const auto& l : lines) std::printf("%s\n", l.c_str());
+  std::fflush(stdout);
+  rl_set_prompt(prompt.c_str());
+  rl_replace_line(saved ? saved : "", 0);
+  rl_point = point;
+  rl_redisplay();
+  std::free(saved);
+}
+
+int RunInteractive(jig::client::Client& client, const std::string& prompt) {
+  g_client = &client;
+  rl_readline_name = "jig";
+  rl_attempted_completion_function = Complete;
+  const char* home = std::getenv("HOME");
+  const std::string history = std::string(home ? home : ".") + "/.jig_history";
+  read_history(history.c_str());
+  rl_callback_handler_install(prompt.c_str(), OnReadline);
+  std::printf("jig: type `help` for commands, Tab to complete, Ctrl-D to leave.\n");
+  rl_forced_update_display();
+  while (!g_line_done && !g_stop && !client.quit_requested()) {
+    pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {g_wake[0], POLLIN, 0}};
+    if (poll(fds, 2, -1) < 0) continue;
+    if (fds[1].revents & POLLIN) {
+      char buf[64];
+      [[maybe_unused]] auto n = read(g_wake[0], buf, sizeof buf);
+      PrintPending(prompt);
+    }
+    if (fds[0].revents & (POLLIN | POLLHUP)) {
+      rl_callback_read_char();
+      if (g_got_line) {
+        g_got_line = false;
+        rl_callback_handler_remove();
+        client.Execute(g_line);
+        if (!client.quit_requested()) rl_callback_handler_install(prompt.c_str(), OnReadline);
+      }
+    }
+  }
+  rl_callback_handler_remove();
+  write_history(history.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+int RunScript(jig::client::Client& client, std::istream& in) {
+  int failures = 0;
+  std::string line;
+  while (!g_stop && !client.quit_requested() && std::getline(in, line)) {
+    if (!client.Execute(line)) ++failures;
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string operator_name;
+  std::string script;
+  bool json = false;
+  int domain = -1;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (a == "--operator") {
+        operator_name = value();
+      } else if (a == "--domain") {
+        domain = jig::dds::ParseDomain(value());
+      } else if (a == "--script") {
+        script = value();
+      } else if (a == "--json") {
+        json = true;
+      } else {
+        throw std::invalid_argument("unknown option '" + a + "'");
+      }
+    }
+    if (operator_name.empty()) throw std::invalid_argument("--operator NAME is required");
+    jig::core::CheckName(operator_name);
+    if (domain < 0) domain = jig::dds::DomainFromEnv(0);
+  } catch (const std::exception& e) {
+    std::cerr << "jig: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  }
+
+  std::ifstream script_file;
+  const bool interactive = script.empty() && isatty(STDIN_FILENO);
+  if (!script.empty() && script != "-") {
+    script_file.open(script);
+    if (!script_file) {
+      std::cerr << "jig: cannot open script '" << script << "': " << std::strerror(errno) << "\n";
+      return 2;
+    }
+  }
+
+  if (pipe(g_wake) != 0) return 3;
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  int status = 0;
+  try {
+    std::random_device rd;
+    jig::core::Author author{operator_name, (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+                                                static_cast<std::uint64_t>(getpid())};
+    jig::dds::Participant participant(
+        jig::dds::ParticipantOptions::FromEnv(domain, "jig:" + operator_name));
+    jig::client::Printer::Sink sink;
+    if (interactive) {
+      sink = [](const std::string& line) {
+        std::lock_guard<std::mutex> lock(g_pending_mutex);
+        g_pending.push_back(line);
+        const char c = 'e';
+        [[maybe_unused]] auto n = write(g_wake[1], &c, 1);
+      };
+    }
+    jig::client::Printer printer(json, sink);
+    jig::client::Printer* events = &printer;
+    jig::dds::FixtureSession session(participant, author,
+                                     [events](const jig::dds::SessionEvent& e) { events->Event(e); });
+    jig::client::Client client(session, printer);
+    client.SetInterrupt(&g_stop);
+    if (interactive) {
+      status = RunInteractive(client, operator_name + "@" + std::to_string(domain) + "> ");
+    } else if (script.empty() || script == "-") {
+      status = RunScript(client, std::cin);
+    } else {
+      status = RunScript(client, script_file);
+    }
+    // Let every matched peer acknowledge our last writes before leaving.
+    session.Flush(std::chrono::milliseconds(3000));
+  } catch (const std::exception& e) {
+    std::cerr << "jig: " << e.what() << "\n";
+    return 3;
+  }
+  return status;
+}

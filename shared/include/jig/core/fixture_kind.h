@@ -1,0 +1,108 @@
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jig/core/fixture.h"
+#include "jig/core/param.h"
+#include "jig/core/tsr.h"
+
+namespace jig::core {
+
+/** One parameter of a fixture kind. */
+struct ParamSpec {
+  std::string name;
+  ParamType type = ParamType::kNumber;
+  std::optional<ParamValue> default_value;  ///< none: the parameter is required
+  std::string doc;                          ///< one line, with units
+};
+
+/** A named constraint a fixture advertises, as a Task Space Region in the world. */
+struct Constraint {
+  std::string name;         ///< e.g. "grasp", "initial_to_goal"
+  std::string description;  ///< one line for `fixture show`
+  Tsr tsr;                  ///< in the world frame
+  /** What must satisfy the region: "gripper:<name>" (an end effector), or
+   * "fixture:<name>" (a target fixture, e.g. the GraspCylinder an Axis turns). */
+  std::string subject;
+  bool usable_along = false;  ///< may be used as an `along=` manifold
+  bool closes_chain = false;  ///< moving along it closes a kinematic chain (force control)
+};
+
+/** What a kind needs from the rest of the world to compute its constraints. */
+struct ConstraintContext {
+  Pose fixture_in_world;  ///< the fixture's own resolved pose
+  /** World pose of another fixture (e.g. an Axis' target).
+   * @throws std::invalid_argument when it cannot be resolved. */
+  std::function<Pose(const std::string& fixture)> fixture_in_world_of;
+  /** Live fixtures by name (for kinds that read another fixture's parameters). */
+  const FixtureMap* fixtures = nullptr;
+};
+
+/** A kind of fixture: typed parameters, validation and named constraints. */
+class FixtureKind {
+ public:
+  virtual ~FixtureKind() = default;
+  virtual const std::string& name() const = 0;
+  /** One line for `help`. */
+  virtual const std::string& summary() const = 0;
+  virtual const std::vector<ParamSpec>& params() const = 0;
+  /** Names of the constraints `fixture` advertises (Axis: initial_to_goal and one per label). */
+  virtual std::vector<std::string> ConstraintNames(const Fixture& fixture) const = 0;
+  /** Kind-specific checks of a fixture whose params are complete and well typed.
+   * @throws std::invalid_argument "<Kind> '<name>': <param> <what> (got <value>)". */
+  virtual void Validate(const Fixture& fixture) const = 0;
+  /** The constraints, resolved in the world.
+   * @throws std::invalid_argument if a referenced fixture cannot be resolved. */
+  virtual std::vector<Constraint> Constraints(const Fixture& fixture,
+                                              const ConstraintContext& context) const = 0;
+};
+
+/** The set of known fixture kinds. */
+class KindRegistry {
+ public:
+  /** Every kind of the two papers: GraspCylinder, Axis, PlanarPath, Vector, Box,
+   * RotaryCutTool, Point, Line, Path, Surface, ClosestSurface. */
+  static const KindRegistry& Builtin();
+
+  void Add(std::unique_ptr<FixtureKind> kind);
+
+  /** nullptr when unknown. */
+  const FixtureKind* Find(const std::string& kind) const;
+  /** @throws std::invalid_argument "unknown fixture kind 'X' (known: A, B, ...)". */
+  const FixtureKind& Get(const std::string& kind) const;
+  std::vector<std::string> Names() const;
+
+  /** Parses `text_params` (name -> text) into `fixture.params`, filling defaults
+   * for parameters not yet present, then validates the whole fixture.
+   * @throws std::invalid_argument for an unknown kind or parameter, a value that
+   *         does not parse, or a failed validation; `fixture` is unchanged then. */
+  void ApplyParams(Fixture& fixture, const std::map<std::string, std::string>& text_params) const;
+
+  /** Full validation of a fixture as received: known kind, valid name and
+   * parent, finite pose, every parameter present with its type and no unknown
+   * one, then the kind's own checks. Tombstones only need a valid name.
+   * @throws std::invalid_argument with the reason. */
+  void Validate(const Fixture& fixture) const;
+
+ private:
+  std::map<std::string, std::unique_ptr<FixtureKind>> kinds_;
+};
+
+/** Result of a least-squares plane fit. */
+struct PlaneFit {
+  Eigen::Vector3d centroid;
+  Eigen::Vector3d normal;  ///< unit
+  double rms = 0;          ///< RMS distance of the points from the plane (m)
+};
+
+/** Fits a plane to at least three points.
+ * @throws std::invalid_argument if fewer than three points are given or they are
+ *         (nearly) collinear or coincident, with the numbers in the message. */
+PlaneFit FitPlane(const Points& points);
+
+}  // namespace jig::core

@@ -1,0 +1,152 @@
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jig/core/fixture_store.h"
+#include "jig/dds/activity_conversion.h"
+#include "jig/dds/participant.h"
+
+namespace jig::dds {
+
+/** Something that happened to the shared fixtures, as one participant saw it. */
+struct SessionEvent {
+  enum class Type {
+    kCreated,       ///< a remote create was applied
+    kUpdated,       ///< a remote edit was applied
+    kDeleted,       ///< a remote delete was applied
+    kConflictLost,  ///< a local edit lost to a concurrent one (fixture, author = winner)
+    kRenamed,       ///< a local auto-named create collided and was re-created as `detail`
+    kDropped,       ///< an invalid sample was dropped (detail = reason)
+    kActivity,      ///< an operator started or stopped editing (author, fixture, detail = action)
+  };
+  Type type = Type::kUpdated;
+  std::string fixture;
+  std::string author;
+  std::uint64_t revision = 0;
+  std::uint64_t lost_revision = 0;  ///< kConflictLost: the revision of the local edit that lost
+  std::string detail;
+  std::int64_t applied_ns = 0;  ///< wall clock when applied here
+  std::int64_t written_ns = 0;  ///< wall clock of the write (the author's commit)
+};
+
+const char* EventTypeName(SessionEvent::Type type);
+
+/** The fixtures shared on one DDS domain, as seen and edited by one author.
+ *
+ * Local edits are validated, published and applied here; received samples are
+ * validated (invalid ones are dropped with a kDropped event) and merged by
+ * core::CompareWrites. When a new reader matches, this session re-publishes the
+ * versions its writer does not hold yet, so a late joiner gets every fixture
+ * from whoever is still running. Thread-safe. */
+class FixtureSession {
+ public:
+  using EventHandler = std::function<void(const SessionEvent&)>;
+
+  /** @param on_event called from a middleware or worker thread; must not block long.
+   * @throws std::runtime_error when the DDS entities cannot be created. */
+  FixtureSession(Participant& participant, core::Author author, EventHandler on_event);
+  ~FixtureSession();
+  FixtureSession(const FixtureSession&) = delete;
+  FixtureSession& operator=(const FixtureSession&) = delete;
+
+  const core::Author& author() const { return author_; }
+
+  // ---- Local edits: each validates, publishes and applies, and returns the
+  // committed version. @throws std::invalid_argument when refused (nothing is
+  // published then), std::runtime_error when the middleware refuses the write.
+  core::Fixture Create(const std::string& kind, const std::string& name,
+                       const core::FrameRef& parent, const core::Pose& pose,
+                       const std::map<std::string, std::string>& params);
+  core::Fixture Set(const std::string& name, const std::map<std::string, std::string>& params,
+                    const std::optional<core::Pose>& pose);
+  core::Fixture Attach(const std::string& name, const core::FrameRef& parent,
+                       const std::optional<core::Pose>& pose);
+  core::Fixture Delete(const std::string& name);
+
+  /** Publishes and applies an already-built version as is (the store's reload,
+   * relays). Received-sample validation applies. @return false if dropped. */
+  bool Inject(const core::Fixture& fixture);
+
+  /** Publishes this author's activity (fixture empty = idle). */
+  void PublishActivity(const std::string& fixture, const std::string& action);
+
+  // ---- Reads.
+  std::optional<core::Fixture> Get(const std::string& name) const;  ///< live only
+  std::vector<core::Fixture> Live() const;
+  std::vector<core::Fixture> All() const;  ///< tombstones included
+  std::string Digest() const;
+  std::map<std::string, Activity> Activities() const;
+  /** Runs `read` on the store under the session's lock. */
+  void Read(const std::function<void(const core::FixtureStore&)>& read) const;
+
+  /** Waits until `done(store)` holds or `timeout` passes; true if it holds. */
+  bool WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,
+                 std::chrono::milliseconds timeout) const;
+
+  /** Waits until every matched reader acknowledged every write; true if they did within `timeout`. */
+  bool Flush(std::chrono::milliseconds timeout) const;
+
+  /** Number of matched readers of the fixtures topic (this session's own included). */
+  int MatchedReaders() const;
+
+  /** Called for every version that becomes the winner (local or remote), under no lock. */
+  void SetOnApplied(std::function<void(const core::Fixture&)> on_applied);
+
+ private:
+  class ReaderListener;
+  class WriterListener;
+  class ActivityListener;
+
+  void Cleanup();
+  core::Fixture Commit(core::Fixture version);
+  void Publish(const core::Fixture& version);
+  void OnSamples();
+  void OnActivity();
+  void RelayMissing();
+  void Post(std::function<void()> task);
+  void WorkerLoop();
+  void Emit(const std::vector<SessionEvent>& events);
+
+  Participant& participant_;
+  core::Author author_;
+  EventHandler on_event_;
+  std::function<void(const core::Fixture&)> on_applied_;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  core::FixtureStore store_;
+  std::map<std::string, Activity> activities_;
+  // What this session's writer last wrote per instance (author/session/revision),
+  // so a relay writes only what its history lacks.
+  std::map<std::string, std::tuple<std::uint32_t, std::uint64_t, std::string, std::uint64_t, bool>>
+      written_;
+
+  std::mutex publish_mutex_;  // serialises writes so history order matches commit order
+
+  std::mutex tasks_mutex_;
+  std::condition_variable tasks_cv_;
+  std::deque<std::function<void()>> tasks_;
+  bool stopping_ = false;
+  std::thread worker_;
+
+  std::unique_ptr<ReaderListener> reader_listener_;
+  std::unique_ptr<WriterListener> writer_listener_;
+  std::unique_ptr<ActivityListener> activity_listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* activity_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* activity_reader_ = nullptr;
+};
+
+}  // namespace jig::dds

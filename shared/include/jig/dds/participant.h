@@ -1,0 +1,84 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace jig::dds {
+
+/** The largest DDS domain id Fast DDS accepts with the default port mapping. */
+constexpr int kMaxDomainId = 232;
+
+/** Parses a domain id.
+ * @throws std::invalid_argument "domain id must be an integer in 0..232 (got 'x')". */
+int ParseDomain(const std::string& text);
+
+/** The domain from `JIG_DOMAIN` if set (validated like ParseDomain), else `fallback`. */
+int DomainFromEnv(int fallback = 0);
+
+/** How a participant talks to its peers. */
+enum class Transport {
+  kUdp,      ///< UDPv4 only (the default: shared memory would bypass a shaped link)
+  kShm,      ///< shared memory only (same host)
+  kBuiltin,  ///< Fast DDS default: shared memory and UDPv4
+};
+
+/** `udp`, `shm`, `builtin`. @throws std::invalid_argument for anything else. */
+Transport ParseTransport(const std::string& text);
+
+struct ParticipantOptions {
+  int domain = 0;
+  std::string name = "jig";
+  /** Defaults to `JIG_DDS_TRANSPORT` when set, else kUdp. */
+  Transport transport = Transport::kUdp;
+  /** Unicast initial peers ("127.0.0.1", "10.0.0.2"); empty: multicast discovery. */
+  std::vector<std::string> initial_peers;
+  /** Largest datagram (bytes); 0 keeps Fast DDS' default. */
+  std::uint32_t max_message_size = 0;
+  /** Network interfaces (IPv4 addresses) used for UDP; empty means every interface.
+   * Defaults to loopback only, so nothing leaves the host unless asked for. */
+  std::vector<std::string> interfaces = {"127.0.0.1"};
+  /** Seconds without announcements after which a peer is considered gone. */
+  int lease_duration_s = 4;
+
+  /** Options with transport, initial peers and message size read from
+   * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
+   * addresses, or `all`) and `JIG_DDS_MAX_MESSAGE`. */
+  static ParticipantOptions FromEnv(int domain, std::string name);
+};
+
+/** Owns one DomainParticipant with one publisher and one subscriber, and deletes
+ * every entity it contains on destruction. */
+class Participant {
+ public:
+  /** @throws std::runtime_error when Fast DDS refuses to create the participant. */
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  int domain() const { return domain_; }
+
+  /** Registers `type` (once) and returns the topic `name` of it (created once).
+   * @throws std::runtime_error if Fast DDS refuses. */
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name,
+                                          eprosima::fastdds::dds::TypeSupport type);
+
+ private:
+  int domain_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::vector<eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace jig::dds

@@ -1,0 +1,510 @@
+#include "jig/dds/fixture_session.h"
+
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <stdexcept>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <jig/idl/activityPubSubTypes.h>
+#include <jig/idl/fixturePubSubTypes.h>
+
+#include "jig/dds/fixture_conversion.h"
+#include "jig/dds/topics.h"
+
+namespace jig::dds {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+
+std::int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Received samples are checked beyond what the kind registry checks: the stamp
+// must be one a conforming writer can produce.
+void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
+  if (f.stamp.author.empty()) throw std::invalid_argument("sample has no author");
+  if (f.stamp.generation == 0 || f.stamp.revision == 0) {
+    throw std::invalid_argument("sample has generation " + std::to_string(f.stamp.generation) +
+                                " and revision " + std::to_string(f.stamp.revision) +
+                                " (both must be >= 1)");
+  }
+  if (f.stamp.base_revision >= f.stamp.revision) {
+    throw std::invalid_argument("sample revision " + std::to_string(f.stamp.revision) +
+                                " is not above its base revision " +
+                                std::to_string(f.stamp.base_revision));
+  }
+  kinds.Validate(f);
+}
+
+// A version exactly as every receiver will decode it, so the author's own copy
+// is bit-identical to its peers' copies.
+core::Fixture Canonical(const core::Fixture& f) { return FromMsg(ToMsg(f)); }
+
+}  // namespace
+
+const char* EventTypeName(SessionEvent::Type type) {
+  switch (type) {
+    case SessionEvent::Type::kCreated: return "created";
+    case SessionEvent::Type::kUpdated: return "updated";
+    case SessionEvent::Type::kDeleted: return "deleted";
+    case SessionEvent::Type::kConflictLost: return "conflict";
+    case SessionEvent::Type::kRenamed: return "renamed";
+    case SessionEvent::Type::kDropped: return "dropped";
+    case SessionEvent::Type::kActivity: return "activity";
+  }
+  return "unknown";
+}
+
+class FixtureSession::ReaderListener : public DataReaderListener {
+ public:
+  explicit ReaderListener(FixtureSession* session) : session_(session) {}
+  void on_data_available(DataReader*) override {
+    try {
+      session_->OnSamples();
+    } catch (const std::exception& e) {
+      std::cerr << "jig: error while reading fixtures: " << e.what() << '\n';
+    } catch (...) {
+      std::cerr << "jig: unknown error while reading fixtures\n";
+    }
+  }
+
+ private:
+  FixtureSession* session_;
+};
+
+class FixtureSession::WriterListener : public DataWriterListener {
+ public:
+  explicit WriterListener(FixtureSession* session) : session_(session) {}
+  void on_publication_matched(DataWriter*, const PublicationMatchedStatus& status) override {
+    try {
+      matched_ = status.current_count;
+      if (status.current_count_change > 0) session_->Post([s = session_] { s->RelayMissing(); });
+    } catch (...) {
+    }
+  }
+  int matched() const { return matched_; }
+
+ private:
+  FixtureSession* session_;
+  std::atomic<int> matched_{0};
+};
+
+class FixtureSession::ActivityListener : public DataReaderListener {
+ public:
+  explicit ActivityListener(FixtureSession* session) : session_(session) {}
+  void on_data_available(DataReader*) override {
+    try {
+      session_->OnActivity();
+    } catch (...) {
+    }
+  }
+
+ private:
+  FixtureSession* session_;
+};
+
+FixtureSession::FixtureSession(Participant& participant, core::Author author,
+                               EventHandler on_event)
+    : participant_(participant), author_(std::move(author)), on_event_(std::move(on_event)) {
+  core::CheckName(author_.name);
+  reader_listener_ = std::make_unique<ReaderListener>(this);
+  writer_listener_ = std::make_unique<WriterListener>(this);
+  activity_listener_ = std::make_unique<ActivityListener>(this);
+  worker_ = std::thread([this] { WorkerLoop(); });
+
+  Topic* fixtures = participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
+  Topic* activity = participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
+  writer_ = participant_.publisher()->create_datawriter(fixtures, FixturesWriterQos(),
+                                                        writer_listener_.get(),
+                                                        StatusMask::publication_matched());
+  activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
+  reader_ = participant_.subscriber()->create_datareader(fixtures, FixturesReaderQos(),
+                                                          reader_listener_.get(),
+                                                          StatusMask::data_available());
+  activity_reader_ = participant_.subscriber()->create_datareader(
+      activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available());
+  if (!writer_ || !reader_ || !activity_writer_ || !activity_reader_) {
+    Cleanup();
+    throw std::runtime_error("Fast DDS refused to create the fixture readers and writers");
+  }
+}
+
+FixtureSession::~FixtureSession() { Cleanup(); }
+
+void FixtureSession::Cleanup() {
+  // Listeners first, so no callback runs into a half-destroyed session.
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+    reader_ = nullptr;
+  }
+  if (activity_reader_) {
+    activity_reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(activity_reader_);
+    activity_reader_ = nullptr;
+  }
+  {
+    std::lock_guard<std::mutex> lock(tasks_mutex_);
+    stopping_ = true;
+  }
+  tasks_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  if (writer_) {
+    writer_->set_listener(nullptr);
+    participant_.publisher()->delete_datawriter(writer_);
+    writer_ = nullptr;
+  }
+  if (activity_writer_) {
+    participant_.publisher()->delete_datawriter(activity_writer_);
+    activity_writer_ = nullptr;
+  }
+}
+
+void FixtureSession::Post(std::function<void()> task) {
+  {
+    std::lock_guard<std::mutex> lock(tasks_mutex_);
+    if (stopping_) return;
+    tasks_.push_back(std::move(task));
+  }
+  tasks_cv_.notify_one();
+}
+
+void FixtureSession::WorkerLoop() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock<std::mutex> lock(tasks_mutex_);
+      tasks_cv_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
+      if (stopping_) return;
+      task = std::move(tasks_.front());
+      tasks_.pop_front();
+    }
+    try {
+      task();
+    } catch (const std::exception& e) {
+      std::cerr << "jig: background task failed: " << e.what() << '\n';
+    }
+  }
+}
+
+void FixtureSession::Emit(const std::vector<SessionEvent>& events) {
+  if (!on_event_) return;
+  for (const auto& event : events) {
+    try {
+      on_event_(event);
+    } catch (...) {
+    }
+  }
+}
+
+void FixtureSession::Publish(const core::Fixture& version) {
+  idl::FixtureMsg msg = ToMsg(version);
+  if (!writer_->write(&msg)) {
+    throw std::runtime_error("Fast DDS refused to write fixture '" + version.name + "'");
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  written_[version.name] = {version.stamp.generation, version.stamp.revision, version.stamp.author,
+                            version.stamp.session, version.deleted};
+}
+
+core::Fixture FixtureSession::Commit(core::Fixture version) {
+  version = Canonical(version);
+  Publish(version);
+  core::ApplyResult result;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result = store_.Apply(version, author_);
+  }
+  changed_.notify_all();
+  if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  if (result.status == core::ApplyResult::Status::kStale) {
+    // A concurrent write arrived between preparing and applying this edit.
+    std::optional<core::Fixture> winner = Get(version.name);
+    SessionEvent event;
+    event.type = SessionEvent::Type::kConflictLost;
+    event.fixture = version.name;
+    event.author = winner ? winner->stamp.author : std::string();
+    event.revision = winner ? winner->stamp.revision : 0;
+    event.lost_revision = version.stamp.revision;
+    event.applied_ns = NowNs();
+    Emit({event});
+  }
+  return version;
+}
+
+core::Fixture FixtureSession::Create(const std::string& kind, const std::string& name,
+                                     const core::FrameRef& parent, const core::Pose& pose,
+                                     const std::map<std::string, std::string>& params) {
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  core::Fixture version;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    version = store_.PrepareCreate(author_, kind, name, parent, pose, params);
+  }
+  return Commit(version);
+}
+
+core::Fixture FixtureSession::Set(const std::string& name,
+                                  const std::map<std::string, std::string>& params,
+                                  const std::optional<core::Pose>& pose) {
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  core::Fixture version;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    version = store_.PrepareSet(author_, name, params, pose);
+  }
+  return Commit(version);
+}
+
+core::Fixture FixtureSession::Attach(const std::string& name, const core::FrameRef& parent,
+                                     const std::optional<core::Pose>& pose) {
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  core::Fixture version;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    version = store_.PrepareAttach(author_, name, parent, pose);
+  }
+  return Commit(version);
+}
+
+core::Fixture FixtureSession::Delete(const std::string& name) {
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  core::Fixture version;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    version = store_.PrepareDelete(author_, name);
+  }
+  return Commit(version);
+}
+
+bool FixtureSession::Inject(const core::Fixture& fixture) {
+  try {
+    ValidateReceived(fixture, store_.kinds());
+  } catch (const std::exception& e) {
+    SessionEvent event;
+    event.type = SessionEvent::Type::kDropped;
+    event.fixture = fixture.name;
+    event.author = fixture.stamp.author;
+    event.revision = fixture.stamp.revision;
+    event.detail = e.what();
+    Emit({event});
+    return false;
+  }
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  core::Fixture version = Canonical(fixture);
+  Publish(version);
+  core::ApplyResult result;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result = store_.Apply(version);
+  }
+  changed_.notify_all();
+  if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  return true;
+}
+
+void FixtureSession::OnSamples() {
+  idl::FixtureMsg msg;
+  SampleInfo info;
+  while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    std::vector<SessionEvent> events;
+    core::Fixture f;
+    try {
+      f = FromMsg(msg);
+      ValidateReceived(f, store_.kinds());
+    } catch (const std::exception& e) {
+      SessionEvent event;
+      event.type = SessionEvent::Type::kDropped;
+      event.fixture = msg.name();
+      event.author = msg.stamp().author();
+      event.revision = msg.stamp().revision();
+      event.detail = e.what();
+      event.applied_ns = NowNs();
+      Emit({event});
+      continue;
+    }
+    const bool own = f.stamp.author == author_.name && f.stamp.session == author_.session;
+    core::ApplyResult result;
+    bool rename = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      result = store_.Apply(f, author_);
+      if (result.local_edit_lost && result.previous) {
+        const core::Fixture& lost = *result.previous;
+        // Two creates of one auto-chosen name: the loser keeps its fixture under a new name.
+        rename = lost.auto_named && !lost.deleted && !f.deleted &&
+                 lost.stamp.generation == f.stamp.generation &&
+                 lost.stamp.base_revision == f.stamp.base_revision &&
+                 (lost.stamp.base_revision == 0 || lost.stamp.revision == f.stamp.revision);
+      }
+    }
+    if (result.status != core::ApplyResult::Status::kApplied) continue;
+    changed_.notify_all();
+    if (on_applied_) on_applied_(f);
+    if (own) continue;
+    SessionEvent event;
+    event.fixture = f.name;
+    event.author = f.stamp.author;
+    event.revision = f.stamp.revision;
+    event.applied_ns = NowNs();
+    event.written_ns = f.stamp.stamp_ns;
+    if (f.deleted) {
+      event.type = SessionEvent::Type::kDeleted;
+    } else if (!result.previous || result.previous->deleted) {
+      event.type = SessionEvent::Type::kCreated;
+    } else {
+      event.type = SessionEvent::Type::kUpdated;
+    }
+    events.push_back(event);
+    if (result.local_edit_lost) {
+      SessionEvent lost = event;
+      lost.type = SessionEvent::Type::kConflictLost;
+      lost.lost_revision = result.previous->stamp.revision;
+      events.push_back(lost);
+    }
+    Emit(events);
+    if (rename) {
+      core::Fixture mine = *result.previous;
+      const std::string taken = f.name;
+      Post([this, mine, taken] {
+        std::string new_name;
+        core::Fixture version;
+        {
+          std::lock_guard<std::mutex> commit(publish_mutex_);
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            new_name = store_.NextAutoName(mine.kind, {taken});
+            std::map<std::string, std::string> params;
+            for (const auto& [k, v] : mine.params) params[k] = core::FormatParam(v);
+            version = store_.PrepareCreate(author_, mine.kind, new_name, mine.parent, mine.pose,
+                                           params);
+            version.auto_named = true;
+          }
+          Commit(version);
+        }
+        SessionEvent renamed;
+        renamed.type = SessionEvent::Type::kRenamed;
+        renamed.fixture = mine.name;
+        renamed.detail = new_name;
+        renamed.author = author_.name;
+        renamed.revision = version.stamp.revision;
+        renamed.applied_ns = NowNs();
+        Emit({renamed});
+      });
+    }
+  }
+}
+
+void FixtureSession::RelayMissing() {
+  std::lock_guard<std::mutex> commit(publish_mutex_);
+  std::vector<core::Fixture> missing;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [name, f] : store_.all()) {
+      auto it = written_.find(name);
+      auto identity = std::make_tuple(f.stamp.generation, f.stamp.revision, f.stamp.author,
+                                      f.stamp.session, f.deleted);
+      if (it == written_.end() || it->second != identity) missing.push_back(f);
+    }
+  }
+  for (const auto& f : missing) Publish(f);
+}
+
+void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {
+  Activity activity{author_.name, fixture, action, NowNs()};
+  idl::ActivityMsg msg = ToMsg(activity);
+  if (!activity_writer_->write(&msg)) {
+    throw std::runtime_error("Fast DDS refused to write activity");
+  }
+}
+
+void FixtureSession::OnActivity() {
+  idl::ActivityMsg msg;
+  SampleInfo info;
+  while (activity_reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    Activity activity = FromMsg(msg);
+    if (activity.operator_name == author_.name) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      activities_[activity.operator_name] = activity;
+    }
+    SessionEvent event;
+    event.type = SessionEvent::Type::kActivity;
+    event.author = activity.operator_name;
+    event.fixture = activity.fixture;
+    event.detail = activity.action;
+    event.applied_ns = NowNs();
+    event.written_ns = activity.stamp_ns;
+    Emit({event});
+  }
+}
+
+std::optional<core::Fixture> FixtureSession::Get(const std::string& name) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const core::Fixture* f = store_.FindLive(name);
+  if (!f) return std::nullopt;
+  return *f;
+}
+
+std::vector<core::Fixture> FixtureSession::Live() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<core::Fixture> out;
+  for (const auto& [name, f] : store_.all()) {
+    if (!f.deleted) out.push_back(f);
+  }
+  return out;
+}
+
+std::vector<core::Fixture> FixtureSession::All() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<core::Fixture> out;
+  for (const auto& [name, f] : store_.all()) out.push_back(f);
+  return out;
+}
+
+std::string FixtureSession::Digest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return store_.Digest();
+}
+
+std::map<std::string, Activity> FixtureSession::Activities() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return activities_;
+}
+
+void FixtureSession::Read(const std::function<void(const core::FixtureStore&)>& read) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  read(store_);
+}
+
+bool FixtureSession::WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,
+                               std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return done(store_); });
+}
+
+bool FixtureSession::Flush(std::chrono::milliseconds timeout) const {
+  const auto ms = timeout.count();
+  eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(ms / 1000),
+                                          static_cast<std::uint32_t>((ms % 1000) * 1000000));
+  return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+}
+
+int FixtureSession::MatchedReaders() const { return writer_listener_->matched(); }
+
+void FixtureSession::SetOnApplied(std::function<void(const core::Fixture&)> on_applied) {
+  on_applied_ = std::move(on_applied);
+}
+
+}  // namespace jig::dds

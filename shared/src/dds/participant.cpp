@@ -1,0 +1,142 @@
+#include "jig/dds/participant.h"
+
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+namespace jig::dds {
+
+using namespace eprosima::fastdds::dds;
+
+int ParseDomain(const std::string& text) {
+  std::size_t used = 0;
+  long value = -1;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || value < 0 || value > kMaxDomainId) {
+    throw std::invalid_argument("domain id must be an integer in 0.." +
+                                std::to_string(kMaxDomainId) + " (got '" + text + "')");
+  }
+  return static_cast<int>(value);
+}
+
+int DomainFromEnv(int fallback) {
+  const char* env = std::getenv("JIG_DOMAIN");
+  if (env == nullptr || *env == '\0') return fallback;
+  return ParseDomain(env);
+}
+
+Transport ParseTransport(const std::string& text) {
+  if (text == "udp") return Transport::kUdp;
+  if (text == "shm") return Transport::kShm;
+  if (text == "builtin") return Transport::kBuiltin;
+  throw std::invalid_argument("transport must be udp, shm or builtin (got '" + text + "')");
+}
+
+ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
+  ParticipantOptions options;
+  options.domain = domain;
+  options.name = std::move(name);
+  if (const char* t = std::getenv("JIG_DDS_TRANSPORT"); t && *t) {
+    options.transport = ParseTransport(t);
+  }
+  if (const char* p = std::getenv("JIG_DDS_PEERS"); p && *p) {
+    std::stringstream in(p);
+    std::string peer;
+    while (std::getline(in, peer, ',')) {
+      if (!peer.empty()) options.initial_peers.push_back(peer);
+    }
+  }
+  if (const char* ifs = std::getenv("JIG_DDS_INTERFACES"); ifs && *ifs) {
+    options.interfaces.clear();
+    if (std::string(ifs) != "all") {
+      std::stringstream in(ifs);
+      std::string address;
+      while (std::getline(in, address, ',')) {
+        if (!address.empty()) options.interfaces.push_back(address);
+      }
+    }
+  }
+  if (const char* m = std::getenv("JIG_DDS_MAX_MESSAGE"); m && *m) {
+    options.max_message_size = static_cast<std::uint32_t>(std::stoul(m));
+  }
+  return options;
+}
+
+Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
+  if (options.domain < 0 || options.domain > kMaxDomainId) {
+    throw std::invalid_argument("domain id must be an integer in 0.." +
+                                std::to_string(kMaxDomainId) + " (got '" +
+                                std::to_string(options.domain) + "')");
+  }
+  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
+  qos.name(options.name);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
+  builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(options.lease_duration_s > 2 ? 1 : 0, 500000000);
+  if (options.transport != Transport::kBuiltin) {
+    qos.transport().use_builtin_transports = false;
+    if (options.transport == Transport::kUdp) {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
+      if (options.max_message_size > 0) {
+        udp->maxMessageSize = options.max_message_size;
+        udp->sendBufferSize = 0;
+      }
+      qos.transport().user_transports.push_back(udp);
+    } else {
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      qos.transport().user_transports.push_back(shm);
+    }
+  }
+  for (const auto& peer : options.initial_peers) {
+    eprosima::fastrtps::rtps::Locator_t locator;
+    if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, peer)) {
+      throw std::invalid_argument("initial peer must be an IPv4 address (got '" + peer + "')");
+    }
+    locator.kind = LOCATOR_KIND_UDPv4;
+    builtin.initialPeersList.push_back(locator);
+  }
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("Fast DDS refused to create a participant on domain " +
+                             std::to_string(options.domain));
+  }
+  publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw std::runtime_error("Fast DDS refused to create a publisher or subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+Topic* Participant::GetTopic(const std::string& name, TypeSupport type) {
+  for (Topic* topic : topics_) {
+    if (topic->get_name() == name) return topic;
+  }
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("Fast DDS refused to register type " + type.get_type_name());
+  }
+  Topic* topic = participant_->create_topic(name, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw std::runtime_error("Fast DDS refused to create topic " + name);
+  topics_.push_back(topic);
+  return topic;
+}
+
+}  // namespace jig::dds

@@ -1,0 +1,16 @@
+# Unit tests: no network, label "unit".
+file(GLOB JIG_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/core/*_test.cpp)
+add_executable(jig_core_tests ${JIG_CORE_TESTS})
+target_link_libraries(jig_core_tests PRIVATE jig::core GTest::gtest_main)
+gtest_discover_tests(jig_core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+file(GLOB JIG_DDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/dds/*_test.cpp)
+if(JIG_DDS_TESTS AND NOT JIG_CORE_ONLY)
+  add_executable(jig_dds_tests ${JIG_DDS_TESTS})
+  target_link_libraries(jig_dds_tests PRIVATE jig::dds GTest::gtest_main)
+  gtest_discover_tests(jig_dds_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/CMakeLists.txt AND NOT JIG_CORE_ONLY)
+  add_subdirectory(conformance)
+endif()
