@@ -263,7 +263,10 @@ bool Client::Run(const std::vector<std::string>& words, const std::string& line)
       if (cmd.options.count("pose")) pose = core::Pose::Parse(cmd.options["pose"]);
       auto params = Params(cmd, {"pose"});
       if (!pose && params.empty()) throw std::invalid_argument("usage: " + std::string(UsageOf("fixture set")));
-      session_.PublishActivity(arg(2), "editing");
+      if (activity_fixture_ != arg(2)) {
+        session_.PublishActivity(arg(2), "editing");
+        activity_fixture_ = arg(2);
+      }
       core::Fixture f = session_.Set(arg(2), params, pose);
       printer_.Result(command, true, "updated " + f.name + " (r" + std::to_string(f.stamp.revision) + ")",
                       JsonObject().Add("name", f.name).Add("revision", f.stamp.revision), "");
@@ -351,11 +354,13 @@ bool Client::Run(const std::vector<std::string>& words, const std::string& line)
       ExpectPositional(cmd, 3, 3, UsageOf("fixture edit"));
       if (!session_.Get(arg(2))) throw std::invalid_argument("no fixture named '" + arg(2) + "'");
       session_.PublishActivity(arg(2), "editing");
+      activity_fixture_ = arg(2);
       printer_.Result(command, true, "editing " + arg(2), JsonObject().Add("name", arg(2)), "");
       return true;
     }
     if (sub == "done") {
       session_.PublishActivity("", "idle");
+      activity_fixture_.clear();
       printer_.Result(command, true, "", {}, "");
       return true;
     }

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <thread>
 
 #include <editline/readline.h>
 
@@ -207,6 +208,7 @@ int main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
 
   int status = 0;
+  const auto started = std::chrono::steady_clock::now();
   try {
     std::random_device rd;
     jig::core::Author author{operator_name, (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
@@ -235,7 +237,13 @@ int main(int argc, char** argv) {
     } else {
       status = RunScript(client, script_file);
     }
-    // Let every matched peer acknowledge our last writes before leaving.
+    // Peers that were running when we started need a moment to discover us; a
+    // short script that left at once would take its edits with it. Then let
+    // every matched peer acknowledge our last writes.
+    const auto discovery_window = std::chrono::milliseconds(1500);
+    while (!g_stop && std::chrono::steady_clock::now() - started < discovery_window) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     session.Flush(std::chrono::milliseconds(3000));
   } catch (const std::exception& e) {
     std::cerr << "jig: " << e.what() << "\n";

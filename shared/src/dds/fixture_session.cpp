@@ -67,6 +67,15 @@ const char* EventTypeName(SessionEvent::Type type) {
 class FixtureSession::ReaderListener : public DataReaderListener {
  public:
   explicit ReaderListener(FixtureSession* session) : session_(session) {}
+  // A writer that vanished (a client killed mid-edit) may have reached some
+  // peers and not others: every survivor re-publishes what it holds, and the
+  // merge rule makes them agree again.
+  void on_subscription_matched(DataReader*, const SubscriptionMatchedStatus& status) override {
+    try {
+      if (status.current_count_change < 0) session_->Post([s = session_] { s->RelayMissing(); });
+    } catch (...) {
+    }
+  }
   void on_data_available(DataReader*) override {
     try {
       session_->OnSamples();
@@ -127,9 +136,9 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author,
                                                         writer_listener_.get(),
                                                         StatusMask::publication_matched());
   activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
-  reader_ = participant_.subscriber()->create_datareader(fixtures, FixturesReaderQos(),
-                                                          reader_listener_.get(),
-                                                          StatusMask::data_available());
+  reader_ = participant_.subscriber()->create_datareader(
+      fixtures, FixturesReaderQos(), reader_listener_.get(),
+      StatusMask::data_available() << StatusMask::subscription_matched());
   activity_reader_ = participant_.subscriber()->create_datareader(
       activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available());
   if (!writer_ || !reader_ || !activity_writer_ || !activity_reader_) {

@@ -57,6 +57,7 @@ class Client {
   dds::FixtureSession& session_;
   Printer& printer_;
   bool quit_ = false;
+  std::string activity_fixture_;  // what this operator last announced editing
   const std::atomic<bool>* interrupt_ = nullptr;
 };
 

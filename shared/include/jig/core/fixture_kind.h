@@ -66,7 +66,29 @@ class FixtureKind {
 class KindRegistry {
  public:
   /** Every kind of the two papers: GraspCylinder, Axis, PlanarPath, Vector, Box,
-   * RotaryCutTool, Point, Line, Path, Surface, ClosestSurface. */
+   * RotaryCutTool, Point, Line, Path, Surface, ClosestSurface.
+   *
+   * Conventions (every parameter is in the fixture's own frame, i.e. its pose):
+   * - GraspCylinder: cylinder axis = fixture z, centred on the origin. Gripper
+   *   frame: origin at the grasp point, z = approach direction (pointing at the
+   *   cylinder axis), y along the cylinder axis (+fixture z), x = y cross z. At
+   *   angle 0 the gripper is on the fixture's +x side. `pregrasp`/`grasp` allow
+   *   roll_range about the axis and slide_range along it; `approach` is the
+   *   straight line of the angle-0 grasp from pregrasp to grasp standoff (a TSR
+   *   cannot hold a radial line at every angle), free to slide like the others.
+   * - Axis: the axis is the normal of the plane fitted to `points`
+   *   (right-handed along their order, see FitPlane) through `center`
+   *   projected on that plane; angles are about it, 0 = the target's current
+   *   pose. Subject fixture:<target>.
+   * - PlanarPath, Surface, ClosestSurface: the subject's z axis points into the
+   *   surface (-fixture z), any spin about it. PlanarPath advertises `start`,
+   *   `segment0`..`segmentN-1` and `end` (one TSR per segment).
+   * - Vector: the subject keeps the fixture's orientation.
+   * - Point, Line, Box, Path lines: the subject's origin, any orientation;
+   *   Path arcs: the subject turns with the arc (x radial outwards, z along the
+   *   arc normal, right-handed along start, midpoint, end).
+   * - RotaryCutTool: bit from the origin along `axis`; `tip` is the tip frame
+   *   (z along the bit, any spin), subject fixture:<itself>. */
   static const KindRegistry& Builtin();
 
   void Add(std::unique_ptr<FixtureKind> kind);
@@ -100,7 +122,13 @@ struct PlaneFit {
   double rms = 0;          ///< RMS distance of the points from the plane (m)
 };
 
-/** Fits a plane to at least three points.
+/** Fits a plane to at least three points (SVD of the centred points).
+ *
+ * The normal's sign follows the right-hand rule along the order of the points
+ * (Newell's polygon normal): points listed counterclockwise seen from above
+ * give an upward normal. When the order winds both ways equally, the normal's
+ * largest component is made positive. Points are collinear or coincident when
+ * their RMS distance from the best line (or point) is below 1e-6 m.
  * @throws std::invalid_argument if fewer than three points are given or they are
  *         (nearly) collinear or coincident, with the numbers in the message. */
 PlaneFit FitPlane(const Points& points);

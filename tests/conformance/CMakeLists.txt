@@ -1,0 +1,28 @@
+# Multi-process conformance tests over real DDS. Each test gets its own domain id
+# (JIG_TEST_DOMAIN) so `ctest -j` runs them in parallel without cross-talk.
+add_executable(jig-test-inject inject_main.cpp)
+target_link_libraries(jig-test-inject PRIVATE jig::dds)
+
+add_executable(jig_conformance_tests conformance_test.cpp harness.cpp)
+target_link_libraries(jig_conformance_tests PRIVATE GTest::gtest_main Threads::Threads)
+target_compile_definitions(jig_conformance_tests PRIVATE
+  JIG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work")
+add_dependencies(jig_conformance_tests jig jig-store jig-test-inject)
+
+set(_conformance_tests
+  FourOperatorsEditingConcurrentlyConverge
+  LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart
+  LateJoinerGetsFixturesFromWhoeverIsStillRunning
+  ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold
+  DeleteBeatsAStaleWriteAndTheNameCanBeReused
+  InvalidEditsAreRefusedAndChangeNoPeer
+  ClientKilledMidEditLeavesTheOthersConsistent
+  SimultaneousAutoNamedCreatesNeverCollide)
+set(_domain 100)
+foreach(_t IN LISTS _conformance_tests)
+  add_test(NAME Conformance.${_t} COMMAND jig_conformance_tests --gtest_filter=ConformanceTest.${_t})
+  set_tests_properties(Conformance.${_t} PROPERTIES
+    LABELS conformance ENVIRONMENT "JIG_TEST_DOMAIN=${_domain}" TIMEOUT 180)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()

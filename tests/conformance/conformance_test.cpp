@@ -1,0 +1,328 @@
+// Multi-process conformance tests: real `jig` clients and `jig-store` over real
+// DDS, each test on its own domain (JIG_TEST_DOMAIN, set per test by CTest).
+#include <signal.h>
+
+#include <chrono>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "harness.h"
+
+namespace jig::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr auto kExit = 60s;
+
+std::string Cylinder(const std::string& name, const std::string& radius = "0.05") {
+  return "fixture create GraspCylinder " + name + " radius=" + radius + " length=0.3\n";
+}
+
+std::string DigestOf(const std::string& log) {
+  auto r = Results(log, "fixture digest");
+  return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
+}
+
+int Failures(const std::string& log) {
+  int n = 0;
+  for (const auto& l : JsonLines(log)) n += Field(l, "ok") == "false";
+  return n;
+}
+
+std::string FailureText(const std::string& log) {
+  std::string out;
+  for (const auto& l : JsonLines(log)) {
+    if (Field(l, "ok") == "false") out += l + "\n";
+  }
+  return out;
+}
+
+TEST(ConformanceTest, FourOperatorsEditingConcurrentlyConverge) {
+  const std::string dir = TestDir("four_operators");
+  const std::vector<std::string> ops = {"ana", "ben", "cat", "dan"};
+  std::vector<Process> clients;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const std::string& op = ops[i];
+    std::ostringstream s;
+    if (op == "ana") s << Cylinder("Shared");
+    for (int k = 1; k <= 5; ++k) s << Cylinder("G_" + op + "_" + std::to_string(k));
+    s << Cylinder("Ready_" + op);
+    for (const auto& other : ops) s << "wait fixture Ready_" << other << " timeout=30\n";
+    s << "wait fixture Shared timeout=30\n";
+    // Everyone edits the shared fixture and the next operator's fixtures at once.
+    const std::string next = ops[(i + 1) % ops.size()];
+    for (int k = 1; k <= 20; ++k) {
+      s << "fixture set Shared radius=0.0" << (k % 9 + 1) << i << "\n";
+      s << "fixture set G_" << next << "_" << (k % 5 + 1) << " length=0." << k << i + 1 << "\n";
+    }
+    s << Cylinder("Done_" + op);
+    for (const auto& other : ops) s << "wait fixture Done_" << other << " timeout=30\n";
+    s << "sleep 1\nfixture digest\n";
+    clients.push_back(StartClient(dir, op, s.str()));
+  }
+  std::set<std::string> digests;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    auto rc = clients[i].Wait(kExit);
+    const std::string log = dir + "/" + ops[i] + ".log";
+    ASSERT_TRUE(rc.has_value()) << ops[i] << " did not finish";
+    // A concurrent edit may lose; no command may be refused.
+    EXPECT_EQ(Failures(log), 0) << FailureText(log);
+    EXPECT_EQ(*rc, 0) << ReadFile(log);
+    digests.insert(DigestOf(log));
+  }
+  EXPECT_EQ(digests.size(), 1u);
+  EXPECT_EQ(digests.begin()->substr(digests.begin()->find('/') + 1), "29");
+}
+
+TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
+  const std::string dir = TestDir("store");
+  const std::string domain = std::to_string(TestDomain());
+  const std::string db = dir + "/fixtures.db";
+  auto store = std::make_unique<Process>(
+      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db}, dir + "/store.log");
+  ASSERT_TRUE(WaitForText(dir + "/store.log", "ready", 10s));
+
+  Process ana = StartClient(dir, "ana", Cylinder("A1") + Cylinder("A2") + Cylinder("A3") +
+                                            "fixture set A1 radius=0.09\n");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  Process ben = StartClient(dir, "ben", "wait fixtures 3\nfixture delete A2\n" + Cylinder("B1") +
+                                            Cylinder("B2") + "fixture digest\n");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  const std::string expected = DigestOf(dir + "/ben.log");
+  EXPECT_EQ(expected.substr(expected.find('/') + 1), "4");
+
+  // Every author has quit: the store alone serves the late joiner.
+  Process cat = StartClient(dir, "cat", "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\n");
+  ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
+  EXPECT_EQ(DigestOf(dir + "/cat.log"), expected);
+
+  // Killed without warning, then restarted on the same file.
+  store->Signal(SIGKILL);
+  ASSERT_TRUE(store->Wait(10s).has_value());
+  store = std::make_unique<Process>(
+      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db}, dir + "/store2.log");
+  ASSERT_TRUE(WaitForText(dir + "/store2.log", "ready", 10s));
+  EXPECT_NE(ReadFile(dir + "/store2.log").find("5 fixtures loaded"), std::string::npos)
+      << ReadFile(dir + "/store2.log");  // 4 live and the tombstone of A2
+  Process dan = StartClient(dir, "dan",
+                            "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\nfixture show A1\n");
+  ASSERT_EQ(dan.Wait(kExit), 0) << ReadFile(dir + "/dan.log");
+  EXPECT_EQ(DigestOf(dir + "/dan.log"), expected);
+  auto show = Results(dir + "/dan.log", "fixture show");
+  ASSERT_EQ(show.size(), 1u);
+  EXPECT_NE(show[0].find("\"radius\":\"0.09\""), std::string::npos) << show[0];
+  store->Signal(SIGTERM);
+  EXPECT_EQ(store->Wait(10s), 0);
+}
+
+TEST(ConformanceTest, LateJoinerGetsFixturesFromWhoeverIsStillRunning) {
+  const std::string dir = TestDir("relay");
+  Process ana = StartClient(dir, "ana", Cylinder("A1") + Cylinder("A2") +
+                                            "wait fixture Ready_ben timeout=30\n");
+  Process ben = StartClient(dir, "ben", "wait fixtures 2 timeout=30\n" + Cylinder("Ready_ben") +
+                                            "wait fixture Joined_cat timeout=30\nfixture digest\n");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  // ana (the author of A1, A2) has quit before cat starts.
+  Process cat = StartClient(dir, "cat", "wait fixtures 3 timeout=20\n" + Cylinder("Joined_cat") +
+                                            "sleep 0.5\nfixture digest\n");
+  ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  EXPECT_EQ(DigestOf(dir + "/cat.log"), DigestOf(dir + "/ben.log"));
+}
+
+TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
+  const std::string dir = TestDir("concurrent");
+  std::vector<std::string> ops = {"ana", "ben"};
+  std::vector<Process> clients;
+  for (const auto& op : ops) {
+    std::ostringstream s;
+    if (op == "ana") s << Cylinder("Valve");
+    s << "wait fixture Valve timeout=30\n" << Cylinder("Ready_" + op);
+    for (const auto& o : ops) s << "wait fixture Ready_" << o << " timeout=30\n";
+    for (int k = 0; k < 200; ++k) s << "fixture set Valve length=0." << (k % 9 + 1) << (op == "ana" ? 1 : 2) << "\n";
+    s << Cylinder("Done_" + op);
+    for (const auto& o : ops) s << "wait fixture Done_" << o << " timeout=30\n";
+    s << "sleep 1\nfixture digest\nfixture show Valve\n";
+    clients.push_back(StartClient(dir, op, s.str()));
+  }
+  int conflicts = 0;
+  std::set<std::string> digests;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const std::string log = dir + "/" + ops[i] + ".log";
+    ASSERT_EQ(clients[i].Wait(kExit), 0) << ReadFile(log);
+    digests.insert(DigestOf(log));
+    for (const auto& e : Events(log, "conflict")) {
+      ++conflicts;
+      EXPECT_EQ(Field(e, "fixture"), "Valve");
+      // The event names the winner, who is the other operator.
+      EXPECT_EQ(Field(e, "author"), ops[1 - i]) << e;
+      EXPECT_NE(Field(e, "lost_revision"), "");
+    }
+  }
+  EXPECT_EQ(digests.size(), 1u);
+  EXPECT_GT(conflicts, 0) << "400 interleaved edits should have collided at least once";
+}
+
+TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
+  const std::string dir = TestDir("tombstone");
+  const std::string domain = std::to_string(TestDomain());
+  Process ana = StartClient(dir, "ana",
+                            Cylinder("G1") + "wait fixture Ready_ben timeout=30\nfixture delete G1\n"
+                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture list\n"
+                            "wait fixture G1 timeout=20\nsleep 0.5\nfixture show G1\nfixture digest\n");
+  Process ben = StartClient(dir, "ben",
+                            "wait fixture G1 timeout=30\n" + Cylinder("Ready_ben") +
+                            "wait gone G1 timeout=30\nwait fixture Injected timeout=30\nsleep 0.5\n"
+                            "fixture list\n" + Cylinder("G1", "0.07") + "sleep 1\nfixture digest\n");
+  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait gone\",\"ok\":true", 30s))
+      << ReadFile(dir + "/ben.log");
+  // A writer that never saw the delete publishes revision 9 of the old incarnation.
+  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G1", "--author", "mallory",
+                  "--generation", "1", "--revision", "9", "--base", "8", "--param", "radius=0.1",
+                  "--param", "length=0.5", "--readers", "2"},
+                 dir + "/inject.log");
+  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
+  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
+  ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  for (const std::string op : {"ana", "ben"}) {
+    auto lists = Results(dir + "/" + op + ".log", "fixture list");
+    ASSERT_EQ(lists.size(), 1u);
+    EXPECT_EQ(lists[0].find("\"name\":\"G1\""), std::string::npos) << op << ": " << lists[0];
+  }
+  auto show = Results(dir + "/ana.log", "fixture show");
+  ASSERT_EQ(show.size(), 1u);
+  EXPECT_NE(show[0].find("\"radius\":\"0.07\""), std::string::npos) << show[0];
+  EXPECT_EQ(Field(show[0], "author"), "ben");
+  EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
+}
+
+TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
+  const std::string dir = TestDir("invalid");
+  const std::string domain = std::to_string(TestDomain());
+  Process ben = StartClient(dir, "ben",
+                            "wait fixture Checked timeout=30\nsleep 0.5\nfixture digest\n"
+                            "fixture show G1\nfixture list\n");
+  Process ana = StartClient(
+      dir, "ana",
+      Cylinder("G1") + Cylinder("G0") + "fixture create Box B1 parent=fixture:G1 size=\"0.1 0.1 0.1\"\n"
+      "fixture digest\n"
+      "fixture set G1 radius=-0.1\n"
+      "fixture create GraspCylinder G2 radius=abc length=0.3\n"
+      "fixture create GraspCylinder G3 radus=0.1 length=0.3\n"
+      "fixture create Wormhole W1\n"
+      "fixture attach G1 parent=fixture:G1\n"
+      "fixture attach G1 parent=fixture:Nope\n"
+      "fixture attach G1 parent=fixture:B1\n"
+      "fixture create GraspCylinder G0 radius=0.1 length=0.3\n"
+      "fixture set G1 pose=\"1 2 nan 0 0 0\"\n"
+      "fixture delete G1\n"
+      "fixture digest\n"
+      "wait fixtures 3\n");
+  ASSERT_TRUE(ana.Wait(kExit).has_value());
+  const std::string alog = dir + "/ana.log";
+  std::vector<std::string> errors;
+  for (const auto& l : JsonLines(alog)) {
+    if (Field(l, "ok") == "false") errors.push_back(Field(l, "error"));
+  }
+  const std::vector<std::string> expected = {
+      "GraspCylinder 'G1': radius must be > 0 (got -0.1)",
+      "GraspCylinder 'G2': parameter radius: \"abc\" is not a number",
+      "GraspCylinder 'G3': unknown parameter 'radus' (known: grasp_offset, gripper, length, "
+      "pregrasp_offset, radius, roll_range, slide_range)",
+      "unknown fixture kind 'Wormhole' (known: Axis, Box, ClosestSurface, GraspCylinder, Line, "
+      "Path, PlanarPath, Point, RotaryCutTool, Surface, Vector)",
+      "fixture 'G1' cannot be its own parent",
+      "parent fixture 'Nope' of 'G1' does not exist",
+      "parent fixture:B1 of 'G1' would make a cycle: G1 -> B1 -> G1",
+      "fixture 'G0' already exists",
+      "pose: z is not a finite number (got nan)",
+      "fixture 'G1' is the parent of B1: attach or delete them first",
+  };
+  EXPECT_EQ(errors, expected);
+  auto digests = Results(alog, "fixture digest");
+  ASSERT_EQ(digests.size(), 2u);
+  EXPECT_EQ(Field(digests[0], "digest"), Field(digests[1], "digest"));
+  EXPECT_EQ(ana.Wait(1s), 1);  // the script had failing commands
+
+  // A sample that a faulty peer publishes is dropped by every client, with the reason.
+  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G9", "--author", "mallory",
+                  "--param", "radius=0.05", "--param", "length=0.3", "--override", "radius=-1"},
+                 dir + "/inject.log");
+  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
+  Process zed = StartClient(dir, "zed", Cylinder("Checked"));
+  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  const std::string blog = dir + "/ben.log";
+  EXPECT_EQ(Field(Results(blog, "fixture digest").at(0), "count"), "4");  // G1 G0 B1 Checked
+  auto dropped = Events(blog, "dropped");
+  ASSERT_FALSE(dropped.empty()) << ReadFile(blog);
+  EXPECT_EQ(Field(dropped[0], "fixture"), "G9");
+  EXPECT_EQ(Field(dropped[0], "detail"), "GraspCylinder 'G9': radius must be > 0 (got -1)");
+  auto show = Results(blog, "fixture show");
+  ASSERT_EQ(show.size(), 1u);
+  EXPECT_EQ(Field(show[0], "revision"), "1");
+  EXPECT_EQ(Results(blog, "fixture list").at(0).find("G9"), std::string::npos);
+}
+
+TEST(ConformanceTest, ClientKilledMidEditLeavesTheOthersConsistent) {
+  const std::string dir = TestDir("sigkill");
+  std::ostringstream edits;
+  edits << Cylinder("Busy") << "wait fixture Ready_ben timeout=30\nwait fixture Ready_cat timeout=30\n";
+  for (int k = 0; k < 20000; ++k) edits << "fixture set Busy length=0." << (k % 97 + 1) << "\n";
+  Process ana = StartClient(dir, "ana", edits.str());
+  const std::string watcher_tail =
+      "wait fixture Busy revision>=50 timeout=30\nwait fixture Killed timeout=60\nsleep 1\n"
+      "fixture digest\n";
+  Process ben = StartClient(dir, "ben", "wait fixture Busy timeout=30\n" + Cylinder("Ready_ben") + watcher_tail);
+  Process cat = StartClient(dir, "cat", "wait fixture Busy timeout=30\n" + Cylinder("Ready_cat") + watcher_tail);
+  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait fixture\",\"ok\":true,\"name\":\"Busy\",\"revision\":5", 30s));
+  ana.Signal(SIGKILL);
+  EXPECT_EQ(ana.Wait(10s), 128 + SIGKILL);
+  // Give the survivors time to notice that ana is gone (lease 4 s).
+  std::this_thread::sleep_for(5s);
+  Process zed = StartClient(dir, "zed", Cylinder("Killed") + "sleep 1\nfixture digest\n");
+  ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
+  EXPECT_EQ(DigestOf(dir + "/ben.log"), DigestOf(dir + "/cat.log"));
+  EXPECT_EQ(DigestOf(dir + "/ben.log"), DigestOf(dir + "/zed.log"));
+}
+
+TEST(ConformanceTest, SimultaneousAutoNamedCreatesNeverCollide) {
+  const std::string dir = TestDir("auto_names");
+  const std::vector<std::string> ops = {"ana", "ben", "cat"};
+  std::vector<Process> clients;
+  for (const auto& op : ops) {
+    std::ostringstream s;
+    s << "fixture create Point Ready_" << op << "\n";
+    for (const auto& o : ops) s << "wait fixture Ready_" << o << " timeout=30\n";
+    for (int k = 0; k < 5; ++k) s << "fixture create GraspCylinder radius=0.05 length=0.3 gripper=" << op << "\n";
+    s << "fixture create Point Done_" << op << "\n";
+    for (const auto& o : ops) s << "wait fixture Done_" << o << " timeout=30\n";
+    s << "wait fixtures 21 timeout=30\nsleep 1\nfixture digest\nfixture list\n";
+    clients.push_back(StartClient(dir, op, s.str()));
+  }
+  std::set<std::string> digests;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const std::string log = dir + "/" + ops[i] + ".log";
+    ASSERT_EQ(clients[i].Wait(kExit), 0) << ReadFile(log);
+    digests.insert(DigestOf(log));
+  }
+  ASSERT_EQ(digests.size(), 1u);
+  // 15 cylinders, 6 sentinels: nobody's fixture was lost to a name collision.
+  EXPECT_EQ(digests.begin()->substr(digests.begin()->find('/') + 1), "21");
+  const std::string list = Results(dir + "/ana.log", "fixture list").at(0);
+  for (int k = 1; k <= 15; ++k) {
+    EXPECT_NE(list.find("\"name\":\"GraspCylinder" + std::to_string(k) + "\""), std::string::npos) << k;
+  }
+}
+
+}  // namespace
+}  // namespace jig::testing

@@ -1,0 +1,71 @@
+#pragma once
+
+// Process-level helpers for the multi-process tests: start real executables,
+// feed them scripts, read their JSON lines, and always stop them.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jig::testing {
+
+/** The DDS domain of this test: JIG_TEST_DOMAIN (set per test by CTest). */
+int TestDomain();
+
+/** A fresh folder for this test's files under the build tree. */
+std::string TestDir(const std::string& name);
+
+/** Path of a built executable. */
+std::string Bin(const std::string& name);
+
+/** One started child process; killed (SIGKILL) on destruction if still running. */
+class Process {
+ public:
+  /** Starts `args[0]` (a path) with stdout and stderr appended to `log`. */
+  Process(const std::vector<std::string>& args, const std::string& log,
+          const std::map<std::string, std::string>& env = {});
+  ~Process();
+  Process(Process&& other) noexcept;
+  Process(const Process&) = delete;
+
+  /** Waits for exit; returns the exit code, 128+signal, or nullopt on timeout. */
+  std::optional<int> Wait(std::chrono::milliseconds timeout);
+  void Signal(int sig);
+  bool running();
+  pid_t pid() const { return pid_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+  std::string log_;
+};
+
+/** Writes `text` to `path`. */
+void WriteFile(const std::string& path, const std::string& text);
+std::string ReadFile(const std::string& path);
+
+/** Waits until `path` contains `needle`; false on timeout. */
+bool WaitForText(const std::string& path, const std::string& needle,
+                 std::chrono::milliseconds timeout);
+
+/** Starts `jig --operator NAME --domain D --json --script DIR/NAME.jig` with `script`;
+ * its output goes to DIR/NAME.log. */
+Process StartClient(const std::string& dir, const std::string& name, const std::string& script,
+                    const std::string& log_suffix = "");
+
+/** JSON lines of a log (lines starting with '{'). */
+std::vector<std::string> JsonLines(const std::string& log);
+
+/** The string or number value of `key` in one flat JSON line ("" if absent). */
+std::string Field(const std::string& json_line, const std::string& key);
+
+/** Lines whose "command" (results) or "event" (events) equals `name`. */
+std::vector<std::string> Results(const std::string& log, const std::string& command);
+std::vector<std::string> Events(const std::string& log, const std::string& event);
+
+}  // namespace jig::testing

@@ -1,0 +1,121 @@
+#include "jig/core/frames.h"
+
+#include <gtest/gtest.h>
+
+#include "expect_throw_message.h"
+
+namespace jig::core {
+namespace {
+
+Fixture Make(const std::string& name, const FrameRef& parent, const Pose& pose) {
+  Fixture f;
+  f.name = name;
+  f.kind = "Point";
+  f.parent = parent;
+  f.pose = pose;
+  return f;
+}
+
+void Put(FixtureMap* map, const Fixture& f) { (*map)[f.name] = f; }
+
+TEST(FramesTest, ResolvesAChainOfFixtures) {
+  FixtureMap map;
+  const Pose a = Pose::FromXyzRpy(1, 0, 0, 0, 0, M_PI / 2);
+  const Pose b = Pose::FromXyzRpy(1, 0, 0, 0, 0, 0);
+  const Pose c = Pose::FromXyzRpy(0, 0, 1, 0.3, 0, 0);
+  Put(&map, Make("A", FrameRef::World(), a));
+  Put(&map, Make("B", FrameRef::OfFixture("A"), b));
+  Put(&map, Make("C", FrameRef::OfFixture("B"), c));
+  EXPECT_TRUE(ResolveInWorld("A", map, nullptr).IsApprox(a));
+  EXPECT_TRUE(ResolveInWorld("B", map, nullptr).IsApprox(Pose::FromXyzRpy(1, 1, 0, 0, 0, M_PI / 2)));
+  EXPECT_TRUE(ResolveInWorld("C", map, nullptr).IsApprox(a * b * c));
+}
+
+TEST(FramesTest, ResolvesThroughALink) {
+  FixtureMap map;
+  const Pose palm = Pose::FromXyzRpy(0.5, 0.2, 1.0, 0, M_PI / 2, 0);
+  const Pose tool = Pose::FromXyzRpy(0, 0, 0.1, 0, 0, 0);
+  Put(&map, Make("Drill", FrameRef::Link("right_palm"), tool));
+  Put(&map, Make("Bit", FrameRef::OfFixture("Drill"), tool));
+  const LinkPoseProvider links = [&](const std::string& link) -> std::optional<Pose> {
+    if (link == "right_palm") return palm;
+    return std::nullopt;
+  };
+  EXPECT_TRUE(ResolveInWorld("Drill", map, links).IsApprox(palm * tool));
+  EXPECT_TRUE(ResolveInWorld("Bit", map, links).IsApprox(palm * tool * tool));
+  // Pitch +90 degrees turns z onto world +x: the bit is 0.2 m along +x from the palm.
+  EXPECT_TRUE(ResolveInWorld("Bit", map, links).position.isApprox(Eigen::Vector3d(0.7, 0.2, 1.0)));
+}
+
+TEST(FramesTest, UnknownLinks) {
+  FixtureMap map;
+  Put(&map, Make("A", FrameRef::Link("gripper"), Pose::Identity()));
+  Put(&map, Make("B", FrameRef::OfFixture("A"), Pose::Identity()));
+  const char* kMessage = "link 'gripper' of fixture 'A' is unknown to the robot model";
+  EXPECT_THROW_MESSAGE(ResolveInWorld("A", map, nullptr), kMessage);
+  EXPECT_THROW_MESSAGE(ResolveInWorld("B", map, nullptr), kMessage);
+  const LinkPoseProvider none = [](const std::string&) { return std::optional<Pose>(); };
+  EXPECT_THROW_MESSAGE(ResolveInWorld("A", map, none), kMessage);
+}
+
+TEST(FramesTest, MissingAndDeletedFixtures) {
+  FixtureMap map;
+  Put(&map, Make("A", FrameRef::OfFixture("Gone"), Pose::Identity()));
+  Put(&map, Make("B", FrameRef::OfFixture("T"), Pose::Identity()));
+  Fixture tombstone = Make("T", FrameRef::World(), Pose::Identity());
+  tombstone.deleted = true;
+  Put(&map, tombstone);
+  EXPECT_THROW_MESSAGE(ResolveInWorld("Nope", map, nullptr), "fixture 'Nope' does not exist");
+  EXPECT_THROW_MESSAGE(ResolveInWorld("T", map, nullptr), "fixture 'T' does not exist");
+  EXPECT_THROW_MESSAGE(ResolveInWorld("A", map, nullptr),
+                       "parent fixture 'Gone' of 'A' does not exist");
+  EXPECT_THROW_MESSAGE(ResolveInWorld("B", map, nullptr),
+                       "parent fixture 'T' of 'B' does not exist");
+}
+
+TEST(FramesTest, ResolveReportsACycle) {
+  FixtureMap map;
+  Put(&map, Make("A", FrameRef::OfFixture("B"), Pose::Identity()));
+  Put(&map, Make("B", FrameRef::OfFixture("C"), Pose::Identity()));
+  Put(&map, Make("C", FrameRef::OfFixture("A"), Pose::Identity()));
+  Put(&map, Make("D", FrameRef::OfFixture("D"), Pose::Identity()));
+  EXPECT_THROW_MESSAGE(ResolveInWorld("A", map, nullptr), "cycle: A -> B -> C -> A");
+  EXPECT_THROW_MESSAGE(ResolveInWorld("D", map, nullptr), "cycle: D -> D");
+}
+
+TEST(FramesTest, CheckParentAcceptsGoodParents) {
+  FixtureMap map;
+  Put(&map, Make("A", FrameRef::World(), Pose::Identity()));
+  Put(&map, Make("B", FrameRef::OfFixture("A"), Pose::Identity()));
+  EXPECT_NO_THROW(CheckParent("X", FrameRef::World(), map));
+  EXPECT_NO_THROW(CheckParent("X", FrameRef::Link("anything"), map));
+  EXPECT_NO_THROW(CheckParent("X", FrameRef::OfFixture("B"), map));
+  // Re-parenting A onto a fixture that does not hang from it.
+  Put(&map, Make("C", FrameRef::World(), Pose::Identity()));
+  EXPECT_NO_THROW(CheckParent("A", FrameRef::OfFixture("C"), map));
+}
+
+TEST(FramesTest, CheckParentRefusesSelfMissingAndCycles) {
+  FixtureMap map;
+  Put(&map, Make("A", FrameRef::World(), Pose::Identity()));
+  Put(&map, Make("B", FrameRef::OfFixture("C"), Pose::Identity()));
+  Put(&map, Make("C", FrameRef::OfFixture("A"), Pose::Identity()));
+  Fixture tombstone = Make("T", FrameRef::World(), Pose::Identity());
+  tombstone.deleted = true;
+  Put(&map, tombstone);
+  EXPECT_THROW_MESSAGE(CheckParent("A", FrameRef::OfFixture("A"), map),
+                       "fixture 'A' cannot be its own parent");
+  EXPECT_THROW_MESSAGE(CheckParent("A", FrameRef::OfFixture("Z"), map),
+                       "parent fixture 'Z' of 'A' does not exist");
+  EXPECT_THROW_MESSAGE(CheckParent("A", FrameRef::OfFixture("T"), map),
+                       "parent fixture 'T' of 'A' does not exist");
+  EXPECT_THROW_MESSAGE(CheckParent("A", FrameRef::OfFixture("B"), map),
+                       "parent fixture:B of 'A' would make a cycle: A -> B -> C -> A");
+  EXPECT_THROW_MESSAGE(CheckParent("A", FrameRef::OfFixture("C"), map),
+                       "parent fixture:C of 'A' would make a cycle: A -> C -> A");
+  // The map is only read.
+  EXPECT_EQ(map.at("A").parent, FrameRef::World());
+}
+
+}  // namespace
+}  // namespace jig::core
