@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -55,19 +56,30 @@ const char* kUsage =
 std::mutex g_pending_mutex;
 std::deque<std::string> g_pending;
 jig::client::Client* g_client = nullptr;
-bool g_line_done = false;
-std::string g_line;
-bool g_got_line = false;
 
-void OnReadline(char* line) {
-  if (line == nullptr) {
-    g_line_done = true;
-    return;
+void PrintPending(bool redraw);
+
+// Reads one key for the line editor, printing queued events while it waits so
+// they appear above the line being typed, which is then redrawn intact.
+int GetKey(FILE*) {
+  for (;;) {
+    pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {g_wake[0], POLLIN, 0}};
+    if (poll(fds, 2, -1) < 0) {
+      if (g_stop) return EOF;
+      continue;
+    }
+    if (fds[1].revents & POLLIN) {
+      char buf[64];
+      [[maybe_unused]] auto n = read(g_wake[0], buf, sizeof buf);
+      if (g_stop) return EOF;
+      PrintPending(true);
+    }
+    if (fds[0].revents & (POLLIN | POLLHUP)) {
+      unsigned char c;
+      ssize_t n = read(STDIN_FILENO, &c, 1);
+      return n == 1 ? c : EOF;
+    }
   }
-  g_line = line;
-  g_got_line = true;
-  if (*line) add_history(line);
-  std::free(line);
 }
 
 std::vector<std::string> g_matches;
@@ -88,57 +100,47 @@ char** Complete(const char* text, int start, int) {
   return rl_completion_matches(text, CompletionGenerator);
 }
 
-void PrintPending(const std::string& prompt) {
+void PrintPending(bool redraw) {
   std::deque<std::string> lines;
   {
     std::lock_guard<std::mutex> lock(g_pending_mutex);
     lines.swap(g_pending);
   }
   if (lines.empty()) return;
-  char* saved = rl_copy_text(0, rl_end);
-  int point = rl_point;
-  rl_set_prompt("");
-  rl_replace_line("", 0);
-  rl_redisplay();
-  std::fputs("\r\033[K", stdout);
+  if (redraw) std::fputs("\r\033[K", stdout);
   for (const auto& l : lines) std::printf("%s\n", l.c_str());
   std::fflush(stdout);
-  rl_set_prompt(prompt.c_str());
-  rl_replace_line(saved ? saved : "", 0);
-  rl_point = point;
-  rl_redisplay();
-  std::free(saved);
+  if (redraw) rl_forced_update_display();
 }
 
 int RunInteractive(jig::client::Client& client, const std::string& prompt) {
   g_client = &client;
   rl_readline_name = "jig";
   rl_attempted_completion_function = Complete;
+  rl_getc_function = GetKey;
+  // '=' must not split words: `radius=` completes as one word.
+  static char word_breaks[] = " \t\n\"";
+  rl_basic_word_break_characters = word_breaks;
+  rl_completer_word_break_characters = word_breaks;
   const char* home = std::getenv("HOME");
   const std::string history = std::string(home ? home : ".") + "/.jig_history";
   read_history(history.c_str());
-  rl_callback_handler_install(prompt.c_str(), OnReadline);
   std::printf("jig: type `help` for commands, Tab to complete, Ctrl-D to leave.\n");
-  rl_forced_update_display();
-  while (!g_line_done && !g_stop && !client.quit_requested()) {
-    pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {g_wake[0], POLLIN, 0}};
-    if (poll(fds, 2, -1) < 0) continue;
-    if (fds[1].revents & POLLIN) {
-      char buf[64];
-      [[maybe_unused]] auto n = read(g_wake[0], buf, sizeof buf);
-      PrintPending(prompt);
+  while (!g_stop && !client.quit_requested()) {
+    // Outside the line editor: drain the wake-ups and print what is queued.
+    char buf[256];
+    while (poll(std::array<pollfd, 1>{{{g_wake[0], POLLIN, 0}}}.data(), 1, 0) > 0 &&
+           read(g_wake[0], buf, sizeof buf) > 0) {
     }
-    if (fds[0].revents & (POLLIN | POLLHUP)) {
-      rl_callback_read_char();
-      if (g_got_line) {
-        g_got_line = false;
-        rl_callback_handler_remove();
-        client.Execute(g_line);
-        if (!client.quit_requested()) rl_callback_handler_install(prompt.c_str(), OnReadline);
-      }
-    }
+    PrintPending(false);
+    char* line = readline(prompt.c_str());
+    if (line == nullptr) break;
+    std::string text = line;
+    std::free(line);
+    if (!text.empty()) add_history(text.c_str());
+    client.Execute(text);
+    // Results were queued like events; show them before the next prompt.
   }
-  rl_callback_handler_remove();
   write_history(history.c_str());
   std::printf("\n");
   return 0;

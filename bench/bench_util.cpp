@@ -1,0 +1,251 @@
+#include "bench_util.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace jig::bench {
+
+std::int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+long RssKb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+  }
+  return 0;
+}
+
+long ParseInt(const std::string& option, const std::string& text, long min, long max) {
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || value < min || value > max) {
+    throw std::invalid_argument(option + " must be an integer in " + std::to_string(min) + ".." +
+                                std::to_string(max) + " (got '" + text + "')");
+  }
+  return value;
+}
+
+double ParseNumber(const std::string& option, const std::string& text, double min, double max) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(value) || value < min ||
+      value > max) {
+    std::ostringstream msg;
+    msg << option << " must be a number in " << min << ".." << max << " (got '" << text << "')";
+    throw std::invalid_argument(msg.str());
+  }
+  return value;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (values[hi] - values[lo]) * (pos - static_cast<double>(lo));
+}
+
+std::string HashHex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  WriteFile(path + ".tmp", text);
+  std::filesystem::rename(path + ".tmp", path);
+}
+
+bool FileExists(const std::string& path) { return std::filesystem::exists(path); }
+
+std::string Tail(const std::string& path, std::size_t max_chars) {
+  const std::string text = ReadFile(path);
+  return text.size() <= max_chars ? text : text.substr(text.size() - max_chars);
+}
+
+TempDir::TempDir(const std::string& prefix) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/" + prefix + "-XXXXXX";
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  if (mkdtemp(buf.data()) == nullptr) {
+    throw std::runtime_error("cannot create a temporary folder " + pattern);
+  }
+  path_ = buf.data();
+}
+
+TempDir::~TempDir() {
+  if (keep_) return;
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+namespace {
+
+std::string SelfPath() {
+  // Resolved once in the parent: the children must run this very binary even if
+  // the build replaces the file meanwhile.
+  static const std::string path = std::filesystem::read_symlink("/proc/self/exe").string();
+  return path;
+}
+
+}  // namespace
+
+Child::Child(const std::string& name, const std::vector<std::string>& args,
+             const std::string& log)
+    : name_(name), log_(log) {
+  const std::string self = SelfPath();
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(self.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  const int rc = posix_spawn(&pid_, self.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    pid_ = -1;
+    throw std::runtime_error("cannot start " + name + " (" + self + "): " + std::strerror(rc));
+  }
+}
+
+Child::~Child() { Kill(); }
+
+void Child::Kill() {
+  if (pid_ > 0 && !status_) {
+    kill(pid_, SIGKILL);
+    int st = 0;
+    waitpid(pid_, &st, 0);
+    status_ = 128 + SIGKILL;
+  }
+}
+
+std::optional<int> Child::Wait(std::chrono::milliseconds timeout) {
+  if (status_ || pid_ <= 0) return status_;
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      return status_;
+    }
+    if (std::chrono::steady_clock::now() >= until) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+std::string WaitAll(std::vector<Child*> children,
+                    std::chrono::steady_clock::time_point deadline) {
+  std::string failure;
+  for (;;) {
+    bool running = false;
+    for (Child* c : children) {
+      std::optional<int> rc = c->Wait(std::chrono::milliseconds(0));
+      if (!rc) {
+        running = true;
+      } else if (*rc != 0 && failure.empty()) {
+        failure = c->name() + " exited with status " + std::to_string(*rc) + "; its log ends:\n" +
+                  Tail(c->log());
+      }
+    }
+    // One failed child dooms the phase: stop the others rather than wait for their timeouts.
+    const bool give_up = !failure.empty() || Interrupted() ||
+                         std::chrono::steady_clock::now() >= deadline;
+    if (!running) return failure;
+    if (give_up) {
+      if (failure.empty()) {
+        for (Child* c : children) {
+          if (!c->Wait(std::chrono::milliseconds(0))) {
+            failure = (Interrupted() ? "interrupted while waiting for " : "timed out waiting for ") +
+                      c->name() + "; its log ends:\n" + Tail(c->log());
+            break;
+          }
+        }
+      }
+      for (Child* c : children) c->Kill();
+      return failure;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void DieWithParent() {
+  const pid_t parent = getppid();
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The parent may have died before prctl took effect.
+  if (getppid() != parent) _exit(3);
+}
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+void OnSignal(int) { g_interrupted = true; }
+}  // namespace
+
+void CatchInterrupts() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+bool Interrupted() { return g_interrupted; }
+
+}  // namespace jig::bench

@@ -1,0 +1,95 @@
+#pragma once
+
+// Helpers shared by the benchmark programs: re-executing this program as a
+// child role, command-line parsing, timing, statistics and files.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jig::bench {
+
+/** Wall clock, ns since the epoch (the clock FixtureSession stamps writes with). */
+std::int64_t NowNs();
+
+/** Resident set size of this process in KiB (VmRSS), 0 if unreadable. */
+long RssKb();
+
+/** Integer option value in [min, max].
+ * @throws std::invalid_argument "OPTION must be an integer in MIN..MAX (got 'TEXT')". */
+long ParseInt(const std::string& option, const std::string& text, long min, long max);
+
+/** Finite number option value in [min, max].
+ * @throws std::invalid_argument "OPTION must be a number in MIN..MAX (got 'TEXT')". */
+double ParseNumber(const std::string& option, const std::string& text, double min, double max);
+
+/** Value quantile `q` in [0, 1] of `values` (linear interpolation); 0 if empty. */
+double Quantile(std::vector<double> values, double q);
+
+/** 64-bit FNV-1a of `text` as 16 hex digits. */
+std::string HashHex(const std::string& text);
+
+void WriteFile(const std::string& path, const std::string& text);
+/** Contents of `path`; empty if it cannot be read. */
+std::string ReadFile(const std::string& path);
+/** Writes to `path` + ".tmp" and renames, so a reader never sees half a file. */
+void WriteFileAtomic(const std::string& path, const std::string& text);
+bool FileExists(const std::string& path);
+/** The last `max_chars` characters of `path`. */
+std::string Tail(const std::string& path, std::size_t max_chars = 2000);
+
+/** A fresh folder under $TMPDIR (or /tmp), removed with its contents on destruction unless kept. */
+class TempDir {
+ public:
+  /** @throws std::runtime_error if it cannot be created. */
+  explicit TempDir(const std::string& prefix);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  void Keep() { keep_ = true; }
+
+ private:
+  std::string path_;
+  bool keep_ = false;
+};
+
+/** This program run again (via /proc/self/exe) with `args`, stdout and stderr
+ * appended to `log`. Killed (SIGKILL) and reaped on destruction if still running. */
+class Child {
+ public:
+  /** @throws std::runtime_error if it cannot be started. */
+  Child(const std::string& name, const std::vector<std::string>& args, const std::string& log);
+  ~Child();
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  /** Exit code, 128 + signal, or nullopt if still running after `timeout`. */
+  std::optional<int> Wait(std::chrono::milliseconds timeout);
+  void Kill();
+  const std::string& name() const { return name_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  std::string name_;
+  std::string log_;
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+/** Waits for every child, killing all of them once `deadline` passes.
+ * @return "" if all exited 0, else which failed and the tail of its log. */
+std::string WaitAll(std::vector<Child*> children, std::chrono::steady_clock::time_point deadline);
+
+/** In a child role: dies with the parent (PR_SET_PDEATHSIG), so no child outlives a killed run. */
+void DieWithParent();
+
+/** Installs SIGINT/SIGTERM handlers that set Interrupted(). */
+void CatchInterrupts();
+bool Interrupted();
+
+}  // namespace jig::bench
