@@ -41,7 +41,8 @@ namespace {
 using namespace eprosima::fastdds::dds;
 
 const char* kUsage =
-    "usage: jig-bench-propagation [--edits N] [--rate HZ] [--rounds R] [--domain N] [--keep]\n"
+    "usage: jig-bench-propagation [--edits N] [--rate HZ] [--sequential [--rounds R]]\n"
+    "                             [--domain N] [--keep]\n"
     "\n"
     "Measures the one-way time from an edit committed by client A until clients B, C\n"
     "and D (separate processes) have applied it, and the same for a bare Fast DDS\n"
@@ -50,7 +51,10 @@ const char* kUsage =
     "\n"
     "  --edits N    edits (and bare samples) per phase and round (default 1000)\n"
     "  --rate HZ    edits per second (default 100)\n"
-    "  --rounds R   rounds of (bare, jig), edits split evenly (default 1)\n"
+    "  --sequential run the bare phase, then the jig phase, in fresh processes each;\n"
+    "               by default both run at once in the same processes, their writes\n"
+    "               interleaved half a period apart (so both see the same machine load)\n"
+    "  --rounds R   with --sequential: rounds of (bare, jig), edits split (default 1)\n"
     "  --domain N   DDS domain 0..232 (default: $JIG_DOMAIN, else 210)\n"
     "  --keep       keep the temporary folder with the children's logs\n"
     "  --help       this text\n"
@@ -70,6 +74,8 @@ struct Options {
   long edits = 1000;
   double rate = 100;
   long rounds = 1;
+  bool sequential = false;
+  std::vector<std::string> phases = {"bare", "jig"};  // child roles: the phases to run
   int domain = -1;
   bool keep = false;
   // Child roles only.
@@ -97,11 +103,21 @@ Options ParseOptions(int argc, char** argv) {
       o.domain = dds::ParseDomain(value());
     } else if (a == "--keep") {
       o.keep = true;
+    } else if (a == "--sequential") {
+      o.sequential = true;
     } else if (a == "--role") {
       o.role = value();
-      if (o.role != "bare-writer" && o.role != "bare-reader" && o.role != "jig-writer" &&
-          o.role != "jig-reader") {
+      if (o.role != "writer" && o.role != "reader") {
         throw std::invalid_argument("unknown role '" + o.role + "'");
+      }
+    } else if (a == "--phases") {
+      const std::string v = value();
+      if (v == "bare" || v == "jig") {
+        o.phases = {v};
+      } else if (v == "bare,jig") {
+        o.phases = {"bare", "jig"};
+      } else {
+        throw std::invalid_argument("--phases must be bare, jig or bare,jig (got '" + v + "')");
       }
     } else if (a == "--name") {
       o.name = value();
@@ -117,6 +133,8 @@ Options ParseOptions(int argc, char** argv) {
   }
   if (o.domain < 0) o.domain = dds::DomainFromEnv(210);
   if (o.rounds > o.edits) throw std::invalid_argument("--rounds must not exceed --edits");
+  if (o.rounds > 1 && !o.sequential) throw std::invalid_argument("--rounds needs --sequential");
+  if (!o.role.empty() && o.out.empty()) throw std::invalid_argument("--role needs --out");
   return o;
 }
 
@@ -185,19 +203,6 @@ void WaitFor(const Ready& ready, std::chrono::seconds timeout, const std::string
   }
 }
 
-// Writes `count` edits at `rate` Hz on an absolute schedule, so a slow write does
-// not shift the later ones (the rate stays the one asked for, never saturating).
-template <typename Write>
-void Paced(long count, double rate, const Write& write) {
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(1.0 / rate));
-  const auto start = std::chrono::steady_clock::now();
-  for (long i = 1; i <= count; ++i) {
-    std::this_thread::sleep_until(start + period * i);
-    write(i);
-  }
-}
-
 std::map<std::string, std::string> EditParams(long i) {
   // A different radius each time, so every edit changes the fixture.
   char radius[32];
@@ -205,38 +210,123 @@ std::map<std::string, std::string> EditParams(long i) {
   return {{"radius", radius}};
 }
 
-// ---- Bare phase.
+// ---- The writer A: one side per phase it runs, each with its own participant
+// (a bare application would have its own too).
 
-int RunBareWriter(const Options& o) {
-  dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:bare-A"));
-  Topic* topic =
-      participant.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
-  DataWriter* writer = participant.publisher()->create_datawriter(topic, dds::FixturesWriterQos());
-  if (writer == nullptr) throw std::runtime_error("Fast DDS refused to create the bench writer");
-  WaitFor(
-      [&] {
-        PublicationMatchedStatus status;
-        writer->get_publication_matched_status(status);
-        return status.current_count >= static_cast<int>(kReceivers.size());
-      },
-      std::chrono::seconds(o.timeout_s), "the bare readers to match");
+class WriterSide {
+ public:
+  virtual ~WriterSide() = default;
+  virtual void WaitReady(std::chrono::seconds timeout) = 0;
+  virtual void Write(long i) = 0;
+  virtual void Finish(std::chrono::seconds timeout) = 0;
+  /** Per write: the time from the stamp until the write call returned. */
+  const Records& write_ns() const { return write_ns_; }
+
+ protected:
+  Records write_ns_;
+};
+
+class BareWriter final : public WriterSide {
+ public:
+  BareWriter(int domain, long payload)
+      : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-A")) {
+    Topic* topic =
+        participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
+    writer_ = participant_.publisher()->create_datawriter(topic, dds::FixturesWriterQos());
+    if (writer_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench writer");
+    sample_.name(kTarget);
+    sample_.payload(std::vector<std::uint8_t>(static_cast<std::size_t>(payload), 0x5a));
+  }
+  void WaitReady(std::chrono::seconds timeout) override {
+    WaitFor(
+        [&] {
+          PublicationMatchedStatus status;
+          writer_->get_publication_matched_status(status);
+          return status.current_count >= static_cast<int>(kReceivers.size());
+        },
+        timeout, "the bare readers to match");
+  }
+  void Write(long i) override {
+    sample_.seq(static_cast<std::uint64_t>(i));
+    sample_.stamp_ns(NowNs());
+    if (!writer_->write(&sample_)) throw std::runtime_error("Fast DDS refused a bench write");
+    write_ns_.emplace_back(i, NowNs() - sample_.stamp_ns());
+  }
+  void Finish(std::chrono::seconds timeout) override {
+    idl::BenchSample done;
+    done.name(kDone);
+    done.stamp_ns(NowNs());
+    if (!writer_->write(&done)) throw std::runtime_error("Fast DDS refused the end marker");
+    writer_->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout.count()), 0));
+  }
+
+ private:
+  dds::Participant participant_;
+  DataWriter* writer_ = nullptr;
+  idl::BenchSample sample_;
+};
+
+class JigWriter final : public WriterSide {
+ public:
+  explicit JigWriter(int domain)
+      : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:A")),
+        session_(participant_, core::Author{"A", RandomSession()}, nullptr) {}
+  void WaitReady(std::chrono::seconds timeout) override {
+    // Its own reader plus one per receiver, and every receiver's session up (it
+    // announces itself with a Ready_ fixture), so no edit goes to a reader still matching.
+    WaitFor([&] { return session_.MatchedReaders() >= 1 + static_cast<int>(kReceivers.size()); },
+            timeout, "the receivers' fixture readers to match");
+    for (const auto& r : kReceivers) {
+      WaitFor([&] { return session_.Get("Ready_" + r).has_value(); }, timeout, "receiver " + r);
+    }
+    session_.Create("GraspCylinder", kTarget, core::FrameRef::World(), core::Pose::Identity(),
+                    {{"radius", "0.05"}, {"length", "0.3"}});
+  }
+  void Write(long i) override {
+    const core::Fixture v = session_.Set(kTarget, EditParams(i), std::nullopt);
+    write_ns_.emplace_back(i, NowNs() - v.stamp.stamp_ns);
+  }
+  void Finish(std::chrono::seconds timeout) override {
+    session_.Create("GraspCylinder", kDone, core::FrameRef::World(), core::Pose::Identity(), {});
+    session_.Flush(timeout);
+  }
+
+ private:
+  dds::Participant participant_;
+  dds::FixtureSession session_;
+};
+
+int RunWriter(const Options& o) {
+  const auto timeout = std::chrono::seconds(o.timeout_s);
+  std::vector<std::pair<std::string, std::unique_ptr<WriterSide>>> sides;
+  for (const auto& phase : o.phases) {
+    if (phase == "bare") sides.emplace_back(phase, std::make_unique<BareWriter>(o.domain, o.payload));
+    if (phase == "jig") sides.emplace_back(phase, std::make_unique<JigWriter>(o.domain));
+  }
+  for (auto& [phase, side] : sides) side->WaitReady(timeout);
   std::this_thread::sleep_for(std::chrono::milliseconds(kSettleMs));
 
-  idl::BenchSample sample;
-  sample.name(kTarget);
-  sample.payload(std::vector<std::uint8_t>(static_cast<std::size_t>(o.payload), 0x5a));
-  Paced(o.edits, o.rate, [&](long i) {
-    sample.seq(static_cast<std::uint64_t>(i));
-    sample.stamp_ns(NowNs());
-    if (!writer->write(&sample)) throw std::runtime_error("Fast DDS refused a bench write");
-  });
-  idl::BenchSample done;
-  done.name(kDone);
-  done.stamp_ns(NowNs());
-  if (!writer->write(&done)) throw std::runtime_error("Fast DDS refused the end marker");
-  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int>(o.timeout_s), 0));
+  // An absolute schedule, so a slow write does not shift the later ones (the
+  // rate stays the one asked for, never saturating). With both phases, the
+  // second write of a tick goes half a period after the first, and which goes
+  // first alternates, so both see the same conditions.
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / o.rate));
+  const auto slot = period / static_cast<long>(sides.size());
+  const auto start = std::chrono::steady_clock::now();
+  for (long i = 1; i <= o.edits; ++i) {
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+      std::this_thread::sleep_until(start + period * i + slot * static_cast<long>(k));
+      sides[(k + static_cast<std::size_t>(i)) % sides.size()].second->Write(i);
+    }
+  }
+  for (auto& [phase, side] : sides) side->Finish(timeout);
+  for (auto& [phase, side] : sides) WriteRecords(o.out + "-" + phase + ".txt", side->write_ns());
   return 0;
 }
+
+// ---- The receivers B, C, D.
 
 class BareListener : public DataReaderListener {
  public:
@@ -259,67 +349,77 @@ class BareListener : public DataReaderListener {
   idl::BenchSample sample_;
 };
 
-int RunBareReader(const Options& o) {
-  Recorder recorder;
-  BareListener listener(recorder);
-  dds::Participant participant(
-      dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:bare-" + o.name));
-  Topic* topic =
-      participant.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
-  DataReader* reader = participant.subscriber()->create_datareader(
-      topic, dds::FixturesReaderQos(), &listener, StatusMask::data_available());
-  if (reader == nullptr) throw std::runtime_error("Fast DDS refused to create the bench reader");
-  const bool done = recorder.WaitDone(std::chrono::seconds(o.timeout_s));
-  reader->set_listener(nullptr);
-  if (!done) throw std::runtime_error("no end marker within " + std::to_string(o.timeout_s) + " s");
-  WriteRecords(o.out, recorder.Take());
-  return 0;
-}
-
-// ---- jig phase.
-
-bool HasLive(const dds::FixtureSession& session, const std::string& name) {
-  return session.Get(name).has_value();
-}
-
-int RunJigWriter(const Options& o) {
-  dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:A"));
-  dds::FixtureSession session(participant, core::Author{"A", RandomSession()}, nullptr);
-  // Its own reader plus one per receiver, and every receiver's session up (it
-  // announces itself with a Ready_ fixture), so no edit goes to a reader still matching.
-  const auto timeout = std::chrono::seconds(o.timeout_s);
-  WaitFor([&] { return session.MatchedReaders() >= 1 + static_cast<int>(kReceivers.size()); },
-          timeout, "the receivers' readers to match");
-  for (const auto& r : kReceivers) {
-    WaitFor([&] { return HasLive(session, "Ready_" + r); }, timeout, "receiver " + r);
+class BareReader {
+ public:
+  BareReader(int domain, const std::string& name)
+      : listener_(recorder_),
+        participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-" + name)) {
+    Topic* topic =
+        participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
+    reader_ = participant_.subscriber()->create_datareader(topic, dds::FixturesReaderQos(),
+                                                           &listener_, StatusMask::data_available());
+    if (reader_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench reader");
   }
-  session.Create("GraspCylinder", kTarget, core::FrameRef::World(), core::Pose::Identity(),
-                 {{"radius", "0.05"}, {"length", "0.3"}});
-  std::this_thread::sleep_for(std::chrono::milliseconds(kSettleMs));
-  Paced(o.edits, o.rate, [&](long i) { session.Set(kTarget, EditParams(i), std::nullopt); });
-  session.Create("GraspCylinder", kDone, core::FrameRef::World(), core::Pose::Identity(), {});
-  session.Flush(timeout);
-  return 0;
-}
+  ~BareReader() { reader_->set_listener(nullptr); }
+  Recorder& recorder() { return recorder_; }
 
-int RunJigReader(const Options& o) {
-  Recorder recorder;
-  dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:" + o.name));
-  // The create is revision 1, edit i is revision i + 1.
-  dds::FixtureSession session(
-      participant, core::Author{o.name, RandomSession()}, [&](const dds::SessionEvent& e) {
-        if (e.type == dds::SessionEvent::Type::kUpdated && e.fixture == kTarget) {
-          recorder.Add(static_cast<long>(e.revision) - 1, e.applied_ns - e.written_ns);
-        } else if (e.type == dds::SessionEvent::Type::kCreated && e.fixture == kDone) {
-          recorder.MarkDone();
-        }
-      });
-  session.Create("GraspCylinder", "Ready_" + o.name, core::FrameRef::World(),
-                 core::Pose::Identity(), {});
-  if (!recorder.WaitDone(std::chrono::seconds(o.timeout_s))) {
-    throw std::runtime_error("no end marker within " + std::to_string(o.timeout_s) + " s");
+ private:
+  Recorder recorder_;
+  BareListener listener_;
+  dds::Participant participant_;
+  DataReader* reader_ = nullptr;
+};
+
+class JigReader {
+ public:
+  JigReader(int domain, const std::string& name)
+      : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:" + name)),
+        // The create is revision 1, edit i is revision i + 1.
+        session_(participant_, core::Author{name, RandomSession()},
+                 [this](const dds::SessionEvent& e) {
+                   if (e.type == dds::SessionEvent::Type::kUpdated && e.fixture == kTarget) {
+                     recorder_.Add(static_cast<long>(e.revision) - 1, e.applied_ns - e.written_ns);
+                   } else if (e.type == dds::SessionEvent::Type::kCreated && e.fixture == kDone) {
+                     recorder_.MarkDone();
+                   }
+                 }) {
+    session_.Create("GraspCylinder", "Ready_" + name, core::FrameRef::World(),
+                    core::Pose::Identity(), {});
   }
-  WriteRecords(o.out, recorder.Take());
+  Recorder& recorder() { return recorder_; }
+
+ private:
+  Recorder recorder_;
+  dds::Participant participant_;
+  dds::FixtureSession session_;
+};
+
+int RunReader(const Options& o) {
+  if (o.name.empty()) throw std::invalid_argument("--role reader needs --name");
+  std::unique_ptr<BareReader> bare;
+  std::unique_ptr<JigReader> jig;
+  std::vector<std::pair<std::string, Recorder*>> recorders;
+  for (const auto& phase : o.phases) {
+    if (phase == "bare") {
+      bare = std::make_unique<BareReader>(o.domain, o.name);
+      recorders.emplace_back(phase, &bare->recorder());
+    } else {
+      jig = std::make_unique<JigReader>(o.domain, o.name);
+      recorders.emplace_back(phase, &jig->recorder());
+    }
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(o.timeout_s);
+  for (auto& [phase, recorder] : recorders) {
+    const auto left = std::chrono::duration_cast<std::chrono::seconds>(
+        until - std::chrono::steady_clock::now());
+    if (!recorder->WaitDone(std::max(left, std::chrono::seconds(1)))) {
+      throw std::runtime_error("no " + phase + " end marker within " +
+                               std::to_string(o.timeout_s) + " s");
+    }
+  }
+  for (auto& [phase, recorder] : recorders) {
+    WriteRecords(o.out + "-" + phase + ".txt", recorder->Take());
+  }
   return 0;
 }
 
@@ -359,6 +459,7 @@ struct PhaseStats {
   std::vector<double> all_us;                 // every receiver's samples, pooled
   std::map<long, double> last_us;             // per edit: when the last receiver had it
   std::map<std::string, std::vector<double>> by_receiver;
+  std::vector<double> writer_us;              // stamp until write()/Set() returned, in A
 };
 
 class Parent {
@@ -378,14 +479,30 @@ class Parent {
     const long per_round = o_.edits / o_.rounds;
     const long warmup = static_cast<long>(std::ceil(kWarmupFraction * per_round));
     std::map<std::string, PhaseStats> stats;
+    // Sequential: (bare), (jig) per round, each in fresh processes; else both at once.
+    std::vector<std::vector<std::string>> runs;
     for (long round = 1; round <= o_.rounds; ++round) {
-      for (const std::string phase : {"bare", "jig"}) {
-        std::cerr << "propagation: round " << round << "/" << o_.rounds << ", " << phase << " ("
-                  << per_round << " edits at " << o_.rate << " Hz)\n";
-        const auto records = RunPhase(phase, round, per_round, payload);
+      if (o_.sequential) {
+        runs.push_back({"bare"});
+        runs.push_back({"jig"});
+      } else {
+        runs.push_back({"bare", "jig"});
+      }
+    }
+    for (std::size_t run = 0; run < runs.size(); ++run) {
+      const auto& phases = runs[run];
+      std::cerr << "propagation: run " << run + 1 << "/" << runs.size() << ": "
+                << (phases.size() == 2 ? "bare and jig interleaved" : phases[0]) << ", "
+                << per_round << " edits at " << o_.rate << " Hz\n";
+      auto records = RunPhases(phases, static_cast<long>(run) + 1, per_round, payload);
+      for (auto& [phase, by_role] : records) {
         PhaseStats& s = stats[phase];
         std::map<long, std::pair<int, double>> per_edit;  // seq -> (receivers, latest)
-        for (const auto& [receiver, recs] : records) {
+        for (const auto& [seq, ns] : by_role["A"]) {
+          if (seq > warmup) s.writer_us.push_back(static_cast<double>(ns) / 1000.0);
+        }
+        by_role.erase("A");
+        for (const auto& [receiver, recs] : by_role) {
           for (const auto& [seq, ns] : recs) {
             if (seq <= warmup || seq > per_round) continue;
             const double us = static_cast<double>(ns) / 1000.0;
@@ -398,7 +515,7 @@ class Parent {
         }
         for (const auto& [seq, e] : per_edit) {
           if (e.first == static_cast<int>(kReceivers.size())) {
-            s.last_us[round * 10000000L + seq] = e.second;
+            s.last_us[static_cast<long>(run) * 100000000L + seq] = e.second;
           }
         }
       }
@@ -437,6 +554,7 @@ class Parent {
     summary.Add("summary", "propagation")
         .Add("edits", static_cast<std::int64_t>(per_round * o_.rounds))
         .Add("rate_hz", o_.rate)
+        .Add("mode", o_.sequential ? "sequential" : "interleaved")
         .Add("rounds", static_cast<std::int64_t>(o_.rounds))
         .Add("warmup_per_round", static_cast<std::int64_t>(warmup))
         .Add("receivers", static_cast<std::int64_t>(kReceivers.size()))
@@ -455,35 +573,37 @@ class Parent {
         .Add("all3_p99_us", Round(Quantile(jig_last, 0.99), 0.1))
         .Add("bare_all3_median_us", Round(Quantile(bare_last, 0.5), 0.1))
         .Add("bare_all3_p99_us", Round(Quantile(bare_last, 0.99), 0.1))
+        // Of that, the time spent in A from the stamp until Set() / write() returned.
+        .Add("writer_median_us", Round(Quantile(stats["jig"].writer_us, 0.5), 0.1))
+        .Add("bare_writer_median_us", Round(Quantile(stats["bare"].writer_us, 0.5), 0.1))
         .Add("goal_met", median_ratio > 0 && median_ratio <= 1.3 && p99_ratio <= 2.0);
     std::cout << summary.str() << std::endl;
     return 0;
   }
 
  private:
-  std::map<std::string, Records> RunPhase(const std::string& phase, long round, long edits,
-                                          long payload) {
-    // Discovery, settling and the end marker take a few seconds; the rest is the edits.
+  // phase -> role (A, B, C, D) -> records.
+  std::map<std::string, std::map<std::string, Records>> RunPhases(
+      const std::vector<std::string>& phases, long run, long edits, long payload) {
+    // Discovery, settling and the end markers take a few seconds; the rest is the edits.
     const long timeout_s = 60 + static_cast<long>(std::ceil(edits / o_.rate));
-    const std::vector<std::string> common = {"--domain", std::to_string(o_.domain),
-                                             "--timeout-s", std::to_string(timeout_s)};
-    const std::string tag = phase + "-" + std::to_string(round);
+    std::string phase_list;
+    for (const auto& p : phases) phase_list += (phase_list.empty() ? "" : ",") + p;
+    const std::string tag = dir_.path() + "/run" + std::to_string(run);
+    const std::vector<std::string> common = {"--domain", std::to_string(o_.domain), "--timeout-s",
+                                             std::to_string(timeout_s), "--phases", phase_list};
     std::vector<std::unique_ptr<Child>> children;
-    std::map<std::string, std::string> outs;
     for (const auto& r : kReceivers) {
-      const std::string out = dir_.path() + "/" + tag + "-" + r + ".txt";
-      outs[r] = out;
-      std::vector<std::string> args = {"--role", phase + "-reader", "--name", r, "--out", out};
+      std::vector<std::string> args = {"--role", "reader", "--name", r, "--out", tag + "-" + r};
       args.insert(args.end(), common.begin(), common.end());
-      children.push_back(
-          std::make_unique<Child>(phase + " receiver " + r, args, dir_.path() + "/" + tag + "-" + r + ".log"));
+      children.push_back(std::make_unique<Child>("receiver " + r, args, tag + "-" + r + ".log"));
     }
-    std::vector<std::string> args = {"--role",  phase + "-writer", "--edits",
-                                     std::to_string(edits), "--rate", std::to_string(o_.rate),
-                                     "--payload", std::to_string(payload)};
+    std::vector<std::string> args = {"--role",    "writer", "--edits", std::to_string(edits),
+                                     "--rate",    std::to_string(o_.rate),
+                                     "--payload", std::to_string(payload),
+                                     "--out",     tag + "-A"};
     args.insert(args.end(), common.begin(), common.end());
-    children.push_back(
-        std::make_unique<Child>(phase + " writer A", args, dir_.path() + "/" + tag + "-A.log"));
+    children.push_back(std::make_unique<Child>("writer A", args, tag + "-A.log"));
 
     std::vector<Child*> raw;
     for (auto& c : children) raw.push_back(c.get());
@@ -491,11 +611,16 @@ class Parent {
         WaitAll(raw, std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s + 10));
     if (!failure.empty()) {
       dir_.Keep();
-      throw std::runtime_error(phase + " phase failed: " + failure + "\n(logs in " +
+      throw std::runtime_error(phase_list + " run failed: " + failure + "\n(logs in " +
                                dir_.path() + ")");
     }
-    std::map<std::string, Records> records;
-    for (const auto& [r, out] : outs) records[r] = ReadRecords(out);
+    std::map<std::string, std::map<std::string, Records>> records;
+    for (const auto& phase : phases) {
+      records[phase]["A"] = ReadRecords(tag + "-A-" + phase + ".txt");
+      for (const auto& r : kReceivers) {
+        records[phase][r] = ReadRecords(tag + "-" + r + "-" + phase + ".txt");
+      }
+    }
     return records;
   }
 
@@ -529,10 +654,8 @@ int main(int argc, char** argv) {
       return parent.Run();
     }
     DieWithParent();
-    if (options.role == "bare-writer") return RunBareWriter(options);
-    if (options.role == "bare-reader") return RunBareReader(options);
-    if (options.role == "jig-writer") return RunJigWriter(options);
-    return RunJigReader(options);
+    if (options.role == "writer") return RunWriter(options);
+    return RunReader(options);
   } catch (const std::exception& e) {
     std::cerr << "jig-bench-propagation" << (options.role.empty() ? "" : " " + options.role)
               << ": " << e.what() << "\n";

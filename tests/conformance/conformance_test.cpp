@@ -173,12 +173,13 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
   const std::string domain = std::to_string(TestDomain());
   Process ana = StartClient(dir, "ana",
                             Cylinder("G1") + "wait fixture Ready_ben timeout=30\nfixture delete G1\n"
-                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture list\n"
+                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture list\n" + Cylinder("Listed_ana") +
                             "wait fixture G1 timeout=20\nsleep 0.5\nfixture show G1\nfixture digest\n");
   Process ben = StartClient(dir, "ben",
                             "wait fixture G1 timeout=30\n" + Cylinder("Ready_ben") +
                             "wait gone G1 timeout=30\nwait fixture Injected timeout=30\nsleep 0.5\n"
-                            "fixture list\n" + Cylinder("G1", "0.07") + "sleep 1\nfixture digest\n");
+                            "fixture list\nwait fixture Listed_ana timeout=30\n" + Cylinder("G1", "0.07") +
+                            "sleep 1\nfixture digest\n");
   ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait gone\",\"ok\":true", 30s))
       << ReadFile(dir + "/ben.log");
   // A writer that never saw the delete publishes revision 9 of the old incarnation.
@@ -282,7 +283,13 @@ TEST(ConformanceTest, ClientKilledMidEditLeavesTheOthersConsistent) {
       "fixture digest\n";
   Process ben = StartClient(dir, "ben", "wait fixture Busy timeout=30\n" + Cylinder("Ready_ben") + watcher_tail);
   Process cat = StartClient(dir, "cat", "wait fixture Busy timeout=30\n" + Cylinder("Ready_cat") + watcher_tail);
-  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait fixture\",\"ok\":true,\"name\":\"Busy\",\"revision\":5", 30s));
+  // Kill ana once ben has seen at least 50 of its edits (ben's second wait).
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (Results(dir + "/ben.log", "wait fixture").size() < 2 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(Results(dir + "/ben.log", "wait fixture").size(), 2u) << ReadFile(dir + "/ben.log");
+  ASSERT_TRUE(ana.running()) << "ana finished its 20000 edits before it could be killed";
   ana.Signal(SIGKILL);
   EXPECT_EQ(ana.Wait(10s), 128 + SIGKILL);
   // Give the survivors time to notice that ana is gone (lease 4 s).

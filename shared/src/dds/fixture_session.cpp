@@ -225,6 +225,7 @@ void FixtureSession::Publish(const core::Fixture& version) {
                             version.stamp.session, version.deleted};
 }
 
+// The caller holds publish_mutex_.
 core::Fixture FixtureSession::Commit(core::Fixture version) {
   version = Canonical(version);
   Publish(version);
@@ -246,6 +247,7 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
     event.lost_revision = version.stamp.revision;
     event.applied_ns = NowNs();
     Emit({event});
+    if (winner && IsCreateCollision(version, *winner)) RenameLater(version, version.name);
   }
   return version;
 }
@@ -348,14 +350,9 @@ void FixtureSession::OnSamples() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       result = store_.Apply(f, author_);
-      if (result.local_edit_lost && result.previous) {
-        const core::Fixture& lost = *result.previous;
-        // Two creates of one auto-chosen name: the loser keeps its fixture under a new name.
-        rename = lost.auto_named && !lost.deleted && !f.deleted &&
-                 lost.stamp.generation == f.stamp.generation &&
-                 lost.stamp.base_revision == f.stamp.base_revision &&
-                 (lost.stamp.base_revision == 0 || lost.stamp.revision == f.stamp.revision);
-      }
+      // Two creates of one auto-chosen name: the loser keeps its fixture under a new name.
+      rename = result.local_edit_lost && result.previous &&
+               IsCreateCollision(*result.previous, f);
     }
     if (result.status != core::ApplyResult::Status::kApplied) continue;
     changed_.notify_all();
@@ -382,36 +379,43 @@ void FixtureSession::OnSamples() {
       events.push_back(lost);
     }
     Emit(events);
-    if (rename) {
-      core::Fixture mine = *result.previous;
-      const std::string taken = f.name;
-      Post([this, mine, taken] {
-        std::string new_name;
-        core::Fixture version;
-        {
-          std::lock_guard<std::mutex> commit(publish_mutex_);
-          {
-            std::lock_guard<std::mutex> lock(mutex_);
-            new_name = store_.NextAutoName(mine.kind, {taken});
-            std::map<std::string, std::string> params;
-            for (const auto& [k, v] : mine.params) params[k] = core::FormatParam(v);
-            version = store_.PrepareCreate(author_, mine.kind, new_name, mine.parent, mine.pose,
-                                           params);
-            version.auto_named = true;
-          }
-          Commit(version);
-        }
-        SessionEvent renamed;
-        renamed.type = SessionEvent::Type::kRenamed;
-        renamed.fixture = mine.name;
-        renamed.detail = new_name;
-        renamed.author = author_.name;
-        renamed.revision = version.stamp.revision;
-        renamed.applied_ns = NowNs();
-        Emit({renamed});
-      });
-    }
+    if (rename) RenameLater(*result.previous, f.name);
   }
+}
+
+bool FixtureSession::IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner) {
+  return lost.auto_named && !lost.deleted && !winner.deleted &&
+         lost.stamp.generation == winner.stamp.generation &&
+         lost.stamp.base_revision == winner.stamp.base_revision &&
+         (lost.stamp.base_revision == 0 || lost.stamp.revision == winner.stamp.revision);
+}
+
+void FixtureSession::RenameLater(const core::Fixture& mine, const std::string& taken) {
+  Post([this, mine, taken] {
+    std::string new_name;
+    core::Fixture version;
+    {
+      std::lock_guard<std::mutex> commit(publish_mutex_);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        new_name = store_.NextAutoName(mine.kind, {taken});
+        std::map<std::string, std::string> params;
+        for (const auto& [k, v] : mine.params) params[k] = core::FormatParam(v);
+        version =
+            store_.PrepareCreate(author_, mine.kind, new_name, mine.parent, mine.pose, params);
+        version.auto_named = true;
+      }
+      Commit(version);
+    }
+    SessionEvent renamed;
+    renamed.type = SessionEvent::Type::kRenamed;
+    renamed.fixture = mine.name;
+    renamed.detail = new_name;
+    renamed.author = author_.name;
+    renamed.revision = version.stamp.revision;
+    renamed.applied_ns = NowNs();
+    Emit({renamed});
+  });
 }
 
 void FixtureSession::RelayMissing() {

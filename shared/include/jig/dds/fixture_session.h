@@ -109,7 +109,9 @@ class FixtureSession {
   class ActivityListener;
 
   void Cleanup();
-  core::Fixture Commit(core::Fixture version);
+  core::Fixture Commit(core::Fixture version);  // caller holds publish_mutex_
+  static bool IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner);
+  void RenameLater(const core::Fixture& mine, const std::string& taken);
   void Publish(const core::Fixture& version);
   void OnSamples();
   void OnActivity();
