@@ -11,6 +11,13 @@ if(JIG_DDS_TESTS AND NOT JIG_CORE_ONLY)
   gtest_discover_tests(jig_dds_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endif()
 
+if(NOT JIG_CORE_ONLY)
+  file(GLOB JIG_CLIENT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/client/*_test.cpp)
+  add_executable(jig_client_tests ${JIG_CLIENT_TESTS})
+  target_link_libraries(jig_client_tests PRIVATE jig::client GTest::gtest_main)
+  gtest_discover_tests(jig_client_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/CMakeLists.txt AND NOT JIG_CORE_ONLY)
   add_subdirectory(conformance)
 endif()
