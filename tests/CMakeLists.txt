@@ -18,6 +18,18 @@ if(NOT JIG_CORE_ONLY)
   gtest_discover_tests(jig_client_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endif()
 
+# One unit-test executable per component that exists.
+foreach(_component robot world collision planning)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_component}/*_test.cpp)
+  if(_tests AND TARGET jig_${_component} AND NOT JIG_CORE_ONLY)
+    add_executable(jig_${_component}_tests ${_tests})
+    target_link_libraries(jig_${_component}_tests PRIVATE jig::${_component} GTest::gtest_main)
+    target_compile_definitions(jig_${_component}_tests PRIVATE
+      JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(jig_${_component}_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/CMakeLists.txt AND NOT JIG_CORE_ONLY)
   add_subdirectory(conformance)
 endif()

@@ -55,4 +55,25 @@ DataReaderQos ActivityReaderQos() {
   return qos;
 }
 
+DataWriterQos PlanRequestsWriterQos() { return ActivityWriterQos(); }
+DataReaderQos PlanRequestsReaderQos() { return ActivityReaderQos(); }
+DataWriterQos PlanResultsWriterQos() { return FixturesWriterQos(); }
+DataReaderQos PlanResultsReaderQos() { return FixturesReaderQos(); }
+
+DataWriterQos WorldMapWriterQos() {
+  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  UnlimitedInstances(qos);
+  return qos;
+}
+
+DataReaderQos WorldMapReaderQos() {
+  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  UnlimitedInstances(qos);
+  return qos;
+}
+
 }  // namespace jig::dds

@@ -8,6 +8,9 @@ namespace jig::dds {
 /** Topic names. */
 inline constexpr const char* kFixturesTopic = "jig/fixtures";
 inline constexpr const char* kActivityTopic = "jig/activity";
+inline constexpr const char* kWorldMapTopic = "jig/world_map";
+inline constexpr const char* kPlanRequestsTopic = "jig/plan_requests";
+inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -17,5 +20,20 @@ eprosima::fastdds::dds::DataReaderQos FixturesReaderQos();
 /** Activity: reliable, volatile, last value per operator. */
 eprosima::fastdds::dds::DataWriterQos ActivityWriterQos();
 eprosima::fastdds::dds::DataReaderQos ActivityReaderQos();
+
+/** Plan requests: reliable, volatile (the planner answers what it receives; a
+ * client is told when no planner is matched). */
+eprosima::fastdds::dds::DataWriterQos PlanRequestsWriterQos();
+eprosima::fastdds::dds::DataReaderQos PlanRequestsReaderQos();
+
+/** Plan results: reliable, transient-local, last result per request id, so every
+ * operator, also a late one, sees every plan. */
+eprosima::fastdds::dds::DataWriterQos PlanResultsWriterQos();
+eprosima::fastdds::dds::DataReaderQos PlanResultsReaderQos();
+
+/** World map: reliable, transient-local (a planner that starts later still gets
+ * the map), the last map kept per scene. Samples are large (OctoMap bytes). */
+eprosima::fastdds::dds::DataWriterQos WorldMapWriterQos();
+eprosima::fastdds::dds::DataReaderQos WorldMapReaderQos();
 
 }  // namespace jig::dds

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "jig/collision/collision_checker.h"
+#include "jig/core/fixture.h"
+#include "jig/planning/plan_request.h"
+#include "jig/planning/plan_result.h"
+#include "jig/robot/robot_model.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace jig::planning {
+
+/** How `along=` steps are planned. */
+enum class AlongMethod {
+  kContinuation,   ///< ours: continuation along the manifold's free coordinate with DLS IK
+  kProjected,      ///< OMPL RRTConnect on a ProjectedStateSpace (baseline)
+  kAtlas,          ///< OMPL RRTConnect on an AtlasStateSpace (baseline)
+  kTangentBundle,  ///< OMPL RRTConnect on a TangentBundleStateSpace (baseline)
+};
+
+struct PlannerOptions {
+  std::string tip_link = "gripper_tcp";
+  std::string gripper = "right";  ///< the gripper name fixtures refer to
+  AlongMethod along_method = AlongMethod::kContinuation;
+  /** Goal samples tried per free-space step before giving up on that branch. */
+  int goal_samples = 8;
+  /** Only the first goal sample (commit early, as the paper's system did). */
+  bool commit_early = false;
+  double continuation_step = 0.01;  ///< m, or rad for angular coordinates
+  double max_joint_jump = 0.25;     ///< rad between consecutive continuation waypoints
+  double collision_resolution = 0.03;  ///< rad between checked states on joint paths
+  double velocity_scale = 0.5;      ///< fraction of the URDF velocity limits used
+  std::uint32_t seed = 1;
+};
+
+/** Plans composite requests over fixtures: one segment per step, tagged with
+ * the fixtures it satisfies. Holds no DDS; the service wires it. */
+class Planner {
+ public:
+  /** @throws std::invalid_argument if the tip link is unknown. */
+  Planner(const robot::RobotModel& model, PlannerOptions options = {});
+  ~Planner();
+
+  void SetWorld(std::shared_ptr<const octomap::OcTree> world);
+  /** The robot's base pose in the world. */
+  void SetBase(const core::Pose& base) { base_ = base; }
+  const PlannerOptions& options() const { return options_; }
+  PlannerOptions& mutable_options() { return options_; }
+  const robot::RobotModel& model() const { return model_; }
+  /** The arm variables that planning moves. */
+  const std::vector<int>& arm_variables() const { return arm_; }
+
+  /** Plans `request` against `fixtures` (live fixtures by name) starting from
+   * request.start or `current`. Never throws for a planning failure. */
+  PlanResult Plan(const PlanRequest& request, const core::FixtureMap& fixtures,
+                  const Eigen::VectorXd& current);
+
+  /** True if q is collision-free. */
+  bool Valid(const Eigen::VectorXd& q) const;
+
+ private:
+  struct Search;
+  const robot::RobotModel& model_;
+  PlannerOptions options_;
+  core::Pose base_;
+  int tip_ = -1;
+  std::vector<int> arm_;
+  std::unique_ptr<collision::CollisionChecker> checker_;
+  std::mt19937 rng_;
+};
+
+}  // namespace jig::planning

@@ -1,0 +1,173 @@
+#include "jig/dds/plan_channel.h"
+
+#include <iostream>
+#include <stdexcept>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <jig/idl/planningPubSubTypes.h>
+
+#include "jig/dds/plan_request_conversion.h"
+#include "jig/dds/plan_result_conversion.h"
+#include "jig/dds/topics.h"
+
+namespace jig::dds {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+
+std::int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Runs `f` for data_available, never letting an exception reach the middleware.
+class CallbackListener : public DataReaderListener {
+ public:
+  explicit CallbackListener(std::function<void()> f) : f_(std::move(f)) {}
+  void on_data_available(DataReader*) override {
+    try {
+      f_();
+    } catch (const std::exception& e) {
+      std::cerr << "jig: error while reading plans: " << e.what() << '\n';
+    } catch (...) {
+    }
+  }
+
+ private:
+  std::function<void()> f_;
+};
+
+}  // namespace
+
+class PlanClient::Listener : public CallbackListener {
+  using CallbackListener::CallbackListener;
+};
+class PlanServer::Listener : public CallbackListener {
+  using CallbackListener::CallbackListener;
+};
+
+PlanClient::PlanClient(Participant& participant,
+                       std::function<void(const planning::PlanResult&)> on_result)
+    : participant_(participant), on_result_(std::move(on_result)) {
+  listener_ = std::make_unique<Listener>([this] { OnResults(); });
+  Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
+  Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
+  writer_ = participant_.publisher()->create_datawriter(requests, PlanRequestsWriterQos());
+  reader_ = participant_.subscriber()->create_datareader(results, PlanResultsReaderQos(), listener_.get(),
+                                                         StatusMask::data_available());
+  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
+}
+
+PlanClient::~PlanClient() {
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  if (writer_) participant_.publisher()->delete_datawriter(writer_);
+}
+
+void PlanClient::Send(const planning::PlanRequest& request) {
+  idl::PlanRequestMsg msg = ToMsg(request);
+  msg.stamp_ns(NowNs());
+  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan request " + request.id);
+}
+
+int PlanClient::MatchedPlanners() const {
+  PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+void PlanClient::OnResults() {
+  idl::PlanResultMsg msg;
+  SampleInfo info;
+  while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    planning::PlanResult result;
+    try {
+      result = FromMsg(msg);
+    } catch (const std::exception& e) {
+      std::cerr << "jig: dropped a malformed plan result: " << e.what() << '\n';
+      continue;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      results_[result.id] = result;
+    }
+    changed_.notify_all();
+    if (on_result_) on_result_(result);
+  }
+}
+
+std::optional<planning::PlanResult> PlanClient::Get(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = results_.find(id);
+  if (it == results_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<planning::PlanResult> PlanClient::All() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<planning::PlanResult> out;
+  for (const auto& [id, r] : results_) out.push_back(r);
+  return out;
+}
+
+bool PlanClient::WaitFor(const std::string& id, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return results_.count(id) > 0; });
+}
+
+PlanServer::PlanServer(Participant& participant, std::function<void(planning::PlanRequest)> on_request)
+    : participant_(participant), on_request_(std::move(on_request)) {
+  listener_ = std::make_unique<Listener>([this] { OnRequests(); });
+  Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
+  Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
+  writer_ = participant_.publisher()->create_datawriter(results, PlanResultsWriterQos());
+  reader_ = participant_.subscriber()->create_datareader(requests, PlanRequestsReaderQos(), listener_.get(),
+                                                         StatusMask::data_available());
+  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
+}
+
+PlanServer::~PlanServer() {
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  if (writer_) participant_.publisher()->delete_datawriter(writer_);
+}
+
+void PlanServer::OnRequests() {
+  idl::PlanRequestMsg msg;
+  SampleInfo info;
+  while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    planning::PlanRequest request;
+    try {
+      request = FromMsg(msg);
+    } catch (const std::exception& e) {
+      // A malformed request is still answered, so its author is not left waiting.
+      planning::PlanResult r;
+      r.id = msg.id();
+      r.operator_name = msg.operator_name();
+      r.status = planning::PlanResult::Status::kInvalidRequest;
+      r.reason = e.what();
+      Publish(r);
+      continue;
+    }
+    on_request_(std::move(request));
+  }
+}
+
+void PlanServer::Publish(const planning::PlanResult& result) {
+  idl::PlanResultMsg msg = ToMsg(result);
+  msg.stamp_ns(NowNs());
+  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan result " + result.id);
+}
+
+}  // namespace jig::dds

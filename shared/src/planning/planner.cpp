@@ -1,0 +1,628 @@
+#include "jig/planning/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <ompl/base/ConstrainedSpaceInformation.h>
+#include <ompl/base/Constraint.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/constraint/AtlasStateSpace.h>
+#include <ompl/base/spaces/constraint/ProjectedStateSpace.h>
+#include <ompl/base/spaces/constraint/TangentBundleStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include "jig/core/fixture_kind.h"
+#include "jig/core/frames.h"
+
+namespace jig::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+using Status = PlanResult::Status;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+std::string Fmt(double v, int digits = 3) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// A failed branch of the search: the deepest failure is what the operator is told.
+struct Failure {
+  Status status = Status::kUnreachable;
+  int step = -1;
+  std::string reason;
+};
+
+// A step with every reference resolved against the fixtures, as TSRs of the tip.
+struct ResolvedStep {
+  core::Tsr to;
+  bool has_along = false;
+  core::Tsr along;
+  bool closes_chain = false;
+  std::vector<FixtureTag> tags;
+  std::string moved_fixture;  // a fixture the gripper carries along (Axis target)
+  core::Pose grip;            // the gripper in that fixture's frame
+  std::vector<collision::OrientedBox> exclusions;
+};
+
+bool SameFrame(const core::Tsr& a, const core::Tsr& b) {
+  return a.origin.IsApprox(b.origin, 1e-9) && a.offset.IsApprox(b.offset, 1e-9);
+}
+
+bool IsAngular(int coordinate) { return coordinate >= 3; }
+
+// OMPL constraint: the fixed coordinates of a TSR, for the baselines.
+class TsrConstraint : public ob::Constraint {
+ public:
+  TsrConstraint(const robot::RobotModel& model, const std::vector<int>& arm, int tip,
+                const core::Tsr& tsr, const Eigen::VectorXd& full, const core::Pose& base,
+                std::vector<int> fixed)
+      : ob::Constraint(static_cast<unsigned>(arm.size()), static_cast<unsigned>(fixed.size())),
+        model_(model), arm_(arm), tip_(tip), tsr_(tsr), full_(full), base_(base),
+        fixed_(std::move(fixed)) {}
+
+  void function(const Eigen::Ref<const Eigen::VectorXd>& x,
+                Eigen::Ref<Eigen::VectorXd> out) const override {
+    Eigen::VectorXd q = full_;
+    for (std::size_t i = 0; i < arm_.size(); ++i) q[arm_[i]] = x[static_cast<Eigen::Index>(i)];
+    const Vec6 w = tsr_.Coordinates(model_.LinkPose(q, tip_, base_));
+    for (std::size_t i = 0; i < fixed_.size(); ++i) {
+      double d = w[fixed_[i]] - tsr_.bounds(fixed_[i], 0);
+      if (IsAngular(fixed_[i])) d = std::remainder(d, 2 * M_PI);
+      out[static_cast<Eigen::Index>(i)] = d;
+    }
+  }
+
+ private:
+  const robot::RobotModel& model_;
+  std::vector<int> arm_;
+  int tip_;
+  core::Tsr tsr_;
+  Eigen::VectorXd full_;
+  core::Pose base_;
+  std::vector<int> fixed_;
+};
+
+}  // namespace
+
+struct Planner::Search {
+  Planner& p;
+  const PlanRequest& request;
+  core::FixtureMap fixtures;  // with fixtures carried by the gripper moved as planned
+  Clock::time_point deadline;
+  std::vector<Segment> segments;
+  Failure deepest;
+
+  bool TimedOut() const { return Clock::now() > deadline; }
+
+  void Fail(Status status, int step, std::string reason) {
+    if (step >= deepest.step) deepest = Failure{status, step, std::move(reason)};
+  }
+
+  Eigen::VectorXd Full(const Eigen::VectorXd& base_q, const Eigen::VectorXd& arm_values) const {
+    Eigen::VectorXd q = base_q;
+    for (std::size_t i = 0; i < p.arm_.size(); ++i) q[p.arm_[i]] = arm_values[static_cast<Eigen::Index>(i)];
+    return q;
+  }
+
+  core::Pose Tip(const Eigen::VectorXd& q) const { return p.model_.LinkPose(q, p.tip_, p.base_); }
+
+  core::LinkPoseProvider Links(const Eigen::VectorXd& q) const {
+    return [this, q](const std::string& link) -> std::optional<core::Pose> {
+      const int index = p.model_.LinkIndex(link);
+      if (index < 0) return std::nullopt;
+      return p.model_.LinkPose(q, index, p.base_);
+    };
+  }
+
+  // Resolves one reference to a TSR of the tip; nullopt after recording a failure.
+  std::optional<core::Constraint> Lookup(const ConstraintRef& ref, int step,
+                                         const Eigen::VectorXd& q, bool along) {
+    auto it = fixtures.find(ref.fixture);
+    if (it == fixtures.end() || it->second.deleted) {
+      Fail(Status::kUnknownFixture, step,
+           "step " + std::to_string(step + 1) + ": no fixture named '" + ref.fixture + "'");
+      return std::nullopt;
+    }
+    const core::Fixture& f = it->second;
+    try {
+      const auto links = Links(q);
+      core::ConstraintContext context;
+      context.fixture_in_world = core::ResolveInWorld(f.name, fixtures, links);
+      context.fixtures = &fixtures;
+      context.fixture_in_world_of = [this, links](const std::string& name) {
+        return core::ResolveInWorld(name, fixtures, links);
+      };
+      const auto constraints = core::KindRegistry::Builtin().Get(f.kind).Constraints(f, context);
+      std::string names;
+      for (const auto& c : constraints) {
+        if (c.name == ref.constraint) {
+          if (along && !c.usable_along) {
+            Fail(Status::kNotAlong, step,
+                 "step " + std::to_string(step + 1) + ": " + ref.ToString() +
+                     " cannot be used with along= (it is a goal region)");
+            return std::nullopt;
+          }
+          return c;
+        }
+        names += (names.empty() ? "" : ", ") + c.name;
+      }
+      Fail(Status::kUnknownConstraint, step,
+           "step " + std::to_string(step + 1) + ": " + f.kind + " '" + f.name +
+               "' has no constraint '" + ref.constraint + "' (it has: " + names + ")");
+    } catch (const std::exception& e) {
+      Fail(Status::kUnknownFixture, step,
+           "step " + std::to_string(step + 1) + ": cannot resolve " + ref.ToString() + ": " +
+               e.what());
+    }
+    return std::nullopt;
+  }
+
+  void Tag(const std::string& name, std::vector<FixtureTag>& tags) const {
+    for (const auto& t : tags) {
+      if (t.name == name) return;
+    }
+    const auto& f = request_fixtures->at(name);
+    tags.push_back(FixtureTag{name, f.stamp.generation, f.stamp.revision});
+  }
+
+  void Exclude(const std::string& name, const Eigen::VectorXd& q,
+               std::vector<collision::OrientedBox>& boxes) const {
+    const core::Fixture& f = fixtures.at(name);
+    if (f.kind != "GraspCylinder") return;
+    const double r = std::get<double>(f.params.at("radius"));
+    const double l = std::get<double>(f.params.at("length"));
+    const core::Pose pose = core::ResolveInWorld(name, fixtures, Links(q));
+    boxes.push_back({pose, Eigen::Vector3d(2 * r + 0.08, 2 * r + 0.08, l + 0.08)});
+  }
+
+  std::optional<ResolvedStep> Resolve(int step, const Eigen::VectorXd& q) {
+    const PlanStep& s = request.steps[step];
+    ResolvedStep out;
+    auto to = Lookup(s.to, step, q, false);
+    if (!to) return std::nullopt;
+    std::optional<core::Constraint> along;
+    if (!s.along.empty()) {
+      along = Lookup(s.along, step, q, true);
+      if (!along) return std::nullopt;
+    }
+    Tag(s.to.fixture, out.tags);
+    if (along) Tag(s.along.fixture, out.tags);
+    // The subject of a region: the gripper itself, or a fixture the gripper holds.
+    auto tip_region = [&](const core::Constraint& c, const std::string& ref) -> std::optional<core::Tsr> {
+      core::Tsr tsr = c.tsr;
+      if (c.subject.rfind("gripper:", 0) == 0) {
+        const std::string gripper = c.subject.substr(8);
+        if (gripper != p.options_.gripper) {
+          Fail(Status::kUnreachable, step,
+               "step " + std::to_string(step + 1) + ": " + ref + " is for gripper '" + gripper +
+                   "'; this robot has '" + p.options_.gripper + "'");
+          return std::nullopt;
+        }
+        return tsr;
+      }
+      if (c.subject.rfind("fixture:", 0) == 0) {
+        const std::string target = c.subject.substr(8);
+        auto it = fixtures.find(target);
+        if (it == fixtures.end() || it->second.deleted) {
+          Fail(Status::kUnknownFixture, step,
+               "step " + std::to_string(step + 1) + ": " + ref + " turns fixture '" + target +
+                   "', which does not exist");
+          return std::nullopt;
+        }
+        const core::Pose target_world = core::ResolveInWorld(target, fixtures, Links(q));
+        out.grip = target_world.Inverse() * Tip(q);
+        out.moved_fixture = target;
+        Tag(target, out.tags);
+        Exclude(target, q, out.exclusions);
+        // The whole disc the target sweeps about the axis is the object being turned.
+        const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
+        out.exclusions.push_back({tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
+        tsr.offset = tsr.offset * out.grip;
+        return tsr;
+      }
+      Fail(Status::kInvalidRequest, step, "step " + std::to_string(step + 1) + ": " + ref +
+                                              " has an unknown subject '" + c.subject + "'");
+      return std::nullopt;
+    };
+    auto to_tsr = tip_region(*to, s.to.ToString());
+    if (!to_tsr) return std::nullopt;
+    out.to = *to_tsr;
+    if (along) {
+      auto along_tsr = tip_region(*along, s.along.ToString());
+      if (!along_tsr) return std::nullopt;
+      out.along = *along_tsr;
+      out.has_along = true;
+      out.closes_chain = along->closes_chain;
+    }
+    for (const auto& name : {s.to.fixture, s.along.fixture}) {
+      if (!name.empty()) Exclude(name, q, out.exclusions);
+    }
+    return out;
+  }
+
+  const core::FixtureMap* request_fixtures = nullptr;
+
+  // ---- Paths.
+
+  bool ValidLine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    const double span = (b - a).cwiseAbs().maxCoeff();
+    const int n = std::max(1, static_cast<int>(std::ceil(span / p.options_.collision_resolution)));
+    for (int i = 1; i <= n; ++i) {
+      if (!p.Valid(a + (b - a) * (static_cast<double>(i) / n))) return false;
+    }
+    return true;
+  }
+
+  // A collision-free joint path from a to b: straight if possible, else RRTConnect.
+  std::optional<std::vector<Eigen::VectorXd>> Connect(const Eigen::VectorXd& a,
+                                                      const Eigen::VectorXd& b) {
+    if (ValidLine(a, b)) return std::vector<Eigen::VectorXd>{a, b};
+    const int n = static_cast<int>(p.arm_.size());
+    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+    ob::RealVectorBounds bounds(n);
+    const Eigen::VectorXd lo = p.model_.LowerLimits(), hi = p.model_.UpperLimits();
+    for (int i = 0; i < n; ++i) {
+      bounds.setLow(i, std::max(lo[p.arm_[i]], -2 * M_PI));
+      bounds.setHigh(i, std::min(hi[p.arm_[i]], 2 * M_PI));
+    }
+    space->setBounds(bounds);
+    og::SimpleSetup setup(space);
+    setup.setStateValidityChecker([this, &a](const ob::State* s) {
+      const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+      return p.Valid(Full(a, Eigen::Map<const Eigen::VectorXd>(v, static_cast<Eigen::Index>(p.arm_.size()))));
+    });
+    setup.getSpaceInformation()->setStateValidityCheckingResolution(0.01);
+    ob::ScopedState<> start(space), goal(space);
+    for (int i = 0; i < n; ++i) {
+      start[i] = a[p.arm_[i]];
+      goal[i] = b[p.arm_[i]];
+    }
+    setup.setStartAndGoalStates(start, goal);
+    setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
+    const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (budget <= 0) return std::nullopt;
+    if (setup.solve(std::min(budget, 2.0)) != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
+    setup.simplifySolution(0.05);
+    std::vector<Eigen::VectorXd> path;
+    for (const ob::State* s : setup.getSolutionPath().getStates()) {
+      const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+      path.push_back(Full(a, Eigen::Map<const Eigen::VectorXd>(v, n)));
+    }
+    return path;
+  }
+
+  // Moves along a constraint manifold by continuation of its free coordinates.
+  std::optional<std::vector<Eigen::VectorXd>> Continue(const Eigen::VectorXd& q0,
+                                                       const ResolvedStep& rs, int step) {
+    const core::Tsr& A = rs.along;
+    const core::Pose start_pose = Tip(q0);
+    const Vec6 off = A.Displacement(start_pose);
+    if (off.norm() > 0.02) {
+      Fail(Status::kUnreachable, step,
+           "step " + std::to_string(step + 1) + ": the gripper is not on " +
+               request.steps[step].along.ToString() + " at the start of the step (off by " +
+               Fmt(off.head<3>().norm()) + " m, " + Fmt(off.tail<3>().norm()) + " rad)");
+      return std::nullopt;
+    }
+    Vec6 w0 = A.Coordinates(start_pose);
+    for (int i = 0; i < 6; ++i) w0[i] = std::clamp(w0[i], A.bounds(i, 0), A.bounds(i, 1));
+    // Where on the manifold the goal region lies.
+    Vec6 wg = w0;
+    if (SameFrame(A, rs.to)) {
+      for (int i = 0; i < 6; ++i) {
+        wg[i] = std::clamp(w0[i], rs.to.bounds(i, 0), rs.to.bounds(i, 1));
+      }
+    } else {
+      const core::Pose on = A.PoseAt(w0);
+      Vec6 wt = rs.to.Coordinates(on);
+      for (int i = 0; i < 6; ++i) wt[i] = std::clamp(wt[i], rs.to.bounds(i, 0), rs.to.bounds(i, 1));
+      wg = A.Coordinates(rs.to.PoseAt(wt));
+      for (int i = 0; i < 6; ++i) wg[i] = std::clamp(wg[i], A.bounds(i, 0), A.bounds(i, 1));
+    }
+    if (!rs.to.Contains(A.PoseAt(wg), 2e-3)) {
+      Fail(Status::kUnreachable, step,
+           "step " + std::to_string(step + 1) + ": " + request.steps[step].to.ToString() +
+               " does not meet " + request.steps[step].along.ToString());
+      return std::nullopt;
+    }
+    double linear = 0, angular = 0;
+    for (int i = 0; i < 6; ++i) {
+      (IsAngular(i) ? angular : linear) = std::max(IsAngular(i) ? angular : linear, std::abs(wg[i] - w0[i]));
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                  linear / p.options_.continuation_step,
+                                  angular / (p.options_.continuation_step * 3.0)))));
+    std::vector<Eigen::VectorXd> path{q0};
+    Eigen::VectorXd q = q0;
+    robot::IkOptions ik;
+    ik.restarts = 0;
+    ik.max_iterations = 60;
+    ik.variables = p.arm_;
+    for (int k = 1; k <= n; ++k) {
+      if (TimedOut()) {
+        Fail(Status::kTimeout, step, "step " + std::to_string(step + 1) + ": time budget exhausted");
+        return std::nullopt;
+      }
+      const Vec6 w = w0 + (wg - w0) * (static_cast<double>(k) / n);
+      core::Tsr point;
+      point.origin = A.PoseAt(w);
+      const robot::IkResult r = robot::SolveIk(p.model_, point, p.tip_, q, p.base_, p.rng_, ik);
+      const double fraction = static_cast<double>(k - 1) / n;
+      if (r.status != robot::IkResult::Status::kSolved) {
+        Fail(Status::kUnreachable, step,
+             "step " + std::to_string(step + 1) + ": the arm cannot follow " +
+                 request.steps[step].along.ToString() + " beyond " + Fmt(100 * fraction, 0) +
+                 "% of the way (joint limits)");
+        return std::nullopt;
+      }
+      if ((r.q - q).cwiseAbs().maxCoeff() > p.options_.max_joint_jump) {
+        Fail(Status::kUnreachable, step,
+             "step " + std::to_string(step + 1) + ": the arm cannot follow " +
+                 request.steps[step].along.ToString() + " smoothly beyond " +
+                 Fmt(100 * fraction, 0) + "% of the way");
+        return std::nullopt;
+      }
+      if (!p.Valid(r.q)) {
+        Fail(Status::kUnreachable, step,
+             "step " + std::to_string(step + 1) + ": moving along " +
+                 request.steps[step].along.ToString() + " collides at " + Fmt(100 * fraction, 0) +
+                 "% of the way");
+        return std::nullopt;
+      }
+      q = r.q;
+      path.push_back(q);
+    }
+    return path;
+  }
+
+  // The baselines: OMPL's constrained state spaces with default settings.
+  std::optional<std::vector<Eigen::VectorXd>> ConstrainedOmpl(const Eigen::VectorXd& q0,
+                                                              const ResolvedStep& rs, int step) {
+    const core::Tsr& A = rs.along;
+    std::vector<int> fixed, free;
+    for (int i = 0; i < 6; ++i) {
+      (A.bounds(i, 1) - A.bounds(i, 0) < 1e-9 ? fixed : free).push_back(i);
+    }
+    // The first IK solution of the goal region, seeded at the start (commit early).
+    robot::IkOptions ik;
+    ik.variables = p.arm_;
+    ik.restarts = 10;
+    const robot::IkResult goal_ik = robot::SolveIk(
+        p.model_, rs.to, p.tip_, q0, p.base_, p.rng_, ik,
+        [this](const Eigen::VectorXd& q) { return p.Valid(q); });
+    if (goal_ik.status != robot::IkResult::Status::kSolved) {
+      Fail(Status::kUnreachable, step, "step " + std::to_string(step + 1) + ": " + goal_ik.reason);
+      return std::nullopt;
+    }
+    const int n = static_cast<int>(p.arm_.size());
+    auto rvss = std::make_shared<ob::RealVectorStateSpace>(n);
+    ob::RealVectorBounds bounds(n);
+    const Eigen::VectorXd lo = p.model_.LowerLimits(), hi = p.model_.UpperLimits();
+    for (int i = 0; i < n; ++i) {
+      bounds.setLow(i, std::max(lo[p.arm_[i]], -2 * M_PI));
+      bounds.setHigh(i, std::min(hi[p.arm_[i]], 2 * M_PI));
+    }
+    rvss->setBounds(bounds);
+    auto constraint = std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
+    std::shared_ptr<ob::ConstrainedStateSpace> css;
+    ob::SpaceInformationPtr si;
+    switch (p.options_.along_method) {
+      case AlongMethod::kAtlas:
+        css = std::make_shared<ob::AtlasStateSpace>(rvss, constraint);
+        si = std::make_shared<ob::ConstrainedSpaceInformation>(css);
+        break;
+      case AlongMethod::kTangentBundle:
+        css = std::make_shared<ob::TangentBundleStateSpace>(rvss, constraint);
+        si = std::make_shared<ob::TangentBundleSpaceInformation>(css);
+        break;
+      default:
+        css = std::make_shared<ob::ProjectedStateSpace>(rvss, constraint);
+        si = std::make_shared<ob::ConstrainedSpaceInformation>(css);
+        break;
+    }
+    og::SimpleSetup setup(si);
+    auto to_full = [this, &q0](const ob::State* s) {
+      const auto& x = *s->as<ob::ConstrainedStateSpace::StateType>();
+      Eigen::VectorXd q = q0;
+      for (std::size_t i = 0; i < p.arm_.size(); ++i) q[p.arm_[i]] = x[static_cast<Eigen::Index>(i)];
+      return q;
+    };
+    setup.setStateValidityChecker([this, &A, free, to_full](const ob::State* s) {
+      const Eigen::VectorXd q = to_full(s);
+      const Vec6 w = A.Coordinates(Tip(q));
+      for (int i : free) {
+        if (w[i] < A.bounds(i, 0) - 1e-3 || w[i] > A.bounds(i, 1) + 1e-3) return false;
+      }
+      return p.Valid(q);
+    });
+    ob::ScopedState<> start(css), goal(css);
+    Eigen::VectorXd xs(n), xg(n);
+    for (int i = 0; i < n; ++i) {
+      xs[i] = q0[p.arm_[i]];
+      xg[i] = goal_ik.q[p.arm_[i]];
+    }
+    start->as<ob::ConstrainedStateSpace::StateType>()->copy(xs);
+    goal->as<ob::ConstrainedStateSpace::StateType>()->copy(xg);
+    setup.setStartAndGoalStates(start, goal);
+    if (auto* atlas = dynamic_cast<ob::AtlasStateSpace*>(css.get())) {
+      atlas->anchorChart(start.get());
+      atlas->anchorChart(goal.get());
+    }
+    setup.setPlanner(std::make_shared<og::RRTConnect>(si));
+    const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (budget <= 0 || setup.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) {
+      Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
+           "step " + std::to_string(step + 1) + ": OMPL found no path along " +
+               request.steps[step].along.ToString());
+      return std::nullopt;
+    }
+    auto& path = setup.getSolutionPath();
+    path.interpolate();
+    std::vector<Eigen::VectorXd> out;
+    for (const ob::State* s : path.getStates()) out.push_back(to_full(s));
+    return out;
+  }
+
+  Segment Timed(int step, const ResolvedStep& rs, const std::vector<Eigen::VectorXd>& path) const {
+    Segment seg;
+    seg.step = step;
+    const PlanStep& s = request.steps[step];
+    seg.constraint = (s.along.empty() ? "" : "along=" + s.along.ToString() + " ") + "to=" + s.to.ToString();
+    seg.controller = rs.closes_chain ? "workspace_force" : "joint";
+    seg.tags = rs.tags;
+    const Eigen::VectorXd vmax = p.model_.VelocityLimits() * p.options_.velocity_scale;
+    double t = 0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (i > 0) {
+        double dt = 0;
+        for (int j : p.arm_) {
+          if (vmax[j] > 0) dt = std::max(dt, std::abs(path[i][j] - path[i - 1][j]) / vmax[j]);
+        }
+        t += std::max(dt, 1e-3);
+      }
+      seg.times.push_back(t);
+      seg.waypoints.push_back(path[i]);
+    }
+    return seg;
+  }
+
+  // Depth-first over the steps; free-space steps try several goal samples so a
+  // later step that fails sends the search back to another choice.
+  bool Run(int step, const Eigen::VectorXd& q) {
+    if (step == static_cast<int>(request.steps.size())) return true;
+    if (TimedOut()) {
+      Fail(Status::kTimeout, step, "step " + std::to_string(step + 1) + ": time budget exhausted");
+      return false;
+    }
+    auto rs = Resolve(step, q);
+    if (!rs) return false;
+    p.checker_->SetWorldExclusions(rs->exclusions);
+    if (rs->has_along) {
+      auto path = p.options_.along_method == AlongMethod::kContinuation ? Continue(q, *rs, step)
+                                                                        : ConstrainedOmpl(q, *rs, step);
+      if (!path) return false;
+      const Eigen::VectorXd end = path->back();
+      core::FixtureMap saved;
+      if (!rs->moved_fixture.empty()) {
+        // The fixture in the hand moved with the gripper: later steps see it there.
+        saved = fixtures;
+        core::Fixture& moved = fixtures.at(rs->moved_fixture);
+        moved.parent = core::FrameRef::World();
+        moved.pose = Tip(end) * rs->grip.Inverse();
+      }
+      segments.push_back(Timed(step, *rs, *path));
+      if (Run(step + 1, end)) return true;
+      segments.pop_back();
+      if (!rs->moved_fixture.empty()) fixtures = saved;
+      return false;
+    }
+    robot::IkOptions ik;
+    ik.variables = p.arm_;
+    const int samples = p.options_.commit_early ? 1 : p.options_.goal_samples;
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const Eigen::VectorXd lo = p.model_.LowerLimits(), hi = p.model_.UpperLimits();
+    for (int k = 0; k < samples; ++k) {
+      Eigen::VectorXd seed = q;
+      if (k > 0) {
+        for (int j : p.arm_) seed[j] = lo[j] + (hi[j] - lo[j]) * unit(p.rng_);
+      }
+      ik.restarts = k == 0 ? 5 : 2;
+      p.checker_->SetWorldExclusions(rs->exclusions);
+      const robot::IkResult goal = robot::SolveIk(
+          p.model_, rs->to, p.tip_, seed, p.base_, p.rng_, ik,
+          [this](const Eigen::VectorXd& c) { return p.Valid(c); });
+      if (goal.status != robot::IkResult::Status::kSolved) {
+        Fail(Status::kUnreachable, step,
+             "step " + std::to_string(step + 1) + ": " + request.steps[step].to.ToString() + " " +
+                 goal.reason);
+        if (TimedOut()) break;
+        continue;
+      }
+      auto path = Connect(q, goal.q);
+      if (!path) {
+        Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
+             "step " + std::to_string(step + 1) + ": no collision-free path to " +
+                 request.steps[step].to.ToString());
+        if (TimedOut()) break;
+        continue;
+      }
+      segments.push_back(Timed(step, *rs, *path));
+      if (Run(step + 1, goal.q)) return true;
+      segments.pop_back();
+      if (TimedOut()) break;
+    }
+    return false;
+  }
+};
+
+Planner::Planner(const robot::RobotModel& model, PlannerOptions options)
+    : model_(model), options_(std::move(options)), rng_(options_.seed) {
+  tip_ = model_.RequireLink(options_.tip_link);
+  // The tip's chain is the arm: the fingers hang off it on their own branches.
+  arm_ = model_.ChainVariables(tip_);
+  checker_ = std::make_unique<collision::CollisionChecker>(model_);
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+}
+
+Planner::~Planner() = default;
+
+void Planner::SetWorld(std::shared_ptr<const octomap::OcTree> world) { checker_->SetWorld(std::move(world)); }
+
+bool Planner::Valid(const Eigen::VectorXd& q) const { return !checker_->InCollision(q, base_); }
+
+PlanResult Planner::Plan(const PlanRequest& request, const core::FixtureMap& fixtures,
+                         const Eigen::VectorXd& current) {
+  const auto started = Clock::now();
+  PlanResult result;
+  result.id = request.id;
+  result.operator_name = request.operator_name;
+  result.variable_names = model_.VariableNames();
+  auto finish = [&](Status status, int step, std::string reason) {
+    result.status = status;
+    result.failed_step = step;
+    result.reason = std::move(reason);
+    result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+    checker_->SetWorldExclusions({});
+    return result;
+  };
+  if (request.steps.empty()) return finish(Status::kInvalidRequest, -1, "the request has no steps");
+  if (!(request.time_budget_s > 0)) {
+    return finish(Status::kInvalidRequest, -1,
+                  "the time budget must be > 0 s (got " + Fmt(request.time_budget_s) + ")");
+  }
+  const Eigen::VectorXd start = request.start ? *request.start : current;
+  if (start.size() != model_.num_variables()) {
+    return finish(Status::kInvalidRequest, -1,
+                  "the start has " + std::to_string(start.size()) + " values; the robot has " +
+                      std::to_string(model_.num_variables()) + " joints");
+  }
+  if (!model_.WithinLimits(start, 1e-6)) {
+    return finish(Status::kInvalidRequest, -1, "the start is outside the joint limits");
+  }
+  checker_->SetWorldExclusions({});
+  collision::Contact contact;
+  if (checker_->InCollision(start, base_, &contact)) {
+    return finish(Status::kStartInCollision, -1,
+                  "the start configuration is in collision (" + contact.first + " with " +
+                      contact.second + ")");
+  }
+  Search search{*this, request, fixtures, started + std::chrono::duration_cast<Clock::duration>(
+                                                        std::chrono::duration<double>(request.time_budget_s))};
+  search.request_fixtures = &fixtures;
+  if (search.Run(0, start)) {
+    result.segments = std::move(search.segments);
+    return finish(Status::kSuccess, -1, "");
+  }
+  return finish(search.deepest.status, search.deepest.step, search.deepest.reason);
+}
+
+}  // namespace jig::planning
