@@ -48,6 +48,18 @@ const std::vector<CommandHelp>& Commands() {
       {"wait fixtures", "wait fixtures N [timeout=S]",
        "Waits until at least N live fixtures are known. Default timeout 10 s."},
       {"wait gone", "wait gone NAME [timeout=S]", "Waits until fixture NAME is deleted or absent."},
+      {"plan", "plan Plan(...)[; Plan(...)...] [budget=S]  |  plan {  Plan(...) lines  }",
+       "Sends a composite plan request in the paper's syntax: Plan(to=F.c) or "
+       "Plan(along=F.c, to=G.d). A block starts with `plan {` (or `plan budget=S {`) and ends "
+       "with `}`."},
+      {"plan send", "plan send [budget=S]", "Sends the request the last wizard expanded."},
+      {"plan show", "plan show ID [joints]",
+       "Shows a plan: steps, status, segments, durations, tags, where it failed and why, the "
+       "end-effector path and final poses per step, and with `joints` the joint trajectory."},
+      {"plans", "plans", "Lists every plan result seen (from every operator)."},
+      {"wait plan", "wait plan [ID] [timeout=S]", "Waits for the result of plan ID (default: the last sent)."},
+      {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT | cut PATH APPROACH",
+       "Expands a short command into a composite request and prints it; `plan send` sends it."},
       {"sleep", "sleep S", "Pauses for S seconds."},
       {"help", "help [COMMAND]", "Lists the commands, or shows one."},
       {"quit", "quit", "Leaves the client."},
@@ -155,6 +167,34 @@ void Printer::Result(const std::string& command, bool ok, const std::string& hum
   }
 }
 
+void Printer::PlanEvent(const planning::PlanResult& r) {
+  double motion = 0;
+  for (const auto& seg : r.segments) motion += seg.duration();
+  if (json_) {
+    JsonObject o;
+    o.Add("type", "event").Add("event", "plan").Add("id", r.id).Add("operator", r.operator_name);
+    o.Add("status", planning::StatusName(r.status)).Add("ok", r.ok());
+    o.Add("segments", static_cast<std::uint64_t>(r.segments.size())).Add("motion_s", motion);
+    o.Add("planning_ms", r.planning_time_s * 1000);
+    if (!r.ok()) o.Add("failed_step", r.failed_step).Add("reason", r.reason);
+    Emit(o.str());
+    return;
+  }
+  std::ostringstream s;
+  char ms[32];
+  std::snprintf(ms, sizeof ms, "%.1f", r.planning_time_s * 1000);
+  if (r.ok()) {
+    char m[32];
+    std::snprintf(m, sizeof m, "%.1f", motion);
+    s << "* plan " << r.id << " (" << r.operator_name << "): " << r.segments.size()
+      << " segments, " << m << " s of motion, planned in " << ms << " ms";
+  } else {
+    s << "! plan " << r.id << " (" << r.operator_name << ") " << planning::StatusName(r.status)
+      << ": " << r.reason;
+  }
+  Emit(s.str());
+}
+
 void Printer::Event(const dds::SessionEvent& e) {
   using T = dds::SessionEvent::Type;
   if (json_) {
@@ -226,8 +266,14 @@ bool Client::Execute(const std::string& line) {
     printer_.Result(line, false, "", {}, e.what());
     return false;
   }
-  if (words.empty()) return true;
+  if (words.empty() && !in_plan_block_) return true;
   try {
+    if (in_plan_block_ || (!words.empty() && (words[0] == "plan" || words[0] == "plans" ||
+                                              words[0] == "wizard" || words[0] == "Plan(" ||
+                                              words[0].rfind("Plan(", 0) == 0 ||
+                                              (words[0] == "wait" && words.size() > 1 && words[1] == "plan")))) {
+      return RunPlan(words, line);
+    }
     return Run(words, line);
   } catch (const std::exception& e) {
     std::string command = words[0];

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -35,7 +36,7 @@ void OnSignal(int) {
 }
 
 const char* kUsage =
-    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--json]\n"
+    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--json] [--robot URDF]\n"
     "\n"
     "The jig operator client: create, edit and watch the fixtures shared by every\n"
     "operator on a DDS domain.\n"
@@ -45,6 +46,8 @@ const char* kUsage =
     "  --script FILE    run the commands in FILE, one a line, then exit; '-' reads\n"
     "                   standard input. Exit status 1 if any command failed.\n"
     "  --json           print one JSON object per line for results and events\n"
+    "  --robot URDF     the robot, for plan previews (default: $JIG_ROBOT, else the\n"
+    "                   built-in CHIMP-like robot)\n"
     "  --help           this text\n"
     "\n"
     "Environment: JIG_DDS_TRANSPORT=udp|shm|builtin (default udp), JIG_DDS_PEERS=ip,ip\n"
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
   std::string script;
   bool json = false;
   int domain = -1;
+  std::string robot_path;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -180,6 +184,8 @@ int main(int argc, char** argv) {
         script = value();
       } else if (a == "--json") {
         json = true;
+      } else if (a == "--robot") {
+        robot_path = value();
       } else {
         throw std::invalid_argument("unknown option '" + a + "'");
       }
@@ -231,6 +237,19 @@ int main(int argc, char** argv) {
     jig::dds::FixtureSession session(participant, author,
                                      [events](const jig::dds::SessionEvent& e) { events->Event(e); });
     jig::client::Client client(session, printer);
+    jig::dds::PlanClient plans(participant,
+                               [events](const jig::planning::PlanResult& r) { events->PlanEvent(r); });
+    std::optional<jig::robot::RobotModel> model;
+    if (robot_path.empty()) {
+      const char* env = std::getenv("JIG_ROBOT");
+      robot_path = env && *env ? env : JIG_DEFAULT_ROBOT;
+    }
+    try {
+      model = jig::robot::RobotModel::FromUrdfFile(robot_path);
+    } catch (const std::exception& e) {
+      std::cerr << "jig: plan previews are off: " << e.what() << "\n";
+    }
+    client.SetPlanning(&plans, model ? &*model : nullptr);
     client.SetInterrupt(&g_stop);
     if (interactive) {
       status = RunInteractive(client, operator_name + "@" + std::to_string(domain) + "> ");

@@ -8,6 +8,9 @@
 
 #include "jig/core/json_writer.h"
 #include "jig/dds/fixture_session.h"
+#include "jig/dds/plan_channel.h"
+#include "jig/planning/plan_request.h"
+#include "jig/robot/robot_model.h"
 
 namespace jig::client {
 
@@ -24,6 +27,7 @@ class Printer {
               const core::JsonObject& fields, const std::string& error);
   void Event(const dds::SessionEvent& event);
   void Text(const std::string& line);
+  void PlanEvent(const planning::PlanResult& result);
 
  private:
   void Emit(const std::string& line);
@@ -43,6 +47,12 @@ class Client {
 
   bool quit_requested() const { return quit_; }
 
+  /** Enables the planning commands; `model` (optional) enables previews. */
+  void SetPlanning(dds::PlanClient* plans, const robot::RobotModel* model) {
+    plans_ = plans;
+    model_ = model;
+  }
+
   /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
   void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
 
@@ -54,10 +64,21 @@ class Client {
 
  private:
   bool Run(const std::vector<std::string>& words, const std::string& line);
+  bool RunPlan(const std::vector<std::string>& words, const std::string& line);
+  bool SendPlan(const std::vector<planning::PlanStep>& steps, double budget);
+  std::string Preview(const planning::PlanResult& result, bool joints, core::JsonObject& json) const;
   dds::FixtureSession& session_;
   Printer& printer_;
   bool quit_ = false;
   std::string activity_fixture_;  // what this operator last announced editing
+  dds::PlanClient* plans_ = nullptr;
+  const robot::RobotModel* model_ = nullptr;
+  bool in_plan_block_ = false;     // between `plan {` and `}`
+  std::string plan_block_;
+  double plan_block_budget_ = 5.0;
+  std::vector<planning::PlanStep> pending_;  // the last wizard's expansion
+  int plan_counter_ = 0;
+  std::string last_plan_id_;
   const std::atomic<bool>* interrupt_ = nullptr;
 };
 
