@@ -9,10 +9,13 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -172,14 +175,20 @@ int RunOperator(const Options& o) {
   const auto timeout = std::chrono::seconds(o.timeout_s);
   std::atomic<std::int64_t> last_change_ns{0};  // fixtures only, markers left out
   std::atomic<long> changes{0};
-  std::atomic<long> conflicts{0};
+  // Local edits that lost to a concurrent one, by (fixture, revision): a lost edit
+  // can be reported twice (once when the winner replaces it, once at commit).
+  std::mutex conflicts_mutex;
+  std::set<std::pair<std::string, std::uint64_t>> conflicts;
   dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:" + me));
   dds::FixtureSession session(
       participant, core::Author{me, RandomSession()}, [&](const dds::SessionEvent& e) {
         using Type = dds::SessionEvent::Type;
-        if (e.type == Type::kConflictLost && conflicts++ < 10) {
-          std::cerr << me << ": edit " << e.fixture << " r" << e.lost_revision << " lost to "
-                    << e.author << " r" << e.revision << "\n";
+        if (e.type == Type::kConflictLost) {
+          std::lock_guard<std::mutex> lock(conflicts_mutex);
+          if (conflicts.emplace(e.fixture, e.lost_revision).second && conflicts.size() <= 5) {
+            std::cerr << me << ": edit " << e.fixture << " r" << e.lost_revision << " lost to "
+                      << e.author << " r" << e.revision << "\n";
+          }
         }
         if ((e.type == Type::kCreated || e.type == Type::kUpdated || e.type == Type::kDeleted) &&
             !IsMarker(e.fixture)) {
@@ -226,11 +235,16 @@ int RunOperator(const Options& o) {
   const long count = std::max(1L, std::lround(o.rate * o.seconds));
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / o.rate));
-  std::ostringstream acked;
+  // Streamed to the file as edits are acknowledged, so the log itself does not
+  // grow this process's memory (which is measured).
+  std::ofstream acked(ReportPath(o.dir, o.op, "acked"));
+  if (!acked) throw std::runtime_error("cannot write " + ReportPath(o.dir, o.op, "acked"));
   long acked_count = 0, refused = 0;
   std::int64_t first_commit_ns = 0, last_commit_ns = 0;
   long rss_start_kb = 0, rss_mid_kb = 0;
-  const auto start = std::chrono::steady_clock::now();
+  // Operators tick a fraction of a period apart: all released by the same barrier,
+  // they would otherwise edit at the same instants and collide far more than people do.
+  const auto start = std::chrono::steady_clock::now() + period * (o.op - 1) / kOperators;
   auto next_progress = start;
   for (long i = 0; i < count; ++i) {
     std::this_thread::sleep_until(start + period * i);
@@ -281,14 +295,18 @@ int RunOperator(const Options& o) {
     if (!f.deleted) ++live;
     final_state << FormatKey(f.name, KeyOf(f)) << '\n';
   }
-  WriteFileAtomic(ReportPath(o.dir, o.op, "acked"), acked.str());
+  acked.close();
+  if (!acked) throw std::runtime_error("cannot write " + ReportPath(o.dir, o.op, "acked"));
   WriteFileAtomic(ReportPath(o.dir, o.op, "final"), final_state.str());
   std::ostringstream report;
   report << "digest " << HashHex(session.Digest()) << '\n'
          << "live " << live << '\n'
          << "acked " << acked_count << '\n'
          << "refused " << refused << '\n'
-         << "conflicts " << conflicts << '\n'
+         << "conflicts " << [&] {
+              std::lock_guard<std::mutex> lock(conflicts_mutex);
+              return conflicts.size();
+            }() << '\n'
          << "first_commit_ns " << first_commit_ns << '\n'
          << "last_commit_ns " << last_commit_ns << '\n'
          << "last_change_ns " << last_change_ns << '\n'
@@ -412,8 +430,9 @@ int RunParent(const Options& o) {
   }
   if (!failure.empty()) {
     for (Child* c : raw) c->Kill();
-    dir.Keep();
-    std::cerr << "jig-bench-load: " << failure << "\n(logs in " << dir.path() << ")\n";
+    if (!Interrupted()) dir.Keep();  // the logs tell why
+    std::cerr << "jig-bench-load: " << failure
+              << (Interrupted() ? "" : "\n(logs in " + dir.path() + ")") << "\n";
     return 1;
   }
 

@@ -610,9 +610,9 @@ class Parent {
     const std::string failure =
         WaitAll(raw, std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s + 10));
     if (!failure.empty()) {
-      dir_.Keep();
-      throw std::runtime_error(phase_list + " run failed: " + failure + "\n(logs in " +
-                               dir_.path() + ")");
+      if (!Interrupted()) dir_.Keep();  // the logs tell why
+      throw std::runtime_error(phase_list + " run failed: " + failure +
+                               (Interrupted() ? "" : "\n(logs in " + dir_.path() + ")"));
     }
     std::map<std::string, std::map<std::string, Records>> records;
     for (const auto& phase : phases) {

@@ -294,7 +294,7 @@ TEST(ConformanceTest, ClientKilledMidEditLeavesTheOthersConsistent) {
   EXPECT_EQ(ana.Wait(10s), 128 + SIGKILL);
   // Give the survivors time to notice that ana is gone (lease 4 s).
   std::this_thread::sleep_for(5s);
-  Process zed = StartClient(dir, "zed", Cylinder("Killed") + "sleep 1\nfixture digest\n");
+  Process zed = StartClient(dir, "zed", Cylinder("Killed") + "wait fixtures 4 timeout=20\nsleep 1\nfixture digest\n");
   ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");

@@ -45,10 +45,6 @@ void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
   kinds.Validate(f);
 }
 
-// A version exactly as every receiver will decode it, so the author's own copy
-// is bit-identical to its peers' copies.
-core::Fixture Canonical(const core::Fixture& f) { return FromMsg(ToMsg(f)); }
-
 }  // namespace
 
 const char* EventTypeName(SessionEvent::Type type) {
@@ -215,8 +211,9 @@ void FixtureSession::Emit(const std::vector<SessionEvent>& events) {
   }
 }
 
-void FixtureSession::Publish(const core::Fixture& version) {
-  idl::FixtureMsg msg = ToMsg(version);
+void FixtureSession::Publish(const core::Fixture& version) { Publish(version, ToMsg(version)); }
+
+void FixtureSession::Publish(const core::Fixture& version, idl::FixtureMsg msg) {
   if (!writer_->write(&msg)) {
     throw std::runtime_error("Fast DDS refused to write fixture '" + version.name + "'");
   }
@@ -227,8 +224,10 @@ void FixtureSession::Publish(const core::Fixture& version) {
 
 // The caller holds publish_mutex_.
 core::Fixture FixtureSession::Commit(core::Fixture version) {
-  version = Canonical(version);
-  Publish(version);
+  // Keep exactly what every receiver decodes, so all copies are bit-identical.
+  idl::FixtureMsg msg = ToMsg(version);
+  version = FromMsg(msg);
+  Publish(version, std::move(msg));
   core::ApplyResult result;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -311,8 +310,9 @@ bool FixtureSession::Inject(const core::Fixture& fixture) {
     return false;
   }
   std::lock_guard<std::mutex> commit(publish_mutex_);
-  core::Fixture version = Canonical(fixture);
-  Publish(version);
+  idl::FixtureMsg msg = ToMsg(fixture);
+  core::Fixture version = FromMsg(msg);
+  Publish(version, std::move(msg));
   core::ApplyResult result;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -328,6 +328,9 @@ void FixtureSession::OnSamples() {
   SampleInfo info;
   while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    // Fast DDS hands this session's own writes to its own reader inside write();
+    // Commit and Inject apply them themselves, so skip them before any work.
+    if (msg.stamp().session() == author_.session && msg.stamp().author() == author_.name) continue;
     std::vector<SessionEvent> events;
     core::Fixture f;
     try {
@@ -344,7 +347,6 @@ void FixtureSession::OnSamples() {
       Emit({event});
       continue;
     }
-    const bool own = f.stamp.author == author_.name && f.stamp.session == author_.session;
     core::ApplyResult result;
     bool rename = false;
     {
@@ -357,7 +359,6 @@ void FixtureSession::OnSamples() {
     if (result.status != core::ApplyResult::Status::kApplied) continue;
     changed_.notify_all();
     if (on_applied_) on_applied_(f);
-    if (own) continue;
     SessionEvent event;
     event.fixture = f.name;
     event.author = f.stamp.author;

@@ -15,6 +15,7 @@
 
 #include "jig/core/fixture_store.h"
 #include "jig/dds/activity_conversion.h"
+#include "jig/dds/fixture_conversion.h"
 #include "jig/dds/participant.h"
 
 namespace jig::dds {
@@ -113,6 +114,7 @@ class FixtureSession {
   static bool IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner);
   void RenameLater(const core::Fixture& mine, const std::string& taken);
   void Publish(const core::Fixture& version);
+  void Publish(const core::Fixture& version, idl::FixtureMsg msg);
   void OnSamples();
   void OnActivity();
   void RelayMissing();

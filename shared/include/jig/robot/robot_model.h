@@ -47,7 +47,10 @@ struct Joint {
 /** A robot read from URDF: links, joints, limits and collision primitives, with
  * forward kinematics and Jacobians. Configuration vectors ("q") hold one value
  * per non-fixed joint, in the order of VariableNames(). Poses are expressed in
- * the robot's root link frame unless a base pose is given (then in the world). */
+ * the robot's root link frame unless a base pose is given (then in the world).
+ * Links are numbered depth-first from the root (link 0), children in document
+ * order; joints and variables follow the same order, so a chain's variables are
+ * contiguous and root-first (chimp.urdf: arm_joint_1..7, then the two fingers). */
 class RobotModel {
  public:
   /** @throws std::invalid_argument naming the file and the element for a missing

@@ -1,0 +1,284 @@
+// Collision checking with FCL.
+//
+// What a call costs: forward kinematics, one transform and AABB per shape, an
+// AABB test per candidate self pair (narrow phase only where AABBs overlap),
+// and per shape an AABB test against the occupied bounds of the world before
+// FCL's shape-vs-OcTree traversal. Shapes whose world transform is bitwise the
+// same as at the previous call (the base and torso while a planner moves only
+// the arm) reuse their world result: the world cannot have changed in between
+// (SetWorld / SetWorldExclusions clear that cache).
+//
+// Exclusions: a filtered copy of the OcTree in which the voxels whose centre
+// lies in an exclusion box are free is built once when the world or the exclusions
+// change (cost proportional to the excluded volume, ~ms), so checks themselves
+// pay nothing for them and a contact with a voxel just outside a box still counts.
+#include "jig/collision/collision_checker.h"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+#include <fcl/fcl.h>
+#include <octomap/octomap.h>
+
+namespace jig::collision {
+namespace {
+
+using Geometry = fcl::CollisionGeometryd;
+
+struct Shape {
+  int link = -1;         // the robot link it moves with
+  std::string name;      // link name, or the attached object's name
+  bool attached = false;
+  Eigen::Isometry3d in_link = Eigen::Isometry3d::Identity();
+  std::shared_ptr<Geometry> geometry;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+  // The world result for `cached_tf`, valid while `cached`.
+  bool cached = false;
+  bool cached_hit = false;
+  Eigen::Matrix<double, 3, 4> cached_tf;
+};
+
+std::shared_ptr<Geometry> MakeGeometry(const robot::CollisionShape& s) {
+  switch (s.type) {
+    case robot::CollisionShape::Type::kBox:
+      return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
+    case robot::CollisionShape::Type::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case robot::CollisionShape::Type::kSphere:
+      return std::make_shared<fcl::Sphered>(s.radius);
+  }
+  return nullptr;
+}
+
+Shape MakeShape(int link, std::string name, bool attached, const Eigen::Isometry3d& in_link,
+                std::shared_ptr<Geometry> geometry) {
+  Shape s;
+  s.link = link;
+  s.name = std::move(name);
+  s.attached = attached;
+  s.in_link = in_link;
+  s.geometry = std::move(geometry);
+  s.object = std::make_unique<fcl::CollisionObjectd>(s.geometry, fcl::Transform3d::Identity());
+  return s;
+}
+
+// A copy of `world` in which the voxels whose centre lies inside any of `boxes`
+// are free (FCL skips free nodes; inner nodes hold the maximum of their children).
+std::shared_ptr<const octomap::OcTree> Filter(const octomap::OcTree& world,
+                                              const std::vector<OrientedBox>& boxes) {
+  auto copy = std::make_shared<octomap::OcTree>(world);
+  const double res = world.getResolution();
+  const float free = copy->getClampingThresMinLog();
+  for (const OrientedBox& box : boxes) {
+    const Eigen::Isometry3d to_box = box.pose.ToIsometry().inverse();
+    const Eigen::Matrix3d r = box.pose.orientation.toRotationMatrix();
+    const Eigen::Vector3d half = 0.5 * box.size.cwiseAbs();
+    const Eigen::Vector3d e = r.cwiseAbs() * half;
+    const Eigen::Vector3d lo = box.pose.position - e, hi = box.pose.position + e;
+    const octomap::point3d bb_lo(lo.x(), lo.y(), lo.z()), bb_hi(hi.x(), hi.y(), hi.z());
+    for (auto it = world.begin_leafs_bbx(bb_lo, bb_hi), end = world.end_leafs_bbx(); it != end;
+         ++it) {
+      if (!world.isNodeOccupied(*it)) continue;
+      // A pruned leaf stands for many voxels: visit those that overlap the box's bounds.
+      const double size = it.getSize();
+      const octomap::point3d c = it.getCoordinate();
+      const Eigen::Vector3d corner(c.x() - size / 2, c.y() - size / 2, c.z() - size / 2);
+      const int n = std::max(1, static_cast<int>(std::lround(size / res)));
+      int first[3], last[3];
+      for (int i = 0; i < 3; ++i) {
+        first[i] = std::max(0, static_cast<int>(std::floor((lo[i] - corner[i]) / res)));
+        last[i] = std::min(n - 1, static_cast<int>(std::floor((hi[i] - corner[i]) / res)));
+      }
+      for (int ix = first[0]; ix <= last[0]; ++ix) {
+        for (int iy = first[1]; iy <= last[1]; ++iy) {
+          for (int iz = first[2]; iz <= last[2]; ++iz) {
+            const Eigen::Vector3d centre = corner + res * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+            const Eigen::Vector3d local = to_box * centre;
+            if ((local.cwiseAbs() - half).maxCoeff() > 0) continue;
+            // Marked free rather than deleted: OctoMap 1.9's deleteNode frees a node that
+            // lost its last child with its (empty) child array still allocated.
+            copy->setNodeValue(centre.x(), centre.y(), centre.z(), free, /*lazy_eval=*/true);
+          }
+        }
+      }
+    }
+  }
+  copy->updateInnerOccupancy();
+  copy->prune();
+  return copy;
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+  const robot::RobotModel& model;
+  std::vector<Shape> shapes;
+  size_t num_link_shapes = 0;
+  std::vector<std::pair<int, int>> self_pairs;  // indices into shapes
+  std::set<std::pair<int, int>> allowed;        // link pairs, (min, max)
+  std::set<std::pair<int, int>> adjacent;       // link pairs joined by a joint, (min, max)
+
+  std::shared_ptr<const octomap::OcTree> world;
+  std::vector<OrientedBox> exclusions;
+  std::shared_ptr<const octomap::OcTree> filtered;  // world minus exclusions
+  std::shared_ptr<fcl::OcTreed> fcl_tree;
+  std::unique_ptr<fcl::CollisionObjectd> world_object;
+  fcl::AABBd world_bounds;  // of the occupied voxels
+  bool world_empty = true;
+
+  explicit Impl(const robot::RobotModel& m) : model(m) {
+    for (const auto& [a, b] : model.AllowedCollisionPairs()) {
+      allowed.insert({std::min(a, b), std::max(a, b)});
+    }
+    for (const robot::Joint& j : model.joints()) {
+      adjacent.insert({std::min(j.parent_link, j.child_link), std::max(j.parent_link, j.child_link)});
+    }
+    const auto& links = model.links();
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      for (const robot::CollisionShape& s : links[l].collision) {
+        shapes.push_back(MakeShape(l, links[l].name, false, s.origin.ToIsometry(), MakeGeometry(s)));
+      }
+    }
+    num_link_shapes = shapes.size();
+    RebuildPairs();
+  }
+
+  static std::pair<int, int> Key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+
+  void RebuildPairs() {
+    self_pairs.clear();
+    for (size_t i = 0; i < shapes.size(); ++i) {
+      for (size_t j = i + 1; j < shapes.size(); ++j) {
+        const Shape& a = shapes[i];
+        const Shape& b = shapes[j];
+        if (a.link == b.link) continue;  // shapes of one link, or attached to it
+        const auto key = Key(a.link, b.link);
+        if (!a.attached && !b.attached) {
+          if (allowed.count(key)) continue;
+        } else if (a.attached != b.attached) {
+          // An attached object touches its link's neighbours (the fingers around a tool).
+          if (adjacent.count(key)) continue;
+        }
+        self_pairs.push_back({static_cast<int>(i), static_cast<int>(j)});
+      }
+    }
+  }
+
+  void InvalidateWorldCache() {
+    for (Shape& s : shapes) s.cached = false;
+  }
+
+  void RebuildWorld() {
+    InvalidateWorldCache();
+    fcl_tree.reset();
+    world_object.reset();
+    filtered.reset();
+    world_empty = true;
+    if (!world) return;
+    filtered = exclusions.empty() ? world : Filter(*world, exclusions);
+    bool any = false;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+    Eigen::Vector3d hi = -lo;
+    for (auto it = filtered->begin_leafs(), end = filtered->end_leafs(); it != end; ++it) {
+      if (!filtered->isNodeOccupied(*it)) continue;
+      any = true;
+      const octomap::point3d c = it.getCoordinate();
+      const double h = it.getSize() / 2;
+      lo = lo.cwiseMin(Eigen::Vector3d(c.x() - h, c.y() - h, c.z() - h));
+      hi = hi.cwiseMax(Eigen::Vector3d(c.x() + h, c.y() + h, c.z() + h));
+    }
+    if (!any) return;
+    world_empty = false;
+    world_bounds = fcl::AABBd(lo, hi);
+    fcl_tree = std::make_shared<fcl::OcTreed>(filtered);
+    world_object =
+        std::make_unique<fcl::CollisionObjectd>(fcl_tree, fcl::Transform3d::Identity());
+  }
+};
+
+CollisionChecker::CollisionChecker(const robot::RobotModel& model)
+    : impl_(std::make_unique<Impl>(model)) {}
+
+CollisionChecker::~CollisionChecker() = default;
+
+void CollisionChecker::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
+  impl_->world = std::move(world);
+  impl_->RebuildWorld();
+}
+
+void CollisionChecker::SetWorldExclusions(std::vector<OrientedBox> boxes) {
+  impl_->exclusions = std::move(boxes);
+  impl_->RebuildWorld();
+}
+
+void CollisionChecker::AttachBox(const std::string& name, int link, const core::Pose& in_link,
+                                 const Eigen::Vector3d& size) {
+  const int num_links = static_cast<int>(impl_->model.links().size());
+  if (link < 0 || link >= num_links) {
+    throw std::invalid_argument("cannot attach '" + name + "': link index " + std::to_string(link) +
+                                " out of range (robot '" + impl_->model.name() + "' has " +
+                                std::to_string(num_links) + " links)");
+  }
+  if (!(size.array() > 0).all() || !size.allFinite()) {
+    throw std::invalid_argument("cannot attach '" + name + "': box size must be 3 positive numbers");
+  }
+  impl_->shapes.push_back(MakeShape(link, name, true, in_link.ToIsometry(),
+                                    std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z())));
+  impl_->RebuildPairs();
+}
+
+void CollisionChecker::ClearAttached() {
+  impl_->shapes.resize(impl_->num_link_shapes);
+  impl_->RebuildPairs();
+}
+
+bool CollisionChecker::InCollision(const Eigen::VectorXd& q, const core::Pose& base,
+                                   Contact* contact) const {
+  Impl& m = *impl_;
+  const std::vector<core::Pose> poses = m.model.LinkPoses(q, base);
+  std::vector<Eigen::Isometry3d> link_tf(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) link_tf[i] = poses[i].ToIsometry();
+  for (Shape& s : m.shapes) {
+    const Eigen::Isometry3d tf = link_tf[s.link] * s.in_link;
+    s.object->setTransform(tf);
+    s.object->computeAABB();
+  }
+  const auto report = [contact](const std::string& first, const std::string& second) {
+    if (contact != nullptr) *contact = Contact{first, second};
+    return true;
+  };
+
+  fcl::CollisionRequestd request(1, false);
+  fcl::CollisionResultd result;
+  for (const auto& [i, j] : m.self_pairs) {
+    const Shape& a = m.shapes[i];
+    const Shape& b = m.shapes[j];
+    if (!a.object->getAABB().overlap(b.object->getAABB())) continue;
+    result.clear();
+    if (fcl::collide(a.object.get(), b.object.get(), request, result) > 0) {
+      return report(a.name, b.name);
+    }
+  }
+
+  if (m.world_empty) return false;
+  for (Shape& s : m.shapes) {
+    const Eigen::Matrix<double, 3, 4> tf = s.object->getTransform().matrix().topRows<3>();
+    bool hit = false;
+    if (s.cached && s.cached_tf == tf) {
+      hit = s.cached_hit;
+    } else {
+      if (s.object->getAABB().overlap(m.world_bounds)) {
+        result.clear();
+        hit = fcl::collide(s.object.get(), m.world_object.get(), request, result) > 0;
+      }
+      s.cached = true;
+      s.cached_hit = hit;
+      s.cached_tf = tf;
+    }
+    if (hit) return report(s.name, "world");
+  }
+  return false;
+}
+
+}  // namespace jig::collision
