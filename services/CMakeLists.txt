@@ -1,1 +1,7 @@
 add_subdirectory(store)
+if(TARGET jig_world)
+  add_subdirectory(world)
+endif()
+if(TARGET jig_planning)
+  add_subdirectory(planning)
+endif()

@@ -23,6 +23,8 @@ constexpr double kMaxPositionStep = 0.2;  // m of task-space error per iteration
 constexpr double kMaxRotationStep = 0.5;  // rad
 constexpr double kMaxJointStep = 0.5;     // rad or m per iteration
 constexpr double kMaxDamping = 1e6;       // mu beyond which an attempt is stuck
+constexpr int kStallWindow = 10;          // iterations between progress checks
+constexpr double kStallRatio = 0.999;     // less than 0.1% lower cost in a window: stalled
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
@@ -266,7 +268,13 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
     double cost = e.squaredNorm();
     double mu = std::max(mu_min, 1e-12);
     Eigen::VectorXd candidate = q;
+    double cost_before = cost;  // cost kStallWindow iterations ago
     for (int iteration = 0; iteration < options.max_iterations && !converged(e); ++iteration) {
+      if (iteration > 0 && iteration % kStallWindow == 0) {
+        // Out of reach, or held by a limit: the cost creeps towards a floor.
+        if (cost > kStallRatio * cost_before) break;
+        cost_before = cost;
+      }
       // Cap the task-space step so far targets are approached in straight pieces;
       // one factor for both parts keeps it parallel to e, so that with heavy
       // damping the step is plain gradient descent on |e|^2.

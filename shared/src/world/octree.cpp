@@ -275,8 +275,17 @@ std::size_t CountOccupiedVoxels(const octomap::OcTree& tree) {
 }
 
 std::string EncodeOctree(const octomap::OcTree& tree) {
-  std::stringstream out(std::ios::out | std::ios::binary);
-  if (!tree.writeBinaryConst(out)) throw std::runtime_error("OctoMap could not encode the tree");
+  // OcTree::writeBinaryConst's header and node stream, written here because the
+  // library prints " done." on stderr after every write.
+  std::ostringstream out(std::ios::out | std::ios::binary);
+  out << "# Octomap OcTree binary file\n"
+      << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\n"
+      << "size " << tree.size() << "\n"
+      << "res " << internal::FormatExact(tree.getResolution()) << "\n"
+      << "data\n";
+  tree.writeBinaryData(out);
+  if (!out) throw std::runtime_error("OctoMap could not encode the tree");
   return out.str();
 }
 
@@ -319,8 +328,9 @@ std::shared_ptr<octomap::OcTree> DecodeOctree(const std::string& bytes) {
   if (!ValidNodeStream(nodes, &end, 0, tree->getTreeDepth()) || end != nodes.size()) {
     throw bad("corrupt or truncated node data");
   }
-  std::istringstream in(bytes, std::ios::in | std::ios::binary);
-  if (!tree->readBinary(in)) throw bad("OctoMap refused the stream");
+  // The node stream only: OcTree::readBinary would print its progress on stderr.
+  std::istringstream in(nodes, std::ios::in | std::ios::binary);
+  if (!tree->readBinaryData(in)) throw bad("OctoMap refused the node data");
   return tree;
 }
 

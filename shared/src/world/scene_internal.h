@@ -26,4 +26,7 @@ Eigen::Vector3d VectorParam(const SceneObject& object, const std::string& key);
 // "%g"-like short form for messages.
 std::string FormatCompact(double value);
 
+// The shortest decimal form that strtod reads back to exactly `value`.
+std::string FormatExact(double value);
+
 }  // namespace jig::world::internal

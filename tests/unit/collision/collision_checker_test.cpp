@@ -214,6 +214,14 @@ TEST(CollisionCheckerTest, ChimpInValveSceneCost) {
   }
   const auto t5 = std::chrono::steady_clock::now();
   const double us_near = std::chrono::duration<double, std::micro>(t5 - t4).count() / qs.size();
+  // Excluding the large wheel (what a valve turn does) rebuilds the filtered world once.
+  OrientedBox wheel;
+  wheel.pose = core::Pose::FromXyzRpy(1.15, 0, 1.05, 0, 0, 0);
+  wheel.size = Eigen::Vector3d(0.3, 0.5, 0.5);
+  const auto t6 = std::chrono::steady_clock::now();
+  checker.SetWorldExclusions({wheel});
+  const auto t7 = std::chrono::steady_clock::now();
+  const double ms_exclude = std::chrono::duration<double, std::milli>(t7 - t6).count();
   size_t shapes = 0;
   for (const auto& l : model.links()) shapes += l.collision.size();
   std::cout << "chimp (" << shapes << " shapes, " << model.num_variables()
@@ -221,8 +229,8 @@ TEST(CollisionCheckerTest, ChimpInValveSceneCost) {
             << " voxels): InCollision " << us << " us a call (" << us_uncached
             << " us without reuse), " << hits << "/" << qs.size() << " random configurations in "
             << "collision (" << world_hits << " with the world); base 0.35 m closer: " << us_near
-            << " us a call, " << near_hits << " in collision (" << near_world << " with the world)"
-            << std::endl;
+            << " us a call, " << near_hits << " in collision (" << near_world << " with the world); "
+            << "SetWorldExclusions (one 0.3 x 0.5 x 0.5 m box) " << ms_exclude << " ms" << std::endl;
 }
 
 }  // namespace

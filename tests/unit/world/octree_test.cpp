@@ -1,4 +1,5 @@
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -118,6 +119,18 @@ TEST(OctreeTest, EncodeDecodeRoundTrip) {
     EXPECT_TRUE(back->isNodeOccupied(n));
   }
   EXPECT_EQ(EncodeOctree(*back), bytes);
+}
+
+TEST(OctreeTest, EncodingIsOctomapsBinaryFormat) {
+  const auto tree = BuildOctree(Parse("sphere s pose=\"0.3 0.1 0.2 0 0 0\" radius=0.1"));
+  std::stringstream theirs;
+  ASSERT_TRUE(tree->writeBinaryConst(theirs));
+  EXPECT_EQ(EncodeOctree(*tree), theirs.str());
+  // And OctoMap's reader takes ours.
+  std::stringstream ours(EncodeOctree(*tree));
+  octomap::OcTree read(0.1);
+  ASSERT_TRUE(read.readBinary(ours));
+  EXPECT_EQ(CountOccupiedVoxels(read), CountOccupiedVoxels(*tree));
 }
 
 TEST(OctreeTest, EmptyTreeRoundTrips) {
