@@ -75,6 +75,18 @@ TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
   }
 }
 
+TEST(PlannerTest, PlansEachValveOfTheValvesScene) {
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene")));
+  // The lever: hub at (1.10, -0.55, 1.00), handle along world -y, turning down.
+  // The robot has driven up to it, as the operators would.
+  planner.SetBase(core::Pose::FromXyzRpy(0.0, -0.55, 0, 0, 0, 0));
+  PlanResult lever = planner.Plan(ValveRequest(), LeverFixtures(1.10, -0.55, 1.00), Home());
+  EXPECT_TRUE(lever.ok()) << StatusName(lever.status) << ": " << lever.reason;
+  EXPECT_LT(lever.planning_time_s, 5.0);
+}
+
 TEST(PlannerTest, FailuresNameTheStepAndTheFixture) {
   Planner planner(Chimp());
   const core::FixtureMap fixtures = LeverFixtures();
