@@ -33,3 +33,7 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/CMakeLists.txt AND NOT JIG_CORE_ONLY)
   add_subdirectory(conformance)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt AND NOT JIG_CORE_ONLY AND TARGET jig-planner)
+  add_subdirectory(integration)
+endif()

@@ -3,11 +3,17 @@
 add_executable(jig-test-inject inject_main.cpp)
 target_link_libraries(jig-test-inject PRIVATE jig::dds)
 
-add_executable(jig_conformance_tests conformance_test.cpp harness.cpp)
-target_link_libraries(jig_conformance_tests PRIVATE GTest::gtest_main Threads::Threads)
-target_compile_definitions(jig_conformance_tests PRIVATE
+# Process helpers shared by the conformance and integration tests.
+add_library(jig_test_harness STATIC harness.cpp)
+target_include_directories(jig_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jig_test_harness PUBLIC Threads::Threads)
+target_compile_definitions(jig_test_harness PUBLIC
   JIG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work")
+  JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work"
+  JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(jig_conformance_tests conformance_test.cpp)
+target_link_libraries(jig_conformance_tests PRIVATE jig_test_harness GTest::gtest_main)
 add_dependencies(jig_conformance_tests jig jig-store jig-test-inject)
 
 set(_conformance_tests

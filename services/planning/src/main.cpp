@@ -38,7 +38,7 @@ void OnSignal(int) { g_stop = true; }
 constexpr std::size_t kMaxQueued = 8;
 
 const char* kUsage =
-    "usage: jig-planner --domain N [--robot URDF] [--start \"q1 q2 ...\"]\n"
+    "usage: jig-planner --domain N [--robot URDF] [--start \"q1 q2 ...\"] [--base \"x y z r p y\"]\n"
     "\n"
     "Answers plan requests that reference fixtures (Plan(to=F.c), Plan(along=F.c, to=G.d))\n"
     "with trajectory segments tagged with the fixtures they satisfy, planning against the\n"
@@ -48,6 +48,8 @@ const char* kUsage =
     "  --robot URDF   the robot (default: the built-in CHIMP-like robot)\n"
     "  --start Q      the configuration plans start from when the robot's state is\n"
     "                 unknown (default: the robot's home, all joints at 0 within limits)\n"
+    "  --base POSE    the robot base's pose in the world while its state is unknown\n"
+    "                 (default: the origin)\n"
     "  --help         this text\n";
 
 // Requests and world updates for the planning thread, in arrival order.
@@ -94,6 +96,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string robot_path = JIG_DEFAULT_ROBOT;
   std::string start_text;
+  jig::core::Pose base;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
         robot_path = value();
       } else if (a == "--start") {
         start_text = value();
+      } else if (a == "--base") {
+        base = jig::core::Pose::Parse(value());
       } else {
         throw std::invalid_argument("unknown option '" + a + "'");
       }
@@ -140,6 +145,7 @@ int main(int argc, char** argv) {
       home = Eigen::Map<Eigen::VectorXd>(values.data(), model.num_variables());
     }
     jig::planning::Planner planner(model);
+    planner.SetBase(base);
 
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-planner"));
     std::random_device rd;

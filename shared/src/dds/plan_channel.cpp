@@ -61,9 +61,39 @@ PlanClient::PlanClient(Participant& participant,
   reader_ = participant_.subscriber()->create_datareader(results, PlanResultsReaderQos(), listener_.get(),
                                                          StatusMask::data_available());
   if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
+  // Watches for planners appearing and re-sends what they have not answered.
+  resender_ = std::thread([this] {
+    int known = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      changed_.wait_for(lock, std::chrono::milliseconds(200));
+      if (stopping_) break;
+      lock.unlock();
+      const int now = MatchedPlanners();
+      lock.lock();
+      if (now > known && !unanswered_.empty()) {
+        std::vector<planning::PlanRequest> again;
+        for (const auto& [id, r] : unanswered_) again.push_back(r);
+        lock.unlock();
+        for (const auto& r : again) {
+          idl::PlanRequestMsg msg = ToMsg(r);
+          msg.stamp_ns(NowNs());
+          writer_->write(&msg);
+        }
+        lock.lock();
+      }
+      known = now;
+    }
+  });
 }
 
 PlanClient::~PlanClient() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  if (resender_.joinable()) resender_.join();
   if (reader_) {
     reader_->set_listener(nullptr);
     participant_.subscriber()->delete_datareader(reader_);
@@ -72,6 +102,10 @@ PlanClient::~PlanClient() {
 }
 
 void PlanClient::Send(const planning::PlanRequest& request) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    unanswered_[request.id] = request;
+  }
   idl::PlanRequestMsg msg = ToMsg(request);
   msg.stamp_ns(NowNs());
   if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan request " + request.id);
@@ -97,6 +131,7 @@ void PlanClient::OnResults() {
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      unanswered_.erase(result.id);
       results_[result.id] = result;
     }
     changed_.notify_all();

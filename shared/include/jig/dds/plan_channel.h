@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "jig/dds/participant.h"
@@ -17,7 +18,9 @@
 namespace jig::dds {
 
 /** The operator's side of planning: sends requests, keeps every result seen
- * (from every operator). Thread-safe. */
+ * (from every operator). A request sent while no planner is matched, or not yet
+ * answered when a planner (re)appears, is sent again then, so none is lost.
+ * Thread-safe. */
 class PlanClient {
  public:
   /** `on_result` runs on a middleware thread for every new or changed result. */
@@ -46,6 +49,9 @@ class PlanClient {
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::map<std::string, planning::PlanRequest> unanswered_;
+  bool stopping_ = false;
+  std::thread resender_;
 };
 
 /** The planner's side: receives requests, publishes results. */
