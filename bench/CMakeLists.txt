@@ -8,3 +8,9 @@ target_link_libraries(jig-bench-propagation PRIVATE jig_bench_util jig::dds jig:
 
 add_executable(jig-bench-load load_main.cpp)
 target_link_libraries(jig-bench-load PRIVATE jig_bench_util jig::dds jig::idl jig::core)
+
+if(TARGET jig::planning AND TARGET jig::world)
+  add_executable(jig-bench-planning planning_main.cpp)
+  target_link_libraries(jig-bench-planning PRIVATE jig_bench_util jig::planning jig::world jig::core)
+  target_compile_definitions(jig-bench-planning PRIVATE JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -273,7 +273,8 @@ class PlanarPath final : public KindBase {
  public:
   PlanarPath()
       : KindBase("PlanarPath",
-                 "a path of line segments on a surface (the fixture's xy plane), e.g. a wall cut",
+                 "a path of line segments on a surface (the fixture's xy plane), e.g. a wall cut; "
+                 "vertexK is the tool at point K, the goal of a move along the segment to it",
                  {PointsSpec("points",
                              {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0, 0),
                               Eigen::Vector3d(0.1, 0.2, 0)},
@@ -284,6 +285,8 @@ class PlanarPath final : public KindBase {
   std::vector<std::string> ConstraintNames(const Fixture& f) const override {
     std::vector<std::string> names{"start"};
     for (size_t k = 0; k < SegmentCount(f); ++k) names.push_back("segment" + std::to_string(k));
+    const size_t n = PointList(f, "points").size();
+    for (size_t k = 0; k < n; ++k) names.push_back("vertex" + std::to_string(k));
     names.push_back("end");
     return names;
   }
@@ -339,6 +342,14 @@ class PlanarPath final : public KindBase {
           "tool along the segment from point " + std::to_string(k) + " to " +
               std::to_string(next),
           tsr, context, subject, /*usable_along=*/true));
+    }
+    // The goals of a cut along the segments: Plan(along=P.segment0, to=P.vertex1).
+    for (size_t k = 0; k < points.size(); ++k) {
+      constraints.push_back(MakeConstraint(
+          "vertex" + std::to_string(k),
+          "tool at point " + std::to_string(k) + ", into the surface (the goal of along=segment" +
+              std::to_string((k + points.size() - 1) % points.size()) + ")",
+          at(points[k]), context, subject));
     }
     const Eigen::Vector3d& last = count == points.size() ? points[0] : points.back();
     constraints.push_back(

@@ -224,6 +224,8 @@ void FixtureSession::Publish(const core::Fixture& version, idl::FixtureMsg msg) 
 
 // The caller holds publish_mutex_.
 core::Fixture FixtureSession::Commit(core::Fixture version) {
+  // The commit time is when the validated edit is handed to the middleware.
+  version.stamp.stamp_ns = NowNs();
   // Keep exactly what every receiver decodes, so all copies are bit-identical.
   idl::FixtureMsg msg = ToMsg(version);
   version = FromMsg(msg);

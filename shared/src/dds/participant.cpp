@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace jig::dds {
 
@@ -70,7 +71,32 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   return options;
 }
 
+namespace {
+
+// Fast DDS 2.9 delivers a writer's samples to readers of the same process
+// inside write(), before any datagram leaves: every jig session's own reader
+// would delay every edit's way to the other operators. Over loopback UDP the own
+// copy costs one datagram off the critical path instead (measured by
+// `scripts/bench propagation`). JIG_DDS_INTRAPROCESS=full restores the default.
+void ConfigureLibraryOnce() {
+  static const bool configured = [] {
+    const char* mode = std::getenv("JIG_DDS_INTRAPROCESS");
+    // Profiles load once, and loading would reset the library settings.
+    DomainParticipantFactory::get_instance()->load_profiles();
+    if (mode == nullptr || std::string(mode) != "full") {
+      eprosima::fastrtps::LibrarySettingsAttributes settings;
+      settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+    }
+    return true;
+  }();
+  (void)configured;
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
+  ConfigureLibraryOnce();
   if (options.domain < 0 || options.domain > kMaxDomainId) {
     throw std::invalid_argument("domain id must be an integer in 0.." +
                                 std::to_string(kMaxDomainId) + " (got '" +

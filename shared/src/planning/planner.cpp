@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <ompl/base/ConstrainedSpaceInformation.h>
@@ -53,11 +55,74 @@ struct ResolvedStep {
   std::vector<collision::OrientedBox> exclusions;
 };
 
+// What the search carries from step to step and restores when it backtracks.
+struct SearchState {
+  core::FixtureMap fixtures;               // with fixtures the gripper carried moved as planned
+  std::map<std::string, core::Pose> anchors;  // Vector fixtures: the subject's pose where first used
+  std::set<std::string> held;              // GraspCylinders grasped and not yet released
+};
+
 bool SameFrame(const core::Tsr& a, const core::Tsr& b) {
   return a.origin.IsApprox(b.origin, 1e-9) && a.offset.IsApprox(b.offset, 1e-9);
 }
 
 bool IsAngular(int coordinate) { return coordinate >= 3; }
+
+// How far past a PlanarPath's surface (along its normal) a tool may be and still
+// follow its segments at that depth (a cut after the approach pushed the bit in).
+constexpr double kMaxPathDepth = 0.1;  // m
+// The baselines plan a turn of more than this in pieces: a wrapped angle cannot
+// tell a full turn from none.
+constexpr double kMaxBaselinePiece = M_PI / 2;  // rad
+
+// w[i] within the bounds of coordinate i of `tsr`; angles the short way round
+// from the middle of their interval.
+bool WithinFree(const core::Tsr& tsr, int i, double w, double tolerance) {
+  const double lo = tsr.bounds(i, 0), hi = tsr.bounds(i, 1);
+  if (!IsAngular(i)) return w >= lo - tolerance && w <= hi + tolerance;
+  if (hi - lo >= 2 * M_PI) return true;
+  const double from_middle = std::remainder(w - 0.5 * (lo + hi), 2 * M_PI);
+  return std::abs(from_middle) <= 0.5 * (hi - lo) + tolerance;
+}
+
+bool SameBoxes(const std::vector<collision::OrientedBox>& a,
+               const std::vector<collision::OrientedBox>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].pose.IsApprox(b[i].pose, 1e-12) || !a[i].size.isApprox(b[i].size, 1e-12)) return false;
+  }
+  return true;
+}
+
+// The robot link a fixture rides on through its parent chain, and its pose in
+// that link; nullopt when the chain ends in the world.
+std::optional<std::pair<std::string, core::Pose>> AttachedLink(const std::string& name,
+                                                               const core::FixtureMap& fixtures) {
+  core::Pose in_parent = core::Pose::Identity();
+  std::string at = name;
+  for (std::size_t hops = 0; hops <= fixtures.size(); ++hops) {
+    auto it = fixtures.find(at);
+    if (it == fixtures.end() || it->second.deleted) return std::nullopt;
+    in_parent = it->second.pose * in_parent;
+    const core::FrameRef& parent = it->second.parent;
+    if (parent.kind == core::FrameRef::Kind::kLink) return std::make_pair(parent.name, in_parent);
+    if (parent.kind == core::FrameRef::Kind::kWorld) return std::nullopt;
+    at = parent.name;
+  }
+  return std::nullopt;  // a cycle (refused by validation anyway)
+}
+
+// The frame of a fixture that satisfies constraints naming it as subject, in the
+// fixture's frame: a RotaryCutTool's cutting tip, else the fixture frame itself.
+core::Pose SubjectFrame(const core::Fixture& f) {
+  if (f.kind != "RotaryCutTool") return core::Pose::Identity();
+  Eigen::Vector3d axis = std::get<Eigen::Vector3d>(f.params.at("axis"));
+  axis.normalize();
+  core::Pose tip;
+  tip.position = std::get<double>(f.params.at("length")) * axis;
+  tip.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).normalized();
+  return tip;
+}
 
 // OMPL constraint: the fixed coordinates of a TSR, for the baselines.
 class TsrConstraint : public ob::Constraint {
@@ -96,12 +161,17 @@ class TsrConstraint : public ob::Constraint {
 struct Planner::Search {
   Planner& p;
   const PlanRequest& request;
-  core::FixtureMap fixtures;  // with fixtures carried by the gripper moved as planned
+  SearchState state;
   Clock::time_point deadline;
   std::vector<Segment> segments;
   Failure deepest;
+  const core::FixtureMap* request_fixtures = nullptr;
+
+  core::FixtureMap& fixtures() { return state.fixtures; }
 
   bool TimedOut() const { return Clock::now() > deadline; }
+
+  static std::string StepName(int step) { return "step " + std::to_string(step + 1); }
 
   void Fail(Status status, int step, std::string reason) {
     if (step >= deepest.step) deepest = Failure{status, step, std::move(reason)};
@@ -123,23 +193,23 @@ struct Planner::Search {
     };
   }
 
-  // Resolves one reference to a TSR of the tip; nullopt after recording a failure.
+  // Resolves one reference to a constraint; nullopt after recording a failure.
   std::optional<core::Constraint> Lookup(const ConstraintRef& ref, int step,
                                          const Eigen::VectorXd& q, bool along) {
-    auto it = fixtures.find(ref.fixture);
-    if (it == fixtures.end() || it->second.deleted) {
-      Fail(Status::kUnknownFixture, step,
-           "step " + std::to_string(step + 1) + ": no fixture named '" + ref.fixture + "'");
+    auto it = fixtures().find(ref.fixture);
+    if (it == fixtures().end() || it->second.deleted) {
+      Fail(Status::kUnknownFixture, step, StepName(step) + ": no fixture named '" + ref.fixture + "'");
       return std::nullopt;
     }
     const core::Fixture& f = it->second;
     try {
       const auto links = Links(q);
+      const core::FixtureMap& all = fixtures();
       core::ConstraintContext context;
-      context.fixture_in_world = core::ResolveInWorld(f.name, fixtures, links);
-      context.fixtures = &fixtures;
-      context.fixture_in_world_of = [this, links](const std::string& name) {
-        return core::ResolveInWorld(name, fixtures, links);
+      context.fixture_in_world = core::ResolveInWorld(f.name, all, links);
+      context.fixtures = &all;
+      context.fixture_in_world_of = [&all, links](const std::string& name) {
+        return core::ResolveInWorld(name, all, links);
       };
       const auto constraints = core::KindRegistry::Builtin().Get(f.kind).Constraints(f, context);
       std::string names;
@@ -147,7 +217,7 @@ struct Planner::Search {
         if (c.name == ref.constraint) {
           if (along && !c.usable_along) {
             Fail(Status::kNotAlong, step,
-                 "step " + std::to_string(step + 1) + ": " + ref.ToString() +
+                 StepName(step) + ": " + ref.ToString() +
                      " cannot be used with along= (it is a goal region)");
             return std::nullopt;
           }
@@ -156,12 +226,11 @@ struct Planner::Search {
         names += (names.empty() ? "" : ", ") + c.name;
       }
       Fail(Status::kUnknownConstraint, step,
-           "step " + std::to_string(step + 1) + ": " + f.kind + " '" + f.name +
-               "' has no constraint '" + ref.constraint + "' (it has: " + names + ")");
+           StepName(step) + ": " + f.kind + " '" + f.name + "' has no constraint '" +
+               ref.constraint + "' (it has: " + names + ")");
     } catch (const std::exception& e) {
       Fail(Status::kUnknownFixture, step,
-           "step " + std::to_string(step + 1) + ": cannot resolve " + ref.ToString() + ": " +
-               e.what());
+           StepName(step) + ": cannot resolve " + ref.ToString() + ": " + e.what());
     }
     return std::nullopt;
   }
@@ -174,14 +243,83 @@ struct Planner::Search {
     tags.push_back(FixtureTag{name, f.stamp.generation, f.stamp.revision});
   }
 
+  // The voxels of a grasped or turned GraspCylinder: where it is now and where the
+  // world model saw it (the voxel world does not move with it).
   void Exclude(const std::string& name, const Eigen::VectorXd& q,
-               std::vector<collision::OrientedBox>& boxes) const {
-    const core::Fixture& f = fixtures.at(name);
+               std::vector<collision::OrientedBox>& boxes) {
+    const core::Fixture& f = fixtures().at(name);
     if (f.kind != "GraspCylinder") return;
     const double r = std::get<double>(f.params.at("radius"));
     const double l = std::get<double>(f.params.at("length"));
-    const core::Pose pose = core::ResolveInWorld(name, fixtures, Links(q));
-    boxes.push_back({pose, Eigen::Vector3d(2 * r + 0.08, 2 * r + 0.08, l + 0.08)});
+    const Eigen::Vector3d size(2 * r + 0.08, 2 * r + 0.08, l + 0.08);
+    const auto links = Links(q);
+    const core::Pose now = core::ResolveInWorld(name, fixtures(), links);
+    boxes.push_back({now, size});
+    try {
+      const core::Pose seen = core::ResolveInWorld(name, *request_fixtures, links);
+      if (!seen.IsApprox(now, 1e-6)) boxes.push_back({seen, size});
+    } catch (const std::exception&) {
+    }
+  }
+
+  // The region of the tip for constraint `c` of fixture `owner` at the step
+  // starting at q: the subject is the gripper itself or a fixture it holds (a
+  // GraspCylinder an Axis turns, or a tool attached to the gripper, whose
+  // RotaryCutTool tip is the subject frame). Vector constraints are anchored at
+  // the subject's pose where the request first uses them.
+  std::optional<core::Tsr> TipRegion(const core::Constraint& c, const ConstraintRef& ref,
+                                     int step, const Eigen::VectorXd& q, ResolvedStep& out) {
+    core::Tsr tsr = c.tsr;
+    const core::Pose tip = Tip(q);
+    core::Pose subject = tip;  // the subject frame in the world now
+    if (c.subject.rfind("gripper:", 0) == 0) {
+      const std::string gripper = c.subject.substr(8);
+      if (gripper != p.options_.gripper) {
+        Fail(Status::kUnreachable, step,
+             StepName(step) + ": " + ref.ToString() + " is for gripper '" + gripper +
+                 "'; this robot has '" + p.options_.gripper + "'");
+        return std::nullopt;
+      }
+    } else if (c.subject.rfind("fixture:", 0) == 0) {
+      const std::string target = c.subject.substr(8);
+      auto it = fixtures().find(target);
+      if (it == fixtures().end() || it->second.deleted) {
+        Fail(Status::kUnknownFixture, step,
+             StepName(step) + ": " + ref.ToString() + " turns fixture '" + target +
+                 "', which does not exist");
+        return std::nullopt;
+      }
+      const core::Pose target_world = core::ResolveInWorld(target, fixtures(), Links(q));
+      subject = target_world * SubjectFrame(it->second);
+      Tag(target, out.tags);
+      if (!AttachedLink(target, fixtures())) {
+        // A fixture in the world that the gripper holds and moves (a valve handle):
+        // later steps see it where the gripper left it.
+        out.grip = target_world.Inverse() * tip;
+        out.moved_fixture = target;
+        Exclude(target, q, out.exclusions);
+      }
+      if (fixtures().at(ref.fixture).kind == "Axis") {
+        // The whole disc the target sweeps about the axis is the object being turned.
+        const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
+        out.exclusions.push_back({tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
+      }
+    } else {
+      Fail(Status::kInvalidRequest, step,
+           StepName(step) + ": " + ref.ToString() + " has an unknown subject '" + c.subject + "'");
+      return std::nullopt;
+    }
+    const core::Fixture& owner = fixtures().at(ref.fixture);
+    if (owner.kind == "Vector") {
+      // "From where it is": the line starts at the subject, whose orientation it keeps.
+      auto [anchor, fresh] = state.anchors.emplace(ref.fixture, subject);
+      (void)fresh;
+      tsr.origin.position = anchor->second.position;
+      tsr.offset = core::Pose{Eigen::Vector3d::Zero(),
+                              (tsr.origin.orientation.inverse() * anchor->second.orientation).normalized()};
+    }
+    tsr.offset = tsr.offset * (subject.Inverse() * tip);
+    return tsr;
   }
 
   std::optional<ResolvedStep> Resolve(int step, const Eigen::VectorXd& q) {
@@ -196,60 +334,48 @@ struct Planner::Search {
     }
     Tag(s.to.fixture, out.tags);
     if (along) Tag(s.along.fixture, out.tags);
-    // The subject of a region: the gripper itself, or a fixture the gripper holds.
-    auto tip_region = [&](const core::Constraint& c, const std::string& ref) -> std::optional<core::Tsr> {
-      core::Tsr tsr = c.tsr;
-      if (c.subject.rfind("gripper:", 0) == 0) {
-        const std::string gripper = c.subject.substr(8);
-        if (gripper != p.options_.gripper) {
-          Fail(Status::kUnreachable, step,
-               "step " + std::to_string(step + 1) + ": " + ref + " is for gripper '" + gripper +
-                   "'; this robot has '" + p.options_.gripper + "'");
-          return std::nullopt;
-        }
-        return tsr;
-      }
-      if (c.subject.rfind("fixture:", 0) == 0) {
-        const std::string target = c.subject.substr(8);
-        auto it = fixtures.find(target);
-        if (it == fixtures.end() || it->second.deleted) {
-          Fail(Status::kUnknownFixture, step,
-               "step " + std::to_string(step + 1) + ": " + ref + " turns fixture '" + target +
-                   "', which does not exist");
-          return std::nullopt;
-        }
-        const core::Pose target_world = core::ResolveInWorld(target, fixtures, Links(q));
-        out.grip = target_world.Inverse() * Tip(q);
-        out.moved_fixture = target;
-        Tag(target, out.tags);
-        Exclude(target, q, out.exclusions);
-        // The whole disc the target sweeps about the axis is the object being turned.
-        const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
-        out.exclusions.push_back({tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
-        tsr.offset = tsr.offset * out.grip;
-        return tsr;
-      }
-      Fail(Status::kInvalidRequest, step, "step " + std::to_string(step + 1) + ": " + ref +
-                                              " has an unknown subject '" + c.subject + "'");
-      return std::nullopt;
-    };
-    auto to_tsr = tip_region(*to, s.to.ToString());
+    auto to_tsr = TipRegion(*to, s.to, step, q, out);
     if (!to_tsr) return std::nullopt;
     out.to = *to_tsr;
     if (along) {
-      auto along_tsr = tip_region(*along, s.along.ToString());
+      auto along_tsr = TipRegion(*along, s.along, step, q, out);
       if (!along_tsr) return std::nullopt;
       out.along = *along_tsr;
       out.has_along = true;
       out.closes_chain = along->closes_chain;
+      if (fixtures().at(s.along.fixture).kind == "PlanarPath") {
+        // A path is followed at the depth the tool is at (past the surface, where
+        // the approach pushed it): both regions move along the surface normal.
+        const double depth = out.along.Coordinates(Tip(q))[2];
+        if (std::abs(depth) <= kMaxPathDepth) {
+          const core::Pose shift = core::Pose::FromXyzRpy(0, 0, depth, 0, 0, 0);
+          out.along.origin = out.along.origin * shift;
+          if (s.to.fixture == s.along.fixture) out.to.origin = out.to.origin * shift;
+        }
+      }
     }
     for (const auto& name : {s.to.fixture, s.along.fixture}) {
       if (!name.empty()) Exclude(name, q, out.exclusions);
     }
+    for (const auto& name : state.held) Exclude(name, q, out.exclusions);
     return out;
   }
 
-  const core::FixtureMap* request_fixtures = nullptr;
+  // After a step: a GraspCylinder reached at `grasp` is in the hand until the
+  // gripper is back at its `pregrasp`.
+  void NoteGrasp(int step) {
+    const ConstraintRef& to = request.steps[step].to;
+    const auto it = fixtures().find(to.fixture);
+    if (it == fixtures().end() || it->second.kind != "GraspCylinder") return;
+    if (to.constraint == "grasp") state.held.insert(to.fixture);
+    if (to.constraint == "pregrasp") state.held.erase(to.fixture);
+  }
+
+  void SetExclusions(const std::vector<collision::OrientedBox>& boxes) {
+    if (SameBoxes(boxes, p.exclusions_)) return;
+    p.exclusions_ = boxes;
+    p.checker_->SetWorldExclusions(boxes);
+  }
 
   // ---- Paths.
 
@@ -262,10 +388,7 @@ struct Planner::Search {
     return true;
   }
 
-  // A collision-free joint path from a to b: straight if possible, else RRTConnect.
-  std::optional<std::vector<Eigen::VectorXd>> Connect(const Eigen::VectorXd& a,
-                                                      const Eigen::VectorXd& b) {
-    if (ValidLine(a, b)) return std::vector<Eigen::VectorXd>{a, b};
+  std::shared_ptr<ob::RealVectorStateSpace> ArmSpace() const {
     const int n = static_cast<int>(p.arm_.size());
     auto space = std::make_shared<ob::RealVectorStateSpace>(n);
     ob::RealVectorBounds bounds(n);
@@ -275,6 +398,15 @@ struct Planner::Search {
       bounds.setHigh(i, std::min(hi[p.arm_[i]], 2 * M_PI));
     }
     space->setBounds(bounds);
+    return space;
+  }
+
+  // A collision-free joint path from a to b: straight if possible, else RRTConnect.
+  std::optional<std::vector<Eigen::VectorXd>> Connect(const Eigen::VectorXd& a,
+                                                      const Eigen::VectorXd& b) {
+    if (ValidLine(a, b)) return std::vector<Eigen::VectorXd>{a, b};
+    const int n = static_cast<int>(p.arm_.size());
+    auto space = ArmSpace();
     og::SimpleSetup setup(space);
     setup.setStateValidityChecker([this, &a](const ob::State* s) {
       const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
@@ -300,27 +432,25 @@ struct Planner::Search {
     return path;
   }
 
-  // Moves along a constraint manifold by continuation of its free coordinates.
-  std::optional<std::vector<Eigen::VectorXd>> Continue(const Eigen::VectorXd& q0,
-                                                       const ResolvedStep& rs, int step) {
+  // Where on the along manifold (its coordinates) the step starts and ends;
+  // nullopt after recording a failure.
+  std::optional<std::pair<Vec6, Vec6>> AlongEnds(const Eigen::VectorXd& q0, const ResolvedStep& rs,
+                                                 int step) {
     const core::Tsr& A = rs.along;
     const core::Pose start_pose = Tip(q0);
     const Vec6 off = A.Displacement(start_pose);
     if (off.norm() > 0.02) {
       Fail(Status::kUnreachable, step,
-           "step " + std::to_string(step + 1) + ": the gripper is not on " +
-               request.steps[step].along.ToString() + " at the start of the step (off by " +
-               Fmt(off.head<3>().norm()) + " m, " + Fmt(off.tail<3>().norm()) + " rad)");
+           StepName(step) + ": the gripper is not on " + request.steps[step].along.ToString() +
+               " at the start of the step (off by " + Fmt(off.head<3>().norm()) + " m, " +
+               Fmt(off.tail<3>().norm()) + " rad)");
       return std::nullopt;
     }
     Vec6 w0 = A.Coordinates(start_pose);
     for (int i = 0; i < 6; ++i) w0[i] = std::clamp(w0[i], A.bounds(i, 0), A.bounds(i, 1));
-    // Where on the manifold the goal region lies.
     Vec6 wg = w0;
     if (SameFrame(A, rs.to)) {
-      for (int i = 0; i < 6; ++i) {
-        wg[i] = std::clamp(w0[i], rs.to.bounds(i, 0), rs.to.bounds(i, 1));
-      }
+      for (int i = 0; i < 6; ++i) wg[i] = std::clamp(w0[i], rs.to.bounds(i, 0), rs.to.bounds(i, 1));
     } else {
       const core::Pose on = A.PoseAt(w0);
       Vec6 wt = rs.to.Coordinates(on);
@@ -330,10 +460,48 @@ struct Planner::Search {
     }
     if (!rs.to.Contains(A.PoseAt(wg), 2e-3)) {
       Fail(Status::kUnreachable, step,
-           "step " + std::to_string(step + 1) + ": " + request.steps[step].to.ToString() +
-               " does not meet " + request.steps[step].along.ToString());
+           StepName(step) + ": " + request.steps[step].to.ToString() + " does not meet " +
+               request.steps[step].along.ToString());
       return std::nullopt;
     }
+    return std::make_pair(w0, wg);
+  }
+
+  // q moved in the null space of the tip's Jacobian towards the middle of the
+  // joint ranges (a first-order self-motion that keeps the tip where it is): the
+  // continuation keeps range in hand for what is still to come (a full turn needs
+  // more than the last joint's range).
+  Eigen::VectorXd CentredSeed(const Eigen::VectorXd& q) const {
+    const double gain = p.options_.limit_avoidance;
+    if (!(gain > 0)) return q;
+    const int n = static_cast<int>(p.arm_.size());
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> full = p.model_.Jacobian(q, p.tip_, p.base_);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, n);
+    Eigen::VectorXd pull(n);
+    for (int c = 0; c < n; ++c) {
+      const int v = p.arm_[c];
+      j.col(c) = full.col(v);
+      const robot::Joint& joint = p.model_.joints()[p.model_.VariableJoint(v)];
+      const double lo = std::isfinite(joint.lower) ? joint.lower : -M_PI;
+      const double hi = std::isfinite(joint.upper) ? joint.upper : M_PI;
+      const double half = std::max(0.5 * (hi - lo), 1e-6);
+      pull[c] = -gain * (q[v] - 0.5 * (lo + hi)) / half;
+    }
+    Eigen::Matrix<double, 6, 6> jjt = j * j.transpose();
+    jjt.diagonal().array() += 1e-4;
+    const Eigen::VectorXd dq = pull - j.transpose() * jjt.ldlt().solve(j * pull);
+    Eigen::VectorXd out = q;
+    for (int c = 0; c < n; ++c) out[p.arm_[c]] += dq[c];
+    return p.model_.Clamp(out);
+  }
+
+  // Moves along a constraint manifold by continuation of its free coordinates.
+  std::optional<std::vector<Eigen::VectorXd>> Continue(const Eigen::VectorXd& q0,
+                                                       const ResolvedStep& rs, int step) {
+    const core::Tsr& A = rs.along;
+    const auto ends = AlongEnds(q0, rs, step);
+    if (!ends) return std::nullopt;
+    const auto& [w0, wg] = *ends;
     double linear = 0, angular = 0;
     for (int i = 0; i < 6; ++i) {
       (IsAngular(i) ? angular : linear) = std::max(IsAngular(i) ? angular : linear, std::abs(wg[i] - w0[i]));
@@ -347,35 +515,35 @@ struct Planner::Search {
     ik.restarts = 0;
     ik.max_iterations = 60;
     ik.variables = p.arm_;
+    const std::string along = request.steps[step].along.ToString();
     for (int k = 1; k <= n; ++k) {
       if (TimedOut()) {
-        Fail(Status::kTimeout, step, "step " + std::to_string(step + 1) + ": time budget exhausted");
+        Fail(Status::kTimeout, step, StepName(step) + ": time budget exhausted");
         return std::nullopt;
       }
       const Vec6 w = w0 + (wg - w0) * (static_cast<double>(k) / n);
       core::Tsr point;
       point.origin = A.PoseAt(w);
-      const robot::IkResult r = robot::SolveIk(p.model_, point, p.tip_, q, p.base_, p.rng_, ik);
+      const robot::IkResult r = robot::SolveIk(p.model_, point, p.tip_, CentredSeed(q), p.base_, p.rng_, ik);
       const double fraction = static_cast<double>(k - 1) / n;
       if (r.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,
-             "step " + std::to_string(step + 1) + ": the arm cannot follow " +
-                 request.steps[step].along.ToString() + " beyond " + Fmt(100 * fraction, 0) +
-                 "% of the way (joint limits)");
+             StepName(step) + ": the arm cannot follow " + along + " beyond " +
+                 Fmt(100 * fraction, 0) + "% of the way (joint limits)");
         return std::nullopt;
       }
       if ((r.q - q).cwiseAbs().maxCoeff() > p.options_.max_joint_jump) {
         Fail(Status::kUnreachable, step,
-             "step " + std::to_string(step + 1) + ": the arm cannot follow " +
-                 request.steps[step].along.ToString() + " smoothly beyond " +
+             StepName(step) + ": the arm cannot follow " + along + " smoothly beyond " +
                  Fmt(100 * fraction, 0) + "% of the way");
         return std::nullopt;
       }
-      if (!p.Valid(r.q)) {
+      collision::Contact contact;
+      if (p.checker_->InCollision(r.q, p.base_, &contact)) {
         Fail(Status::kUnreachable, step,
-             "step " + std::to_string(step + 1) + ": moving along " +
-                 request.steps[step].along.ToString() + " collides at " + Fmt(100 * fraction, 0) +
-                 "% of the way");
+             StepName(step) + ": moving along " + along + " collides at " +
+                 Fmt(100 * fraction, 0) + "% of the way (" + contact.first + " with " +
+                 contact.second + ")");
         return std::nullopt;
       }
       q = r.q;
@@ -384,9 +552,48 @@ struct Planner::Search {
     return path;
   }
 
-  // The baselines: OMPL's constrained state spaces with default settings.
+  // The baselines: OMPL RRTConnect on OMPL's constrained state spaces with default
+  // settings, given the first IK solution of the goal (commit early). A turn of
+  // more than kMaxBaselinePiece is planned in equal pieces, each to the first IK
+  // solution of its end: on a wrapped angle a full turn's goal is its start.
   std::optional<std::vector<Eigen::VectorXd>> ConstrainedOmpl(const Eigen::VectorXd& q0,
                                                               const ResolvedStep& rs, int step) {
+    const core::Tsr& A = rs.along;
+    const auto ends = AlongEnds(q0, rs, step);
+    if (!ends) return std::nullopt;
+    const auto& [w0, wg] = *ends;
+    double widest = 0;
+    for (int i = 3; i < 6; ++i) widest = std::max(widest, std::abs(wg[i] - w0[i]));
+    const int pieces = std::max(1, static_cast<int>(std::ceil(widest / kMaxBaselinePiece - 1e-9)));
+    std::vector<Eigen::VectorXd> out{q0};
+    Eigen::VectorXd q = q0;
+    for (int k = 1; k <= pieces; ++k) {
+      ResolvedStep piece = rs;
+      if (pieces > 1) {
+        const Vec6 a = w0 + (wg - w0) * (static_cast<double>(k - 1) / pieces);
+        const Vec6 b = w0 + (wg - w0) * (static_cast<double>(k) / pieces);
+        for (int i = 0; i < 6; ++i) {
+          if (A.bounds(i, 1) - A.bounds(i, 0) < 1e-9) continue;
+          piece.along.bounds(i, 0) = std::min(a[i], b[i]);
+          piece.along.bounds(i, 1) = std::max(a[i], b[i]);
+        }
+        if (k < pieces) {
+          piece.to = piece.along;
+          for (int i = 0; i < 6; ++i) {
+            if (A.bounds(i, 1) - A.bounds(i, 0) >= 1e-9) piece.to.bounds.row(i) << b[i], b[i];
+          }
+        }
+      }
+      auto path = OmplPiece(q, piece, step);
+      if (!path) return std::nullopt;
+      out.insert(out.end(), path->begin() + 1, path->end());
+      q = out.back();
+    }
+    return out;
+  }
+
+  std::optional<std::vector<Eigen::VectorXd>> OmplPiece(const Eigen::VectorXd& q0,
+                                                        const ResolvedStep& rs, int step) {
     const core::Tsr& A = rs.along;
     std::vector<int> fixed, free;
     for (int i = 0; i < 6; ++i) {
@@ -400,18 +607,11 @@ struct Planner::Search {
         p.model_, rs.to, p.tip_, q0, p.base_, p.rng_, ik,
         [this](const Eigen::VectorXd& q) { return p.Valid(q); });
     if (goal_ik.status != robot::IkResult::Status::kSolved) {
-      Fail(Status::kUnreachable, step, "step " + std::to_string(step + 1) + ": " + goal_ik.reason);
+      Fail(Status::kUnreachable, step, StepName(step) + ": " + goal_ik.reason);
       return std::nullopt;
     }
     const int n = static_cast<int>(p.arm_.size());
-    auto rvss = std::make_shared<ob::RealVectorStateSpace>(n);
-    ob::RealVectorBounds bounds(n);
-    const Eigen::VectorXd lo = p.model_.LowerLimits(), hi = p.model_.UpperLimits();
-    for (int i = 0; i < n; ++i) {
-      bounds.setLow(i, std::max(lo[p.arm_[i]], -2 * M_PI));
-      bounds.setHigh(i, std::min(hi[p.arm_[i]], 2 * M_PI));
-    }
-    rvss->setBounds(bounds);
+    auto rvss = ArmSpace();
     auto constraint = std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
     std::shared_ptr<ob::ConstrainedStateSpace> css;
     ob::SpaceInformationPtr si;
@@ -440,7 +640,7 @@ struct Planner::Search {
       const Eigen::VectorXd q = to_full(s);
       const Vec6 w = A.Coordinates(Tip(q));
       for (int i : free) {
-        if (w[i] < A.bounds(i, 0) - 1e-3 || w[i] > A.bounds(i, 1) + 1e-3) return false;
+        if (!WithinFree(A, i, w[i], 1e-3)) return false;
       }
       return p.Valid(q);
     });
@@ -461,8 +661,7 @@ struct Planner::Search {
     const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
     if (budget <= 0 || setup.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) {
       Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
-           "step " + std::to_string(step + 1) + ": OMPL found no path along " +
-               request.steps[step].along.ToString());
+           StepName(step) + ": OMPL found no path along " + request.steps[step].along.ToString());
       return std::nullopt;
     }
     auto& path = setup.getSolutionPath();
@@ -495,34 +694,44 @@ struct Planner::Search {
     return seg;
   }
 
-  // Depth-first over the steps; free-space steps try several goal samples so a
-  // later step that fails sends the search back to another choice.
+  // Depth-first over the steps. A free-space step tries several goal samples and
+  // plans the rest of the request from each before the free motion to it (the
+  // constrained steps that follow are what rules a sample out, e.g. a grasp that
+  // leaves no joint range for the turn); a later failure sends the search back
+  // to the next sample. On failure the state is as it was.
   bool Run(int step, const Eigen::VectorXd& q) {
     if (step == static_cast<int>(request.steps.size())) return true;
     if (TimedOut()) {
-      Fail(Status::kTimeout, step, "step " + std::to_string(step + 1) + ": time budget exhausted");
+      Fail(Status::kTimeout, step, StepName(step) + ": time budget exhausted");
       return false;
     }
+    const SearchState saved = state;
+    auto restore = [&] { state = saved; };
     auto rs = Resolve(step, q);
-    if (!rs) return false;
-    p.checker_->SetWorldExclusions(rs->exclusions);
+    if (!rs) {
+      restore();
+      return false;
+    }
+    SetExclusions(rs->exclusions);
     if (rs->has_along) {
       auto path = p.options_.along_method == AlongMethod::kContinuation ? Continue(q, *rs, step)
                                                                         : ConstrainedOmpl(q, *rs, step);
-      if (!path) return false;
+      if (!path) {
+        restore();
+        return false;
+      }
       const Eigen::VectorXd end = path->back();
-      core::FixtureMap saved;
       if (!rs->moved_fixture.empty()) {
         // The fixture in the hand moved with the gripper: later steps see it there.
-        saved = fixtures;
-        core::Fixture& moved = fixtures.at(rs->moved_fixture);
+        core::Fixture& moved = fixtures().at(rs->moved_fixture);
         moved.parent = core::FrameRef::World();
         moved.pose = Tip(end) * rs->grip.Inverse();
       }
+      NoteGrasp(step);
       segments.push_back(Timed(step, *rs, *path));
       if (Run(step + 1, end)) return true;
       segments.pop_back();
-      if (!rs->moved_fixture.empty()) fixtures = saved;
+      restore();
       return false;
     }
     robot::IkOptions ik;
@@ -530,36 +739,47 @@ struct Planner::Search {
     const int samples = p.options_.commit_early ? 1 : p.options_.goal_samples;
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     const Eigen::VectorXd lo = p.model_.LowerLimits(), hi = p.model_.UpperLimits();
+    const SearchState resolved = state;  // with this step's anchors
     for (int k = 0; k < samples; ++k) {
+      state = resolved;
       Eigen::VectorXd seed = q;
       if (k > 0) {
         for (int j : p.arm_) seed[j] = lo[j] + (hi[j] - lo[j]) * unit(p.rng_);
       }
       ik.restarts = k == 0 ? 5 : 2;
-      p.checker_->SetWorldExclusions(rs->exclusions);
+      SetExclusions(rs->exclusions);
       const robot::IkResult goal = robot::SolveIk(
           p.model_, rs->to, p.tip_, seed, p.base_, p.rng_, ik,
           [this](const Eigen::VectorXd& c) { return p.Valid(c); });
       if (goal.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,
-             "step " + std::to_string(step + 1) + ": " + request.steps[step].to.ToString() + " " +
-                 goal.reason);
+             StepName(step) + ": " + request.steps[step].to.ToString() + " " + goal.reason);
         if (TimedOut()) break;
         continue;
       }
+      NoteGrasp(step);
+      const std::size_t at = segments.size();
+      const bool rest = p.options_.lookahead ? Run(step + 1, goal.q) : true;
+      if (!rest) {
+        if (TimedOut()) break;
+        continue;
+      }
+      SetExclusions(rs->exclusions);
       auto path = Connect(q, goal.q);
       if (!path) {
         Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
-             "step " + std::to_string(step + 1) + ": no collision-free path to " +
-                 request.steps[step].to.ToString());
+             StepName(step) + ": no collision-free path to " + request.steps[step].to.ToString());
+        segments.resize(at);
         if (TimedOut()) break;
         continue;
       }
-      segments.push_back(Timed(step, *rs, *path));
+      segments.insert(segments.begin() + static_cast<std::ptrdiff_t>(at), Timed(step, *rs, *path));
+      if (p.options_.lookahead) return true;
       if (Run(step + 1, goal.q)) return true;
-      segments.pop_back();
+      segments.resize(at);
       if (TimedOut()) break;
     }
+    restore();
     return false;
   }
 };
@@ -591,7 +811,7 @@ PlanResult Planner::Plan(const PlanRequest& request, const core::FixtureMap& fix
     result.failed_step = step;
     result.reason = std::move(reason);
     result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
-    checker_->SetWorldExclusions({});
+    checker_->ClearAttached();
     return result;
   };
   if (request.steps.empty()) return finish(Status::kInvalidRequest, -1, "the request has no steps");
@@ -608,16 +828,35 @@ PlanResult Planner::Plan(const PlanRequest& request, const core::FixtureMap& fix
   if (!model_.WithinLimits(start, 1e-6)) {
     return finish(Status::kInvalidRequest, -1, "the start is outside the joint limits");
   }
-  checker_->SetWorldExclusions({});
+  if (!exclusions_.empty()) {
+    exclusions_.clear();
+    checker_->SetWorldExclusions({});
+  }
+  // Boxes that ride on a robot link through their parents (a drill in the hand)
+  // are part of the robot.
+  checker_->ClearAttached();
+  for (const auto& [name, f] : fixtures) {
+    if (f.deleted || f.kind != "Box") continue;
+    const auto attached = AttachedLink(name, fixtures);
+    if (!attached) continue;
+    const int link = model_.LinkIndex(attached->first);
+    if (link < 0) {
+      return finish(Status::kInvalidRequest, -1,
+                    "Box '" + name + "' is attached to link '" + attached->first +
+                        "', which robot '" + model_.name() + "' does not have");
+    }
+    checker_->AttachBox(name, link, attached->second, std::get<Eigen::Vector3d>(f.params.at("size")));
+  }
   collision::Contact contact;
   if (checker_->InCollision(start, base_, &contact)) {
     return finish(Status::kStartInCollision, -1,
                   "the start configuration is in collision (" + contact.first + " with " +
                       contact.second + ")");
   }
-  Search search{*this, request, fixtures, started + std::chrono::duration_cast<Clock::duration>(
-                                                        std::chrono::duration<double>(request.time_budget_s))};
-  search.request_fixtures = &fixtures;
+  Search search{*this, request, SearchState{fixtures, {}, {}},
+                started + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(request.time_budget_s)),
+                {}, {}, &fixtures};
   if (search.Run(0, start)) {
     result.segments = std::move(search.segments);
     return finish(Status::kSuccess, -1, "");

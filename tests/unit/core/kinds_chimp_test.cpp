@@ -330,10 +330,12 @@ TEST(PlanarPathTest, DefaultsAndConstraintNames) {
   EXPECT_EQ(std::get<double>(f.params.at("closed")), 1);
   EXPECT_EQ(std::get<std::string>(f.params.at("subject")), "gripper:right");
   EXPECT_EQ(Registry().Get("PlanarPath").ConstraintNames(f),
-            (std::vector<std::string>{"start", "segment0", "segment1", "segment2", "end"}));
+            (std::vector<std::string>{"start", "segment0", "segment1", "segment2", "vertex0",
+                                      "vertex1", "vertex2", "end"}));
   const Fixture open = MakeFixture("PlanarPath", "P2", {{"closed", "0"}});
   EXPECT_EQ(Registry().Get("PlanarPath").ConstraintNames(open),
-            (std::vector<std::string>{"start", "segment0", "segment1", "end"}));
+            (std::vector<std::string>{"start", "segment0", "segment1", "vertex0", "vertex1",
+                                      "vertex2", "end"}));
 }
 
 TEST(PlanarPathTest, RefusesBadParameters) {
@@ -377,6 +379,24 @@ TEST(PlanarPathTest, SegmentsHoldTheToolOnTheSurfaceAlongThem) {
   const Fixture open = MakeFixture("PlanarPath", "P2", {{"closed", "0"}});
   EXPECT_TRUE(Find(ConstraintsOf(open, ContextAt(Pose::Identity())), "end")
                   .tsr.Contains(ToolAt(0.1, 0.2, 0)));
+}
+
+TEST(PlanarPathTest, VerticesAreGoalsAtEachPoint) {
+  const Pose pose = Pose::FromXyzRpy(2, 0, 1, 0, -M_PI / 2, 0);
+  const Fixture f = MakeFixture("PlanarPath", "P1", {{"subject", "fixture:Drill"}}, pose);
+  const auto constraints = ConstraintsOf(f, ContextAt(pose));
+  const Constraint& v1 = Find(constraints, "vertex1");  // (0.2, 0)
+  EXPECT_EQ(v1.subject, "fixture:Drill");
+  EXPECT_FALSE(v1.usable_along);
+  EXPECT_EQ(v1.description, "tool at point 1, into the surface (the goal of along=segment0)");
+  EXPECT_EQ(Find(constraints, "vertex0").description,
+            "tool at point 0, into the surface (the goal of along=segment2)");
+  EXPECT_TRUE(v1.tsr.Contains(pose * ToolAt(0.2, 0, 2.5)));  // any spin
+  EXPECT_FALSE(v1.tsr.Contains(pose * ToolAt(0.19, 0, 0)));
+  EXPECT_FALSE(v1.tsr.Contains(pose * Pose::FromXyzRpy(0.2, 0, 0, 0, 0, 0)));  // not into it
+  EXPECT_TRUE(Find(constraints, "vertex2").tsr.Contains(pose * ToolAt(0.1, 0.2, 0)));
+  // The end of segment k lies on vertex k+1.
+  EXPECT_TRUE(Find(constraints, "segment1").tsr.Contains(pose * ToolAt(0.1, 0.2, 0)));
 }
 
 // ---------------------------------------------------------------------------

@@ -34,15 +34,41 @@ struct PlannerOptions {
   int goal_samples = 8;
   /** Only the first goal sample (commit early, as the paper's system did). */
   bool commit_early = false;
+  /** Plan the rest of the request from each goal sample of a free-space step
+   * before the free motion to it, so the constrained steps that follow (a turn
+   * that needs joint range, a cut) choose among the samples cheaply. */
+  bool lookahead = true;
   double continuation_step = 0.01;  ///< m, or rad for angular coordinates
   double max_joint_jump = 0.25;     ///< rad between consecutive continuation waypoints
+  /** Continuation: each waypoint's IK starts from the previous one moved this
+   * fraction of its way to the middle of the joint ranges in the tip's null space
+   * (keeps range for long turns); 0 turns it off. */
+  double limit_avoidance = 0.05;
   double collision_resolution = 0.03;  ///< rad between checked states on joint paths
   double velocity_scale = 0.5;      ///< fraction of the URDF velocity limits used
   std::uint32_t seed = 1;
 };
 
 /** Plans composite requests over fixtures: one segment per step, tagged with
- * the fixtures it satisfies. Holds no DDS; the service wires it. */
+ * the fixtures it satisfies. Holds no DDS; the service wires it.
+ *
+ * How fixtures are read:
+ * - A constraint's subject `gripper:<name>` is the tip link; `fixture:<F>` is F
+ *   held by the gripper: a world fixture (a valve handle an Axis turns) moves with
+ *   the gripper and later steps see it where it was left; a fixture whose parent
+ *   chain ends at a robot link (a tool attached to the gripper) rides on it, and a
+ *   RotaryCutTool subject is its cutting tip frame.
+ * - Vector constraints move the subject from where it is: the line starts at the
+ *   subject's pose at the first step of the request that uses the Vector (so a
+ *   later `to=V.start` goes back there) and keeps that orientation.
+ * - `along=P.segmentK` of a PlanarPath is followed at the depth (along the path's
+ *   normal, up to 0.1 m) the subject is at when the step starts, e.g. past the
+ *   surface where an approach Vector pushed a bit in; `to=` regions of the same
+ *   path (`P.vertexK`) move with it.
+ * - A GraspCylinder reached at `grasp` is in the hand until a step goes to its
+ *   `pregrasp`: its voxels are ignored meanwhile.
+ * - Live Box fixtures whose parent chain ends at a robot link are collision
+ *   checked as part of the robot during Plan(). */
 class Planner {
  public:
   /** @throws std::invalid_argument if the tip link is unknown. */
@@ -52,6 +78,11 @@ class Planner {
   void SetWorld(std::shared_ptr<const octomap::OcTree> world);
   /** The robot's base pose in the world. */
   void SetBase(const core::Pose& base) { base_ = base; }
+  /** Restarts the planner's random numbers (IK seeds, sampling) from `seed`. */
+  void SetSeed(std::uint32_t seed) {
+    options_.seed = seed;
+    rng_.seed(seed);
+  }
   const PlannerOptions& options() const { return options_; }
   PlannerOptions& mutable_options() { return options_; }
   const robot::RobotModel& model() const { return model_; }
@@ -74,6 +105,7 @@ class Planner {
   int tip_ = -1;
   std::vector<int> arm_;
   std::unique_ptr<collision::CollisionChecker> checker_;
+  std::vector<collision::OrientedBox> exclusions_;  // what checker_ holds now
   std::mt19937 rng_;
 };
 

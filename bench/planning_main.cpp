@@ -1,0 +1,621 @@
+// jig-bench-planning: the DRC Trials manipulation scenarios (CMU CHIMP, seeds/001)
+// with their fixtures placed as the paper describes, planned by jig's planner
+// and, in the same process from the same starts, by two OMPL baselines.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "bench_util.h"
+#include "jig/core/fixture_store.h"
+#include "jig/core/json_writer.h"
+#include "jig/planning/planner.h"
+#include "jig/world/scene.h"
+
+namespace jig::bench {
+namespace {
+
+const char* kUsage =
+    "usage: jig-bench-planning [--seeds N] [--baseline-seeds N] [--baseline-budget S]\n"
+    "                          [--budget S] [--scenario NAME] [--root DIR]\n"
+    "\n"
+    "The DRC Trials manipulation scenarios (lever valve, large and small wheel valves\n"
+    "turned 360 deg, door handle, debris pick and liftoff, drill grasp and triangular\n"
+    "wall cut), each planned from N random starts with N IK seeds by jig's planner and\n"
+    "by two baselines that commit to the first IK solution of each goal: (a) OMPL\n"
+    "RRTConnect on a ProjectedStateSpace, (b) the better of OMPL's AtlasStateSpace and\n"
+    "TangentBundleStateSpace (default settings). One JSON line per scenario, then a\n"
+    "summary line. Progress and a table on stderr.\n"
+    "\n"
+    "  --seeds N            runs of jig's planner per scenario (default 100)\n"
+    "  --baseline-seeds N   runs of each baseline per scenario (default: --seeds)\n"
+    "  --baseline-budget S  time budget of a baseline request (default 10 s)\n"
+    "  --budget S           time budget of one of our requests (default 5 s)\n"
+    "  --scenario NAME      only this scenario (lever_valve, large_wheel, small_wheel,\n"
+    "                       door_handle, debris, wall_cut)\n"
+    "  --goal-samples N     goal samples per free-space step (default: the planner's)\n"
+    "  --limit-avoidance G  the planner's limit_avoidance (default: the planner's)\n"
+    "  --root DIR           the source tree with config/ (default: the build's)\n"
+    "  --help               this text\n"
+    "\n"
+    "Times are per scenario run (the sum over its requests), over all runs: a failed\n"
+    "run counts the time it took to fail.\n";
+
+struct Options {
+  long seeds = 100;
+  long baseline_seeds = -1;
+  double baseline_budget = 10;
+  double budget = 5;
+  std::string scenario;
+  std::string root = JIG_SOURCE_DIR;
+  long goal_samples = -1;  // -1: the planner's default
+  double limit_avoidance = -1;
+};
+
+Options ParseOptions(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--seeds") {
+      o.seeds = ParseInt(a, value(), 1, 100000);
+    } else if (a == "--baseline-seeds") {
+      o.baseline_seeds = ParseInt(a, value(), 0, 100000);
+    } else if (a == "--baseline-budget") {
+      o.baseline_budget = ParseNumber(a, value(), 0.01, 3600);
+    } else if (a == "--budget") {
+      o.budget = ParseNumber(a, value(), 0.01, 3600);
+    } else if (a == "--scenario") {
+      o.scenario = value();
+    } else if (a == "--goal-samples") {
+      o.goal_samples = ParseInt(a, value(), 1, 10000);
+    } else if (a == "--limit-avoidance") {
+      o.limit_avoidance = ParseNumber(a, value(), 0, 1);
+    } else if (a == "--root") {
+      o.root = value();
+    } else if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    }
+  }
+  if (o.baseline_seeds < 0) o.baseline_seeds = o.seeds;
+  return o;
+}
+
+using core::Pose;
+
+// A rotation from its columns (the new frame's axes in the old one).
+Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
+                           const Eigen::Vector3d& z) {
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = z;
+  return Eigen::Quaterniond(r).normalized();
+}
+
+Pose At(const Eigen::Vector3d& p, const Eigen::Quaterniond& r = Eigen::Quaterniond::Identity()) {
+  return Pose{p, r};
+}
+
+double Param(const world::SceneObject& o, const std::string& key) { return std::stod(o.params.at(key)); }
+
+Eigen::Vector3d VectorOf(const world::SceneObject& o, const std::string& key) {
+  std::istringstream in(o.params.at(key));
+  Eigen::Vector3d v;
+  in >> v.x() >> v.y() >> v.z();
+  return v;
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Fixtures the way an operator makes them: validated by the store.
+class Fixtures {
+ public:
+  void Add(const std::string& kind, const std::string& name, const core::FrameRef& parent,
+           const Pose& pose, const std::map<std::string, std::string>& params) {
+    store_.Apply(store_.PrepareCreate(author_, kind, name, parent, pose, params));
+  }
+  core::FixtureMap all() const { return store_.all(); }
+
+ private:
+  core::FixtureStore store_;
+  core::Author author_{"bench", 1};
+};
+
+// One planning request of a scenario: the robot at `base` in `world`.
+struct Phase {
+  std::string steps;
+  Pose base;
+  std::shared_ptr<const octomap::OcTree> world;
+  // Fixtures for this phase; given the configuration the previous phase ended in
+  // (a tool is attached where the hand holds it).
+  std::function<core::FixtureMap(const robot::RobotModel&, const Eigen::VectorXd&, const Pose&)>
+      fixtures;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  bool valve_composite = false;  // the 4-step valve composite: the timing goal applies
+  std::vector<Phase> phases;
+};
+
+const char* kValveComposite =
+    "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+    "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
+
+std::shared_ptr<const octomap::OcTree> World(const world::Scene& scene) {
+  return world::BuildOctree(scene);
+}
+
+// Valves: frame z = rotation axis into the wall, handle plane z = 0.
+// Lever: the handle along +x from the hub, stops 0..90 deg about +z.
+Scenario LeverValve(const world::Scene& scene) {
+  const world::SceneObject& v = *scene.Find("lever_valve");
+  const double length = Param(v, "handle_length");
+  const double radius = Param(v, "handle_radius");
+  Fixtures f;
+  // The grasp near the lever's end, the gripper coming from the robot's side (-z).
+  f.Add("GraspCylinder", "G", core::FrameRef::World(),
+        v.pose * At(Eigen::Vector3d(0.68 * length, 0, 0),
+                    Columns(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX())),
+        {{"radius", Num(radius)}, {"length", "0.12"}, {"pregrasp_offset", "0.12"}});
+  f.Add("Axis", "A", core::FrameRef::World(), v.pose,
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:90deg goal:90deg"}, {"target", "G"}});
+  const core::FixtureMap fixtures = f.all();
+  Scenario s{"lever_valve", "90 deg lever valve: GraspCylinder on the lever, Axis 0..90 deg", true, {}};
+  s.phases.push_back({kValveComposite,
+                      Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
+                      World(scene),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  return s;
+}
+
+// Wheel valves: a GraspCylinder on a rim segment (tangent to the rim), the gripper
+// coming from the robot's side, and an Axis turning it a full turn.
+Scenario Wheel(const world::Scene& scene, const std::string& object, const std::string& name,
+               double rim_angle) {
+  const world::SceneObject& v = *scene.Find(object);
+  const double r = Param(v, "radius");
+  const double radius = Param(v, "handle_radius");
+  const Eigen::Vector3d radial(std::cos(rim_angle), std::sin(rim_angle), 0);
+  const Eigen::Vector3d tangent(-std::sin(rim_angle), std::cos(rim_angle), 0);
+  Fixtures f;
+  f.Add("GraspCylinder", "G", core::FrameRef::World(),
+        v.pose * At(r * radial, Columns(-Eigen::Vector3d::UnitZ(), -radial, tangent)),
+        {{"radius", Num(radius)}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
+  f.Add("Axis", "A", core::FrameRef::World(), v.pose,
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:360deg goal:360deg"}, {"target", "G"}});
+  const core::FixtureMap fixtures = f.all();
+  Scenario s{name, object + " (r = " + Num(r) + " m): rim grasp, Axis 0..360 deg", true, {}};
+  s.phases.push_back({kValveComposite,
+                      Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
+                      World(scene),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  return s;
+}
+
+// Door: frame at the bottom centre of the panel, x towards the robot, z up; the
+// lever handle near the latch edge points towards the hinge and turns down about
+// the door normal through its root (the latch turn).
+Scenario DoorHandle(const world::Scene& scene) {
+  const world::SceneObject& d = *scene.Find("door");
+  const Eigen::Vector3d size = VectorOf(d, "size");
+  const double latch_side = d.params.at("hinge") == "left" ? 1.0 : -1.0;
+  const double inset = std::min(0.07, size.y() / 4);
+  const double length = Param(d, "handle_length");
+  // As the voxel world has it (world/octree.cpp): a 6 cm standoff from the face.
+  const Eigen::Vector3d grip(size.x() / 2 + 0.06, latch_side * (size.y() / 2 - inset),
+                             Param(d, "handle_height"));
+  const Eigen::Vector3d toward_hinge(0, -latch_side, 0);
+  Fixtures f;
+  f.Add("GraspCylinder", "G", core::FrameRef::World(),
+        d.pose * At(grip + toward_hinge * (0.6 * length),
+                    Columns(Eigen::Vector3d::UnitX(), toward_hinge.cross(Eigen::Vector3d::UnitX()), toward_hinge)),
+        {{"radius", Num(Param(d, "handle_radius"))}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
+  // Turning down: about -toward_hinge x ... the door normal (+x), right-handed so
+  // that a positive turn takes the handle's free end down.
+  const Eigen::Vector3d axis = toward_hinge.cross(-Eigen::Vector3d::UnitZ()).normalized();
+  const std::string labels = "min:0 max:" + Num(Param(d, "latch_turn") + 15) + "deg goal:" +
+                             Num(Param(d, "latch_turn")) + "deg";
+  // Three points on the plane normal to `axis`, in the order that makes it the normal.
+  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
+  auto point = [](const Eigen::Vector3d& p) { return Num(p.x()) + " " + Num(p.y()) + " " + Num(p.z()); };
+  f.Add("Axis", "A", core::FrameRef::World(), d.pose * At(grip),
+        {{"points", point(0.1 * u) + "; " + point(0.1 * w) + "; " + point(-0.1 * u)},
+         {"labels", labels}, {"target", "G"}});
+  const core::FixtureMap fixtures = f.all();
+  Scenario s{"door_handle", "door lever handle: GraspCylinder on the lever, Axis latch turn " +
+                                Num(Param(d, "latch_turn")) + " deg",
+             true, {}};
+  const Eigen::Vector3d front = d.pose * grip;
+  s.phases.push_back({kValveComposite, Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0),
+                      World(scene),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  return s;
+}
+
+// Debris: a board leaning on the backstop, grasped across its width from its upper
+// face near the top end, then lifted off straight up.
+Scenario Debris(const world::Scene& scene) {
+  const world::SceneObject& b = *scene.Find("board3");
+  const Eigen::Vector3d size = VectorOf(b, "size");
+  Fixtures f;
+  f.Add("GraspCylinder", "G", core::FrameRef::World(),
+        b.pose * At(Eigen::Vector3d(0.25 * size.x(), 0, 0),
+                    Columns(Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX())),
+        {{"radius", Num(0.5 * size.z())}, {"length", "0.15"}, {"pregrasp_offset", "0.12"}});
+  f.Add("Vector", "V", core::FrameRef::World(), Pose::Identity(),
+        {{"direction", "0 0 1"}, {"distance", "0.15"}});
+  const core::FixtureMap fixtures = f.all();
+  Scenario s{"debris", "debris board3 (leaning on the backstop): grasp, then Vector liftoff 0.15 m up", false, {}};
+  s.phases.push_back({"Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)",
+                      Pose::FromXyzRpy(b.pose.position.x() - 0.78, b.pose.position.y(), 0, 0, 0, 0),
+                      World(scene),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  return s;
+}
+
+// Wall: grasp the drill's handle from behind (the bit pointing at the wall), then,
+// with the drill in the hand (Box = its body, RotaryCutTool = the bit, both on the
+// gripper where they are in the hand) in front of the drywall, cut a triangle:
+// bit tip to the first vertex, push in by the cut depth (Vector), along the three
+// edges, back out, planned as one request.
+Scenario WallCut(const world::Scene& scene) {
+  const world::SceneObject& drill = *scene.Find("drill");
+  const world::SceneObject& wall = *scene.Find("drywall");
+  const Eigen::Vector3d body = VectorOf(drill, "size");
+  const double hr = Param(drill, "handle_radius");
+  const double hl = Param(drill, "handle_length");
+  const Pose handle = drill.pose * At(Eigen::Vector3d(-body.x() / 4, 0, -body.z() / 2 - hl / 2));
+  Fixtures grasp;
+  // Cylinder axis up the handle; the gripper on the robot's side (-x), approaching +x.
+  grasp.Add("GraspCylinder", "Drill", core::FrameRef::World(),
+            handle * At(Eigen::Vector3d::Zero(),
+                        Columns(-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ())),
+            {{"radius", Num(hr)}, {"length", Num(hl * 0.7)}, {"pregrasp_offset", "0.12"}});
+  const core::FixtureMap grasp_fixtures = grasp.all();
+  Scenario s{"wall_cut", "drill grasp, then a triangular cut (3 edges of 0.3 m, 15 mm deep) as one request", false, {}};
+  s.phases.push_back({"Plan(to=Drill.pregrasp); Plan(along=Drill.approach, to=Drill.grasp)",
+                      Pose::FromXyzRpy(handle.position.x() - 1.15, handle.position.y(), 0, 0, 0, 0),
+                      World(scene),
+                      [grasp_fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+                        return grasp_fixtures;
+                      }});
+  // The drill is in the hand now: the world model no longer has it on the table.
+  world::Scene without = scene;
+  without.objects.erase(std::remove_if(without.objects.begin(), without.objects.end(),
+                                       [](const world::SceneObject& o) { return o.name == "drill"; }),
+                        without.objects.end());
+  const Pose body_world = drill.pose;
+  const Pose bit_world = drill.pose * At(Eigen::Vector3d(body.x() / 2, 0, 0),
+                                         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
+                                                                            Eigen::Vector3d::UnitX()));
+  const Eigen::Vector3d face = wall.pose.position - Eigen::Vector3d(VectorOf(wall, "size").x() / 2, 0, 0);
+  // Path frame on the robot-facing surface: z out of the wall, y up.
+  const Pose path = At(face + Eigen::Vector3d(0, 0, -0.1),
+                       Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX()));
+  const double depth = 0.015;
+  s.phases.push_back(
+      {"Plan(to=Tri.start); Plan(along=Approach.along, to=Approach.end); "
+       "Plan(along=Tri.segment0, to=Tri.vertex1); Plan(along=Tri.segment1, to=Tri.vertex2); "
+       "Plan(along=Tri.segment2, to=Tri.vertex0); Plan(along=Approach.along, to=Approach.start)",
+       Pose::FromXyzRpy(face.x() - 1.35, 0, 0, 0, 0, 0), World(without),
+       [=](const robot::RobotModel& model, const Eigen::VectorXd& q, const Pose& grasp_base) {
+         // Where the drill is in the hand: from the pose the grasp ended in.
+         const Pose tcp = model.LinkPose(q, model.LinkIndex("gripper_tcp"), grasp_base);
+         Fixtures f;
+         f.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"), tcp.Inverse() * body_world,
+               {{"size", Num(body.x()) + " " + Num(body.y()) + " " + Num(body.z())}});
+         f.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"), tcp.Inverse() * bit_world,
+               {{"radius", "0.004"}, {"length", "0.05"}, {"depth", Num(depth)}, {"axis", "0 0 1"}});
+         f.Add("PlanarPath", "Tri", core::FrameRef::World(), path,
+               {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"}, {"closed", "1"}, {"subject", "fixture:Bit"}});
+         f.Add("Vector", "Approach", core::FrameRef::OfFixture("Tri"), Pose::Identity(),
+               {{"direction", "0 0 -1"}, {"distance", Num(depth)}, {"subject", "fixture:Bit"}});
+         return f.all();
+       }});
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+// Runs
+
+// "Ready": the arm folded in front of the chest, the gripper pointing forward and
+// down (about 0.7 m ahead of the base at 1.3 m). Random starts perturb every arm
+// joint by up to +-0.3 rad (uniform) and keep the first collision-free one.
+Eigen::VectorXd Ready(const robot::RobotModel& model) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_variables());
+  const double ready[7] = {0, -0.2, 0, 2.0, 0, 0.6, 0};
+  for (int i = 0; i < 7; ++i) {
+    const int v = model.VariableIndex("arm_joint_" + std::to_string(i + 1));
+    if (v >= 0) q[v] = ready[i];
+  }
+  return model.Clamp(q);
+}
+
+Eigen::VectorXd RandomStart(const robot::RobotModel& model, planning::Planner& planner,
+                            std::mt19937& rng) {
+  const Eigen::VectorXd ready = Ready(model);
+  std::uniform_real_distribution<double> d(-0.3, 0.3);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    Eigen::VectorXd q = ready;
+    for (int v : planner.arm_variables()) q[v] += d(rng);
+    q = model.Clamp(q);
+    if (planner.Valid(q)) return q;
+  }
+  throw std::runtime_error("no collision-free start near the ready posture");
+}
+
+enum class Method { kOurs, kProjected, kAtlas, kTangentBundle };
+
+const char* MethodName(Method m) {
+  switch (m) {
+    case Method::kOurs: return "ours";
+    case Method::kProjected: return "projected";
+    case Method::kAtlas: return "atlas";
+    case Method::kTangentBundle: return "tangent_bundle";
+  }
+  return "?";
+}
+
+struct RunResult {
+  bool ok = false;
+  double ms = 0;
+  std::string failure;
+};
+
+struct Stats {
+  int runs = 0;
+  int ok = 0;
+  double median_ms = 0, p90_ms = 0;
+  std::map<std::string, int> failures;  // reason -> count
+  double success_rate() const { return runs > 0 ? static_cast<double>(ok) / runs : 0; }
+};
+
+Stats Summarise(const std::vector<RunResult>& runs) {
+  Stats s;
+  std::vector<double> ms;
+  for (const auto& r : runs) {
+    ++s.runs;
+    if (r.ok) ++s.ok;
+    else ++s.failures[r.failure];
+    ms.push_back(r.ms);
+  }
+  s.median_ms = Quantile(ms, 0.5);
+  s.p90_ms = Quantile(ms, 0.9);
+  return s;
+}
+
+class Runner {
+ public:
+  Runner(const robot::RobotModel& model, const Scenario& scenario, Method method, double budget,
+         long goal_samples, double limit_avoidance)
+      : model_(model), scenario_(scenario), budget_(budget) {
+    planning::PlannerOptions options;
+    if (goal_samples > 0) options.goal_samples = static_cast<int>(goal_samples);
+    if (limit_avoidance >= 0) options.limit_avoidance = limit_avoidance;
+    if (method != Method::kOurs) {
+      options.commit_early = true;
+      options.along_method = method == Method::kProjected ? planning::AlongMethod::kProjected
+                             : method == Method::kAtlas   ? planning::AlongMethod::kAtlas
+                                                          : planning::AlongMethod::kTangentBundle;
+    }
+    for (const Phase& phase : scenario.phases) {
+      auto planner = std::make_unique<planning::Planner>(model, options);
+      planner->SetWorld(phase.world);
+      planner->SetBase(phase.base);
+      planners_.push_back(std::move(planner));
+    }
+  }
+
+  // Run `seed`: the start from the seed (the same for every method), IK seeds too.
+  RunResult Run(std::uint32_t seed) {
+    std::mt19937 start_rng(seed * 7919u + 17u);
+    Eigen::VectorXd q = RandomStart(model_, *planners_[0], start_rng);
+    RunResult out;
+    out.ok = true;
+    Pose previous_base = scenario_.phases[0].base;
+    for (std::size_t i = 0; i < scenario_.phases.size(); ++i) {
+      const Phase& phase = scenario_.phases[i];
+      planning::Planner& planner = *planners_[i];
+      planner.SetSeed(seed);
+      planning::PlanRequest request;
+      request.id = scenario_.name + "-" + std::to_string(seed) + "-" + std::to_string(i);
+      request.time_budget_s = budget_;
+      request.steps = planning::ParsePlanSteps(phase.steps);
+      request.start = q;
+      const core::FixtureMap fixtures = phase.fixtures(model_, q, previous_base);
+      const planning::PlanResult r = planner.Plan(request, fixtures, q);
+      out.ms += 1e3 * r.planning_time_s;
+      if (!r.ok()) {
+        out.ok = false;
+        out.failure = "request " + std::to_string(i + 1) + ": " + planning::StatusName(r.status) +
+                      ": " + r.reason;
+        return out;
+      }
+      q = r.segments.back().waypoints.back();
+      previous_base = phase.base;
+    }
+    return out;
+  }
+
+ private:
+  const robot::RobotModel& model_;
+  const Scenario& scenario_;
+  double budget_;
+  std::vector<std::unique_ptr<planning::Planner>> planners_;
+};
+
+core::JsonObject StatsJson(const Stats& s) {
+  core::JsonObject o;
+  o.Add("runs", s.runs).Add("success_rate", s.success_rate()).Add("median_ms", s.median_ms).Add("p90_ms", s.p90_ms);
+  std::vector<core::JsonObject> failures;
+  for (const auto& [reason, count] : s.failures) {
+    core::JsonObject f;
+    f.Add("count", count).Add("reason", reason);
+    failures.push_back(f);
+  }
+  o.Add("failures", failures);
+  return o;
+}
+
+int Main(int argc, char** argv) {
+  const Options options = ParseOptions(argc, argv);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(options.root + "/config/robots/chimp.urdf");
+  auto scene = [&](const std::string& name) {
+    return world::Scene::FromFile(options.root + "/config/scenes/" + name + ".scene");
+  };
+  const world::Scene valves = scene("valves"), door = scene("door"), debris = scene("debris"),
+                     wall = scene("wall");
+  std::vector<Scenario> scenarios;
+  scenarios.push_back(LeverValve(valves));
+  scenarios.push_back(Wheel(valves, "large_wheel", "large_wheel", -M_PI / 2));
+  scenarios.push_back(Wheel(valves, "small_wheel", "small_wheel", -M_PI / 2));
+  scenarios.push_back(DoorHandle(door));
+  scenarios.push_back(Debris(debris));
+  scenarios.push_back(WallCut(wall));
+  if (!options.scenario.empty()) {
+    scenarios.erase(std::remove_if(scenarios.begin(), scenarios.end(),
+                                   [&](const Scenario& s) { return s.name != options.scenario; }),
+                    scenarios.end());
+    if (scenarios.empty()) throw std::invalid_argument("no scenario '" + options.scenario + "' (see --help)");
+  }
+  std::cerr << "jig-bench-planning: " << options.seeds << " seeds (ours), " << options.baseline_seeds
+            << " seeds per baseline, budget " << options.budget << " s (ours), "
+            << options.baseline_budget << " s (baselines) per request\n";
+
+  bool all_pass = true;
+  std::vector<core::JsonObject> verdicts;
+  std::string table =
+      "scenario      ours: ok%  med ms   p90 ms | projected: ok%  med ms | atlas: ok%  med   p90 | "
+      "tangent: ok%  med   p90 | speedup p90  med/proj\n";
+  for (const Scenario& scenario : scenarios) {
+    std::map<Method, Stats> stats;
+    for (Method m : {Method::kOurs, Method::kAtlas, Method::kTangentBundle, Method::kProjected}) {
+      const long n = m == Method::kOurs ? options.seeds : options.baseline_seeds;
+      const double budget = m == Method::kOurs ? options.budget : options.baseline_budget;
+      Runner runner(model, scenario, m, budget, options.goal_samples, options.limit_avoidance);
+      std::vector<RunResult> runs;
+      for (long i = 0; i < n; ++i) {
+        runs.push_back(runner.Run(static_cast<std::uint32_t>(i + 1)));
+        if ((i + 1) % 10 == 0 || i + 1 == n) {
+          std::cerr << "  " << scenario.name << " " << MethodName(m) << ": " << (i + 1) << "/" << n
+                    << " runs\r" << std::flush;
+        }
+      }
+      stats[m] = Summarise(runs);
+      std::cerr << "  " << scenario.name << " " << MethodName(m) << ": " << stats[m].ok << "/"
+                << stats[m].runs << " ok, median " << Num(stats[m].median_ms) << " ms, p90 "
+                << Num(stats[m].p90_ms) << " ms\n";
+      for (const auto& [reason, count] : stats[m].failures) {
+        std::cerr << "      " << count << "x " << reason << "\n";
+      }
+    }
+    const Stats& ours = stats[Method::kOurs];
+    const Stats& atlas = stats[Method::kAtlas];
+    const Stats& tangent = stats[Method::kTangentBundle];
+    const Stats& projected = stats[Method::kProjected];
+    // The better of (b): higher success, then lower p90.
+    const bool atlas_better =
+        atlas.success_rate() > tangent.success_rate() ||
+        (atlas.success_rate() == tangent.success_rate() && atlas.p90_ms <= tangent.p90_ms);
+    const Stats& b = atlas_better ? atlas : tangent;
+    const double speedup = ours.p90_ms > 0 ? b.p90_ms / ours.p90_ms : 0;
+    const double vs_projected = ours.median_ms > 0 ? projected.median_ms / ours.median_ms : 0;
+    const bool pass_success = ours.success_rate() >= 0.99;
+    const bool pass_time = !scenario.valve_composite || (ours.median_ms < 30 && ours.p90_ms < 100);
+    const bool pass_b = options.baseline_seeds == 0 || speedup >= 2;
+    const bool pass_a = options.baseline_seeds == 0 || vs_projected >= 100;
+    const bool pass = pass_success && pass_time && pass_b && pass_a;
+    all_pass = all_pass && pass;
+
+    core::JsonObject line;
+    line.Add("scenario", scenario.name)
+        .Add("description", scenario.description)
+        .Add("success_rate", ours.success_rate())
+        .Add("median_ms", ours.median_ms)
+        .Add("p90_ms", ours.p90_ms)
+        .Add("baseline_method", atlas_better ? "atlas" : "tangent_bundle")
+        .Add("baseline_success_rate", b.success_rate())
+        .Add("baseline_median_ms", b.median_ms)
+        .Add("baseline_p90_ms", b.p90_ms)
+        .Add("projected_success_rate", projected.success_rate())
+        .Add("projected_median_ms", projected.median_ms)
+        .Add("projected_p90_ms", projected.p90_ms)
+        .Add("speedup", speedup)
+        .Add("median_speedup_vs_projected", vs_projected)
+        .Add("seeds", static_cast<int>(options.seeds))
+        .Add("baseline_seeds", static_cast<int>(options.baseline_seeds))
+        .Add("baseline_budget_s", options.baseline_budget)
+        .Add("ours", StatsJson(ours))
+        .Add("atlas", StatsJson(atlas))
+        .Add("tangent_bundle", StatsJson(tangent))
+        .Add("projected", StatsJson(projected));
+    core::JsonObject goals;
+    goals.Add("success_ge_99pct", pass_success)
+        .Add("time_goal_applies", scenario.valve_composite)
+        .Add("median_lt_30ms_p90_lt_100ms", pass_time)
+        .Add("p90_2x_faster_than_b", pass_b)
+        .Add("median_100x_faster_than_a", pass_a)
+        .Add("pass", pass);
+    line.Add("goals", goals);
+    std::cout << line.str() << std::endl;
+    core::JsonObject verdict;
+    verdict.Add("scenario", scenario.name).Add("pass", pass);
+    verdicts.push_back(verdict);
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%-13s %5.1f %8.2f %8.2f | %14.1f %7.1f | %9.1f %5.0f %5.0f | %11.1f %5.0f %5.0f | %10.1fx %8.0fx\n",
+                  scenario.name.c_str(), 100 * ours.success_rate(), ours.median_ms, ours.p90_ms,
+                  100 * projected.success_rate(), projected.median_ms, 100 * atlas.success_rate(),
+                  atlas.median_ms, atlas.p90_ms, 100 * tangent.success_rate(), tangent.median_ms,
+                  tangent.p90_ms, speedup, vs_projected);
+    table += row;
+  }
+  std::cerr << "\n" << table;
+  core::JsonObject summary;
+  summary.Add("summary", true)
+      .Add("scenarios", static_cast<int>(scenarios.size()))
+      .Add("seeds", static_cast<int>(options.seeds))
+      .Add("baseline_seeds", static_cast<int>(options.baseline_seeds))
+      .Add("baseline_budget_s", options.baseline_budget)
+      .Add("budget_s", options.budget)
+      .Add("results", verdicts)
+      .Add("all_goals_met", all_pass);
+  std::cout << summary.str() << std::endl;
+  return 0;
+}
+
+}  // namespace
+}  // namespace jig::bench
+
+int main(int argc, char** argv) {
+  try {
+    return jig::bench::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "jig-bench-planning: " << e.what() << "\n";
+    return 2;
+  }
+}
