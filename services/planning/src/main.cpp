@@ -10,6 +10,7 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -125,6 +126,13 @@ int main(int argc, char** argv) {
     std::cerr << "jig-planner: " << e.what() << "\n\n" << kUsage;
     return 2;
   }
+  std::optional<jig::robot::RobotModel> loaded;
+  try {
+    loaded = jig::robot::RobotModel::FromUrdfFile(robot_path);
+  } catch (const std::exception& e) {
+    std::cerr << "jig-planner: " << e.what() << "\n";
+    return 2;
+  }
 
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
@@ -132,7 +140,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   try {
-    const jig::robot::RobotModel model = jig::robot::RobotModel::FromUrdfFile(robot_path);
+    const jig::robot::RobotModel& model = *loaded;
     Eigen::VectorXd home = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
     if (!start_text.empty()) {
       std::stringstream in(start_text);

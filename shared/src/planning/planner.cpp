@@ -745,6 +745,13 @@ struct Planner::Search {
       Eigen::VectorXd seed = q;
       if (k > 0) {
         for (int j : p.arm_) seed[j] = lo[j] + (hi[j] - lo[j]) * unit(p.rng_);
+        // Wind-up seeds: the wrist roll (the last joint) near one end of its range or
+        // the other, so a later turn about the tool axis finds range in its direction.
+        const int roll = p.arm_.back();
+        if (std::isfinite(lo[roll]) && std::isfinite(hi[roll])) {
+          const double from_end = (hi[roll] - lo[roll]) * 0.1 * unit(p.rng_);
+          seed[roll] = k % 2 == 1 ? lo[roll] + from_end : hi[roll] - from_end;
+        }
       }
       ik.restarts = k == 0 ? 5 : 2;
       SetExclusions(rs->exclusions);

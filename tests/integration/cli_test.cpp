@@ -1,0 +1,57 @@
+// Every executable refuses bad options and files with a clear message and a
+// non-zero exit, and documents itself with --help.
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "harness.h"
+
+namespace jig::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Case {
+  std::vector<std::string> args;
+  int code;
+  std::string message;
+};
+
+TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
+  const std::string dir = TestDir("cli");
+  WriteFile(dir + "/bad.scene", "box b size=\"1 2\"\n");
+  WriteFile(dir + "/bad.urdf", "<robot name=\"r\"><link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\">"
+                               "<parent link=\"a\"/><child link=\"nope\"/></joint></robot>\n");
+  const std::vector<Case> cases = {
+      {{"jig", "--operator", "bad name"}, 2, "'bad name' is not a valid name"},
+      {{"jig", "--operator", "ana", "--domain", "999"}, 2, "domain id must be an integer in 0..232 (got '999')"},
+      {{"jig", "--operator", "ana", "--script", dir + "/missing.jig"}, 2, "cannot open script"},
+      {{"jig", "--bogus"}, 2, "unknown option '--bogus'"},
+      {{"jig-store", "--domain", "x"}, 2, "domain id must be an integer in 0..232 (got 'x')"},
+      {{"jig-world", "--domain", "5", "--scene", dir + "/bad.scene"}, 2,
+       "bad.scene:1: box 'b': size must have 3 positive numbers (got \"1 2\")"},
+      {{"jig-world", "--domain", "5", "--scene", dir + "/missing.scene"}, 2, "missing.scene"},
+      {{"jig-planner", "--domain", "5", "--robot", dir + "/bad.urdf"}, 2, "refers to unknown link 'nope'"},
+      {{"jig-planner", "--domain", "5", "--robot", dir + "/missing.urdf"}, 2, "cannot read file"},
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    args[0] = Bin(args[0]);
+    const std::string log = dir + "/case" + std::to_string(n++) + ".log";
+    Process p(args, log);
+    EXPECT_EQ(p.Wait(20s), c.code) << c.args[0] << ": " << ReadFile(log);
+    EXPECT_NE(ReadFile(log).find(c.message), std::string::npos) << c.args[0] << ": " << ReadFile(log);
+  }
+  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner"}) {
+    const std::string log = dir + "/" + exe + "-help.log";
+    Process p({Bin(exe), "--help"}, log);
+    EXPECT_EQ(p.Wait(20s), 0) << exe;
+    EXPECT_NE(ReadFile(log).find("usage: " + exe), std::string::npos) << ReadFile(log);
+  }
+}
+
+}  // namespace
+}  // namespace jig::testing
