@@ -57,6 +57,16 @@ if(JIG_PLANNING_SOURCES AND TARGET jig_collision)
   target_link_libraries(jig_planning PUBLIC jig::collision ${OMPL_LIBRARIES})
 endif()
 
+# jig::execution: the robot executor's core (simulated robot, controllers,
+# segment queue and validation).
+file(GLOB JIG_EXECUTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/execution/*.cpp)
+if(JIG_EXECUTION_SOURCES AND TARGET jig_planning)
+  add_library(jig_execution ${JIG_EXECUTION_SOURCES})
+  add_library(jig::execution ALIAS jig_execution)
+  target_include_directories(jig_execution PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(jig_execution PUBLIC jig::robot jig::world jig::core jig::planning)
+endif()
+
 get_target_property(_core_libs jig_core LINK_LIBRARIES)
 foreach(_lib IN LISTS _core_libs)
   if(_lib MATCHES "fastrtps|fastcdr|idl")
