@@ -1,41 +1,18 @@
 #include "jig/client/command_line.h"
 
+#include "jig/core/words.h"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace jig::client {
 
 std::vector<std::string> SplitWords(const std::string& line) {
-  std::vector<std::string> words;
-  std::string word;
-  bool in_word = false;
-  bool quoted = false;
-  for (char c : line) {
-    if (quoted) {
-      if (c == '"') {
-        quoted = false;
-      } else {
-        word += c;
-      }
-      continue;
-    }
-    if (c == '"') {
-      quoted = true;
-      in_word = true;
-    } else if (c == '#' && !in_word) {
-      break;
-    } else if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
-      if (in_word) words.push_back(word);
-      word.clear();
-      in_word = false;
-    } else {
-      word += c;
-      in_word = true;
-    }
+  try {
+    return core::SplitWords(line);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " in: " + line);
   }
-  if (quoted) throw std::invalid_argument("unterminated quote in: " + line);
-  if (in_word) words.push_back(word);
-  return words;
 }
 
 CommandLine CommandLine::Parse(const std::string& line) {

@@ -1,20 +1,16 @@
 #include "jig/core/fixture_store.h"
 
+
 #include <chrono>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "jig/core/frames.h"
+#include "jig/core/clock.h"
 
 namespace jig::core {
 namespace {
-
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 template <typename T>
 int Cmp(const T& a, const T& b) {
@@ -129,7 +125,7 @@ Fixture FixtureStore::NextVersionOf(const Fixture& current, const Author& author
   next.stamp.revision = current.stamp.revision + 1;
   next.stamp.author = author.name;
   next.stamp.session = author.session;
-  next.stamp.stamp_ns = NowNs();
+  next.stamp.stamp_ns = core::WallClockNs();
   return next;
 }
 
@@ -173,7 +169,7 @@ Fixture FixtureStore::PrepareCreate(const Author& author, const std::string& kin
     f.stamp.revision = 1;
     f.stamp.author = author.name;
     f.stamp.session = author.session;
-    f.stamp.stamp_ns = NowNs();
+    f.stamp.stamp_ns = core::WallClockNs();
   }
   return f;
 }

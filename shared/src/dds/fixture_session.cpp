@@ -1,5 +1,6 @@
 #include "jig/dds/fixture_session.h"
 
+
 #include <atomic>
 #include <chrono>
 #include <iostream>
@@ -15,18 +16,13 @@
 
 #include "jig/dds/fixture_conversion.h"
 #include "jig/dds/topics.h"
+#include "jig/core/clock.h"
 
 namespace jig::dds {
 
 using namespace eprosima::fastdds::dds;
 
 namespace {
-
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // Received samples are checked beyond what the kind registry checks: the stamp
 // must be one a conforming writer can produce.
@@ -225,7 +221,7 @@ void FixtureSession::Publish(const core::Fixture& version, idl::FixtureMsg msg) 
 // The caller holds publish_mutex_.
 core::Fixture FixtureSession::Commit(core::Fixture version) {
   // The commit time is when the validated edit is handed to the middleware.
-  version.stamp.stamp_ns = NowNs();
+  version.stamp.stamp_ns = core::WallClockNs();
   // Keep exactly what every receiver decodes, so all copies are bit-identical.
   idl::FixtureMsg msg = ToMsg(version);
   version = FromMsg(msg);
@@ -246,7 +242,7 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
     event.author = winner ? winner->stamp.author : std::string();
     event.revision = winner ? winner->stamp.revision : 0;
     event.lost_revision = version.stamp.revision;
-    event.applied_ns = NowNs();
+    event.applied_ns = core::WallClockNs();
     Emit({event});
     if (winner && IsCreateCollision(version, *winner)) RenameLater(version, version.name);
   }
@@ -345,7 +341,7 @@ void FixtureSession::OnSamples() {
       event.author = msg.stamp().author();
       event.revision = msg.stamp().revision();
       event.detail = e.what();
-      event.applied_ns = NowNs();
+      event.applied_ns = core::WallClockNs();
       Emit({event});
       continue;
     }
@@ -365,7 +361,7 @@ void FixtureSession::OnSamples() {
     event.fixture = f.name;
     event.author = f.stamp.author;
     event.revision = f.stamp.revision;
-    event.applied_ns = NowNs();
+    event.applied_ns = core::WallClockNs();
     event.written_ns = f.stamp.stamp_ns;
     if (f.deleted) {
       event.type = SessionEvent::Type::kDeleted;
@@ -416,7 +412,7 @@ void FixtureSession::RenameLater(const core::Fixture& mine, const std::string& t
     renamed.detail = new_name;
     renamed.author = author_.name;
     renamed.revision = version.stamp.revision;
-    renamed.applied_ns = NowNs();
+    renamed.applied_ns = core::WallClockNs();
     Emit({renamed});
   });
 }
@@ -437,7 +433,7 @@ void FixtureSession::RelayMissing() {
 }
 
 void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {
-  Activity activity{author_.name, fixture, action, NowNs()};
+  Activity activity{author_.name, fixture, action, core::WallClockNs()};
   idl::ActivityMsg msg = ToMsg(activity);
   if (!activity_writer_->write(&msg)) {
     throw std::runtime_error("Fast DDS refused to write activity");
@@ -460,7 +456,7 @@ void FixtureSession::OnActivity() {
     event.author = activity.operator_name;
     event.fixture = activity.fixture;
     event.detail = activity.action;
-    event.applied_ns = NowNs();
+    event.applied_ns = core::WallClockNs();
     event.written_ns = activity.stamp_ns;
     Emit({event});
   }

@@ -1,5 +1,6 @@
 #include "jig/dds/plan_channel.h"
 
+
 #include <iostream>
 #include <stdexcept>
 
@@ -12,18 +13,13 @@
 #include "jig/dds/plan_request_conversion.h"
 #include "jig/dds/plan_result_conversion.h"
 #include "jig/dds/topics.h"
+#include "jig/core/clock.h"
 
 namespace jig::dds {
 
 using namespace eprosima::fastdds::dds;
 
 namespace {
-
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // Runs `f` for data_available, never letting an exception reach the middleware.
 class CallbackListener : public DataReaderListener {
@@ -77,7 +73,7 @@ PlanClient::PlanClient(Participant& participant,
         lock.unlock();
         for (const auto& r : again) {
           idl::PlanRequestMsg msg = ToMsg(r);
-          msg.stamp_ns(NowNs());
+          msg.stamp_ns(core::WallClockNs());
           writer_->write(&msg);
         }
         lock.lock();
@@ -107,7 +103,7 @@ void PlanClient::Send(const planning::PlanRequest& request) {
     unanswered_[request.id] = request;
   }
   idl::PlanRequestMsg msg = ToMsg(request);
-  msg.stamp_ns(NowNs());
+  msg.stamp_ns(core::WallClockNs());
   if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan request " + request.id);
 }
 
@@ -201,7 +197,7 @@ void PlanServer::OnRequests() {
 
 void PlanServer::Publish(const planning::PlanResult& result) {
   idl::PlanResultMsg msg = ToMsg(result);
-  msg.stamp_ns(NowNs());
+  msg.stamp_ns(core::WallClockNs());
   if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan result " + result.id);
 }
 

@@ -11,6 +11,7 @@
 #include "jig/core/frame_ref.h"
 #include "jig/core/param.h"
 #include "scene_internal.h"
+#include "jig/core/words.h"
 
 namespace jig::world {
 namespace internal {
@@ -22,38 +23,8 @@ bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 }  // namespace
 
 std::vector<std::string> SplitSceneWords(const std::string& line) {
-  // The conventions of jig's command line: whitespace separates words, double
-  // quotes group (and are removed), '#' outside a word starts a comment.
-  std::vector<std::string> words;
-  std::string word;
-  bool in_word = false;
-  bool quoted = false;
-  for (char c : line) {
-    if (quoted) {
-      if (c == '"') {
-        quoted = false;
-      } else {
-        word += c;
-      }
-      continue;
-    }
-    if (c == '"') {
-      quoted = true;
-      in_word = true;
-    } else if (c == '#' && !in_word) {
-      break;
-    } else if (IsSpace(c)) {
-      if (in_word) words.push_back(word);
-      word.clear();
-      in_word = false;
-    } else {
-      word += c;
-      in_word = true;
-    }
-  }
-  if (quoted) throw std::invalid_argument("unterminated quote");
-  if (in_word) words.push_back(word);
-  return words;
+  // The conventions of jig's command line.
+  return core::SplitWords(line);
 }
 
 bool ParsePlainNumber(const std::string& text, double* value) {
