@@ -19,6 +19,7 @@
 
 #include <editline/readline.h>
 
+#include "jig/core/cli.h"
 #include "jig/client/client.h"
 #include "jig/dds/participant.h"
 
@@ -167,27 +168,24 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string robot_path;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    jig::core::ArgReader args(argc, argv);
+    while (args.Next()) {
+      const std::string& a = args.option();
+      if (args.IsHelp()) {
         std::cout << kUsage;
         return 0;
       } else if (a == "--operator") {
-        operator_name = value();
+        operator_name = args.Value();
       } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(value());
+        domain = jig::dds::ParseDomain(args.Value());
       } else if (a == "--script") {
-        script = value();
+        script = args.Value();
       } else if (a == "--json") {
         json = true;
       } else if (a == "--robot") {
-        robot_path = value();
+        robot_path = args.Value();
       } else {
-        throw std::invalid_argument("unknown option '" + a + "'");
+        args.Unknown();
       }
     }
     if (operator_name.empty()) throw std::invalid_argument("--operator NAME is required");
@@ -209,6 +207,7 @@ int main(int argc, char** argv) {
   }
 
   if (pipe(g_wake) != 0) return 3;
+  // Our own handler: besides setting the flag it wakes the interactive loop.
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);

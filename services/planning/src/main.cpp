@@ -21,6 +21,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <jig/idl/worldPubSubTypes.h>
 
+#include "jig/core/cli.h"
 #include "jig/dds/fixture_session.h"
 #include "jig/dds/participant.h"
 #include "jig/dds/plan_channel.h"
@@ -34,7 +35,6 @@ namespace {
 using namespace eprosima::fastdds::dds;
 
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
 
 constexpr std::size_t kMaxQueued = 8;
 
@@ -99,25 +99,22 @@ int main(int argc, char** argv) {
   std::string start_text;
   jig::core::Pose base;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    jig::core::ArgReader args(argc, argv);
+    while (args.Next()) {
+      const std::string& a = args.option();
+      if (args.IsHelp()) {
         std::cout << kUsage;
         return 0;
       } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(value());
+        domain = jig::dds::ParseDomain(args.Value());
       } else if (a == "--robot") {
-        robot_path = value();
+        robot_path = args.Value();
       } else if (a == "--start") {
-        start_text = value();
+        start_text = args.Value();
       } else if (a == "--base") {
-        base = jig::core::Pose::Parse(value());
+        base = jig::core::Pose::Parse(args.Value());
       } else {
-        throw std::invalid_argument("unknown option '" + a + "'");
+        args.Unknown();
       }
     }
     if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
@@ -134,10 +131,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  jig::core::StopOnSignals(&g_stop);
 
   try {
     const jig::robot::RobotModel& model = *loaded;

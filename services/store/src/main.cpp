@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "jig/core/cli.h"
 #include "jig/dds/fixture_session.h"
 #include "jig/dds/participant.h"
 #include "jig/store/fixture_db.h"
@@ -18,7 +19,6 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
 
 const char* kUsage =
     "usage: jig-store --domain N [--db FILE] [--quiet]\n"
@@ -38,23 +38,20 @@ int main(int argc, char** argv) {
   std::string db_path;
   bool quiet = false;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    jig::core::ArgReader args(argc, argv);
+    while (args.Next()) {
+      const std::string& a = args.option();
+      if (args.IsHelp()) {
         std::cout << kUsage;
         return 0;
       } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(value());
+        domain = jig::dds::ParseDomain(args.Value());
       } else if (a == "--db") {
-        db_path = value();
+        db_path = args.Value();
       } else if (a == "--quiet") {
         quiet = true;
       } else {
-        throw std::invalid_argument("unknown option '" + a + "'");
+        args.Unknown();
       }
     }
     if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
@@ -65,10 +62,7 @@ int main(int argc, char** argv) {
   }
   if (db_path.empty()) db_path = "jig-store-" + std::to_string(domain) + ".db";
 
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  jig::core::StopOnSignals(&g_stop);
 
   try {
     jig::store::FixtureDb db(db_path);

@@ -17,6 +17,7 @@
 #include <jig/idl/worldPubSubTypes.h>
 #include <octomap/octomap.h>
 
+#include "jig/core/cli.h"
 #include "jig/dds/participant.h"
 #include "jig/dds/topics.h"
 #include "jig/dds/world_map_conversion.h"
@@ -26,7 +27,6 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
 
 const char* kUsage =
     "usage: jig-world --domain N --scene FILE [--resolution M] [--name NAME] [--no-watch]\n"
@@ -79,21 +79,18 @@ int main(int argc, char** argv) {
   double resolution = 0;
   bool watch = true;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
+    jig::core::ArgReader args(argc, argv);
+    while (args.Next()) {
+      const std::string& a = args.option();
+      if (args.IsHelp()) {
         std::cout << kUsage;
         return 0;
       } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(value());
+        domain = jig::dds::ParseDomain(args.Value());
       } else if (a == "--scene") {
-        scene_path = value();
+        scene_path = args.Value();
       } else if (a == "--resolution") {
-        const std::string text = value();
+        const std::string text = args.Value();
         char* end = nullptr;
         resolution = std::strtod(text.c_str(), &end);
         if (text.empty() || *end != '\0' || !std::isfinite(resolution) || resolution < 0.001) {
@@ -101,11 +98,11 @@ int main(int argc, char** argv) {
                                       text + "')");
         }
       } else if (a == "--name") {
-        name = value();
+        name = args.Value();
       } else if (a == "--no-watch") {
         watch = false;
       } else {
-        throw std::invalid_argument("unknown option '" + a + "'");
+        args.Unknown();
       }
     }
     if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
@@ -128,10 +125,7 @@ int main(int argc, char** argv) {
   }
   map.revision = 1;
 
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  jig::core::StopOnSignals(&g_stop);
 
   try {
     using namespace eprosima::fastdds::dds;

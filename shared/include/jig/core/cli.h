@@ -1,0 +1,38 @@
+#pragma once
+
+#include <atomic>
+#include <string>
+
+namespace jig::core {
+
+/** Walks a program's options:
+ *   ArgReader args(argc, argv);
+ *   while (args.Next()) {
+ *     if (args.IsHelp()) ...; else if (args.Is("--domain")) domain = ParseDomain(args.Value());
+ *     else args.Unknown();
+ *   } */
+class ArgReader {
+ public:
+  ArgReader(int argc, char** argv) : argc_(argc), argv_(argv) {}
+  /** Moves to the next option; false when there is none left. */
+  bool Next();
+  const std::string& option() const { return option_; }
+  bool Is(const char* name) const { return option_ == name; }
+  bool IsHelp() const { return option_ == "--help" || option_ == "-h"; }
+  /** The option's value (the next word).
+   * @throws std::invalid_argument "option --x needs a value". */
+  std::string Value();
+  /** @throws std::invalid_argument "unknown option '--x'". */
+  [[noreturn]] void Unknown() const;
+
+ private:
+  int argc_;
+  char** argv_;
+  int index_ = 0;
+  std::string option_;
+};
+
+/** SIGINT and SIGTERM set `*flag` (which must outlive the process' use of it). */
+void StopOnSignals(std::atomic<bool>* flag);
+
+}  // namespace jig::core
