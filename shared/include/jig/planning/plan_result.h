@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "jig/core/pose.h"
+
 namespace jig::planning {
 
 /** A fixture a segment satisfies, at the version it was planned with. */
@@ -13,6 +15,7 @@ struct FixtureTag {
   std::string name;
   std::uint32_t generation = 0;
   std::uint64_t revision = 0;
+  core::Pose world_pose;  ///< the fixture's pose in the world when planned (identity if unknown)
 };
 
 /** One timed joint trajectory, one per request step. */

@@ -1,0 +1,303 @@
+// jig-bench-executor: the robot executor's core. Segment validation of a
+// 10-tag segment, the simulation flat out (a planned lever-valve turn under the
+// workspace force controller), and a 1 kHz real-time control loop paced with
+// sleep_until (optionally beside a CPU-heavy thread). JSON lines on stdout, the
+// last one a summary.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_util.h"
+#include "jig/core/fixture_store.h"
+#include "jig/core/json_writer.h"
+#include "jig/execution/executor.h"
+#include "jig/execution/segment_validation.h"
+#include "jig/execution/simulator.h"
+#include "jig/planning/planner.h"
+#include "jig/world/scene.h"
+
+namespace jig::bench {
+namespace {
+
+const char* kUsage =
+    "usage: jig-bench-executor [--duration S] [--load] [--root DIR]\n"
+    "\n"
+    "  --duration S  seconds of the 1 kHz real-time loop (default 20)\n"
+    "  --load        run a CPU-heavy thread beside the real-time loop\n"
+    "  --root DIR    the source tree with config/ (default: the build's)\n"
+    "\n"
+    "Summary fields: validate_us (one 10-tag segment, no adjustment needed),\n"
+    "adjust_us (the same segment when its fixtures moved 1 cm), sim_speed (simulated\n"
+    "seconds per wall second of the executor and simulator flat out), sim_steps_per_s,\n"
+    "missed_deadline_rate (fraction of 1 kHz ticks finishing after their deadline),\n"
+    "tick_us_p50/p99/max and late_us_max.\n";
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+core::FixtureStore LeverStore() {
+  core::FixtureStore store;
+  core::Author ana{"ana", 1};
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(-1, 0, 0);
+  r.col(1) = Eigen::Vector3d(0, 0, 1);
+  r.col(2) = Eigen::Vector3d(0, 1, 0);
+  store.Apply(store.PrepareCreate(ana, "GraspCylinder", "Handle", core::FrameRef::World(),
+                                  {Eigen::Vector3d(0.95, -0.42, 1.0), Eigen::Quaterniond(r)},
+                                  {{"radius", "0.015"}, {"length", "0.2"}, {"pregrasp_offset", "0.12"}}));
+  store.Apply(store.PrepareCreate(ana, "Axis", "Valve", core::FrameRef::World(),
+                                  {Eigen::Vector3d(0.95, -0.3, 1.0), Eigen::Quaterniond::Identity()},
+                                  {{"points", "0 0.1 0; 0 0 0.1; 0 -0.1 0"},
+                                   {"labels", "min:0 max:90deg goal:90deg"},
+                                   {"target", "Handle"}}));
+  return store;
+}
+
+int Main(int argc, char** argv) {
+  double duration = 20;
+  bool load = false;
+  std::string root = JIG_SOURCE_DIR;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--duration") {
+      duration = ParseNumber(a, value(), 0.1, 3600);
+    } else if (a == "--load") {
+      load = true;
+    } else if (a == "--root") {
+      root = value();
+    } else if (a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else {
+      std::cerr << kUsage;
+      return 2;
+    }
+  }
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
+  const Eigen::VectorXd home = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
+  core::FixtureStore store = LeverStore();
+
+  planning::Planner planner(model);
+  planning::PlanRequest request;
+  request.id = "valve";
+  request.time_budget_s = 5;
+  request.steps = planning::ParsePlanSteps(
+      "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
+      "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
+  planning::PlanResult plan = planner.Plan(request, store.all(), home);
+  if (!plan.ok()) throw std::runtime_error("planning the valve turn failed: " + plan.reason);
+  for (auto& s : plan.segments) execution::StampTagPoses(s, store.all());
+
+  // --- Validation: the turn segment with ten tags.
+  core::Author ana{"ana", 1};
+  planning::Segment ten = plan.segments[2];
+  ten.tags.clear();
+  for (int i = 0; i < 10; ++i) {
+    const std::string name = "Box" + std::to_string(i);
+    store.Apply(store.PrepareCreate(ana, "Box", name, core::FrameRef::World(),
+                                    core::Pose::FromXyzRpy(1, 0.1 * i, 1, 0, 0, 0.1 * i), {}));
+    const core::Fixture& f = store.all().at(name);
+    ten.tags.push_back({f.name, f.stamp.generation, f.stamp.revision, f.pose});
+  }
+  execution::SegmentValidator validator(model);
+  const int reps = 20000;
+  std::vector<double> us;
+  us.reserve(reps);
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = Clock::now();
+    execution::ValidationResult r =
+        validator.Validate(ten, store.all(), ten.waypoints.front(), core::Pose::Identity());
+    us.push_back(Seconds(Clock::now() - t0) * 1e6);
+    if (r.status != execution::ValidationResult::Status::kOk) throw std::runtime_error(r.reason);
+  }
+  const double validate_us = Quantile(us, 0.5);
+  // Adjusted: every box moved by the same 1 cm.
+  core::FixtureStore moved = store;
+  for (int i = 0; i < 10; ++i) {
+    const std::string name = "Box" + std::to_string(i);
+    core::Pose p = moved.all().at(name).pose;
+    p.position.x() += 0.01;
+    moved.Apply(moved.PrepareSet(ana, name, {}, p));
+  }
+  std::vector<double> adjust;
+  execution::ValidationOptions loose;
+  loose.start_tolerance = 10;
+  execution::SegmentValidator adjuster(model, loose);
+  for (int i = 0; i < 200; ++i) {
+    const auto t0 = Clock::now();
+    execution::ValidationResult r =
+        adjuster.Validate(ten, moved.all(), ten.waypoints.front(), core::Pose::Identity());
+    adjust.push_back(Seconds(Clock::now() - t0) * 1e6);
+    if (r.status != execution::ValidationResult::Status::kAdjusted) throw std::runtime_error(r.reason);
+  }
+  core::JsonObject v;
+  v.Add("phase", "validate")
+      .Add("tags", 10)
+      .Add("waypoints", static_cast<int>(ten.waypoints.size()))
+      .Add("validate_us_p50", validate_us)
+      .Add("validate_us_p99", Quantile(us, 0.99))
+      .Add("adjust_us_p50", Quantile(adjust, 0.5));
+  std::cout << v.str() << std::endl;
+
+  // --- Flat out: the valve turn (with a 1 cm / 3 deg model error) on the executor.
+  const world::Scene scene = world::Scene::FromString(
+      "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 "
+      "stops=\"-10 110\" friction_coulomb=2 friction_viscous=0.5\n",
+      "lever.scene");
+  const auto make_executor = [&](execution::SimulatedRobot** sim_out) {
+    auto sim = std::make_unique<execution::SimulatedRobot>(model);
+    sim->LoadScene(scene);
+    core::Pose error;
+    error.position = Eigen::Vector3d(0, 0.01, 0);
+    error.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+    sim->SetModelError("lever", error);
+    sim->SetConfiguration(home);
+    if (sim_out) *sim_out = sim.get();
+    execution::ExecutorOptions options;
+    options.limits.max_force = 1e9;
+    auto ex = std::make_unique<execution::Executor>(model, std::move(sim), options);
+    ex->SetFixtures(LeverStore().all());
+    return ex;
+  };
+  execution::SimulatedRobot* sim = nullptr;
+  auto ex = make_executor(&sim);
+  long ticks = 0;
+  const auto run_until_idle = [&](execution::Executor& e) {
+    while (e.busy() && ticks < 10000000) {
+      e.Tick();
+      ++ticks;
+    }
+  };
+  const auto flat_start = Clock::now();
+  ex->SetGripper(false);
+  for (int i = 0; i < 600; ++i, ++ticks) ex->Tick();
+  ex->Enqueue("valve", plan.segments[0]);
+  ex->Enqueue("valve", plan.segments[1]);
+  ex->Run();
+  run_until_idle(*ex);
+  ex->SetGripper(true);
+  for (int i = 0; i < 700; ++i, ++ticks) ex->Tick();
+  ex->Enqueue("valve", plan.segments[2]);
+  ex->Run();
+  run_until_idle(*ex);
+  const double flat_wall = Seconds(Clock::now() - flat_start);
+  const double sim_speed = ticks * 1e-3 / flat_wall;
+  const double peak = ex->peak_wrench().force.norm();
+  const double angle = sim->ObjectAngle("lever");
+
+  execution::SimulatedRobot bare(model);
+  bare.LoadScene(scene);
+  bare.SetConfiguration(home);
+  const auto bare_start = Clock::now();
+  const int bare_steps = 200000;
+  for (int i = 0; i < bare_steps; ++i) bare.Step();
+  const double steps_per_s = bare_steps / Seconds(Clock::now() - bare_start);
+  core::JsonObject f;
+  f.Add("phase", "flat_out")
+      .Add("ticks", static_cast<std::int64_t>(ticks))
+      .Add("sim_speed", sim_speed)
+      .Add("sim_steps_per_s", steps_per_s)
+      .Add("turn_peak_force_n", peak)
+      .Add("valve_angle_deg", angle * 180 / M_PI)
+      .Add("grasped", sim->grasped());
+  std::cout << f.str() << std::endl;
+
+  // --- Real time: 1 kHz with sleep_until, the arm moving to the pregrasp and back.
+  std::atomic<bool> stop{false};
+  std::thread burner;
+  if (load) {
+    burner = std::thread([&] {
+      volatile double x = 1;
+      while (!stop.load(std::memory_order_relaxed)) {
+        for (int i = 0; i < 100000; ++i) x = std::sqrt(x + i);
+      }
+    });
+  }
+  auto rt = make_executor(nullptr);
+  planning::Segment there = plan.segments[0];
+  const long n = static_cast<long>(duration * 1000);
+  std::vector<double> tick_us;
+  tick_us.reserve(n);
+  long missed = 0;
+  double late_max = 0;
+  int round = 0;
+  const auto period = std::chrono::microseconds(1000);
+  auto deadline = Clock::now() + period;
+  for (long i = 0; i < n; ++i) {
+    if (!rt->busy()) {
+      planning::Segment s = there;
+      if (round % 2 == 1) std::reverse(s.waypoints.begin(), s.waypoints.end());
+      s.step = round++;
+      rt->Enqueue("rt", s);
+      rt->Run();
+    }
+    const auto t0 = Clock::now();
+    rt->Tick();
+    const auto t1 = Clock::now();
+    tick_us.push_back(Seconds(t1 - t0) * 1e6);
+    if (t1 > deadline) {
+      ++missed;
+      late_max = std::max(late_max, Seconds(t1 - deadline) * 1e6);
+    }
+    std::this_thread::sleep_until(deadline);
+    deadline += period;
+    // After a long stall, do not try to catch up with a burst of ticks.
+    const auto now = Clock::now();
+    if (now > deadline + 10 * period) deadline = now + period;
+  }
+  stop = true;
+  if (burner.joinable()) burner.join();
+  const double missed_rate = static_cast<double>(missed) / n;
+  core::JsonObject r;
+  r.Add("phase", "real_time")
+      .Add("ticks", static_cast<std::int64_t>(n))
+      .Add("load", load)
+      .Add("missed", static_cast<std::int64_t>(missed))
+      .Add("missed_deadline_rate", missed_rate)
+      .Add("tick_us_p50", Quantile(tick_us, 0.5))
+      .Add("tick_us_p99", Quantile(tick_us, 0.99))
+      .Add("tick_us_max", Quantile(tick_us, 1.0))
+      .Add("late_us_max", late_max)
+      .Add("segments", round);
+  std::cout << r.str() << std::endl;
+
+  core::JsonObject summary;
+  summary.Add("summary", true)
+      .Add("validate_us", validate_us)
+      .Add("adjust_us", Quantile(adjust, 0.5))
+      .Add("sim_speed", sim_speed)
+      .Add("sim_steps_per_s", steps_per_s)
+      .Add("missed_deadline_rate", missed_rate)
+      .Add("load", load)
+      .Add("duration_s", duration)
+      .Add("tick_us_p99", Quantile(tick_us, 0.99))
+      .Add("late_us_max", late_max)
+      .Add("turn_peak_force_n", peak);
+  std::cout << summary.str() << std::endl;
+  return 0;
+}
+
+}  // namespace
+}  // namespace jig::bench
+
+int main(int argc, char** argv) {
+  try {
+    return jig::bench::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "jig-bench-executor: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,201 @@
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "jig/core/fixture.h"
+#include "jig/execution/controllers.h"
+#include "jig/execution/robot_interface.h"
+#include "jig/execution/segment_validation.h"
+#include "jig/planning/plan_result.h"
+#include "jig/robot/robot_model.h"
+
+namespace jig::execution {
+
+/** Operating modes (the paper's): trajectory, end-effector teleoperation, driving. */
+enum class Mode { kTrj, kTel, kDrv };
+const char* ModeName(Mode mode);  ///< "Trj", "Tel", "Drv"
+
+/** What the executor records (and the DDS service will publish). */
+struct ExecutorEvent {
+  enum class Kind {
+    kModeChanged,
+    kQueued,
+    kDuplicate,        ///< a segment id seen before: ignored
+    kSegmentStarted,
+    kSegmentAdjusted,  ///< fixtures moved within tolerance: the segment was adjusted
+    kSegmentEnded,
+    kSegmentRefused,   ///< validation or limits refused it; later segments of its plan dropped
+    kStopped,          ///< a running segment stopped: wrench limit, teleoperation, mode change
+    kPaused,
+    kResumed,
+    kAborted,
+    kCleared,
+    kEStop,
+    kEStopReleased,
+    kGripper,
+  };
+  double time = 0;            ///< robot time (s)
+  std::int64_t wall_ns = 0;   ///< wall clock, ns since the epoch
+  Kind kind = Kind::kQueued;
+  std::string segment_id;     ///< "plan_id/step", or ""
+  std::string text;           ///< human reason / detail
+  Wrench wrench;              ///< measured (stops) or peak (segment end)
+};
+const char* EventKindName(ExecutorEvent::Kind kind);
+
+struct ExecutorOptions {
+  std::string tip_link = "gripper_tcp";
+  double dt = 1e-3;               ///< s per Tick
+  ValidationOptions validation;
+  SafetyLimits limits;
+  JointGains joint_gains;
+  ImpedanceGains impedance_gains;
+  double teleop_speed = 0.1;      ///< m/s of the tcp in Tel
+  double teleop_turn = 0.5;       ///< rad/s of the tcp in Tel
+  double drive_speed = 0.3;       ///< m/s of the base in Drv
+  double drive_turn = 0.5;        ///< rad/s of the base in Drv
+};
+
+/** The outcome of a segment run on a copy of the simulation. */
+struct PreviewResult {
+  bool ok = false;            ///< ran to its end
+  std::string reason;         ///< why not
+  Eigen::VectorXd q;          ///< final configuration
+  core::Pose tcp;             ///< final tcp pose (world)
+  Wrench peak;                ///< largest wrist wrench (by force)
+  double duration = 0;        ///< s of robot time
+};
+
+/** The robot executor's core: a queue of segments, validated just before each
+ * runs, executed by the controller the segment names, supervised (pause,
+ * resume, step, abort, estop, wrench limit), plus teleoperation and driving.
+ * Not thread-safe: the service calls it from one thread (or under a lock),
+ * Tick() once per 1 ms control cycle. */
+class Executor {
+ public:
+  enum class State { kIdle, kExecuting, kPaused, kEStopped };
+
+  /** @throws std::invalid_argument if the tip link is unknown or robot is null. */
+  Executor(const robot::RobotModel& model, std::unique_ptr<RobotInterface> robot,
+           ExecutorOptions options = {});
+
+  static std::string SegmentId(const std::string& plan_id, int step) {
+    return plan_id + "/" + std::to_string(step);
+  }
+  /** Queues `segment` as id plan_id/step. A segment id seen before (queued, run
+   * or refused) is ignored: false, and a kDuplicate event. */
+  bool Enqueue(const std::string& plan_id, const planning::Segment& segment);
+  std::size_t queue_size() const { return queue_.size(); }
+  /** The fixtures segments are validated against (the latest the service knows). */
+  void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
+
+  /** Runs queued segments one after the other (mode Trj). */
+  void Run();
+  /** Runs the next segment, then waits. */
+  void Step();
+  void Pause();
+  void Resume();
+  /** Stops the running segment (holding where it is) and stops the queue. */
+  void Abort(const std::string& why = "aborted by the operator");
+  /** Empties the queue (not the running segment). */
+  void Clear();
+  /** Brakes at once; everything stops until ReleaseEStop(). */
+  void EStop();
+  void ReleaseEStop();
+
+  /** Changing mode stops a running segment (fail-over). */
+  void SetMode(Mode mode);
+  /** Tel: moves the tcp by `translation` (m) and `rotation` (rotation vector,
+   * rad), both in the world, at a bounded speed, by resolved-rate IK. Switches to
+   * Tel, interrupting a running trajectory. Moves add up. */
+  void Teleop(const Eigen::Vector3d& translation,
+              const Eigen::Vector3d& rotation = Eigen::Vector3d::Zero());
+  /** Drv: moves the base by (dx, dy, dyaw) in its own frame at a bounded speed. */
+  void Drive(const Eigen::Vector3d& delta);
+  void SetGripper(bool closed);
+
+  /** One control cycle. */
+  void Tick();
+
+  /** Runs `segment` on a copy of the robot (fixtures as now, from the robot's
+   * current state) until it ends, is refused or stopped, or `timeout_s` of robot
+   * time. The robot does not move. */
+  PreviewResult Preview(const planning::Segment& segment, double timeout_s = 60) const;
+
+  Mode mode() const { return mode_; }
+  State state() const;
+  /** A segment is running, or queued while running. */
+  bool busy() const { return active_ != nullptr || (auto_run_ && !queue_.empty()); }
+  const std::string& active_id() const { return active_id_; }
+  const RobotState& robot_state() const { return state_; }
+  /** Largest wrist wrench (by force) of the running or last segment. */
+  const Wrench& peak_wrench() const { return peak_; }
+  const std::vector<ExecutorEvent>& events() const { return events_; }
+  std::vector<ExecutorEvent> TakeEvents();
+  void SetEventCallback(std::function<void(const ExecutorEvent&)> callback) {
+    callback_ = std::move(callback);
+  }
+  RobotInterface& robot() { return *robot_; }
+  const std::vector<int>& arm_variables() const { return arm_; }
+
+ private:
+  struct Queued {
+    std::string id;
+    planning::Segment segment;
+  };
+  void Record(ExecutorEvent::Kind kind, const std::string& id, const std::string& text,
+              const Wrench& wrench = {});
+  void StartNext();
+  void EndActive(ExecutorEvent::Kind kind, const std::string& text, const Wrench& wrench);
+  void HoldHere();
+  std::unique_ptr<Controller> MakeController(const planning::Segment& segment) const;
+  Eigen::VectorXd TeleopTorque();
+  Eigen::VectorXd DriveTorque();
+
+  const robot::RobotModel& model_;
+  std::unique_ptr<RobotInterface> robot_;
+  ExecutorOptions options_;
+  SegmentValidator validator_;
+  int tip_;
+  std::vector<int> arm_;
+  core::FixtureMap fixtures_;
+  std::deque<Queued> queue_;
+  std::set<std::string> seen_;
+
+  Mode mode_ = Mode::kTrj;
+  bool auto_run_ = false;
+  bool step_mode_ = false;
+  bool paused_ = false;
+  bool estop_ = false;
+  bool wrench_tripped_ = false;
+  std::unique_ptr<Controller> active_;
+  std::string active_id_;
+  std::string active_plan_;
+  double t_ = 0;
+  // What holds the arm when no segment runs: a controller frozen at hold_t_.
+  std::unique_ptr<Controller> holder_;
+  std::unique_ptr<JointTrackingController> pd_;  // the PD law for teleoperation
+  double hold_t_ = 0;
+  // Teleoperation: the reference and the goal of the tcp, and the joint reference.
+  Eigen::VectorXd tel_q_;
+  core::Pose tel_ref_, tel_goal_;
+  bool tel_active_ = false;
+  // Driving: the base goal in the world.
+  core::Pose drive_goal_;
+  bool drive_active_ = false;
+
+  RobotState state_;
+  Wrench peak_;
+  std::vector<ExecutorEvent> events_;
+  std::function<void(const ExecutorEvent&)> callback_;
+};
+
+}  // namespace jig::execution

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "jig/core/pose.h"
+
+namespace jig::execution {
+
+/** A wrench in the world frame: force (N) and torque (N m). */
+struct Wrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+/** What the executor reads from the robot each control cycle. */
+struct RobotState {
+  double time = 0;         ///< s since the robot started
+  Eigen::VectorXd q;       ///< full configuration (arm and fingers)
+  Eigen::VectorXd qd;      ///< rad/s (m/s for fingers)
+  core::Pose base;         ///< base link in the world
+  core::Pose tcp;          ///< tip link in the world
+  /** Wrench the environment exerts on the tcp (wrist force/torque sensor). */
+  Wrench wrist;
+  bool gripper_closed = false;  ///< last gripper command
+  bool holding = false;         ///< the gripper holds an object
+  bool brakes = false;          ///< brakes engaged (emergency stop)
+};
+
+/** The robot as the executor drives it: a simulator here, a real driver later.
+ * One call of Step() is one control cycle (1 ms). */
+class RobotInterface {
+ public:
+  virtual ~RobotInterface() = default;
+  virtual RobotState ReadState() const = 0;
+  /** Joint torques for the full configuration vector (finger entries ignored). */
+  virtual void SendTorques(const Eigen::VectorXd& tau) = 0;
+  virtual void SetGripper(bool closed) = 0;
+  /** Base velocity: vx, vy (m/s, base frame), yaw rate (rad/s). */
+  virtual void SetBaseVelocity(const Eigen::Vector3d& velocity) = 0;
+  /** Brakes lock every joint and the base at once (emergency stop). */
+  virtual void SetBrakes(bool engaged) = 0;
+  /** Ends the cycle: a simulator integrates one step; a driver waits for the next. */
+  virtual void Step() = 0;
+  /** A copy for previews; nullptr if this robot cannot be copied (a real one). */
+  virtual std::unique_ptr<RobotInterface> Clone() const { return nullptr; }
+};
+
+}  // namespace jig::execution

@@ -1,0 +1,177 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "jig/core/pose.h"
+#include "jig/execution/robot_interface.h"
+#include "jig/robot/robot_model.h"
+#include "jig/world/scene.h"
+
+namespace jig::execution {
+
+/** Parameters of the simulated robot and of its contact with task objects.
+ *
+ * Arm model: every arm joint i is a rigid joint with a constant inertia I_i and
+ * a viscous damping b_i (no coupling between joints, no gravity: the real
+ * CHIMP's drives compensate gravity, so the simulation leaves it out):
+ *
+ *   I_i qdd_i = sat(tau_cmd_i, effort_i) + (J^T w)_i - b_i qd_i
+ *
+ * integrated with semi-implicit Euler at `dt`; |qd_i| is clamped to the URDF
+ * velocity limit and q_i to the URDF position limits (hard stops: the velocity
+ * into a stop is zeroed). w is the wrench the grasped object exerts on the tcp. */
+struct SimulatorOptions {
+  double dt = 1e-3;                     ///< s (1 kHz)
+  std::string tip_link = "gripper_tcp";
+  /** kg m^2 per arm joint, root first; empty = the defaults below for chimp's 7 joints
+   * (others 0.5). */
+  std::vector<double> inertia;
+  std::vector<double> damping;          ///< N m s/rad per arm joint; empty = 2 each
+  double grasp_distance = 0.02;         ///< m from the tcp to a handle's centre line / a body
+  double finger_speed = 0.1;            ///< m/s of each finger (URDF limit)
+  /** The grasp: a stiff spring and damper between the tcp and the grasped handle
+   * frame, both ways (tcp and object). */
+  double coupling_stiffness = 20000;    ///< N/m
+  double coupling_damping = 150;        ///< N s/m
+  double coupling_angular_stiffness = 50;  ///< N m/rad
+  double coupling_angular_damping = 1;     ///< N m s/rad
+  double max_base_speed = 0.5;          ///< m/s
+  double max_base_turn = 1.0;           ///< rad/s
+  double gravity = 9.81;                ///< m/s^2, for held and falling bodies only
+};
+
+/** One revolute joint of a task object (valve stem, door hinge, door handle). */
+struct ObjectJoint {
+  std::string name;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< a point of the axis, parent body frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit, parent body frame
+  double angle = 0;                ///< rad
+  double velocity = 0;             ///< rad/s
+  double inertia = 0.05;           ///< kg m^2
+  double coulomb = 0;              ///< N m (dry friction, with stiction)
+  double viscous = 0;              ///< N m s/rad
+  double spring = 0;               ///< N m/rad towards angle 0
+  double lower = -1e9, upper = 1e9;  ///< rad (hard stops)
+};
+
+/** A task object of the scene as the simulator models it. */
+struct TaskObject {
+  enum class Type { kValve, kDoor, kDebris, kDrill };
+  std::string name;
+  Type type = Type::kValve;
+  core::Pose nominal;  ///< the scene's pose (what the operators' fixtures were made from)
+  core::Pose error;    ///< model error in the object's frame: true pose = nominal * error
+  /** Serial chain of joints: body k+1 turns about joint k in body k (body 0 = the
+   * object frame). Valve: the stem; door: the hinge, then the handle. */
+  std::vector<ObjectJoint> joints;
+  /** Door: the hinge (joint 0) is latched at 0 until the handle (joint 1) is
+   * turned by at least this angle (rad); it latches again when closed. */
+  double latch_turn = 0;
+  bool latched = false;
+  /** Graspable centre lines (pairs of points) in the last body's frame. */
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> handles;
+  double wheel_radius = 0;  ///< wheel valve: the rim circle (z = 0) is graspable
+  double grip_half_width = 0;  ///< m: where the closing fingers stop on it
+  /** Free bodies (debris, drill): the box half size and the pose of the body in the world. */
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+  core::Pose body_pose;     ///< true world pose of a free body (nominal * error at load)
+  double mass = 0;          ///< kg
+  double fall_speed = 0;    ///< m/s downwards while falling
+
+  /** True pose of the object frame. */
+  core::Pose TruePose() const { return nominal * error; }
+  /** World pose of the last body (the graspable one) for articulated objects;
+   * the body pose for free bodies. */
+  core::Pose HandleBody() const;
+  /** World pose of body k (0 = the object frame). */
+  core::Pose Body(int k) const;
+};
+
+/** The simulated CHIMP arm, its gripper and the scene's task objects with their
+ * TRUE poses. Copyable (Executor::Preview runs on a copy). Faster than real
+ * time: call Step() in a loop.
+ *
+ * Gripper: SetGripper(true) closes the fingers at `finger_speed`; when they
+ * touch (the nearest graspable object within `grasp_distance` of the tcp: its
+ * handle radius, else fully closed) that object is grasped. An articulated
+ * object (valve, door) is then held by the coupling spring (see
+ * SimulatorOptions), its wrench acting on the arm (J^T w) and on its joints
+ * (the torque about each TRUE axis); a free body (debris, drill) rides rigidly
+ * on the tcp and its weight loads the wrist. Opening releases it; a free body
+ * then falls to the ground (z = 0, keeping its orientation). */
+class SimulatedRobot final : public RobotInterface {
+ public:
+  /** @throws std::invalid_argument if the tip link is unknown or an option has the
+   *         wrong size. `model` must outlive this object and its copies. */
+  explicit SimulatedRobot(const robot::RobotModel& model, SimulatorOptions options = {});
+
+  /** Adds the scene's task objects (valve, door, debris, drill); others are ignored.
+   * @throws std::invalid_argument for a valve or door parameter it cannot read. */
+  void LoadScene(const world::Scene& scene);
+  /** Sets the true pose of `object` to nominal * delta (delta in the object's frame).
+   * @throws std::invalid_argument "no task object named 'x'". */
+  void SetModelError(const std::string& object, const core::Pose& delta);
+  const std::vector<TaskObject>& objects() const { return objects_; }
+  /** nullptr if unknown. */
+  const TaskObject* FindObject(const std::string& name) const;
+  /** Angle of joint `joint` of `object` (valve: the stem; door: 0 hinge, 1 handle).
+   * @throws std::invalid_argument for an unknown object or joint. */
+  double ObjectAngle(const std::string& object, int joint = 0) const;
+
+  /** Places the robot at rest at `q` (clamped into the limits). */
+  void SetConfiguration(const Eigen::VectorXd& q);
+
+  // RobotInterface
+  RobotState ReadState() const override { return state_; }
+  void SendTorques(const Eigen::VectorXd& tau) override;
+  void SetGripper(bool closed) override;
+  void SetBaseVelocity(const Eigen::Vector3d& velocity) override;
+  void SetBrakes(bool engaged) override;
+  void Step() override;
+  std::unique_ptr<RobotInterface> Clone() const override {
+    return std::make_unique<SimulatedRobot>(*this);
+  }
+
+  const robot::RobotModel& model() const { return *model_; }
+  const SimulatorOptions& options() const { return options_; }
+  /** Arm variables (the tip's chain), root first. */
+  const std::vector<int>& arm_variables() const { return arm_; }
+  int tip() const { return tip_; }
+  /** Sets the base pose in the world (teleports; zero base velocity). */
+  void SetBase(const core::Pose& base);
+  core::Pose tcp() const { return state_.tcp; }
+  /** The grasped object's name, or "". */
+  std::string grasped() const;
+
+ private:
+  void UpdateKinematics();
+  void StepObjects(const Eigen::Matrix<double, 6, 1>& wrench_on_object_at_handle);
+  void StepGripper();
+  int NearestGraspable(double* distance) const;
+  void Grasp(int object);
+
+  const robot::RobotModel* model_;
+  SimulatorOptions options_;
+  int tip_ = -1;
+  std::vector<int> arm_;
+  std::vector<int> fingers_;
+  Eigen::VectorXd inertia_, damping_, effort_, lower_, upper_, vmax_;
+  Eigen::VectorXd tau_cmd_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian_;
+  RobotState state_;
+  Eigen::Vector3d base_velocity_ = Eigen::Vector3d::Zero();  // vx, vy (base frame), yaw rate
+  bool brakes_ = false;
+  bool gripper_closed_ = false;
+  double finger_stop_ = 0;
+  std::vector<TaskObject> objects_;
+  int grasped_ = -1;
+  core::Pose grasp_offset_;  // tcp in the grasped body's frame, at the grasp
+};
+
+}  // namespace jig::execution

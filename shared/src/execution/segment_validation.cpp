@@ -1,0 +1,233 @@
+#include "jig/execution/segment_validation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+namespace jig::execution {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b);
+}
+
+Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
+  Eigen::Quaterniond d = to * from.conjugate();
+  if (d.w() < 0) d.coeffs() = -d.coeffs();
+  const Eigen::AngleAxisd aa(d);
+  return aa.angle() * aa.axis();
+}
+
+// True when the fixture's parent chain ends at a robot link.
+bool OnRobot(const std::string& name, const core::FixtureMap& fixtures) {
+  std::string current = name;
+  for (int depth = 0; depth < 64; ++depth) {
+    auto it = fixtures.find(current);
+    if (it == fixtures.end()) return false;
+    const core::FrameRef& parent = it->second.parent;
+    if (parent.kind == core::FrameRef::Kind::kLink) return true;
+    if (parent.kind == core::FrameRef::Kind::kWorld) return false;
+    current = parent.name;
+  }
+  return false;
+}
+
+std::string Cm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f cm", metres * 100);
+  return buf;
+}
+
+std::string Deg(double radians) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f\u00b0", radians * kRadToDeg);
+  return buf;
+}
+
+std::string Short(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", value);
+  return buf;
+}
+
+struct Move {
+  const planning::FixtureTag* tag;
+  core::Pose now;
+  core::Pose delta;  // world: now * old^-1
+};
+
+}  // namespace
+
+SegmentValidator::SegmentValidator(const robot::RobotModel& model, ValidationOptions options)
+    : model_(model), options_(std::move(options)) {
+  tip_ = model.RequireLink(options_.tip_link);
+  arm_ = model.ChainVariables(tip_);
+}
+
+ValidationResult SegmentValidator::Validate(const planning::Segment& segment,
+                                            const core::FixtureMap& fixtures,
+                                            const Eigen::VectorXd& current,
+                                            const core::Pose& base,
+                                            const core::LinkPoseProvider& links) const {
+  ValidationResult r;
+  const std::string seg_name = "segment " + std::to_string(segment.step + 1);
+  if (segment.waypoints.empty()) {
+    r.reason = seg_name + " has no waypoints";
+    return r;
+  }
+  if (current.size() != model_.num_variables() ||
+      segment.waypoints.front().size() != model_.num_variables()) {
+    r.reason = seg_name + ": configuration sizes do not match the robot (" +
+               std::to_string(model_.num_variables()) + " variables)";
+    return r;
+  }
+  std::vector<Move> moves;     // the tags that moved
+  std::vector<Move> resolved;  // every tag with a world pose
+  for (const planning::FixtureTag& tag : segment.tags) {
+    auto it = fixtures.find(tag.name);
+    if (it == fixtures.end() || it->second.deleted) {
+      r.reason = "fixture '" + tag.name + "' was deleted after the plan (revision " +
+                 std::to_string(tag.revision) + ")";
+      return r;
+    }
+    const core::Fixture& f = it->second;
+    if (f.stamp.generation != tag.generation) {
+      r.reason = "fixture '" + tag.name +
+                 "' was deleted and created again after the plan (generation " +
+                 std::to_string(tag.generation) + ", now " + std::to_string(f.stamp.generation) +
+                 ")";
+      return r;
+    }
+    if (OnRobot(tag.name, fixtures)) continue;
+    core::Pose now;
+    try {
+      now = core::ResolveInWorld(tag.name, fixtures, links);
+    } catch (const std::invalid_argument& e) {
+      r.reason = "fixture '" + tag.name + "' cannot be resolved: " + e.what();
+      return r;
+    }
+    const double dp = (now.position - tag.world_pose.position).norm();
+    const double da = AngleBetween(now.orientation, tag.world_pose.orientation);
+    const bool changed = dp > 1e-9 || da > 1e-9;
+    resolved.push_back(Move{&tag, now, now * tag.world_pose.Inverse()});
+    if (!changed) continue;
+    if (dp > options_.position_tolerance || da > options_.angle_tolerance) {
+      const std::string since =
+          f.stamp.revision == tag.revision
+              ? "at revision " + std::to_string(tag.revision) + " (a parent moved)"
+              : "since revision " + std::to_string(tag.revision) + " (now revision " +
+                    std::to_string(f.stamp.revision) + ")";
+      r.reason = "fixture '" + tag.name + "' moved " + Cm(dp) + " / " + Deg(da) + " " + since +
+                 ": beyond the " + Short(options_.position_tolerance * 100) + " cm / " +
+                 Short(options_.angle_tolerance * kRadToDeg) + "\u00b0 tolerance";
+      return r;
+    }
+    moves.push_back(Move{&tag, now, now * tag.world_pose.Inverse()});
+  }
+  // Every fixture of the segment must have moved the same way (or all stayed).
+  for (std::size_t i = 0; i < resolved.size() && !moves.empty(); ++i) {
+    if (resolved[i].tag == moves[0].tag) continue;
+    const core::Pose predicted = moves[0].delta * resolved[i].tag->world_pose;
+    const double dp = (predicted.position - resolved[i].now.position).norm();
+    const double da = AngleBetween(predicted.orientation, resolved[i].now.orientation);
+    if (dp > options_.position_tolerance * 0.25 || da > options_.angle_tolerance * 0.25) {
+      r.reason = "fixtures '" + moves[0].tag->name + "' and '" + resolved[i].tag->name +
+                 "' moved differently (" + Cm(dp) + " / " + Deg(da) + " apart): cannot adjust";
+      return r;
+    }
+  }
+
+  r.segment = segment;
+  if (!moves.empty()) {
+    const core::Pose& delta = moves[0].delta;
+    const bool along = segment.constraint.find("along=") != std::string::npos;
+    const std::size_t n = segment.waypoints.size();
+    const double t0 = segment.times.empty() ? 0 : segment.times.front();
+    const double span = segment.times.empty() ? 0 : segment.times.back() - t0;
+    Eigen::VectorXd correction = Eigen::VectorXd::Zero(current.size());
+    const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
+    for (std::size_t w = 0; w < n; ++w) {
+      double s = 1;
+      if (!along) {
+        s = span > 0 ? (segment.times[w] - t0) / span : (w + 1 == n ? 1.0 : 0.0);
+        if (s <= 0) continue;
+      }
+      core::Pose d = delta;
+      if (s < 1) {
+        d.position = s * delta.position;
+        d.orientation = Eigen::Quaterniond::Identity().slerp(s, delta.orientation);
+      }
+      const Eigen::VectorXd& old_q = segment.waypoints[w];
+      const core::Pose target = d * model_.LinkPose(old_q, tip_, base);
+      // Damped least squares from the old waypoint plus the last correction.
+      Eigen::VectorXd q = old_q + correction;
+      double residual = 0;
+      for (int iter = 0; iter <= options_.ik_iterations; ++iter) {
+        const core::Pose x = model_.LinkPose(q, tip_, base);
+        Eigen::Matrix<double, 6, 1> e;
+        e.head<3>() = target.position - x.position;
+        e.tail<3>() = RotationError(target.orientation, x.orientation);
+        residual = e.norm();
+        if (residual < options_.ik_tolerance || iter == options_.ik_iterations) break;
+        const Eigen::Matrix<double, 6, Eigen::Dynamic> jf = model_.Jacobian(q, tip_, base);
+        Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, arm_.size());
+        for (std::size_t i = 0; i < arm_.size(); ++i) j.col(i) = jf.col(arm_[i]);
+        const Eigen::Matrix<double, 6, 6> jjt =
+            j * j.transpose() + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
+        const Eigen::VectorXd dq = j.transpose() * jjt.partialPivLu().solve(e);
+        for (std::size_t i = 0; i < arm_.size(); ++i) {
+          const int v = arm_[i];
+          q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
+        }
+      }
+      r.max_ik_residual = std::max(r.max_ik_residual, residual);
+      if (residual > 10 * options_.ik_tolerance) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.4f", residual);
+        r.reason = "cannot adjust " + seg_name + " for fixture '" + moves[0].tag->name +
+                   "': waypoint " + std::to_string(w) + " is unreachable (residual " + buf + ")";
+        r.segment = {};
+        return r;
+      }
+      correction = q - old_q;
+      r.segment.waypoints[w] = q;
+    }
+    for (const Move& m : moves) r.moved.push_back(m.tag->name);
+  }
+
+  // The robot must be where the segment starts.
+  double distance = 0;
+  for (int v : arm_) {
+    const double d = current[v] - r.segment.waypoints.front()[v];
+    distance += d * d;
+  }
+  distance = std::sqrt(distance);
+  if (distance > options_.start_tolerance) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", distance);
+    r.reason = "the robot is " + std::string(buf) + " rad from the start of " + seg_name;
+    r.segment = {};
+    r.moved.clear();
+    return r;
+  }
+  for (int v : arm_) r.segment.waypoints.front()[v] = current[v];
+  r.status = moves.empty() ? ValidationResult::Status::kOk : ValidationResult::Status::kAdjusted;
+  return r;
+}
+
+void StampTagPoses(planning::Segment& segment, const core::FixtureMap& fixtures,
+                   const core::LinkPoseProvider& links) {
+  for (planning::FixtureTag& tag : segment.tags) {
+    try {
+      tag.world_pose = core::ResolveInWorld(tag.name, fixtures, links);
+    } catch (const std::invalid_argument&) {
+    }
+  }
+}
+
+}  // namespace jig::execution

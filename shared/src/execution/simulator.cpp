@@ -1,0 +1,504 @@
+#include "jig/execution/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace jig::execution {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Default inertias (kg m^2) of chimp's seven arm joints, root first: the
+// shoulder moves the whole arm, the wrist little more than the gripper.
+const double kDefaultInertia[] = {1.2, 1.2, 0.6, 0.6, 0.25, 0.08, 0.08};
+
+double Number(const world::SceneObject& o, const std::string& key, double fallback) {
+  auto it = o.params.find(key);
+  if (it == o.params.end() || it->second.empty()) return fallback;
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    throw std::invalid_argument(o.type + " '" + o.name + "': cannot read " + key + " (got \"" +
+                                it->second + "\")");
+  }
+}
+
+Eigen::Vector3d Vector(const world::SceneObject& o, const std::string& key) {
+  auto it = o.params.find(key);
+  std::istringstream in(it == o.params.end() ? "" : it->second);
+  Eigen::Vector3d v;
+  if (!(in >> v.x() >> v.y() >> v.z())) {
+    throw std::invalid_argument(o.type + " '" + o.name + "': cannot read " + key);
+  }
+  return v;
+}
+
+// The rotation by `angle` about the line through `center` along `axis`.
+core::Pose RotationAbout(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double angle) {
+  core::Pose p;
+  p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+  p.position = center - p.orientation * center;
+  return p;
+}
+
+double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+// Rotation vector of the rotation taking orientation `from` to `to` (world frame).
+Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
+  Eigen::Quaterniond d = to * from.conjugate();
+  if (d.w() < 0) d.coeffs() = -d.coeffs();
+  const Eigen::AngleAxisd aa(d);
+  return aa.angle() * aa.axis();
+}
+
+// Lowest world z of a free body: its box corners (and a drill's handle end).
+double LowestPoint(const TaskObject& o) {
+  double low = 1e9;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d c((i & 1 ? 1 : -1) * o.half_size.x(), (i & 2 ? 1 : -1) * o.half_size.y(),
+                            (i & 4 ? 1 : -1) * o.half_size.z());
+    low = std::min(low, (o.body_pose * c).z());
+  }
+  for (const auto& h : o.handles) {
+    low = std::min({low, (o.body_pose * h.first).z(), (o.body_pose * h.second).z()});
+  }
+  return low;
+}
+
+}  // namespace
+
+core::Pose TaskObject::Body(int k) const {
+  if (joints.empty()) return body_pose;
+  core::Pose b = TruePose();
+  for (int i = 0; i < k && i < static_cast<int>(joints.size()); ++i) {
+    b = b * RotationAbout(joints[i].center, joints[i].axis, joints[i].angle);
+  }
+  return b;
+}
+
+core::Pose TaskObject::HandleBody() const { return Body(static_cast<int>(joints.size())); }
+
+SimulatedRobot::SimulatedRobot(const robot::RobotModel& model, SimulatorOptions options)
+    : model_(&model), options_(std::move(options)) {
+  tip_ = model.RequireLink(options_.tip_link);
+  arm_ = model.ChainVariables(tip_);
+  const int n = model.num_variables();
+  for (int v = 0; v < n; ++v) {
+    if (std::find(arm_.begin(), arm_.end(), v) == arm_.end()) fingers_.push_back(v);
+  }
+  const int na = static_cast<int>(arm_.size());
+  if (!options_.inertia.empty() && static_cast<int>(options_.inertia.size()) != na) {
+    throw std::invalid_argument("SimulatorOptions: inertia needs " + std::to_string(na) +
+                                " values (got " + std::to_string(options_.inertia.size()) + ")");
+  }
+  if (!options_.damping.empty() && static_cast<int>(options_.damping.size()) != na) {
+    throw std::invalid_argument("SimulatorOptions: damping needs " + std::to_string(na) +
+                                " values (got " + std::to_string(options_.damping.size()) + ")");
+  }
+  inertia_ = Eigen::VectorXd::Constant(n, 0.5);
+  damping_ = Eigen::VectorXd::Constant(n, 2.0);
+  for (int i = 0; i < na; ++i) {
+    if (!options_.inertia.empty()) {
+      inertia_[arm_[i]] = options_.inertia[i];
+    } else if (i < 7) {
+      inertia_[arm_[i]] = kDefaultInertia[i];
+    }
+    if (!options_.damping.empty()) damping_[arm_[i]] = options_.damping[i];
+  }
+  lower_ = model.LowerLimits();
+  upper_ = model.UpperLimits();
+  vmax_ = model.VelocityLimits();
+  effort_ = Eigen::VectorXd::Zero(n);
+  for (int v = 0; v < n; ++v) effort_[v] = model.joints()[model.VariableJoint(v)].effort;
+  tau_cmd_ = Eigen::VectorXd::Zero(n);
+  state_.q = model.Clamp(Eigen::VectorXd::Zero(n));
+  state_.qd = Eigen::VectorXd::Zero(n);
+  UpdateKinematics();
+}
+
+void SimulatedRobot::LoadScene(const world::Scene& scene) {
+  for (const world::SceneObject& o : scene.objects) {
+    TaskObject t;
+    t.name = o.name;
+    t.nominal = o.pose;
+    if (o.type == "valve") {
+      t.type = TaskObject::Type::kValve;
+      ObjectJoint j;
+      j.name = "stem";
+      j.inertia = 0.05;
+      j.coulomb = Number(o, "friction_coulomb", 2);
+      j.viscous = Number(o, "friction_viscous", 0.5);
+      auto stops = o.params.find("stops");
+      if (stops != o.params.end() && !stops->second.empty()) {
+        std::istringstream in(stops->second);
+        double lo = 0, hi = 0;
+        if (!(in >> lo >> hi)) {
+          throw std::invalid_argument("valve '" + o.name + "': cannot read stops (got \"" +
+                                      stops->second + "\")");
+        }
+        j.lower = lo * kDeg;
+        j.upper = hi * kDeg;
+      }
+      t.joints.push_back(j);
+      t.grip_half_width = Number(o, "handle_radius", 0.015);
+      if (o.params.at("kind") == "lever") {
+        t.handles.push_back({Eigen::Vector3d::Zero(),
+                             Eigen::Vector3d(Number(o, "handle_length", 0.25), 0, 0)});
+      } else {
+        t.wheel_radius = Number(o, "radius", 0.2);
+      }
+    } else if (o.type == "door") {
+      t.type = TaskObject::Type::kDoor;
+      const Eigen::Vector3d size = Vector(o, "size");
+      const double th = size.x(), w = size.y();
+      const double latch_side = o.params.at("hinge") == "left" ? 1.0 : -1.0;
+      const bool pull = o.params.count("opens") == 0 || o.params.at("opens") == "pull";
+      ObjectJoint hinge;
+      hinge.name = "hinge";
+      hinge.center = Eigen::Vector3d(0, -latch_side * w / 2, 0);
+      // Positive angles open the door towards +x (pull) or -x (push).
+      hinge.axis = Eigen::Vector3d(0, 0, pull ? -latch_side : latch_side);
+      const double mass = 25;  // kg: a hollow-core panel
+      hinge.inertia = mass * w * w / 3;
+      hinge.viscous = 2;
+      hinge.coulomb = 0.5;
+      hinge.spring = Number(o, "spring", 0);
+      hinge.lower = 0;
+      hinge.upper = 110 * kDeg;
+      const double inset = std::min(0.07, w / 4);
+      const double y = latch_side * (w / 2 - inset);
+      const double z = Number(o, "handle_height", 0.95);
+      ObjectJoint handle;
+      handle.name = "handle";
+      handle.center = Eigen::Vector3d(0, y, z);
+      handle.axis = Eigen::Vector3d(latch_side, 0, 0);  // turns the lever down
+      handle.inertia = 0.005;
+      handle.viscous = 0.05;
+      handle.coulomb = 0.1;
+      handle.spring = 2;  // the lever's return spring
+      t.latch_turn = Number(o, "latch_turn", 45) * kDeg;
+      handle.lower = 0;
+      handle.upper = t.latch_turn + 10 * kDeg;
+      t.latched = true;
+      t.joints = {hinge, handle};
+      const double length = Number(o, "handle_length", 0.12);
+      for (double face : {1.0, -1.0}) {
+        const Eigen::Vector3d grip(face * (th / 2 + 0.06), y, z);
+        t.handles.push_back({grip, grip - Eigen::Vector3d(0, latch_side * length, 0)});
+      }
+      t.grip_half_width = Number(o, "handle_radius", 0.012);
+    } else if (o.type == "debris" || o.type == "drill") {
+      t.type = o.type == "debris" ? TaskObject::Type::kDebris : TaskObject::Type::kDrill;
+      const Eigen::Vector3d size = Vector(o, "size");
+      t.half_size = size / 2;
+      t.mass = Number(o, "mass", o.type == "debris" ? 2 : 1.5);
+      t.body_pose = o.pose;
+      if (o.type == "drill") {
+        const double hl = Number(o, "handle_length", 0.12);
+        const Eigen::Vector3d top(-size.x() / 4, 0, -size.z() / 2);
+        t.handles.push_back({top, top - Eigen::Vector3d(0, 0, hl)});
+        t.grip_half_width = Number(o, "handle_radius", 0.02);
+      } else {
+        t.grip_half_width = std::min(0.05, std::min(t.half_size.x(), t.half_size.y()));
+      }
+    } else {
+      continue;
+    }
+    objects_.push_back(std::move(t));
+  }
+  UpdateKinematics();
+}
+
+const TaskObject* SimulatedRobot::FindObject(const std::string& name) const {
+  for (const TaskObject& o : objects_) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+void SimulatedRobot::SetModelError(const std::string& object, const core::Pose& delta) {
+  for (TaskObject& o : objects_) {
+    if (o.name != object) continue;
+    o.error = delta;
+    if (o.joints.empty()) o.body_pose = o.nominal * delta;
+    UpdateKinematics();
+    return;
+  }
+  throw std::invalid_argument("no task object named '" + object + "'");
+}
+
+double SimulatedRobot::ObjectAngle(const std::string& object, int joint) const {
+  const TaskObject* o = FindObject(object);
+  if (o == nullptr) throw std::invalid_argument("no task object named '" + object + "'");
+  if (joint < 0 || joint >= static_cast<int>(o->joints.size())) {
+    throw std::invalid_argument("task object '" + object + "' has no joint " +
+                                std::to_string(joint));
+  }
+  return o->joints[joint].angle;
+}
+
+void SimulatedRobot::SetConfiguration(const Eigen::VectorXd& q) {
+  if (q.size() != model_->num_variables()) {
+    throw std::invalid_argument("SetConfiguration: expected " +
+                                std::to_string(model_->num_variables()) + " values (got " +
+                                std::to_string(q.size()) + ")");
+  }
+  state_.q = model_->Clamp(q);
+  state_.qd.setZero();
+  UpdateKinematics();
+}
+
+void SimulatedRobot::SetBase(const core::Pose& base) {
+  state_.base = base;
+  base_velocity_.setZero();
+  UpdateKinematics();
+}
+
+void SimulatedRobot::SendTorques(const Eigen::VectorXd& tau) {
+  if (tau.size() != tau_cmd_.size()) {
+    throw std::invalid_argument("SendTorques: expected " + std::to_string(tau_cmd_.size()) +
+                                " values (got " + std::to_string(tau.size()) + ")");
+  }
+  tau_cmd_ = tau;
+}
+
+void SimulatedRobot::SetGripper(bool closed) {
+  if (closed == gripper_closed_) return;
+  gripper_closed_ = closed;
+  state_.gripper_closed = closed;
+  if (!closed && grasped_ >= 0) {
+    TaskObject& o = objects_[grasped_];
+    o.fall_speed = 0;
+    grasped_ = -1;
+  }
+  state_.holding = grasped_ >= 0;
+}
+
+void SimulatedRobot::SetBaseVelocity(const Eigen::Vector3d& velocity) {
+  base_velocity_ = velocity;
+  const double speed = velocity.head<2>().norm();
+  if (speed > options_.max_base_speed) base_velocity_.head<2>() *= options_.max_base_speed / speed;
+  base_velocity_.z() = std::clamp(velocity.z(), -options_.max_base_turn, options_.max_base_turn);
+}
+
+void SimulatedRobot::SetBrakes(bool engaged) {
+  brakes_ = engaged;
+  state_.brakes = engaged;
+  if (engaged) {
+    state_.qd.setZero();
+    base_velocity_.setZero();
+  }
+}
+
+std::string SimulatedRobot::grasped() const {
+  return grasped_ >= 0 ? objects_[grasped_].name : std::string();
+}
+
+int SimulatedRobot::NearestGraspable(double* distance) const {
+  const Eigen::Vector3d p = state_.tcp.position;
+  int best = -1;
+  double best_d = options_.grasp_distance;
+  for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
+    const TaskObject& o = objects_[i];
+    const core::Pose body = o.HandleBody();
+    const Eigen::Vector3d local = body.Inverse() * p;
+    double d = 1e9;
+    for (const auto& h : o.handles) d = std::min(d, DistanceToSegment(local, h.first, h.second));
+    if (o.wheel_radius > 0) {
+      d = std::min(d, std::hypot(local.head<2>().norm() - o.wheel_radius, local.z()));
+    }
+    if (o.type == TaskObject::Type::kDebris) {
+      d = std::min(d, (local.cwiseAbs() - o.half_size).cwiseMax(0.0).norm());
+    }
+    if (d <= best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  if (distance != nullptr) *distance = best_d;
+  return best;
+}
+
+void SimulatedRobot::Grasp(int object) {
+  grasped_ = object;
+  grasp_offset_ = objects_[object].HandleBody().Inverse() * state_.tcp;
+  state_.holding = true;
+}
+
+void SimulatedRobot::UpdateKinematics() {
+  state_.tcp = model_->LinkPose(state_.q, tip_, state_.base);
+  jacobian_ = model_->Jacobian(state_.q, tip_, state_.base);
+  // The coupling wrench on the tcp.
+  Wrench w;
+  if (grasped_ >= 0) {
+    const TaskObject& o = objects_[grasped_];
+    if (!o.joints.empty()) {
+      const core::Pose h = o.HandleBody() * grasp_offset_;
+      // Velocity of the handle frame: the sum over the object's joints.
+      Eigen::Vector3d v_h = Eigen::Vector3d::Zero(), w_h = Eigen::Vector3d::Zero();
+      for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
+        const core::Pose body = o.Body(k);
+        const Eigen::Vector3d axis = body.orientation * o.joints[k].axis;
+        const Eigen::Vector3d center = body * o.joints[k].center;
+        w_h += o.joints[k].velocity * axis;
+        v_h += o.joints[k].velocity * axis.cross(h.position - center);
+      }
+      const Eigen::Matrix<double, 6, 1> twist = jacobian_ * state_.qd;
+      w.force = options_.coupling_stiffness * (h.position - state_.tcp.position) +
+                options_.coupling_damping * (v_h - twist.head<3>());
+      w.torque = options_.coupling_angular_stiffness *
+                     RotationError(h.orientation, state_.tcp.orientation) +
+                 options_.coupling_angular_damping * (w_h - twist.tail<3>());
+    } else {
+      // A carried body: its weight at its centre.
+      w.force = Eigen::Vector3d(0, 0, -o.mass * options_.gravity);
+      w.torque = (o.body_pose.position - state_.tcp.position).cross(w.force);
+    }
+  }
+  state_.wrist = w;
+}
+
+void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
+  const double dt = options_.dt;
+  for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
+    TaskObject& o = objects_[i];
+    if (o.joints.empty()) {
+      if (i == grasped_) {
+        o.body_pose = state_.tcp * grasp_offset_.Inverse();
+      } else {
+        // Falls until its lowest point reaches the ground.
+        const double low = LowestPoint(o);
+        if (low > 1e-6 || o.fall_speed != 0) {
+          o.fall_speed += options_.gravity * dt;
+          o.body_pose.position.z() -= o.fall_speed * dt;
+          const double now = LowestPoint(o);
+          if (now <= 0) {
+            o.body_pose.position.z() -= now;
+            o.fall_speed = 0;
+          }
+        }
+      }
+      continue;
+    }
+    // Torques of the coupling about each true joint axis, computed before any joint moves.
+    std::vector<double> coupling(o.joints.size(), 0.0);
+    if (i == grasped_) {
+      const core::Pose h = o.HandleBody() * grasp_offset_;
+      for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
+        const core::Pose body = o.Body(k);
+        const Eigen::Vector3d axis = body.orientation * o.joints[k].axis;
+        const Eigen::Vector3d center = body * o.joints[k].center;
+        coupling[k] = axis.dot((h.position - center).cross(on_object.head<3>()) +
+                               on_object.tail<3>());
+      }
+    }
+    for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
+      ObjectJoint& j = o.joints[k];
+      const bool door_hinge = o.type == TaskObject::Type::kDoor && k == 0;
+      if (door_hinge && o.latched) {
+        j.angle = 0;
+        j.velocity = 0;
+        continue;
+      }
+      const double tau = coupling[k] - j.spring * j.angle - j.viscous * j.velocity;
+      double v = j.velocity + dt * tau / j.inertia;
+      const double stiction = j.coulomb * dt / j.inertia;
+      if (std::abs(v) <= stiction) {
+        v = 0;
+      } else {
+        v -= std::copysign(stiction, v);
+      }
+      j.angle += dt * v;
+      if (j.angle < j.lower) {
+        j.angle = j.lower;
+        v = std::max(v, 0.0);
+      } else if (j.angle > j.upper) {
+        j.angle = j.upper;
+        v = std::min(v, 0.0);
+      }
+      j.velocity = v;
+    }
+    if (o.type == TaskObject::Type::kDoor) {
+      if (o.latched && o.joints[1].angle >= o.latch_turn - 1e-9) o.latched = false;
+      if (!o.latched && o.joints[0].angle <= 1e-6 && o.joints[1].angle < o.latch_turn) {
+        o.latched = true;
+      }
+    }
+  }
+}
+
+void SimulatedRobot::StepGripper() {
+  const double dt = options_.dt;
+  const double target = gripper_closed_ ? finger_stop_ : 0.05;
+  if (gripper_closed_ && grasped_ < 0) {
+    double d = 0;
+    const int candidate = NearestGraspable(&d);
+    finger_stop_ = candidate >= 0 ? objects_[candidate].grip_half_width : 0.0;
+    bool touching = true;
+    for (int f : fingers_) {
+      const double next = std::max(finger_stop_, state_.q[f] - options_.finger_speed * dt);
+      state_.q[f] = std::clamp(next, lower_[f], upper_[f]);
+      if (state_.q[f] > finger_stop_ + 1e-9 && state_.q[f] > lower_[f] + 1e-9) touching = false;
+    }
+    if (touching && candidate >= 0) Grasp(candidate);
+    return;
+  }
+  for (int f : fingers_) {
+    const double step = options_.finger_speed * dt;
+    const double next = std::clamp(target, state_.q[f] - step, state_.q[f] + step);
+    state_.q[f] = std::clamp(next, lower_[f], upper_[f]);
+  }
+}
+
+void SimulatedRobot::Step() {
+  const double dt = options_.dt;
+  Eigen::Matrix<double, 6, 1> wrench;
+  wrench << state_.wrist.force, state_.wrist.torque;
+  const bool articulated = grasped_ >= 0 && !objects_[grasped_].joints.empty();
+  if (!brakes_) {
+    const Eigen::VectorXd external = jacobian_.transpose() * wrench;
+    for (int v : arm_) {
+      const double cmd = std::clamp(tau_cmd_[v], -effort_[v], effort_[v]);
+      const double tau = cmd + external[v] - damping_[v] * state_.qd[v];
+      double qd = state_.qd[v] + dt * tau / inertia_[v];
+      qd = std::clamp(qd, -vmax_[v], vmax_[v]);
+      double q = state_.q[v] + dt * qd;
+      if (q < lower_[v]) {
+        q = lower_[v];
+        qd = std::max(qd, 0.0);
+      } else if (q > upper_[v]) {
+        q = upper_[v];
+        qd = std::min(qd, 0.0);
+      }
+      state_.q[v] = q;
+      state_.qd[v] = qd;
+    }
+    // Base: planar motion in its own frame.
+    if (base_velocity_.squaredNorm() > 0) {
+      const double yaw = base_velocity_.z() * dt;
+      const Eigen::Vector3d move(base_velocity_.x() * dt, base_velocity_.y() * dt, 0);
+      core::Pose delta;
+      delta.position = move;
+      delta.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      state_.base = state_.base * delta;
+    }
+  }
+  // The reaction on the object: minus the wrench on the tcp.
+  StepObjects(articulated ? Eigen::Matrix<double, 6, 1>(-wrench)
+                          : Eigen::Matrix<double, 6, 1>::Zero());
+  if (!brakes_) StepGripper();
+  state_.time += dt;
+  UpdateKinematics();
+}
+
+}  // namespace jig::execution

@@ -1,0 +1,291 @@
+#include "jig/execution/executor.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "execution_test_util.h"
+#include "jig/execution/simulator.h"
+
+namespace jig::execution {
+namespace {
+
+using testing::Chimp;
+using testing::Home;
+using Kind = ExecutorEvent::Kind;
+
+const core::Author kBob{"bob", 2};
+
+const planning::Segment& Seg(int i) { return testing::ValvePlan().segments.at(i); }
+
+int TipIndex() { return Chimp().LinkIndex("gripper_tcp"); }
+
+struct Rig {
+  SimulatedRobot* sim = nullptr;
+  std::unique_ptr<Executor> ex;
+};
+
+Rig MakeRig(ExecutorOptions options = {}, const std::string& scene = "") {
+  auto sim = std::make_unique<SimulatedRobot>(Chimp());
+  if (!scene.empty()) sim->LoadScene(world::Scene::FromString(scene, "test.scene"));
+  sim->SetConfiguration(Home());
+  Rig rig;
+  rig.sim = sim.get();
+  rig.ex = std::make_unique<Executor>(Chimp(), std::move(sim), options);
+  rig.ex->SetFixtures(testing::LeverStore().all());
+  return rig;
+}
+
+void TickUntilIdle(Executor& ex, double max_s = 30) {
+  for (int i = 0; i < max_s * 1000 && ex.busy(); ++i) ex.Tick();
+}
+
+std::vector<ExecutorEvent> OfKind(const Executor& ex, Kind kind) {
+  std::vector<ExecutorEvent> out;
+  for (const auto& e : ex.events()) {
+    if (e.kind == kind) out.push_back(e);
+  }
+  return out;
+}
+
+double ArmDistance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a.head(7) - b.head(7)).norm();
+}
+
+class ExecutorTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(testing::ValvePlan().ok()) << testing::ValvePlan().reason; }
+};
+
+TEST_F(ExecutorTest, RunsASegmentToItsEnd) {
+  Rig rig = MakeRig();
+  EXPECT_TRUE(rig.ex->Enqueue("p1", Seg(0)));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Seg(0).waypoints.back()), 0.01);
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentStarted).size(), 1u);
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded)[0].segment_id, "p1/0");
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentStarted)[0].text, "joint");
+}
+
+TEST_F(ExecutorTest, DuplicateSegmentDeliveryMovesOnce) {
+  Rig rig = MakeRig();
+  // Two segments: to the pregrasp, then back to the start (the reverse).
+  planning::Segment back = Seg(0);
+  back.step = 1;
+  std::reverse(back.waypoints.begin(), back.waypoints.end());
+  EXPECT_TRUE(rig.ex->Enqueue("p1", Seg(0)));
+  EXPECT_FALSE(rig.ex->Enqueue("p1", Seg(0)));  // delivered twice before it ran
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  const Eigen::VectorXd after = rig.ex->robot().ReadState().q;
+  EXPECT_LT(ArmDistance(after, Seg(0).waypoints.back()), 0.01);
+  EXPECT_FALSE(rig.ex->Enqueue("p1", Seg(0)));  // and again after it ran
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  for (int i = 0; i < 200; ++i) rig.ex->Tick();
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, after), 1e-3);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentStarted).size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kDuplicate).size(), 2u);
+}
+
+TEST_F(ExecutorTest, RefusesASegmentWhoseFixtureWasDeletedAndDropsTheRestOfItsPlan) {
+  Rig rig = MakeRig();
+  core::FixtureStore store = testing::LeverStore();
+  store.Apply(store.PrepareDelete(kBob, "Valve"));
+  rig.ex->SetFixtures(store.all());
+  for (int i = 0; i < 4; ++i) rig.ex->Enqueue("p1", Seg(i));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  // Steps 1 and 2 do not use the Valve; step 3 (the turn) does.
+  const auto refused = OfKind(*rig.ex, Kind::kSegmentRefused);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].segment_id, "p1/2");
+  EXPECT_EQ(refused[0].text,
+            "fixture 'Valve' was deleted after the plan (revision 1) (1 later segments of plan "
+            "'p1' dropped)");
+  EXPECT_EQ(rig.ex->queue_size(), 0u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
+}
+
+TEST_F(ExecutorTest, RefusesAFixtureMovedBeyondTheTolerance) {
+  Rig rig = MakeRig();
+  core::FixtureStore store = testing::LeverStore();
+  for (const char* name : {"Handle", "Valve"}) {
+    core::Pose p = store.all().at(name).pose;
+    p.position.y() += 0.042;
+    store.Apply(store.PrepareSet(kBob, name, {}, p));
+  }
+  rig.ex->SetFixtures(store.all());
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  const auto refused = OfKind(*rig.ex, Kind::kSegmentRefused);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].text,
+            "fixture 'Handle' moved 4.2 cm / 0.0\u00b0 since revision 1 (now revision 2): beyond "
+            "the 2 cm / 3\u00b0 tolerance");
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Home()), 1e-3);  // did not move
+}
+
+TEST_F(ExecutorTest, AdjustsForAFixtureMovedWithinTheToleranceAndEndsNearTheMovedGoal) {
+  Rig rig = MakeRig();
+  core::FixtureStore store = testing::LeverStore();
+  const Eigen::Vector3d shift(0.01, 0.012, -0.008);
+  for (const char* name : {"Handle", "Valve"}) {
+    core::Pose p = store.all().at(name).pose;
+    p.position += shift;
+    store.Apply(store.PrepareSet(kBob, name, {}, p));
+  }
+  rig.ex->SetFixtures(store.all());
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Enqueue("p1", Seg(1));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentAdjusted).size(), 2u);
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
+  const core::Pose planned = Chimp().LinkPose(Seg(1).waypoints.back(), TipIndex());
+  const core::Pose reached = rig.ex->robot().ReadState().tcp;
+  EXPECT_LT((reached.position - (planned.position + shift)).norm(), 0.003)
+      << "reached " << reached.ToShortString() << ", planned " << planned.ToShortString();
+}
+
+TEST_F(ExecutorTest, TeleoperationInterruptsARunningTrajectory) {
+  Rig rig = MakeRig();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Enqueue("p1", Seg(1));
+  rig.ex->Run();
+  // Late in the first segment (away from the straight-up start, a singularity).
+  for (int i = 0; i < 2000; ++i) rig.ex->Tick();
+  ASSERT_EQ(rig.ex->state(), Executor::State::kExecuting);
+  const core::Pose at = rig.ex->robot().ReadState().tcp;
+  rig.ex->Teleop(Eigen::Vector3d(0, 0, 0.03));
+  EXPECT_EQ(rig.ex->mode(), Mode::kTel);
+  EXPECT_EQ(rig.ex->state(), Executor::State::kIdle);
+  const auto stopped = OfKind(*rig.ex, Kind::kStopped);
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0].segment_id, "p1/0");
+  EXPECT_EQ(stopped[0].text, "interrupted by a change to Tel");
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kModeChanged).size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kModeChanged)[0].text, "Trj -> Tel");
+  // 3 cm at 0.1 m/s: 0.3 s, then it settles there; the queue does not resume.
+  for (int i = 0; i < 800; ++i) rig.ex->Tick();
+  const core::Pose now = rig.ex->robot().ReadState().tcp;
+  EXPECT_NEAR(now.position.z() - at.position.z(), 0.03, 0.005);
+  EXPECT_LT((now.position - at.position).head<2>().norm(), 0.01);
+  EXPECT_EQ(rig.ex->queue_size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentStarted).size(), 1u);
+}
+
+TEST_F(ExecutorTest, EmergencyStopStopsAtOnce) {
+  Rig rig = MakeRig();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Run();
+  for (int i = 0; i < 400; ++i) rig.ex->Tick();
+  const Eigen::VectorXd moving = rig.ex->robot().ReadState().qd;
+  ASSERT_GT(moving.norm(), 0.05);
+  rig.ex->EStop();
+  const Eigen::VectorXd q = rig.ex->robot().ReadState().q;
+  for (int i = 0; i < 500; ++i) rig.ex->Tick();
+  EXPECT_EQ(rig.ex->robot().ReadState().q, q);
+  EXPECT_EQ(rig.ex->state(), Executor::State::kEStopped);
+  const auto estop = OfKind(*rig.ex, Kind::kEStop);
+  ASSERT_EQ(estop.size(), 1u);
+  EXPECT_EQ(estop[0].text, "emergency stop: segment p1/0 aborted");
+  rig.ex->Run();  // refused while stopped
+  rig.ex->Teleop(Eigen::Vector3d(0.1, 0, 0));
+  for (int i = 0; i < 200; ++i) rig.ex->Tick();
+  EXPECT_EQ(rig.ex->robot().ReadState().q, q);
+  rig.ex->ReleaseEStop();
+  for (int i = 0; i < 200; ++i) rig.ex->Tick();
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, q), 1e-3);  // holds, no jump
+}
+
+TEST_F(ExecutorTest, PauseHoldsAndResumeFinishes) {
+  Rig rig = MakeRig();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Run();
+  for (int i = 0; i < 300; ++i) rig.ex->Tick();
+  rig.ex->Pause();
+  for (int i = 0; i < 300; ++i) rig.ex->Tick();
+  const Eigen::VectorXd q = rig.ex->robot().ReadState().q;
+  for (int i = 0; i < 300; ++i) rig.ex->Tick();
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, q), 1e-3);
+  EXPECT_EQ(rig.ex->state(), Executor::State::kPaused);
+  rig.ex->Resume();
+  TickUntilIdle(*rig.ex);
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Seg(0).waypoints.back()), 0.01);
+}
+
+TEST_F(ExecutorTest, StepRunsOneSegmentThenWaits) {
+  Rig rig = MakeRig();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Enqueue("p1", Seg(1));
+  rig.ex->Step();
+  TickUntilIdle(*rig.ex);
+  for (int i = 0; i < 300; ++i) rig.ex->Tick();
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 1u);
+  EXPECT_EQ(rig.ex->queue_size(), 1u);
+  rig.ex->Step();
+  TickUntilIdle(*rig.ex);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
+}
+
+TEST_F(ExecutorTest, PreviewRunsOnACopy) {
+  Rig rig = MakeRig();
+  PreviewResult p = rig.ex->Preview(Seg(0));
+  EXPECT_TRUE(p.ok) << p.reason;
+  const core::Pose planned = Chimp().LinkPose(Seg(0).waypoints.back(), TipIndex());
+  EXPECT_LT((p.tcp.position - planned.position).norm(), 0.005);
+  EXPECT_GT(p.duration, Seg(0).duration() - 0.01);
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Home()), 1e-9);
+  EXPECT_TRUE(rig.ex->events().empty());
+  // A preview can be enqueued afterwards: it was not seen.
+  EXPECT_TRUE(rig.ex->Enqueue("p1", Seg(0)));
+}
+
+TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
+  ExecutorOptions options;
+  options.limits.max_force = 80;
+  Rig rig = MakeRig(options, testing::LeverScene().objects.empty() ? "" :
+      "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 stops=\"-10 110\"\n");
+  core::Pose error;
+  error.position = Eigen::Vector3d(0, 0.01, 0);
+  rig.sim->SetModelError("lever", error);
+  rig.ex->SetGripper(false);
+  for (int i = 0; i < 600; ++i) rig.ex->Tick();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Enqueue("p1", Seg(1));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  rig.ex->SetGripper(true);
+  for (int i = 0; i < 700; ++i) rig.ex->Tick();
+  ASSERT_EQ(rig.sim->grasped(), "lever");
+  planning::Segment turn = Seg(2);
+  turn.controller = "joint";  // the wrong controller for a closed chain
+  rig.ex->Enqueue("p1", turn);
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  const auto stopped = OfKind(*rig.ex, Kind::kStopped);
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0].segment_id, "p1/2");
+  EXPECT_EQ(stopped[0].text.rfind("wrench limit: ", 0), 0u) << stopped[0].text;
+  EXPECT_GT(stopped[0].wrench.force.norm(), 80);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
+}
+
+TEST_F(ExecutorTest, DrivesTheBaseAtABoundedSpeed) {
+  Rig rig = MakeRig();
+  rig.ex->Drive(Eigen::Vector3d(0.3, 0, 0));
+  EXPECT_EQ(rig.ex->mode(), Mode::kDrv);
+  for (int i = 0; i < 500; ++i) rig.ex->Tick();
+  const double half = rig.ex->robot().ReadState().base.position.x();
+  EXPECT_NEAR(half, 0.15, 0.01);  // 0.3 m/s for 0.5 s
+  for (int i = 0; i < 3000; ++i) rig.ex->Tick();
+  EXPECT_NEAR(rig.ex->robot().ReadState().base.position.x(), 0.3, 1e-3);
+}
+
+}  // namespace
+}  // namespace jig::execution
