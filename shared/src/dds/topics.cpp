@@ -36,6 +36,12 @@ DataReaderQos FixturesReaderQos() {
   qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
   UnlimitedInstances(qos);
+  // Several writers write one instance: a reader history of one sample per
+  // instance would replace a winning sample by a later-arriving losing one
+  // before it is taken, and the copies would diverge. Keep every sample until
+  // the merge rule has seen it.
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples_per_instance = 0;
   return qos;
 }
 
