@@ -22,6 +22,7 @@
 #include <jig/idl/worldPubSubTypes.h>
 
 #include "jig/core/cli.h"
+#include "jig/dds/executor_channel.h"
 #include "jig/dds/fixture_session.h"
 #include "jig/dds/participant.h"
 #include "jig/dds/plan_channel.h"
@@ -47,8 +48,8 @@ const char* kUsage =
     "\n"
     "  --domain N     DDS domain id 0..232 (default: $JIG_DOMAIN)\n"
     "  --robot URDF   the robot (default: the built-in CHIMP-like robot)\n"
-    "  --start Q      the configuration plans start from when the robot's state is\n"
-    "                 unknown (default: the robot's home, all joints at 0 within limits)\n"
+    "  --start Q      the configuration plans start from until the executor publishes\n"
+    "                 the robot's state (default: all joints at 0 within limits)\n"
     "  --base POSE    the robot base's pose in the world while its state is unknown\n"
     "                 (default: the origin)\n"
     "  --help         this text\n";
@@ -184,6 +185,8 @@ int main(int argc, char** argv) {
         world_topic, jig::dds::WorldMapReaderQos(), &world_listener, StatusMask::data_available());
     if (!world_reader) throw std::runtime_error("Fast DDS refused to create the world map reader");
 
+    // Plans start from the robot's current state when the executor publishes it.
+    jig::dds::ExecutorClient robot_state(participant, "jig-planner", nullptr);
     std::cout << "jig-planner: " << model.name() << " (" << model.num_variables()
               << " joints), domain " << domain << std::endl;
     std::cout << "jig-planner: ready" << std::endl;
@@ -203,7 +206,13 @@ int main(int argc, char** argv) {
       }
       jig::core::FixtureMap map;
       for (const auto& f : fixtures.All()) map.emplace(f.name, f);
-      const jig::planning::PlanResult result = planner.Plan(request, map, home);
+      Eigen::VectorXd current = home;
+      const jig::dds::RobotStateView state = robot_state.state();
+      if (state.valid && state.q.size() == model.num_variables()) {
+        current = state.q;
+        planner.SetBase(state.base());
+      }
+      const jig::planning::PlanResult result = planner.Plan(request, map, current);
       std::cout << "jig-planner: " << result.id << ": " << jig::planning::StatusName(result.status);
       if (result.ok()) {
         std::cout << ", " << result.segments.size() << " segments";

@@ -35,6 +35,9 @@ idl::PlanResultMsg ToMsg(const planning::PlanResult& r) {
       tag.name(t.name);
       tag.generation(t.generation);
       tag.revision(t.revision);
+      const auto& w = t.world_pose;
+      tag.world_pose({w.position.x(), w.position.y(), w.position.z(), w.orientation.w(), w.orientation.x(),
+                      w.orientation.y(), w.orientation.z()});
       s.tags().push_back(tag);
     }
     s.times(seg.times);
@@ -59,7 +62,14 @@ planning::PlanResult FromMsg(const idl::PlanResultMsg& msg) {
     seg.step = s.step();
     seg.constraint = s.constraint();
     seg.controller = s.controller();
-    for (const auto& t : s.tags()) seg.tags.push_back({t.name(), t.generation(), t.revision()});
+    for (const auto& t : s.tags()) {
+      planning::FixtureTag tag{t.name(), t.generation(), t.revision()};
+      if (t.world_pose().size() == 7) {
+        const auto& w = t.world_pose();
+        tag.world_pose = core::Pose::FromQuaternion(Eigen::Vector3d(w[0], w[1], w[2]), w[3], w[4], w[5], w[6]);
+      }
+      seg.tags.push_back(tag);
+    }
     seg.times = s.times();
     if (n == 0 || s.positions().size() != s.times().size() * n) {
       throw std::invalid_argument("plan result " + msg.id() + ": segment " +

@@ -82,4 +82,30 @@ DataReaderQos WorldMapReaderQos() {
   return qos;
 }
 
+DataWriterQos RobotStateWriterQos() {
+  DataWriterQos qos = ActivityWriterQos();
+  qos.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+  return qos;
+}
+DataReaderQos RobotStateReaderQos() {
+  DataReaderQos qos = ActivityReaderQos();
+  qos.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+  return qos;
+}
+DataWriterQos ExecutorCommandsWriterQos() { return ActivityWriterQos(); }
+DataReaderQos ExecutorCommandsReaderQos() {
+  DataReaderQos qos = ActivityReaderQos();
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples_per_instance = 0;
+  return qos;
+}
+DataWriterQos ExecutorStatusWriterQos() { return FixturesWriterQos(); }
+DataReaderQos ExecutorStatusReaderQos() {
+  DataReaderQos qos = FixturesReaderQos();
+  qos.history().kind = KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  qos.resource_limits().max_samples_per_instance = 1;
+  return qos;
+}
+
 }  // namespace jig::dds

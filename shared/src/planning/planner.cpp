@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/SVD>
+
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/Constraint.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -144,6 +146,23 @@ class TsrConstraint : public ob::Constraint {
       if (IsAngular(fixed_[i])) d = std::remainder(d, 2 * M_PI);
       out[static_cast<Eigen::Index>(i)] = d;
     }
+  }
+
+  // OMPL's own Newton projection (Constraint::project, OMPL 1.5) step for step:
+  // Debian's libompl asserts in it (an Eigen SVD solved without its unitaries).
+  bool project(Eigen::Ref<Eigen::VectorXd> x) const override {
+    Eigen::VectorXd f(getCoDimension());
+    Eigen::MatrixXd j(getCoDimension(), n_);
+    const double squared_tolerance = tolerance_ * tolerance_;
+    unsigned int iteration = 0;
+    double norm = 0;
+    function(x, f);
+    while ((norm = f.squaredNorm()) > squared_tolerance && iteration++ < maxIterations_) {
+      jacobian(x, j);
+      x -= j.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(f);
+      function(x, f);
+    }
+    return norm < squared_tolerance;
   }
 
  private:
@@ -866,6 +885,24 @@ PlanResult Planner::Plan(const PlanRequest& request, const core::FixtureMap& fix
                 {}, {}, &fixtures};
   if (search.Run(0, start)) {
     result.segments = std::move(search.segments);
+    // Each tag carries its fixture's world pose as planned, so the executor can
+    // tell how far a fixture moved since (the stored fixtures, not the ones the
+    // search moved along with the gripper).
+    for (auto& seg : result.segments) {
+      const Eigen::VectorXd& q0 = seg.waypoints.front();
+      const core::LinkPoseProvider links = [this, &q0](const std::string& link) -> std::optional<core::Pose> {
+        const int index = model_.LinkIndex(link);
+        if (index < 0) return std::nullopt;
+        return model_.LinkPose(q0, index, base_);
+      };
+      for (auto& tag : seg.tags) {
+        try {
+          tag.world_pose = core::ResolveInWorld(tag.name, fixtures, links);
+        } catch (const std::exception&) {
+          // Left as is: the executor then checks the revision only.
+        }
+      }
+    }
     return finish(Status::kSuccess, -1, "");
   }
   return finish(search.deepest.status, search.deepest.step, search.deepest.reason);

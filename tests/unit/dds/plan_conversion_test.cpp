@@ -31,7 +31,7 @@ TEST(PlanConversionTest, ResultRoundTrip) {
   planning::Segment s;
   s.step = 0;
   s.controller = "workspace_force";
-  s.tags = {{"Axis1", 1, 4}};
+  s.tags = {{"Axis1", 1, 4, core::Pose::FromXyzRpy(1, 2, 3, 0.1, 0.2, 0.3)}};
   s.times = {0, 0.5};
   s.waypoints = {Eigen::Vector2d(0, 1), Eigen::Vector2d(2, 3)};
   r.segments = {s};
@@ -39,6 +39,7 @@ TEST(PlanConversionTest, ResultRoundTrip) {
   ASSERT_EQ(back.segments.size(), 1u);
   EXPECT_EQ(back.segments[0].controller, "workspace_force");
   EXPECT_EQ(back.segments[0].tags[0].revision, 4u);
+  EXPECT_TRUE(back.segments[0].tags[0].world_pose.IsApprox(s.tags[0].world_pose, 1e-12));
   EXPECT_EQ(back.segments[0].waypoints[1], Eigen::VectorXd(Eigen::Vector2d(2, 3)));
   idl::PlanResultMsg bad = ToMsg(r);
   bad.segments()[0].positions().pop_back();

@@ -11,6 +11,9 @@ inline constexpr const char* kActivityTopic = "jig/activity";
 inline constexpr const char* kWorldMapTopic = "jig/world_map";
 inline constexpr const char* kPlanRequestsTopic = "jig/plan_requests";
 inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
+inline constexpr const char* kRobotStateTopic = "jig/robot_state";
+inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
+inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -35,5 +38,17 @@ eprosima::fastdds::dds::DataReaderQos PlanResultsReaderQos();
  * the map), the last map kept per scene. Samples are large (OctoMap bytes). */
 eprosima::fastdds::dds::DataWriterQos WorldMapWriterQos();
 eprosima::fastdds::dds::DataReaderQos WorldMapReaderQos();
+
+/** Robot state: best effort, last sample (a newer one supersedes a lost one). */
+eprosima::fastdds::dds::DataWriterQos RobotStateWriterQos();
+eprosima::fastdds::dds::DataReaderQos RobotStateReaderQos();
+
+/** Executor commands: reliable, volatile, every command kept until taken. */
+eprosima::fastdds::dds::DataWriterQos ExecutorCommandsWriterQos();
+eprosima::fastdds::dds::DataReaderQos ExecutorCommandsReaderQos();
+
+/** Executor status: reliable, transient-local, the latest per robot. */
+eprosima::fastdds::dds::DataWriterQos ExecutorStatusWriterQos();
+eprosima::fastdds::dds::DataReaderQos ExecutorStatusReaderQos();
 
 }  // namespace jig::dds

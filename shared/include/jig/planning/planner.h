@@ -31,7 +31,7 @@ struct PlannerOptions {
   std::string gripper = "right";  ///< the gripper name fixtures refer to
   AlongMethod along_method = AlongMethod::kContinuation;
   /** Goal samples tried per free-space step before giving up on that branch. */
-  int goal_samples = 8;
+  int goal_samples = 48;
   /** Only the first goal sample (commit early, as the paper's system did). */
   bool commit_early = false;
   /** Plan the rest of the request from each goal sample of a free-space step

@@ -1,0 +1,215 @@
+// The planner's reading of Vector, PlanarPath, RotaryCutTool and Box fixtures,
+// and full turns of wheel valves.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "jig/core/fixture_store.h"
+#include "jig/planning/planner.h"
+#include "jig/world/scene.h"
+
+namespace jig::planning {
+namespace {
+
+const robot::RobotModel& Chimp() {
+  static const robot::RobotModel model =
+      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
+  return model;
+}
+
+Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
+
+core::Pose TipAt(const Eigen::VectorXd& q, const core::Pose& base = core::Pose::Identity()) {
+  return Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base);
+}
+
+Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& z) {
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = z;
+  return Eigen::Quaterniond(r);
+}
+
+PlanRequest Request(const std::string& steps, double budget = 5) {
+  PlanRequest r;
+  r.id = "t";
+  r.time_budget_s = budget;
+  r.steps = ParsePlanSteps(steps);
+  return r;
+}
+
+class Store {
+ public:
+  void Add(const std::string& kind, const std::string& name, const core::FrameRef& parent,
+           const core::Pose& pose, const std::map<std::string, std::string>& params) {
+    store_.Apply(store_.PrepareCreate(ana_, kind, name, parent, pose, params));
+  }
+  core::FixtureMap all() const { return store_.all(); }
+
+ private:
+  core::FixtureStore store_;
+  core::Author ana_{"ana", 1};
+};
+
+// A horizontal bar 1 m ahead, grasped from the robot's side, and a liftoff.
+core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
+  Store s;
+  s.Add("GraspCylinder", "G", core::FrameRef::World(),
+        core::Pose{Eigen::Vector3d(1.0, -0.2, 1.0),
+                   Columns(-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY())},
+        {{"radius", "0.02"}, {"length", "0.2"}, {"pregrasp_offset", "0.12"}});
+  // Placed far from the bar: a Vector moves the gripper from where it is.
+  s.Add("Vector", "V", core::FrameRef::World(), core::Pose::FromXyzRpy(5, 5, 0, 0.3, 0, 0),
+        {{"direction", direction}, {"distance", "0.15"}});
+  return s.all();
+}
+
+TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
+  Planner planner(Chimp());
+  PlanResult r = planner.Plan(
+      Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)"),
+      BarAndLiftoff(), Home());
+  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  ASSERT_EQ(r.segments.size(), 3u);
+  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
+  const core::Pose lifted = TipAt(r.segments[2].waypoints.back());
+  // The fixture's frame is rolled, but the direction (0 0 1) is in it: rolled 0.3 rad about x.
+  const Eigen::Vector3d up = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  EXPECT_LT((lifted.position - (grasp.position + 0.15 * up)).norm(), 1e-3);
+  EXPECT_LT(lifted.orientation.angularDistance(grasp.orientation), 1e-3);
+  for (const auto& q : r.segments[2].waypoints) {
+    const Eigen::Vector3d d = TipAt(q).position - grasp.position;
+    EXPECT_LT((d - d.dot(up) * up).norm(), 2e-3);  // on the line
+  }
+  EXPECT_EQ(r.segments[2].tags[0].name, "V");
+}
+
+TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
+  Planner planner(Chimp());
+  PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+                                      "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
+                              BarAndLiftoff(), Home());
+  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
+  const core::Pose back = TipAt(r.segments[3].waypoints.back());
+  EXPECT_LT((back.position - grasp.position).norm(), 1e-3);
+}
+
+// The wall task: a drill held by the gripper (Box = body, RotaryCutTool = bit,
+// both parented to the tool frame), a triangle on a wall 1.05 m ahead.
+struct Drill {
+  core::FixtureMap fixtures;
+  core::Pose path;  // the PlanarPath frame (z out of the wall)
+};
+
+Drill DrillAndTriangle(const Eigen::Vector3d& body_size = Eigen::Vector3d(0.07, 0.08, 0.22)) {
+  Store s;
+  s.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"), core::Pose::FromXyzRpy(0, 0.1, 0.055, 0, 0, 0),
+        {{"size", std::to_string(body_size.x()) + " " + std::to_string(body_size.y()) + " " +
+                      std::to_string(body_size.z())}});
+  s.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"), core::Pose::FromXyzRpy(0, 0.1, 0.165, 0, 0, 0),
+        {{"length", "0.05"}, {"depth", "0.015"}});
+  const core::Pose path{Eigen::Vector3d(1.05, 0, 1.1),
+                        Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX())};
+  s.Add("PlanarPath", "Tri", core::FrameRef::World(), path,
+        {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"}, {"subject", "fixture:Bit"}});
+  s.Add("Vector", "In", core::FrameRef::OfFixture("Tri"), core::Pose::Identity(),
+        {{"direction", "0 0 -1"}, {"distance", "0.015"}, {"subject", "fixture:Bit"}});
+  return {s.all(), path};
+}
+
+const char* kCut =
+    "Plan(to=Tri.start); Plan(along=In.along, to=In.end); Plan(along=Tri.segment0, to=Tri.vertex1); "
+    "Plan(along=Tri.segment1, to=Tri.vertex2); Plan(along=Tri.segment2, to=Tri.vertex0); "
+    "Plan(along=In.along, to=In.start)";
+
+TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
+  Planner planner(Chimp());
+  planner.SetBase(core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0));
+  const Drill d = DrillAndTriangle();
+  PlanResult r = planner.Plan(Request(kCut), d.fixtures, Home());
+  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  ASSERT_EQ(r.segments.size(), 6u);
+  const core::Pose base = core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0);
+  // The bit's tip in the path frame.
+  auto tip = [&](const Eigen::VectorXd& q) {
+    return d.path.Inverse() * (TipAt(q, base) * Eigen::Vector3d(0, 0.1, 0.215));
+  };
+  const Eigen::Vector3d v0(-0.15, -0.1, 0), v1(0.15, -0.1, 0), v2(0, 0.16, 0);
+  EXPECT_LT((tip(r.segments[0].waypoints.back()) - v0).norm(), 1e-3);
+  const Eigen::Vector3d in(0, 0, -0.015);
+  EXPECT_LT((tip(r.segments[1].waypoints.back()) - (v0 + in)).norm(), 1e-3);
+  EXPECT_LT((tip(r.segments[2].waypoints.back()) - (v1 + in)).norm(), 1e-3);
+  EXPECT_LT((tip(r.segments[3].waypoints.back()) - (v2 + in)).norm(), 1e-3);
+  EXPECT_LT((tip(r.segments[4].waypoints.back()) - (v0 + in)).norm(), 1e-3);
+  EXPECT_LT((tip(r.segments[5].waypoints.back()) - v0).norm(), 1e-3);
+  for (int k = 2; k <= 4; ++k) {
+    for (const auto& q : r.segments[k].waypoints) EXPECT_NEAR(tip(q).z(), -0.015, 1e-3);  // at depth
+    EXPECT_EQ(r.segments[k].tags[0].name, "Tri");
+    EXPECT_EQ(r.segments[k].tags[1].name, "Bit");
+  }
+  // The bit points into the wall all along.
+  for (const auto& q : r.segments[3].waypoints) {
+    const Eigen::Vector3d axis = d.path.orientation.inverse() * (TipAt(q, base).orientation * Eigen::Vector3d::UnitZ());
+    EXPECT_LT((axis - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
+  }
+}
+
+TEST(PlannerFixturesTest, ABoxAttachedToTheGripperIsPartOfTheRobot) {
+  Planner planner(Chimp());
+  // A slab the gripper clears at home but a 1 m long box in the hand does not.
+  world::Scene scene = world::Scene::FromString(
+      "box slab pose=\"0.25 0 2.7 0 0 0\" size=\"0.6 0.6 0.1\"\n", "test.scene");
+  planner.SetWorld(world::BuildOctree(scene));
+  Drill d = DrillAndTriangle();
+  ASSERT_TRUE(planner.Valid(Home()));
+  PlanResult r = planner.Plan(Request("Plan(to=Tri.start)"), d.fixtures, Home());
+  EXPECT_NE(r.status, PlanResult::Status::kStartInCollision) << r.reason;
+  d = DrillAndTriangle(Eigen::Vector3d(0.07, 0.08, 1.2));
+  r = planner.Plan(Request("Plan(to=Tri.start)"), d.fixtures, Home());
+  EXPECT_EQ(r.status, PlanResult::Status::kStartInCollision);
+  EXPECT_EQ(r.reason, "the start configuration is in collision (DrillBody with world)");
+  // Attached boxes last for the request only.
+  EXPECT_TRUE(planner.Valid(Home()));
+}
+
+TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
+  const world::Scene scene =
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene");
+  const world::SceneObject& wheel = *scene.Find("large_wheel");
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(scene));
+  const core::Pose base = core::Pose::FromXyzRpy(wheel.pose.position.x() - 1.2, wheel.pose.position.y(), 0, 0, 0, 0);
+  planner.SetBase(base);
+  Store s;
+  // A rim segment at the top of the wheel (wheel frame -y is up), the gripper in front.
+  const Eigen::Vector3d radial(0, -1, 0), tangent(1, 0, 0);
+  s.Add("GraspCylinder", "G", core::FrameRef::World(),
+        wheel.pose * core::Pose{0.2 * radial, Columns(-Eigen::Vector3d::UnitZ(), -radial, tangent)},
+        {{"radius", "0.02"}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
+  s.Add("Axis", "A", core::FrameRef::World(), wheel.pose,
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:360deg goal:360deg"}, {"target", "G"}});
+  PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+                                      "Plan(along=A.initial_to_goal, to=A.goal); "
+                                      "Plan(along=G.approach, to=G.pregrasp)"),
+                              s.all(), Home());
+  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  // The turn winds once around the hub: the summed angle of the tip about the axis.
+  const Eigen::Vector3d hub = wheel.pose.position;
+  const Eigen::Vector3d axis = wheel.pose.orientation * Eigen::Vector3d::UnitZ();
+  double turned = 0;
+  const auto& turn = r.segments[2].waypoints;
+  for (std::size_t i = 1; i < turn.size(); ++i) {
+    Eigen::Vector3d a = TipAt(turn[i - 1], base).position - hub, b = TipAt(turn[i], base).position - hub;
+    a -= a.dot(axis) * axis;
+    b -= b.dot(axis) * axis;
+    turned += std::atan2(a.cross(b).dot(axis), a.dot(b));
+  }
+  EXPECT_NEAR(turned, 2 * M_PI, 0.02);
+  EXPECT_LT((TipAt(turn.back(), base).position - TipAt(turn.front(), base).position).norm(), 1e-3);
+  EXPECT_EQ(r.segments[2].controller, "workspace_force");
+}
+
+}  // namespace
+}  // namespace jig::planning
