@@ -15,6 +15,8 @@
 #include "jig/collision/collision_checker.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -123,9 +125,37 @@ struct CollisionChecker::Impl {
   std::vector<OrientedBox> exclusions;
   std::shared_ptr<const octomap::OcTree> filtered;  // world minus exclusions
   std::shared_ptr<fcl::OcTreed> fcl_tree;
-  std::unique_ptr<fcl::CollisionObjectd> world_object;
+  std::shared_ptr<fcl::CollisionObjectd> world_object;
   fcl::AABBd world_bounds;  // of the occupied voxels
   bool world_empty = true;
+
+  // Filtered worlds already built for an exclusion set: a planner switches
+  // between a few sets again and again (one per step, and back when it
+  // backtracks), and filtering costs milliseconds.
+  struct Filtered {
+    std::shared_ptr<const octomap::OcTree> tree;
+    std::shared_ptr<fcl::OcTreed> fcl_tree;
+    std::shared_ptr<fcl::CollisionObjectd> object;
+    fcl::AABBd bounds;
+    bool empty = true;
+  };
+  std::map<std::string, Filtered> filtered_cache;
+  static constexpr std::size_t kMaxCached = 16;
+
+  static std::string ExclusionKey(const std::vector<OrientedBox>& boxes) {
+    std::string key;
+    char buf[64];
+    for (const auto& b : boxes) {
+      const auto& p = b.pose.position;
+      const auto& q = b.pose.orientation;
+      for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), b.size.x(), b.size.y(), b.size.z()}) {
+        std::snprintf(buf, sizeof buf, "%.17g,", v);
+        key += buf;
+      }
+      key += ';';
+    }
+    return key;
+  }
 
   explicit Impl(const robot::RobotModel& m) : model(m) {
     for (const auto& [a, b] : model.AllowedCollisionPairs()) {
@@ -176,6 +206,21 @@ struct CollisionChecker::Impl {
     filtered.reset();
     world_empty = true;
     if (!world) return;
+    const std::string key = ExclusionKey(exclusions);
+    if (auto it = filtered_cache.find(key); it != filtered_cache.end()) {
+      filtered = it->second.tree;
+      fcl_tree = it->second.fcl_tree;
+      world_object = it->second.object;
+      world_bounds = it->second.bounds;
+      world_empty = it->second.empty;
+      return;
+    }
+    BuildFiltered();
+    if (filtered_cache.size() >= kMaxCached) filtered_cache.erase(filtered_cache.begin());
+    filtered_cache[key] = Filtered{filtered, fcl_tree, world_object, world_bounds, world_empty};
+  }
+
+  void BuildFiltered() {
     filtered = exclusions.empty() ? world : Filter(*world, exclusions);
     bool any = false;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
@@ -193,7 +238,7 @@ struct CollisionChecker::Impl {
     world_bounds = fcl::AABBd(lo, hi);
     fcl_tree = std::make_shared<fcl::OcTreed>(filtered);
     world_object =
-        std::make_unique<fcl::CollisionObjectd>(fcl_tree, fcl::Transform3d::Identity());
+        std::make_shared<fcl::CollisionObjectd>(fcl_tree, fcl::Transform3d::Identity());
   }
 };
 
@@ -204,6 +249,7 @@ CollisionChecker::~CollisionChecker() = default;
 
 void CollisionChecker::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
   impl_->world = std::move(world);
+  impl_->filtered_cache.clear();
   impl_->RebuildWorld();
 }
 

@@ -527,7 +527,7 @@ struct Planner::Search {
     }
     const int n = std::max(1, static_cast<int>(std::ceil(std::max(
                                   linear / p.options_.continuation_step,
-                                  angular / (p.options_.continuation_step * 3.0)))));
+                                  angular / p.options_.continuation_angle_step))));
     std::vector<Eigen::VectorXd> path{q0};
     Eigen::VectorXd q = q0;
     robot::IkOptions ik;

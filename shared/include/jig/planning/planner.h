@@ -38,7 +38,8 @@ struct PlannerOptions {
    * before the free motion to it, so the constrained steps that follow (a turn
    * that needs joint range, a cut) choose among the samples cheaply. */
   bool lookahead = true;
-  double continuation_step = 0.01;  ///< m, or rad for angular coordinates
+  double continuation_step = 0.01;        ///< m between continuation waypoints
+  double continuation_angle_step = 0.05;  ///< rad between continuation waypoints
   double max_joint_jump = 0.25;     ///< rad between consecutive continuation waypoints
   /** Continuation: each waypoint's IK starts from the previous one moved this
    * fraction of its way to the middle of the joint ranges in the tip's null space
