@@ -34,6 +34,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/conformance/CMakeLists.txt AND NOT JIG_COR
   add_subdirectory(conformance)
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt AND NOT JIG_CORE_ONLY AND TARGET jig-planner)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt AND NOT JIG_CORE_ONLY AND TARGET jig-planner AND TARGET jig-executor)
   add_subdirectory(integration)
 endif()

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <set>
 #include <thread>
 
 #include "jig/client/command_line.h"
@@ -60,6 +61,22 @@ const std::vector<CommandHelp>& Commands() {
       {"wait plan", "wait plan [ID] [timeout=S]", "Waits for the result of plan ID (default: the last sent)."},
       {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT | cut PATH APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it."},
+      {"execute", "execute PLAN [step=K]", "Queues a plan's segments (or step K of it) on the robot and runs them."},
+      {"step", "step", "Runs the next queued segment, then waits."},
+      {"pause", "pause", "Pauses the running segment."},
+      {"resume", "resume", "Resumes after pause or step."},
+      {"abort", "abort", "Stops the running segment where it is and stops the queue."},
+      {"clear", "clear", "Empties the queue."},
+      {"estop", "estop [release]", "Emergency stop (brakes at once); `estop release` lifts it."},
+      {"teleop", "teleop DX DY DZ [DROLL DPITCH DYAW]",
+       "Moves the gripper by a small Cartesian step (m, rad, world frame); interrupts a trajectory."},
+      {"drive", "drive DX DY DYAW", "Drives the base by (m, m, rad) in its own frame."},
+      {"gripper", "gripper open|close", "Opens or closes the gripper."},
+      {"queue", "queue", "The running segment and the queue."},
+      {"robot", "robot", "The robot's state: mode, base, gripper pose, wrist wrench."},
+      {"status", "status", "The executor's mode, state, current segment and last stop reason."},
+      {"wait executed", "wait executed PLAN [timeout=S]",
+       "Waits until the plan's last segment ended (ok) or the executor stopped it (fails, with the reason)."},
       {"sleep", "sleep S", "Pauses for S seconds."},
       {"help", "help [COMMAND]", "Lists the commands, or shows one."},
       {"quit", "quit", "Leaves the client."},
@@ -195,6 +212,21 @@ void Printer::PlanEvent(const planning::PlanResult& r) {
   Emit(s.str());
 }
 
+void Printer::ExecutorEvent(const dds::ExecutorEventView& e) {
+  if (json_) {
+    JsonObject o;
+    o.Add("type", "event").Add("event", "executor").Add("kind", e.type).Add("segment", e.segment)
+        .Add("detail", e.detail).Add("sim_time_s", e.sim_time_s).Add("index", e.index);
+    Emit(o.str());
+    return;
+  }
+  const bool bad = e.type == "segment_refused" || e.type == "stopped" || e.type == "estop" || e.type == "aborted";
+  char t[32];
+  std::snprintf(t, sizeof t, "%.2f", e.sim_time_s);
+  Emit(std::string(bad ? "! " : "* ") + "robot t=" + t + " " + e.type +
+       (e.segment.empty() ? "" : " " + e.segment) + (e.detail.empty() ? "" : ": " + e.detail));
+}
+
 void Printer::Event(const dds::SessionEvent& e) {
   using T = dds::SessionEvent::Type;
   if (json_) {
@@ -273,6 +305,13 @@ bool Client::Execute(const std::string& line) {
                                               words[0].rfind("Plan(", 0) == 0 ||
                                               (words[0] == "wait" && words.size() > 1 && words[1] == "plan")))) {
       return RunPlan(words, line);
+    }
+    static const std::set<std::string> kRobotVerbs = {"execute", "step", "pause", "resume", "abort",
+                                                      "clear", "estop", "teleop", "drive", "gripper",
+                                                      "queue", "robot", "status"};
+    if (kRobotVerbs.count(words[0]) || (words[0] == "wait" && words.size() > 1 &&
+                                        (words[1] == "executed" || words[1] == "idle"))) {
+      return RunRobot(words, line);
     }
     return Run(words, line);
   } catch (const std::exception& e) {

@@ -21,6 +21,7 @@
 
 #include "jig/core/cli.h"
 #include "jig/client/client.h"
+#include "jig/dds/executor_channel.h"
 #include "jig/dds/participant.h"
 
 namespace {
@@ -249,6 +250,9 @@ int main(int argc, char** argv) {
       std::cerr << "jig: plan previews are off: " << e.what() << "\n";
     }
     client.SetPlanning(&plans, model ? &*model : nullptr);
+    jig::dds::ExecutorClient executor(participant, operator_name,
+                                      [events](const jig::dds::ExecutorEventView& e) { events->ExecutorEvent(e); });
+    client.SetExecutor(&executor);
     client.SetInterrupt(&g_stop);
     if (interactive) {
       status = RunInteractive(client, operator_name + "@" + std::to_string(domain) + "> ");

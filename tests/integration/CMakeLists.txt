@@ -1,12 +1,14 @@
 # Integration tests: the real services (jig-world, jig-planner) and clients as
 # separate processes over real DDS, each test on its own domain id.
-add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp)
+add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp execution_test.cpp)
 target_link_libraries(jig_integration_tests PRIVATE jig_test_harness GTest::gtest_main)
-add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store)
+add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store jig-executor)
 
 set(_integration_tests
   PlanningServiceAnswersEveryOperatorWithTaggedSegments
-  ExecutablesRefuseBadInputClearly)
+  ExecutablesRefuseBadInputClearly
+  PlannedValveTurnRunsOnTheSimulatedRobot
+  ExecutorRefusesASegmentWhoseFixtureMovedTooFar)
 set(_domain 140)
 foreach(_t IN LISTS _integration_tests)
   add_test(NAME Integration.${_t} COMMAND jig_integration_tests --gtest_filter=IntegrationTest.${_t})

@@ -8,6 +8,7 @@
 
 #include "jig/core/json_writer.h"
 #include "jig/dds/fixture_session.h"
+#include "jig/dds/executor_channel.h"
 #include "jig/dds/plan_channel.h"
 #include "jig/planning/plan_request.h"
 #include "jig/robot/robot_model.h"
@@ -28,6 +29,7 @@ class Printer {
   void Event(const dds::SessionEvent& event);
   void Text(const std::string& line);
   void PlanEvent(const planning::PlanResult& result);
+  void ExecutorEvent(const dds::ExecutorEventView& event);
 
  private:
   void Emit(const std::string& line);
@@ -53,6 +55,9 @@ class Client {
     model_ = model;
   }
 
+  /** Enables the robot commands (execute, step, teleop, robot, status, ...). */
+  void SetExecutor(dds::ExecutorClient* executor) { executor_ = executor; }
+
   /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
   void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
 
@@ -65,6 +70,7 @@ class Client {
  private:
   bool Run(const std::vector<std::string>& words, const std::string& line);
   bool RunPlan(const std::vector<std::string>& words, const std::string& line);
+  bool RunRobot(const std::vector<std::string>& words, const std::string& line);
   bool SendPlan(const std::vector<planning::PlanStep>& steps, double budget);
   std::string Preview(const planning::PlanResult& result, bool joints, core::JsonObject& json) const;
   dds::FixtureSession& session_;
@@ -72,6 +78,7 @@ class Client {
   bool quit_ = false;
   std::string activity_fixture_;  // what this operator last announced editing
   dds::PlanClient* plans_ = nullptr;
+  dds::ExecutorClient* executor_ = nullptr;
   const robot::RobotModel* model_ = nullptr;
   bool in_plan_block_ = false;     // between `plan {` and `}`
   std::string plan_block_;
