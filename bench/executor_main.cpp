@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "jig/execution/pacer.h"
 #include "jig/core/fixture_store.h"
 #include "jig/core/json_writer.h"
 #include "jig/execution/executor.h"
@@ -226,6 +227,7 @@ int Main(int argc, char** argv) {
       }
     });
   }
+  const bool realtime = execution::TryRealTimePriority();
   auto rt = make_executor(nullptr);
   planning::Segment there = plan.segments[0];
   const long n = static_cast<long>(duration * 1000);
@@ -252,7 +254,7 @@ int Main(int argc, char** argv) {
       ++missed;
       late_max = std::max(late_max, Seconds(t1 - deadline) * 1e6);
     }
-    std::this_thread::sleep_until(deadline);
+    execution::WaitUntil(deadline);
     deadline += period;
     // After a long stall, do not try to catch up with a burst of ticks.
     const auto now = Clock::now();
@@ -267,6 +269,7 @@ int Main(int argc, char** argv) {
       .Add("load", load)
       .Add("missed", static_cast<std::int64_t>(missed))
       .Add("missed_deadline_rate", missed_rate)
+      .Add("realtime_priority", realtime)
       .Add("tick_us_p50", Quantile(tick_us, 0.5))
       .Add("tick_us_p99", Quantile(tick_us, 0.99))
       .Add("tick_us_max", Quantile(tick_us, 1.0))

@@ -26,6 +26,7 @@
 #include "jig/dds/plan_channel.h"
 #include "jig/dds/topics.h"
 #include "jig/execution/executor.h"
+#include "jig/execution/pacer.h"
 #include "jig/execution/simulator.h"
 #include "jig/world/scene.h"
 
@@ -304,8 +305,10 @@ int main(int argc, char** argv) {
       }
     };
 
+    // Real time needs a real-time thread where the system grants one.
+    const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed
-              << ", domain " << domain << std::endl;
+              << ", domain " << domain << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
     const double dt = 1e-3;
     const auto wall_start = std::chrono::steady_clock::now();
@@ -340,7 +343,7 @@ int main(int argc, char** argv) {
       // Pace the simulation: `speed` simulated seconds per wall second.
       const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                         std::chrono::duration<double>((t - sim_start) / speed));
-      if (due > std::chrono::steady_clock::now() + std::chrono::microseconds(200)) std::this_thread::sleep_until(due);
+      jig::execution::WaitUntil(due);
       (void)dt;
     }
     command_reader->set_listener(nullptr);
