@@ -76,14 +76,15 @@ TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
           "sleep 1\nplan Plan(to=LeverHandle.pregrasp) budget=10\nwait plan timeout=60\n"
           // Another look at the valve: the handle is 6 cm higher than planned for.
           "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 0.7071067811865476\"\n"
-          "sleep 0.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
+          "sleep 1.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
   Process ben = StartClient(dir, "ben", "wait plan ana-1 timeout=60\nsleep 4\nstatus\n");
   ASSERT_TRUE(ana.Wait(90s).has_value());
   ASSERT_TRUE(ben.Wait(90s).has_value());
   const std::string alog = dir + "/ana.log";
   auto waited = Results(alog, "wait executed");
   ASSERT_EQ(waited.size(), 1u) << ReadFile(alog);
-  EXPECT_EQ(Field(waited[0], "ok"), "false");
+  EXPECT_EQ(Field(waited[0], "ok"), "false") << ReadFile(alog) << ReadFile(dir + "/executor.log")
+                                             << ReadFile(dir + "/planner.log");
   const std::string error = Field(waited[0], "error");
   EXPECT_NE(error.find("fixture 'LeverHandle' moved 6.0 cm"), std::string::npos) << error;
   EXPECT_NE(error.find("revision 1"), std::string::npos) << error;
