@@ -62,6 +62,8 @@ const std::vector<CommandHelp>& Commands() {
       {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT | cut PATH APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it."},
       {"execute", "execute PLAN [step=K]", "Queues a plan's segments (or step K of it) on the robot and runs them."},
+      {"preview", "preview PLAN [step=K]",
+       "Runs step K (default 1) on a copy of the simulation and reports the outcome; the robot does not move."},
       {"step", "step", "Runs the next queued segment, then waits."},
       {"pause", "pause", "Pauses the running segment."},
       {"resume", "resume", "Resumes after pause or step."},
@@ -307,7 +309,7 @@ bool Client::Execute(const std::string& line) {
       return RunPlan(words, line);
     }
     static const std::set<std::string> kRobotVerbs = {"execute", "step", "pause", "resume", "abort",
-                                                      "clear", "estop", "teleop", "drive", "gripper",
+                                                      "clear", "estop", "teleop", "drive", "gripper", "preview",
                                                       "queue", "robot", "status"};
     if (kRobotVerbs.count(words[0]) || (words[0] == "wait" && words.size() > 1 &&
                                         (words[1] == "executed" || words[1] == "idle"))) {

@@ -1,6 +1,7 @@
 // The robot commands of the client: execution, supervision, teleoperation,
 // driving, and the robot's state and the executor's status.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -72,6 +73,24 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
     return sent("executing " + plan + (step >= 0 ? " step " + std::to_string(step + 1) : ""),
                 JsonObject().Add("plan", plan).Add("step", step + 1));
   }
+  if (verb == "preview") {
+    CommandLine cmd = CommandLine::Parse(line);
+    if (cmd.positional.size() != 2) throw std::invalid_argument("usage: preview PLAN [step=K]");
+    int step = 0;
+    if (cmd.options.count("step")) {
+      std::size_t used = 0;
+      try {
+        step = std::stoi(cmd.options["step"], &used) - 1;
+      } catch (...) {
+        used = 0;
+      }
+      if (used == 0 || used != cmd.options["step"].size() || step < 0) {
+        throw std::invalid_argument("step must be a whole number >= 1 (got '" + cmd.options["step"] + "')");
+      }
+    }
+    executor_->Send("preview", cmd.positional[1], step);
+    return sent("preview of " + cmd.positional[1] + " step " + std::to_string(step + 1) + " requested");
+  }
   if (verb == "step" || verb == "pause" || verb == "resume" || verb == "abort" || verb == "clear") {
     if (words.size() != 1) throw std::invalid_argument("usage: " + verb);
     executor_->Send(verb);
@@ -127,10 +146,19 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
     std::string q;
     for (Eigen::Index i = 0; i < r.q.size(); ++i) q += (i ? " " : "") + Num(r.q[i], 3);
     human << "\n  joints " << q;
+    std::vector<JsonObject> objects;
+    for (const auto& o : r.objects) {
+      std::string angles;
+      for (double a : o.angles) angles += (angles.empty() ? "" : " ") + Num(a * 180 / M_PI, 1);
+      human << "\n  " << o.kind << " " << o.name << " at " << o.pose.ToShortString()
+            << (angles.empty() ? "" : ", angles " + angles + " deg");
+      objects.push_back(JsonObject().Add("name", o.name).Add("kind", o.kind).Add("pose", o.pose.ToShortString())
+                            .Add("angles_deg", angles));
+    }
     printer_.Result("robot", true, human.str(),
                     JsonObject().Add("mode", r.mode).Add("sim_time_s", r.sim_time_s).Add("tcp", r.tcp.ToShortString())
                         .Add("wrist_force_n", r.wrench.head<3>().norm()).Add("joints", q)
-                        .Add("holding", !r.grasped.empty()),
+                        .Add("holding", !r.grasped.empty()).Add("objects", objects),
                     "");
     return true;
   }

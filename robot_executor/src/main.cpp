@@ -60,7 +60,11 @@ struct Command {
   std::string name, plan_id, operator_name;
   int step = -1;
   std::vector<double> values;
+  std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now();
 };
+
+// A plan result and the command that names it can arrive in either order.
+constexpr auto kPlanWait = std::chrono::seconds(3);
 
 class CommandListener : public DataReaderListener {
  public:
@@ -159,6 +163,7 @@ int main(int argc, char** argv) {
       sim->SetModelError(object, delta);
     }
     sim->SetBase(base);
+    const jig::execution::SimulatedRobot* simulator = sim.get();  // owned by the executor
     Executor executor(*model, std::move(sim));
 
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
@@ -200,14 +205,7 @@ int main(int argc, char** argv) {
     };
     executor.SetEventCallback(record);
     // Events raised outside the executor (a plan it does not know) look the same.
-    auto note = [&](ExecutorEvent::Kind kind, const std::string& text) {
-      ExecutorEvent e;
-      e.time = executor.robot_state().time;
-      e.wall_ns = jig::core::WallClockNs();
-      e.kind = kind;
-      e.text = text;
-      record(e);
-    };
+    auto note = [&](ExecutorEvent::Kind kind, const std::string& text) { executor.Note(kind, "", text); };
 
     auto publish_state = [&] {
       const auto& s = executor.robot_state();
@@ -229,6 +227,21 @@ int main(int argc, char** argv) {
       msg.gripper_opening(s.gripper_closed ? 0.0 : 0.1);
       msg.grasped(s.holding ? "object" : "");
       msg.mode(jig::execution::ModeName(executor.mode()));
+      static const char* kKinds[] = {"valve", "door", "debris", "drill"};
+      for (const auto& o : simulator->objects()) {
+        jig::idl::ObjectStateMsg om;
+        om.name(o.name);
+        om.kind(kKinds[static_cast<int>(o.type)]);
+        const bool free_body = o.type == jig::execution::TaskObject::Type::kDebris ||
+                               o.type == jig::execution::TaskObject::Type::kDrill;
+        const jig::core::Pose p = free_body ? o.body_pose : o.TruePose();
+        om.pose({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(), p.orientation.x(),
+                 p.orientation.y(), p.orientation.z()});
+        for (std::size_t j = 0; j < o.joints.size(); ++j) {
+          om.angles().push_back(simulator->ObjectAngle(o.name, static_cast<int>(j)));
+        }
+        msg.objects().push_back(om);
+      }
       state_writer->write(&msg);
     };
     auto publish_status = [&] {
@@ -254,19 +267,25 @@ int main(int argc, char** argv) {
       status_dirty = false;
     };
 
-    auto handle = [&](const Command& c) {
+    std::deque<Command> deferred;
+    // Returns false when the command names a plan not seen yet and should wait for it.
+    auto handle = [&](const Command& c) -> bool {
+      if ((c.name == "execute" || c.name == "preview") && !plans.Get(c.plan_id) &&
+          std::chrono::steady_clock::now() - c.received < kPlanWait) {
+        return false;
+      }
       std::cout << "jig-executor: " << c.operator_name << ": " << c.name
                 << (c.plan_id.empty() ? "" : " " + c.plan_id) << std::endl;
       if (c.name == "execute") {
         auto plan = plans.Get(c.plan_id);
         if (!plan) {
           note(ExecutorEvent::Kind::kSegmentRefused, "no plan named '" + c.plan_id + "' is known to the executor");
-          return;
+          return true;
         }
         if (!plan->ok()) {
           note(ExecutorEvent::Kind::kSegmentRefused, "plan " + c.plan_id + " failed (" +
                                                          jig::planning::StatusName(plan->status) + "): nothing to execute");
-          return;
+          return true;
         }
         int queued = 0;
         for (const auto& seg : plan->segments) {
@@ -275,9 +294,23 @@ int main(int argc, char** argv) {
         }
         if (c.step >= 0 && queued == 0 && static_cast<std::size_t>(c.step) >= plan->segments.size()) {
           note(ExecutorEvent::Kind::kSegmentRefused, "plan " + c.plan_id + " has no step " + std::to_string(c.step + 1));
-          return;
+          return true;
         }
         executor.Run();
+      } else if (c.name == "preview") {
+        auto plan = plans.Get(c.plan_id);
+        const int step = c.step < 0 ? 0 : c.step;
+        if (!plan || !plan->ok() || static_cast<std::size_t>(step) >= plan->segments.size()) {
+          note(ExecutorEvent::Kind::kPreview, "cannot preview " + c.plan_id + " step " + std::to_string(step + 1) +
+                                                  ": no such planned segment");
+          return true;
+        }
+        const auto r = executor.Preview(plan->segments[step]);
+        const std::string id = Executor::SegmentId(c.plan_id, step);
+        executor.Note(ExecutorEvent::Kind::kPreview, id,
+                      r.ok ? "ok in " + Fmt(r.duration) + " s, gripper ends at " + r.tcp.ToShortString() +
+                                 ", peak force " + Fmt(r.peak.force.norm(), 1) + " N"
+                           : "would stop: " + r.reason);
       } else if (c.name == "step") {
         executor.Step();
       } else if (c.name == "pause") {
@@ -303,6 +336,7 @@ int main(int argc, char** argv) {
       } else {
         note(ExecutorEvent::Kind::kSegmentRefused, "unknown or malformed command '" + c.name + "' from " + c.operator_name);
       }
+      return true;
     };
 
     // Real time needs a real-time thread where the system grants one.
@@ -328,7 +362,9 @@ int main(int argc, char** argv) {
         for (const auto& f : fixtures.All()) map.emplace(f.name, f);
         executor.SetFixtures(std::move(map));
       }
-      for (const auto& c : batch) handle(c);
+      // Commands keep their order: once one waits for its plan, later ones wait too.
+      for (auto& c : batch) deferred.push_back(std::move(c));
+      while (!deferred.empty() && handle(deferred.front())) deferred.pop_front();
       executor.Tick();
       ++ticks;
       const double t = executor.robot_state().time;

@@ -44,6 +44,7 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
       std::string(kLeverFixtures) +
           "sleep 1\n"  // the planner and executor see the fixtures and the robot state
           "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
+          "preview ana-1 step=1\nsleep 1\n"
           "execute ana-1 step=1\nexecute ana-1 step=2\nwait executed ana-1 timeout=5\n"
           "sleep 3\ngripper close\nsleep 0.2\nexecute ana-1 step=3\nsleep 6\ngripper open\nsleep 0.2\n"
           "execute ana-1 step=4\nwait executed ana-1 timeout=60\nstatus\nrobot\n");
@@ -58,6 +59,16 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   auto status = Results(alog, "status");
   ASSERT_EQ(status.size(), 1u) << ReadFile(alog);
   EXPECT_EQ(Field(status[0], "state"), "idle");
+  // The preview ran on a copy and said how it would end.
+  EXPECT_NE(elog.find("preview ana-1/0: ok in"), std::string::npos) << elog;
+  // The simulator's true lever valve turned by the planned 90 degrees (its stops
+  // are at 0 and 90).
+  auto robot = Results(alog, "robot");
+  ASSERT_EQ(robot.size(), 1u);
+  const auto at = robot[0].find("\"name\":\"lever_valve\"");
+  ASSERT_NE(at, std::string::npos) << robot[0];
+  const double angle = std::stod(Field(robot[0].substr(at), "angles_deg"));
+  EXPECT_GT(angle, 80.0) << robot[0];
   s.executor.Signal(SIGTERM);
   s.planner.Signal(SIGTERM);
   s.world.Signal(SIGTERM);

@@ -107,6 +107,14 @@ void ExecutorClient::OnState() {
     v.gripper_opening = msg.gripper_opening();
     v.grasped = msg.grasped();
     v.mode = msg.mode();
+    for (const auto& o : msg.objects()) {
+      RobotStateView::Object obj{o.name(), o.kind(), {}, o.angles()};
+      if (o.pose().size() == 7) {
+        const auto& p = o.pose();
+        obj.pose = core::Pose::FromQuaternion(Eigen::Vector3d(p[0], p[1], p[2]), p[3], p[4], p[5], p[6]);
+      }
+      v.objects.push_back(std::move(obj));
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       state_ = std::move(v);

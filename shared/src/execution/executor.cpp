@@ -71,6 +71,7 @@ const char* EventKindName(ExecutorEvent::Kind kind) {
     case K::kEStop: return "estop";
     case K::kEStopReleased: return "estop_released";
     case K::kGripper: return "gripper";
+    case K::kPreview: return "preview";
   }
   return "?";
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -28,6 +29,13 @@ struct RobotStateView {
   double gripper_opening = 0;
   std::string grasped;
   std::string mode;
+  /** The simulator's task objects: true pose and joint angles (rad) by name. */
+  struct Object {
+    std::string name, kind;
+    core::Pose pose;
+    std::vector<double> angles;
+  };
+  std::vector<Object> objects;
   core::Pose base() const;
 };
 

@@ -41,6 +41,7 @@ struct ExecutorEvent {
     kEStop,
     kEStopReleased,
     kGripper,
+    kPreview,          ///< the outcome of a preview (the robot did not move)
   };
   double time = 0;            ///< robot time (s)
   std::int64_t wall_ns = 0;   ///< wall clock, ns since the epoch
@@ -129,6 +130,11 @@ class Executor {
    * current state) until it ends, is refused or stopped, or `timeout_s` of robot
    * time. The robot does not move. */
   PreviewResult Preview(const planning::Segment& segment, double timeout_s = 60) const;
+  /** Records an event that happened outside the queue (a preview's outcome, a
+   * command the service could not act on). */
+  void Note(ExecutorEvent::Kind kind, const std::string& segment_id, const std::string& text) {
+    Record(kind, segment_id, text);
+  }
 
   Mode mode() const { return mode_; }
   State state() const;
