@@ -59,7 +59,7 @@ const std::vector<CommandHelp>& Commands() {
        "end-effector path and final poses per step, and with `joints` the joint trajectory."},
       {"plans", "plans", "Lists every plan result seen (from every operator)."},
       {"wait plan", "wait plan [ID] [timeout=S]", "Waits for the result of plan ID (default: the last sent)."},
-      {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT | cut PATH APPROACH",
+      {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT [DROP] | cut PATH APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it."},
       {"execute", "execute PLAN [step=K]", "Queues a plan's segments (or step K of it) on the robot and runs them."},
       {"preview", "preview PLAN [step=K]",

@@ -1,6 +1,7 @@
 // The planning commands of the client: requests in the paper's syntax, wizards,
 // results and previews.
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -31,7 +32,9 @@ std::string RestOf(const std::string& line, const std::string& first, double* bu
   return rest;
 }
 
-std::vector<planning::PlanStep> Wizard(const std::vector<std::string>& w) {
+// `path_vertices`: the PlanarPath's point count and whether it is closed (for `cut`).
+std::vector<planning::PlanStep> Wizard(const std::vector<std::string>& w,
+                                       const std::function<std::pair<int, bool>(const std::string&)>& path_vertices) {
   auto need = [&w](std::size_t n, const std::string& usage) {
     if (w.size() != n) throw std::invalid_argument("usage: " + usage);
   };
@@ -45,18 +48,28 @@ std::vector<planning::PlanStep> Wizard(const std::vector<std::string>& w) {
            "Plan(along=" + a + ".initial_to_goal, to=" + a + ".goal); Plan(along=" + g +
            ".approach, to=" + g + ".pregrasp)";
   } else if (kind == "pick") {
-    need(4, "wizard pick GRASP LIFT");
+    if (w.size() != 4 && w.size() != 5) throw std::invalid_argument("usage: wizard pick GRASP LIFT [DROP]");
     const std::string& g = w[2];
     const std::string& v = w[3];
     text = "Plan(to=" + g + ".pregrasp); Plan(along=" + g + ".approach, to=" + g + ".grasp); " +
            "Plan(along=" + v + ".along, to=" + v + ".end)";
+    // The place: the gripper into the drop Box.
+    if (w.size() == 5) text += "; Plan(to=" + w[4] + ".inside)";
   } else if (kind == "cut") {
     need(4, "wizard cut PATH APPROACH");
     const std::string& path = w[2];
     const std::string& v = w[3];
+    // Tool tip to the first vertex, in by the approach vector, every edge, out again.
+    const auto [points, closed] = path_vertices(path);
     text = "Plan(to=" + path + ".start); Plan(along=" + v + ".along, to=" + v + ".end)";
+    const int edges = closed ? points : points - 1;
+    for (int k = 0; k < edges; ++k) {
+      text += "; Plan(along=" + path + ".segment" + std::to_string(k) + ", to=" + path + ".vertex" +
+              std::to_string((k + 1) % points) + ")";
+    }
+    text += "; Plan(along=" + v + ".along, to=" + v + ".start)";
   } else {
-    throw std::invalid_argument("usage: wizard valve|hinge GRASP AXIS | pick GRASP LIFT | cut PATH APPROACH");
+    throw std::invalid_argument("usage: wizard valve|hinge GRASP AXIS | pick GRASP LIFT [DROP] | cut PATH APPROACH");
   }
   return planning::ParsePlanSteps(text);
 }
@@ -163,7 +176,14 @@ bool Client::RunPlan(const std::vector<std::string>& words, const std::string& l
     return true;
   }
   if (verb == "wizard") {
-    pending_ = Wizard(words);
+    pending_ = Wizard(words, [this](const std::string& name) -> std::pair<int, bool> {
+      auto f = session_.Get(name);
+      if (!f || f->kind != "PlanarPath") {
+        throw std::invalid_argument("wizard cut: '" + name + "' is not a PlanarPath fixture");
+      }
+      const auto& points = std::get<core::Points>(f->params.at("points"));
+      return {static_cast<int>(points.size()), std::get<double>(f->params.at("closed")) != 0};
+    });
     std::string text;
     for (const auto& s : pending_) text += "\n  " + s.ToString();
     std::vector<std::string> steps;
