@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -40,7 +41,7 @@ std::atomic<bool> g_stop{false};
 
 const char* kUsage =
     "usage: jig-executor --domain N --scene FILE [--robot URDF] [--speed X] [--base POSE]\n"
-    "                    [--model-error OBJECT=POSE]... [--state-rate HZ]\n"
+    "                    [--model-error OBJECT=POSE]... [--link PROFILE] [--state-rate HZ]\n"
     "\n"
     "Runs the robot: a queue of trajectory segments from plans, each validated against\n"
     "the current fixtures right before it runs, executed with the controller it needs,\n"
@@ -53,7 +54,11 @@ const char* kUsage =
     "  --base POSE         the base's start pose \"x y z roll pitch yaw\" (default origin)\n"
     "  --model-error O=P   the true pose of scene object O is its nominal pose times P\n"
     "                      (\"x y z roll pitch yaw\" in the object's frame); repeatable\n"
-    "  --state-rate HZ     robot state publications per simulated second (default 50)\n"
+    "  --link PROFILE      the link to the operators, which sets the robot state rate so\n"
+    "                      it takes about 12% of the link: local (100 Hz, default),\n"
+    "                      drc-good (1 Mbit/s, 100 ms: 50 Hz), drc-bad (100 kbit/s, 1 s:\n"
+    "                      5 Hz), teleprogramming (10 kbit/s, 10 s: 0.5 Hz)\n"
+    "  --state-rate HZ     robot state publications per simulated second (overrides --link)\n"
     "  --help              this text\n";
 
 struct Command {
@@ -98,7 +103,8 @@ std::string Fmt(double v, int digits = 2) {
 int main(int argc, char** argv) {
   int domain = -1;
   std::string scene_path, robot_path = JIG_DEFAULT_ROBOT;
-  double speed = 1.0, state_rate = 50.0;
+  double speed = 1.0, state_rate = 0;
+  std::string link = "local";
   jig::core::Pose base;
   std::vector<std::pair<std::string, jig::core::Pose>> model_errors;
   try {
@@ -121,6 +127,8 @@ int main(int argc, char** argv) {
           throw std::invalid_argument(name + " must be a number in (0, 10000] (got '" + text + "')");
         }
         (name == "--speed" ? speed : state_rate) = v;
+      } else if (args.Is("--link")) {
+        link = args.Value();
       } else if (args.Is("--base")) {
         base = jig::core::Pose::Parse(args.Value());
       } else if (args.Is("--model-error")) {
@@ -137,6 +145,14 @@ int main(int argc, char** argv) {
     if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
     if (domain < 0) throw std::invalid_argument("--domain N is required");
     if (scene_path.empty()) throw std::invalid_argument("--scene FILE is required");
+    // A robot state sample is about 300 bytes on the wire.
+    const std::map<std::string, double> kLinkRates = {
+        {"local", 100}, {"drc-good", 50}, {"drc-bad", 5}, {"teleprogramming", 0.5}};
+    auto profile = kLinkRates.find(link);
+    if (profile == kLinkRates.end()) {
+      throw std::invalid_argument("--link must be local, drc-good, drc-bad or teleprogramming (got '" + link + "')");
+    }
+    if (state_rate == 0) state_rate = profile->second;
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n\n" << kUsage;
     return 2;
@@ -342,7 +358,8 @@ int main(int argc, char** argv) {
     // Real time needs a real-time thread where the system grants one.
     const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed
-              << ", domain " << domain << (realtime ? ", real-time priority" : "") << std::endl;
+              << ", domain " << domain << ", state at " << state_rate << " Hz (" << link << ")"
+              << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
     const double dt = 1e-3;
     const auto wall_start = std::chrono::steady_clock::now();

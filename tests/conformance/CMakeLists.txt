@@ -21,6 +21,7 @@ set(_conformance_tests
   LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart
   LateJoinerGetsFixturesFromWhoeverIsStillRunning
   ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold
+  TheLoserOfAConcurrentEditIsToldTheWinner
   DeleteBeatsAStaleWriteAndTheNameCanBeReused
   InvalidEditsAreRefusedAndChangeNoPeer
   ClientKilledMidEditLeavesTheOthersConsistent

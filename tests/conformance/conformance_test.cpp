@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -165,7 +166,44 @@ TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
     }
   }
   EXPECT_EQ(digests.size(), 1u);
-  EXPECT_GT(conflicts, 0) << "400 interleaved edits should have collided at least once";
+  // How many of the 400 edits collide depends on scheduling; the next test makes
+  // a collision happen for certain.
+  std::cout << conflicts << " conflicts reported\n";
+}
+
+TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
+  const std::string dir = TestDir("conflict");
+  const std::string domain = std::to_string(TestDomain());
+  Process ana = StartClient(dir, "ana",
+                            Cylinder("Valve") + "fixture set Valve length=0.4\n"
+                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture show Valve\nfixture digest\n");
+  Process ben = StartClient(dir, "ben",
+                            "wait fixture Valve revision>=2 timeout=30\nwait fixture Injected timeout=30\n"
+                            "sleep 0.5\nfixture digest\n");
+  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait fixture\",\"ok\":true", 30s))
+      << ReadFile(dir + "/ben.log");
+  // zoe edited revision 1 at the same time as ana: her revision 2 was made
+  // without seeing ana's, and wins the tie on the author name.
+  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "Valve", "--author", "zoe",
+                  "--generation", "1", "--revision", "2", "--base", "1", "--param", "radius=0.05",
+                  "--param", "length=0.6", "--readers", "2"},
+                 dir + "/inject.log");
+  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
+  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
+  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  auto conflicts = Events(dir + "/ana.log", "conflict");
+  ASSERT_EQ(conflicts.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Field(conflicts[0], "fixture"), "Valve");
+  EXPECT_EQ(Field(conflicts[0], "author"), "zoe");
+  EXPECT_EQ(Field(conflicts[0], "revision"), "2");
+  EXPECT_EQ(Field(conflicts[0], "lost_revision"), "2");
+  EXPECT_TRUE(Events(dir + "/ben.log", "conflict").empty());  // ben made no edit
+  auto show = Results(dir + "/ana.log", "fixture show");
+  ASSERT_EQ(show.size(), 1u);
+  EXPECT_EQ(Field(show[0], "author"), "zoe");
+  EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
 
 TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {

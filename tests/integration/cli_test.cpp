@@ -35,6 +35,14 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
       {{"jig-world", "--domain", "5", "--scene", dir + "/missing.scene"}, 2, "missing.scene"},
       {{"jig-planner", "--domain", "5", "--robot", dir + "/bad.urdf"}, 2, "refers to unknown link 'nope'"},
       {{"jig-planner", "--domain", "5", "--robot", dir + "/missing.urdf"}, 2, "cannot read file"},
+      {{"jig-executor", "--domain", "5"}, 2, "--scene FILE is required"},
+      {{"jig-executor", "--domain", "5", "--scene", dir + "/bad.scene"}, 2, "size must have 3 positive numbers"},
+      {{"jig-executor", "--domain", "5", "--scene", std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene",
+        "--link", "moon"},
+       2, "--link must be local, drc-good, drc-bad or teleprogramming (got 'moon')"},
+      {{"jig-executor", "--domain", "5", "--scene", std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene",
+        "--model-error", "nope=0 0 0 0 0 0"},
+       2, "the scene has no task object 'nope'"},
   };
   int n = 0;
   for (const auto& c : cases) {
@@ -45,7 +53,7 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
     EXPECT_EQ(p.Wait(20s), c.code) << c.args[0] << ": " << ReadFile(log);
     EXPECT_NE(ReadFile(log).find(c.message), std::string::npos) << c.args[0] << ": " << ReadFile(log);
   }
-  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner"}) {
+  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor"}) {
     const std::string log = dir + "/" + exe + "-help.log";
     Process p({Bin(exe), "--help"}, log);
     EXPECT_EQ(p.Wait(20s), 0) << exe;

@@ -410,7 +410,7 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
         j.velocity = 0;
         continue;
       }
-      const double tau = coupling[k] - j.spring * j.angle - j.viscous * j.velocity;
+      const double tau = coupling[k] + j.external - j.spring * j.angle - j.viscous * j.velocity;
       double v = j.velocity + dt * tau / j.inertia;
       const double stiction = j.coulomb * dt / j.inertia;
       if (std::abs(v) <= stiction) {
@@ -435,6 +435,19 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
       }
     }
   }
+}
+
+void SimulatedRobot::SetExternalTorque(const std::string& object, int joint, double torque) {
+  for (auto& o : objects_) {
+    if (o.name != object) continue;
+    if (joint < 0 || joint >= static_cast<int>(o.joints.size())) {
+      throw std::invalid_argument("task object '" + object + "' has no joint " + std::to_string(joint) +
+                                  " (it has " + std::to_string(o.joints.size()) + ")");
+    }
+    o.joints[joint].external = torque;
+    return;
+  }
+  throw std::invalid_argument("no task object named '" + object + "'");
 }
 
 void SimulatedRobot::StepGripper() {

@@ -58,6 +58,7 @@ struct ObjectJoint {
   double viscous = 0;              ///< N m s/rad
   double spring = 0;               ///< N m/rad towards angle 0
   double lower = -1e9, upper = 1e9;  ///< rad (hard stops)
+  double external = 0;             ///< N m applied from outside (a gust of wind, a push)
 };
 
 /** A task object of the scene as the simulator models it. */
@@ -123,6 +124,10 @@ class SimulatedRobot final : public RobotInterface {
   /** Angle of joint `joint` of `object` (valve: the stem; door: 0 hinge, 1 handle).
    * @throws std::invalid_argument for an unknown object or joint. */
   double ObjectAngle(const std::string& object, int joint = 0) const;
+  /** A torque (N m) on joint `joint` of `object` from outside the robot (wind on a
+   * door, a person's push), applied every step until changed.
+   * @throws std::invalid_argument for an unknown object or joint. */
+  void SetExternalTorque(const std::string& object, int joint, double torque);
 
   /** Places the robot at rest at `q` (clamped into the limits). */
   void SetConfiguration(const Eigen::VectorXd& q);
