@@ -23,6 +23,7 @@
 #include <tuple>
 #include <vector>
 
+#include "jig/core/cli.h"
 #include "bench_util.h"
 #include "jig/core/json_writer.h"
 #include "jig/dds/fixture_session.h"
@@ -69,31 +70,28 @@ struct Options {
 
 Options ParseOptions(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      return argv[++i];
-    };
+  jig::core::ArgReader args(argc, argv);
+  while (args.Next()) {
+    const std::string a = args.option();
     if (a == "--seconds") {
-      o.seconds = ParseNumber(a, value(), 1, 86400);
+      o.seconds = ParseNumber(a, args.Value(), 1, 86400);
     } else if (a == "--rate") {
-      o.rate = ParseNumber(a, value(), 0.1, 10000);
+      o.rate = ParseNumber(a, args.Value(), 0.1, 10000);
     } else if (a == "--seed") {
-      o.seed = ParseInt(a, value(), 0, 1000000000);
+      o.seed = ParseInt(a, args.Value(), 0, 1000000000);
     } else if (a == "--domain") {
-      o.domain = dds::ParseDomain(value());
+      o.domain = dds::ParseDomain(args.Value());
     } else if (a == "--keep") {
       o.keep = true;
     } else if (a == "--role") {
-      o.role = value();
+      o.role = args.Value();
       if (o.role != "operator") throw std::invalid_argument("unknown role '" + o.role + "'");
     } else if (a == "--op") {
-      o.op = static_cast<int>(ParseInt(a, value(), 1, kOperators));
+      o.op = static_cast<int>(ParseInt(a, args.Value(), 1, kOperators));
     } else if (a == "--dir") {
-      o.dir = value();
+      o.dir = args.Value();
     } else if (a == "--timeout-s") {
-      o.timeout_s = ParseInt(a, value(), 1, 1000000);
+      o.timeout_s = ParseInt(a, args.Value(), 1, 1000000);
     } else {
       throw std::invalid_argument("unknown option '" + a + "'");
     }

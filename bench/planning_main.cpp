@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 
+#include "jig/core/cli.h"
 #include "bench_util.h"
 #include "jig/core/fixture_store.h"
 #include "jig/core/json_writer.h"
@@ -65,28 +66,25 @@ struct Options {
 
 Options ParseOptions(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      return argv[++i];
-    };
+  jig::core::ArgReader args(argc, argv);
+  while (args.Next()) {
+    const std::string a = args.option();
     if (a == "--seeds") {
-      o.seeds = ParseInt(a, value(), 1, 100000);
+      o.seeds = ParseInt(a, args.Value(), 1, 100000);
     } else if (a == "--baseline-seeds") {
-      o.baseline_seeds = ParseInt(a, value(), 0, 100000);
+      o.baseline_seeds = ParseInt(a, args.Value(), 0, 100000);
     } else if (a == "--baseline-budget") {
-      o.baseline_budget = ParseNumber(a, value(), 0.01, 3600);
+      o.baseline_budget = ParseNumber(a, args.Value(), 0.01, 3600);
     } else if (a == "--budget") {
-      o.budget = ParseNumber(a, value(), 0.01, 3600);
+      o.budget = ParseNumber(a, args.Value(), 0.01, 3600);
     } else if (a == "--scenario") {
-      o.scenario = value();
+      o.scenario = args.Value();
     } else if (a == "--goal-samples") {
-      o.goal_samples = ParseInt(a, value(), 1, 10000);
+      o.goal_samples = ParseInt(a, args.Value(), 1, 10000);
     } else if (a == "--limit-avoidance") {
-      o.limit_avoidance = ParseNumber(a, value(), 0, 1);
+      o.limit_avoidance = ParseNumber(a, args.Value(), 0, 1);
     } else if (a == "--root") {
-      o.root = value();
+      o.root = args.Value();
     } else if (a == "--help" || a == "-h") {
       std::cout << kUsage;
       std::exit(0);

@@ -27,6 +27,7 @@
 #include <jig/idl/benchPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 
+#include "jig/core/cli.h"
 #include "bench_util.h"
 #include "jig/core/fixture_store.h"
 #include "jig/core/json_writer.h"
@@ -87,31 +88,28 @@ struct Options {
 
 Options ParseOptions(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      return argv[++i];
-    };
+  jig::core::ArgReader args(argc, argv);
+  while (args.Next()) {
+    const std::string a = args.option();
     if (a == "--edits") {
-      o.edits = ParseInt(a, value(), 1, 10000000);
+      o.edits = ParseInt(a, args.Value(), 1, 10000000);
     } else if (a == "--rate") {
-      o.rate = ParseNumber(a, value(), 0.1, 100000);
+      o.rate = ParseNumber(a, args.Value(), 0.1, 100000);
     } else if (a == "--rounds") {
-      o.rounds = ParseInt(a, value(), 1, 100);
+      o.rounds = ParseInt(a, args.Value(), 1, 100);
     } else if (a == "--domain") {
-      o.domain = dds::ParseDomain(value());
+      o.domain = dds::ParseDomain(args.Value());
     } else if (a == "--keep") {
       o.keep = true;
     } else if (a == "--sequential") {
       o.sequential = true;
     } else if (a == "--role") {
-      o.role = value();
+      o.role = args.Value();
       if (o.role != "writer" && o.role != "reader") {
         throw std::invalid_argument("unknown role '" + o.role + "'");
       }
     } else if (a == "--phases") {
-      const std::string v = value();
+      const std::string v = args.Value();
       if (v == "bare" || v == "jig") {
         o.phases = {v};
       } else if (v == "bare,jig") {
@@ -120,13 +118,13 @@ Options ParseOptions(int argc, char** argv) {
         throw std::invalid_argument("--phases must be bare, jig or bare,jig (got '" + v + "')");
       }
     } else if (a == "--name") {
-      o.name = value();
+      o.name = args.Value();
     } else if (a == "--out") {
-      o.out = value();
+      o.out = args.Value();
     } else if (a == "--payload") {
-      o.payload = ParseInt(a, value(), 0, 100000000);
+      o.payload = ParseInt(a, args.Value(), 0, 100000000);
     } else if (a == "--timeout-s") {
-      o.timeout_s = ParseInt(a, value(), 1, 1000000);
+      o.timeout_s = ParseInt(a, args.Value(), 1, 1000000);
     } else {
       throw std::invalid_argument("unknown option '" + a + "'");
     }
