@@ -219,7 +219,7 @@ int RunOperator(const Options& o) {
                          timeout)) {
     throw std::runtime_error("timed out waiting for every operator's fixtures");
   }
-  WaitFor([&] { return session.MatchedReaders() >= kOperators; }, timeout,
+  WaitFor([&] { return session.MatchedReaders() >= kOperators - 1; }, timeout,
           "every operator's reader to match");
   session.Create("GraspCylinder", "Ready_" + me, core::FrameRef::World(), core::Pose::Identity(),
                  {});

@@ -271,9 +271,10 @@ class JigWriter final : public WriterSide {
       : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:A")),
         session_(participant_, core::Author{"A", RandomSession()}, nullptr) {}
   void WaitReady(std::chrono::seconds timeout) override {
-    // Its own reader plus one per receiver, and every receiver's session up (it
-    // announces itself with a Ready_ fixture), so no edit goes to a reader still matching.
-    WaitFor([&] { return session_.MatchedReaders() >= 1 + static_cast<int>(kReceivers.size()); },
+    // One reader per receiver (a session's writer does not match its own reader),
+    // and every receiver's session up (it announces itself with a Ready_ fixture),
+    // so no edit goes to a reader still matching.
+    WaitFor([&] { return session_.MatchedReaders() >= static_cast<int>(kReceivers.size()); },
             timeout, "the receivers' fixture readers to match");
     for (const auto& r : kReceivers) {
       WaitFor([&] { return session_.Get("Ready_" + r).has_value(); }, timeout, "receiver " + r);

@@ -6,10 +6,13 @@
 #include <thread>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <jig/idl/fixturePubSubTypes.h>
 
 #include "jig/core/fixture_store.h"
 #include "jig/dds/fixture_conversion.h"
+#include "jig/dds/fixture_session.h"
 #include "jig/dds/participant.h"
 #include "jig/dds/topics.h"
 
@@ -74,8 +77,10 @@ int main(int argc, char** argv) {
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject"));
     Topic* topic = participant.GetTopic(jig::dds::kFixturesTopic,
                                         TypeSupport(new jig::idl::FixtureMsgPubSubType()));
-    DataWriter* writer =
-        participant.publisher()->create_datawriter(topic, jig::dds::FixturesWriterQos());
+    PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
+    pub_qos.partition().push_back(jig::dds::FixturesWriterPartition(99).c_str());
+    Publisher* publisher = participant.get()->create_publisher(pub_qos);
+    DataWriter* writer = publisher ? publisher->create_datawriter(topic, jig::dds::FixturesWriterQos()) : nullptr;
     if (!writer) throw std::runtime_error("cannot create writer");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     PublicationMatchedStatus status;
@@ -88,7 +93,8 @@ int main(int argc, char** argv) {
     if (!writer->write(&msg)) throw std::runtime_error("write refused");
     writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
     std::cout << "injected " << name << " r" << revision << std::endl;
-    participant.publisher()->delete_datawriter(writer);
+    publisher->delete_datawriter(writer);
+    participant.get()->delete_publisher(publisher);
   } catch (const std::exception& e) {
     std::cerr << "jig-test-inject: " << e.what() << "\n";
     return 3;

@@ -3,11 +3,14 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -42,6 +45,23 @@ void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
 }
 
 }  // namespace
+
+std::string FixturesWriterPartition(std::uint64_t session) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(session));
+  return std::string("jig.") + hex;
+}
+
+std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
+  // Names that differ from ours in at least one of the 16 hex digits: one
+  // fnmatch pattern per digit position.
+  const std::string own = FixturesWriterPartition(session).substr(4);
+  std::vector<std::string> patterns;
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    patterns.push_back("jig." + std::string(i, '?') + "[!" + own[i] + "]*");
+  }
+  return patterns;
+}
 
 const char* EventTypeName(SessionEvent::Type type) {
   switch (type) {
@@ -124,11 +144,20 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author,
 
   Topic* fixtures = participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
   Topic* activity = participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
-  writer_ = participant_.publisher()->create_datawriter(fixtures, FixturesWriterQos(),
-                                                        writer_listener_.get(),
-                                                        StatusMask::publication_matched());
+  PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(FixturesWriterPartition(author_.session).c_str());
+  SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& p : FixturesReaderPartitions(author_.session)) sub_qos.partition().push_back(p.c_str());
+  fixtures_publisher_ = participant_.get()->create_publisher(pub_qos);
+  fixtures_subscriber_ = participant_.get()->create_subscriber(sub_qos);
+  if (!fixtures_publisher_ || !fixtures_subscriber_) {
+    Cleanup();
+    throw std::runtime_error("Fast DDS refused to create the fixtures publisher and subscriber");
+  }
+  writer_ = fixtures_publisher_->create_datawriter(fixtures, FixturesWriterQos(), writer_listener_.get(),
+                                                   StatusMask::publication_matched());
   activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
-  reader_ = participant_.subscriber()->create_datareader(
+  reader_ = fixtures_subscriber_->create_datareader(
       fixtures, FixturesReaderQos(), reader_listener_.get(),
       StatusMask::data_available() << StatusMask::subscription_matched());
   activity_reader_ = participant_.subscriber()->create_datareader(
@@ -145,7 +174,7 @@ void FixtureSession::Cleanup() {
   // Listeners first, so no callback runs into a half-destroyed session.
   if (reader_) {
     reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
+    fixtures_subscriber_->delete_datareader(reader_);
     reader_ = nullptr;
   }
   if (activity_reader_) {
@@ -161,8 +190,16 @@ void FixtureSession::Cleanup() {
   if (worker_.joinable()) worker_.join();
   if (writer_) {
     writer_->set_listener(nullptr);
-    participant_.publisher()->delete_datawriter(writer_);
+    fixtures_publisher_->delete_datawriter(writer_);
     writer_ = nullptr;
+  }
+  if (fixtures_publisher_) {
+    participant_.get()->delete_publisher(fixtures_publisher_);
+    fixtures_publisher_ = nullptr;
+  }
+  if (fixtures_subscriber_) {
+    participant_.get()->delete_subscriber(fixtures_subscriber_);
+    fixtures_subscriber_ = nullptr;
   }
   if (activity_writer_) {
     participant_.publisher()->delete_datawriter(activity_writer_);

@@ -43,6 +43,12 @@ struct SessionEvent {
 
 const char* EventTypeName(SessionEvent::Type type);
 
+/** The DDS partition a fixtures writer of session `session` publishes in, and the
+ * partition patterns its reader subscribes to: every writer's partition but its
+ * own, so a session's writer does not also send each edit to its own reader. */
+std::string FixturesWriterPartition(std::uint64_t session);
+std::vector<std::string> FixturesReaderPartitions(std::uint64_t session);
+
 /** The fixtures shared on one DDS domain, as seen and edited by one author.
  *
  * Local edits are validated, published and applied here; received samples are
@@ -98,7 +104,8 @@ class FixtureSession {
   /** Waits until every matched reader acknowledged every write; true if they did within `timeout`. */
   bool Flush(std::chrono::milliseconds timeout) const;
 
-  /** Number of matched readers of the fixtures topic (this session's own included). */
+  /** Number of matched readers of the fixtures topic: the other participants'
+   * (a session's writer does not match its own reader). */
   int MatchedReaders() const;
 
   /** Called for every version that becomes the winner (local or remote), under no lock. */
@@ -147,6 +154,8 @@ class FixtureSession {
   std::unique_ptr<ReaderListener> reader_listener_;
   std::unique_ptr<WriterListener> writer_listener_;
   std::unique_ptr<ActivityListener> activity_listener_;
+  eprosima::fastdds::dds::Publisher* fixtures_publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* fixtures_subscriber_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* activity_writer_ = nullptr;
