@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "../lever_fixtures.h"
 #include "jig/core/fixture_store.h"
 #include "jig/execution/segment_validation.h"
 #include "jig/planning/planner.h"
@@ -22,25 +23,8 @@ inline Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp
 
 constexpr double kHubX = 0.95, kHubY = -0.3, kHubZ = 1.0;
 
-/** The planner tests' lever valve: a handle along world y 12 cm from the hub on
- * its -y side, the Axis (world +x) turning it 90 degrees down. */
-inline core::FixtureStore LeverStore() {
-  core::FixtureStore store;
-  core::Author ana{"ana", 1};
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(-1, 0, 0);
-  r.col(1) = Eigen::Vector3d(0, 0, 1);
-  r.col(2) = Eigen::Vector3d(0, 1, 0);
-  core::Pose handle{Eigen::Vector3d(kHubX, kHubY - 0.12, kHubZ), Eigen::Quaterniond(r)};
-  store.Apply(store.PrepareCreate(ana, "GraspCylinder", "Handle", core::FrameRef::World(), handle,
-                                  {{"radius", "0.015"}, {"length", "0.2"}, {"pregrasp_offset", "0.12"}}));
-  core::Pose hub{Eigen::Vector3d(kHubX, kHubY, kHubZ), Eigen::Quaterniond::Identity()};
-  store.Apply(store.PrepareCreate(ana, "Axis", "Valve", core::FrameRef::World(), hub,
-                                  {{"points", "0 0.1 0; 0 0 0.1; 0 -0.1 0"},
-                                   {"labels", "min:0 max:90deg goal:90deg"},
-                                   {"target", "Handle"}}));
-  return store;
-}
+/** The shared lever valve fixtures (tests/unit/lever_fixtures.h). */
+inline core::FixtureStore LeverStore() { return test_fixtures::LeverStore(kHubX, kHubY, kHubZ); }
 
 /** The true valve of those fixtures: lever along world -y at angle 0, turning
  * about world +x (down); stops wider than the planned turn. */
