@@ -67,6 +67,16 @@ if(JIG_EXECUTION_SOURCES AND TARGET jig_planning)
   target_link_libraries(jig_execution PUBLIC jig::robot jig::world jig::core jig::planning)
 endif()
 
+# jig::mission: DRC task scenarios, their judging against the simulator's truth
+# and the time breakdown of a run (no DDS).
+file(GLOB JIG_MISSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/*.cpp)
+if(JIG_MISSION_SOURCES AND TARGET jig_world)
+  add_library(jig_mission ${JIG_MISSION_SOURCES})
+  add_library(jig::mission ALIAS jig_mission)
+  target_include_directories(jig_mission PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(jig_mission PUBLIC jig::world jig::core)
+endif()
+
 get_target_property(_core_libs jig_core LINK_LIBRARIES)
 foreach(_lib IN LISTS _core_libs)
   if(_lib MATCHES "fastrtps|fastcdr|idl")

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <set>
@@ -32,7 +33,8 @@ const std::vector<CommandHelp>& Commands() {
       {"fixture set", "fixture set NAME [pose=\"x y z r p y\"] PARAM=VALUE ...",
        "Changes parameters and/or the pose of a fixture."},
       {"fixture attach", "fixture attach NAME parent=FRAME [pose=\"...\"]",
-       "Gives a fixture a new parent frame (the pose is then relative to it)."},
+       "Gives a fixture a new parent frame. Without pose= it keeps its world pose (links at the "
+       "robot's current state); with pose= that pose is relative to the new parent."},
       {"fixture delete", "fixture delete NAME", "Deletes a fixture (leaves a tombstone)."},
       {"fixture list", "fixture list", "Lists the live fixtures."},
       {"fixture show", "fixture show NAME",
@@ -77,8 +79,15 @@ const std::vector<CommandHelp>& Commands() {
       {"queue", "queue", "The running segment and the queue."},
       {"robot", "robot", "The robot's state: mode, base, gripper pose, wrist wrench."},
       {"status", "status", "The executor's mode, state, current segment and last stop reason."},
-      {"wait executed", "wait executed PLAN [timeout=S]",
-       "Waits until the plan's last segment ended (ok) or the executor stopped it (fails, with the reason)."},
+      {"wait executed", "wait executed PLAN [step=K] [timeout=S]",
+       "Waits until the plan's last segment (or step K) ended (ok) or the executor stopped it (fails, with "
+       "the reason). Default timeout 60 s."},
+      {"wait motion", "wait motion [timeout=S]",
+       "Waits until the latest teleoperation or driving motion reached its goal (fails if it was cut "
+       "short). Default timeout 60 s."},
+      {"say", "say TEXT", "Says TEXT to every operator on the voice loop (`wait said` waits for it)."},
+      {"wait said", "wait said TEXT [timeout=S]",
+       "Waits until an operator (this one included) said TEXT. Default timeout 60 s."},
       {"sleep", "sleep S", "Pauses for S seconds."},
       {"help", "help [COMMAND]", "Lists the commands, or shows one."},
       {"quit", "quit", "Leaves the client."},
@@ -146,6 +155,57 @@ const char* UsageOf(const std::string& name) {
   return "";
 }
 
+// The pose under `parent` that keeps fixture `name` where it is in the world now
+// (an operator models the drill where it stands, then hands it to the gripper).
+// Links resolve at the robot's last published state. nullopt when the attach
+// itself is invalid: the store then refuses it with its own message.
+std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session, const dds::ExecutorClient* executor,
+                                        const robot::RobotModel* model, const std::string& name,
+                                        const core::FrameRef& parent) {
+  core::FixtureMap all;
+  session.Read([&all](const core::FixtureStore& s) { all = s.all(); });
+  auto it = all.find(name);
+  if (it == all.end() || it->second.deleted) return std::nullopt;
+  try {
+    core::CheckParent(name, parent, all);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  const std::string keep = "fixture attach " + name + " keeps its world pose, ";
+  std::optional<std::pair<Eigen::VectorXd, core::Pose>> robot;  // q, base: read once
+  const core::LinkPoseProvider links = [&](const std::string& link) -> std::optional<core::Pose> {
+    if (model == nullptr) {
+      throw std::runtime_error(keep + "which needs the robot model for link:" + link +
+                               " (jig --robot URDF); or give pose=\"...\" relative to the new parent");
+    }
+    const int index = model->LinkIndex(link);
+    if (index < 0) throw std::invalid_argument("no link '" + link + "' in robot '" + model->name() + "'");
+    if (!robot) {
+      const dds::RobotStateView r = executor ? executor->state() : dds::RobotStateView{};
+      if (!r.valid) {
+        throw std::runtime_error(keep + "which needs the pose of link:" + link +
+                                 ", but no robot state is known (is jig-executor running?); or give "
+                                 "pose=\"...\" relative to the new parent");
+      }
+      Eigen::VectorXd q = model->Clamp(Eigen::VectorXd::Zero(model->num_variables()));
+      for (std::size_t i = 0; i < r.joint_names.size() && static_cast<Eigen::Index>(i) < r.q.size(); ++i) {
+        const int v = model->VariableIndex(r.joint_names[i]);
+        if (v >= 0) q[v] = r.q[static_cast<Eigen::Index>(i)];
+      }
+      robot.emplace(q, r.base());
+    }
+    return model->LinkPose(robot->first, index, robot->second);
+  };
+  const core::Pose world = core::ResolveInWorld(name, all, links);
+  core::Pose parent_world;
+  if (parent.kind == core::FrameRef::Kind::kLink) {
+    parent_world = *links(parent.name);
+  } else if (parent.kind == core::FrameRef::Kind::kFixture) {
+    parent_world = core::ResolveInWorld(parent.name, all, links);
+  }
+  return parent_world.Inverse() * world;
+}
+
 std::string FormatSeconds(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", s);
@@ -173,6 +233,7 @@ void Printer::Result(const std::string& command, bool ok, const std::string& hum
     JsonObject o;
     o.Add("type", "result").Add("command", command).Add("ok", ok);
     if (!ok) o.Add("error", error);
+    if (ok && !human.empty()) o.Add("message", human);
     std::string body = o.str();
     if (!fields.empty()) {
       body.pop_back();
@@ -222,11 +283,21 @@ void Printer::ExecutorEvent(const dds::ExecutorEventView& e) {
     Emit(o.str());
     return;
   }
+  if (e.type == "command") return;  // every operator's commands: too chatty for a terminal
   const bool bad = e.type == "segment_refused" || e.type == "stopped" || e.type == "estop" || e.type == "aborted";
   char t[32];
   std::snprintf(t, sizeof t, "%.2f", e.sim_time_s);
   Emit(std::string(bad ? "! " : "* ") + "robot t=" + t + " " + e.type +
        (e.segment.empty() ? "" : " " + e.segment) + (e.detail.empty() ? "" : ": " + e.detail));
+}
+
+void Printer::ChatEvent(const dds::ChatLine& line) {
+  if (json_) {
+    Emit(JsonObject().Add("type", "event").Add("event", "said").Add("operator", line.operator_name)
+             .Add("text", line.text).str());
+    return;
+  }
+  Emit("> " + line.operator_name + ": " + line.text);
 }
 
 void Printer::Event(const dds::SessionEvent& e) {
@@ -312,8 +383,11 @@ bool Client::Execute(const std::string& line) {
                                                       "clear", "estop", "teleop", "drive", "gripper", "preview",
                                                       "queue", "robot", "status"};
     if (kRobotVerbs.count(words[0]) || (words[0] == "wait" && words.size() > 1 &&
-                                        (words[1] == "executed" || words[1] == "idle"))) {
+                                        (words[1] == "executed" || words[1] == "idle" || words[1] == "motion"))) {
       return RunRobot(words, line);
+    }
+    if (words[0] == "say" || (words[0] == "wait" && words.size() > 1 && words[1] == "said")) {
+      return RunChat(words);
     }
     return Run(words, line);
   } catch (const std::exception& e) {
@@ -322,6 +396,46 @@ bool Client::Execute(const std::string& line) {
     printer_.Result(command, false, "", {}, e.what());
     return false;
   }
+}
+
+bool Client::RunChat(const std::vector<std::string>& words) {
+  if (!chat_) throw std::runtime_error("the voice loop is not available in this client");
+  if (words[0] == "say") {
+    const std::string text = Join(words, 1, words.size());
+    if (text.empty()) throw std::invalid_argument(std::string("usage: ") + UsageOf("say"));
+    chat_->Say(text);
+    printer_.Result("say", true, "said \"" + text + "\"", JsonObject().Add("text", text), "");
+    return true;
+  }
+  // wait said TEXT... [timeout=S]
+  std::size_t end = words.size();
+  double timeout = 60;
+  if (end > 2 && words[end - 1].rfind("timeout=", 0) == 0) {
+    timeout = ParseSeconds("timeout", words[end - 1].substr(8));
+    --end;
+  }
+  const std::string text = Join(words, 2, end);
+  if (text.empty()) throw std::invalid_argument(std::string("usage: ") + UsageOf("wait said"));
+  std::string who;
+  const bool heard = chat_->WaitUntil(
+      [&](const std::vector<dds::ChatLine>& lines) {
+        for (const auto& l : lines) {
+          if (l.text == text) {
+            who = l.operator_name;
+            return true;
+          }
+        }
+        return false;
+      },
+      std::chrono::milliseconds(static_cast<long long>(timeout * 1000)));
+  if (!heard) {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%g", timeout);
+    throw std::runtime_error(std::string("timed out after ") + secs + " s: nobody said \"" + text + "\"");
+  }
+  printer_.Result("wait said", true, who + " said \"" + text + "\"",
+                  JsonObject().Add("text", text).Add("operator", who), "");
+  return true;
 }
 
 bool Client::Run(const std::vector<std::string>& words, const std::string& line) {
@@ -363,9 +477,14 @@ bool Client::Run(const std::vector<std::string>& words, const std::string& line)
       ExpectPositional(cmd, 3, 3, UsageOf("fixture attach"));
       RejectOptions(cmd, {"parent", "pose"}, UsageOf("fixture attach"));
       if (!cmd.options.count("parent")) throw std::invalid_argument("usage: " + std::string(UsageOf("fixture attach")));
+      const core::FrameRef parent = core::FrameRef::Parse(cmd.options["parent"]);
       std::optional<core::Pose> pose;
-      if (cmd.options.count("pose")) pose = core::Pose::Parse(cmd.options["pose"]);
-      core::Fixture f = session_.Attach(arg(2), core::FrameRef::Parse(cmd.options["parent"]), pose);
+      if (cmd.options.count("pose")) {
+        pose = core::Pose::Parse(cmd.options["pose"]);
+      } else {
+        pose = KeepWorldPose(session_, executor_, model_, arg(2), parent);
+      }
+      core::Fixture f = session_.Attach(arg(2), parent, pose);
       printer_.Result(command, true, "attached " + f.name + " to " + f.parent.ToString() + " (r" + std::to_string(f.stamp.revision) + ")",
                       JsonObject().Add("name", f.name).Add("revision", f.stamp.revision).Add("parent", f.parent.ToString()), "");
       return true;
@@ -592,16 +711,16 @@ std::vector<std::string> Client::Complete(const std::string& before, const std::
     for (const auto& f : session_.Live()) candidates.push_back(f.name);
   };
   if (words.empty()) {
-    candidates = {"fixture", "kinds", "activity", "wait", "sleep", "help", "quit"};
+    candidates = {"fixture", "kinds", "activity", "wait", "say", "sleep", "help", "quit"};
   } else if (words[0] == "fixture" && words.size() == 1) {
     candidates = {"create", "set", "attach", "delete", "list", "show", "edit", "done", "digest"};
   } else if (words[0] == "wait" && words.size() == 1) {
-    candidates = {"fixture", "fixtures", "gone"};
+    candidates = {"fixture", "fixtures", "gone", "said", "plan", "executed", "idle", "motion"};
   } else if ((words[0] == "fixture" && words.size() == 2 && words[1] == "create") ||
              (words[0] == "kinds" && words.size() == 1)) {
     candidates = core::KindRegistry::Builtin().Names();
   } else if (words[0] == "help" && words.size() == 1) {
-    candidates = {"fixture", "kinds", "activity", "wait", "sleep", "help", "quit"};
+    candidates = {"fixture", "kinds", "activity", "wait", "say", "sleep", "help", "quit"};
   } else if ((words[0] == "fixture" && words.size() == 2) || (words[0] == "wait" && words.size() == 2 && words[1] != "fixtures")) {
     fixtures();
   } else if (words[0] == "fixture" && words.size() >= 3) {

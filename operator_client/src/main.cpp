@@ -253,6 +253,9 @@ int main(int argc, char** argv) {
     jig::dds::ExecutorClient executor(participant, operator_name,
                                       [events](const jig::dds::ExecutorEventView& e) { events->ExecutorEvent(e); });
     client.SetExecutor(&executor);
+    jig::dds::ChatChannel chat(participant, operator_name, author.session,
+                               [events](const jig::dds::ChatLine& l) { events->ChatEvent(l); });
+    client.SetChat(&chat);
     client.SetInterrupt(&g_stop);
     if (interactive) {
       status = RunInteractive(client, operator_name + "@" + std::to_string(domain) + "> ");

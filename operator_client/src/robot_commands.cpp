@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 #include <stdexcept>
 
 #include "jig/client/client.h"
+#include "jig/core/clock.h"
 #include "jig/client/command_line.h"
 
 namespace jig::client {
@@ -43,6 +45,13 @@ std::vector<double> Numbers(const std::vector<std::string>& words, std::size_t f
 bool Client::RunRobot(const std::vector<std::string>& words, const std::string& line) {
   if (!executor_) throw std::runtime_error("robot commands are not available in this client");
   const std::string& verb = words[0];
+  // Commands are not kept for executors that have not joined yet: give one that
+  // is starting (discovery takes a moment) a few seconds before sending into
+  // the void.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (executor_->MatchedExecutors() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   const std::string note = executor_->MatchedExecutors() == 0 ? " (no executor is running)" : "";
   auto sent = [&](const std::string& what, JsonObject fields = {}) {
     printer_.Result(verb, true, what + note, fields.Add("executors", executor_->MatchedExecutors()), "");
@@ -105,13 +114,16 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
     const std::string usage = "teleop DX DY DZ [DROLL DPITCH DYAW]";
     if (words.size() != 4 && words.size() != 7) throw std::invalid_argument("usage: " + usage);
     auto v = Numbers(words, 1, usage);
+    last_motion_sent_ns_ = core::WallClockNs();
     executor_->Send("teleop", "", -1, v);
     return sent("teleop sent");
   }
   if (verb == "drive") {
     const std::string usage = "drive DX DY DYAW";
     if (words.size() != 4) throw std::invalid_argument("usage: " + usage);
-    executor_->Send("drive", "", -1, Numbers(words, 1, usage));
+    const std::vector<double> delta = Numbers(words, 1, usage);
+    last_motion_sent_ns_ = core::WallClockNs();
+    executor_->Send("drive", "", -1, delta);
     return sent("drive sent");
   }
   if (verb == "gripper") {
@@ -152,8 +164,9 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
       for (double a : o.angles) angles += (angles.empty() ? "" : " ") + Num(a * 180 / M_PI, 1);
       human << "\n  " << o.kind << " " << o.name << " at " << o.pose.ToShortString()
             << (angles.empty() ? "" : ", angles " + angles + " deg");
+      if (o.kind == "wall") human << "\n    cut trace: " << o.trace.size() << " points";
       objects.push_back(JsonObject().Add("name", o.name).Add("kind", o.kind).Add("pose", o.pose.ToShortString())
-                            .Add("angles_deg", angles));
+                            .Add("angles_deg", angles).Add("trace_points", static_cast<int>(o.trace.size())));
     }
     printer_.Result("robot", true, human.str(),
                     JsonObject().Add("mode", r.mode).Add("sim_time_s", r.sim_time_s).Add("tcp", r.tcp.ToShortString())
@@ -175,10 +188,48 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
     printer_.Result("wait idle", true, "the executor is idle", {}, "");
     return true;
   }
-  if (cmd.positional.size() != 3) throw std::invalid_argument("usage: wait executed PLAN [timeout=S]");
+  const std::string usage = "usage: wait executed PLAN [step=K] [timeout=S]";
+  if (words[1] == "motion") {
+    // The motion this client's last teleop or drive command started (the
+    // executor acknowledges each one with motion_started), then its end.
+    if (last_motion_sent_ns_ == 0) throw std::runtime_error("this operator has sent no teleop or drive command");
+    std::string outcome;
+    bool ok = false;
+    const bool done = executor_->WaitUntil([&](const dds::ExecutorStatusView&, const std::vector<dds::ExecutorEventView>& events) {
+      bool started = false;
+      for (const auto& e : events) {
+        if (!started) {
+          started = e.type == "motion_started" && e.stamp_ns >= last_motion_sent_ns_;
+          continue;
+        }
+        if (e.type == "motion_ended") {
+          ok = true;
+          outcome = e.detail + " motion ended";
+          return true;
+        }
+        if (e.type == "stopped" || e.type == "estop" || e.type == "mode_changed") {
+          outcome = "the motion was cut short: " + e.type + (e.detail.empty() ? "" : " (" + e.detail + ")");
+          return true;
+        }
+      }
+      return false;
+    }, ms);
+    if (!done) throw std::runtime_error("timed out after " + Num(timeout, 0) + " s waiting for the motion to end");
+    printer_.Result("wait motion", ok, outcome, {}, ok ? "" : outcome);
+    return ok;
+  }
+  if (cmd.positional.size() != 3) throw std::invalid_argument(usage);
   const std::string plan = cmd.positional[2];
   std::size_t last_step = 0;
-  if (plans_) {
+  if (cmd.options.count("step")) {
+    const std::string text = cmd.options["step"];
+    char* end = nullptr;
+    const long k = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || k < 1) {
+      throw std::invalid_argument("step must be a step number 1, 2, ... (got '" + text + "'); " + usage);
+    }
+    last_step = static_cast<std::size_t>(k - 1);
+  } else if (plans_) {
     if (auto r = plans_->Get(plan); r && !r->segments.empty()) last_step = static_cast<std::size_t>(r->segments.back().step);
   }
   const std::string last = plan + "/" + std::to_string(last_step);
@@ -189,7 +240,8 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
       const bool mine = e.segment.rfind(plan + "/", 0) == 0 || e.detail.find(plan) != std::string::npos;
       if (e.type == "segment_ended" && e.segment == last) {
         ok = true;
-        outcome = "plan " + plan + " executed";
+        outcome = cmd.options.count("step") ? "plan " + plan + " step " + std::to_string(last_step + 1) + " executed"
+                                            : "plan " + plan + " executed";
         return true;
       }
       if (mine && (e.type == "segment_refused" || e.type == "stopped" || e.type == "aborted")) {

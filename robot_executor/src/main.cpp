@@ -65,6 +65,7 @@ struct Command {
   std::string name, plan_id, operator_name;
   int step = -1;
   std::vector<double> values;
+  std::int64_t sent_ns = 0;  // the operator's wall clock when sent
   std::chrono::steady_clock::time_point received = std::chrono::steady_clock::now();
 };
 
@@ -81,7 +82,7 @@ class CommandListener : public DataReaderListener {
       while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         std::lock_guard<std::mutex> lock(mutex_);
-        queue_.push_back({msg.command(), msg.plan_id(), msg.operator_name(), msg.step(), msg.values()});
+        queue_.push_back({msg.command(), msg.plan_id(), msg.operator_name(), msg.step(), msg.values(), msg.stamp_ns()});
       }
     } catch (...) {
     }
@@ -243,7 +244,7 @@ int main(int argc, char** argv) {
       msg.gripper_opening(s.gripper_closed ? 0.0 : 0.1);
       msg.grasped(s.holding ? "object" : "");
       msg.mode(jig::execution::ModeName(executor.mode()));
-      static const char* kKinds[] = {"valve", "door", "debris", "drill"};
+      static const char* kKinds[] = {"valve", "door", "debris", "drill", "wall"};
       for (const auto& o : simulator->objects()) {
         jig::idl::ObjectStateMsg om;
         om.name(o.name);
@@ -256,6 +257,7 @@ int main(int argc, char** argv) {
         for (std::size_t j = 0; j < o.joints.size(); ++j) {
           om.angles().push_back(simulator->ObjectAngle(o.name, static_cast<int>(j)));
         }
+        for (const Eigen::Vector3d& p : o.trace) om.trace().insert(om.trace().end(), {p.x(), p.y(), p.z()});
         msg.objects().push_back(om);
       }
       state_writer->write(&msg);
@@ -290,8 +292,11 @@ int main(int argc, char** argv) {
           std::chrono::steady_clock::now() - c.received < kPlanWait) {
         return false;
       }
-      std::cout << "jig-executor: " << c.operator_name << ": " << c.name
-                << (c.plan_id.empty() ? "" : " " + c.plan_id) << std::endl;
+      // The link delay, on the operators' clocks (the same machine's here).
+      executor.Note(ExecutorEvent::Kind::kCommand, "",
+                    c.name + (c.plan_id.empty() ? "" : " " + c.plan_id) + " from " + c.operator_name + ", " +
+                        Fmt(std::max<std::int64_t>(0, jig::core::WallClockNs() - c.sent_ns) * 1e-6, 2) +
+                        " ms after it was sent");
       if (c.name == "execute") {
         auto plan = plans.Get(c.plan_id);
         if (!plan) {

@@ -204,6 +204,23 @@ int main(int argc, char** argv) {
         request = std::move(work.requests.front());
         work.requests.pop_front();
       }
+      // A request can overtake the fixtures it names (another operator's edit
+      // on another topic, from a participant not yet fully discovered): give a
+      // name we have not heard of a moment to arrive before calling it unknown.
+      auto names_known = [&] {
+        for (const auto& step : request.steps) {
+          for (const std::string& ref : {step.to.fixture, step.along.fixture}) {
+            if (ref.empty()) continue;
+            bool found = false;
+            for (const auto& f : fixtures.All()) found = found || f.name == ref;
+            if (!found) return false;
+          }
+        }
+        return true;
+      };
+      for (int i = 0; i < 100 && !names_known() && !g_stop; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
       jig::core::FixtureMap map;
       for (const auto& f : fixtures.All()) map.emplace(f.name, f);
       Eigen::VectorXd current = home;

@@ -108,10 +108,13 @@ void ExecutorClient::OnState() {
     v.grasped = msg.grasped();
     v.mode = msg.mode();
     for (const auto& o : msg.objects()) {
-      RobotStateView::Object obj{o.name(), o.kind(), {}, o.angles()};
+      RobotStateView::Object obj{o.name(), o.kind(), {}, o.angles(), {}};
       if (o.pose().size() == 7) {
         const auto& p = o.pose();
         obj.pose = core::Pose::FromQuaternion(Eigen::Vector3d(p[0], p[1], p[2]), p[3], p[4], p[5], p[6]);
+      }
+      for (std::size_t i = 0; i + 2 < o.trace().size(); i += 3) {
+        obj.trace.emplace_back(o.trace()[i], o.trace()[i + 1], o.trace()[i + 2]);
       }
       v.objects.push_back(std::move(obj));
     }

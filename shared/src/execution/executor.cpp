@@ -72,6 +72,9 @@ const char* EventKindName(ExecutorEvent::Kind kind) {
     case K::kEStopReleased: return "estop_released";
     case K::kGripper: return "gripper";
     case K::kPreview: return "preview";
+    case K::kMotionStarted: return "motion_started";
+    case K::kMotionEnded: return "motion_ended";
+    case K::kCommand: return "command";
   }
   return "?";
 }
@@ -255,6 +258,9 @@ void Executor::Teleop(const Eigen::Vector3d& translation, const Eigen::Vector3d&
          tel_goal_.orientation)
             .normalized();
   }
+  // Every command is acknowledged (the operator's `wait motion` waits for it),
+  // also one that extends a motion under way.
+  Record(ExecutorEvent::Kind::kMotionStarted, "", "teleop");
   tel_active_ = true;
 }
 
@@ -266,6 +272,7 @@ void Executor::Drive(const Eigen::Vector3d& delta) {
   d.position = Eigen::Vector3d(delta.x(), delta.y(), 0);
   d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()));
   drive_goal_ = drive_goal_ * d;
+  Record(ExecutorEvent::Kind::kMotionStarted, "", "drive");
   drive_active_ = true;
 }
 
@@ -309,10 +316,27 @@ void Executor::StartNext() {
   };
   ValidationResult v = validator_.Validate(item.segment, fixtures_, state_.q, base, links);
   if (!v.ok()) return refuse(v.reason);
+  // A closed-chain segment moves the grasped object: with nothing in the hand the
+  // grasp missed (the object is not where its fixture says), and turning the
+  // empty gripper through the arc would report a success that did not happen.
+  if (item.segment.controller == "workspace_force" && !state_.holding) {
+    std::string fixture;
+    for (const auto& tag : item.segment.tags) {
+      if (!tag.name.empty()) {
+        fixture = tag.name;
+        break;
+      }
+    }
+    return refuse("the gripper holds nothing for this closed-chain segment" +
+                  (fixture.empty() ? std::string() : " (fixture '" + fixture + "')") +
+                  ": the grasp missed, the object is not where its fixture says");
+  }
   if (v.status == ValidationResult::Status::kAdjusted) {
     std::string names;
     for (const auto& m : v.moved) names += (names.empty() ? "'" : ", '") + m + "'";
-    Record(ExecutorEvent::Kind::kSegmentAdjusted, item.id, "adjusted for " + names);
+    std::string text = names.empty() ? "" : "adjusted for " + names;
+    if (!v.joined.empty()) text += (text.empty() ? "" : "; ") + v.joined;
+    Record(ExecutorEvent::Kind::kSegmentAdjusted, item.id, text);
   }
   active_ = MakeController(v.segment);
   active_id_ = item.id;
@@ -360,6 +384,7 @@ Eigen::VectorXd Executor::TeleopTorque() {
     if ((tel_goal_.position - tel_ref_.position).norm() < 1e-9 &&
         RotationError(tel_goal_.orientation, tel_ref_.orientation).norm() < 1e-9) {
       tel_active_ = false;
+      Record(ExecutorEvent::Kind::kMotionEnded, "", "teleop");
       holder_ = std::make_unique<JointTrackingController>(model_, arm_, HoldSegment(tel_q_),
                                                           options_.joint_gains);
       hold_t_ = 0;
@@ -381,6 +406,7 @@ Eigen::VectorXd Executor::DriveTorque() {
     if (e.position.head<2>().norm() < 5e-4 && std::abs(yaw) < 1e-3) {
       v.setZero();
       drive_active_ = false;
+      Record(ExecutorEvent::Kind::kMotionEnded, "", "drive");
     }
     robot_->SetBaseVelocity(v);
   }

@@ -207,6 +207,29 @@ ValidationResult SegmentValidator::Validate(const planning::Segment& segment,
     distance += d * d;
   }
   distance = std::sqrt(distance);
+  if (distance > options_.start_tolerance && distance <= options_.join_tolerance &&
+      r.segment.controller == "joint" && !r.segment.times.empty()) {
+    // A compliant segment before this one (a valve turn under the force
+    // controller) ends where the object let the arm go, not where it was
+    // planned to end: join from there with a straight joint move, timed at half
+    // the velocity limits, then run the segment as planned.
+    const Eigen::VectorXd vmax = model_.VelocityLimits();
+    double duration = 0.1;
+    for (int v : arm_) {
+      const double d = std::abs(current[v] - r.segment.waypoints.front()[v]);
+      if (vmax[v] > 0) duration = std::max(duration, 0.1 + d / (0.5 * vmax[v]));
+    }
+    Eigen::VectorXd join = r.segment.waypoints.front();
+    for (int v : arm_) join[v] = current[v];
+    r.segment.waypoints.insert(r.segment.waypoints.begin(), join);
+    for (double& t : r.segment.times) t += duration;
+    r.segment.times.insert(r.segment.times.begin(), 0.0);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", distance);
+    r.joined = "joined from " + std::string(buf) + " rad off its start";
+    r.status = ValidationResult::Status::kAdjusted;
+    return r;
+  }
   if (distance > options_.start_tolerance) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.2f", distance);

@@ -203,13 +203,35 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       t.half_size = size / 2;
       t.mass = Number(o, "mass", o.type == "debris" ? 2 : 1.5);
       t.body_pose = o.pose;
+      t.supported = true;
       if (o.type == "drill") {
         const double hl = Number(o, "handle_length", 0.12);
         const Eigen::Vector3d top(-size.x() / 4, 0, -size.z() / 2);
         t.handles.push_back({top, top - Eigen::Vector3d(0, 0, hl)});
         t.grip_half_width = Number(o, "handle_radius", 0.02);
+        t.bit_length = Number(o, "bit_length", 0.05);
+        if (t.bit_length < 0) {
+          throw std::invalid_argument("drill '" + o.name + "': bit_length must be >= 0 (got " +
+                                      o.params.at("bit_length") + ")");
+        }
+        t.bit_tip = Eigen::Vector3d(size.x() / 2 + t.bit_length, 0, 0);
       } else {
         t.grip_half_width = std::min(0.05, std::min(t.half_size.x(), t.half_size.y()));
+      }
+    } else if (o.type == "wall" && o.params.count("cut") && !o.params.at("cut").empty()) {
+      t.type = TaskObject::Type::kWall;
+      t.half_size = Vector(o, "size") / 2;
+      t.body_pose = o.pose;
+      // "x y z; x y z; ..." in the wall's frame (the scene checked it has >= 3 points).
+      std::istringstream points(o.params.at("cut"));
+      std::string point;
+      while (std::getline(points, point, ';')) {
+        std::istringstream in(point);
+        Eigen::Vector3d v;
+        if (!(in >> v.x() >> v.y() >> v.z())) {
+          throw std::invalid_argument("wall '" + o.name + "': cannot read cut point \"" + point + "\"");
+        }
+        t.cut.push_back(v);
       }
     } else {
       continue;
@@ -331,6 +353,7 @@ int SimulatedRobot::NearestGraspable(double* distance) const {
 
 void SimulatedRobot::Grasp(int object) {
   grasped_ = object;
+  objects_[object].supported = false;
   grasp_offset_ = objects_[object].HandleBody().Inverse() * state_.tcp;
   state_.holding = true;
 }
@@ -372,10 +395,11 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
   const double dt = options_.dt;
   for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
     TaskObject& o = objects_[i];
+    if (o.type == TaskObject::Type::kWall) continue;
     if (o.joints.empty()) {
       if (i == grasped_) {
         o.body_pose = state_.tcp * grasp_offset_.Inverse();
-      } else {
+      } else if (!o.supported) {
         // Falls until its lowest point reaches the ground.
         const double low = LowestPoint(o);
         if (low > 1e-6 || o.fall_speed != 0) {
@@ -510,8 +534,24 @@ void SimulatedRobot::Step() {
   StepObjects(articulated ? Eigen::Matrix<double, 6, 1>(-wrench)
                           : Eigen::Matrix<double, 6, 1>::Zero());
   if (!brakes_) StepGripper();
+  RecordCut();
   state_.time += dt;
   UpdateKinematics();
+}
+
+void SimulatedRobot::RecordCut() {
+  if (grasped_ < 0) return;
+  const TaskObject& drill = objects_[grasped_];
+  if (drill.type != TaskObject::Type::kDrill || drill.bit_length <= 0) return;
+  const Eigen::Vector3d tip = drill.body_pose * drill.bit_tip;
+  for (TaskObject& wall : objects_) {
+    if (wall.type != TaskObject::Type::kWall || wall.trace.size() >= options_.cut_trace_max) continue;
+    const Eigen::Vector3d margin = wall.half_size - (wall.TruePose().Inverse() * tip).cwiseAbs();
+    // Inside the slab, and past the skin of either face (x: the slab's thickness).
+    if (margin.minCoeff() < 0 || margin.x() < options_.cut_min_depth) continue;
+    if (!wall.trace.empty() && (tip - wall.trace.back()).norm() < options_.cut_trace_spacing) continue;
+    wall.trace.push_back(tip);
+  }
 }
 
 }  // namespace jig::execution

@@ -122,7 +122,8 @@ const std::vector<TypeSpec>& Types() {
        {{"size", Check::kPositiveVector, nullptr},
         {"handle_radius", Check::kPositive, "0.02"},
         {"handle_length", Check::kPositive, "0.12"},
-        {"mass", Check::kPositive, "1.5"}}},
+        {"mass", Check::kPositive, "1.5"},
+        {"bit_length", Check::kNonNegative, "0.05"}}},
       {"drop_zone", {{"size", Check::kPositiveVector, nullptr}}},
   };
   return types;

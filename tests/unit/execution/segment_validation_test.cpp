@@ -117,6 +117,7 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   // The robot left at the old start is too far for a strict tolerance.
   ValidationOptions tight;
   tight.start_tolerance = 1e-3;
+  tight.join_tolerance = 1e-3;
   ValidationResult far = SegmentValidator(Chimp(), tight).Validate(s, store_.all(), s.waypoints.front(), {});
   EXPECT_NE(far.reason.find("rad from the start of segment 2"), std::string::npos) << far.reason;
 }
@@ -140,6 +141,27 @@ TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {
   q[3] += 0.31;
   ValidationResult r = validator_.Validate(s, store_.all(), q, {});
   EXPECT_EQ(r.reason, "the robot is 0.31 rad from the start of segment 3");
+}
+
+TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
+  // After a compliant turn the arm ends off the planned end: the retract joins
+  // from where the robot is with a straight joint move.
+  const planning::Segment& s = testing::ValvePlan().segments.at(3);
+  ASSERT_EQ(s.controller, "joint");
+  Eigen::VectorXd q = s.waypoints.front();
+  q[3] += 0.19;
+  ValidationResult r = validator_.Validate(s, store_.all(), q, {});
+  ASSERT_EQ(r.status, ValidationResult::Status::kAdjusted) << r.reason;
+  EXPECT_EQ(r.joined, "joined from 0.19 rad off its start");
+  ASSERT_EQ(r.segment.waypoints.size(), s.waypoints.size() + 1);
+  EXPECT_EQ(r.segment.waypoints.front(), q);
+  EXPECT_EQ(r.segment.waypoints[1], s.waypoints.front());
+  EXPECT_EQ(r.segment.times.front(), 0.0);
+  EXPECT_GT(r.segment.times[1], 0.1);
+  EXPECT_NEAR(r.segment.duration() - r.segment.times[1], s.duration(), 1e-9);
+  // Beyond the join tolerance it is refused, and a closed-chain segment is never joined.
+  q[3] += 0.2;
+  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason, "the robot is 0.39 rad from the start of segment 4");
 }
 
 TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {

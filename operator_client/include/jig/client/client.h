@@ -1,12 +1,14 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "jig/core/json_writer.h"
+#include "jig/dds/chat_channel.h"
 #include "jig/dds/fixture_session.h"
 #include "jig/dds/executor_channel.h"
 #include "jig/dds/plan_channel.h"
@@ -30,6 +32,7 @@ class Printer {
   void Text(const std::string& line);
   void PlanEvent(const planning::PlanResult& result);
   void ExecutorEvent(const dds::ExecutorEventView& event);
+  void ChatEvent(const dds::ChatLine& line);
 
  private:
   void Emit(const std::string& line);
@@ -58,6 +61,9 @@ class Client {
   /** Enables the robot commands (execute, step, teleop, robot, status, ...). */
   void SetExecutor(dds::ExecutorClient* executor) { executor_ = executor; }
 
+  /** Enables `say` and `wait said`. */
+  void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
+
   /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
   void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
 
@@ -71,6 +77,7 @@ class Client {
   bool Run(const std::vector<std::string>& words, const std::string& line);
   bool RunPlan(const std::vector<std::string>& words, const std::string& line);
   bool RunRobot(const std::vector<std::string>& words, const std::string& line);
+  bool RunChat(const std::vector<std::string>& words);
   bool SendPlan(const std::vector<planning::PlanStep>& steps, double budget);
   std::string Preview(const planning::PlanResult& result, bool joints, core::JsonObject& json) const;
   dds::FixtureSession& session_;
@@ -79,6 +86,8 @@ class Client {
   std::string activity_fixture_;  // what this operator last announced editing
   dds::PlanClient* plans_ = nullptr;
   dds::ExecutorClient* executor_ = nullptr;
+  dds::ChatChannel* chat_ = nullptr;
+  std::int64_t last_motion_sent_ns_ = 0;  // wall clock of the last teleop/drive command
   const robot::RobotModel* model_ = nullptr;
   bool in_plan_block_ = false;     // between `plan {` and `}`
   std::string plan_block_;

@@ -29,11 +29,13 @@ struct RobotStateView {
   double gripper_opening = 0;
   std::string grasped;
   std::string mode;
-  /** The simulator's task objects: true pose and joint angles (rad) by name. */
+  /** The simulator's task objects: true pose and joint angles (rad) by name;
+   * a wall's cut trace (world points of the bit tip inside it, in cut order). */
   struct Object {
     std::string name, kind;
     core::Pose pose;
     std::vector<double> angles;
+    std::vector<Eigen::Vector3d> trace;
   };
   std::vector<Object> objects;
   core::Pose base() const;

@@ -14,6 +14,7 @@ inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
 inline constexpr const char* kRobotStateTopic = "jig/robot_state";
 inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
 inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
+inline constexpr const char* kChatTopic = "jig/chat";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -50,5 +51,10 @@ eprosima::fastdds::dds::DataReaderQos ExecutorCommandsReaderQos();
 /** Executor status: reliable, transient-local, the latest per robot. */
 eprosima::fastdds::dds::DataWriterQos ExecutorStatusWriterQos();
 eprosima::fastdds::dds::DataReaderQos ExecutorStatusReaderQos();
+
+/** Voice loop: reliable, transient-local, every line kept (a late joiner hears
+ * what was said). */
+eprosima::fastdds::dds::DataWriterQos ChatWriterQos();
+eprosima::fastdds::dds::DataReaderQos ChatReaderQos();
 
 }  // namespace jig::dds

@@ -42,6 +42,9 @@ struct ExecutorEvent {
     kEStopReleased,
     kGripper,
     kPreview,          ///< the outcome of a preview (the robot did not move)
+    kMotionStarted,    ///< a teleoperation or driving motion began ("teleop", "drive")
+    kMotionEnded,      ///< ... reached its goal
+    kCommand,          ///< an operator's command arrived: "execute p1 from ana, 0.4 ms after it was sent"
   };
   double time = 0;            ///< robot time (s)
   std::int64_t wall_ns = 0;   ///< wall clock, ns since the epoch

@@ -16,6 +16,10 @@ struct ValidationOptions {
   double position_tolerance = 0.02;        ///< m a fixture may have moved (then adjusted)
   double angle_tolerance = 3 * M_PI / 180; ///< rad
   double start_tolerance = 0.05;           ///< rad (Euclidean over the arm joints)
+  /** rad: a joint-controlled segment up to this far from the robot gets a
+   * straight joint move from the robot to its start prepended (after a compliant
+   * segment that ended off its plan); farther is refused. */
+  double join_tolerance = 0.3;
   std::string tip_link = "gripper_tcp";
   double ik_tolerance = 1e-4;              ///< m and rad per adjusted waypoint
   int ik_iterations = 50;
@@ -33,6 +37,7 @@ struct ValidationResult {
    * configuration, adjusted when status is kAdjusted. */
   planning::Segment segment;
   std::vector<std::string> moved;  ///< fixtures whose change was applied
+  std::string joined;  ///< "joined from 0.19 rad off its start" when a join move was prepended
   double max_ik_residual = 0;
   bool ok() const { return status != Status::kRefused; }
 };

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
@@ -44,6 +45,11 @@ struct SimulatorOptions {
   double max_base_speed = 0.5;          ///< m/s
   double max_base_turn = 1.0;           ///< rad/s
   double gravity = 9.81;                ///< m/s^2, for held and falling bodies only
+  /** The cut trace of a wall (see SimulatedRobot): the held drill's bit tip is
+   * recorded once it is this far past a face of the slab (m)... */
+  double cut_min_depth = 0.003;
+  double cut_trace_spacing = 0.002;     ///< ... and moved this far since the last point (m)
+  std::size_t cut_trace_max = 5000;     ///< points kept per wall (later ones are dropped)
 };
 
 /** One revolute joint of a task object (valve stem, door hinge, door handle). */
@@ -63,7 +69,7 @@ struct ObjectJoint {
 
 /** A task object of the scene as the simulator models it. */
 struct TaskObject {
-  enum class Type { kValve, kDoor, kDebris, kDrill };
+  enum class Type { kValve, kDoor, kDebris, kDrill, kWall };
   std::string name;
   Type type = Type::kValve;
   core::Pose nominal;  ///< the scene's pose (what the operators' fixtures were made from)
@@ -84,6 +90,18 @@ struct TaskObject {
   core::Pose body_pose;     ///< true world pose of a free body (nominal * error at load)
   double mass = 0;          ///< kg
   double fall_speed = 0;    ///< m/s downwards while falling
+  /** A free body stays where the scene put it (on a table, leaning on a backstop)
+   * until it is first grasped; once released it falls to the ground. */
+  bool supported = false;
+  /** Drill: the bit, from the centre of the body's +x face along +x to its tip
+   * (body frame); bit_length 0 = no bit. */
+  double bit_length = 0;
+  Eigen::Vector3d bit_tip = Eigen::Vector3d::Zero();
+  /** Wall with a cut: the slab's half size (half_size, object frame), the cut
+   * polygon (object frame) and the cut trace: world points of the bit tip while
+   * it was inside the slab (true pose), in the order they were cut. */
+  std::vector<Eigen::Vector3d> cut;
+  std::vector<Eigen::Vector3d> trace;
 
   /** True pose of the object frame. */
   core::Pose TruePose() const { return nominal * error; }
@@ -105,15 +123,23 @@ struct TaskObject {
  * SimulatorOptions), its wrench acting on the arm (J^T w) and on its joints
  * (the torque about each TRUE axis); a free body (debris, drill) rides rigidly
  * on the tcp and its weight loads the wrist. Opening releases it; a free body
- * then falls to the ground (z = 0, keeping its orientation). */
+ * then falls to the ground (z = 0, keeping its orientation).
+ *
+ * Cutting: while a drill with a bit is held, its true bit tip is checked against
+ * every wall with a `cut=` polygon (its true pose; the slab = the wall's box).
+ * When the tip is inside the slab deeper than `cut_min_depth` past either face
+ * and has moved at least `cut_trace_spacing` since the wall's last trace point,
+ * it is appended to that wall's trace (at most `cut_trace_max` points). The
+ * bit passes through the wall freely (no contact forces). */
 class SimulatedRobot final : public RobotInterface {
  public:
   /** @throws std::invalid_argument if the tip link is unknown or an option has the
    *         wrong size. `model` must outlive this object and its copies. */
   explicit SimulatedRobot(const robot::RobotModel& model, SimulatorOptions options = {});
 
-  /** Adds the scene's task objects (valve, door, debris, drill); others are ignored.
-   * @throws std::invalid_argument for a valve or door parameter it cannot read. */
+  /** Adds the scene's task objects (valve, door, debris, drill, and walls with a
+   * `cut=` polygon); others are ignored.
+   * @throws std::invalid_argument for a parameter it cannot read. */
   void LoadScene(const world::Scene& scene);
   /** Sets the true pose of `object` to nominal * delta (delta in the object's frame).
    * @throws std::invalid_argument "no task object named 'x'". */
@@ -160,6 +186,7 @@ class SimulatedRobot final : public RobotInterface {
   void StepGripper();
   int NearestGraspable(double* distance) const;
   void Grasp(int object);
+  void RecordCut();
 
   const robot::RobotModel* model_;
   SimulatorOptions options_;

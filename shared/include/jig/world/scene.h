@@ -48,6 +48,7 @@ struct SceneObject {
  *                                         latch_turn(45 deg) opens=pull|push(pull)
  *  debris     size                        mass(2 kg)
  *  drill      size (body)                 handle_radius(0.02) handle_length(0.12) mass(1.5 kg)
+ *                                         bit_length(0.05; 0 = no bit)
  *  drop_zone  size                        -                          (not voxelised)
  *
  * Frames: box/wall/debris/drop_zone/sphere/cylinder centred on the pose.
@@ -57,7 +58,8 @@ struct SceneObject {
  * door: origin at the bottom centre of the panel, x = the panel normal on the
  * approach side, z up; `hinge` as seen from the approach side (left = -y); lever
  * handles on both faces, near the latch edge, pointing towards the hinge.
- * drill: body box centred on the pose, handle a cylinder along z under its rear half.
+ * drill: body box centred on the pose, handle a cylinder along z under its rear half,
+ * the bit from the centre of the +x face along +x.
  * Defaults are written into SceneObject::params, so a simulator sees every value. */
 struct Scene {
   std::string source;

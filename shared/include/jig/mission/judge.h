@@ -1,0 +1,65 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "jig/core/pose.h"
+#include "jig/mission/scenario.h"
+#include "jig/world/scene.h"
+
+namespace jig::mission {
+
+/** The truth about one task object, as the simulator reports it. */
+struct ObjectTruth {
+  std::string name;
+  std::string kind;
+  core::Pose pose;                     ///< world (free bodies: the body)
+  std::vector<double> angles;          ///< rad, per joint
+  std::vector<Eigen::Vector3d> trace;  ///< world points cut into a wall
+};
+
+struct SubtaskScore {
+  std::string label;
+  int points = 0;
+  int max_points = 0;
+  std::string detail;  ///< what was measured, "turned 89.4 deg (needs 85.0)"
+};
+
+struct ScoreSheet {
+  std::vector<SubtaskScore> subtasks;
+  int points = 0;
+  int max_points = 0;
+};
+
+/** Scores a run the way DARPA's judges did: against what really happened to the
+ * objects (the simulator's truth), not against what the operators' fixtures say. */
+class Judge {
+ public:
+  /** @throws std::invalid_argument if a rule names an object or zone the scene
+   *         lacks, or a cut edge the wall's `cut=` polygon does not have. */
+  Judge(const Scenario& scenario, const world::Scene& scene);
+
+  /** Feeds one observation of the truth (for `at=max` rules). */
+  void Observe(const std::vector<ObjectTruth>& objects);
+  /** Scores the final truth. An object missing from `final` scores 0 with a reason. */
+  ScoreSheet Score(const std::vector<ObjectTruth>& final) const;
+
+ private:
+  struct Zone {
+    core::Pose pose;
+    Eigen::Vector3d size;
+  };
+  SubtaskScore ScoreOne(const ScoreRule& rule, const ObjectTruth* truth) const;
+
+  std::vector<ScoreRule> rules_;
+  std::map<std::string, Zone> zones_;
+  /** Cut polygons in the wall's frame, and the wall's TRUE pose. */
+  std::map<std::string, std::vector<Eigen::Vector3d>> polygons_;
+  std::map<std::string, core::Pose> wall_poses_;
+  std::map<std::string, std::vector<double>> max_angles_;
+};
+
+}  // namespace jig::mission

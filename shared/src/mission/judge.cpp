@@ -1,0 +1,191 @@
+#include "jig/mission/judge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace jig::mission {
+
+namespace {
+
+std::string Fixed(double v, int digits = 1) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+double Deg(double rad) { return rad * 180 / M_PI; }
+
+Eigen::Vector3d Vec(const world::SceneObject& o, const std::string& key) {
+  std::istringstream in(o.params.at(key));
+  Eigen::Vector3d v;
+  if (!(in >> v.x() >> v.y() >> v.z())) {
+    throw std::invalid_argument("scene object '" + o.name + "': " + key + " needs 3 numbers (got '" +
+                                o.params.at(key) + "')");
+  }
+  return v;
+}
+
+// Distance from p to the segment ab (2-D, the wall's plane).
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+}  // namespace
+
+Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scenario.scores) {
+  auto true_pose = [&](const world::SceneObject& o) {
+    core::Pose p = o.pose;
+    for (const auto& [name, error] : scenario.model_errors) {
+      if (name == o.name) p = p * error;
+    }
+    return p;
+  };
+  for (const ScoreRule& r : rules_) {
+    const world::SceneObject* o = scene.Find(r.object);
+    if (!o) throw std::invalid_argument("score '" + r.label + "': the scene has no object '" + r.object + "'");
+    if (r.kind == ScoreRule::Kind::kInZone) {
+      const world::SceneObject* z = scene.Find(r.zone);
+      if (!z || z->type != "drop_zone") {
+        throw std::invalid_argument("score '" + r.label + "': the scene has no drop_zone '" + r.zone + "'");
+      }
+      zones_[r.zone] = {z->pose, Vec(*z, "size")};
+    }
+    if (r.kind == ScoreRule::Kind::kCutEdge) {
+      if (!o->params.count("cut")) {
+        throw std::invalid_argument("score '" + r.label + "': '" + r.object + "' has no cut= polygon");
+      }
+      if (!polygons_.count(r.object)) {
+        std::vector<Eigen::Vector3d> poly;
+        std::string text = o->params.at("cut");
+        std::replace(text.begin(), text.end(), ';', ' ');
+        std::istringstream in(text);
+        Eigen::Vector3d v;
+        while (in >> v.x() >> v.y() >> v.z()) poly.push_back(v);
+        if (poly.size() < 2) {
+          throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object + "' has " +
+                                      std::to_string(poly.size()) + " vertices");
+        }
+        polygons_[r.object] = poly;
+        wall_poses_[r.object] = true_pose(*o);
+      }
+      if (r.edge >= static_cast<int>(polygons_[r.object].size())) {
+        throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object + "' has " +
+                                    std::to_string(polygons_[r.object].size()) + " edges (got edge=" +
+                                    std::to_string(r.edge) + ")");
+      }
+    }
+  }
+}
+
+void Judge::Observe(const std::vector<ObjectTruth>& objects) {
+  for (const ObjectTruth& o : objects) {
+    std::vector<double>& m = max_angles_[o.name];
+    if (m.size() < o.angles.size()) m.resize(o.angles.size(), -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < o.angles.size(); ++i) m[i] = std::max(m[i], o.angles[i]);
+  }
+}
+
+ScoreSheet Judge::Score(const std::vector<ObjectTruth>& final) const {
+  ScoreSheet sheet;
+  for (const ScoreRule& r : rules_) {
+    const ObjectTruth* truth = nullptr;
+    for (const ObjectTruth& o : final) {
+      if (o.name == r.object) truth = &o;
+    }
+    SubtaskScore s = ScoreOne(r, truth);
+    sheet.points += s.points;
+    sheet.max_points += s.max_points;
+    sheet.subtasks.push_back(std::move(s));
+  }
+  return sheet;
+}
+
+SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const {
+  SubtaskScore s{r.label, 0, r.points, ""};
+  if (!truth) {
+    s.detail = "the simulator reported no object '" + r.object + "'";
+    return s;
+  }
+  switch (r.kind) {
+    case ScoreRule::Kind::kAngle: {
+      double angle = std::numeric_limits<double>::quiet_NaN();
+      if (r.at_max) {
+        auto it = max_angles_.find(r.object);
+        if (it != max_angles_.end() && r.joint < static_cast<int>(it->second.size())) angle = it->second[r.joint];
+      } else if (r.joint < static_cast<int>(truth->angles.size())) {
+        angle = truth->angles[r.joint];
+      }
+      if (std::isnan(angle)) {
+        s.detail = "'" + r.object + "' has no joint " + std::to_string(r.joint);
+        return s;
+      }
+      const bool ok = angle >= r.min - 1e-9;
+      s.points = ok ? r.points : 0;
+      s.detail = std::string(r.at_max ? "turned at most " : "turned ") + Fixed(Deg(angle)) + " deg (needs " +
+                 Fixed(Deg(r.min)) + ")";
+      return s;
+    }
+    case ScoreRule::Kind::kInZone: {
+      const Zone& z = zones_.at(r.zone);
+      const Eigen::Vector3d local = z.pose.Inverse() * truth->pose.position;
+      const bool inside = std::abs(local.x()) <= z.size.x() / 2 && std::abs(local.y()) <= z.size.y() / 2 &&
+                          local.z() <= z.size.z() / 2 + 0.3;
+      s.points = inside ? r.points : 0;
+      s.detail = "at " + Fixed(truth->pose.position.x(), 2) + " " + Fixed(truth->pose.position.y(), 2) + " " +
+                 Fixed(truth->pose.position.z(), 2) + (inside ? ", inside '" : ", outside '") + r.zone + "'";
+      return s;
+    }
+    case ScoreRule::Kind::kCutEdge: {
+      const std::vector<Eigen::Vector3d>& poly = polygons_.at(r.object);
+      const core::Pose wall = wall_poses_.at(r.object);
+      // The wall's plane is its local y-z; the cut depth (x) does not matter here.
+      auto plane = [](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.y(), p.z()); };
+      std::vector<Eigen::Vector2d> trace;
+      for (const Eigen::Vector3d& p : truth->trace) trace.push_back(plane(wall.Inverse() * p));
+      const std::size_t n = poly.size();
+      const Eigen::Vector2d a = plane(poly[r.edge]), b = plane(poly[(r.edge + 1) % n]);
+      // Coverage: samples every 5 mm along the edge with a trace point within tolerance.
+      const int samples = std::max(2, static_cast<int>(std::ceil((b - a).norm() / 0.005)) + 1);
+      int covered = 0;
+      double worst = 0;
+      for (int i = 0; i < samples; ++i) {
+        const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(i) / (samples - 1));
+        double best = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector2d& p : trace) best = std::min(best, (p - q).norm());
+        worst = std::max(worst, best);
+        if (best <= r.tolerance) ++covered;
+      }
+      // Damage: trace points nearest this edge but farther than twice the
+      // tolerance from the outline ("without damaging the wall outside the lines").
+      int damage = 0;
+      for (const Eigen::Vector2d& p : trace) {
+        double nearest = std::numeric_limits<double>::infinity();
+        std::size_t nearest_edge = 0;
+        for (std::size_t e = 0; e < n; ++e) {
+          const double d = SegmentDistance(p, plane(poly[e]), plane(poly[(e + 1) % n]));
+          if (d < nearest) {
+            nearest = d;
+            nearest_edge = e;
+          }
+        }
+        if (nearest_edge == static_cast<std::size_t>(r.edge) && nearest > 2 * r.tolerance) ++damage;
+      }
+      const double coverage = static_cast<double>(covered) / samples;
+      const bool ok = coverage >= 0.95 && damage == 0;
+      s.points = ok ? r.points : 0;
+      s.detail = Fixed(100 * coverage, 0) + "% of the edge cut within " + Fixed(r.tolerance * 100, 1) +
+                 " cm (farthest " + (trace.empty() ? std::string("-") : Fixed(worst * 100, 1) + " cm") + "), " +
+                 std::to_string(damage) + " points of damage beside it";
+      return s;
+    }
+  }
+  return s;
+}
+
+}  // namespace jig::mission
