@@ -179,7 +179,9 @@ std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session, cons
                                " (jig --robot URDF); or give pose=\"...\" relative to the new parent");
     }
     const int index = model->LinkIndex(link);
-    if (index < 0) throw std::invalid_argument("no link '" + link + "' in robot '" + model->name() + "'");
+    if (index < 0) {
+      throw std::invalid_argument("fixture attach " + name + ": no link '" + link + "' in robot '" + model->name() + "'");
+    }
     if (!robot) {
       const dds::RobotStateView r = executor ? executor->state() : dds::RobotStateView{};
       if (!r.valid) {

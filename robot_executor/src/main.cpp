@@ -288,9 +288,17 @@ int main(int argc, char** argv) {
     std::deque<Command> deferred;
     // Returns false when the command names a plan not seen yet and should wait for it.
     auto handle = [&](const Command& c) -> bool {
-      if ((c.name == "execute" || c.name == "preview") && !plans.Get(c.plan_id) &&
-          std::chrono::steady_clock::now() - c.received < kPlanWait) {
-        return false;
+      if ((c.name == "execute" || c.name == "preview") && std::chrono::steady_clock::now() - c.received < kPlanWait) {
+        const auto plan = plans.Get(c.plan_id);
+        if (!plan) return false;
+        // Likewise the fixtures its segments are tagged with: an operator who
+        // just joined may have written them a moment ago, and a fixture not
+        // heard of yet must not read as deleted.
+        for (const auto& seg : plan->segments) {
+          for (const auto& tag : seg.tags) {
+            if (!fixtures.Get(tag.name)) return false;
+          }
+        }
       }
       // The link delay, on the operators' clocks (the same machine's here).
       executor.Note(ExecutorEvent::Kind::kCommand, "",

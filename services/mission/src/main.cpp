@@ -63,7 +63,7 @@ const char* kUsage =
     "  --fast              run the simulation 20x faster than real time (= --speed 20)\n"
     "  --speed X           simulated seconds per wall second (default 1)\n"
     "  --json              the last line is a JSON summary\n"
-    "  --domain N          DDS domain id (default: $JIG_DOMAIN, else a free-looking 150..209)\n"
+    "  --domain N          DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)\n"
     "  --link PROFILE      jig-executor's link profile (local, drc-good, drc-bad, teleprogramming)\n"
     "  --model-error O=P   replaces the scenario's model error of object O (\"x y z r p y\")\n"
     "  --timeout S         give up after S wall seconds (default 900)\n"
@@ -216,7 +216,7 @@ void OnExecutorEvent(Run& run, const jig::dds::ExecutorEventView& e) {
       run.segment_start.erase(it);
       if (k == "segment_ended") ++run.segments;
     }
-    if (k != "segment_ended") run.stop_reason = e.detail;
+    if (k != "segment_ended" && run.stop_reason.empty()) run.stop_reason = e.detail;
   }
   if (k == "motion_started" && !run.motion_start.count(e.detail)) run.motion_start[e.detail] = t;
   if (k == "motion_ended" || k == "stopped" || k == "mode_changed") {
@@ -355,7 +355,7 @@ int main(int argc, char** argv) {
     judge.emplace(*scenario, *scene);
     roles = jig::mission::AssignRoles(operators);
     if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
-    if (domain < 0) domain = 150 + static_cast<int>(std::random_device{}() % 60);
+    if (domain < 0) domain = 200 + static_cast<int>(std::random_device{}() % 30);
   } catch (const std::exception& e) {
     std::cerr << "jig-mission: " << e.what() << "\n\n" << kUsage;
     return 2;
@@ -476,7 +476,11 @@ int main(int argc, char** argv) {
       if (state.valid) judge->Observe(Truth(state));
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    for (auto& c : clients) c->Stop();
+    // Stop every operator at once (one still running would go on moving the
+    // robot), and a robot left mid-segment by a stop.
+    for (auto& c : clients) c->Terminate();
+    if (!failure.empty()) executor.Send("abort");
+    for (auto& c : clients) c->Stop(1000);
 
     // The final truth: a robot state published after the last activity.
     const std::int64_t end_ns = [&] {

@@ -87,6 +87,10 @@ std::optional<int> Process::Poll() {
   return status_;
 }
 
+void Process::Terminate() {
+  if (pid_ > 0 && !Poll()) kill(-pid_, SIGTERM);
+}
+
 void Process::Stop(int grace_ms) {
   if (pid_ <= 0 || Poll()) return;
   kill(-pid_, SIGTERM);

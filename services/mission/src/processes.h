@@ -31,6 +31,8 @@ class Process {
   const std::string& log() const { return log_; }
   /** The exit status once it ended (128 + signal when killed), else nullopt. */
   std::optional<int> Poll();
+  /** SIGTERM to its group, without waiting. */
+  void Terminate();
   /** SIGTERM to its group, then SIGKILL after `grace_ms`; waits for it. */
   void Stop(int grace_ms = 3000);
 
