@@ -19,7 +19,7 @@ if(NOT JIG_CORE_ONLY)
 endif()
 
 # One unit-test executable per component that exists.
-foreach(_component robot world collision planning execution)
+foreach(_component robot world collision planning execution mission)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_component}/*_test.cpp)
   if(_tests AND TARGET jig_${_component} AND NOT JIG_CORE_ONLY)
     add_executable(jig_${_component}_tests ${_tests})

@@ -10,6 +10,7 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -190,6 +191,7 @@ int main(int argc, char** argv) {
     std::cout << "jig-planner: " << model.name() << " (" << model.num_variables()
               << " joints), domain " << domain << std::endl;
     std::cout << "jig-planner: ready" << std::endl;
+    std::set<std::string> answered;
     while (!g_stop) {
       jig::planning::PlanRequest request;
       {
@@ -203,6 +205,12 @@ int main(int argc, char** argv) {
         if (work.requests.empty()) continue;
         request = std::move(work.requests.front());
         work.requests.pop_front();
+      }
+      // A client re-sends what it sent before it saw this planner: the answer
+      // is already published (durably), so one plan per id is enough.
+      if (!answered.insert(request.id).second) {
+        std::cout << "jig-planner: " << request.id << ": already answered" << std::endl;
+        continue;
       }
       // A request can overtake the fixtures it names (another operator's edit
       // on another topic, from a participant not yet fully discovered): give a
@@ -224,6 +232,11 @@ int main(int argc, char** argv) {
       jig::core::FixtureMap map;
       for (const auto& f : fixtures.All()) map.emplace(f.name, f);
       Eigen::VectorXd current = home;
+      // A request from the robot's current state, sent as the robot comes up:
+      // wait a moment for its first state rather than plan from a guess.
+      for (int i = 0; i < 100 && !request.start && !robot_state.state().valid && !g_stop; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
       const jig::dds::RobotStateView state = robot_state.state();
       if (state.valid && state.q.size() == model.num_variables()) {
         current = state.q;

@@ -38,8 +38,7 @@ ChatChannel::ChatChannel(Participant& participant, std::string operator_name, st
   listener_ = std::make_unique<Listener>(this);
   Topic* topic = participant_.GetTopic(kChatTopic, TypeSupport(new idl::ChatMsgPubSubType()));
   writer_ = participant_.publisher()->create_datawriter(topic, ChatWriterQos());
-  reader_ = participant_.subscriber()->create_datareader(topic, ChatReaderQos(), listener_.get(),
-                                                         StatusMask::data_available());
+  participant_.CreateReader(topic, ChatReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
   if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the voice loop reader and writer");
 }
 

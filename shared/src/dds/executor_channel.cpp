@@ -45,10 +45,10 @@ ExecutorClient::ExecutorClient(Participant& participant, std::string operator_na
   Topic* state = participant_.GetTopic(kRobotStateTopic, TypeSupport(new idl::RobotStateMsgPubSubType()));
   Topic* status = participant_.GetTopic(kExecutorStatusTopic, TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
   command_writer_ = participant_.publisher()->create_datawriter(commands, ExecutorCommandsWriterQos());
-  state_reader_ = participant_.subscriber()->create_datareader(state, RobotStateReaderQos(), state_listener_.get(),
-                                                               StatusMask::data_available());
-  status_reader_ = participant_.subscriber()->create_datareader(status, ExecutorStatusReaderQos(),
-                                                                status_listener_.get(), StatusMask::data_available());
+  participant_.CreateReader(state, RobotStateReaderQos(), state_listener_.get(), StatusMask::data_available(),
+                            &state_reader_);
+  participant_.CreateReader(status, ExecutorStatusReaderQos(), status_listener_.get(), StatusMask::data_available(),
+                            &status_reader_);
   if (!command_writer_ || !state_reader_ || !status_reader_) {
     throw std::runtime_error("Fast DDS refused to create the executor readers and writer");
   }

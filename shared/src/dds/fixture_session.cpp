@@ -157,11 +157,11 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author,
   writer_ = fixtures_publisher_->create_datawriter(fixtures, FixturesWriterQos(), writer_listener_.get(),
                                                    StatusMask::publication_matched());
   activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
-  reader_ = fixtures_subscriber_->create_datareader(
-      fixtures, FixturesReaderQos(), reader_listener_.get(),
-      StatusMask::data_available() << StatusMask::subscription_matched());
-  activity_reader_ = participant_.subscriber()->create_datareader(
-      activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available());
+  participant_.CreateReader(fixtures, FixturesReaderQos(), reader_listener_.get(),
+                            StatusMask::data_available() << StatusMask::subscription_matched(), &reader_,
+                            fixtures_subscriber_);
+  participant_.CreateReader(activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available(),
+                            &activity_reader_);
   if (!writer_ || !reader_ || !activity_writer_ || !activity_reader_) {
     Cleanup();
     throw std::runtime_error("Fast DDS refused to create the fixture readers and writers");

@@ -1,5 +1,11 @@
 #include "jig/dds/participant.h"
 
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -149,6 +155,18 @@ Participant::~Participant() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos, DataReaderListener* listener,
+                                      const StatusMask& mask, DataReader** out, Subscriber* subscriber) {
+  Subscriber* sub = subscriber ? subscriber : subscriber_;
+  *out = sub->create_datareader(topic, qos, nullptr, StatusMask::none());
+  if (!*out) return nullptr;
+  if (listener) {
+    (*out)->set_listener(listener, mask);
+    listener->on_data_available(*out);
+  }
+  return *out;
 }
 
 Topic* Participant::GetTopic(const std::string& name, TypeSupport type) {

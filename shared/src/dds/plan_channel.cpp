@@ -54,8 +54,7 @@ PlanClient::PlanClient(Participant& participant,
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
   Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
   writer_ = participant_.publisher()->create_datawriter(requests, PlanRequestsWriterQos());
-  reader_ = participant_.subscriber()->create_datareader(results, PlanResultsReaderQos(), listener_.get(),
-                                                         StatusMask::data_available());
+  participant_.CreateReader(results, PlanResultsReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
   if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
   // Watches for planners appearing and re-sends what they have not answered.
   resender_ = std::thread([this] {
@@ -160,8 +159,7 @@ PlanServer::PlanServer(Participant& participant, std::function<void(planning::Pl
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
   Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
   writer_ = participant_.publisher()->create_datawriter(results, PlanResultsWriterQos());
-  reader_ = participant_.subscriber()->create_datareader(requests, PlanRequestsReaderQos(), listener_.get(),
-                                                         StatusMask::data_available());
+  participant_.CreateReader(requests, PlanRequestsReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
   if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
 }
 

@@ -160,8 +160,8 @@ TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
   EXPECT_GT(r.segment.times[1], 0.1);
   EXPECT_NEAR(r.segment.duration() - r.segment.times[1], s.duration(), 1e-9);
   // Beyond the join tolerance it is refused, and a closed-chain segment is never joined.
-  q[3] += 0.2;
-  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason, "the robot is 0.39 rad from the start of segment 4");
+  q[3] += 0.4;
+  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason, "the robot is 0.59 rad from the start of segment 4");
 }
 
 TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {

@@ -10,6 +10,12 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+namespace eprosima::fastdds::dds {
+class DataReader;
+class DataReaderListener;
+class Subscriber;
+}  // namespace eprosima::fastdds::dds
+
 namespace jig::dds {
 
 /** The largest DDS domain id Fast DDS accepts with the default port mapping. */
@@ -72,6 +78,16 @@ class Participant {
    * @throws std::runtime_error if Fast DDS refuses. */
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& name,
                                           eprosima::fastdds::dds::TypeSupport type);
+
+  /** Creates a reader in `subscriber` (default: this participant's) and stores it
+   * in `*out` BEFORE its listener can run: Fast DDS may deliver durable samples
+   * from inside create_datareader, when a listener reading through `*out` would
+   * still see nullptr. Samples that arrived meanwhile are handed to the listener
+   * once it is set. Returns `*out` (nullptr if Fast DDS refused). */
+  eprosima::fastdds::dds::DataReader* CreateReader(
+      eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataReaderQos& qos,
+      eprosima::fastdds::dds::DataReaderListener* listener, const eprosima::fastdds::dds::StatusMask& mask,
+      eprosima::fastdds::dds::DataReader** out, eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
 
  private:
   int domain_;

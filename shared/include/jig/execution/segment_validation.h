@@ -19,7 +19,7 @@ struct ValidationOptions {
   /** rad: a joint-controlled segment up to this far from the robot gets a
    * straight joint move from the robot to its start prepended (after a compliant
    * segment that ended off its plan); farther is refused. */
-  double join_tolerance = 0.3;
+  double join_tolerance = 0.5;
   std::string tip_link = "gripper_tcp";
   double ik_tolerance = 1e-4;              ///< m and rad per adjusted waypoint
   int ik_iterations = 50;

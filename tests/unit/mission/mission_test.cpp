@@ -1,0 +1,178 @@
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "jig/mission/judge.h"
+#include "jig/mission/scenario.h"
+#include "jig/mission/timeline.h"
+#include "jig/world/scene.h"
+
+namespace jig::mission {
+namespace {
+
+const std::string kConfig = std::string(JIG_SOURCE_DIR) + "/config";
+
+std::string Write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / ("jig_mission_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, EveryShippedScenarioLoads) {
+  for (const std::string name : {"valve", "door", "debris", "wall"}) {
+    const std::string path = kConfig + "/scenarios/" + name + "/scenario";
+    Scenario s = Scenario::FromFile(path, kConfig);
+    EXPECT_EQ(s.name, name);
+    EXPECT_GT(s.max_points(), 0) << name;
+    EXPECT_FALSE(s.model_errors.empty()) << name << ": every scenario has a model error";
+    Playbook p = Playbook::FromFile(s.playbook_path);
+    EXPECT_FALSE(p.lines.empty());
+    world::Scene scene = world::Scene::FromFile(s.scene_path);
+    EXPECT_NO_THROW(Judge(s, scene)) << name;
+  }
+}
+
+TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
+  Write("play.jig", "fix: sleep 1\n");
+  const std::string bad_kind = Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
+  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(bad_kind, kConfig); }),
+            bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
+  const std::string bad_min = Write("b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
+  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(bad_min, kConfig); }),
+            bad_min + ":3: min must be a number (rad, or degrees as 90deg) (got 'ninety')");
+  const std::string unknown = Write("c", "scene valves.scene\nspeed 3\n");
+  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(unknown, kConfig); }),
+            unknown + ":2: unknown directive 'speed' (description, scene, base, model_error, score, playbook)");
+  const std::string no_scene = Write("d", "scene nowhere.scene\n");
+  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(no_scene, kConfig); }), no_scene + ":1: no scene file 'nowhere.scene'");
+  const std::string no_score = Write("e", "scene valves.scene\nplaybook play.jig\n");
+  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(no_score, kConfig); }), no_score + ": no `score` directive: nothing to judge");
+  const std::string ok = Write("f", "scene valves.scene\nplaybook play.jig\nscore \"lever\" lever_valve angle min=85deg points=2\n");
+  Scenario s = Scenario::FromFile(ok, kConfig);
+  ASSERT_EQ(s.scores.size(), 1u);
+  EXPECT_NEAR(s.scores[0].min, 85 * M_PI / 180, 1e-12);
+  EXPECT_EQ(s.max_points(), 2);
+}
+
+TEST(PlaybookTest, SplitsByRoleInOrderAndRefusesUntaggedLines) {
+  const std::string path = Write("p.jig", "# comment\nfix: fixture create Point P\nsup: wait fixture P\n\ntel: gripper close\nsup: say done\n");
+  Playbook p = Playbook::FromFile(path);
+  EXPECT_EQ(p.ScriptFor({"sup"}), "wait fixture P\nsay done\n");
+  EXPECT_EQ(p.ScriptFor({"sup", "tel"}), "wait fixture P\ngripper close\nsay done\n");
+  const std::string bad = Write("q.jig", "fix: sleep 1\ngripper close\n");
+  EXPECT_EQ(ErrorOf([&] { Playbook::FromFile(bad); }),
+            bad + ":2: a playbook line starts with its role (fix:, fix2:, sup: or tel:), got 'gripper close'");
+  EXPECT_EQ(AssignRoles(2).at("ben"), (std::vector<std::string>{"sup", "tel"}));
+  EXPECT_EQ(AssignRoles(4).size(), 4u);
+  EXPECT_EQ(ErrorOf([] { AssignRoles(5); }), "--operators must be 2, 3 or 4 (got 5)");
+}
+
+class JudgeTest : public ::testing::Test {
+ protected:
+  Scenario Make(const std::string& scores, const std::string& scene_name) {
+    Write("play.jig", "fix: sleep 1\n");
+    return Scenario::FromFile(Write("s", "scene " + scene_name + "\nplaybook play.jig\n" + scores), kConfig);
+  }
+};
+
+TEST_F(JudgeTest, AnglesAtTheEndOrTheMost) {
+  Scenario s = Make("score \"turned\" lever_valve angle min=85deg\nscore \"opened\" lever_valve angle min=30deg at=max\n",
+                    "valves.scene");
+  Judge judge(s, world::Scene::FromFile(s.scene_path));
+  ObjectTruth lever{"lever_valve", "valve", {}, {40 * M_PI / 180}, {}};
+  judge.Observe({lever});
+  lever.angles = {10 * M_PI / 180};
+  ScoreSheet sheet = judge.Score({lever});
+  ASSERT_EQ(sheet.subtasks.size(), 2u);
+  EXPECT_EQ(sheet.subtasks[0].points, 0);
+  EXPECT_EQ(sheet.subtasks[0].detail, "turned 10.0 deg (needs 85.0)");
+  EXPECT_EQ(sheet.subtasks[1].points, 1);
+  EXPECT_EQ(sheet.subtasks[1].detail, "turned at most 40.0 deg (needs 30.0)");
+  EXPECT_EQ(sheet.points, 1);
+  EXPECT_EQ(sheet.max_points, 2);
+  // An object the simulator did not report scores nothing, with the reason.
+  EXPECT_EQ(judge.Score({}).subtasks[0].detail, "the simulator reported no object 'lever_valve'");
+}
+
+TEST_F(JudgeTest, DropZoneFootprint) {
+  Scenario s = Make("score \"dropped\" board1 in_zone zone=drop\n", "debris.scene");
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  Judge judge(s, scene);
+  const core::Pose zone = scene.Find("drop")->pose;
+  ObjectTruth board{"board1", "debris", core::Pose{zone.position + Eigen::Vector3d(0.1, 0.1, 0.02), {}}, {}, {}};
+  EXPECT_EQ(judge.Score({board}).points, 1);
+  board.pose.position = zone.position + Eigen::Vector3d(2, 0, 0.02);
+  EXPECT_EQ(judge.Score({board}).points, 0);
+  board.pose.position = zone.position + Eigen::Vector3d(0, 0, 1.2);  // still in the hand above it
+  EXPECT_EQ(judge.Score({board}).points, 0);
+  EXPECT_EQ(ErrorOf([&] { Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene); }),
+            "score 'x': the scene has no drop_zone 'nowhere'");
+}
+
+TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
+  Scenario s = Make("score \"e0\" drywall cut_edge edge=0 tolerance=0.01\nscore \"e1\" drywall cut_edge edge=1 tolerance=0.01\n",
+                    "wall.scene");
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  Judge judge(s, scene);
+  const world::SceneObject& wall = *scene.Find("drywall");
+  std::string text = wall.params.at("cut");
+  std::replace(text.begin(), text.end(), ';', ' ');
+  std::istringstream in(text);
+  std::vector<Eigen::Vector3d> v(3);
+  for (auto& p : v) in >> p.x() >> p.y() >> p.z();
+  // A cut along edge 0 only, 4 mm off the line, every 2 mm.
+  ObjectTruth truth{"drywall", "wall", wall.pose, {}, {}};
+  for (double t = 0; t <= 1.0; t += 0.002 / (v[1] - v[0]).norm()) {
+    truth.trace.push_back(wall.pose * (v[0] + t * (v[1] - v[0]) + Eigen::Vector3d(-0.005, 0, 0.004)));
+  }
+  ScoreSheet sheet = judge.Score({truth});
+  EXPECT_EQ(sheet.subtasks[0].points, 1) << sheet.subtasks[0].detail;
+  EXPECT_EQ(sheet.subtasks[1].points, 0) << sheet.subtasks[1].detail;
+  // A slip 5 cm outside the lines next to edge 0 damages the wall: no point for it.
+  truth.trace.push_back(wall.pose * (0.5 * (v[0] + v[1]) + Eigen::Vector3d(0, 0, -0.05)));
+  sheet = judge.Score({truth});
+  EXPECT_EQ(sheet.subtasks[0].points, 0) << sheet.subtasks[0].detail;
+  EXPECT_NE(sheet.subtasks[0].detail.find("1 points of damage"), std::string::npos) << sheet.subtasks[0].detail;
+}
+
+TEST(TimelineTest, CriticalPathCountsEachInstantOnce) {
+  Timeline t;
+  const std::int64_t s = 1'000'000'000;
+  t.Add(Activity::kTrajExec, 2 * s, 5 * s);
+  t.Add(Activity::kFixturing, 1 * s, 4 * s);  // pipelined: fixtures for the next piece while the robot moves
+  t.Add(Activity::kPlanning, 6 * s, 7 * s);
+  t.Add(Activity::kComms, 5 * s, 6500'000'000);
+  t.Add(Activity::kDriving, 9 * s, 8 * s);  // reversed: ignored
+  Breakdown b = t.Summarize(0, 10 * s);
+  EXPECT_DOUBLE_EQ(b.task_s, 10);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kTrajExec)], 3);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kFixturing)], 1);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kPlanning)], 1);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kComms)], 1);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kDriving)], 0);
+  EXPECT_DOUBLE_EQ(b.seconds[static_cast<int>(Activity::kOther)], 4);
+  EXPECT_DOUBLE_EQ(b.share(Activity::kTrajExec), 0.3);
+  EXPECT_DOUBLE_EQ(t.Total(Activity::kFixturing, 0, 10 * s), 3);
+}
+
+}  // namespace
+}  // namespace jig::mission
