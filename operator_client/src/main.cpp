@@ -272,6 +272,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     session.Flush(std::chrono::milliseconds(3000));
+    chat.Flush(std::chrono::milliseconds(3000));
   } catch (const std::exception& e) {
     std::cerr << "jig: " << e.what() << "\n";
     return 3;

@@ -36,6 +36,11 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
       {{"jig-planner", "--domain", "5", "--robot", dir + "/bad.urdf"}, 2, "refers to unknown link 'nope'"},
       {{"jig-planner", "--domain", "5", "--robot", dir + "/missing.urdf"}, 2, "cannot read file"},
       {{"jig-executor", "--domain", "5"}, 2, "--scene FILE is required"},
+      {{"jig-mission", "nope"}, 2, "no scenario 'nope' (known: "},
+      {{"jig-mission", "valve", "--operators", "5"}, 2, "--operators must be 2, 3 or 4 (got '5')"},
+      {{"jig-mission", "valve", "--model-error", "lever"}, 2, "--model-error needs OBJECT=\"x y z roll pitch yaw\" (got 'lever')"},
+      {{"jig-mission", "valve", "--model-error", "nope=0 0 0 0 0 0"}, 2, "has no object 'nope'"},
+      {{"jig-mission", "valve", "--speed", "fast"}, 2, "--speed must be a number in [0.1, 1000] (got 'fast')"},
       {{"jig-executor", "--domain", "5", "--scene", dir + "/bad.scene"}, 2, "size must have 3 positive numbers"},
       {{"jig-executor", "--domain", "5", "--scene", std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene",
         "--link", "moon"},
@@ -53,7 +58,7 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
     EXPECT_EQ(p.Wait(20s), c.code) << c.args[0] << ": " << ReadFile(log);
     EXPECT_NE(ReadFile(log).find(c.message), std::string::npos) << c.args[0] << ": " << ReadFile(log);
   }
-  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor"}) {
+  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor", "jig-mission"}) {
     const std::string log = dir + "/" + exe + "-help.log";
     Process p({Bin(exe), "--help"}, log);
     EXPECT_EQ(p.Wait(20s), 0) << exe;

@@ -285,8 +285,9 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const double v = std::strtod(text.c_str(), &end);
       if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
-        throw std::invalid_argument(name + " must be a number in [" + Fixed(lo, 0) + ", " + Fixed(hi, 0) +
-                                    "] (got '" + text + "')");
+        char range[64];
+        std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+        throw std::invalid_argument(name + " must be a number in " + range + " (got '" + text + "')");
       }
       return v;
     };

@@ -84,6 +84,12 @@ void ChatChannel::Add(ChatLine line) {
   changed_.notify_all();
 }
 
+void ChatChannel::Flush(std::chrono::milliseconds timeout) {
+  const auto ms = timeout.count();
+  writer_->wait_for_acknowledgments(
+      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+}
+
 std::vector<ChatLine> ChatChannel::lines() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return lines_;

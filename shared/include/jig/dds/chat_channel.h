@@ -40,6 +40,8 @@ class ChatChannel {
   /** Says `text` to everyone (and records it here).
    * @throws std::invalid_argument for an empty text. */
   void Say(const std::string& text);
+  /** Waits until every matched reader acknowledged what was said (before leaving). */
+  void Flush(std::chrono::milliseconds timeout);
   /** Every line heard so far, this session's own included, in arrival order. */
   std::vector<ChatLine> lines() const;
   /** Waits until `done(lines)` is true or `timeout` passed; false on timeout. */
