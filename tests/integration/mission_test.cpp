@@ -36,8 +36,8 @@ Mission RunMission(const std::string& name, const std::vector<std::string>& extr
   return m;
 }
 
-void ExpectFullPoints(const std::string& scenario) {
-  const Mission m = RunMission(scenario);
+void ExpectFullPoints(const std::string& scenario, const std::vector<std::string>& extra = {}) {
+  const Mission m = RunMission(scenario, extra);
   ASSERT_TRUE(m.status.has_value()) << m.log;
   ASSERT_FALSE(m.summary.empty()) << m.log;
   EXPECT_EQ(Field(m.summary, "scenario"), scenario);
@@ -49,7 +49,8 @@ void ExpectFullPoints(const std::string& scenario) {
   EXPECT_EQ(*m.status, 0) << m.log;
 }
 
-TEST(MissionTest, ValveScenarioScoresFullPoints) { ExpectFullPoints("valve"); }
+// Four operators: dan annotates the small wheel while ana did the others.
+TEST(MissionTest, ValveScenarioScoresFullPoints) { ExpectFullPoints("valve", {"--operators", "4"}); }
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
 TEST(MissionTest, DebrisScenarioScoresFullPoints) { ExpectFullPoints("debris"); }
 TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }

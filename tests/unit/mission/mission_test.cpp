@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../core/expect_throw_message.h"
 #include "jig/mission/judge.h"
 #include "jig/mission/scenario.h"
 #include "jig/mission/timeline.h"
@@ -25,16 +26,6 @@ std::string Write(const std::string& name, const std::string& text) {
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
   return path;
-}
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoads) {
@@ -54,18 +45,15 @@ TEST(ScenarioTest, EveryShippedScenarioLoads) {
 TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
   Write("play.jig", "fix: sleep 1\n");
   const std::string bad_kind = Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
-  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(bad_kind, kConfig); }),
-            bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_kind, kConfig), bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
   const std::string bad_min = Write("b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
-  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(bad_min, kConfig); }),
-            bad_min + ":3: min must be a number (rad, or degrees as 90deg) (got 'ninety')");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_min, kConfig), bad_min + ":3: min must be a number (rad, or degrees as 90deg) (got 'ninety')");
   const std::string unknown = Write("c", "scene valves.scene\nspeed 3\n");
-  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(unknown, kConfig); }),
-            unknown + ":2: unknown directive 'speed' (description, scene, base, model_error, score, playbook)");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(unknown, kConfig), unknown + ":2: unknown directive 'speed' (description, scene, base, model_error, score, playbook)");
   const std::string no_scene = Write("d", "scene nowhere.scene\n");
-  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(no_scene, kConfig); }), no_scene + ":1: no scene file 'nowhere.scene'");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_scene, kConfig), no_scene + ":1: no scene file 'nowhere.scene'");
   const std::string no_score = Write("e", "scene valves.scene\nplaybook play.jig\n");
-  EXPECT_EQ(ErrorOf([&] { Scenario::FromFile(no_score, kConfig); }), no_score + ": no `score` directive: nothing to judge");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_score, kConfig), no_score + ": no `score` directive: nothing to judge");
   const std::string ok = Write("f", "scene valves.scene\nplaybook play.jig\nscore \"lever\" lever_valve angle min=85deg points=2\n");
   Scenario s = Scenario::FromFile(ok, kConfig);
   ASSERT_EQ(s.scores.size(), 1u);
@@ -79,11 +67,10 @@ TEST(PlaybookTest, SplitsByRoleInOrderAndRefusesUntaggedLines) {
   EXPECT_EQ(p.ScriptFor({"sup"}), "wait fixture P\nsay done\n");
   EXPECT_EQ(p.ScriptFor({"sup", "tel"}), "wait fixture P\ngripper close\nsay done\n");
   const std::string bad = Write("q.jig", "fix: sleep 1\ngripper close\n");
-  EXPECT_EQ(ErrorOf([&] { Playbook::FromFile(bad); }),
-            bad + ":2: a playbook line starts with its role (fix:, fix2:, sup: or tel:), got 'gripper close'");
+  EXPECT_THROW_MESSAGE(Playbook::FromFile(bad), bad + ":2: a playbook line starts with its role (fix:, fix2:, sup: or tel:), got 'gripper close'");
   EXPECT_EQ(AssignRoles(2).at("ben"), (std::vector<std::string>{"sup", "tel"}));
   EXPECT_EQ(AssignRoles(4).size(), 4u);
-  EXPECT_EQ(ErrorOf([] { AssignRoles(5); }), "--operators must be 2, 3 or 4 (got 5)");
+  EXPECT_THROW_MESSAGE(AssignRoles(5), "--operators must be 2, 3 or 4 (got 5)");
 }
 
 class JudgeTest : public ::testing::Test {
@@ -124,8 +111,7 @@ TEST_F(JudgeTest, DropZoneFootprint) {
   EXPECT_EQ(judge.Score({board}).points, 0);
   board.pose.position = zone.position + Eigen::Vector3d(0, 0, 1.2);  // still in the hand above it
   EXPECT_EQ(judge.Score({board}).points, 0);
-  EXPECT_EQ(ErrorOf([&] { Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene); }),
-            "score 'x': the scene has no drop_zone 'nowhere'");
+  EXPECT_THROW_MESSAGE(Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene), "score 'x': the scene has no drop_zone 'nowhere'");
 }
 
 TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
