@@ -25,7 +25,8 @@ set(_conformance_tests
   DeleteBeatsAStaleWriteAndTheNameCanBeReused
   InvalidEditsAreRefusedAndChangeNoPeer
   ClientKilledMidEditLeavesTheOthersConsistent
-  SimultaneousAutoNamedCreatesNeverCollide)
+  SimultaneousAutoNamedCreatesNeverCollide
+  VoiceLoopReachesLateJoiners)
 set(_domain 100)
 foreach(_t IN LISTS _conformance_tests)
   add_test(NAME Conformance.${_t} COMMAND jig_conformance_tests --gtest_filter=ConformanceTest.${_t})

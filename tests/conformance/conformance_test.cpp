@@ -136,6 +136,28 @@ TEST(ConformanceTest, LateJoinerGetsFixturesFromWhoeverIsStillRunning) {
   EXPECT_EQ(DigestOf(dir + "/cat.log"), DigestOf(dir + "/ben.log"));
 }
 
+// The voice loop: what an operator said reaches one who joins later (while
+// the speaker still runs), and waiting for what nobody said times out clearly.
+TEST(ConformanceTest, VoiceLoopReachesLateJoiners) {
+  const std::string dir = TestDir("voice");
+  Process ana = StartClient(dir, "ana", "say lever fixtures ready\nwait said ben here timeout=30\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  Process ben = StartClient(dir, "ben",
+                            "wait said lever fixtures ready timeout=20\nsay ben here\nwait said nobody timeout=0.5\n");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(ben.Wait(kExit), 1) << ReadFile(dir + "/ben.log");  // the last wait fails
+  auto heard = Results(dir + "/ben.log", "wait said");
+  ASSERT_EQ(heard.size(), 2u) << ReadFile(dir + "/ben.log");
+  EXPECT_EQ(Field(heard[0], "ok"), "true");
+  EXPECT_EQ(Field(heard[0], "operator"), "ana");
+  EXPECT_EQ(Field(heard[1], "ok"), "false");
+  EXPECT_EQ(Field(heard[1], "error"), "timed out after 0.5 s: nobody said \"nobody\"");
+  auto ana_heard = Results(dir + "/ana.log", "wait said");
+  ASSERT_EQ(ana_heard.size(), 1u);
+  EXPECT_EQ(Field(ana_heard[0], "operator"), "ben");
+  EXPECT_FALSE(Events(dir + "/ana.log", "said").empty());
+}
+
 TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
   const std::string dir = TestDir("concurrent");
   std::vector<std::string> ops = {"ana", "ben"};

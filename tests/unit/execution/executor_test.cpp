@@ -287,5 +287,45 @@ TEST_F(ExecutorTest, DrivesTheBaseAtABoundedSpeed) {
   EXPECT_NEAR(rig.ex->robot().ReadState().base.position.x(), 0.3, 1e-3);
 }
 
+// Every teleop or drive command is acknowledged with motion_started, and the
+// motion's end with motion_ended (what `wait motion` and the time breakdown use).
+TEST_F(ExecutorTest, ReportsTheStartAndEndOfEachMotion) {
+  Rig rig = MakeRig();
+  rig.ex->Drive(Eigen::Vector3d(0.1, 0, 0));
+  rig.ex->Drive(Eigen::Vector3d(0.1, 0, 0));  // extends the motion under way
+  for (int i = 0; i < 3000; ++i) rig.ex->Tick();
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kMotionStarted).size(), 2u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kMotionStarted)[0].text, "drive");
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kMotionEnded).size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kMotionEnded)[0].text, "drive");
+  EXPECT_NEAR(rig.ex->robot().ReadState().base.position.x(), 0.2, 1e-3);
+  rig.ex->Teleop(Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d::Zero());
+  for (int i = 0; i < 2000; ++i) rig.ex->Tick();
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kMotionEnded).size(), 2u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kMotionEnded)[1].text, "teleop");
+  EXPECT_STREQ(EventKindName(Kind::kMotionStarted), "motion_started");
+  EXPECT_STREQ(EventKindName(Kind::kCommand), "command");
+}
+
+// A closed-chain segment with nothing in the hand: the grasp missed (the object
+// is not where its fixture says). It is refused before the arm moves.
+TEST_F(ExecutorTest, RefusesAClosedChainSegmentWhenTheGraspMissed) {
+  Rig rig = MakeRig();
+  const planning::Segment& turn = Seg(2);
+  ASSERT_EQ(turn.controller, "workspace_force");
+  rig.sim->SetConfiguration(turn.waypoints.front());
+  ASSERT_FALSE(rig.ex->robot().ReadState().holding);
+  const Eigen::VectorXd before = rig.ex->robot().ReadState().q;
+  EXPECT_TRUE(rig.ex->Enqueue("p1", turn));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentRefused).size(), 1u);
+  EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentRefused)[0].text,
+            "the gripper holds nothing for this closed-chain segment (fixture 'Valve'): the grasp missed, the object "
+            "is not where its fixture says");
+  EXPECT_TRUE(OfKind(*rig.ex, Kind::kSegmentStarted).empty());
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, before), 5e-3);  // the hold's sag only
+}
+
 }  // namespace
 }  // namespace jig::execution
