@@ -245,6 +245,7 @@ int main(int argc, char** argv) {
       msg.grasped(s.holding ? "object" : "");
       msg.mode(jig::execution::ModeName(executor.mode()));
       static const char* kKinds[] = {"valve", "door", "debris", "drill", "wall"};
+      static std::map<std::string, std::pair<std::size_t, std::chrono::steady_clock::time_point>> trace_sent;
       for (const auto& o : simulator->objects()) {
         jig::idl::ObjectStateMsg om;
         om.name(o.name);
@@ -257,7 +258,15 @@ int main(int argc, char** argv) {
         for (std::size_t j = 0; j < o.joints.size(); ++j) {
           om.angles().push_back(simulator->ObjectAngle(o.name, static_cast<int>(j)));
         }
-        for (const Eigen::Vector3d& p : o.trace) om.trace().insert(om.trace().end(), {p.x(), p.y(), p.z()});
+        om.trace_count(static_cast<std::uint32_t>(o.trace.size()));
+        // The trace is the judge's, not the operators': keep it off most state
+        // samples so a slow link is not filled with it.
+        auto& sent = trace_sent[o.name];
+        const auto now = std::chrono::steady_clock::now();
+        if (o.trace.size() != sent.first && now - sent.second >= std::chrono::seconds(1)) {
+          for (const Eigen::Vector3d& p : o.trace) om.trace().insert(om.trace().end(), {p.x(), p.y(), p.z()});
+          sent = {o.trace.size(), now};
+        }
         msg.objects().push_back(om);
       }
       state_writer->write(&msg);

@@ -493,7 +493,9 @@ int main(int argc, char** argv) {
     const double sim_now = executor.state().sim_time_s;
     while (std::chrono::steady_clock::now() < wait_until) {
       final_state = executor.state();
-      if (final_state.valid && final_state.sim_time_s > sim_now) break;
+      bool traces_complete = true;
+      for (const auto& o : final_state.objects) traces_complete = traces_complete && o.trace.size() == o.trace_count;
+      if (final_state.valid && final_state.sim_time_s > sim_now && traces_complete) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (final_state.valid) judge->Observe(Truth(final_state));

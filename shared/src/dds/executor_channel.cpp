@@ -116,6 +116,14 @@ void ExecutorClient::OnState() {
       for (std::size_t i = 0; i + 2 < o.trace().size(); i += 3) {
         obj.trace.emplace_back(o.trace()[i], o.trace()[i + 1], o.trace()[i + 2]);
       }
+      obj.trace_count = o.trace_count();
+      if (o.trace().empty() && obj.trace_count > 0) {
+        // Not sent this time: the last one received stands.
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& old : state_.objects) {
+          if (old.name == obj.name) obj.trace = old.trace;
+        }
+      }
       v.objects.push_back(std::move(obj));
     }
     {

@@ -36,6 +36,7 @@ struct RobotStateView {
     core::Pose pose;
     std::vector<double> angles;
     std::vector<Eigen::Vector3d> trace;
+    std::size_t trace_count = 0;  ///< points of the whole trace (trace may lag behind by up to a second)
   };
   std::vector<Object> objects;
   core::Pose base() const;
