@@ -38,7 +38,8 @@ void OnSignal(int) {
 }
 
 const char* kUsage =
-    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--json] [--robot URDF]\n"
+    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--stop-on-error] [--json]\n"
+    "           [--robot URDF]\n"
     "\n"
     "The jig operator client: create, edit and watch the fixtures shared by every\n"
     "operator on a DDS domain.\n"
@@ -47,13 +48,15 @@ const char* kUsage =
     "  --domain N       DDS domain id 0..232 (default: $JIG_DOMAIN, else 0)\n"
     "  --script FILE    run the commands in FILE, one a line, then exit; '-' reads\n"
     "                   standard input. Exit status 1 if any command failed.\n"
+    "  --stop-on-error  in a script, stop at the first command that fails\n"
     "  --json           print one JSON object per line for results and events\n"
     "  --robot URDF     the robot, for plan previews (default: $JIG_ROBOT, else the\n"
     "                   built-in CHIMP-like robot)\n"
     "  --help           this text\n"
     "\n"
     "Environment: JIG_DDS_TRANSPORT=udp|shm|builtin (default udp), JIG_DDS_PEERS=ip,ip\n"
-    "(unicast discovery peers), JIG_DDS_MAX_MESSAGE=bytes.\n"
+    "(unicast discovery peers), JIG_DDS_INTERFACES=all|ip,ip (default: loopback only),\n"
+    "JIG_DDS_MAX_MESSAGE=bytes.\n"
     "Type `help` inside the client for its commands.\n";
 
 // ---- Interactive mode: events from middleware threads are queued and printed by
@@ -151,11 +154,16 @@ int RunInteractive(jig::client::Client& client, const std::string& prompt) {
   return 0;
 }
 
+bool g_stop_on_error = false;
+
 int RunScript(jig::client::Client& client, std::istream& in) {
   int failures = 0;
   std::string line;
   while (!g_stop && !client.quit_requested() && std::getline(in, line)) {
-    if (!client.Execute(line)) ++failures;
+    if (!client.Execute(line)) {
+      ++failures;
+      if (g_stop_on_error) break;
+    }
   }
   return failures == 0 ? 0 : 1;
 }
@@ -183,6 +191,8 @@ int main(int argc, char** argv) {
         script = args.Value();
       } else if (a == "--json") {
         json = true;
+      } else if (a == "--stop-on-error") {
+        g_stop_on_error = true;
       } else if (a == "--robot") {
         robot_path = args.Value();
       } else {

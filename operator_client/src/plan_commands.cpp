@@ -1,5 +1,6 @@
 // The planning commands of the client: requests in the paper's syntax, wizards,
 // results and previews.
+#include <thread>
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -83,6 +84,12 @@ bool Client::SendPlan(const std::vector<planning::PlanStep>& steps, double budge
   request.operator_name = session_.author().name;
   request.time_budget_s = budget;
   request.steps = steps;
+  // A planner that is starting, or that this client has not discovered yet,
+  // gets a few seconds (the request would be re-sent when it appears anyway).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (plans_->MatchedPlanners() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   plans_->Send(request);
   last_plan_id_ = request.id;
   std::string text;

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -44,6 +45,7 @@ using jig::core::JsonObject;
 using jig::mission::Activity;
 
 std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
 
 const char* kUsage =
     "usage: jig-mission [SCENARIO] [--operators N] [--fast | --speed X] [--json]\n"
@@ -56,7 +58,9 @@ const char* kUsage =
     "does what, then the score against the simulator's truth, the task time and its\n"
     "breakdown (trajectory execution, teleoperation, driving, planning, comms,\n"
     "fixturing, other). Every process it started is stopped when it ends, also on\n"
-    "Ctrl-C. Exit status: 0 full points, 1 fewer points or a stop, 2 bad input.\n"
+    "Ctrl-C. Exit status: 0 full points, 1 fewer points or a stop, 2 bad input,\n"
+    "130 / 143 interrupted by SIGINT / SIGTERM. The task time is wall-clock time:\n"
+    "with --fast the robot's motion takes a twentieth of it, planning does not.\n"
     "\n"
     "  SCENARIO            valve (default), door, debris, wall, or a scenario directory\n"
     "  --operators N       2, 3 (default) or 4 operators\n"
@@ -64,11 +68,12 @@ const char* kUsage =
     "  --speed X           simulated seconds per wall second (default 1)\n"
     "  --json              the last line is a JSON summary\n"
     "  --domain N          DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)\n"
-    "  --link PROFILE      jig-executor's link profile (local, drc-good, drc-bad, teleprogramming)\n"
+    "  --link PROFILE      the link to the robot, which sets the rate of its state messages\n"
+    "                      (local, drc-good, drc-bad, teleprogramming; see jig-executor --help)\n"
     "  --model-error O=P   replaces the scenario's model error of object O (\"x y z r p y\")\n"
     "  --timeout S         give up after S wall seconds (default 900)\n"
     "  --keep DIR          keep every process' log in DIR (default: a temporary directory,\n"
-    "                      removed at the end)\n"
+    "                      removed at the end unless the task stopped or lost points)\n"
     "  --help              this text\n";
 
 std::string Fixed(double v, int digits = 1) {
@@ -291,7 +296,7 @@ int main(int argc, char** argv) {
       }
       return v;
     };
-    bool positional = false;
+    bool positional = false, speed_given = false;
     while (args.Next()) {
       const std::string& o = args.option();
       if (args.IsHelp()) {
@@ -302,15 +307,22 @@ int main(int argc, char** argv) {
         if (v != "2" && v != "3" && v != "4") throw std::invalid_argument("--operators must be 2, 3 or 4 (got '" + v + "')");
         operators = std::stoi(v);
       } else if (args.Is("--fast")) {
+        if (speed_given) throw std::invalid_argument("--fast and --speed: give one of them");
         speed = 20;
+        speed_given = true;
       } else if (args.Is("--speed")) {
+        if (speed_given) throw std::invalid_argument("--fast and --speed: give one of them");
         speed = number("--speed", args.Value(), 0.1, 1000);
+        speed_given = true;
       } else if (args.Is("--json")) {
         json = true;
       } else if (args.Is("--domain")) {
         domain = jig::dds::ParseDomain(args.Value());
       } else if (args.Is("--link")) {
         link = args.Value();
+        if (link != "local" && link != "drc-good" && link != "drc-bad" && link != "teleprogramming") {
+          throw std::invalid_argument("--link must be local, drc-good, drc-bad or teleprogramming (got '" + link + "')");
+        }
       } else if (args.Is("--timeout")) {
         timeout_s = number("--timeout", args.Value(), 1, 86400);
       } else if (args.Is("--keep")) {
@@ -361,7 +373,14 @@ int main(int argc, char** argv) {
     std::cerr << "jig-mission: " << e.what() << "\n\n" << kUsage;
     return 2;
   }
-  jig::core::StopOnSignals(&g_stop);
+  struct sigaction sa {};
+  sa.sa_handler = [](int sig) {
+    g_signal = sig;
+    g_stop = true;
+  };
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 
   const std::string bin = SelfDir();
   std::string work = keep;
@@ -433,7 +452,8 @@ int main(int argc, char** argv) {
       OperatorLog* op = ops.back().get();
       clients.push_back(std::make_unique<jig::mission::Process>(
           name,
-          std::vector<std::string>{bin + "/jig", "--operator", name, "--domain", d, "--json", "--script", script},
+          std::vector<std::string>{bin + "/jig", "--operator", name, "--domain", d, "--json", "--stop-on-error",
+                                   "--script", script},
           work + "/" + name + ".log", [&run, op](const std::string& line) { OnClientLine(run, *op, line); }));
     }
 
@@ -443,7 +463,7 @@ int main(int argc, char** argv) {
     std::set<std::string> finished;
     while (done < clients.size() && failure.empty()) {
       if (g_stop) {
-        failure = "interrupted";
+        failure = std::string("interrupted (") + (g_signal == SIGTERM ? "SIGTERM" : "SIGINT") + ")";
         break;
       }
       if (std::chrono::steady_clock::now() > deadline) {
@@ -499,6 +519,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (final_state.valid) judge->Observe(Truth(final_state));
+    if (!final_state.valid) Say("[mission] no robot state came from the simulator: nothing to judge against");
     const jig::mission::ScoreSheet sheet = judge->Score(final_state.valid ? Truth(final_state)
                                                                           : std::vector<jig::mission::ObjectTruth>{});
     jig::mission::Breakdown breakdown;
@@ -531,8 +552,9 @@ int main(int argc, char** argv) {
       Say("  " + std::to_string(s.points) + "/" + std::to_string(s.max_points) + "  " + s.label + ": " + s.detail);
     }
     Say("score " + std::to_string(sheet.points) + " of " + std::to_string(sheet.max_points) + " points in " +
-        Fixed(task_s) + " s (" + std::to_string(plan_count) + " plans, " + std::to_string(segment_count) +
-        " segments executed)");
+        Fixed(task_s) + " s of wall-clock time at " + Fixed(speed, speed < 10 ? 1 : 0) + "x real time (" +
+        std::to_string(plan_count) + (plan_count == 1 ? " plan, " : " plans, ") + std::to_string(segment_count) +
+        (segment_count == 1 ? " segment" : " segments") + " executed)");
     Say("time on the critical path (the paper's Fig. 12):");
     for (int a = 0; a < jig::mission::kActivities; ++a) {
       const auto act = static_cast<Activity>(a);
@@ -543,6 +565,10 @@ int main(int argc, char** argv) {
     }
     Say("planning took " + Fixed(planning_s * 1000, 0) + " ms in all: " + Fixed(100 * planning_share, 2) +
         "% of the task (CHIMP at the DRC Trials: 7.5% to 23.7%)");
+    if (speed > 1.5) {
+      Say("(at " + Fixed(speed, 0) + "x the robot's motion shrinks and planning does not: compare shares at real "
+          "time, as `scripts/bench tasks` measures them)");
+    }
     if (json) {
       JsonObject shares;
       for (int a = 0; a < jig::mission::kActivities; ++a) {
@@ -563,7 +589,11 @@ int main(int argc, char** argv) {
       std::cout << summary.str() << std::endl;
     }
     exit_code = (!stopped && sheet.points == sheet.max_points) ? 0 : 1;
-    if (g_stop) exit_code = 130;
+    if (g_stop) exit_code = g_signal == SIGTERM ? 143 : 130;
+    if (exit_code != 0 && remove_work) {
+      remove_work = false;
+      Say("the logs of every process are kept in " + work);
+    }
   } catch (const std::exception& e) {
     std::cerr << "jig-mission: " << e.what() << "\n";
     exit_code = 1;

@@ -181,7 +181,8 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
       s.points = ok ? r.points : 0;
       s.detail = Fixed(100 * coverage, 0) + "% of the edge cut within " + Fixed(r.tolerance * 100, 1) +
                  " cm (farthest " + (trace.empty() ? std::string("-") : Fixed(worst * 100, 1) + " cm") + "), " +
-                 std::to_string(damage) + " points of damage beside it";
+                 (damage == 0 ? std::string("no damage beside it")
+                              : std::to_string(damage) + " cut points beside it (damage)");
       return s;
     }
   }

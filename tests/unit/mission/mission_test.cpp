@@ -137,7 +137,7 @@ TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
   truth.trace.push_back(wall.pose * (0.5 * (v[0] + v[1]) + Eigen::Vector3d(0, 0, -0.05)));
   sheet = judge.Score({truth});
   EXPECT_EQ(sheet.subtasks[0].points, 0) << sheet.subtasks[0].detail;
-  EXPECT_NE(sheet.subtasks[0].detail.find("1 points of damage"), std::string::npos) << sheet.subtasks[0].detail;
+  EXPECT_NE(sheet.subtasks[0].detail.find("1 cut points beside it (damage)"), std::string::npos) << sheet.subtasks[0].detail;
 }
 
 TEST(TimelineTest, CriticalPathCountsEachInstantOnce) {
