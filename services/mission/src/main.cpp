@@ -435,7 +435,10 @@ int main(int argc, char** argv) {
     if (!WaitForText(work + "/executor.log", "ready", std::chrono::seconds(30), *services[2])) {
       throw std::runtime_error("jig-executor did not start:\n" + jig::mission::ReadText(work + "/executor.log"));
     }
-    if (!WaitForText(work + "/planner.log", "world '", std::chrono::seconds(30), *services[1])) {
+    // The operators start once the planner has the world and the robot's
+    // state: a plan made before would start from a guess.
+    if (!WaitForText(work + "/planner.log", "robot state from the executor", std::chrono::seconds(30), *services[1]) ||
+        !WaitForText(work + "/planner.log", "world '", std::chrono::seconds(30), *services[1])) {
       throw std::runtime_error("jig-planner did not get the world:\n" + jig::mission::ReadText(work + "/planner.log") +
                                jig::mission::ReadText(work + "/world.log"));
     }

@@ -192,7 +192,16 @@ int main(int argc, char** argv) {
               << " joints), domain " << domain << std::endl;
     std::cout << "jig-planner: ready" << std::endl;
     std::set<std::string> answered;
+    bool robot_known = false;
     while (!g_stop) {
+      if (!robot_known) {
+        const jig::dds::RobotStateView s = robot_state.state();
+        if (s.valid) {
+          robot_known = true;
+          std::cout << "jig-planner: robot state from the executor (base " << s.base_x << " " << s.base_y << ", yaw "
+                    << s.base_yaw << ")" << std::endl;
+        }
+      }
       jig::planning::PlanRequest request;
       {
         std::unique_lock<std::mutex> lock(work.mutex);
