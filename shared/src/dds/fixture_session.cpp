@@ -1,6 +1,6 @@
 #include "jig/dds/fixture_session.h"
 
-
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -359,10 +359,22 @@ bool FixtureSession::Inject(const core::Fixture& fixture) {
 }
 
 void FixtureSession::OnSamples() {
-  idl::FixtureMsg msg;
-  SampleInfo info;
-  while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
+  // A keyed reader hands samples out instance by instance, not in the order
+  // they were written: take the whole batch and apply it in source order, so
+  // an operator who sees a peer's later fixture (a "ready" marker) also has
+  // that peer's earlier ones.
+  std::vector<std::pair<idl::FixtureMsg, SampleInfo>> batch;
+  {
+    idl::FixtureMsg m;
+    SampleInfo i;
+    while (reader_->take_next_sample(&m, &i) == ReturnCode_t::RETCODE_OK) {
+      if (i.valid_data) batch.emplace_back(m, i);
+    }
+  }
+  std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
+    return a.second.source_timestamp < b.second.source_timestamp;
+  });
+  for (const auto& [msg, info] : batch) {
     // Fast DDS hands this session's own writes to its own reader inside write();
     // Commit and Inject apply them themselves, so skip them before any work.
     if (msg.stamp().session() == author_.session && msg.stamp().author() == author_.name) continue;

@@ -1,15 +1,14 @@
 #include "jig/dds/participant.h"
 
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-
-#include <fastdds/dds/subscriber/DataReader.hpp>
-
 #include <cstdlib>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -157,14 +156,58 @@ Participant::~Participant() {
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+// Hands a reader's callbacks to its owner's listener one at a time: the drain
+// after set_listener and a middleware thread must not take samples at once, or
+// two writes of one writer could be applied out of order.
+class Participant::SerializedListener : public DataReaderListener {
+ public:
+  explicit SerializedListener(DataReaderListener* inner) : inner_(inner) {}
+  void on_data_available(DataReader* r) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_data_available(r);
+  }
+  void on_subscription_matched(DataReader* r, const SubscriptionMatchedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_subscription_matched(r, s);
+  }
+  void on_sample_lost(DataReader* r, const SampleLostStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_sample_lost(r, s);
+  }
+  void on_sample_rejected(DataReader* r, const SampleRejectedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_sample_rejected(r, s);
+  }
+  void on_liveliness_changed(DataReader* r, const LivelinessChangedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_liveliness_changed(r, s);
+  }
+  void on_requested_deadline_missed(DataReader* r, const RequestedDeadlineMissedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_requested_deadline_missed(r, s);
+  }
+  void on_requested_incompatible_qos(DataReader* r, const RequestedIncompatibleQosStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inner_->on_requested_incompatible_qos(r, s);
+  }
+
+ private:
+  DataReaderListener* inner_;
+  std::mutex mutex_;
+};
+
 DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos, DataReaderListener* listener,
                                       const StatusMask& mask, DataReader** out, Subscriber* subscriber) {
   Subscriber* sub = subscriber ? subscriber : subscriber_;
   *out = sub->create_datareader(topic, qos, nullptr, StatusMask::none());
   if (!*out) return nullptr;
   if (listener) {
-    (*out)->set_listener(listener, mask);
-    listener->on_data_available(*out);
+    // Owned here: a reader's owner detaches it (set_listener(nullptr)) before
+    // deleting the reader, and the participant outlives its readers.
+    serialized_.push_back(std::make_unique<SerializedListener>(listener));
+    SerializedListener* wrapper = serialized_.back().get();
+    (*out)->set_listener(wrapper, mask);
+    wrapper->on_data_available(*out);
   }
   return *out;
 }

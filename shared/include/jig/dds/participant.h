@@ -90,11 +90,13 @@ class Participant {
       eprosima::fastdds::dds::DataReader** out, eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
 
  private:
+  class SerializedListener;
   int domain_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::vector<eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<std::unique_ptr<SerializedListener>> serialized_;
 };
 
 }  // namespace jig::dds
