@@ -363,17 +363,16 @@ void FixtureSession::OnSamples() {
   // they were written: take the whole batch and apply it in source order, so
   // an operator who sees a peer's later fixture (a "ready" marker) also has
   // that peer's earlier ones.
-  std::vector<std::pair<idl::FixtureMsg, SampleInfo>> batch;
-  {
-    idl::FixtureMsg m;
-    SampleInfo i;
-    while (reader_->take_next_sample(&m, &i) == ReturnCode_t::RETCODE_OK) {
-      if (i.valid_data) batch.emplace_back(m, i);
-    }
+  std::vector<std::pair<idl::FixtureMsg, SampleInfo>> batch(1);
+  while (reader_->take_next_sample(&batch.back().first, &batch.back().second) == ReturnCode_t::RETCODE_OK) {
+    if (batch.back().second.valid_data) batch.emplace_back();
   }
-  std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
-    return a.second.source_timestamp < b.second.source_timestamp;
-  });
+  batch.pop_back();  // the slot the last take did not fill
+  if (batch.size() > 1) {
+    std::stable_sort(batch.begin(), batch.end(), [](const auto& a, const auto& b) {
+      return a.second.source_timestamp < b.second.source_timestamp;
+    });
+  }
   for (const auto& [msg, info] : batch) {
     // Fast DDS hands this session's own writes to its own reader inside write();
     // Commit and Inject apply them themselves, so skip them before any work.
