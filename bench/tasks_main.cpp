@@ -9,10 +9,8 @@
 
 #include <cstdlib>
 #include <iostream>
-#include <limits.h>
 #include <map>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "bench_util.h"
@@ -48,15 +46,6 @@ std::string Field(const std::string& line, const std::string& key) {
   }
   const auto end = line.find_first_of(",}", i);
   return line.substr(i, end - i);
-}
-
-std::string SelfDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = '\0';
-  std::string p(buf);
-  return p.substr(0, p.find_last_of('/'));
 }
 
 }  // namespace
@@ -99,7 +88,7 @@ int main(int argc, char** argv) {
     std::cerr << "jig-bench-tasks: " << e.what() << "\n\n" << kUsage;
     return 2;
   }
-  const std::string mission = SelfDir() + "/jig-mission";
+  const std::string mission = jig::core::ExecutableDir() + "/jig-mission";
   bool all_full = true, all_planning = true;
   std::vector<jig::core::JsonObject> table;
   for (const std::string& name : scenarios) {

@@ -22,6 +22,23 @@ std::string Num(double v, int digits = 3) {
   return buf;
 }
 
+// `step=K` (1-based on the command line) as a 0-based step; `fallback` if absent.
+int StepOption(CommandLine& cmd, int fallback) {
+  if (!cmd.options.count("step")) return fallback;
+  const std::string& text = cmd.options["step"];
+  std::size_t used = 0;
+  int step = -1;
+  try {
+    step = std::stoi(text, &used) - 1;
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || step < 0) {
+    throw std::invalid_argument("step must be a whole number >= 1 (got '" + text + "')");
+  }
+  return step;
+}
+
 std::vector<double> Numbers(const std::vector<std::string>& words, std::size_t from, const std::string& usage) {
   std::vector<double> out;
   for (std::size_t i = from; i < words.size(); ++i) {
@@ -60,18 +77,7 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
   if (verb == "execute") {
     CommandLine cmd = CommandLine::Parse(line);
     if (cmd.positional.size() != 2) throw std::invalid_argument("usage: execute PLAN [step=K]");
-    int step = -1;
-    if (cmd.options.count("step")) {
-      std::size_t used = 0;
-      try {
-        step = std::stoi(cmd.options["step"], &used) - 1;
-      } catch (...) {
-        used = 0;
-      }
-      if (used == 0 || used != cmd.options["step"].size() || step < 0) {
-        throw std::invalid_argument("step must be a whole number >= 1 (got '" + cmd.options["step"] + "')");
-      }
-    }
+    const int step = StepOption(cmd, -1);
     const std::string& plan = cmd.positional[1];
     if (plans_) {
       auto r = plans_->Get(plan);
@@ -85,18 +91,7 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
   if (verb == "preview") {
     CommandLine cmd = CommandLine::Parse(line);
     if (cmd.positional.size() != 2) throw std::invalid_argument("usage: preview PLAN [step=K]");
-    int step = 0;
-    if (cmd.options.count("step")) {
-      std::size_t used = 0;
-      try {
-        step = std::stoi(cmd.options["step"], &used) - 1;
-      } catch (...) {
-        used = 0;
-      }
-      if (used == 0 || used != cmd.options["step"].size() || step < 0) {
-        throw std::invalid_argument("step must be a whole number >= 1 (got '" + cmd.options["step"] + "')");
-      }
-    }
+    const int step = StepOption(cmd, 0);
     executor_->Send("preview", cmd.positional[1], step);
     return sent("preview of " + cmd.positional[1] + " step " + std::to_string(step + 1) + " requested");
   }
@@ -222,13 +217,7 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
   const std::string plan = cmd.positional[2];
   std::size_t last_step = 0;
   if (cmd.options.count("step")) {
-    const std::string text = cmd.options["step"];
-    char* end = nullptr;
-    const long k = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || k < 1) {
-      throw std::invalid_argument("step must be a step number 1, 2, ... (got '" + text + "'); " + usage);
-    }
-    last_step = static_cast<std::size_t>(k - 1);
+    last_step = static_cast<std::size_t>(StepOption(cmd, 0));
   } else if (plans_) {
     if (auto r = plans_->Get(plan); r && !r->segments.empty()) last_step = static_cast<std::size_t>(r->segments.back().step);
   }

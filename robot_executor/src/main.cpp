@@ -133,12 +133,7 @@ int main(int argc, char** argv) {
       } else if (args.Is("--base")) {
         base = jig::core::Pose::Parse(args.Value());
       } else if (args.Is("--model-error")) {
-        const std::string text = args.Value();
-        const auto eq = text.find('=');
-        if (eq == std::string::npos || eq == 0) {
-          throw std::invalid_argument("--model-error needs OBJECT=\"x y z roll pitch yaw\" (got '" + text + "')");
-        }
-        model_errors.emplace_back(text.substr(0, eq), jig::core::Pose::Parse(text.substr(eq + 1)));
+        model_errors.push_back(jig::core::ParseNamedPose("--model-error", args.Value()));
       } else {
         args.Unknown();
       }

@@ -3,7 +3,6 @@
 // one `jig` client per operator, each running its share of the scenario's
 // playbook; shows who does what as it happens; then judges the result against
 // the simulator's truth and breaks the task time down as the paper's Fig. 12.
-#include <limits.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -140,14 +139,6 @@ void Say(const std::string& line) {
   static std::mutex m;
   std::lock_guard<std::mutex> lock(m);
   std::cout << line << std::endl;
-}
-
-std::string SelfDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = '\0';
-  return fs::path(buf).parent_path().string();
 }
 
 bool WaitForText(const std::string& path, const std::string& text, std::chrono::seconds timeout,
@@ -328,12 +319,7 @@ int main(int argc, char** argv) {
       } else if (args.Is("--keep")) {
         keep = args.Value();
       } else if (args.Is("--model-error")) {
-        const std::string text = args.Value();
-        const auto eq = text.find('=');
-        if (eq == std::string::npos || eq == 0) {
-          throw std::invalid_argument("--model-error needs OBJECT=\"x y z roll pitch yaw\" (got '" + text + "')");
-        }
-        overrides.emplace_back(text.substr(0, eq), jig::core::Pose::Parse(text.substr(eq + 1)));
+        overrides.push_back(jig::core::ParseNamedPose("--model-error", args.Value()));
       } else if (!o.empty() && o[0] != '-' && !positional) {
         scenario_arg = o;
         positional = true;
@@ -382,7 +368,7 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  const std::string bin = SelfDir();
+  const std::string bin = jig::core::ExecutableDir();
   std::string work = keep;
   bool remove_work = false;
   if (work.empty()) {

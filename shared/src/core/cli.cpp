@@ -1,6 +1,8 @@
 #include "jig/core/cli.h"
 
+#include <limits.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <stdexcept>
 
@@ -34,6 +36,23 @@ void StopOnSignals(std::atomic<bool>* flag) {
   sa.sa_handler = OnStopSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::pair<std::string, Pose> ParseNamedPose(const std::string& option, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument(option + " needs OBJECT=\"x y z roll pitch yaw\" (got '" + text + "')");
+  }
+  return {text.substr(0, eq), Pose::Parse(text.substr(eq + 1))};
+}
+
+std::string ExecutableDir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  const std::string path(buf, static_cast<std::size_t>(n));
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
 }
 
 }  // namespace jig::core

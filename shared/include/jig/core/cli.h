@@ -2,6 +2,9 @@
 
 #include <atomic>
 #include <string>
+#include <utility>
+
+#include "jig/core/pose.h"
 
 namespace jig::core {
 
@@ -31,6 +34,14 @@ class ArgReader {
   int index_ = 0;
   std::string option_;
 };
+
+/** `NAME=POSE` (as `--model-error lever_valve="0 0.01 0 0 0 2deg"` takes it).
+ * @throws std::invalid_argument "OPTION needs NAME=\"x y z roll pitch yaw\" (got '...')",
+ *         or the pose's own error. */
+std::pair<std::string, Pose> ParseNamedPose(const std::string& option, const std::string& text);
+
+/** The directory of the running executable (its siblings are started from there). */
+std::string ExecutableDir();
 
 /** SIGINT and SIGTERM set `*flag` (which must outlive the process' use of it). */
 void StopOnSignals(std::atomic<bool>* flag);
