@@ -3,8 +3,11 @@ add_library(jig_bench_util STATIC bench_util.cpp)
 target_include_directories(jig_bench_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jig_bench_util PUBLIC Threads::Threads)
 
+# The benchmarks' own wire type (the bare baseline pair), kept out of jig::idl.
+jig_idl_library(jig_bench_idl ${CMAKE_CURRENT_SOURCE_DIR}/bench.idl)
+
 add_executable(jig-bench-propagation propagation_main.cpp)
-target_link_libraries(jig-bench-propagation PRIVATE jig_bench_util jig::dds jig::idl jig::core)
+target_link_libraries(jig-bench-propagation PRIVATE jig_bench_util jig_bench_idl jig::dds jig::idl jig::core)
 
 add_executable(jig-bench-load load_main.cpp)
 target_link_libraries(jig-bench-load PRIVATE jig_bench_util jig::dds jig::idl jig::core)

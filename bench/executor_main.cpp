@@ -92,19 +92,19 @@ int Main(int argc, char** argv) {
   core::FixtureStore store = LeverStore();
 
   planning::Planner planner(model);
-  planning::PlanRequest request;
+  plan::PlanRequest request;
   request.id = "valve";
   request.time_budget_s = 5;
-  request.steps = planning::ParsePlanSteps(
+  request.steps = plan::ParsePlanSteps(
       "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
       "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
-  planning::PlanResult plan = planner.Plan(request, store.all(), home);
+  plan::PlanResult plan = planner.Plan(request, store.all(), home);
   if (!plan.ok()) throw std::runtime_error("planning the valve turn failed: " + plan.reason);
   for (auto& s : plan.segments) execution::StampTagPoses(s, store.all());
 
   // --- Validation: the turn segment with ten tags.
   core::Author ana{"ana", 1};
-  planning::Segment ten = plan.segments[2];
+  plan::Segment ten = plan.segments[2];
   ten.tags.clear();
   for (int i = 0; i < 10; ++i) {
     const std::string name = "Box" + std::to_string(i);
@@ -229,7 +229,7 @@ int Main(int argc, char** argv) {
   }
   const bool realtime = execution::TryRealTimePriority();
   auto rt = make_executor(nullptr);
-  planning::Segment there = plan.segments[0];
+  plan::Segment there = plan.segments[0];
   const long n = static_cast<long>(duration * 1000);
   std::vector<double> tick_us;
   tick_us.reserve(n);
@@ -240,7 +240,7 @@ int Main(int argc, char** argv) {
   auto deadline = Clock::now() + period;
   for (long i = 0; i < n; ++i) {
     if (!rt->busy()) {
-      planning::Segment s = there;
+      plan::Segment s = there;
       if (round % 2 == 1) std::reverse(s.waypoints.begin(), s.waypoints.end());
       s.step = round++;
       rt->Enqueue("rt", s);

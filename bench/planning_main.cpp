@@ -439,17 +439,17 @@ class Runner {
       const Phase& phase = scenario_.phases[i];
       planning::Planner& planner = *planners_[i];
       planner.SetSeed(seed);
-      planning::PlanRequest request;
+      plan::PlanRequest request;
       request.id = scenario_.name + "-" + std::to_string(seed) + "-" + std::to_string(i);
       request.time_budget_s = budget_;
-      request.steps = planning::ParsePlanSteps(phase.steps);
+      request.steps = plan::ParsePlanSteps(phase.steps);
       request.start = q;
       const core::FixtureMap fixtures = phase.fixtures(model_, q, previous_base);
-      const planning::PlanResult r = planner.Plan(request, fixtures, q);
+      const plan::PlanResult r = planner.Plan(request, fixtures, q);
       out.ms += 1e3 * r.planning_time_s;
       if (!r.ok()) {
         out.ok = false;
-        out.failure = "request " + std::to_string(i + 1) + ": " + planning::StatusName(r.status) +
+        out.failure = "request " + std::to_string(i + 1) + ": " + plan::StatusName(r.status) +
                       ": " + r.reason;
         return out;
       }

@@ -1,85 +1,78 @@
-# jig::core: the domain core. It must never link DDS: the boundary is enforced
-# below by checking its link libraries.
-file(GLOB JIG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
-add_library(jig_core ${JIG_CORE_SOURCES})
-add_library(jig::core ALIAS jig_core)
-target_include_directories(jig_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(jig_core PUBLIC Eigen3::Eigen)
+# The domain stack (core, plan, robot, world, collision, planning, execution,
+# mission) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
+# check at the end of this file fails the configure step if any of its targets
+# links DDS, directly or through another target. jig::dds is the edge.
 
-if(JIG_CORE_ONLY)
-  return()
-endif()
+# jig_component(NAME [PUBLIC deps...] [PRIVATE deps...]): one library from
+# src/NAME/*.cpp with the public headers of include/jig/NAME/, as jig::NAME.
+function(jig_component name)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(jig_${name} ${_sources})
+  add_library(jig::${name} ALIAS jig_${name})
+  target_include_directories(jig_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(jig_${name} ${ARGN})
+endfunction()
+
+# jig::core: poses, frames, fixtures and their kinds, the merge rule, text.
+jig_component(core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+
+# jig::plan: composite plan requests, their results (tagged segments) and the
+# wizards that build requests from fixtures.
+jig_component(plan PUBLIC jig::core)
 
 # jig::robot: the robot model from URDF (kinematics, Jacobians, IK into TSRs).
-file(GLOB JIG_ROBOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/robot/*.cpp)
-if(JIG_ROBOT_SOURCES)
-  add_library(jig_robot ${JIG_ROBOT_SOURCES})
-  add_library(jig::robot ALIAS jig_robot)
-  target_include_directories(jig_robot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(jig_robot PUBLIC jig::core PRIVATE PkgConfig::URDFDOM)
-endif()
+jig_component(robot PUBLIC jig::core PRIVATE PkgConfig::URDFDOM tinyxml2::tinyxml2)
 
 # jig::world: scene files and the voxel world (OctoMap).
-file(GLOB JIG_WORLD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/world/*.cpp)
-if(JIG_WORLD_SOURCES)
-  add_library(jig_world ${JIG_WORLD_SOURCES})
-  add_library(jig::world ALIAS jig_world)
-  target_include_directories(jig_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_include_directories(jig_world SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-  target_link_libraries(jig_world PUBLIC jig::core ${OCTOMAP_LIBRARIES})
-endif()
+jig_component(world PUBLIC jig::core ${OCTOMAP_LIBRARIES})
+target_include_directories(jig_world SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
 # jig::collision: FCL collision checking of the robot against itself and the world.
-file(GLOB JIG_COLLISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/collision/*.cpp)
-if(JIG_COLLISION_SOURCES AND TARGET jig_robot AND TARGET jig_world)
-  add_library(jig_collision ${JIG_COLLISION_SOURCES})
-  add_library(jig::collision ALIAS jig_collision)
-  target_include_directories(jig_collision PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(jig_collision PUBLIC jig::robot jig::world fcl)
-endif()
-
-# jig::dds: the DDS edge (participants, QoS, topics, conversions, fixture sharing).
-file(GLOB JIG_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp)
-add_library(jig_dds ${JIG_DDS_SOURCES})
-add_library(jig::dds ALIAS jig_dds)
-target_include_directories(jig_dds PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(jig_dds PUBLIC jig::core jig::idl fastrtps Threads::Threads)
+jig_component(collision PUBLIC jig::robot jig::world fcl)
 
 # jig::planning: composite plan requests over fixtures (OMPL, FCL, IK).
-file(GLOB JIG_PLANNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
-if(JIG_PLANNING_SOURCES AND TARGET jig_collision)
-  add_library(jig_planning ${JIG_PLANNING_SOURCES})
-  add_library(jig::planning ALIAS jig_planning)
-  target_include_directories(jig_planning PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_include_directories(jig_planning SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(jig_planning PUBLIC jig::collision ${OMPL_LIBRARIES})
-endif()
+jig_component(planning PUBLIC jig::plan jig::collision ${OMPL_LIBRARIES})
+target_include_directories(jig_planning SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 
 # jig::execution: the robot executor's core (simulated robot, controllers,
-# segment queue and validation).
-file(GLOB JIG_EXECUTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/execution/*.cpp)
-if(JIG_EXECUTION_SOURCES AND TARGET jig_planning)
-  add_library(jig_execution ${JIG_EXECUTION_SOURCES})
-  add_library(jig::execution ALIAS jig_execution)
-  target_include_directories(jig_execution PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(jig_execution PUBLIC jig::robot jig::world jig::core jig::planning)
-endif()
+# segment queue and validation). It runs plans; it does not make them.
+jig_component(execution PUBLIC jig::plan jig::robot jig::world jig::core)
 
 # jig::mission: DRC task scenarios, their judging against the simulator's truth
-# and the time breakdown of a run (no DDS).
-file(GLOB JIG_MISSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/*.cpp)
-if(JIG_MISSION_SOURCES AND TARGET jig_world)
-  add_library(jig_mission ${JIG_MISSION_SOURCES})
-  add_library(jig::mission ALIAS jig_mission)
-  target_include_directories(jig_mission PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(jig_mission PUBLIC jig::world jig::core)
+# and the time breakdown of a run.
+jig_component(mission PUBLIC jig::world jig::core)
+
+# Every domain component is listed here, so the check below covers it.
+set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission)
+set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
+
+if(JIG_WITH_DDS)
+  # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels).
+  jig_component(dds PUBLIC jig::core jig::plan jig::idl fastrtps Threads::Threads)
 endif()
 
-get_target_property(_core_libs jig_core LINK_LIBRARIES)
-foreach(_lib IN LISTS _core_libs)
-  if(_lib MATCHES "fastrtps|fastcdr|idl")
-    message(FATAL_ERROR "jig::core must not link DDS (found ${_lib})")
-  endif()
+# The boundary: no domain target may reach DDS through any of its dependencies.
+function(jig_check_no_dds target seen)
+  get_target_property(_libs ${target} LINK_LIBRARIES)
+  get_target_property(_ilibs ${target} INTERFACE_LINK_LIBRARIES)
+  foreach(_lib IN LISTS _libs _ilibs)
+    if(NOT _lib OR _lib IN_LIST seen)
+      continue()
+    endif()
+    if(_lib MATCHES "fastrtps|fastcdr|fastdds|jig::idl|jig_idl|jig::dds|jig_dds")
+      message(FATAL_ERROR "domain target ${target} must not link DDS (found ${_lib})")
+    endif()
+    list(APPEND seen ${_lib})
+    if(TARGET ${_lib})
+      get_target_property(_aliased ${_lib} ALIASED_TARGET)
+      if(_aliased)
+        jig_check_no_dds(${_aliased} "${seen}")
+      else()
+        jig_check_no_dds(${_lib} "${seen}")
+      endif()
+    endif()
+  endforeach()
+endfunction()
+foreach(_component IN LISTS JIG_DOMAIN_COMPONENTS)
+  jig_check_no_dds(jig_${_component} "")
 endforeach()

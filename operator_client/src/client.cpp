@@ -249,13 +249,13 @@ void Printer::Result(const std::string& command, bool ok, const std::string& hum
   }
 }
 
-void Printer::PlanEvent(const planning::PlanResult& r) {
+void Printer::PlanEvent(const plan::PlanResult& r) {
   double motion = 0;
   for (const auto& seg : r.segments) motion += seg.duration();
   if (json_) {
     JsonObject o;
     o.Add("type", "event").Add("event", "plan").Add("id", r.id).Add("operator", r.operator_name);
-    o.Add("status", planning::StatusName(r.status)).Add("ok", r.ok());
+    o.Add("status", plan::StatusName(r.status)).Add("ok", r.ok());
     o.Add("segments", static_cast<std::uint64_t>(r.segments.size())).Add("motion_s", motion);
     o.Add("planning_ms", r.planning_time_s * 1000);
     if (!r.ok()) o.Add("failed_step", r.failed_step).Add("reason", r.reason);
@@ -271,7 +271,7 @@ void Printer::PlanEvent(const planning::PlanResult& r) {
     s << "* plan " << r.id << " (" << r.operator_name << "): " << r.segments.size()
       << " segments, " << m << " s of motion, planned in " << ms << " ms";
   } else {
-    s << "! plan " << r.id << " (" << r.operator_name << ") " << planning::StatusName(r.status)
+    s << "! plan " << r.id << " (" << r.operator_name << ") " << plan::StatusName(r.status)
       << ": " << r.reason;
   }
   Emit(s.str());

@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
                                      [events](const jig::dds::SessionEvent& e) { events->Event(e); });
     jig::client::Client client(session, printer);
     jig::dds::PlanClient plans(participant,
-                               [events](const jig::planning::PlanResult& r) { events->PlanEvent(r); });
+                               [events](const jig::plan::PlanResult& r) { events->PlanEvent(r); });
     std::optional<jig::robot::RobotModel> model;
     if (robot_path.empty()) {
       const char* env = std::getenv("JIG_ROBOT");

@@ -34,7 +34,7 @@ std::string RestOf(const std::string& line, const std::string& first, double* bu
 }
 
 // `path_vertices`: the PlanarPath's point count and whether it is closed (for `cut`).
-std::vector<planning::PlanStep> Wizard(const std::vector<std::string>& w,
+std::vector<plan::PlanStep> Wizard(const std::vector<std::string>& w,
                                        const std::function<std::pair<int, bool>(const std::string&)>& path_vertices) {
   auto need = [&w](std::size_t n, const std::string& usage) {
     if (w.size() != n) throw std::invalid_argument("usage: " + usage);
@@ -72,14 +72,14 @@ std::vector<planning::PlanStep> Wizard(const std::vector<std::string>& w,
   } else {
     throw std::invalid_argument("usage: wizard valve|hinge GRASP AXIS | pick GRASP LIFT [DROP] | cut PATH APPROACH");
   }
-  return planning::ParsePlanSteps(text);
+  return plan::ParsePlanSteps(text);
 }
 
 }  // namespace
 
-bool Client::SendPlan(const std::vector<planning::PlanStep>& steps, double budget) {
+bool Client::SendPlan(const std::vector<plan::PlanStep>& steps, double budget) {
   if (!plans_) throw std::runtime_error("planning is not available in this client");
-  planning::PlanRequest request;
+  plan::PlanRequest request;
   request.id = session_.author().name + "-" + std::to_string(++plan_counter_);
   request.operator_name = session_.author().name;
   request.time_budget_s = budget;
@@ -102,7 +102,7 @@ bool Client::SendPlan(const std::vector<planning::PlanStep>& steps, double budge
   return true;
 }
 
-std::string Client::Preview(const planning::PlanResult& r, bool joints, JsonObject& json) const {
+std::string Client::Preview(const plan::PlanResult& r, bool joints, JsonObject& json) const {
   std::ostringstream out;
   std::vector<JsonObject> segs;
   for (const auto& seg : r.segments) {
@@ -158,24 +158,24 @@ bool Client::RunPlan(const std::vector<std::string>& words, const std::string& l
       in_plan_block_ = false;
       std::string block;
       block.swap(plan_block_);
-      return SendPlan(planning::ParsePlanSteps(block), plan_block_budget_);
+      return SendPlan(plan::ParsePlanSteps(block), plan_block_budget_);
     }
     plan_block_ += line + "\n";
     return true;
   }
   if (!plans_) throw std::runtime_error("planning is not available in this client");
   const std::string& verb = words[0];
-  if (verb.rfind("Plan(", 0) == 0) return SendPlan(planning::ParsePlanSteps(line), 5.0);
+  if (verb.rfind("Plan(", 0) == 0) return SendPlan(plan::ParsePlanSteps(line), 5.0);
   if (verb == "plans") {
     std::ostringstream human;
     std::vector<JsonObject> items;
     for (const auto& r : plans_->All()) {
       items.push_back(JsonObject().Add("id", r.id).Add("operator", r.operator_name)
-                          .Add("status", planning::StatusName(r.status))
+                          .Add("status", plan::StatusName(r.status))
                           .Add("segments", static_cast<std::uint64_t>(r.segments.size()))
                           .Add("planning_ms", r.planning_time_s * 1000));
       human << (human.tellp() > 0 ? "\n" : "") << r.id << "  " << r.operator_name << "  "
-            << planning::StatusName(r.status) << "  " << r.segments.size() << " segments  "
+            << plan::StatusName(r.status) << "  " << r.segments.size() << " segments  "
             << Num(r.planning_time_s * 1000, 1) << " ms";
     }
     if (items.empty()) human << "no plans yet";
@@ -208,10 +208,10 @@ bool Client::RunPlan(const std::vector<std::string>& words, const std::string& l
       throw std::runtime_error("timed out after " + Num(timeout, 0) + " s waiting for plan " + id);
     }
     const auto r = *plans_->Get(id);
-    printer_.Result("wait plan", r.ok(), "plan " + id + ": " + planning::StatusName(r.status),
-                    JsonObject().Add("id", id).Add("status", planning::StatusName(r.status))
+    printer_.Result("wait plan", r.ok(), "plan " + id + ": " + plan::StatusName(r.status),
+                    JsonObject().Add("id", id).Add("status", plan::StatusName(r.status))
                         .Add("planning_ms", r.planning_time_s * 1000),
-                    r.ok() ? "" : "plan " + id + " " + planning::StatusName(r.status) + ": " + r.reason);
+                    r.ok() ? "" : "plan " + id + " " + plan::StatusName(r.status) + ": " + r.reason);
     return r.ok();
   }
   // verb == "plan"
@@ -223,13 +223,13 @@ bool Client::RunPlan(const std::vector<std::string>& words, const std::string& l
     auto r = plans_->Get(words[2]);
     if (!r) throw std::invalid_argument("no plan named '" + words[2] + "' (see `plans`)");
     JsonObject o;
-    o.Add("id", r->id).Add("operator", r->operator_name).Add("status", planning::StatusName(r->status))
+    o.Add("id", r->id).Add("operator", r->operator_name).Add("status", plan::StatusName(r->status))
         .Add("segments", static_cast<std::uint64_t>(r->segments.size())).Add("planning_ms", r->planning_time_s * 1000);
     double motion = 0;
     for (const auto& seg : r->segments) motion += seg.duration();
     o.Add("duration_s", motion);
     std::ostringstream human;
-    human << "plan " << r->id << " by " << r->operator_name << ": " << planning::StatusName(r->status)
+    human << "plan " << r->id << " by " << r->operator_name << ": " << plan::StatusName(r->status)
           << ", " << r->segments.size() << " segments, " << Num(motion, 2) << " s of motion, planned in "
           << Num(r->planning_time_s * 1000, 1) << " ms";
     if (!r->ok()) {
@@ -261,7 +261,7 @@ bool Client::RunPlan(const std::vector<std::string>& words, const std::string& l
   if (rest.find("Plan(") == std::string::npos) {
     throw std::invalid_argument("usage: plan Plan(to=F.c)[; Plan(along=F.c, to=G.d) ...] [budget=S] | plan { ... } | plan show ID | plan send");
   }
-  return SendPlan(planning::ParsePlanSteps(rest), budget);
+  return SendPlan(plan::ParsePlanSteps(rest), budget);
 }
 
 }  // namespace jig::client

@@ -82,7 +82,7 @@ bool Client::RunRobot(const std::vector<std::string>& words, const std::string& 
     if (plans_) {
       auto r = plans_->Get(plan);
       if (!r) throw std::invalid_argument("no plan named '" + plan + "' (see `plans`)");
-      if (!r->ok()) throw std::invalid_argument("plan " + plan + " failed (" + planning::StatusName(r->status) + "): nothing to execute");
+      if (!r->ok()) throw std::invalid_argument("plan " + plan + " failed (" + plan::StatusName(r->status) + "): nothing to execute");
     }
     executor_->Send("execute", plan, step);
     return sent("executing " + plan + (step >= 0 ? " step " + std::to_string(step + 1) : ""),

@@ -317,7 +317,7 @@ int main(int argc, char** argv) {
         }
         if (!plan->ok()) {
           note(ExecutorEvent::Kind::kSegmentRefused, "plan " + c.plan_id + " failed (" +
-                                                         jig::planning::StatusName(plan->status) + "): nothing to execute");
+                                                         jig::plan::StatusName(plan->status) + "): nothing to execute");
           return true;
         }
         int queued = 0;

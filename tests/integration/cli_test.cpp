@@ -62,7 +62,11 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
     const std::string log = dir + "/" + exe + "-help.log";
     Process p({Bin(exe), "--help"}, log);
     EXPECT_EQ(p.Wait(20s), 0) << exe;
-    EXPECT_NE(ReadFile(log).find("usage: " + exe), std::string::npos) << ReadFile(log);
+    // CLI11 writes "Usage: EXE [OPTIONS]"; hand-written texts said "usage: EXE".
+    const std::string help = ReadFile(log);
+    EXPECT_TRUE(help.find("Usage: " + exe) != std::string::npos ||
+                help.find("usage: " + exe) != std::string::npos)
+        << help;
   }
 }
 

@@ -234,7 +234,7 @@ void OnExecutorEvent(Run& run, const jig::dds::ExecutorEventView& e) {
   }
 }
 
-void OnPlan(Run& run, const jig::planning::PlanResult& r) {
+void OnPlan(Run& run, const jig::plan::PlanResult& r) {
   const std::int64_t now = jig::core::WallClockNs();
   const std::int64_t planning_ns = static_cast<std::int64_t>(r.planning_time_s * 1e9);
   double motion = 0;
@@ -251,7 +251,7 @@ void OnPlan(Run& run, const jig::planning::PlanResult& r) {
   }
   Say("[planner] " + r.id + ": " + (r.ok() ? "success, " + std::to_string(r.segments.size()) + " segments, " +
                                                   Fixed(motion) + " s of motion"
-                                            : std::string(jig::planning::StatusName(r.status)) + ": " + r.reason) +
+                                            : std::string(jig::plan::StatusName(r.status)) + ": " + r.reason) +
       ", planned in " + Fixed(r.planning_time_s * 1000, 1) + " ms");
 }
 
@@ -414,7 +414,7 @@ int main(int argc, char** argv) {
     services.push_back(std::make_unique<jig::mission::Process>("executor", executor_args, work + "/executor.log"));
 
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-mission"));
-    jig::dds::PlanClient plans(participant, [&run](const jig::planning::PlanResult& r) { OnPlan(run, r); });
+    jig::dds::PlanClient plans(participant, [&run](const jig::plan::PlanResult& r) { OnPlan(run, r); });
     jig::dds::ExecutorClient executor(participant, "mission",
                                       [&run](const jig::dds::ExecutorEventView& e) { OnExecutorEvent(run, e); });
 

@@ -59,7 +59,7 @@ const char* kUsage =
 struct Work {
   std::mutex mutex;
   std::condition_variable cv;
-  std::deque<jig::planning::PlanRequest> requests;
+  std::deque<jig::plan::PlanRequest> requests;
   std::shared_ptr<octomap::OcTree> world;
   bool world_changed = false;
 };
@@ -161,14 +161,14 @@ int main(int argc, char** argv) {
                                       });
     Work work;
     jig::dds::PlanServer* server_ptr = nullptr;
-    jig::dds::PlanServer server(participant, [&work, &server_ptr](jig::planning::PlanRequest request) {
+    jig::dds::PlanServer server(participant, [&work, &server_ptr](jig::plan::PlanRequest request) {
       std::unique_lock<std::mutex> lock(work.mutex);
       if (work.requests.size() >= kMaxQueued && server_ptr) {
         lock.unlock();
-        jig::planning::PlanResult busy;
+        jig::plan::PlanResult busy;
         busy.id = request.id;
         busy.operator_name = request.operator_name;
-        busy.status = jig::planning::PlanResult::Status::kBusy;
+        busy.status = jig::plan::PlanResult::Status::kBusy;
         busy.reason = "the planner has " + std::to_string(kMaxQueued) + " requests queued; try again";
         server_ptr->Publish(busy);
         return;
@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
                     << s.base_yaw << ")" << std::endl;
         }
       }
-      jig::planning::PlanRequest request;
+      jig::plan::PlanRequest request;
       {
         std::unique_lock<std::mutex> lock(work.mutex);
         work.cv.wait_for(lock, std::chrono::milliseconds(100),
@@ -251,8 +251,8 @@ int main(int argc, char** argv) {
         current = state.q;
         planner.SetBase(state.base());
       }
-      const jig::planning::PlanResult result = planner.Plan(request, map, current);
-      std::cout << "jig-planner: " << result.id << ": " << jig::planning::StatusName(result.status);
+      const jig::plan::PlanResult result = planner.Plan(request, map, current);
+      std::cout << "jig-planner: " << result.id << ": " << jig::plan::StatusName(result.status);
       if (result.ok()) {
         std::cout << ", " << result.segments.size() << " segments";
       } else {

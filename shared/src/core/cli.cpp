@@ -1,9 +1,13 @@
 #include "jig/core/cli.h"
 
+#include <jig/core/text.h>
+
 #include <limits.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 
 namespace jig::core {
@@ -16,6 +20,54 @@ void OnStopSignal(int) {
 }
 
 }  // namespace
+
+int ParseDomain(const std::string& text) {
+  long long value = -1;
+  try {
+    value = ParseInteger(text, "domain id");
+  } catch (const std::invalid_argument&) {
+    value = -1;
+  }
+  if (value < 0 || value > kMaxDomainId) {
+    throw std::invalid_argument("domain id must be an integer in 0.." + std::to_string(kMaxDomainId) +
+                                " (got '" + text + "')");
+  }
+  return static_cast<int>(value);
+}
+
+int DomainFromEnv(int fallback) {
+  const char* env = std::getenv("JIG_DOMAIN");
+  if (env == nullptr || *env == '\0') return fallback;
+  return ParseDomain(env);
+}
+
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return std::nullopt;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) {
+      std::cout << app.help();
+      return 0;
+    }
+    std::cerr << app.get_name() << ": " << e.what() << "\n"
+              << "Run '" << app.get_name() << " --help' for the options.\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n"
+              << "Run '" << app.get_name() << " --help' for the options.\n";
+    return 2;
+  }
+}
+
+CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required) {
+  auto* option = app.add_option_function<std::string>(
+      "--domain", [domain](const std::string& text) { *domain = ParseDomain(text); },
+      "DDS domain id 0.." + std::to_string(kMaxDomainId) + " (default: $JIG_DOMAIN)");
+  option->envname("JIG_DOMAIN")->type_name("N");
+  if (required) option->required();
+  return option;
+}
 
 bool ArgReader::Next() {
   if (++index_ >= argc_) return false;

@@ -8,13 +8,12 @@
 
 #include "jig/core/frame_ref.h"
 #include "kinds_internal.h"
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
 
 using internal::Fail;
-using internal::FormatNumber;
 
 constexpr double kPlaneTolerance = 1e-6;  // m
 
@@ -22,7 +21,7 @@ std::string KnownParams(const FixtureKind& kind) {
   std::vector<std::string> names;
   for (const ParamSpec& spec : kind.params()) names.push_back(spec.name);
   std::sort(names.begin(), names.end());
-  return internal::Join(names);
+  return Join(names);
 }
 
 const ParamSpec* FindSpec(const FixtureKind& kind, const std::string& param) {
@@ -79,7 +78,7 @@ void ValidatePose(const Fixture& fixture) {
   const Pose& pose = fixture.pose;
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) {
     const auto& q = pose.orientation;
-    Fail(fixture, "pose is not finite (got " + internal::FormatVector(pose.position) + " " +
+    Fail(fixture, "pose is not finite (got " + FormatVector(pose.position) + " " +
                       FormatNumber(q.w()) + " " + FormatNumber(q.x()) + " " +
                       FormatNumber(q.y()) + " " + FormatNumber(q.z()) + ")");
   }
@@ -120,7 +119,7 @@ const FixtureKind& KindRegistry::Get(const std::string& kind) const {
   const FixtureKind* found = Find(kind);
   if (found == nullptr) {
     throw std::invalid_argument("unknown fixture kind '" + kind + "' (known: " +
-                                internal::Join(Names()) + ")");
+                                Join(Names()) + ")");
   }
   return *found;
 }

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
@@ -16,7 +16,7 @@ const Fixture* FindLive(const FixtureMap& fixtures, const std::string& name) {
   return &it->second;
 }
 
-std::string Chain(const std::vector<std::string>& names) { return internal::Join(names, " -> "); }
+std::string Chain(const std::vector<std::string>& names) { return Join(names, " -> "); }
 
 }  // namespace
 

@@ -6,7 +6,7 @@
 
 #include "jig/core/frame_ref.h"
 #include "kinds_internal.h"
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core::internal {
 namespace {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "kinds_internal.h"
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core::internal {
 namespace {

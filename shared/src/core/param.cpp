@@ -4,12 +4,11 @@
 #include <stdexcept>
 
 #include "jig/core/frame_ref.h"
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
 
-using internal::FormatNumber;
 
 std::string Prefix(const std::string& param_name) { return "parameter " + param_name + ": "; }
 
@@ -17,7 +16,7 @@ std::string Prefix(const std::string& param_name) { return "parameter " + param_
 double ParseOneNumber(const std::string& param_name, const std::string& token, bool allow_deg,
                       const std::string& where) {
   double value = 0;
-  if (!internal::ParseNumberToken(token, allow_deg, &value)) {
+  if (!ParseNumberToken(token, allow_deg, &value)) {
     throw std::invalid_argument(Prefix(param_name) + "\"" + token + "\" is not a number" + where);
   }
   if (!std::isfinite(value)) {
@@ -29,7 +28,7 @@ double ParseOneNumber(const std::string& param_name, const std::string& token, b
 
 bool ParseThree(const std::string& param_name, const std::string& text, const std::string& where,
                 Eigen::Vector3d* out) {
-  const std::vector<std::string> tokens = internal::SplitWhitespace(text);
+  const std::vector<std::string> tokens = SplitWhitespace(text);
   if (tokens.size() != 3) return false;
   for (int i = 0; i < 3; ++i) (*out)[i] = ParseOneNumber(param_name, tokens[i], false, where);
   return true;
@@ -63,7 +62,7 @@ ParamType TypeOf(const ParamValue& value) {
 ParamValue ParseParam(const std::string& param_name, ParamType type, const std::string& text) {
   switch (type) {
     case ParamType::kNumber: {
-      const std::string token = internal::Trim(text);
+      const std::string token = Trim(text);
       return ParseOneNumber(param_name, token, true, "");
     }
     case ParamType::kText:
@@ -79,15 +78,15 @@ ParamValue ParseParam(const std::string& param_name, ParamType type, const std::
     }
     case ParamType::kPoints: {
       Points points;
-      if (internal::Trim(text).empty()) return points;
-      std::vector<std::string> pieces = internal::Split(text, ';');
+      if (Trim(text).empty()) return points;
+      std::vector<std::string> pieces = Split(text, ';');
       // A trailing ';' is a harmless typo.
-      if (pieces.size() > 1 && internal::Trim(pieces.back()).empty()) pieces.pop_back();
+      if (pieces.size() > 1 && Trim(pieces.back()).empty()) pieces.pop_back();
       for (size_t i = 0; i < pieces.size(); ++i) {
         Eigen::Vector3d p;
         if (!ParseThree(param_name, pieces[i], " (in \"" + text + "\")", &p)) {
           throw std::invalid_argument(Prefix(param_name) + "point " + std::to_string(i) + " \"" +
-                                      internal::Trim(pieces[i]) +
+                                      Trim(pieces[i]) +
                                       "\" is not 3 numbers \"x y z\" (in \"" + text + "\")");
         }
         points.push_back(p);
@@ -96,7 +95,7 @@ ParamValue ParseParam(const std::string& param_name, ParamType type, const std::
     }
     case ParamType::kLabels: {
       Labels labels;
-      for (const std::string& token : internal::SplitWhitespace(text)) {
+      for (const std::string& token : SplitWhitespace(text)) {
         const auto colon = token.find(':');
         if (colon == std::string::npos) {
           throw std::invalid_argument(Prefix(param_name) + "\"" + token +
@@ -118,7 +117,7 @@ ParamValue ParseParam(const std::string& param_name, ParamType type, const std::
     }
     case ParamType::kNumbers: {
       std::vector<double> numbers;
-      for (const std::string& token : internal::SplitWhitespace(text)) {
+      for (const std::string& token : SplitWhitespace(text)) {
         numbers.push_back(ParseOneNumber(param_name, token, true, " (in \"" + text + "\")"));
       }
       return numbers;
@@ -134,25 +133,25 @@ std::string FormatParam(const ParamValue& value) {
     case ParamType::kText:
       return std::get<std::string>(value);
     case ParamType::kVector:
-      return internal::FormatVector(std::get<Eigen::Vector3d>(value));
+      return FormatVector(std::get<Eigen::Vector3d>(value));
     case ParamType::kPoints: {
       std::vector<std::string> pieces;
-      for (const auto& p : std::get<Points>(value)) pieces.push_back(internal::FormatVector(p));
-      return internal::Join(pieces, "; ");
+      for (const auto& p : std::get<Points>(value)) pieces.push_back(FormatVector(p));
+      return Join(pieces, "; ");
     }
     case ParamType::kLabels: {
       std::vector<std::string> pieces;
       for (const auto& [label, number] : std::get<Labels>(value)) {
         pieces.push_back(label + ":" + FormatNumber(number));
       }
-      return internal::Join(pieces, " ");
+      return Join(pieces, " ");
     }
     case ParamType::kNumbers: {
       std::vector<std::string> pieces;
       for (double number : std::get<std::vector<double>>(value)) {
         pieces.push_back(FormatNumber(number));
       }
-      return internal::Join(pieces, " ");
+      return Join(pieces, " ");
     }
   }
   return "";

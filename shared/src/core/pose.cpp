@@ -6,12 +6,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
 
-using internal::FormatNumber;
 
 constexpr double kMinQuaternionNorm = 1e-9;
 
@@ -75,14 +74,14 @@ Pose Pose::FromQuaternion(const Eigen::Vector3d& position, double qw, double qx,
 }
 
 Pose Pose::Parse(const std::string& text) {
-  const std::vector<std::string> tokens = internal::SplitWhitespace(text);
+  const std::vector<std::string> tokens = SplitWhitespace(text);
   if (tokens.size() != 6 && tokens.size() != 7) ThrowBadText(text);
   const bool rpy = tokens.size() == 6;
   double v[7];
   for (size_t i = 0; i < tokens.size(); ++i) {
     // Angles of the 6-number form may be written in degrees ("90deg").
     const bool allow_deg = rpy && i >= 3;
-    if (!internal::ParseNumberToken(tokens[i], allow_deg, &v[i])) ThrowBadText(text);
+    if (!ParseNumberToken(tokens[i], allow_deg, &v[i])) ThrowBadText(text);
   }
   if (rpy) return FromXyzRpy(v[0], v[1], v[2], v[3], v[4], v[5]);
   return FromQuaternion(Eigen::Vector3d(v[0], v[1], v[2]), v[3], v[4], v[5], v[6]);

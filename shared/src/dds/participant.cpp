@@ -18,27 +18,6 @@ namespace jig::dds {
 
 using namespace eprosima::fastdds::dds;
 
-int ParseDomain(const std::string& text) {
-  std::size_t used = 0;
-  long value = -1;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || value < 0 || value > kMaxDomainId) {
-    throw std::invalid_argument("domain id must be an integer in 0.." +
-                                std::to_string(kMaxDomainId) + " (got '" + text + "')");
-  }
-  return static_cast<int>(value);
-}
-
-int DomainFromEnv(int fallback) {
-  const char* env = std::getenv("JIG_DOMAIN");
-  if (env == nullptr || *env == '\0') return fallback;
-  return ParseDomain(env);
-}
-
 Transport ParseTransport(const std::string& text) {
   if (text == "udp") return Transport::kUdp;
   if (text == "shm") return Transport::kShm;

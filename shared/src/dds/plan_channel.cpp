@@ -48,7 +48,7 @@ class PlanServer::Listener : public CallbackListener {
 };
 
 PlanClient::PlanClient(Participant& participant,
-                       std::function<void(const planning::PlanResult&)> on_result)
+                       std::function<void(const plan::PlanResult&)> on_result)
     : participant_(participant), on_result_(std::move(on_result)) {
   listener_ = std::make_unique<Listener>([this] { OnResults(); });
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
@@ -67,7 +67,7 @@ PlanClient::PlanClient(Participant& participant,
       const int now = MatchedPlanners();
       lock.lock();
       if (now > known && !unanswered_.empty()) {
-        std::vector<planning::PlanRequest> again;
+        std::vector<plan::PlanRequest> again;
         for (const auto& [id, r] : unanswered_) again.push_back(r);
         lock.unlock();
         for (const auto& r : again) {
@@ -96,7 +96,7 @@ PlanClient::~PlanClient() {
   if (writer_) participant_.publisher()->delete_datawriter(writer_);
 }
 
-void PlanClient::Send(const planning::PlanRequest& request) {
+void PlanClient::Send(const plan::PlanRequest& request) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     unanswered_[request.id] = request;
@@ -117,7 +117,7 @@ void PlanClient::OnResults() {
   SampleInfo info;
   while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    planning::PlanResult result;
+    plan::PlanResult result;
     try {
       result = FromMsg(msg);
     } catch (const std::exception& e) {
@@ -134,16 +134,16 @@ void PlanClient::OnResults() {
   }
 }
 
-std::optional<planning::PlanResult> PlanClient::Get(const std::string& id) const {
+std::optional<plan::PlanResult> PlanClient::Get(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = results_.find(id);
   if (it == results_.end()) return std::nullopt;
   return it->second;
 }
 
-std::vector<planning::PlanResult> PlanClient::All() const {
+std::vector<plan::PlanResult> PlanClient::All() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<planning::PlanResult> out;
+  std::vector<plan::PlanResult> out;
   for (const auto& [id, r] : results_) out.push_back(r);
   return out;
 }
@@ -153,7 +153,7 @@ bool PlanClient::WaitFor(const std::string& id, std::chrono::milliseconds timeou
   return changed_.wait_for(lock, timeout, [&] { return results_.count(id) > 0; });
 }
 
-PlanServer::PlanServer(Participant& participant, std::function<void(planning::PlanRequest)> on_request)
+PlanServer::PlanServer(Participant& participant, std::function<void(plan::PlanRequest)> on_request)
     : participant_(participant), on_request_(std::move(on_request)) {
   listener_ = std::make_unique<Listener>([this] { OnRequests(); });
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
@@ -176,15 +176,15 @@ void PlanServer::OnRequests() {
   SampleInfo info;
   while (reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    planning::PlanRequest request;
+    plan::PlanRequest request;
     try {
       request = FromMsg(msg);
     } catch (const std::exception& e) {
       // A malformed request is still answered, so its author is not left waiting.
-      planning::PlanResult r;
+      plan::PlanResult r;
       r.id = msg.id();
       r.operator_name = msg.operator_name();
-      r.status = planning::PlanResult::Status::kInvalidRequest;
+      r.status = plan::PlanResult::Status::kInvalidRequest;
       r.reason = e.what();
       Publish(r);
       continue;
@@ -193,7 +193,7 @@ void PlanServer::OnRequests() {
   }
 }
 
-void PlanServer::Publish(const planning::PlanResult& result) {
+void PlanServer::Publish(const plan::PlanResult& result) {
   idl::PlanResultMsg msg = ToMsg(result);
   msg.stamp_ns(core::WallClockNs());
   if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan result " + result.id);

@@ -4,7 +4,7 @@
 
 namespace jig::dds {
 
-idl::PlanRequestMsg ToMsg(const planning::PlanRequest& r) {
+idl::PlanRequestMsg ToMsg(const plan::PlanRequest& r) {
   idl::PlanRequestMsg msg;
   msg.id(r.id);
   msg.operator_name(r.operator_name);
@@ -22,8 +22,8 @@ idl::PlanRequestMsg ToMsg(const planning::PlanRequest& r) {
   return msg;
 }
 
-planning::PlanRequest FromMsg(const idl::PlanRequestMsg& msg) {
-  planning::PlanRequest r;
+plan::PlanRequest FromMsg(const idl::PlanRequestMsg& msg) {
+  plan::PlanRequest r;
   r.id = msg.id();
   r.operator_name = msg.operator_name();
   if (!msg.use_current()) {
@@ -35,7 +35,7 @@ planning::PlanRequest FromMsg(const idl::PlanRequestMsg& msg) {
     if (s.to_fixture().empty() || s.to_constraint().empty()) {
       throw std::invalid_argument("plan request " + msg.id() + ": a step has no to=");
     }
-    planning::PlanStep step;
+    plan::PlanStep step;
     step.to = {s.to_fixture(), s.to_constraint()};
     step.along = {s.along_fixture(), s.along_constraint()};
     r.steps.push_back(step);

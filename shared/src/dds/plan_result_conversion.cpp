@@ -5,22 +5,22 @@
 namespace jig::dds {
 namespace {
 
-planning::PlanResult::Status StatusFromName(const std::string& name) {
-  using S = planning::PlanResult::Status;
+plan::PlanResult::Status StatusFromName(const std::string& name) {
+  using S = plan::PlanResult::Status;
   for (S s : {S::kSuccess, S::kInvalidRequest, S::kUnknownFixture, S::kUnknownConstraint,
               S::kNotAlong, S::kStartInCollision, S::kUnreachable, S::kTimeout, S::kBusy}) {
-    if (name == planning::StatusName(s)) return s;
+    if (name == plan::StatusName(s)) return s;
   }
   throw std::invalid_argument("unknown plan status '" + name + "'");
 }
 
 }  // namespace
 
-idl::PlanResultMsg ToMsg(const planning::PlanResult& r) {
+idl::PlanResultMsg ToMsg(const plan::PlanResult& r) {
   idl::PlanResultMsg msg;
   msg.id(r.id);
   msg.operator_name(r.operator_name);
-  msg.status(planning::StatusName(r.status));
+  msg.status(plan::StatusName(r.status));
   msg.failed_step(r.failed_step);
   msg.reason(r.reason);
   msg.variable_names(r.variable_names);
@@ -47,8 +47,8 @@ idl::PlanResultMsg ToMsg(const planning::PlanResult& r) {
   return msg;
 }
 
-planning::PlanResult FromMsg(const idl::PlanResultMsg& msg) {
-  planning::PlanResult r;
+plan::PlanResult FromMsg(const idl::PlanResultMsg& msg) {
+  plan::PlanResult r;
   r.id = msg.id();
   r.operator_name = msg.operator_name();
   r.status = StatusFromName(msg.status());
@@ -58,12 +58,12 @@ planning::PlanResult FromMsg(const idl::PlanResultMsg& msg) {
   r.planning_time_s = msg.planning_time_s();
   const std::size_t n = r.variable_names.size();
   for (const auto& s : msg.segments()) {
-    planning::Segment seg;
+    plan::Segment seg;
     seg.step = s.step();
     seg.constraint = s.constraint();
     seg.controller = s.controller();
     for (const auto& t : s.tags()) {
-      planning::FixtureTag tag{t.name(), t.generation(), t.revision()};
+      plan::FixtureTag tag{t.name(), t.generation(), t.revision()};
       if (t.world_pose().size() == 7) {
         const auto& w = t.world_pose();
         tag.world_pose = core::Pose::FromQuaternion(Eigen::Vector3d(w[0], w[1], w[2]), w[3], w[4], w[5], w[6]);

@@ -36,7 +36,7 @@ Eigen::Matrix3d Directional(const Eigen::Vector3d& dir, double k_free, double k_
 }  // namespace
 
 TrajectorySampler::TrajectorySampler(const robot::RobotModel& model,
-                                     const planning::Segment& segment)
+                                     const plan::Segment& segment)
     : segment_(segment), lower_(model.LowerLimits()), upper_(model.UpperLimits()) {
   if (segment_.waypoints.empty()) throw std::invalid_argument("segment has no waypoints");
   if (segment_.times.size() != segment_.waypoints.size()) {
@@ -64,7 +64,7 @@ void TrajectorySampler::Sample(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd
                : Eigen::VectorXd::Zero(q->size());
 }
 
-std::string CheckSegmentLimits(const robot::RobotModel& model, const planning::Segment& segment,
+std::string CheckSegmentLimits(const robot::RobotModel& model, const plan::Segment& segment,
                                const std::vector<int>& variables, const SafetyLimits& limits) {
   const Eigen::VectorXd vmax = model.VelocityLimits() * limits.velocity_scale;
   char buf[256];
@@ -110,7 +110,7 @@ std::string CheckWrench(const Wrench& wrench, const SafetyLimits& limits) {
 
 JointTrackingController::JointTrackingController(const robot::RobotModel& model,
                                                  const std::vector<int>& arm,
-                                                 const planning::Segment& segment,
+                                                 const plan::Segment& segment,
                                                  JointGains gains)
     : model_(model), arm_(arm), sampler_(model, segment) {
   const int n = static_cast<int>(arm.size());
@@ -144,7 +144,7 @@ bool JointTrackingController::Done(const RobotState& state, double t) const {
 
 WorkspaceForceController::WorkspaceForceController(const robot::RobotModel& model,
                                                    const std::vector<int>& arm,
-                                                   const planning::Segment& segment,
+                                                   const plan::Segment& segment,
                                                    const std::string& tip_link,
                                                    ImpedanceGains gains)
     : model_(model),

@@ -26,8 +26,8 @@ Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quatern
 }
 
 // A one-waypoint segment: hold q.
-planning::Segment HoldSegment(const Eigen::VectorXd& q) {
-  planning::Segment s;
+plan::Segment HoldSegment(const Eigen::VectorXd& q) {
+  plan::Segment s;
   s.controller = "joint";
   s.times = {0.0};
   s.waypoints = {q};
@@ -124,7 +124,7 @@ Executor::State Executor::state() const {
   return State::kIdle;
 }
 
-bool Executor::Enqueue(const std::string& plan_id, const planning::Segment& segment) {
+bool Executor::Enqueue(const std::string& plan_id, const plan::Segment& segment) {
   const std::string id = SegmentId(plan_id, segment.step);
   if (!seen_.insert(id).second) {
     Record(ExecutorEvent::Kind::kDuplicate, id, "segment already received: ignored");
@@ -141,7 +141,7 @@ void Executor::HoldHere() {
   hold_t_ = 0;
 }
 
-std::unique_ptr<Controller> Executor::MakeController(const planning::Segment& segment) const {
+std::unique_ptr<Controller> Executor::MakeController(const plan::Segment& segment) const {
   if (segment.controller == "workspace_force") {
     return std::make_unique<WorkspaceForceController>(model_, arm_, segment, options_.tip_link,
                                                       options_.impedance_gains);
@@ -463,7 +463,7 @@ void Executor::Tick() {
   robot_->Step();
 }
 
-PreviewResult Executor::Preview(const planning::Segment& segment, double timeout_s) const {
+PreviewResult Executor::Preview(const plan::Segment& segment, double timeout_s) const {
   PreviewResult r;
   std::unique_ptr<RobotInterface> copy = robot_->Clone();
   if (!copy) {

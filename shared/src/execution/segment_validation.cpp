@@ -56,7 +56,7 @@ std::string Short(double value) {
 }
 
 struct Move {
-  const planning::FixtureTag* tag;
+  const plan::FixtureTag* tag;
   core::Pose now;
   core::Pose delta;  // world: now * old^-1
 };
@@ -69,7 +69,7 @@ SegmentValidator::SegmentValidator(const robot::RobotModel& model, ValidationOpt
   arm_ = model.ChainVariables(tip_);
 }
 
-ValidationResult SegmentValidator::Validate(const planning::Segment& segment,
+ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
                                             const core::FixtureMap& fixtures,
                                             const Eigen::VectorXd& current,
                                             const core::Pose& base,
@@ -88,7 +88,7 @@ ValidationResult SegmentValidator::Validate(const planning::Segment& segment,
   }
   std::vector<Move> moves;     // the tags that moved
   std::vector<Move> resolved;  // every tag with a world pose
-  for (const planning::FixtureTag& tag : segment.tags) {
+  for (const plan::FixtureTag& tag : segment.tags) {
     auto it = fixtures.find(tag.name);
     if (it == fixtures.end() || it->second.deleted) {
       r.reason = "fixture '" + tag.name + "' was deleted after the plan (revision " +
@@ -243,9 +243,9 @@ ValidationResult SegmentValidator::Validate(const planning::Segment& segment,
   return r;
 }
 
-void StampTagPoses(planning::Segment& segment, const core::FixtureMap& fixtures,
+void StampTagPoses(plan::Segment& segment, const core::FixtureMap& fixtures,
                    const core::LinkPoseProvider& links) {
-  for (planning::FixtureTag& tag : segment.tags) {
+  for (plan::FixtureTag& tag : segment.tags) {
     try {
       tag.world_pose = core::ResolveInWorld(tag.name, fixtures, links);
     } catch (const std::invalid_argument&) {

@@ -29,7 +29,7 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Clock = std::chrono::steady_clock;
-using Status = PlanResult::Status;
+using Status = plan::PlanResult::Status;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 std::string Fmt(double v, int digits = 3) {
@@ -51,7 +51,7 @@ struct ResolvedStep {
   bool has_along = false;
   core::Tsr along;
   bool closes_chain = false;
-  std::vector<FixtureTag> tags;
+  std::vector<plan::FixtureTag> tags;
   std::string moved_fixture;  // a fixture the gripper carries along (Axis target)
   core::Pose grip;            // the gripper in that fixture's frame
   std::vector<collision::OrientedBox> exclusions;
@@ -179,10 +179,10 @@ class TsrConstraint : public ob::Constraint {
 
 struct Planner::Search {
   Planner& p;
-  const PlanRequest& request;
+  const plan::PlanRequest& request;
   SearchState state;
   Clock::time_point deadline;
-  std::vector<Segment> segments;
+  std::vector<plan::Segment> segments;
   Failure deepest;
   const core::FixtureMap* request_fixtures = nullptr;
 
@@ -213,7 +213,7 @@ struct Planner::Search {
   }
 
   // Resolves one reference to a constraint; nullopt after recording a failure.
-  std::optional<core::Constraint> Lookup(const ConstraintRef& ref, int step,
+  std::optional<core::Constraint> Lookup(const plan::ConstraintRef& ref, int step,
                                          const Eigen::VectorXd& q, bool along) {
     auto it = fixtures().find(ref.fixture);
     if (it == fixtures().end() || it->second.deleted) {
@@ -254,12 +254,12 @@ struct Planner::Search {
     return std::nullopt;
   }
 
-  void Tag(const std::string& name, std::vector<FixtureTag>& tags) const {
+  void Tag(const std::string& name, std::vector<plan::FixtureTag>& tags) const {
     for (const auto& t : tags) {
       if (t.name == name) return;
     }
     const auto& f = request_fixtures->at(name);
-    tags.push_back(FixtureTag{name, f.stamp.generation, f.stamp.revision});
+    tags.push_back(plan::FixtureTag{name, f.stamp.generation, f.stamp.revision});
   }
 
   // The voxels of a grasped or turned GraspCylinder: where it is now and where the
@@ -286,7 +286,7 @@ struct Planner::Search {
   // GraspCylinder an Axis turns, or a tool attached to the gripper, whose
   // RotaryCutTool tip is the subject frame). Vector constraints are anchored at
   // the subject's pose where the request first uses them.
-  std::optional<core::Tsr> TipRegion(const core::Constraint& c, const ConstraintRef& ref,
+  std::optional<core::Tsr> TipRegion(const core::Constraint& c, const plan::ConstraintRef& ref,
                                      int step, const Eigen::VectorXd& q, ResolvedStep& out) {
     core::Tsr tsr = c.tsr;
     const core::Pose tip = Tip(q);
@@ -342,7 +342,7 @@ struct Planner::Search {
   }
 
   std::optional<ResolvedStep> Resolve(int step, const Eigen::VectorXd& q) {
-    const PlanStep& s = request.steps[step];
+    const plan::PlanStep& s = request.steps[step];
     ResolvedStep out;
     auto to = Lookup(s.to, step, q, false);
     if (!to) return std::nullopt;
@@ -383,7 +383,7 @@ struct Planner::Search {
   // After a step: a GraspCylinder reached at `grasp` is in the hand until the
   // gripper is back at its `pregrasp`.
   void NoteGrasp(int step) {
-    const ConstraintRef& to = request.steps[step].to;
+    const plan::ConstraintRef& to = request.steps[step].to;
     const auto it = fixtures().find(to.fixture);
     if (it == fixtures().end() || it->second.kind != "GraspCylinder") return;
     if (to.constraint == "grasp") state.held.insert(to.fixture);
@@ -690,10 +690,10 @@ struct Planner::Search {
     return out;
   }
 
-  Segment Timed(int step, const ResolvedStep& rs, const std::vector<Eigen::VectorXd>& path) const {
-    Segment seg;
+  plan::Segment Timed(int step, const ResolvedStep& rs, const std::vector<Eigen::VectorXd>& path) const {
+    plan::Segment seg;
     seg.step = step;
-    const PlanStep& s = request.steps[step];
+    const plan::PlanStep& s = request.steps[step];
     seg.constraint = (s.along.empty() ? "" : "along=" + s.along.ToString() + " ") + "to=" + s.to.ToString();
     seg.controller = rs.closes_chain ? "workspace_force" : "joint";
     seg.tags = rs.tags;
@@ -825,10 +825,10 @@ void Planner::SetWorld(std::shared_ptr<const octomap::OcTree> world) { checker_-
 
 bool Planner::Valid(const Eigen::VectorXd& q) const { return !checker_->InCollision(q, base_); }
 
-PlanResult Planner::Plan(const PlanRequest& request, const core::FixtureMap& fixtures,
+plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
                          const Eigen::VectorXd& current) {
   const auto started = Clock::now();
-  PlanResult result;
+  plan::PlanResult result;
   result.id = request.id;
   result.operator_name = request.operator_name;
   result.variable_names = model_.VariableNames();

@@ -7,12 +7,12 @@ namespace jig::dds {
 namespace {
 
 TEST(PlanConversionTest, RequestRoundTrip) {
-  planning::PlanRequest r;
+  plan::PlanRequest r;
   r.id = "ana-3";
   r.operator_name = "ana";
   r.time_budget_s = 2.5;
-  r.steps = planning::ParsePlanSteps("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp)");
-  planning::PlanRequest back = FromMsg(ToMsg(r));
+  r.steps = plan::ParsePlanSteps("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp)");
+  plan::PlanRequest back = FromMsg(ToMsg(r));
   EXPECT_EQ(back.id, "ana-3");
   EXPECT_FALSE(back.start.has_value());
   ASSERT_EQ(back.steps.size(), 2u);
@@ -24,18 +24,18 @@ TEST(PlanConversionTest, RequestRoundTrip) {
 }
 
 TEST(PlanConversionTest, ResultRoundTrip) {
-  planning::PlanResult r;
+  plan::PlanResult r;
   r.id = "ana-3";
-  r.status = planning::PlanResult::Status::kSuccess;
+  r.status = plan::PlanResult::Status::kSuccess;
   r.variable_names = {"a", "b"};
-  planning::Segment s;
+  plan::Segment s;
   s.step = 0;
   s.controller = "workspace_force";
   s.tags = {{"Axis1", 1, 4, core::Pose::FromXyzRpy(1, 2, 3, 0.1, 0.2, 0.3)}};
   s.times = {0, 0.5};
   s.waypoints = {Eigen::Vector2d(0, 1), Eigen::Vector2d(2, 3)};
   r.segments = {s};
-  planning::PlanResult back = FromMsg(ToMsg(r));
+  plan::PlanResult back = FromMsg(ToMsg(r));
   ASSERT_EQ(back.segments.size(), 1u);
   EXPECT_EQ(back.segments[0].controller, "workspace_force");
   EXPECT_EQ(back.segments[0].tags[0].revision, 4u);

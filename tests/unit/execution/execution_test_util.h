@@ -37,22 +37,22 @@ inline world::Scene LeverScene(double coulomb = 2.0) {
 
 /** The four-step valve plan (pregrasp, approach, turn, retreat), tags stamped with
  * the fixtures' world poses. */
-inline planning::PlanResult PlanValve(const core::FixtureMap& fixtures) {
+inline plan::PlanResult PlanValve(const core::FixtureMap& fixtures) {
   planning::Planner planner(Chimp());
-  planning::PlanRequest r;
+  plan::PlanRequest r;
   r.id = "valve";
   r.time_budget_s = 5;
-  r.steps = planning::ParsePlanSteps(
+  r.steps = plan::ParsePlanSteps(
       "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
       "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
-  planning::PlanResult result = planner.Plan(r, fixtures, Home());
+  plan::PlanResult result = planner.Plan(r, fixtures, Home());
   for (auto& s : result.segments) StampTagPoses(s, fixtures);
   return result;
 }
 
 /** The plan, computed once for every test. */
-inline const planning::PlanResult& ValvePlan() {
-  static const planning::PlanResult plan = PlanValve(LeverStore().all());
+inline const plan::PlanResult& ValvePlan() {
+  static const plan::PlanResult plan = PlanValve(LeverStore().all());
   return plan;
 }
 

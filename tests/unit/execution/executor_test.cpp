@@ -17,7 +17,7 @@ using Kind = ExecutorEvent::Kind;
 
 const core::Author kBob{"bob", 2};
 
-const planning::Segment& Seg(int i) { return testing::ValvePlan().segments.at(i); }
+const plan::Segment& Seg(int i) { return testing::ValvePlan().segments.at(i); }
 
 int TipIndex() { return Chimp().LinkIndex("gripper_tcp"); }
 
@@ -73,7 +73,7 @@ TEST_F(ExecutorTest, RunsASegmentToItsEnd) {
 TEST_F(ExecutorTest, DuplicateSegmentDeliveryMovesOnce) {
   Rig rig = MakeRig();
   // Two segments: to the pregrasp, then back to the start (the reverse).
-  planning::Segment back = Seg(0);
+  plan::Segment back = Seg(0);
   back.step = 1;
   std::reverse(back.waypoints.begin(), back.waypoints.end());
   EXPECT_TRUE(rig.ex->Enqueue("p1", Seg(0)));
@@ -263,7 +263,7 @@ TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
   rig.ex->SetGripper(true);
   for (int i = 0; i < 700; ++i) rig.ex->Tick();
   ASSERT_EQ(rig.sim->grasped(), "lever");
-  planning::Segment turn = Seg(2);
+  plan::Segment turn = Seg(2);
   turn.controller = "joint";  // the wrong controller for a closed chain
   rig.ex->Enqueue("p1", turn);
   rig.ex->Run();
@@ -311,7 +311,7 @@ TEST_F(ExecutorTest, ReportsTheStartAndEndOfEachMotion) {
 // is not where its fixture says). It is refused before the arm moves.
 TEST_F(ExecutorTest, RefusesAClosedChainSegmentWhenTheGraspMissed) {
   Rig rig = MakeRig();
-  const planning::Segment& turn = Seg(2);
+  const plan::Segment& turn = Seg(2);
   ASSERT_EQ(turn.controller, "workspace_force");
   rig.sim->SetConfiguration(turn.waypoints.front());
   ASSERT_FALSE(rig.ex->robot().ReadState().holding);

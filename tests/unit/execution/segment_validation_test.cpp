@@ -24,8 +24,8 @@ core::Pose Moved(const core::Pose& p, const Eigen::Vector3d& dp, double angle_de
 }
 
 // The plan's approach (step 2: along Handle.approach) and turn (step 3).
-const planning::Segment& Approach() { return testing::ValvePlan().segments.at(1); }
-const planning::Segment& Turn() { return testing::ValvePlan().segments.at(2); }
+const plan::Segment& Approach() { return testing::ValvePlan().segments.at(1); }
+const plan::Segment& Turn() { return testing::ValvePlan().segments.at(2); }
 
 class SegmentValidationTest : public ::testing::Test {
  protected:
@@ -35,7 +35,7 @@ class SegmentValidationTest : public ::testing::Test {
 };
 
 TEST_F(SegmentValidationTest, UnchangedFixturesPassAndTheStartIsTheRobot) {
-  const planning::Segment& s = Turn();
+  const plan::Segment& s = Turn();
   Eigen::VectorXd q = s.waypoints.front();
   q[0] += 0.01;
   ValidationResult r = validator_.Validate(s, store_.all(), q, core::Pose::Identity());
@@ -47,7 +47,7 @@ TEST_F(SegmentValidationTest, UnchangedFixturesPassAndTheStartIsTheRobot) {
 
 TEST_F(SegmentValidationTest, RejectsSegmentWhoseFixtureWasDeleted) {
   store_.Apply(store_.PrepareDelete(kBob, "Valve"));
-  const planning::Segment& s = Turn();
+  const plan::Segment& s = Turn();
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
   EXPECT_EQ(r.status, ValidationResult::Status::kRefused);
   EXPECT_EQ(r.reason, "fixture 'Valve' was deleted after the plan (revision 1)");
@@ -57,7 +57,7 @@ TEST_F(SegmentValidationTest, RejectsSegmentWhoseFixtureWasDeleted) {
 }
 
 TEST_F(SegmentValidationTest, RejectsAFixtureCreatedAgain) {
-  planning::Segment s = Turn();
+  plan::Segment s = Turn();
   for (auto& t : s.tags) t.generation += 1;
   const auto g = s.tags[0].generation;
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
@@ -89,7 +89,7 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   const core::Pose handle = store_.all().at("Handle").pose;
   const core::Pose moved = Moved(handle, {0.01, -0.005, 0.008}, 1.5);
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, moved));
-  const planning::Segment& s = Approach();
+  const plan::Segment& s = Approach();
   const core::Pose delta = moved * handle.Inverse();
   const int tip = Chimp().LinkIndex("gripper_tcp");
   // Every waypoint moves with the handle: first find where the segment now starts.
@@ -126,7 +126,7 @@ TEST_F(SegmentValidationTest, AdjustsAMotionToAFixtureFromWhereTheRobotIs) {
   const core::Pose handle = store_.all().at("Handle").pose;
   const core::Pose moved = Moved(handle, {0, 0.015, 0}, 0);
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, moved));
-  const planning::Segment& s = testing::ValvePlan().segments.at(0);  // to=Handle.pregrasp
+  const plan::Segment& s = testing::ValvePlan().segments.at(0);  // to=Handle.pregrasp
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
   ASSERT_EQ(r.status, ValidationResult::Status::kAdjusted) << r.reason;
   EXPECT_EQ(r.segment.waypoints.front(), s.waypoints.front());
@@ -136,7 +136,7 @@ TEST_F(SegmentValidationTest, AdjustsAMotionToAFixtureFromWhereTheRobotIs) {
 }
 
 TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {
-  const planning::Segment& s = Turn();
+  const plan::Segment& s = Turn();
   Eigen::VectorXd q = s.waypoints.front();
   q[3] += 0.31;
   ValidationResult r = validator_.Validate(s, store_.all(), q, {});
@@ -146,7 +146,7 @@ TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {
 TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
   // After a compliant turn the arm ends off the planned end: the retract joins
   // from where the robot is with a straight joint move.
-  const planning::Segment& s = testing::ValvePlan().segments.at(3);
+  const plan::Segment& s = testing::ValvePlan().segments.at(3);
   ASSERT_EQ(s.controller, "joint");
   Eigen::VectorXd q = s.waypoints.front();
   q[3] += 0.19;
@@ -167,7 +167,7 @@ TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
 TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {
   const core::Pose handle = store_.all().at("Handle").pose;
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, Moved(handle, {0.015, 0, 0}, 0)));
-  const planning::Segment& s = Turn();
+  const plan::Segment& s = Turn();
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
   EXPECT_EQ(r.reason, "fixtures 'Handle' and 'Valve' moved differently (1.5 cm / 0.0\u00b0 apart): cannot adjust");
 }
@@ -175,7 +175,7 @@ TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {
 TEST_F(SegmentValidationTest, ValidatesTenTagsQuickly) {
   // Ten fixtures, unchanged: the common case just before every segment runs.
   core::Author ana{"ana", 1};
-  planning::Segment s = Turn();
+  plan::Segment s = Turn();
   s.tags.clear();
   for (int i = 0; i < 10; ++i) {
     const std::string name = "Box" + std::to_string(i);

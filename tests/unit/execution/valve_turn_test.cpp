@@ -36,7 +36,7 @@ core::Pose ModelError() {
 }
 
 TurnOutcome RunTurn(const std::string& controller, const core::Pose& error) {
-  const planning::PlanResult& plan = testing::ValvePlan();
+  const plan::PlanResult& plan = testing::ValvePlan();
   EXPECT_TRUE(plan.ok()) << plan.reason;
   TurnOutcome out;
   if (!plan.ok()) return out;
@@ -59,7 +59,7 @@ TurnOutcome RunTurn(const std::string& controller, const core::Pose& error) {
   ex.SetGripper(true);
   for (int i = 0; i < 700; ++i) ex.Tick();
   out.grasped = robot->grasped() == "lever";
-  planning::Segment turn = plan.segments[2];
+  plan::Segment turn = plan.segments[2];
   turn.controller = controller;
   ex.Enqueue("valve", turn);
   ex.Run();

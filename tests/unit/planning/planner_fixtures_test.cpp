@@ -31,11 +31,11 @@ Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y, c
   return Eigen::Quaterniond(r);
 }
 
-PlanRequest Request(const std::string& steps, double budget = 5) {
-  PlanRequest r;
+plan::PlanRequest Request(const std::string& steps, double budget = 5) {
+  plan::PlanRequest r;
   r.id = "t";
   r.time_budget_s = budget;
-  r.steps = ParsePlanSteps(steps);
+  r.steps = plan::ParsePlanSteps(steps);
   return r;
 }
 
@@ -67,10 +67,10 @@ core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
 
 TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
   Planner planner(Chimp());
-  PlanResult r = planner.Plan(
+  plan::PlanResult r = planner.Plan(
       Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)"),
       BarAndLiftoff(), Home());
-  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 3u);
   const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
   const core::Pose lifted = TipAt(r.segments[2].waypoints.back());
@@ -87,10 +87,10 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
 
 TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
   Planner planner(Chimp());
-  PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+  plan::PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
                                       "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
                               BarAndLiftoff(), Home());
-  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
   const core::Pose back = TipAt(r.segments[3].waypoints.back());
   EXPECT_LT((back.position - grasp.position).norm(), 1e-3);
@@ -128,8 +128,8 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   Planner planner(Chimp());
   planner.SetBase(core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0));
   const Drill d = DrillAndTriangle();
-  PlanResult r = planner.Plan(Request(kCut), d.fixtures, Home());
-  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  plan::PlanResult r = planner.Plan(Request(kCut), d.fixtures, Home());
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 6u);
   const core::Pose base = core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0);
   // The bit's tip in the path frame.
@@ -164,11 +164,11 @@ TEST(PlannerFixturesTest, ABoxAttachedToTheGripperIsPartOfTheRobot) {
   planner.SetWorld(world::BuildOctree(scene));
   Drill d = DrillAndTriangle();
   ASSERT_TRUE(planner.Valid(Home()));
-  PlanResult r = planner.Plan(Request("Plan(to=Tri.start)"), d.fixtures, Home());
-  EXPECT_NE(r.status, PlanResult::Status::kStartInCollision) << r.reason;
+  plan::PlanResult r = planner.Plan(Request("Plan(to=Tri.start)"), d.fixtures, Home());
+  EXPECT_NE(r.status, plan::PlanResult::Status::kStartInCollision) << r.reason;
   d = DrillAndTriangle(Eigen::Vector3d(0.07, 0.08, 1.2));
   r = planner.Plan(Request("Plan(to=Tri.start)"), d.fixtures, Home());
-  EXPECT_EQ(r.status, PlanResult::Status::kStartInCollision);
+  EXPECT_EQ(r.status, plan::PlanResult::Status::kStartInCollision);
   EXPECT_EQ(r.reason, "the start configuration is in collision (DrillBody with world)");
   // Attached boxes last for the request only.
   EXPECT_TRUE(planner.Valid(Home()));
@@ -190,11 +190,11 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
         {{"radius", "0.02"}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
   s.Add("Axis", "A", core::FrameRef::World(), wheel.pose,
         {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:360deg goal:360deg"}, {"target", "G"}});
-  PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+  plan::PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
                                       "Plan(along=A.initial_to_goal, to=A.goal); "
                                       "Plan(along=G.approach, to=G.pregrasp)"),
                               s.all(), Home());
-  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   // The turn winds once around the hub: the summed angle of the tip about the axis.
   const Eigen::Vector3d hub = wheel.pose.position;
   const Eigen::Vector3d axis = wheel.pose.orientation * Eigen::Vector3d::UnitZ();

@@ -21,11 +21,11 @@ core::FixtureMap LeverFixtures(double x = 0.95, double y = -0.3, double z = 1.0)
   return test_fixtures::LeverStore(x, y, z).all();
 }
 
-PlanRequest ValveRequest(double budget = 5) {
-  PlanRequest r;
+plan::PlanRequest ValveRequest(double budget = 5) {
+  plan::PlanRequest r;
   r.id = "t1";
   r.time_budget_s = budget;
-  r.steps = ParsePlanSteps(
+  r.steps = plan::ParsePlanSteps(
       "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
       "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
   return r;
@@ -36,8 +36,8 @@ Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_
 TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
   Planner planner(Chimp());
   const core::FixtureMap fixtures = LeverFixtures();
-  PlanResult r = planner.Plan(ValveRequest(), fixtures, Home());
-  ASSERT_TRUE(r.ok()) << StatusName(r.status) << ": " << r.reason;
+  plan::PlanResult r = planner.Plan(ValveRequest(), fixtures, Home());
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 4u);
   EXPECT_EQ(r.segments[0].controller, "joint");
   EXPECT_EQ(r.segments[2].controller, "workspace_force");
@@ -69,44 +69,44 @@ TEST(PlannerTest, PlansEachValveOfTheValvesScene) {
   // The lever: hub at (1.10, -0.55, 1.00), handle along world -y, turning down.
   // The robot has driven up to it, as the operators would.
   planner.SetBase(core::Pose::FromXyzRpy(0.0, -0.55, 0, 0, 0, 0));
-  PlanResult lever = planner.Plan(ValveRequest(), LeverFixtures(1.10, -0.55, 1.00), Home());
-  EXPECT_TRUE(lever.ok()) << StatusName(lever.status) << ": " << lever.reason;
+  plan::PlanResult lever = planner.Plan(ValveRequest(), LeverFixtures(1.10, -0.55, 1.00), Home());
+  EXPECT_TRUE(lever.ok()) << plan::StatusName(lever.status) << ": " << lever.reason;
   EXPECT_LT(lever.planning_time_s, 5.0);
 }
 
 TEST(PlannerTest, FailuresNameTheStepAndTheFixture) {
   Planner planner(Chimp());
   const core::FixtureMap fixtures = LeverFixtures();
-  PlanRequest r = ValveRequest();
-  r.steps = ParsePlanSteps("Plan(to=Handle.pregrasp); Plan(to=Nope.grasp)");
-  PlanResult res = planner.Plan(r, fixtures, Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kUnknownFixture);
+  plan::PlanRequest r = ValveRequest();
+  r.steps = plan::ParsePlanSteps("Plan(to=Handle.pregrasp); Plan(to=Nope.grasp)");
+  plan::PlanResult res = planner.Plan(r, fixtures, Home());
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kUnknownFixture);
   EXPECT_EQ(res.failed_step, 1);
   EXPECT_EQ(res.reason, "step 2: no fixture named 'Nope'");
 
-  r.steps = ParsePlanSteps("Plan(to=Handle.grip)");
+  r.steps = plan::ParsePlanSteps("Plan(to=Handle.grip)");
   res = planner.Plan(r, fixtures, Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kUnknownConstraint);
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kUnknownConstraint);
   EXPECT_EQ(res.reason,
             "step 1: GraspCylinder 'Handle' has no constraint 'grip' (it has: pregrasp, approach, grasp)");
 
-  r.steps = ParsePlanSteps("Plan(along=Handle.grasp, to=Handle.grasp)");
+  r.steps = plan::ParsePlanSteps("Plan(along=Handle.grasp, to=Handle.grasp)");
   res = planner.Plan(r, fixtures, Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kNotAlong);
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kNotAlong);
   EXPECT_EQ(res.reason, "step 1: Handle.grasp cannot be used with along= (it is a goal region)");
 
   // Far out of reach.
   const core::FixtureMap far = LeverFixtures(4.0, 0, 1.0);
-  r.steps = ParsePlanSteps("Plan(to=Handle.pregrasp)");
+  r.steps = plan::ParsePlanSteps("Plan(to=Handle.pregrasp)");
   r.time_budget_s = 1;
   res = planner.Plan(r, far, Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kUnreachable);
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kUnreachable);
   EXPECT_EQ(res.failed_step, 0);
   EXPECT_NE(res.reason.find("step 1: Handle.pregrasp"), std::string::npos) << res.reason;
 
   r.time_budget_s = 0;
   res = planner.Plan(r, fixtures, Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kInvalidRequest);
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kInvalidRequest);
 }
 
 TEST(PlannerTest, StartInCollisionIsRefused) {
@@ -114,8 +114,8 @@ TEST(PlannerTest, StartInCollisionIsRefused) {
   world::Scene scene = world::Scene::FromString(
       "box slab pose=\"0.25 0 1.5 0 0 0\" size=\"0.6 0.6 0.1\"\n", "test.scene");
   planner.SetWorld(world::BuildOctree(scene));
-  PlanResult res = planner.Plan(ValveRequest(), LeverFixtures(), Home());
-  EXPECT_EQ(res.status, PlanResult::Status::kStartInCollision);
+  plan::PlanResult res = planner.Plan(ValveRequest(), LeverFixtures(), Home());
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kStartInCollision);
   EXPECT_NE(res.reason.find("the start configuration is in collision"), std::string::npos) << res.reason;
 }
 

@@ -12,7 +12,7 @@
 #include "jig/dds/fixture_session.h"
 #include "jig/dds/executor_channel.h"
 #include "jig/dds/plan_channel.h"
-#include "jig/planning/plan_request.h"
+#include "jig/plan/plan_request.h"
 #include "jig/robot/robot_model.h"
 
 namespace jig::client {
@@ -30,7 +30,7 @@ class Printer {
               const core::JsonObject& fields, const std::string& error);
   void Event(const dds::SessionEvent& event);
   void Text(const std::string& line);
-  void PlanEvent(const planning::PlanResult& result);
+  void PlanEvent(const plan::PlanResult& result);
   void ExecutorEvent(const dds::ExecutorEventView& event);
   void ChatEvent(const dds::ChatLine& line);
 
@@ -78,8 +78,8 @@ class Client {
   bool RunPlan(const std::vector<std::string>& words, const std::string& line);
   bool RunRobot(const std::vector<std::string>& words, const std::string& line);
   bool RunChat(const std::vector<std::string>& words);
-  bool SendPlan(const std::vector<planning::PlanStep>& steps, double budget);
-  std::string Preview(const planning::PlanResult& result, bool joints, core::JsonObject& json) const;
+  bool SendPlan(const std::vector<plan::PlanStep>& steps, double budget);
+  std::string Preview(const plan::PlanResult& result, bool joints, core::JsonObject& json) const;
   dds::FixtureSession& session_;
   Printer& printer_;
   bool quit_ = false;
@@ -92,7 +92,7 @@ class Client {
   bool in_plan_block_ = false;     // between `plan {` and `}`
   std::string plan_block_;
   double plan_block_budget_ = 5.0;
-  std::vector<planning::PlanStep> pending_;  // the last wizard's expansion
+  std::vector<plan::PlanStep> pending_;  // the last wizard's expansion
   int plan_counter_ = 0;
   std::string last_plan_id_;
   const std::atomic<bool>* interrupt_ = nullptr;

@@ -1,12 +1,36 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <string>
 #include <utility>
+
+#include <CLI/CLI.hpp>
 
 #include "jig/core/pose.h"
 
 namespace jig::core {
+
+/** The largest DDS domain id Fast DDS accepts with the default port mapping. */
+constexpr int kMaxDomainId = 232;
+
+/** Parses a domain id.
+ * @throws std::invalid_argument "domain id must be an integer in 0..232 (got 'x')". */
+int ParseDomain(const std::string& text);
+
+/** The domain from `JIG_DOMAIN` if set (validated like ParseDomain), else `fallback`. */
+int DomainFromEnv(int fallback = 0);
+
+/** Parses `argv` into `app` (CLI11), the one way every jig executable reads its
+ * options. Returns std::nullopt to go on, or the status to exit with: 0 after
+ * `--help` (the help, generated from the option declarations, on stdout), 2 after
+ * bad input ("NAME: what is wrong" and a hint on stderr). Exceptions thrown by
+ * option callbacks (a bad value) count as bad input. */
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
+
+/** Adds `--domain N` to `app`: validated with ParseDomain, taken from `JIG_DOMAIN`
+ * when not given; required when `required`, else `*domain` keeps its value. */
+CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required = true);
 
 /** Walks a program's options:
  *   ArgReader args(argc, argv);

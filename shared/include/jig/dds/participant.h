@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <jig/core/cli.h>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -18,15 +20,10 @@ class Subscriber;
 
 namespace jig::dds {
 
-/** The largest DDS domain id Fast DDS accepts with the default port mapping. */
-constexpr int kMaxDomainId = 232;
-
-/** Parses a domain id.
- * @throws std::invalid_argument "domain id must be an integer in 0..232 (got 'x')". */
-int ParseDomain(const std::string& text);
-
-/** The domain from `JIG_DOMAIN` if set (validated like ParseDomain), else `fallback`. */
-int DomainFromEnv(int fallback = 0);
+// Domain ids are parsed in core (every executable's --domain goes through CLI11 there).
+using core::DomainFromEnv;
+using core::kMaxDomainId;
+using core::ParseDomain;
 
 /** How a participant talks to its peers. */
 enum class Transport {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "jig/dds/participant.h"
-#include "jig/planning/plan_request.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_request.h"
+#include "jig/plan/plan_result.h"
 
 namespace jig::dds {
 
@@ -24,17 +24,17 @@ namespace jig::dds {
 class PlanClient {
  public:
   /** `on_result` runs on a middleware thread for every new or changed result. */
-  PlanClient(Participant& participant, std::function<void(const planning::PlanResult&)> on_result);
+  PlanClient(Participant& participant, std::function<void(const plan::PlanResult&)> on_result);
   ~PlanClient();
   PlanClient(const PlanClient&) = delete;
   PlanClient& operator=(const PlanClient&) = delete;
 
   /** @throws std::runtime_error when the middleware refuses the write. */
-  void Send(const planning::PlanRequest& request);
+  void Send(const plan::PlanRequest& request);
   /** Planners currently matched (readers of plan requests). */
   int MatchedPlanners() const;
-  std::optional<planning::PlanResult> Get(const std::string& id) const;
-  std::vector<planning::PlanResult> All() const;
+  std::optional<plan::PlanResult> Get(const std::string& id) const;
+  std::vector<plan::PlanResult> All() const;
   /** Waits for the result of `id`; true if it arrived within `timeout`. */
   bool WaitFor(const std::string& id, std::chrono::milliseconds timeout) const;
 
@@ -42,14 +42,14 @@ class PlanClient {
   class Listener;
   void OnResults();
   Participant& participant_;
-  std::function<void(const planning::PlanResult&)> on_result_;
+  std::function<void(const plan::PlanResult&)> on_result_;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
-  std::map<std::string, planning::PlanResult> results_;
+  std::map<std::string, plan::PlanResult> results_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  std::map<std::string, planning::PlanRequest> unanswered_;
+  std::map<std::string, plan::PlanRequest> unanswered_;
   bool stopping_ = false;
   std::thread resender_;
 };
@@ -58,19 +58,19 @@ class PlanClient {
 class PlanServer {
  public:
   /** `on_request` runs on a middleware thread; it must only queue the request. */
-  PlanServer(Participant& participant, std::function<void(planning::PlanRequest)> on_request);
+  PlanServer(Participant& participant, std::function<void(plan::PlanRequest)> on_request);
   ~PlanServer();
   PlanServer(const PlanServer&) = delete;
   PlanServer& operator=(const PlanServer&) = delete;
 
   /** @throws std::runtime_error when the middleware refuses the write. */
-  void Publish(const planning::PlanResult& result);
+  void Publish(const plan::PlanResult& result);
 
  private:
   class Listener;
   void OnRequests();
   Participant& participant_;
-  std::function<void(planning::PlanRequest)> on_request_;
+  std::function<void(plan::PlanRequest)> on_request_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "jig/execution/robot_interface.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_result.h"
 #include "jig/robot/robot_model.h"
 
 namespace jig::execution {
@@ -18,13 +18,13 @@ class TrajectorySampler {
  public:
   /** @throws std::invalid_argument for a segment without waypoints, or times and
    *         waypoints of different sizes. */
-  TrajectorySampler(const robot::RobotModel& model, const planning::Segment& segment);
+  TrajectorySampler(const robot::RobotModel& model, const plan::Segment& segment);
   void Sample(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd) const;
   double duration() const { return segment_.duration(); }
-  const planning::Segment& segment() const { return segment_; }
+  const plan::Segment& segment() const { return segment_; }
 
  private:
-  planning::Segment segment_;
+  plan::Segment segment_;
   Eigen::VectorXd lower_, upper_;
   mutable std::size_t hint_ = 0;
 };
@@ -65,7 +65,7 @@ struct SafetyLimits {
 
 /** "" when `segment` stays within the joint and velocity limits; else the reason,
  * e.g. "segment 3 moves arm_joint_4 at 1.90 rad/s (limit 1.31 rad/s)". */
-std::string CheckSegmentLimits(const robot::RobotModel& model, const planning::Segment& segment,
+std::string CheckSegmentLimits(const robot::RobotModel& model, const plan::Segment& segment,
                                const std::vector<int>& variables, const SafetyLimits& limits);
 
 /** "" when the measured wrench is within limits; else
@@ -87,7 +87,7 @@ class JointTrackingController final : public Controller {
  public:
   /** `segment` may be a single waypoint (hold). */
   JointTrackingController(const robot::RobotModel& model, const std::vector<int>& arm,
-                          const planning::Segment& segment, JointGains gains = {});
+                          const plan::Segment& segment, JointGains gains = {});
   Eigen::VectorXd Compute(const RobotState& state, double t, bool frozen = false) override;
   bool Done(const RobotState& state, double t) const override;
   const char* name() const override { return "joint"; }
@@ -106,7 +106,7 @@ class WorkspaceForceController final : public Controller {
  public:
   /** @throws std::invalid_argument if `tip_link` is unknown. */
   WorkspaceForceController(const robot::RobotModel& model, const std::vector<int>& arm,
-                           const planning::Segment& segment, const std::string& tip_link,
+                           const plan::Segment& segment, const std::string& tip_link,
                            ImpedanceGains gains = {});
   Eigen::VectorXd Compute(const RobotState& state, double t, bool frozen = false) override;
   bool Done(const RobotState& state, double t) const override;

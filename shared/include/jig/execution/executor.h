@@ -14,7 +14,7 @@
 #include "jig/execution/controllers.h"
 #include "jig/execution/robot_interface.h"
 #include "jig/execution/segment_validation.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_result.h"
 #include "jig/robot/robot_model.h"
 
 namespace jig::execution {
@@ -96,7 +96,7 @@ class Executor {
   }
   /** Queues `segment` as id plan_id/step. A segment id seen before (queued, run
    * or refused) is ignored: false, and a kDuplicate event. */
-  bool Enqueue(const std::string& plan_id, const planning::Segment& segment);
+  bool Enqueue(const std::string& plan_id, const plan::Segment& segment);
   std::size_t queue_size() const { return queue_.size(); }
   /** The fixtures segments are validated against (the latest the service knows). */
   void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
@@ -132,7 +132,7 @@ class Executor {
   /** Runs `segment` on a copy of the robot (fixtures as now, from the robot's
    * current state) until it ends, is refused or stopped, or `timeout_s` of robot
    * time. The robot does not move. */
-  PreviewResult Preview(const planning::Segment& segment, double timeout_s = 60) const;
+  PreviewResult Preview(const plan::Segment& segment, double timeout_s = 60) const;
   /** Records an event that happened outside the queue (a preview's outcome, a
    * command the service could not act on). */
   void Note(ExecutorEvent::Kind kind, const std::string& segment_id, const std::string& text) {
@@ -158,14 +158,14 @@ class Executor {
  private:
   struct Queued {
     std::string id;
-    planning::Segment segment;
+    plan::Segment segment;
   };
   void Record(ExecutorEvent::Kind kind, const std::string& id, const std::string& text,
               const Wrench& wrench = {});
   void StartNext();
   void EndActive(ExecutorEvent::Kind kind, const std::string& text, const Wrench& wrench);
   void HoldHere();
-  std::unique_ptr<Controller> MakeController(const planning::Segment& segment) const;
+  std::unique_ptr<Controller> MakeController(const plan::Segment& segment) const;
   Eigen::VectorXd TeleopTorque();
   Eigen::VectorXd DriveTorque();
 

@@ -7,7 +7,7 @@
 
 #include "jig/core/fixture.h"
 #include "jig/core/frames.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_result.h"
 #include "jig/robot/robot_model.h"
 
 namespace jig::execution {
@@ -35,7 +35,7 @@ struct ValidationResult {
   std::string reason;
   /** What to run: the segment with its first waypoint set to the robot's
    * configuration, adjusted when status is kAdjusted. */
-  planning::Segment segment;
+  plan::Segment segment;
   std::vector<std::string> moved;  ///< fixtures whose change was applied
   std::string joined;  ///< "joined from 0.19 rad off its start" when a join move was prepended
   double max_ik_residual = 0;
@@ -74,7 +74,7 @@ class SegmentValidator {
 
   /** `base`: the robot's base in the world (for the tcp poses of waypoints);
    * `links`: world poses of robot links, for fixtures attached to the robot. */
-  ValidationResult Validate(const planning::Segment& segment, const core::FixtureMap& fixtures,
+  ValidationResult Validate(const plan::Segment& segment, const core::FixtureMap& fixtures,
                             const Eigen::VectorXd& current, const core::Pose& base,
                             const core::LinkPoseProvider& links = {}) const;
 
@@ -89,7 +89,7 @@ class SegmentValidator {
 
 /** Fills each tag's world_pose from `fixtures` (as the planner does when it plans);
  * tags of fixtures that cannot be resolved are left as they are. */
-void StampTagPoses(planning::Segment& segment, const core::FixtureMap& fixtures,
+void StampTagPoses(plan::Segment& segment, const core::FixtureMap& fixtures,
                    const core::LinkPoseProvider& links = {});
 
 }  // namespace jig::execution

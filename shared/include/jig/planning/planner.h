@@ -8,8 +8,8 @@
 
 #include "jig/collision/collision_checker.h"
 #include "jig/core/fixture.h"
-#include "jig/planning/plan_request.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_request.h"
+#include "jig/plan/plan_result.h"
 #include "jig/robot/robot_model.h"
 
 namespace octomap {
@@ -92,7 +92,7 @@ class Planner {
 
   /** Plans `request` against `fixtures` (live fixtures by name) starting from
    * request.start or `current`. Never throws for a planning failure. */
-  PlanResult Plan(const PlanRequest& request, const core::FixtureMap& fixtures,
+  plan::PlanResult Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
                   const Eigen::VectorXd& current);
 
   /** True if q is collision-free. */

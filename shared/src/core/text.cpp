@@ -1,11 +1,14 @@
-#include "text_internal.h"
+#include <jig/core/text.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
-namespace jig::core::internal {
+#include <fmt/format.h>
+
+namespace jig::core {
 
 std::string FormatNumber(double value) {
   // printf prints "-nan" for some NaNs; messages should read the same whatever the sign bit.
@@ -18,6 +21,11 @@ std::string FormatNumber(double value) {
     if (std::strtod(buffer, nullptr) == value) break;
   }
   return buffer;
+}
+
+std::string FormatFixed(double value, int digits) {
+  if (std::isnan(value)) return "nan";
+  return fmt::format("{:.{}f}", value, digits);
 }
 
 std::string FormatVector(const Eigen::Vector3d& v) {
@@ -89,4 +97,37 @@ bool ParseNumberToken(const std::string& token, bool allow_deg, double* value) {
   return true;
 }
 
-}  // namespace jig::core::internal
+double ParseNumber(const std::string& token, const std::string& what, bool allow_deg) {
+  double value = 0;
+  if (!ParseNumberToken(token, allow_deg, &value) || !std::isfinite(value)) {
+    throw std::invalid_argument(fmt::format("{} must be a number (got '{}')", what, token));
+  }
+  return value;
+}
+
+double ParseNumberIn(const std::string& token, const std::string& what, double lo, double hi) {
+  double value = 0;
+  if (!ParseNumberToken(token, false, &value) || !std::isfinite(value) || value < lo || value > hi) {
+    throw std::invalid_argument(fmt::format("{} must be a number in [{}, {}] (got '{}')", what,
+                                            FormatNumber(lo), FormatNumber(hi), token));
+  }
+  return value;
+}
+
+long long ParseInteger(const std::string& token, const std::string& what) {
+  const std::string trimmed = token;
+  bool ok = !trimmed.empty();
+  std::size_t i = (ok && (trimmed[0] == '-' || trimmed[0] == '+')) ? 1 : 0;
+  if (i == trimmed.size()) ok = false;
+  for (; ok && i < trimmed.size(); ++i) ok = trimmed[i] >= '0' && trimmed[i] <= '9';
+  long long value = 0;
+  if (ok) {
+    errno = 0;
+    value = std::strtoll(trimmed.c_str(), nullptr, 10);
+    ok = errno == 0;
+  }
+  if (!ok) throw std::invalid_argument(fmt::format("{} must be an integer (got '{}')", what, token));
+  return value;
+}
+
+}  // namespace jig::core

@@ -8,7 +8,7 @@
 
 #include "jig/core/pose.h"
 
-namespace jig::planning {
+namespace jig::plan {
 
 /** A fixture a segment satisfies, at the version it was planned with. */
 struct FixtureTag {
@@ -55,4 +55,4 @@ struct PlanResult {
 
 const char* StatusName(PlanResult::Status status);
 
-}  // namespace jig::planning
+}  // namespace jig::plan

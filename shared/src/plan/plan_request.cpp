@@ -1,12 +1,12 @@
-#include "jig/planning/plan_request.h"
+#include "jig/plan/plan_request.h"
 
 #include <sstream>
 #include <stdexcept>
 
 #include "jig/core/frame_ref.h"
-#include "jig/planning/plan_result.h"
+#include "jig/plan/plan_result.h"
 
-namespace jig::planning {
+namespace jig::plan {
 namespace {
 
 std::string Trim(const std::string& s) {
@@ -111,4 +111,4 @@ const char* StatusName(PlanResult::Status status) {
   return "unknown";
 }
 
-}  // namespace jig::planning
+}  // namespace jig::plan

@@ -1,10 +1,10 @@
-#include "jig/planning/plan_request.h"
+#include "jig/plan/plan_request.h"
 
 #include <functional>
 
 #include <gtest/gtest.h>
 
-namespace jig::planning {
+namespace jig::plan {
 namespace {
 
 std::string ErrorOf(const std::function<void()>& f) {
@@ -53,4 +53,4 @@ TEST(PlanRequestTest, RefusesMalformedSteps) {
 }
 
 }  // namespace
-}  // namespace jig::planning
+}  // namespace jig::plan

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace jig::planning {
+namespace jig::plan {
 
 /** A reference to a named constraint of a fixture: `Fixture.constraint`. */
 struct ConstraintRef {
@@ -44,4 +44,4 @@ struct PlanRequest {
  * @throws std::invalid_argument quoting the bad step and saying what is wrong. */
 std::vector<PlanStep> ParsePlanSteps(const std::string& text);
 
-}  // namespace jig::planning
+}  // namespace jig::plan
