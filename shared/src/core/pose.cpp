@@ -1,10 +1,11 @@
-#include "jig/core/pose.h"
+#include <jig/core/pose.h>
 
 #include <cmath>
 #include <limits>
-#include <cstdio>
 #include <stdexcept>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include <jig/core/text.h>
 
@@ -87,8 +88,9 @@ Pose Pose::Parse(const std::string& text) {
   return FromQuaternion(Eigen::Vector3d(v[0], v[1], v[2]), v[3], v[4], v[5], v[6]);
 }
 
-Eigen::Vector3d Pose::Rpy() const {
-  const Eigen::Matrix3d r = orientation.normalized().toRotationMatrix();
+Eigen::Vector3d Pose::Rpy() const { return RpyOf(orientation.normalized().toRotationMatrix()); }
+
+Eigen::Vector3d Pose::RpyOf(const Eigen::Matrix3d& r) {
   // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch), R(1,0)/R(0,0) = tan(yaw),
   // R(2,1)/R(2,2) = tan(roll).
   const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
@@ -119,23 +121,19 @@ std::string Pose::ToString() const {
 }
 
 std::string Pose::ToExactString() const {
-  char buffer[256];
-  std::snprintf(buffer, sizeof(buffer), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g", position.x(),
-                position.y(), position.z(), orientation.w(), orientation.x(), orientation.y(),
-                orientation.z());
-  return buffer;
+  return fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}", position.x(),
+                     position.y(), position.z(), orientation.w(), orientation.x(), orientation.y(),
+                     orientation.z());
 }
 
 std::string Pose::ToShortString() const {
   const Eigen::Vector3d rpy = Rpy();
   std::string out;
-  char buffer[64];
   for (double v : {position.x(), position.y(), position.z(), rpy.x(), rpy.y(), rpy.z()}) {
     // Rounding noise such as -1e-17 should not print as "-0.0000".
     if (std::abs(v) < 5e-5) v = 0;
-    std::snprintf(buffer, sizeof(buffer), "%.4f", v);
     if (!out.empty()) out += ' ';
-    out += buffer;
+    out += FormatFixed(v, 4);
   }
   return out;
 }
@@ -150,7 +148,9 @@ Eigen::Isometry3d Pose::ToIsometry() const {
 Pose Pose::FromIsometry(const Eigen::Isometry3d& iso) {
   Pose pose;
   pose.position = iso.translation();
-  pose.orientation = Eigen::Quaterniond(iso.rotation()).normalized();
+  // linear(), not rotation(): the latter is a polar decomposition (an SVD), and
+  // the linear part of a rigid transform is already the rotation.
+  pose.orientation = Eigen::Quaterniond(iso.linear()).normalized();
   return pose;
 }
 

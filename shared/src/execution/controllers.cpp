@@ -1,12 +1,12 @@
-#include "jig/execution/controllers.h"
+#include <jig/execution/controllers.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -18,13 +18,6 @@ Eigen::VectorXd PerJoint(const std::vector<double>& values, int n, int size,
     out[arm[i]] = values.empty() ? 0.0 : values[std::min<std::size_t>(i, values.size() - 1)];
   }
   return out;
-}
-
-Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
-  Eigen::Quaterniond d = to * from.conjugate();
-  if (d.w() < 0) d.coeffs() = -d.coeffs();
-  const Eigen::AngleAxisd aa(d);
-  return aa.angle() * aa.axis();
 }
 
 // k_free along `dir` (unit or zero), k_other across it.
@@ -67,18 +60,14 @@ void TrajectorySampler::Sample(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd
 std::string CheckSegmentLimits(const robot::RobotModel& model, const plan::Segment& segment,
                                const std::vector<int>& variables, const SafetyLimits& limits) {
   const Eigen::VectorXd vmax = model.VelocityLimits() * limits.velocity_scale;
-  char buf[256];
   for (std::size_t i = 0; i < segment.waypoints.size(); ++i) {
     if (segment.waypoints[i].size() != model.num_variables()) {
-      std::snprintf(buf, sizeof buf, "segment %d: waypoint %zu has %ld values (robot has %d)",
-                    segment.step + 1, i, static_cast<long>(segment.waypoints[i].size()),
-                    model.num_variables());
-      return buf;
+      return fmt::format("segment {}: waypoint {} has {} values (robot has {})", segment.step + 1,
+                         i, segment.waypoints[i].size(), model.num_variables());
     }
     if (!model.WithinLimits(segment.waypoints[i], 1e-6)) {
-      std::snprintf(buf, sizeof buf, "segment %d: waypoint %zu is outside the joint limits",
-                    segment.step + 1, i);
-      return buf;
+      return fmt::format("segment {}: waypoint {} is outside the joint limits", segment.step + 1,
+                         i);
     }
     if (i == 0) continue;
     const double dt = segment.times[i] - segment.times[i - 1];
@@ -87,10 +76,9 @@ std::string CheckSegmentLimits(const robot::RobotModel& model, const plan::Segme
       if (dq < 1e-12) continue;
       const double speed = dt > 0 ? dq / dt : INFINITY;
       if (speed > vmax[v] * 1.001) {
-        std::snprintf(buf, sizeof buf, "segment %d moves %s at %.2f rad/s (limit %.2f rad/s)",
-                      segment.step + 1, model.joints()[model.VariableJoint(v)].name.c_str(),
-                      speed, vmax[v]);
-        return buf;
+        return fmt::format("segment {} moves {} at {:.2f} rad/s (limit {:.2f} rad/s)",
+                           segment.step + 1, model.joints()[model.VariableJoint(v)].name, speed,
+                           vmax[v]);
       }
     }
   }
@@ -100,10 +88,8 @@ std::string CheckSegmentLimits(const robot::RobotModel& model, const plan::Segme
 std::string CheckWrench(const Wrench& wrench, const SafetyLimits& limits) {
   const double f = wrench.force.norm(), m = wrench.torque.norm();
   if (f <= limits.max_force && m <= limits.max_torque) return "";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "wrench limit: %.0f N / %.1f N m at the wrist (limits %g N / %g N m)",
-                f, m, limits.max_force, limits.max_torque);
-  return buf;
+  return fmt::format("wrench limit: {:.0f} N / {:.1f} N m at the wrist (limits {:g} N / {:g} N m)",
+                     f, m, limits.max_force, limits.max_torque);
 }
 
 // ---------------------------------------------------------------------------
@@ -151,6 +137,7 @@ WorkspaceForceController::WorkspaceForceController(const robot::RobotModel& mode
       arm_(arm),
       sampler_(model, segment),
       tip_(model.RequireLink(tip_link)),
+      chain_(model, tip_, arm),
       gains_(gains) {}
 
 Eigen::VectorXd WorkspaceForceController::Compute(const RobotState& state, double t,
@@ -158,18 +145,18 @@ Eigen::VectorXd WorkspaceForceController::Compute(const RobotState& state, doubl
   Eigen::VectorXd q_d, qd_d;
   sampler_.Sample(t, &q_d, &qd_d);
   if (frozen) qd_d.setZero();
-  const core::Pose x_d = model_.LinkPose(q_d, tip_, state.base);
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> j_d = model_.Jacobian(q_d, tip_, state.base);
-  const Eigen::Matrix<double, 6, 1> twist_d = j_d * qd_d;
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> j_full = model_.Jacobian(state.q, tip_, state.base);
+  const Eigen::Isometry3d base = state.base.ToIsometry();
   const int n = static_cast<int>(arm_.size());
-  Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, n);
-  Eigen::VectorXd qd(n), posture(n);
+  robot::Matrix6Xd j_d(6, n), j(6, n);
+  const Eigen::Isometry3d x_d = chain_.Evaluate(q_d, base, j_d);
+  chain_.Evaluate(state.q, base, j);
+  Eigen::VectorXd qd(n), qd_planned(n), posture(n);
   for (int i = 0; i < n; ++i) {
-    j.col(i) = j_full.col(arm_[i]);
     qd[i] = state.qd[arm_[i]];
+    qd_planned[i] = qd_d[arm_[i]];
     posture[i] = q_d[arm_[i]] - state.q[arm_[i]];
   }
+  const robot::Vector6d twist_d = j_d * qd_planned;
   const Eigen::Matrix<double, 6, 1> twist = j * qd;
 
   // The free directions: where the plan moves the tcp now (kept when it pauses).
@@ -179,20 +166,16 @@ Eigen::VectorXd WorkspaceForceController::Compute(const RobotState& state, doubl
   const Eigen::Matrix3d dt = Directional(free_, gains_.d_free, gains_.d_compliant);
   const Eigen::Matrix3d kr = Directional(free_rot_, gains_.k_rot_free, gains_.k_rot_compliant);
 
-  Eigen::Matrix<double, 6, 1> wrench;
-  wrench.head<3>() = kt * (x_d.position - state.tcp.position) + dt * (twist_d.head<3>() - twist.head<3>());
-  wrench.tail<3>() = kr * RotationError(x_d.orientation, state.tcp.orientation) +
-                     gains_.d_rot * (twist_d.tail<3>() - twist.tail<3>());
+  const robot::Vector6d error = robot::PoseError(x_d, state.tcp.ToIsometry());
+  robot::Vector6d wrench;
+  wrench.head<3>() = kt * error.head<3>() + dt * (twist_d.head<3>() - twist.head<3>());
+  wrench.tail<3>() = kr * error.tail<3>() + gains_.d_rot * (twist_d.tail<3>() - twist.tail<3>());
 
   // Null-space posture: towards the planned joints without disturbing the tcp.
-  const Eigen::Matrix<double, 6, 6> jjt =
-      j * j.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
-  const Eigen::MatrixXd pinv = j.transpose() * jjt.inverse();  // n x 6
-  const Eigen::MatrixXd null =
-      Eigen::MatrixXd::Identity(n, n) - j.transpose() * pinv.transpose();
-  const Eigen::VectorXd tau_arm = j.transpose() * wrench +
-                                  null * (gains_.k_posture * posture - gains_.d_posture * qd) -
-                                  gains_.d_joint * qd;
+  const Eigen::VectorXd tau_arm =
+      j.transpose() * wrench +
+      robot::NullSpaceStep(j, gains_.k_posture * posture - gains_.d_posture * qd, 1e-4) -
+      gains_.d_joint * qd;
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model_.num_variables());
   for (int i = 0; i < n; ++i) tau[arm_[i]] = tau_arm[i];
   return tau;

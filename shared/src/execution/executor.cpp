@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -18,12 +18,7 @@ std::int64_t WallNs() {
       .count();
 }
 
-Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
-  Eigen::Quaterniond d = to * from.conjugate();
-  if (d.w() < 0) d.coeffs() = -d.coeffs();
-  const Eigen::AngleAxisd aa(d);
-  return aa.angle() * aa.axis();
-}
+using robot::RotationError;
 
 // A one-waypoint segment: hold q.
 plan::Segment HoldSegment(const Eigen::VectorXd& q) {
@@ -37,9 +32,7 @@ plan::Segment HoldSegment(const Eigen::VectorXd& q) {
 std::string PlanOf(const std::string& id) { return id.substr(0, id.rfind('/')); }
 
 std::string Newtons(const Wrench& w) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "peak %.1f N / %.2f N m", w.force.norm(), w.torque.norm());
-  return buf;
+  return fmt::format("peak {:.1f} N / {:.2f} N m", w.force.norm(), w.torque.norm());
 }
 
 }  // namespace
@@ -363,16 +356,11 @@ Eigen::VectorXd Executor::TeleopTorque() {
           (Eigen::Quaterniond(Eigen::AngleAxisd(dr.norm(), dr.normalized())) * tel_ref_.orientation)
               .normalized();
     }
-    const core::Pose x = model_.LinkPose(tel_q_, tip_, state_.base);
-    Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = tel_ref_.position - x.position;
-    e.tail<3>() = RotationError(tel_ref_.orientation, x.orientation);
-    const Eigen::Matrix<double, 6, Eigen::Dynamic> jf = model_.Jacobian(tel_q_, tip_, state_.base);
-    Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, arm_.size());
-    for (std::size_t i = 0; i < arm_.size(); ++i) j.col(i) = jf.col(arm_[i]);
-    const Eigen::Matrix<double, 6, 6> jjt =
-        j * j.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
-    const Eigen::VectorXd dq = j.transpose() * jjt.partialPivLu().solve(e);
+    robot::Matrix6Xd j(6, arm_.size());
+    const Eigen::Isometry3d x =
+        robot::KinematicChain(model_, tip_, arm_).Evaluate(tel_q_, state_.base.ToIsometry(), j);
+    const Eigen::VectorXd dq =
+        robot::DampedLeastSquaresStep(j, robot::PoseError(tel_ref_.ToIsometry(), x), 1e-4);
     Eigen::VectorXd qd = Eigen::VectorXd::Zero(tel_q_.size());
     const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
     for (std::size_t i = 0; i < arm_.size(); ++i) {

@@ -1,51 +1,11 @@
-#include "jig/robot/robot_model.h"
+#include <jig/robot/robot_model.h>
 
 #include <algorithm>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
+#include <jig/robot/kinematics.h>
 
 namespace jig::robot {
-namespace {
-
-// A rigid transform as a rotation matrix and a translation: cheaper to compose
-// than quaternion poses along a chain.
-struct Frame {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-
-  static Frame From(const core::Pose& pose) {
-    return Frame{pose.orientation.toRotationMatrix(), pose.position};
-  }
-  Frame operator*(const Frame& other) const {
-    return Frame{rotation * other.rotation, rotation * other.translation + translation};
-  }
-  core::Pose ToPose() const {
-    core::Pose pose;
-    pose.position = translation;
-    pose.orientation = Eigen::Quaterniond(rotation).normalized();
-    return pose;
-  }
-};
-
-// The child link frame of `joint` relative to its parent link frame at value q.
-Frame JointTransform(const Joint& joint, double q) {
-  Frame frame = Frame::From(joint.origin);
-  switch (joint.type) {
-    case Joint::Type::kRevolute:
-    case Joint::Type::kContinuous:
-      frame.rotation = frame.rotation * Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
-      break;
-    case Joint::Type::kPrismatic:
-      frame.translation += frame.rotation * (joint.axis * q);
-      break;
-    case Joint::Type::kFixed:
-      break;
-  }
-  return frame;
-}
-
-}  // namespace
 
 int RobotModel::LinkIndex(const std::string& link) const {
   for (size_t i = 0; i < links_.size(); ++i) {
@@ -130,93 +90,31 @@ bool RobotModel::WithinLimits(const Eigen::VectorXd& q, double tolerance) const 
 std::vector<core::Pose> RobotModel::LinkPoses(const Eigen::VectorXd& q,
                                               const core::Pose& base) const {
   CheckSize(q, num_variables(), name_);
-  if (links_.empty()) return {};
-  std::vector<Frame> frames(links_.size());
-  frames[0] = Frame::From(base);  // the root is link 0 (depth-first order)
-  for (int j : order_) {
-    const Joint& joint = joints_[j];
-    const double value = joint.variable >= 0 ? q[joint.variable] : 0.0;
-    frames[joint.child_link] = frames[joint.parent_link] * JointTransform(joint, value);
-  }
+  const std::vector<Eigen::Isometry3d> frames = ForwardKinematics(*this, q, base.ToIsometry());
   std::vector<core::Pose> poses;
   poses.reserve(frames.size());
-  for (const Frame& f : frames) poses.push_back(f.ToPose());
+  for (const Eigen::Isometry3d& frame : frames) poses.push_back(core::Pose::FromIsometry(frame));
   return poses;
 }
 
 core::Pose RobotModel::LinkPose(const Eigen::VectorXd& q, int link,
                                 const core::Pose& base) const {
   CheckSize(q, num_variables(), name_);
-  if (link < 0 || link >= static_cast<int>(links_.size())) {
-    throw std::invalid_argument("link index " + std::to_string(link) + " out of range (robot '" +
-                                name_ + "' has " + std::to_string(links_.size()) + " links)");
-  }
-  // Only the chain: walk up to the root, then compose downwards.
-  std::vector<int> chain;
-  for (int l = link; links_[l].parent_joint >= 0; l = joints_[links_[l].parent_joint].parent_link) {
-    chain.push_back(links_[l].parent_joint);
-  }
-  Frame frame = Frame::From(base);
-  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-    const Joint& joint = joints_[*it];
-    frame = frame * JointTransform(joint, joint.variable >= 0 ? q[joint.variable] : 0.0);
-  }
-  return frame.ToPose();
+  return core::Pose::FromIsometry(KinematicChain(*this, link).TipPose(q, base.ToIsometry()));
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::Jacobian(const Eigen::VectorXd& q, int link,
                                                               const core::Pose& base) const {
   CheckSize(q, num_variables(), name_);
-  if (link < 0 || link >= static_cast<int>(links_.size())) {
-    throw std::invalid_argument("link index " + std::to_string(link) + " out of range (robot '" +
-                                name_ + "' has " + std::to_string(links_.size()) + " links)");
-  }
-  std::vector<int> chain;
-  for (int l = link; links_[l].parent_joint >= 0; l = joints_[links_[l].parent_joint].parent_link) {
-    chain.push_back(links_[l].parent_joint);
-  }
-  std::reverse(chain.begin(), chain.end());
-  struct Axis {
-    int variable;
-    bool prismatic;
-    Eigen::Vector3d axis, point;
-  };
-  std::vector<Axis> axes;
-  Frame frame = Frame::From(base);
-  for (int j : chain) {
-    const Joint& joint = joints_[j];
-    const Frame joint_frame = frame * Frame::From(joint.origin);
-    if (joint.variable >= 0) {
-      axes.push_back({joint.variable, joint.type == Joint::Type::kPrismatic,
-                      joint_frame.rotation * joint.axis, joint_frame.translation});
-    }
-    frame = frame * JointTransform(joint, joint.variable >= 0 ? q[joint.variable] : 0.0);
-  }
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian =
-      Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, num_variables());
-  for (const Axis& a : axes) {
-    if (a.prismatic) {
-      jacobian.col(a.variable).head<3>() = a.axis;
-    } else {
-      jacobian.col(a.variable).head<3>() = a.axis.cross(frame.translation - a.point);
-      jacobian.col(a.variable).tail<3>() = a.axis;
-    }
-  }
+  std::vector<int> all(num_variables());
+  for (int v = 0; v < num_variables(); ++v) all[v] = v;
+  Matrix6Xd jacobian(6, num_variables());
+  KinematicChain(*this, link, all).Evaluate(q, base.ToIsometry(), jacobian);
   return jacobian;
 }
 
 std::vector<int> RobotModel::ChainVariables(int link) const {
-  if (link < 0 || link >= static_cast<int>(links_.size())) {
-    throw std::invalid_argument("link index " + std::to_string(link) + " out of range (robot '" +
-                                name_ + "' has " + std::to_string(links_.size()) + " links)");
-  }
-  std::vector<int> variables;
-  for (int l = link; links_[l].parent_joint >= 0; l = joints_[links_[l].parent_joint].parent_link) {
-    const int v = joints_[links_[l].parent_joint].variable;
-    if (v >= 0) variables.push_back(v);
-  }
-  std::reverse(variables.begin(), variables.end());
-  return variables;
+  return KinematicChain(*this, link).columns();
 }
 
 }  // namespace jig::robot

@@ -1,10 +1,10 @@
 // RobotModel::FromUrdfFile / FromUrdfString.
 //
-// Two passes over the text: our own XML reader (xml_internal) checks the syntax
-// with line numbers, checks what jig refuses (meshes, missing limits, unknown
-// links) with messages naming the element, fixes the order of links and joints
-// and reads the <disable_collisions> extension; urdfdom then reads the values
-// (origins, axes, limits, shapes) with its own URDF semantics and defaults.
+// Two passes over the text: tinyxml2 checks the syntax with line numbers, then
+// this file checks what jig refuses (meshes, missing limits, unknown links) with
+// messages naming the element, fixes the order of links and joints and reads the
+// <disable_collisions> extension; urdfdom then reads the values (origins, axes,
+// limits, shapes) with its own URDF semantics and defaults.
 
 #include <algorithm>
 #include <cerrno>
@@ -18,15 +18,56 @@
 #include <stdexcept>
 
 #include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include "jig/robot/robot_model.h"
-#include "xml_internal.h"
+#include <jig/robot/robot_model.h>
 
 namespace jig::robot {
 namespace {
 
-using internal::XmlElement;
+using tinyxml2::XMLElement;
+
+// Child elements named `name`, in document order.
+std::vector<const XMLElement*> Children(const XMLElement& element, const char* name) {
+  std::vector<const XMLElement*> children;
+  for (const XMLElement* c = element.FirstChildElement(name); c != nullptr;
+       c = c->NextSiblingElement(name)) {
+    children.push_back(c);
+  }
+  return children;
+}
+
+// What is wrong with a document tinyxml2 refused, for "line N: ...".
+std::string SyntaxError(const tinyxml2::XMLDocument& doc) {
+  switch (doc.ErrorID()) {
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      return "no root element";
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      return "the element opened here is closed by a different tag";
+    case tinyxml2::XML_ERROR_PARSING:
+      return "the element opened here is not closed";
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      return "a malformed tag";
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+      return "a malformed or repeated attribute";
+    case tinyxml2::XML_ERROR_PARSING_TEXT:
+      return "malformed text (an unknown entity?)";
+    case tinyxml2::XML_ERROR_PARSING_CDATA:
+      return "an unterminated CDATA section";
+    case tinyxml2::XML_ERROR_PARSING_COMMENT:
+      return "an unterminated comment";
+    case tinyxml2::XML_ERROR_PARSING_DECLARATION:
+      return "a malformed or misplaced declaration";
+    case tinyxml2::XML_ERROR_PARSING_UNKNOWN:
+      return "a malformed <!...> section";
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements nested too deeply";
+    default:
+      return doc.ErrorName();
+  }
+}
 
 // Collects urdfdom's console_bridge errors instead of letting them reach stderr.
 class CapturingHandler : public console_bridge::OutputHandler {
@@ -71,12 +112,12 @@ class Loader {
     throw std::invalid_argument(source_ + ": " + message);
   }
 
-  std::string Name(const XmlElement& e, const char* what) const {
-    const std::string* name = e.Attribute("name");
-    if (name == nullptr || name->empty()) {
-      Fail(std::string("<") + what + "> on line " + std::to_string(e.line) + " has no name");
+  std::string Name(const XMLElement& e, const char* what) const {
+    const char* name = e.Attribute("name");
+    if (name == nullptr || *name == '\0') {
+      Fail(fmt::format("<{}> on line {} has no name", what, e.GetLineNum()));
     }
-    return *name;
+    return name;
   }
 
  private:
@@ -91,11 +132,7 @@ core::Pose ToPose(const urdf::Pose& p) {
   return pose;
 }
 
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
+std::string Num(double v) { return fmt::format("{:g}", v); }
 
 }  // namespace
 
@@ -121,39 +158,49 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
   Loader loader(source);
   auto fail = [&](const std::string& message) { loader.Fail(message); };
 
-  XmlElement root;
-  try {
-    root = internal::ParseXml(xml);
-  } catch (const internal::XmlError& e) {
-    fail(std::string("not a valid URDF (") + e.what() + ")");
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    fail(fmt::format("not a valid URDF (line {}: {})", std::max(doc.ErrorLineNum(), 1),
+                     SyntaxError(doc)));
   }
-  if (root.name != "robot") {
-    fail("not a valid URDF (line " + std::to_string(root.line) + ": the root element is <" +
-         root.name + ">, expected <robot>)");
+  if (doc.RootElement() == nullptr) {
+    fail(fmt::format("not a valid URDF (line {}: no root element)",
+                     std::max(1, static_cast<int>(std::count(xml.begin(), xml.end(), '\n')) + 1)));
+  }
+  const XMLElement& root = *doc.RootElement();
+  if (root.NextSiblingElement() != nullptr) {
+    fail(fmt::format("not a valid URDF (line {}: content after the root element <{}>)",
+                     root.NextSiblingElement()->GetLineNum(), root.Name()));
+  }
+  if (std::strcmp(root.Name(), "robot") != 0) {
+    fail(fmt::format("not a valid URDF (line {}: the root element is <{}>, expected <robot>)",
+                     root.GetLineNum(), root.Name()));
   }
 
   // Links, in document order for now.
   std::vector<std::string> link_names;
   std::map<std::string, int> link_by_name;
-  for (const XmlElement* link : root.Children("link")) {
+  for (const XMLElement* link : Children(root, "link")) {
     const std::string name = loader.Name(*link, "link");
     if (!link_by_name.emplace(name, static_cast<int>(link_names.size())).second) {
       fail("duplicate link '" + name + "'");
     }
     link_names.push_back(name);
-    for (const XmlElement* collision : link->Children("collision")) {
-      const XmlElement* geometry = collision->Child("geometry");
+    for (const XMLElement* collision : Children(*link, "collision")) {
+      const XMLElement* geometry = collision->FirstChildElement("geometry");
       if (geometry == nullptr) {
-        fail("link '" + name + "' has a <collision> without <geometry> (line " +
-             std::to_string(collision->line) + ")");
+        fail(fmt::format("link '{}' has a <collision> without <geometry> (line {})", name,
+                         collision->GetLineNum()));
       }
-      if (geometry->children.empty()) {
-        fail("link '" + name + "' has an empty collision <geometry> (line " +
-             std::to_string(geometry->line) + ")");
+      if (geometry->FirstChildElement() == nullptr) {
+        fail(fmt::format("link '{}' has an empty collision <geometry> (line {})", name,
+                         geometry->GetLineNum()));
       }
-      for (const XmlElement& shape : geometry->children) {
-        if (shape.name != "box" && shape.name != "cylinder" && shape.name != "sphere") {
-          fail("link '" + name + "' has a " + shape.name +
+      for (const XMLElement* shape = geometry->FirstChildElement(); shape != nullptr;
+           shape = shape->NextSiblingElement()) {
+        const std::string type = shape->Name();
+        if (type != "box" && type != "cylinder" && type != "sphere") {
+          fail("link '" + name + "' has a " + type +
                " collision geometry; only box, cylinder and sphere are supported");
         }
       }
@@ -169,28 +216,28 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
   std::vector<RawJoint> raw;
   std::set<std::string> joint_names;
   std::vector<int> parent_joint_of(link_names.size(), -1);
-  for (const XmlElement* joint : root.Children("joint")) {
+  for (const XMLElement* joint : Children(root, "joint")) {
     RawJoint j;
     j.name = loader.Name(*joint, "joint");
     if (!joint_names.insert(j.name).second) fail("duplicate joint '" + j.name + "'");
-    const std::string* type = joint->Attribute("type");
-    j.type = type == nullptr ? "" : *type;
+    const char* type = joint->Attribute("type");
+    j.type = type == nullptr ? "" : type;
     if (j.type != "revolute" && j.type != "continuous" && j.type != "prismatic" &&
         j.type != "fixed") {
       fail("joint '" + j.name + "' has type '" + j.type +
            "'; only revolute, continuous, prismatic and fixed are supported");
     }
     for (const char* end : {"parent", "child"}) {
-      const XmlElement* e = joint->Child(end);
-      const std::string* link = e == nullptr ? nullptr : e->Attribute("link");
+      const XMLElement* e = joint->FirstChildElement(end);
+      const char* link = e == nullptr ? nullptr : e->Attribute("link");
       if (link == nullptr) fail("joint '" + j.name + "' has no <" + end + " link=\"...\"/>");
-      const auto found = link_by_name.find(*link);
+      const auto found = link_by_name.find(link);
       if (found == link_by_name.end()) {
-        fail("joint '" + j.name + "' refers to unknown link '" + *link + "'");
+        fail("joint '" + j.name + "' refers to unknown link '" + link + "'");
       }
       (std::strcmp(end, "parent") == 0 ? j.parent : j.child) = found->second;
     }
-    if ((j.type == "revolute" || j.type == "prismatic") && joint->Child("limit") == nullptr) {
+    if ((j.type == "revolute" || j.type == "prismatic") && joint->FirstChildElement("limit") == nullptr) {
       fail(j.type + " joint '" + j.name + "' has no <limit>");
     }
     if (j.parent == j.child) fail("joint '" + j.name + "' joins link '" + link_names[j.parent] + "' to itself");
@@ -335,7 +382,6 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
       robot.variable_joints_.push_back(static_cast<int>(robot.joints_.size()));
     }
     robot.links_[joint.child_link].parent_joint = static_cast<int>(robot.joints_.size());
-    robot.order_.push_back(static_cast<int>(robot.joints_.size()));
     robot.joints_.push_back(joint);
   }
 
@@ -365,17 +411,17 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
       }
     }
   }
-  for (const XmlElement* pair : root.Children("disable_collisions")) {
+  for (const XMLElement* pair : Children(root, "disable_collisions")) {
     int index[2];
     for (int k = 0; k < 2; ++k) {
       const char* key = k == 0 ? "link1" : "link2";
-      const std::string* name = pair->Attribute(key);
+      const char* name = pair->Attribute(key);
       if (name == nullptr) {
-        fail("<disable_collisions> on line " + std::to_string(pair->line) + " has no " + key);
+        fail(fmt::format("<disable_collisions> on line {} has no {}", pair->GetLineNum(), key));
       }
-      const auto found = link_by_name.find(*name);
+      const auto found = link_by_name.find(name);
       if (found == link_by_name.end()) {
-        fail("disable_collisions refers to unknown link '" + *name + "'");
+        fail("disable_collisions refers to unknown link '" + std::string(name) + "'");
       }
       index[k] = new_link_index[found->second];
     }

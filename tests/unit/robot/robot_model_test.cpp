@@ -5,7 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "../core/expect_throw_message.h"
-#include "jig/robot/robot_model.h"
+#include <jig/robot/kinematics.h>
+#include <jig/robot/robot_model.h>
 #include "robot_test_util.h"
 
 namespace jig::robot {
@@ -94,8 +95,7 @@ TEST(RobotModelTest, JacobianMatchesFiniteDifferencesOnChimp) {
         const Pose a = chimp.LinkPose(plus, link, base), b = chimp.LinkPose(minus, link, base);
         Eigen::Matrix<double, 6, 1> numeric;
         numeric.head<3>() = (a.position - b.position) / (2 * kStep);
-        const Eigen::AngleAxisd turn(a.orientation * b.orientation.inverse());
-        numeric.tail<3>() = turn.axis() * turn.angle() / (2 * kStep);
+        numeric.tail<3>() = RotationError(a.orientation, b.orientation) / (2 * kStep);
         EXPECT_LT((jacobian.col(v) - numeric).norm(), 1e-6)
             << name << " variable " << v << "\nanalytic " << jacobian.col(v).transpose()
             << "\nnumeric  " << numeric.transpose();

@@ -162,17 +162,17 @@ TEST(UrdfLoaderTest, RevoluteJointWithoutLimitIsRefused) {
 }
 
 TEST(UrdfLoaderTest, MalformedXmlGivesTheLine) {
+  // Syntax errors are classified by tinyxml2: the line it reports and what kind of error.
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", "robot.urdf"),
-      "robot.urdf: not a valid URDF (line 3: closing tag </robot> does not match <link> opened on "
-      "line 2)");
+      "robot.urdf: not a valid URDF (line 2: the element opened here is closed by a different "
+      "tag)");
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<robot name=\"r\">\n  <link name=\"a\"/>\n", "robot.urdf"),
-      "robot.urdf: not a valid URDF (line 3: unexpected end of document: <robot> opened on line 1 "
-      "is not closed)");
+      "robot.urdf: not a valid URDF (line 1: the element opened here is not closed)");
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<robot name=\"r\">\n<link name=a/></robot>", "robot.urdf"),
-      "robot.urdf: not a valid URDF (line 2: expected a quoted attribute value)");
+      "robot.urdf: not a valid URDF (line 2: a malformed or repeated attribute)");
   EXPECT_THROW_MESSAGE(RobotModel::FromUrdfString("", "robot.urdf"),
                        "robot.urdf: not a valid URDF (line 1: no root element)");
   EXPECT_THROW_MESSAGE(
@@ -181,7 +181,12 @@ TEST(UrdfLoaderTest, MalformedXmlGivesTheLine) {
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<robot name=\"r\"><link name=\"a\" name=\"b\"/></robot>",
                                  "robot.urdf"),
-      "robot.urdf: not a valid URDF (line 1: duplicate attribute 'name' in <link>)");
+      "robot.urdf: not a valid URDF (line 1: a malformed or repeated attribute)");
+  EXPECT_THROW_MESSAGE(
+      RobotModel::FromUrdfString("<robot name=\"r\"/>\n<robot name=\"s\"/>", "robot.urdf"),
+      "robot.urdf: not a valid URDF (line 2: content after the root element <robot>)");
+  EXPECT_THROW_MESSAGE(RobotModel::FromUrdfString("<!-- nothing -->\n", "robot.urdf"),
+                       "robot.urdf: not a valid URDF (line 2: no root element)");
 }
 
 TEST(UrdfLoaderTest, UrdfdomsReasonIsPassedOn) {

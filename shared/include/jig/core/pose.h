@@ -33,6 +33,9 @@ struct Pose {
 
   /** Roll, pitch, yaw in radians (see the class comment for the convention). */
   Eigen::Vector3d Rpy() const;
+  /** Roll, pitch, yaw of a rotation matrix; at gimbal lock (pitch = +-pi/2) the
+   * whole turn about z is put in yaw. */
+  static Eigen::Vector3d RpyOf(const Eigen::Matrix3d& rotation);
 
   /** `x y z roll pitch yaw` with enough digits to read back the same doubles. */
   std::string ToString() const;
@@ -45,7 +48,9 @@ struct Pose {
   /** Short human form, 4 decimals. */
   std::string ToShortString() const;
 
+  /** The one conversion to the rigid-transform type of jig's kinematics. */
   Eigen::Isometry3d ToIsometry() const;
+  /** @pre `iso` is a rigid transform (its linear part a rotation). */
   static Pose FromIsometry(const Eigen::Isometry3d& iso);
 
   /** this * other: `other` expressed in this pose's frame, returned in the parent frame. */

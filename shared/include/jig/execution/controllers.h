@@ -5,9 +5,10 @@
 
 #include <Eigen/Core>
 
-#include "jig/execution/robot_interface.h"
-#include "jig/plan/plan_result.h"
-#include "jig/robot/robot_model.h"
+#include <jig/execution/robot_interface.h>
+#include <jig/plan/plan_result.h>
+#include <jig/robot/kinematics.h>
+#include <jig/robot/robot_model.h>
 
 namespace jig::execution {
 
@@ -117,6 +118,7 @@ class WorkspaceForceController final : public Controller {
   std::vector<int> arm_;
   TrajectorySampler sampler_;
   int tip_;
+  robot::KinematicChain chain_;  // root to tip, Jacobian columns of the arm
   ImpedanceGains gains_;
   Eigen::Vector3d free_ = Eigen::Vector3d::Zero();      // last planned motion direction
   Eigen::Vector3d free_rot_ = Eigen::Vector3d::Zero();  // last planned rotation axis

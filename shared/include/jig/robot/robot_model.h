@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "jig/core/pose.h"
-#include "jig/core/tsr.h"
+#include <jig/core/pose.h>
+#include <jig/core/tsr.h>
 
 namespace jig::robot {
 
@@ -50,7 +50,9 @@ struct Joint {
  * the robot's root link frame unless a base pose is given (then in the world).
  * Links are numbered depth-first from the root (link 0), children in document
  * order; joints and variables follow the same order, so a chain's variables are
- * contiguous and root-first (chimp.urdf: arm_joint_1..7, then the two fingers). */
+ * contiguous and root-first (chimp.urdf: arm_joint_1..7, then the two fingers).
+ * LinkPose(s) and Jacobian take and give core::Pose; they are the kinematics
+ * toolkit (<jig/robot/kinematics.h>, on Eigen::Isometry3d) for one call. */
 class RobotModel {
  public:
   /** @throws std::invalid_argument naming the file and the element for a missing
@@ -109,7 +111,6 @@ class RobotModel {
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<int> variable_joints_;
-  std::vector<int> order_;  // joints in topological order
   std::vector<std::pair<int, int>> allowed_;
 };
 
