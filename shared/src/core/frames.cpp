@@ -1,10 +1,8 @@
-#include "jig/core/frames.h"
+#include <jig/core/frames.h>
+#include <jig/core/text.h>
 
-#include <algorithm>
 #include <stdexcept>
 #include <vector>
-
-#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
@@ -20,43 +18,81 @@ std::string Chain(const std::vector<std::string>& names) { return Join(names, " 
 
 }  // namespace
 
-Pose ResolveInWorld(const std::string& name, const FixtureMap& fixtures,
-                    const LinkPoseProvider& links) {
+std::vector<std::string> ParentChain::Names() const {
+  std::vector<std::string> names;
+  names.reserve(fixtures.size());
+  for (const Fixture* f : fixtures) names.push_back(f->name);
+  return names;
+}
+
+Pose ParentChain::InEndFrame(const Pose& end_frame) const {
+  Pose pose = end_frame;
+  for (auto it = fixtures.rbegin(); it != fixtures.rend(); ++it) pose = pose * (*it)->pose;
+  return pose;
+}
+
+ParentChain WalkParents(const std::string& name, const FixtureMap& fixtures) {
+  ParentChain chain;
   const Fixture* fixture = FindLive(fixtures, name);
-  if (fixture == nullptr) throw std::invalid_argument("fixture '" + name + "' does not exist");
-  std::vector<std::string> chain{name};
-  // Poses from `name` up to its root; the world pose is their product in reverse.
-  std::vector<const Pose*> poses{&fixture->pose};
-  Pose root = Pose::Identity();
+  if (fixture == nullptr) {
+    chain.end = ParentChain::End::kMissing;
+    chain.end_name = name;
+    return chain;
+  }
+  chain.fixtures.push_back(fixture);
   while (true) {
     const FrameRef& parent = fixture->parent;
-    if (parent.kind == FrameRef::Kind::kWorld) break;
+    chain.end_name = parent.name;
+    if (parent.kind == FrameRef::Kind::kWorld) {
+      chain.end = ParentChain::End::kWorld;
+      return chain;
+    }
     if (parent.kind == FrameRef::Kind::kLink) {
+      chain.end = ParentChain::End::kLink;
+      return chain;
+    }
+    for (const Fixture* seen : chain.fixtures) {
+      if (seen->name == parent.name) {
+        chain.end = ParentChain::End::kCycle;
+        return chain;
+      }
+    }
+    fixture = FindLive(fixtures, parent.name);
+    if (fixture == nullptr) {
+      chain.end = ParentChain::End::kMissing;
+      return chain;
+    }
+    chain.fixtures.push_back(fixture);
+  }
+}
+
+Pose ResolveInWorld(const std::string& name, const FixtureMap& fixtures,
+                    const LinkPoseProvider& links) {
+  const ParentChain chain = WalkParents(name, fixtures);
+  if (chain.fixtures.empty()) throw std::invalid_argument("fixture '" + name + "' does not exist");
+  const std::string& top = chain.fixtures.back()->name;
+  switch (chain.end) {
+    case ParentChain::End::kWorld:
+      return chain.InEndFrame();
+    case ParentChain::End::kLink: {
       std::optional<Pose> link_pose;
-      if (links) link_pose = links(parent.name);
+      if (links) link_pose = links(chain.end_name);
       if (!link_pose) {
-        throw std::invalid_argument("link '" + parent.name + "' of fixture '" + fixture->name +
+        throw std::invalid_argument("link '" + chain.end_name + "' of fixture '" + top +
                                     "' is unknown to the robot model");
       }
-      root = *link_pose;
-      break;
+      return chain.InEndFrame(*link_pose);
     }
-    if (std::find(chain.begin(), chain.end(), parent.name) != chain.end()) {
-      chain.push_back(parent.name);
-      throw std::invalid_argument("cycle: " + Chain(chain));
-    }
-    const Fixture* next = FindLive(fixtures, parent.name);
-    if (next == nullptr) {
-      throw std::invalid_argument("parent fixture '" + parent.name + "' of '" + fixture->name +
+    case ParentChain::End::kMissing:
+      throw std::invalid_argument("parent fixture '" + chain.end_name + "' of '" + top +
                                   "' does not exist");
+    case ParentChain::End::kCycle: {
+      std::vector<std::string> names = chain.Names();
+      names.push_back(chain.end_name);
+      throw std::invalid_argument("cycle: " + Chain(names));
     }
-    chain.push_back(parent.name);
-    poses.push_back(&next->pose);
-    fixture = next;
   }
-  Pose world = root;
-  for (auto it = poses.rbegin(); it != poses.rend(); ++it) world = world * **it;
-  return world;
+  throw std::logic_error("ResolveInWorld: unknown end of a parent chain");
 }
 
 void CheckParent(const std::string& name, const FrameRef& parent, const FixtureMap& fixtures) {
@@ -64,26 +100,25 @@ void CheckParent(const std::string& name, const FrameRef& parent, const FixtureM
   if (parent.name == name) {
     throw std::invalid_argument("fixture '" + name + "' cannot be its own parent");
   }
-  const Fixture* next = FindLive(fixtures, parent.name);
-  if (next == nullptr) {
+  const ParentChain chain = WalkParents(parent.name, fixtures);
+  if (chain.fixtures.empty()) {
     throw std::invalid_argument("parent fixture '" + parent.name + "' of '" + name +
                                 "' does not exist");
   }
-  std::vector<std::string> chain{name, parent.name};
-  while (next->parent.kind == FrameRef::Kind::kFixture) {
-    const std::string& up = next->parent.name;
-    if (up == name) {
-      chain.push_back(name);
-      throw std::invalid_argument("parent " + parent.ToString() + " of '" + name +
-                                  "' would make a cycle: " + Chain(chain));
-    }
-    // A cycle that does not go through `name` is not this edit's doing; and a
-    // missing ancestor is reported when the fixture is resolved.
-    if (std::find(chain.begin(), chain.end(), up) != chain.end()) return;
-    next = FindLive(fixtures, up);
-    if (next == nullptr) return;
-    chain.push_back(up);
+  // The new parent's chain reaching `name` (as it is now, or where it would be
+  // missing) closes a cycle. A cycle that does not go through `name` is not this
+  // edit's doing, and a missing ancestor is reported when the fixture is resolved.
+  std::vector<std::string> names{name};
+  for (const Fixture* f : chain.fixtures) {
+    if (f->name == name) break;
+    names.push_back(f->name);
   }
+  const bool reaches = names.size() <= chain.fixtures.size() ||
+                       (chain.end == ParentChain::End::kMissing && chain.end_name == name);
+  if (!reaches) return;
+  names.push_back(name);
+  throw std::invalid_argument("parent " + parent.ToString() + " of '" + name +
+                              "' would make a cycle: " + Chain(names));
 }
 
 }  // namespace jig::core

@@ -1,11 +1,13 @@
-#include "jig/execution/segment_validation.h"
+#include <jig/execution/segment_validation.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include <jig/core/text.h>
+#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -16,44 +18,14 @@ double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b);
 }
 
-Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
-  Eigen::Quaterniond d = to * from.conjugate();
-  if (d.w() < 0) d.coeffs() = -d.coeffs();
-  const Eigen::AngleAxisd aa(d);
-  return aa.angle() * aa.axis();
-}
-
 // True when the fixture's parent chain ends at a robot link.
 bool OnRobot(const std::string& name, const core::FixtureMap& fixtures) {
-  std::string current = name;
-  for (int depth = 0; depth < 64; ++depth) {
-    auto it = fixtures.find(current);
-    if (it == fixtures.end()) return false;
-    const core::FrameRef& parent = it->second.parent;
-    if (parent.kind == core::FrameRef::Kind::kLink) return true;
-    if (parent.kind == core::FrameRef::Kind::kWorld) return false;
-    current = parent.name;
-  }
-  return false;
+  return core::WalkParents(name, fixtures).end == core::ParentChain::End::kLink;
 }
 
-std::string Cm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f cm", metres * 100);
-  return buf;
-}
+std::string Cm(double metres) { return fmt::format("{:.1f} cm", metres * 100); }
 
-std::string Deg(double radians) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f\u00b0", radians * kRadToDeg);
-  return buf;
-}
-
-std::string Short(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", value);
-  return buf;
-}
+std::string Deg(double radians) { return fmt::format("{:.1f}\u00b0", radians * kRadToDeg); }
 
 struct Move {
   const plan::FixtureTag* tag;
@@ -123,8 +95,9 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
               : "since revision " + std::to_string(tag.revision) + " (now revision " +
                     std::to_string(f.stamp.revision) + ")";
       r.reason = "fixture '" + tag.name + "' moved " + Cm(dp) + " / " + Deg(da) + " " + since +
-                 ": beyond the " + Short(options_.position_tolerance * 100) + " cm / " +
-                 Short(options_.angle_tolerance * kRadToDeg) + "\u00b0 tolerance";
+                 fmt::format(": beyond the {:g} cm / {:g}\u00b0 tolerance",
+                             options_.position_tolerance * 100,
+                             options_.angle_tolerance * kRadToDeg);
       return r;
     }
     moves.push_back(Move{&tag, now, now * tag.world_pose.Inverse()});
@@ -151,6 +124,8 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
     const double span = segment.times.empty() ? 0 : segment.times.back() - t0;
     Eigen::VectorXd correction = Eigen::VectorXd::Zero(current.size());
     const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
+    const robot::KinematicChain chain(model_, tip_, arm_);
+    const Eigen::Isometry3d base_frame = base.ToIsometry();
     for (std::size_t w = 0; w < n; ++w) {
       double s = 1;
       if (!along) {
@@ -163,23 +138,16 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
         d.orientation = Eigen::Quaterniond::Identity().slerp(s, delta.orientation);
       }
       const Eigen::VectorXd& old_q = segment.waypoints[w];
-      const core::Pose target = d * model_.LinkPose(old_q, tip_, base);
+      const Eigen::Isometry3d target = d.ToIsometry() * chain.TipPose(old_q, base_frame);
       // Damped least squares from the old waypoint plus the last correction.
       Eigen::VectorXd q = old_q + correction;
       double residual = 0;
       for (int iter = 0; iter <= options_.ik_iterations; ++iter) {
-        const core::Pose x = model_.LinkPose(q, tip_, base);
-        Eigen::Matrix<double, 6, 1> e;
-        e.head<3>() = target.position - x.position;
-        e.tail<3>() = RotationError(target.orientation, x.orientation);
+        robot::Matrix6Xd j(6, arm_.size());
+        const robot::Vector6d e = robot::PoseError(target, chain.Evaluate(q, base_frame, j));
         residual = e.norm();
         if (residual < options_.ik_tolerance || iter == options_.ik_iterations) break;
-        const Eigen::Matrix<double, 6, Eigen::Dynamic> jf = model_.Jacobian(q, tip_, base);
-        Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, arm_.size());
-        for (std::size_t i = 0; i < arm_.size(); ++i) j.col(i) = jf.col(arm_[i]);
-        const Eigen::Matrix<double, 6, 6> jjt =
-            j * j.transpose() + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
-        const Eigen::VectorXd dq = j.transpose() * jjt.partialPivLu().solve(e);
+        const Eigen::VectorXd dq = robot::DampedLeastSquaresStep(j, e, 1e-6);
         for (std::size_t i = 0; i < arm_.size(); ++i) {
           const int v = arm_[i];
           q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
@@ -187,10 +155,9 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
       }
       r.max_ik_residual = std::max(r.max_ik_residual, residual);
       if (residual > 10 * options_.ik_tolerance) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.4f", residual);
-        r.reason = "cannot adjust " + seg_name + " for fixture '" + moves[0].tag->name +
-                   "': waypoint " + std::to_string(w) + " is unreachable (residual " + buf + ")";
+        r.reason = fmt::format(
+            "cannot adjust {} for fixture '{}': waypoint {} is unreachable (residual {:.4f})",
+            seg_name, moves[0].tag->name, w, residual);
         r.segment = {};
         return r;
       }
@@ -224,16 +191,13 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
     r.segment.waypoints.insert(r.segment.waypoints.begin(), join);
     for (double& t : r.segment.times) t += duration;
     r.segment.times.insert(r.segment.times.begin(), 0.0);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f", distance);
-    r.joined = "joined from " + std::string(buf) + " rad off its start";
+    r.joined = "joined from " + core::FormatFixed(distance, 2) + " rad off its start";
     r.status = ValidationResult::Status::kAdjusted;
     return r;
   }
   if (distance > options_.start_tolerance) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f", distance);
-    r.reason = "the robot is " + std::string(buf) + " rad from the start of " + seg_name;
+    r.reason = "the robot is " + core::FormatFixed(distance, 2) + " rad from the start of " +
+               seg_name;
     r.segment = {};
     r.moved.clear();
     return r;

@@ -22,6 +22,7 @@
 
 #include "jig/core/fixture_kind.h"
 #include "jig/core/frames.h"
+#include <jig/robot/kinematics.h>
 
 namespace jig::planning {
 namespace {
@@ -97,21 +98,13 @@ bool SameBoxes(const std::vector<collision::OrientedBox>& a,
 }
 
 // The robot link a fixture rides on through its parent chain, and its pose in
-// that link; nullopt when the chain ends in the world.
+// that link; nullopt when the chain ends in the world (or is broken: refused by
+// validation anyway).
 std::optional<std::pair<std::string, core::Pose>> AttachedLink(const std::string& name,
                                                                const core::FixtureMap& fixtures) {
-  core::Pose in_parent = core::Pose::Identity();
-  std::string at = name;
-  for (std::size_t hops = 0; hops <= fixtures.size(); ++hops) {
-    auto it = fixtures.find(at);
-    if (it == fixtures.end() || it->second.deleted) return std::nullopt;
-    in_parent = it->second.pose * in_parent;
-    const core::FrameRef& parent = it->second.parent;
-    if (parent.kind == core::FrameRef::Kind::kLink) return std::make_pair(parent.name, in_parent);
-    if (parent.kind == core::FrameRef::Kind::kWorld) return std::nullopt;
-    at = parent.name;
-  }
-  return std::nullopt;  // a cycle (refused by validation anyway)
+  const core::ParentChain chain = core::WalkParents(name, fixtures);
+  if (chain.end != core::ParentChain::End::kLink) return std::nullopt;
+  return std::make_pair(chain.end_name, chain.InEndFrame());
 }
 
 // The frame of a fixture that satisfies constraints naming it as subject, in the
@@ -494,21 +487,18 @@ struct Planner::Search {
     const double gain = p.options_.limit_avoidance;
     if (!(gain > 0)) return q;
     const int n = static_cast<int>(p.arm_.size());
-    const Eigen::Matrix<double, 6, Eigen::Dynamic> full = p.model_.Jacobian(q, p.tip_, p.base_);
-    Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, n);
+    robot::Matrix6Xd j(6, n);
+    robot::KinematicChain(p.model_, p.tip_, p.arm_).Evaluate(q, p.base_.ToIsometry(), j);
     Eigen::VectorXd pull(n);
     for (int c = 0; c < n; ++c) {
       const int v = p.arm_[c];
-      j.col(c) = full.col(v);
       const robot::Joint& joint = p.model_.joints()[p.model_.VariableJoint(v)];
       const double lo = std::isfinite(joint.lower) ? joint.lower : -M_PI;
       const double hi = std::isfinite(joint.upper) ? joint.upper : M_PI;
       const double half = std::max(0.5 * (hi - lo), 1e-6);
       pull[c] = -gain * (q[v] - 0.5 * (lo + hi)) / half;
     }
-    Eigen::Matrix<double, 6, 6> jjt = j * j.transpose();
-    jjt.diagonal().array() += 1e-4;
-    const Eigen::VectorXd dq = pull - j.transpose() * jjt.ldlt().solve(j * pull);
+    const Eigen::VectorXd dq = robot::NullSpaceStep(j, pull, 1e-4);
     Eigen::VectorXd out = q;
     for (int c = 0; c < n; ++c) out[p.arm_[c]] += dq[c];
     return p.model_.Clamp(out);

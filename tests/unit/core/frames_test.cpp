@@ -1,4 +1,4 @@
-#include "jig/core/frames.h"
+#include <jig/core/frames.h>
 
 #include <gtest/gtest.h>
 
@@ -81,6 +81,39 @@ TEST(FramesTest, ResolveReportsACycle) {
   Put(&map, Make("D", FrameRef::OfFixture("D"), Pose::Identity()));
   EXPECT_THROW_MESSAGE(ResolveInWorld("A", map, nullptr), "cycle: A -> B -> C -> A");
   EXPECT_THROW_MESSAGE(ResolveInWorld("D", map, nullptr), "cycle: D -> D");
+}
+
+TEST(FramesTest, WalkParentsSaysWhereAChainEnds) {
+  FixtureMap map;
+  const Pose a = Pose::FromXyzRpy(1, 0, 0, 0, 0, M_PI / 2);
+  const Pose b = Pose::FromXyzRpy(0, 1, 0, 0, 0.2, 0);
+  Put(&map, Make("A", FrameRef::Link("palm"), a));
+  Put(&map, Make("B", FrameRef::OfFixture("A"), b));
+  Put(&map, Make("W", FrameRef::World(), b));
+  Put(&map, Make("L", FrameRef::OfFixture("Gone"), b));
+  Put(&map, Make("X", FrameRef::OfFixture("Y"), b));
+  Put(&map, Make("Y", FrameRef::OfFixture("X"), b));
+
+  const ParentChain on_link = WalkParents("B", map);
+  EXPECT_EQ(on_link.end, ParentChain::End::kLink);
+  EXPECT_EQ(on_link.end_name, "palm");
+  EXPECT_EQ(on_link.Names(), (std::vector<std::string>{"B", "A"}));
+  EXPECT_TRUE(on_link.InEndFrame().IsApprox(a * b));
+  const Pose palm = Pose::FromXyzRpy(0, 0, 1, 0, 0, 0);
+  EXPECT_TRUE(on_link.InEndFrame(palm).IsApprox(palm * a * b));
+
+  EXPECT_EQ(WalkParents("W", map).end, ParentChain::End::kWorld);
+  const ParentChain broken = WalkParents("L", map);
+  EXPECT_EQ(broken.end, ParentChain::End::kMissing);
+  EXPECT_EQ(broken.end_name, "Gone");
+  const ParentChain missing = WalkParents("Nope", map);
+  EXPECT_EQ(missing.end, ParentChain::End::kMissing);
+  EXPECT_EQ(missing.end_name, "Nope");
+  EXPECT_TRUE(missing.fixtures.empty());
+  const ParentChain cycle = WalkParents("X", map);
+  EXPECT_EQ(cycle.end, ParentChain::End::kCycle);
+  EXPECT_EQ(cycle.end_name, "X");
+  EXPECT_EQ(cycle.Names(), (std::vector<std::string>{"X", "Y"}));
 }
 
 TEST(FramesTest, CheckParentAcceptsGoodParents) {

@@ -1,12 +1,38 @@
 #pragma once
 
+#include <jig/core/fixture.h>
+
 #include <functional>
 #include <optional>
 #include <string>
-
-#include "jig/core/fixture.h"
+#include <vector>
 
 namespace jig::core {
+
+/** A live fixture's parent chain: the fixtures from it up to where the chain
+ * ends, and why it ends there. */
+struct ParentChain {
+  enum class End {
+    kWorld,    ///< the top fixture's parent is the world
+    kLink,     ///< the top fixture's parent is robot link `end_name`
+    kMissing,  ///< fixture `end_name` (a parent, or the start) is missing or deleted
+    kCycle,    ///< the top fixture's parent `end_name` is already in the chain
+  };
+  std::vector<const Fixture*> fixtures;  ///< the start first; empty when it is missing
+  End end = End::kWorld;
+  std::string end_name;
+
+  /** The names of `fixtures`, in order. */
+  std::vector<std::string> Names() const;
+  /** The start's pose in the frame the chain ends in (the world or the link): the
+   * product of the fixtures' poses, top first; with `end_frame` (that frame's own
+   * pose) in front, the start's pose where `end_frame` is expressed. */
+  Pose InEndFrame(const Pose& end_frame = Pose::Identity()) const;
+};
+
+/** Walks the parents of fixture `name` through the live fixtures of `fixtures`
+ * (the one walk of fixture frames in jig; it never throws). */
+ParentChain WalkParents(const std::string& name, const FixtureMap& fixtures);
 
 /** World pose of a robot link, or nullopt when the link is unknown.
  * The robot model fills this in; without one, every link is unknown. */
