@@ -156,7 +156,7 @@ int Main(int argc, char** argv) {
   // --- Flat out: the valve turn (with a 1 cm / 3 deg model error) on the executor.
   const world::Scene scene = world::Scene::FromString(
       "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 "
-      "stops=\"-10 110\" friction_coulomb=2 friction_viscous=0.5\n",
+      "stops=\"-10deg 110deg\" friction_coulomb=2 friction_viscous=0.5\n",
       "lever.scene");
   const auto make_executor = [&](execution::SimulatedRobot** sim_out) {
     auto sim = std::make_unique<execution::SimulatedRobot>(model);

@@ -17,6 +17,8 @@
 
 #include <Eigen/Geometry>
 
+#include <fmt/format.h>
+
 #include "jig/core/cli.h"
 #include "bench_util.h"
 #include "jig/core/fixture_store.h"
@@ -112,20 +114,13 @@ Pose At(const Eigen::Vector3d& p, const Eigen::Quaterniond& r = Eigen::Quaternio
   return Pose{p, r};
 }
 
-double Param(const world::SceneObject& o, const std::string& key) { return std::stod(o.params.at(key)); }
+double Param(const world::SceneObject& o, const std::string& key) { return o.Number(key); }
 
 Eigen::Vector3d VectorOf(const world::SceneObject& o, const std::string& key) {
-  std::istringstream in(o.params.at(key));
-  Eigen::Vector3d v;
-  in >> v.x() >> v.y() >> v.z();
-  return v;
+  return o.Vector(key);
 }
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string Num(double v) { return fmt::format("{:.6g}", v); }
 
 // Fixtures the way an operator makes them: validated by the store.
 class Fixtures {
@@ -220,7 +215,7 @@ Scenario Wheel(const world::Scene& scene, const std::string& object, const std::
 Scenario DoorHandle(const world::Scene& scene) {
   const world::SceneObject& d = *scene.Find("door");
   const Eigen::Vector3d size = VectorOf(d, "size");
-  const double latch_side = d.params.at("hinge") == "left" ? 1.0 : -1.0;
+  const double latch_side = d.Text("hinge") == "left" ? 1.0 : -1.0;
   const double inset = std::min(0.07, size.y() / 4);
   const double length = Param(d, "handle_length");
   // As the voxel world has it (world/octree.cpp): a 6 cm standoff from the face.
@@ -235,8 +230,10 @@ Scenario DoorHandle(const world::Scene& scene) {
   // Turning down: about -toward_hinge x ... the door normal (+x), right-handed so
   // that a positive turn takes the handle's free end down.
   const Eigen::Vector3d axis = toward_hinge.cross(-Eigen::Vector3d::UnitZ()).normalized();
-  const std::string labels = "min:0 max:" + Num(Param(d, "latch_turn") + 15) + "deg goal:" +
-                             Num(Param(d, "latch_turn")) + "deg";
+  // The scene's latch turn is in radians.
+  const double latch_deg = Param(d, "latch_turn") * 180 / M_PI;
+  const std::string labels =
+      "min:0 max:" + Num(latch_deg + 15) + "deg goal:" + Num(latch_deg) + "deg";
   // Three points on the plane normal to `axis`, in the order that makes it the normal.
   const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
   auto point = [](const Eigen::Vector3d& p) { return Num(p.x()) + " " + Num(p.y()) + " " + Num(p.z()); };
@@ -245,7 +242,7 @@ Scenario DoorHandle(const world::Scene& scene) {
          {"labels", labels}, {"target", "G"}});
   const core::FixtureMap fixtures = f.all();
   Scenario s{"door_handle", "door lever handle: GraspCylinder on the lever, Axis latch turn " +
-                                Num(Param(d, "latch_turn")) + " deg",
+                                Num(latch_deg) + " deg",
              true, {}};
   const Eigen::Vector3d front = d.pose * grip;
   s.phases.push_back({kValveComposite, Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0),

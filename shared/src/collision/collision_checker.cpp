@@ -12,15 +12,16 @@
 // lies in an exclusion box are free is built once when the world or the exclusions
 // change (cost proportional to the excluded volume, ~ms), so checks themselves
 // pay nothing for them and a contact with a voxel just outside a box still counts.
-#include "jig/collision/collision_checker.h"
+#include <jig/collision/collision_checker.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <iterator>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include <fcl/fcl.h>
+#include <fmt/format.h>
 #include <octomap/octomap.h>
 
 namespace jig::collision {
@@ -144,13 +145,11 @@ struct CollisionChecker::Impl {
 
   static std::string ExclusionKey(const std::vector<OrientedBox>& boxes) {
     std::string key;
-    char buf[64];
     for (const auto& b : boxes) {
       const auto& p = b.pose.position;
       const auto& q = b.pose.orientation;
       for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), b.size.x(), b.size.y(), b.size.z()}) {
-        std::snprintf(buf, sizeof buf, "%.17g,", v);
-        key += buf;
+        fmt::format_to(std::back_inserter(key), "{:.17g},", v);
       }
       key += ';';
     }

@@ -1,11 +1,12 @@
-#include "jig/execution/simulator.h"
+#include <jig/execution/simulator.h>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+
+#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -15,27 +16,6 @@ constexpr double kDeg = M_PI / 180.0;
 // Default inertias (kg m^2) of chimp's seven arm joints, root first: the
 // shoulder moves the whole arm, the wrist little more than the gripper.
 const double kDefaultInertia[] = {1.2, 1.2, 0.6, 0.6, 0.25, 0.08, 0.08};
-
-double Number(const world::SceneObject& o, const std::string& key, double fallback) {
-  auto it = o.params.find(key);
-  if (it == o.params.end() || it->second.empty()) return fallback;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    throw std::invalid_argument(o.type + " '" + o.name + "': cannot read " + key + " (got \"" +
-                                it->second + "\")");
-  }
-}
-
-Eigen::Vector3d Vector(const world::SceneObject& o, const std::string& key) {
-  auto it = o.params.find(key);
-  std::istringstream in(it == o.params.end() ? "" : it->second);
-  Eigen::Vector3d v;
-  if (!(in >> v.x() >> v.y() >> v.z())) {
-    throw std::invalid_argument(o.type + " '" + o.name + "': cannot read " + key);
-  }
-  return v;
-}
 
 // The rotation by `angle` about the line through `center` along `axis`.
 core::Pose RotationAbout(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double angle) {
@@ -51,14 +31,6 @@ double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   const double len2 = ab.squaredNorm();
   const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (a + s * ab - p).norm();
-}
-
-// Rotation vector of the rotation taking orientation `from` to `to` (world frame).
-Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from) {
-  Eigen::Quaterniond d = to * from.conjugate();
-  if (d.w() < 0) d.coeffs() = -d.coeffs();
-  const Eigen::AngleAxisd aa(d);
-  return aa.angle() * aa.axis();
 }
 
 // Lowest world z of a free body: its box corners (and a drill's handle end).
@@ -136,33 +108,26 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       ObjectJoint j;
       j.name = "stem";
       j.inertia = 0.05;
-      j.coulomb = Number(o, "friction_coulomb", 2);
-      j.viscous = Number(o, "friction_viscous", 0.5);
-      auto stops = o.params.find("stops");
-      if (stops != o.params.end() && !stops->second.empty()) {
-        std::istringstream in(stops->second);
-        double lo = 0, hi = 0;
-        if (!(in >> lo >> hi)) {
-          throw std::invalid_argument("valve '" + o.name + "': cannot read stops (got \"" +
-                                      stops->second + "\")");
-        }
-        j.lower = lo * kDeg;
-        j.upper = hi * kDeg;
+      j.coulomb = o.Number("friction_coulomb");
+      j.viscous = o.Number("friction_viscous");
+      if (o.Has("stops")) {
+        j.lower = o.Numbers("stops")[0];
+        j.upper = o.Numbers("stops")[1];
       }
       t.joints.push_back(j);
-      t.grip_half_width = Number(o, "handle_radius", 0.015);
-      if (o.params.at("kind") == "lever") {
-        t.handles.push_back({Eigen::Vector3d::Zero(),
-                             Eigen::Vector3d(Number(o, "handle_length", 0.25), 0, 0)});
+      t.grip_half_width = o.Number("handle_radius");
+      if (o.Text("kind") == "lever") {
+        t.handles.push_back(
+            {Eigen::Vector3d::Zero(), Eigen::Vector3d(o.Number("handle_length"), 0, 0)});
       } else {
-        t.wheel_radius = Number(o, "radius", 0.2);
+        t.wheel_radius = o.Number("radius");
       }
     } else if (o.type == "door") {
       t.type = TaskObject::Type::kDoor;
-      const Eigen::Vector3d size = Vector(o, "size");
+      const Eigen::Vector3d size = o.Vector("size");
       const double th = size.x(), w = size.y();
-      const double latch_side = o.params.at("hinge") == "left" ? 1.0 : -1.0;
-      const bool pull = o.params.count("opens") == 0 || o.params.at("opens") == "pull";
+      const double latch_side = o.Text("hinge") == "left" ? 1.0 : -1.0;
+      const bool pull = o.Text("opens") == "pull";
       ObjectJoint hinge;
       hinge.name = "hinge";
       hinge.center = Eigen::Vector3d(0, -latch_side * w / 2, 0);
@@ -172,12 +137,12 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       hinge.inertia = mass * w * w / 3;
       hinge.viscous = 2;
       hinge.coulomb = 0.5;
-      hinge.spring = Number(o, "spring", 0);
+      hinge.spring = o.Number("spring");
       hinge.lower = 0;
       hinge.upper = 110 * kDeg;
       const double inset = std::min(0.07, w / 4);
       const double y = latch_side * (w / 2 - inset);
-      const double z = Number(o, "handle_height", 0.95);
+      const double z = o.Number("handle_height");
       ObjectJoint handle;
       handle.name = "handle";
       handle.center = Eigen::Vector3d(0, y, z);
@@ -186,53 +151,40 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       handle.viscous = 0.05;
       handle.coulomb = 0.1;
       handle.spring = 2;  // the lever's return spring
-      t.latch_turn = Number(o, "latch_turn", 45) * kDeg;
+      t.latch_turn = o.Number("latch_turn");
       handle.lower = 0;
       handle.upper = t.latch_turn + 10 * kDeg;
       t.latched = true;
       t.joints = {hinge, handle};
-      const double length = Number(o, "handle_length", 0.12);
+      const double length = o.Number("handle_length");
       for (double face : {1.0, -1.0}) {
         const Eigen::Vector3d grip(face * (th / 2 + 0.06), y, z);
         t.handles.push_back({grip, grip - Eigen::Vector3d(0, latch_side * length, 0)});
       }
-      t.grip_half_width = Number(o, "handle_radius", 0.012);
+      t.grip_half_width = o.Number("handle_radius");
     } else if (o.type == "debris" || o.type == "drill") {
       t.type = o.type == "debris" ? TaskObject::Type::kDebris : TaskObject::Type::kDrill;
-      const Eigen::Vector3d size = Vector(o, "size");
+      const Eigen::Vector3d size = o.Vector("size");
       t.half_size = size / 2;
-      t.mass = Number(o, "mass", o.type == "debris" ? 2 : 1.5);
+      t.mass = o.Number("mass");
       t.body_pose = o.pose;
       t.supported = true;
       if (o.type == "drill") {
-        const double hl = Number(o, "handle_length", 0.12);
+        const double hl = o.Number("handle_length");
         const Eigen::Vector3d top(-size.x() / 4, 0, -size.z() / 2);
         t.handles.push_back({top, top - Eigen::Vector3d(0, 0, hl)});
-        t.grip_half_width = Number(o, "handle_radius", 0.02);
-        t.bit_length = Number(o, "bit_length", 0.05);
-        if (t.bit_length < 0) {
-          throw std::invalid_argument("drill '" + o.name + "': bit_length must be >= 0 (got " +
-                                      o.params.at("bit_length") + ")");
-        }
+        t.grip_half_width = o.Number("handle_radius");
+        t.bit_length = o.Number("bit_length");  // >= 0, checked by the scene
         t.bit_tip = Eigen::Vector3d(size.x() / 2 + t.bit_length, 0, 0);
       } else {
         t.grip_half_width = std::min(0.05, std::min(t.half_size.x(), t.half_size.y()));
       }
-    } else if (o.type == "wall" && o.params.count("cut") && !o.params.at("cut").empty()) {
+    } else if (o.type == "wall" && o.Has("cut")) {
       t.type = TaskObject::Type::kWall;
-      t.half_size = Vector(o, "size") / 2;
+      t.half_size = o.Vector("size") / 2;
       t.body_pose = o.pose;
-      // "x y z; x y z; ..." in the wall's frame (the scene checked it has >= 3 points).
-      std::istringstream points(o.params.at("cut"));
-      std::string point;
-      while (std::getline(points, point, ';')) {
-        std::istringstream in(point);
-        Eigen::Vector3d v;
-        if (!(in >> v.x() >> v.y() >> v.z())) {
-          throw std::invalid_argument("wall '" + o.name + "': cannot read cut point \"" + point + "\"");
-        }
-        t.cut.push_back(v);
-      }
+      // In the wall's frame (the scene checked it has >= 3 points).
+      t.cut = o.PointList("cut");
     } else {
       continue;
     }
@@ -380,7 +332,7 @@ void SimulatedRobot::UpdateKinematics() {
       w.force = options_.coupling_stiffness * (h.position - state_.tcp.position) +
                 options_.coupling_damping * (v_h - twist.head<3>());
       w.torque = options_.coupling_angular_stiffness *
-                     RotationError(h.orientation, state_.tcp.orientation) +
+                     robot::RotationError(h.orientation, state_.tcp.orientation) +
                  options_.coupling_angular_damping * (w_h - twist.tail<3>());
     } else {
       // A carried body: its weight at its centre.

@@ -19,16 +19,6 @@ std::string Fixed(double v, int digits = 1) {
 
 double Deg(double rad) { return rad * 180 / M_PI; }
 
-Eigen::Vector3d Vec(const world::SceneObject& o, const std::string& key) {
-  std::istringstream in(o.params.at(key));
-  Eigen::Vector3d v;
-  if (!(in >> v.x() >> v.y() >> v.z())) {
-    throw std::invalid_argument("scene object '" + o.name + "': " + key + " needs 3 numbers (got '" +
-                                o.params.at(key) + "')");
-  }
-  return v;
-}
-
 // Distance from p to the segment ab (2-D, the wall's plane).
 double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
@@ -54,19 +44,14 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
       if (!z || z->type != "drop_zone") {
         throw std::invalid_argument("score '" + r.label + "': the scene has no drop_zone '" + r.zone + "'");
       }
-      zones_[r.zone] = {z->pose, Vec(*z, "size")};
+      zones_[r.zone] = {z->pose, z->Vector("size")};
     }
     if (r.kind == ScoreRule::Kind::kCutEdge) {
-      if (!o->params.count("cut")) {
+      if (!o->Has("cut")) {
         throw std::invalid_argument("score '" + r.label + "': '" + r.object + "' has no cut= polygon");
       }
       if (!polygons_.count(r.object)) {
-        std::vector<Eigen::Vector3d> poly;
-        std::string text = o->params.at("cut");
-        std::replace(text.begin(), text.end(), ';', ' ');
-        std::istringstream in(text);
-        Eigen::Vector3d v;
-        while (in >> v.x() >> v.y() >> v.z()) poly.push_back(v);
+        const std::vector<Eigen::Vector3d>& poly = o->PointList("cut");
         if (poly.size() < 2) {
           throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object + "' has " +
                                       std::to_string(poly.size()) + " vertices");

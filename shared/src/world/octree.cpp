@@ -7,14 +7,13 @@
 #include <Eigen/Geometry>
 #include <octomap/octomap.h>
 
-#include "jig/world/scene.h"
-#include "scene_internal.h"
+#include <fmt/format.h>
+
+#include <jig/core/text.h>
+#include <jig/world/scene.h>
 
 namespace jig::world {
 namespace {
-
-using internal::NumberParam;
-using internal::VectorParam;
 
 // More voxel-centre tests than this is a mistake (a 50 m wall at 1 cm), not a scene.
 constexpr double kMaxVoxelTests = 5e7;
@@ -57,18 +56,18 @@ Primitive MakeSphere(const Eigen::Vector3d& centre, double radius) {
 // Valve: origin at the handle's centre of rotation, z into the mounting.
 std::vector<Primitive> ValvePrimitives(const SceneObject& o) {
   std::vector<Primitive> out;
-  const double hr = NumberParam(o, "handle_radius");
-  const double stem = NumberParam(o, "stem_length");
-  const Eigen::Vector3d body = VectorParam(o, "body");
+  const double hr = o.Number("handle_radius");
+  const double stem = o.Number("stem_length");
+  const Eigen::Vector3d body = o.Vector("body");
   const double stem_radius = std::max(1.5 * hr, 0.02);
   out.push_back(CylinderBetween(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, stem), stem_radius));
   out.push_back(MakeBox(Eigen::Vector3d(0, 0, stem + body.z() / 2), body));
-  if (o.params.at("kind") == "lever") {
-    const double length = NumberParam(o, "handle_length");
+  if (o.Text("kind") == "lever") {
+    const double length = o.Number("handle_length");
     out.push_back(CylinderBetween(Eigen::Vector3d::Zero(), Eigen::Vector3d(length, 0, 0), hr));
   } else {
     // The rim, a torus, as a ring of cylinders lengthened to close the joints; three spokes.
-    const double r = NumberParam(o, "radius");
+    const double r = o.Number("radius");
     const int n = std::clamp(static_cast<int>(std::ceil(2 * M_PI * r / 0.04)), 12, 64);
     for (int i = 0; i < n; ++i) {
       const double a0 = 2 * M_PI * i / n;
@@ -89,16 +88,16 @@ std::vector<Primitive> ValvePrimitives(const SceneObject& o) {
 // Door: origin at the bottom centre of the panel, x the approach-side normal, z up.
 std::vector<Primitive> DoorPrimitives(const SceneObject& o) {
   std::vector<Primitive> out;
-  const Eigen::Vector3d size = VectorParam(o, "size");
+  const Eigen::Vector3d size = o.Vector("size");
   const double t = size.x(), w = size.y(), h = size.z();
   out.push_back(MakeBox(Eigen::Vector3d(0, 0, h / 2), size));
   // Seen from the approach side (+x) the viewer's left is -y.
-  const double latch_side = o.params.at("hinge") == "left" ? 1.0 : -1.0;
+  const double latch_side = o.Text("hinge") == "left" ? 1.0 : -1.0;
   const double inset = std::min(0.07, w / 4);
   const double y = latch_side * (w / 2 - inset);
-  const double z = NumberParam(o, "handle_height");
-  const double length = NumberParam(o, "handle_length");
-  const double hr = NumberParam(o, "handle_radius");
+  const double z = o.Number("handle_height");
+  const double length = o.Number("handle_length");
+  const double hr = o.Number("handle_radius");
   constexpr double kStandoff = 0.06;
   for (double face : {1.0, -1.0}) {
     const Eigen::Vector3d root(face * t / 2, y, z);
@@ -110,9 +109,9 @@ std::vector<Primitive> DoorPrimitives(const SceneObject& o) {
 }
 
 std::vector<Primitive> DrillPrimitives(const SceneObject& o) {
-  const Eigen::Vector3d size = VectorParam(o, "size");
-  const double hr = NumberParam(o, "handle_radius");
-  const double hl = NumberParam(o, "handle_length");
+  const Eigen::Vector3d size = o.Vector("size");
+  const double hr = o.Number("handle_radius");
+  const double hl = o.Number("handle_length");
   core::Pose handle;
   handle.position = Eigen::Vector3d(-size.x() / 4, 0, -size.z() / 2 - hl / 2);
   return {MakeBox(Eigen::Vector3d::Zero(), size), MakeCylinder(handle, hr, hl)};
@@ -182,12 +181,12 @@ std::vector<Primitive> ObjectPrimitives(const SceneObject& object) {
   std::vector<Primitive> local;
   const std::string& t = object.type;
   if (t == "box" || t == "wall" || t == "debris") {
-    local.push_back(MakeBox(Eigen::Vector3d::Zero(), VectorParam(object, "size")));
+    local.push_back(MakeBox(Eigen::Vector3d::Zero(), object.Vector("size")));
   } else if (t == "cylinder") {
-    local.push_back(MakeCylinder(core::Pose::Identity(), NumberParam(object, "radius"),
-                                 NumberParam(object, "length")));
+    local.push_back(MakeCylinder(core::Pose::Identity(), object.Number("radius"),
+                                 object.Number("length")));
   } else if (t == "sphere") {
-    local.push_back(MakeSphere(Eigen::Vector3d::Zero(), NumberParam(object, "radius")));
+    local.push_back(MakeSphere(Eigen::Vector3d::Zero(), object.Number("radius")));
   } else if (t == "valve") {
     local = ValvePrimitives(object);
   } else if (t == "door") {
@@ -204,7 +203,7 @@ std::shared_ptr<octomap::OcTree> BuildOctree(const Scene& scene, double resoluti
   const double res = resolution > 0 ? resolution : scene.resolution;
   if (!(res > 0) || !std::isfinite(res)) {
     throw std::invalid_argument("octree resolution must be a positive number (got " +
-                                internal::FormatCompact(res) + ")");
+                                fmt::format("{:g}", res) + ")");
   }
   auto tree = std::make_shared<octomap::OcTree>(res);
   const float occupied = tree->getClampingThresMaxLog();
@@ -227,7 +226,7 @@ std::shared_ptr<octomap::OcTree> BuildOctree(const Scene& scene, double resoluti
         throw std::invalid_argument(
             scene.source + ": " + object.type + " '" + object.name +
             "' lies outside the octree's range (+-" +
-            internal::FormatCompact(res * 32768) + " m at " + internal::FormatCompact(res) + " m)");
+            fmt::format("{:g}", res * 32768) + " m at " + fmt::format("{:g}", res) + " m)");
       }
       double n = 1;
       for (int i = 0; i < 3; ++i) n *= job.max[i] - job.min[i] + 1.0;
@@ -236,8 +235,8 @@ std::shared_ptr<octomap::OcTree> BuildOctree(const Scene& scene, double resoluti
     }
   }
   if (tests > kMaxVoxelTests) {
-    throw std::invalid_argument(scene.source + ": about " + internal::FormatCompact(tests) +
-                                " voxels to test at " + internal::FormatCompact(res) +
+    throw std::invalid_argument(scene.source + ": about " + fmt::format("{:g}", tests) +
+                                " voxels to test at " + fmt::format("{:g}", res) +
                                 " m (limit 5e+07): use a coarser resolution");
   }
 
@@ -282,7 +281,7 @@ std::string EncodeOctree(const octomap::OcTree& tree) {
       << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
       << "id " << tree.getTreeType() << "\n"
       << "size " << tree.size() << "\n"
-      << "res " << internal::FormatExact(tree.getResolution()) << "\n"
+      << "res " << core::FormatNumber(tree.getResolution()) << "\n"
       << "data\n";
   tree.writeBinaryData(out);
   if (!out) throw std::runtime_error("OctoMap could not encode the tree");
@@ -310,7 +309,9 @@ std::shared_ptr<octomap::OcTree> DecodeOctree(const std::string& bytes) {
     if (token == "id") {
       words >> id;
     } else if (token == "res") {
-      words >> res;
+      std::string value;
+      words >> value;
+      if (!core::ParseNumberToken(value, false, &res)) res = 0;
     } else if (token == "data") {
       data = true;
       break;

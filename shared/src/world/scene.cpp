@@ -1,187 +1,168 @@
-#include "jig/world/scene.h"
+#include <fmt/format.h>
+#include <jig/core/fixture_kind.h>
+#include <jig/core/frame_ref.h>
+#include <jig/core/text.h>
+#include <jig/core/words.h>
+#include <jig/world/scene.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
-#include "jig/core/frame_ref.h"
-#include "jig/core/param.h"
-#include "scene_internal.h"
-#include "jig/core/words.h"
-
 namespace jig::world {
-namespace internal {
-
 namespace {
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+using core::ParamType;
+using core::ParamValue;
 
-}  // namespace
-
-std::vector<std::string> SplitSceneWords(const std::string& line) {
-  // The conventions of jig's command line.
-  return core::SplitWords(line);
-}
-
-bool ParsePlainNumber(const std::string& text, double* value) {
-  std::string t = text;
-  while (!t.empty() && IsSpace(t.front())) t.erase(t.begin());
-  while (!t.empty() && IsSpace(t.back())) t.pop_back();
-  if (t.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
-
-bool ParsePlainNumbers(const std::string& text, std::vector<double>* values) {
-  values->clear();
-  std::istringstream in(text);
-  std::string token;
-  while (in >> token) {
-    double v = 0;
-    if (!ParsePlainNumber(token, &v)) return false;
-    values->push_back(v);
-  }
-  return true;
-}
-
-double NumberParam(const SceneObject& object, const std::string& key) {
-  double v = 0;
-  ParsePlainNumber(object.params.at(key), &v);
-  return v;
-}
-
-Eigen::Vector3d VectorParam(const SceneObject& object, const std::string& key) {
-  std::vector<double> v;
-  ParsePlainNumbers(object.params.at(key), &v);
-  return Eigen::Vector3d(v.at(0), v.at(1), v.at(2));
-}
-
-}  // namespace internal
-
-namespace {
-
-using internal::ParsePlainNumber;
-using internal::ParsePlainNumbers;
-
+// Checks of a parameter's typed value beyond its type.
 enum class Check {
   kPositive,        // a number > 0
   kNonNegative,     // a number >= 0
   kPositiveVector,  // 3 numbers > 0
   kChoice,          // one of `choices`
-  kDegreeRange,     // 2 numbers (degrees), lower < upper
+  kAngleRange,      // 2 angles, lower < upper
+  kLatchAngle,      // an angle in (0, 90deg]
   kPolygon,         // >= 3 points "x y z; ..."
 };
 
-struct ParamSpec {
-  const char* name;
-  Check check;
-  const char* fallback;  // nullptr: required; "": optional without default
+// One parameter of an object type: core's typed schema (name, type, default)
+// and the scene's own check of the value.
+struct SceneParam {
+  core::ParamSpec spec;
+  bool required = false;
+  Check check = Check::kPositive;
   std::vector<std::string> choices = {};
 };
 
+// The angle `degrees` as "90deg" reads it.
+double Degrees(double degrees) { return degrees * (M_PI / 180.0); }
+
+SceneParam Required(const char* name, ParamType type, Check check,
+                    std::vector<std::string> choices = {}) {
+  return SceneParam{core::ParamSpec{name, type, std::nullopt, ""}, true, check, std::move(choices)};
+}
+
+// An optional parameter; without `fallback` it is absent when not given.
+SceneParam Optional(const char* name, ParamType type, Check check,
+                    std::optional<ParamValue> fallback = std::nullopt,
+                    std::vector<std::string> choices = {}) {
+  return SceneParam{core::ParamSpec{name, type, std::move(fallback), ""}, false, check,
+                    std::move(choices)};
+}
+
+SceneParam Length(const char* name, std::optional<double> fallback = std::nullopt) {
+  return Optional(name, ParamType::kNumber, Check::kPositive,
+                  fallback ? std::optional<ParamValue>(*fallback) : std::nullopt);
+}
+
 struct TypeSpec {
   const char* type;
-  std::vector<ParamSpec> params;
+  std::vector<SceneParam> params;
 };
 
 const std::vector<TypeSpec>& Types() {
+  const auto size = Required("size", ParamType::kVector, Check::kPositiveVector);
+  const auto non_negative = [](const char* name, double fallback) {
+    return Optional(name, ParamType::kNumber, Check::kNonNegative, fallback);
+  };
   static const std::vector<TypeSpec> types = {
-      {"box", {{"size", Check::kPositiveVector, nullptr}}},
-      {"cylinder", {{"radius", Check::kPositive, nullptr}, {"length", Check::kPositive, nullptr}}},
-      {"sphere", {{"radius", Check::kPositive, nullptr}}},
-      {"wall", {{"size", Check::kPositiveVector, nullptr}, {"cut", Check::kPolygon, ""}}},
+      {"box", {size}},
+      {"cylinder",
+       {Required("radius", ParamType::kNumber, Check::kPositive),
+        Required("length", ParamType::kNumber, Check::kPositive)}},
+      {"sphere", {Required("radius", ParamType::kNumber, Check::kPositive)}},
+      {"wall", {size, Optional("cut", ParamType::kPoints, Check::kPolygon)}},
       {"valve",
-       {{"kind", Check::kChoice, nullptr, {"lever", "wheel"}},
-        {"radius", Check::kPositive, ""},
-        {"handle_length", Check::kPositive, ""},
-        {"handle_radius", Check::kPositive, "0.015"},
-        {"stem_length", Check::kPositive, "0.1"},
-        {"body", Check::kPositiveVector, "0.15 0.15 0.1"},
-        {"friction_coulomb", Check::kNonNegative, "2"},
-        {"friction_viscous", Check::kNonNegative, "0.5"},
-        {"stops", Check::kDegreeRange, ""}}},
+       {Required("kind", ParamType::kText, Check::kChoice, {"lever", "wheel"}), Length("radius"),
+        Length("handle_length"), Length("handle_radius", 0.015), Length("stem_length", 0.1),
+        Optional("body", ParamType::kVector, Check::kPositiveVector,
+                 Eigen::Vector3d(0.15, 0.15, 0.1)),
+        non_negative("friction_coulomb", 2), non_negative("friction_viscous", 0.5),
+        Optional("stops", ParamType::kNumbers, Check::kAngleRange)}},
       {"door",
-       {{"size", Check::kPositiveVector, nullptr},
-        {"hinge", Check::kChoice, nullptr, {"left", "right"}},
-        {"handle_height", Check::kPositive, "0.95"},
-        {"handle_length", Check::kPositive, "0.12"},
-        {"handle_radius", Check::kPositive, "0.012"},
-        {"spring", Check::kNonNegative, "0"},
-        {"latch_turn", Check::kPositive, "45"},
-        {"opens", Check::kChoice, "pull", {"pull", "push"}}}},
-      {"debris", {{"size", Check::kPositiveVector, nullptr}, {"mass", Check::kPositive, "2"}}},
+       {size, Required("hinge", ParamType::kText, Check::kChoice, {"left", "right"}),
+        Length("handle_height", 0.95), Length("handle_length", 0.12),
+        Length("handle_radius", 0.012), non_negative("spring", 0),
+        Optional("latch_turn", ParamType::kNumber, Check::kLatchAngle, Degrees(45)),
+        Optional("opens", ParamType::kText, Check::kChoice, std::string("pull"),
+                 {"pull", "push"})}},
+      {"debris", {size, Length("mass", 2)}},
       {"drill",
-       {{"size", Check::kPositiveVector, nullptr},
-        {"handle_radius", Check::kPositive, "0.02"},
-        {"handle_length", Check::kPositive, "0.12"},
-        {"mass", Check::kPositive, "1.5"},
-        {"bit_length", Check::kNonNegative, "0.05"}}},
-      {"drop_zone", {{"size", Check::kPositiveVector, nullptr}}},
+       {size, Length("handle_radius", 0.02), Length("handle_length", 0.12), Length("mass", 1.5),
+        non_negative("bit_length", 0.05)}},
+      {"drop_zone", {size}},
   };
   return types;
 }
 
 std::string Quote(const std::string& text) { return "\"" + text + "\""; }
 
-std::string Join(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
-  return out;
+using core::Join;
+
+// What is wrong with a text or typed value of `param`, "NAME must be ... (got "TEXT")".
+std::string Problem(const SceneParam& param, const std::string& text) {
+  const std::string& name = param.spec.name;
+  const std::string got = " (got " + Quote(text) + ")";
+  switch (param.check) {
+    case Check::kPositive:
+      return name + " must be a positive number" + got;
+    case Check::kNonNegative:
+      return name + " must be a number >= 0" + got;
+    case Check::kPositiveVector:
+      return name + " must have 3 positive numbers" + got;
+    case Check::kChoice:
+      return name + " must be " + Join(param.choices, " or ") + got;
+    case Check::kAngleRange:
+      return name + " must be 2 angles, lower < upper, e.g. \"0 90deg\"" + got;
+    case Check::kLatchAngle:
+      return name + " must be an angle in (0, 90deg]" + got;
+    case Check::kPolygon:
+      return name + " must be at least 3 points \"x y z; x y z; ...\"" + got;
+  }
+  return name + " is not valid" + got;
 }
 
-// The problem with `value` of `spec`, or "" when it is fine.
-std::string CheckValue(const ParamSpec& spec, const std::string& value) {
-  const std::string name = spec.name;
-  const std::string got = " (got " + Quote(value) + ")";
-  switch (spec.check) {
-    case Check::kPositive: {
-      double v = 0;
-      if (!ParsePlainNumber(value, &v) || v <= 0) return name + " must be a positive number" + got;
-      return "";
-    }
-    case Check::kNonNegative: {
-      double v = 0;
-      if (!ParsePlainNumber(value, &v) || v < 0) return name + " must be a number >= 0" + got;
-      return "";
-    }
-    case Check::kPositiveVector: {
-      std::vector<double> v;
-      bool ok = ParsePlainNumbers(value, &v) && v.size() == 3;
-      for (double x : v) ok = ok && x > 0;
-      if (!ok) return name + " must have 3 positive numbers" + got;
-      return "";
-    }
-    case Check::kChoice: {
-      for (const std::string& c : spec.choices) {
-        if (value == c) return "";
+bool Passes(const SceneParam& param, const ParamValue& value) {
+  switch (param.check) {
+    case Check::kPositive:
+      return std::get<double>(value) > 0;
+    case Check::kNonNegative:
+      return std::get<double>(value) >= 0;
+    case Check::kPositiveVector:
+      return std::get<Eigen::Vector3d>(value).minCoeff() > 0;
+    case Check::kChoice:
+      for (const std::string& c : param.choices) {
+        if (std::get<std::string>(value) == c) return true;
       }
-      return name + " must be " + Join(spec.choices, " or ") + got;
+      return false;
+    case Check::kAngleRange: {
+      const auto& v = std::get<std::vector<double>>(value);
+      return v.size() == 2 && v[0] < v[1];
     }
-    case Check::kDegreeRange: {
-      std::vector<double> v;
-      if (!ParsePlainNumbers(value, &v) || v.size() != 2 || !(v[0] < v[1])) {
-        return name + " must be 2 numbers in degrees, lower < upper" + got;
-      }
-      return "";
+    case Check::kLatchAngle: {
+      const double v = std::get<double>(value);
+      return v > 0 && v <= Degrees(90);
     }
-    case Check::kPolygon: {
-      try {
-        const core::ParamValue p = core::ParseParam(name, core::ParamType::kPoints, value);
-        if (std::get<core::Points>(p).size() >= 3) return "";
-      } catch (const std::invalid_argument&) {
-      }
-      return name + " must be at least 3 points \"x y z; x y z; ...\"" + got;
-    }
+    case Check::kPolygon:
+      return std::get<core::Points>(value).size() >= 3;
   }
-  return "";
+  return false;
+}
+
+// The typed value of `text` for `param`; nullopt when it does not parse or fails
+// the check.
+std::optional<ParamValue> ReadValue(const SceneParam& param, const std::string& text) {
+  ParamValue value;
+  try {
+    value = core::ParseParam(param.spec.name, param.spec.type, text);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  if (!Passes(param, value)) return std::nullopt;
+  return value;
 }
 
 const TypeSpec* FindType(const std::string& type) {
@@ -193,33 +174,43 @@ const TypeSpec* FindType(const std::string& type) {
 
 std::vector<std::string> ParamNames(const TypeSpec& spec) {
   std::vector<std::string> names = {"pose"};
-  for (const ParamSpec& p : spec.params) names.push_back(p.name);
+  for (const SceneParam& p : spec.params) names.push_back(p.spec.name);
   return names;
+}
+
+template <typename T>
+const T& Get(const SceneObject& object, const std::string& key) {
+  const auto it = object.params.find(key);
+  if (it == object.params.end() || !std::holds_alternative<T>(it->second)) {
+    throw std::invalid_argument(
+        fmt::format("{} '{}': no {} parameter '{}'", object.type, object.name,
+                    core::ParamTypeName(core::TypeOf(ParamValue(T{}))), key));
+  }
+  return std::get<T>(it->second);
 }
 
 // Rules between parameters of one type, after each passed its own check.
 std::string CheckObject(const SceneObject& object) {
-  const auto has = [&](const char* key) { return object.params.count(key) > 0; };
+  const auto has = [&](const char* key) { return object.Has(key); };
   if (object.type == "valve") {
-    const bool lever = object.params.at("kind") == "lever";
+    const bool lever = object.Text("kind") == "lever";
     if (lever && !has("handle_length")) return "kind=lever needs handle_length";
     if (!lever && !has("radius")) return "kind=wheel needs radius";
     if (lever && has("radius")) return "radius is for kind=wheel (a lever has handle_length)";
     if (!lever && has("handle_length")) {
       return "handle_length is for kind=lever (a wheel has radius)";
     }
-    if (!lever && internal::NumberParam(object, "handle_radius") >=
-                      internal::NumberParam(object, "radius")) {
+    if (!lever && object.Number("handle_radius") >= object.Number("radius")) {
       return "handle_radius must be smaller than radius";
     }
   } else if (object.type == "door") {
-    const Eigen::Vector3d size = internal::VectorParam(object, "size");
-    const double h = internal::NumberParam(object, "handle_height");
+    const Eigen::Vector3d& size = object.Vector("size");
+    const double h = object.Number("handle_height");
     if (h >= size.z()) {
-      return "handle_height (" + object.params.at("handle_height") +
-             ") must be below the panel height (" + internal::FormatCompact(size.z()) + ")";
+      return fmt::format("handle_height ({}) must be below the panel height ({:g})",
+                         core::FormatNumber(h), size.z());
     }
-    if (internal::NumberParam(object, "handle_length") >= size.y()) {
+    if (object.Number("handle_length") >= size.y()) {
       return "handle_length must be shorter than the panel width";
     }
   }
@@ -228,24 +219,23 @@ std::string CheckObject(const SceneObject& object) {
 
 }  // namespace
 
-namespace internal {
+double SceneObject::Number(const std::string& key) const { return Get<double>(*this, key); }
 
-std::string FormatCompact(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
+const std::vector<double>& SceneObject::Numbers(const std::string& key) const {
+  return Get<std::vector<double>>(*this, key);
 }
 
-std::string FormatExact(double value) {
-  char buffer[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  return buffer;
+const Eigen::Vector3d& SceneObject::Vector(const std::string& key) const {
+  return Get<Eigen::Vector3d>(*this, key);
 }
 
-}  // namespace internal
+const core::Points& SceneObject::PointList(const std::string& key) const {
+  return Get<core::Points>(*this, key);
+}
+
+const std::string& SceneObject::Text(const std::string& key) const {
+  return Get<std::string>(*this, key);
+}
 
 const std::vector<std::string>& ObjectTypes() {
   static const std::vector<std::string> names = [] {
@@ -279,7 +269,8 @@ Scene Scene::FromString(const std::string& text, const std::string& source) {
     const auto fail = [&](const std::string& what) { throw std::invalid_argument(where + what); };
     std::vector<std::string> words;
     try {
-      words = internal::SplitSceneWords(line);
+      // The conventions of jig's command line.
+      words = core::SplitWords(line);
     } catch (const std::invalid_argument& e) {
       fail(e.what());
     }
@@ -291,7 +282,7 @@ Scene Scene::FromString(const std::string& text, const std::string& source) {
         fail("resolution is given twice (first on line " + std::to_string(resolution_line) + ")");
       }
       double r = 0;
-      if (!ParsePlainNumber(words[1], &r) || r <= 0) {
+      if (!core::ParseNumberToken(words[1], false, &r) || !std::isfinite(r) || r <= 0) {
         fail("resolution must be a positive number (got " + Quote(words[1]) + ")");
       }
       if (r < 0.001) fail("resolution must be at least 0.001 m (got " + Quote(words[1]) + ")");
@@ -311,6 +302,7 @@ Scene Scene::FromString(const std::string& text, const std::string& source) {
     SceneObject object;
     object.type = words[0];
     object.name = words[1];
+    object.line = line_number;
     if (!core::IsValidName(object.name)) {
       fail(object.type + " '" + object.name +
            "': not a valid name (letters, digits, '_' and '-', starting with a letter, at most "
@@ -341,28 +333,27 @@ Scene Scene::FromString(const std::string& text, const std::string& source) {
         }
         continue;
       }
-      const ParamSpec* param = nullptr;
-      for (const ParamSpec& p : spec->params) {
-        if (key == p.name) param = &p;
+      const SceneParam* param = nullptr;
+      for (const SceneParam& p : spec->params) {
+        if (key == p.spec.name) param = &p;
       }
       if (param == nullptr) {
         fail_object("unknown parameter '" + key + "' (" + object.type + " takes " +
                     Join(ParamNames(*spec), ", ") + ")");
       }
       if (object.params.count(key) > 0) fail_object(key + " is given twice");
-      const std::string problem = CheckValue(*param, value);
-      if (!problem.empty()) fail_object(problem);
-      object.params[key] = value;
+      std::optional<ParamValue> typed = ReadValue(*param, value);
+      if (!typed) fail_object(Problem(*param, value));
+      object.params[key] = std::move(*typed);
     }
-    for (const ParamSpec& p : spec->params) {
-      if (object.params.count(p.name) > 0) continue;
-      if (p.fallback == nullptr) fail_object(std::string("missing ") + p.name);
-      if (*p.fallback != '\0') object.params[p.name] = p.fallback;
+    for (const SceneParam& p : spec->params) {
+      if (object.Has(p.spec.name)) continue;
+      if (p.required) fail_object("missing " + p.spec.name);
+      if (p.spec.default_value) object.params[p.spec.name] = *p.spec.default_value;
     }
     // A lever turns between stops; a wheel turns freely unless stops are given.
-    if (object.type == "valve" && object.params.at("kind") == "lever" &&
-        object.params.count("stops") == 0) {
-      object.params["stops"] = "0 90";
+    if (object.type == "valve" && object.Text("kind") == "lever" && !object.Has("stops")) {
+      object.params["stops"] = std::vector<double>{0.0, Degrees(90)};
     }
     const std::string problem = CheckObject(object);
     if (!problem.empty()) fail_object(problem);

@@ -22,7 +22,7 @@ TEST(DoorTest, OpensOnlyOnceTheHandleIsTurnedAndItsSpringClosesIt) {
   // The DRC's third door (pull, spring closure); config/scenes/door.scene is the
   // first, a push door without a spring.
   sim.LoadScene(world::Scene::FromString(
-      "door door pose=\"1.0 0 0 0 0 180deg\" size=\"0.04 0.88 2.0\" hinge=left spring=5 latch_turn=45 opens=pull\n",
+      "door door pose=\"1.0 0 0 0 0 180deg\" size=\"0.04 0.88 2.0\" hinge=left spring=5 latch_turn=45deg opens=pull\n",
       "spring_door.scene"));
   // Latched: a pull on the door does nothing.
   sim.SetExternalTorque("door", 0, 20);

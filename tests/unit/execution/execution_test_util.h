@@ -31,7 +31,7 @@ inline core::FixtureStore LeverStore() { return test_fixtures::LeverStore(kHubX,
 inline world::Scene LeverScene(double coulomb = 2.0) {
   return world::Scene::FromString(
       "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 "
-      "stops=\"-10 110\" friction_coulomb=" + std::to_string(coulomb) + " friction_viscous=0.5\n",
+      "stops=\"-10deg 110deg\" friction_coulomb=" + std::to_string(coulomb) + " friction_viscous=0.5\n",
       "lever.scene");
 }
 

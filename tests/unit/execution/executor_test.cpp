@@ -250,7 +250,7 @@ TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
   ExecutorOptions options;
   options.limits.max_force = 80;
   Rig rig = MakeRig(options, testing::LeverScene().objects.empty() ? "" :
-      "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 stops=\"-10 110\"\n");
+      "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 stops=\"-10deg 110deg\"\n");
   core::Pose error;
   error.position = Eigen::Vector3d(0, 0.01, 0);
   rig.sim->SetModelError("lever", error);

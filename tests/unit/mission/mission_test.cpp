@@ -120,11 +120,7 @@ TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
   const world::Scene scene = world::Scene::FromFile(s.scene_path);
   Judge judge(s, scene);
   const world::SceneObject& wall = *scene.Find("drywall");
-  std::string text = wall.params.at("cut");
-  std::replace(text.begin(), text.end(), ';', ' ');
-  std::istringstream in(text);
-  std::vector<Eigen::Vector3d> v(3);
-  for (auto& p : v) in >> p.x() >> p.y() >> p.z();
+  const std::vector<Eigen::Vector3d>& v = wall.PointList("cut");
   // A cut along edge 0 only, 4 mm off the line, every 2 mm.
   ObjectTruth truth{"drywall", "wall", wall.pose, {}, {}};
   for (double t = 0; t <= 1.0; t += 0.002 / (v[1] - v[0]).norm()) {

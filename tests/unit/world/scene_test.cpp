@@ -1,4 +1,4 @@
-#include "jig/world/scene.h"
+#include <jig/world/scene.h>
 
 #include <stdexcept>
 #include <string>
@@ -36,11 +36,12 @@ TEST(SceneTest, ReadsObjectsPosesAndResolution) {
   EXPECT_EQ(s.objects[0].type, "box");
   EXPECT_EQ(s.objects[0].name, "table");
   EXPECT_TRUE(s.objects[0].pose.IsApprox(core::Pose::FromXyzRpy(1, 0, 0.4, 0, 0, 0)));
-  EXPECT_EQ(s.objects[0].params.at("size"), "0.8 1.2 0.05");
+  EXPECT_EQ(s.objects[0].Vector("size"), Eigen::Vector3d(0.8, 1.2, 0.05));
+  EXPECT_EQ(s.objects[0].line, 4);
   EXPECT_TRUE(s.objects[1].pose.IsApprox(core::Pose::FromXyzRpy(1, 0, 0, 0, 0, M_PI / 2)));
   EXPECT_TRUE(s.objects[2].pose.IsApprox(core::Pose::Identity()));
   ASSERT_NE(s.Find("post"), nullptr);
-  EXPECT_EQ(s.Find("post")->params.at("radius"), "0.05");
+  EXPECT_EQ(s.Find("post")->Number("radius"), 0.05);
   EXPECT_EQ(s.Find("nothing"), nullptr);
 }
 
@@ -54,21 +55,43 @@ TEST(SceneTest, FillsDefaultsOfTaskObjects) {
       "valve wheel kind=wheel radius=0.2 friction_coulomb=3\n"
       "door d size=\"0.04 0.9 2\" hinge=left\n"
       "drill dr size=\"0.2 0.06 0.08\"\n");
-  const auto& lever = s.Find("lever")->params;
-  EXPECT_EQ(lever.at("stops"), "0 90");
-  EXPECT_EQ(lever.at("handle_radius"), "0.015");
-  EXPECT_EQ(lever.at("friction_coulomb"), "2");
-  EXPECT_EQ(lever.at("friction_viscous"), "0.5");
-  EXPECT_EQ(lever.at("body"), "0.15 0.15 0.1");
-  const auto& wheel = s.Find("wheel")->params;
-  EXPECT_EQ(wheel.count("stops"), 0u);  // a wheel turns freely
-  EXPECT_EQ(wheel.at("friction_coulomb"), "3");
-  const auto& door = s.Find("d")->params;
-  EXPECT_EQ(door.at("handle_height"), "0.95");
-  EXPECT_EQ(door.at("latch_turn"), "45");
-  EXPECT_EQ(door.at("spring"), "0");
-  EXPECT_EQ(door.at("opens"), "pull");
-  EXPECT_EQ(s.Find("dr")->params.at("handle_length"), "0.12");
+  const SceneObject& lever = *s.Find("lever");
+  EXPECT_EQ(lever.Numbers("stops"), (std::vector<double>{0, 90 * (M_PI / 180)}));
+  EXPECT_EQ(lever.Number("handle_radius"), 0.015);
+  EXPECT_EQ(lever.Number("friction_coulomb"), 2);
+  EXPECT_EQ(lever.Number("friction_viscous"), 0.5);
+  EXPECT_EQ(lever.Vector("body"), Eigen::Vector3d(0.15, 0.15, 0.1));
+  const SceneObject& wheel = *s.Find("wheel");
+  EXPECT_FALSE(wheel.Has("stops"));  // a wheel turns freely
+  EXPECT_EQ(wheel.Number("friction_coulomb"), 3);
+  const SceneObject& door = *s.Find("d");
+  EXPECT_EQ(door.Number("handle_height"), 0.95);
+  EXPECT_EQ(door.Number("latch_turn"), 45 * (M_PI / 180));
+  EXPECT_EQ(door.Number("spring"), 0);
+  EXPECT_EQ(door.Text("opens"), "pull");
+  EXPECT_EQ(s.Find("dr")->Number("handle_length"), 0.12);
+}
+
+TEST(SceneTest, AnglesAreInRadiansOrDegreesWithTheUnit) {
+  const Scene s = Parse(
+      "valve a kind=lever handle_length=0.25 stops=\"-10deg 110deg\"\n"
+      "valve b kind=wheel radius=0.2 stops=\"0 6.5\"\n"
+      "door d size=\"0.04 0.9 2\" hinge=left latch_turn=0.5\n");
+  EXPECT_EQ(s.Find("a")->Numbers("stops"),
+            (std::vector<double>{-10 * (M_PI / 180), 110 * (M_PI / 180)}));
+  EXPECT_EQ(s.Find("b")->Numbers("stops"), (std::vector<double>{0, 6.5}));
+  EXPECT_EQ(s.Find("d")->Number("latch_turn"), 0.5);
+  // A latch turn in bare degrees (the old format) is out of range.
+  EXPECT_THROW_MESSAGE(Parse("door d size=\"0.04 0.9 2\" hinge=left latch_turn=45"),
+                       "t.scene:1: door 'd': latch_turn must be an angle in (0, 90deg] (got \"45\")");
+}
+
+TEST(SceneTest, TypedAccessorsNameAMissingParameter) {
+  const Scene s = Parse("box table size=\"1 1 1\"\n");
+  const SceneObject& table = s.objects[0];
+  EXPECT_THROW_MESSAGE(table.Number("radius"), "box 'table': no number parameter 'radius'");
+  EXPECT_THROW_MESSAGE(table.Number("size"), "box 'table': no number parameter 'size'");
+  EXPECT_THROW_MESSAGE(table.PointList("cut"), "box 'table': no points parameter 'cut'");
 }
 
 TEST(SceneTest, RefusesBadParameterValuesWithFileAndLine) {
@@ -82,9 +105,12 @@ TEST(SceneTest, RefusesBadParameterValuesWithFileAndLine) {
                        "t.scene:1: sphere 's': radius must be a positive number (got \"abc\")");
   EXPECT_THROW_MESSAGE(Parse("valve v kind=knob radius=0.1"),
                        "t.scene:1: valve 'v': kind must be lever or wheel (got \"knob\")");
-  EXPECT_THROW_MESSAGE(
-      Parse("valve v kind=lever handle_length=0.2 stops=\"90 0\""),
-      "t.scene:1: valve 'v': stops must be 2 numbers in degrees, lower < upper (got \"90 0\")");
+  EXPECT_THROW_MESSAGE(Parse("valve v kind=lever handle_length=0.2 stops=\"90deg 0\""),
+                       "t.scene:1: valve 'v': stops must be 2 angles, lower < upper, e.g. \"0 "
+                       "90deg\" (got \"90deg 0\")");
+  EXPECT_THROW_MESSAGE(Parse("valve v kind=lever handle_length=0.2 stops=\"0 x\""),
+                       "t.scene:1: valve 'v': stops must be 2 angles, lower < upper, e.g. \"0 "
+                       "90deg\" (got \"0 x\")");
   EXPECT_THROW_MESSAGE(
       Parse("valve v kind=lever handle_length=0.2 friction_viscous=-1"),
       "t.scene:1: valve 'v': friction_viscous must be a number >= 0 (got \"-1\")");

@@ -7,7 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "jig/core/pose.h"
+#include <jig/core/param.h>
+#include <jig/core/pose.h>
 
 namespace octomap {
 class OcTree;
@@ -22,7 +23,20 @@ struct SceneObject {
   std::string type;  ///< box | cylinder | sphere | valve | door | debris | drill | ...
   std::string name;
   core::Pose pose;   ///< in the world
-  std::map<std::string, std::string> params;  ///< type-specific key=value, validated
+  /** Type-specific parameters, typed and validated, defaults filled in (angles in
+   * radians, lengths in m). An optional parameter without a default is absent. */
+  core::ParamMap params;
+  int line = 0;  ///< line of the scene file it was read from
+
+  bool Has(const std::string& key) const { return params.count(key) > 0; }
+  /** The typed value of parameter `key`.
+   * @throws std::invalid_argument "TYPE 'NAME': no number parameter 'KEY'" when it
+   *         is absent or of another type. */
+  double Number(const std::string& key) const;
+  const std::vector<double>& Numbers(const std::string& key) const;
+  const Eigen::Vector3d& Vector(const std::string& key) const;
+  const core::Points& PointList(const std::string& key) const;
+  const std::string& Text(const std::string& key) const;
 };
 
 /** A scene read from a text file, one object a line: `TYPE NAME key=value ...`,
@@ -30,9 +44,11 @@ struct SceneObject {
  *   `resolution 0.02`
  *   `box table pose="1 0 0.4 0 0 0" size="0.8 1.2 0.05"`
  *   `cylinder post pose="..." radius=0.05 length=1.0`
- *   `valve lever_valve pose="..." kind=lever handle_length=0.25 stops="0 90"`
+ *   `valve lever_valve pose="..." kind=lever handle_length=0.25 stops="0 90deg"`
  * Every object takes `pose` ("x y z roll pitch yaw" or "x y z qw qx qy qz",
- * default identity). Lengths in m, angles of `stops`/`latch_turn` in degrees.
+ * default identity). Values are read as core's typed parameters (core/param.h):
+ * lengths in m; angles in radians, or in degrees with the unit (`90deg`), as
+ * everywhere in jig.
  *
  *  type       required                    optional (default)
  *  box        size                        -
@@ -42,10 +58,11 @@ struct SceneObject {
  *  valve      kind=lever|wheel,           handle_radius(0.015) stem_length(0.1)
  *             handle_length (lever),      body("0.15 0.15 0.1") friction_coulomb(2 N m)
  *             radius (wheel)              friction_viscous(0.5 N m s/rad)
- *                                         stops (lever "0 90"; wheel none: unlimited)
+ *                                         stops (lever "0 90deg"; wheel none: unlimited)
  *  door       size ("thickness width      handle_height(0.95) handle_length(0.12)
  *             height"), hinge=left|right  handle_radius(0.012) spring(0 N m/rad)
- *                                         latch_turn(45 deg) opens=pull|push(pull)
+ *                                         latch_turn(45deg, at most 90deg)
+ *                                         opens=pull|push(pull)
  *  debris     size                        mass(2 kg)
  *  drill      size (body)                 handle_radius(0.02) handle_length(0.12) mass(1.5 kg)
  *                                         bit_length(0.05; 0 = no bit)
