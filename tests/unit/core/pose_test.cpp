@@ -49,6 +49,12 @@ TEST(PoseTest, RpyAtGimbalLockStillGivesTheSameRotation) {
   }
 }
 
+TEST(PoseTest, RpyOfARotationMatrixIsThePosesRpy) {
+  const Pose p = Pose::FromXyzRpy(0, 0, 0, 0.3, -0.7, 2.0);
+  EXPECT_EQ(Pose::RpyOf(p.orientation.toRotationMatrix()), p.Rpy());
+  EXPECT_TRUE(Pose::RpyOf(p.ToIsometry().linear()).isApprox(Eigen::Vector3d(0.3, -0.7, 2.0), 1e-12));
+}
+
 TEST(PoseTest, ParsesSixAndSevenNumbers) {
   const Pose rpy = Pose::Parse("1 2 3 0.1 0.2 0.3");
   EXPECT_TRUE(rpy.IsApprox(Pose::FromXyzRpy(1, 2, 3, 0.1, 0.2, 0.3)));
