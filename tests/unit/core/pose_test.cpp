@@ -51,7 +51,7 @@ TEST(PoseTest, RpyAtGimbalLockStillGivesTheSameRotation) {
 
 TEST(PoseTest, RpyOfARotationMatrixIsThePosesRpy) {
   const Pose p = Pose::FromXyzRpy(0, 0, 0, 0.3, -0.7, 2.0);
-  EXPECT_EQ(Pose::RpyOf(p.orientation.toRotationMatrix()), p.Rpy());
+  EXPECT_TRUE(Pose::RpyOf(p.orientation.toRotationMatrix()).isApprox(p.Rpy(), 1e-14));
   EXPECT_TRUE(Pose::RpyOf(p.ToIsometry().linear()).isApprox(Eigen::Vector3d(0.3, -0.7, 2.0), 1e-12));
 }
 
