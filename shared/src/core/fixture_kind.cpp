@@ -91,6 +91,10 @@ void ValidatePose(const Fixture& fixture) {
 
 }  // namespace
 
+Pose FixtureKind::SubjectFrame(const Fixture&) const { return Pose::Identity(); }
+
+Eigen::Vector3d FixtureKind::Extent(const Fixture&) const { return Eigen::Vector3d::Zero(); }
+
 const KindRegistry& KindRegistry::Builtin() {
   static const KindRegistry* const registry = [] {
     auto* r = new KindRegistry;

@@ -60,6 +60,13 @@ class GraspCylinder final : public KindBase {
     return {"pregrasp", "approach", "grasp"};
   }
 
+  bool graspable() const override { return true; }
+
+  Eigen::Vector3d Extent(const Fixture& f) const override {
+    const double diameter = 2 * Number(f, "radius");
+    return Eigen::Vector3d(diameter, diameter, Number(f, "length"));
+  }
+
   void Validate(const Fixture& f) const override {
     const std::string& gripper = Text(f, "gripper");
     if (!IsValidName(gripper)) Fail(f, "gripper must be a valid name (got \"" + gripper + "\")");
@@ -175,6 +182,8 @@ class Axis final : public KindBase {
                   RequiredSpec("target", ParamType::kText,
                                "the fixture the axis turns, e.g. a GraspCylinder (required)")}) {}
 
+  bool turns_subject() const override { return true; }
+
   std::vector<std::string> ConstraintNames(const Fixture& f) const override {
     std::vector<std::string> names{kInitialToGoal};
     for (const auto& [label, angle] : LabelMap(f, "labels")) names.push_back(label);
@@ -282,6 +291,8 @@ class PlanarPath final : public KindBase {
                   NumberSpec("closed", 1, "1: a segment joins the last point to the first; 0: open"),
                   SubjectSpec()}) {}
 
+  bool follows_at_tool_depth() const override { return true; }
+
   std::vector<std::string> ConstraintNames(const Fixture& f) const override {
     std::vector<std::string> names{"start"};
     for (size_t k = 0; k < SegmentCount(f); ++k) names.push_back("segment" + std::to_string(k));
@@ -382,6 +393,8 @@ class VectorKind final : public KindBase {
     return {"start", "along", "end"};
   }
 
+  bool anchored_at_subject() const override { return true; }
+
   void Validate(const Fixture& f) const override {
     RequireDirection(f, "direction");
     RequirePositive(f, "distance");
@@ -426,6 +439,9 @@ class Box final : public KindBase {
 
   std::vector<std::string> ConstraintNames(const Fixture&) const override { return {"inside"}; }
 
+  bool solid() const override { return true; }
+  Eigen::Vector3d Extent(const Fixture& f) const override { return Vector(f, "size"); }
+
   void Validate(const Fixture& f) const override {
     const Eigen::Vector3d& size = Vector(f, "size");
     if (!(size.minCoeff() > 0)) {
@@ -464,6 +480,8 @@ class RotaryCutTool final : public KindBase {
     return {"tip"};
   }
 
+  Pose SubjectFrame(const Fixture& f) const override { return Tip(f); }
+
   void Validate(const Fixture& f) const override {
     RequirePositive(f, "radius");
     RequirePositive(f, "length");
@@ -473,16 +491,22 @@ class RotaryCutTool final : public KindBase {
 
   std::vector<Constraint> Constraints(const Fixture& f,
                                       const ConstraintContext& context) const override {
-    const Eigen::Vector3d axis = RequireDirection(f, "axis");
-    Pose tip;
-    tip.position = Number(f, "length") * axis;
-    tip.orientation = RotationWithZAlong(axis);
-    Tsr at_tip = FixedTsr(tip);
+    Tsr at_tip = FixedTsr(Tip(f));
     FreeAngle(&at_tip, 5);  // the bit spins
     return {MakeConstraint("tip",
                            "the cutting tip frame (z along the bit, any spin); other fixtures "
                            "name it as subject fixture:" + f.name,
                            at_tip, context, "fixture:" + f.name)};
+  }
+
+ private:
+  // The cutting tip in the fixture frame: z along the bit.
+  static Pose Tip(const Fixture& f) {
+    const Eigen::Vector3d axis = RequireDirection(f, "axis");
+    Pose tip;
+    tip.position = Number(f, "length") * axis;
+    tip.orientation = RotationWithZAlong(axis);
+    return tip;
   }
 };
 

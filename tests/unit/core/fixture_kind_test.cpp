@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "expect_throw_message.h"
-#include "kind_test_util.h"
+#include <support/expect_throw_message.h>
+#include <support/kind_test_util.h>
 
 namespace jig::core {
 namespace {
@@ -36,6 +36,39 @@ TEST(KindRegistryTest, BuiltinHasEveryKindOfBothPapers) {
                        "unknown fixture kind 'Foo' (known: Axis, Box, ClosestSurface, "
                        "GraspCylinder, Line, Path, PlanarPath, Point, RotaryCutTool, Surface, "
                        "Vector)");
+}
+
+// The traits planners and wizards ask of a kind, one kind each but for the default.
+TEST(KindRegistryTest, KindsSayWhatTheyCanDo) {
+  std::vector<std::string> graspable, solid, turning, anchored, surface_paths;
+  for (const std::string& name : Registry().Names()) {
+    const FixtureKind& kind = Registry().Get(name);
+    if (kind.graspable()) graspable.push_back(name);
+    if (kind.solid()) solid.push_back(name);
+    if (kind.turns_subject()) turning.push_back(name);
+    if (kind.anchored_at_subject()) anchored.push_back(name);
+    if (kind.follows_at_tool_depth()) surface_paths.push_back(name);
+  }
+  EXPECT_EQ(graspable, std::vector<std::string>{"GraspCylinder"});
+  EXPECT_EQ(solid, std::vector<std::string>{"Box"});
+  EXPECT_EQ(turning, std::vector<std::string>{"Axis"});
+  EXPECT_EQ(anchored, std::vector<std::string>{"Vector"});
+  EXPECT_EQ(surface_paths, std::vector<std::string>{"PlanarPath"});
+
+  const Fixture cylinder = MakeFixture("GraspCylinder", "G", {{"radius", "0.03"}, {"length", "0.4"}});
+  EXPECT_TRUE(Registry().Get("GraspCylinder").Extent(cylinder).isApprox(Eigen::Vector3d(0.06, 0.06, 0.4)));
+  const Fixture box = MakeFixture("Box", "B", {{"size", "0.1 0.2 0.3"}});
+  EXPECT_TRUE(Registry().Get("Box").Extent(box).isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
+  const Fixture point = MakeFixture("Point", "P");
+  EXPECT_EQ(Registry().Get("Point").Extent(point), Eigen::Vector3d::Zero());
+  EXPECT_TRUE(Registry().Get("Point").SubjectFrame(point).IsApprox(Pose::Identity(), 0));
+}
+
+TEST(KindRegistryTest, ARotaryCutToolsSubjectFrameIsItsTip) {
+  const Fixture bit = MakeFixture("RotaryCutTool", "Bit", {{"length", "0.1"}, {"axis", "0 2 0"}});
+  const Pose tip = Registry().Get("RotaryCutTool").SubjectFrame(bit);
+  EXPECT_TRUE(tip.position.isApprox(Eigen::Vector3d(0, 0.1, 0)));
+  EXPECT_TRUE((tip.orientation * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitY()));
 }
 
 TEST(KindRegistryTest, EveryKindButAxisValidatesWithItsDefaults) {

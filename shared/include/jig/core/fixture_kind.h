@@ -60,6 +60,31 @@ class FixtureKind {
    * @throws std::invalid_argument if a referenced fixture cannot be resolved. */
   virtual std::vector<Constraint> Constraints(const Fixture& fixture,
                                               const ConstraintContext& context) const = 0;
+
+  // What planners and wizards ask of a kind instead of checking its name.
+
+  /** The frame that satisfies constraints naming this fixture as their subject
+   * (`fixture:<name>`), in the fixture's frame: the fixture frame itself unless the
+   * kind works at another point (a RotaryCutTool at its cutting tip). */
+  virtual Pose SubjectFrame(const Fixture& fixture) const;
+  /** A gripper can hold it: reaching its `grasp` constraint takes it in the hand,
+   * reaching its `pregrasp` lets it go. */
+  virtual bool graspable() const { return false; }
+  /** A solid volume (edge lengths Extent()) that collides: riding on a robot link
+   * through its parents, it is part of the robot. */
+  virtual bool solid() const { return false; }
+  /** Edge lengths of the box centred on the fixture origin that holds the object
+   * (m, fixture x y z); zero for kinds without a volume. */
+  virtual Eigen::Vector3d Extent(const Fixture& fixture) const;
+  /** Its constraints turn their subject fixture about an axis: the disc the subject
+   * sweeps is the object being turned. */
+  virtual bool turns_subject() const { return false; }
+  /** Its constraints start where their subject is when a request first uses them
+   * ("from where it is"), keeping the subject's orientation. */
+  virtual bool anchored_at_subject() const { return false; }
+  /** A path on a surface, followed at the depth the tool is at (past the surface,
+   * where an approach pushed it). */
+  virtual bool follows_at_tool_depth() const { return false; }
 };
 
 /** The set of known fixture kinds. */
