@@ -114,17 +114,12 @@ std::optional<std::pair<std::string, core::Pose>> AttachedLink(const std::string
   return std::nullopt;  // a cycle (refused by validation anyway)
 }
 
-// The frame of a fixture that satisfies constraints naming it as subject, in the
-// fixture's frame: a RotaryCutTool's cutting tip, else the fixture frame itself.
-core::Pose SubjectFrame(const core::Fixture& f) {
-  if (f.kind != "RotaryCutTool") return core::Pose::Identity();
-  Eigen::Vector3d axis = std::get<Eigen::Vector3d>(f.params.at("axis"));
-  axis.normalize();
-  core::Pose tip;
-  tip.position = std::get<double>(f.params.at("length")) * axis;
-  tip.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).normalized();
-  return tip;
+// What a live fixture's kind can do (a tombstone's kind may be unknown).
+const core::FixtureKind& KindOf(const core::Fixture& f) {
+  return core::KindRegistry::Builtin().Get(f.kind);
 }
+
+bool Graspable(const core::Fixture& f) { return !f.deleted && KindOf(f).graspable(); }
 
 // OMPL constraint: the fixed coordinates of a TSR, for the baselines.
 class TsrConstraint : public ob::Constraint {
@@ -230,7 +225,7 @@ struct Planner::Search {
       context.fixture_in_world_of = [&all, links](const std::string& name) {
         return core::ResolveInWorld(name, all, links);
       };
-      const auto constraints = core::KindRegistry::Builtin().Get(f.kind).Constraints(f, context);
+      const auto constraints = KindOf(f).Constraints(f, context);
       std::string names;
       for (const auto& c : constraints) {
         if (c.name == ref.constraint) {
@@ -262,15 +257,13 @@ struct Planner::Search {
     tags.push_back(plan::FixtureTag{name, f.stamp.generation, f.stamp.revision});
   }
 
-  // The voxels of a grasped or turned GraspCylinder: where it is now and where the
-  // world model saw it (the voxel world does not move with it).
+  // The voxels of a grasped or turned graspable fixture: where it is now and where
+  // the world model saw it (the voxel world does not move with it).
   void Exclude(const std::string& name, const Eigen::VectorXd& q,
                std::vector<collision::OrientedBox>& boxes) {
     const core::Fixture& f = fixtures().at(name);
-    if (f.kind != "GraspCylinder") return;
-    const double r = std::get<double>(f.params.at("radius"));
-    const double l = std::get<double>(f.params.at("length"));
-    const Eigen::Vector3d size(2 * r + 0.08, 2 * r + 0.08, l + 0.08);
+    if (!Graspable(f)) return;
+    const Eigen::Vector3d size = KindOf(f).Extent(f) + Eigen::Vector3d::Constant(0.08);
     const auto links = Links(q);
     const core::Pose now = core::ResolveInWorld(name, fixtures(), links);
     boxes.push_back({now, size});
@@ -309,7 +302,7 @@ struct Planner::Search {
         return std::nullopt;
       }
       const core::Pose target_world = core::ResolveInWorld(target, fixtures(), Links(q));
-      subject = target_world * SubjectFrame(it->second);
+      subject = target_world * KindOf(it->second).SubjectFrame(it->second);
       Tag(target, out.tags);
       if (!AttachedLink(target, fixtures())) {
         // A fixture in the world that the gripper holds and moves (a valve handle):
@@ -318,7 +311,7 @@ struct Planner::Search {
         out.moved_fixture = target;
         Exclude(target, q, out.exclusions);
       }
-      if (fixtures().at(ref.fixture).kind == "Axis") {
+      if (KindOf(fixtures().at(ref.fixture)).turns_subject()) {
         // The whole disc the target sweeps about the axis is the object being turned.
         const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
         out.exclusions.push_back({tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
@@ -329,7 +322,7 @@ struct Planner::Search {
       return std::nullopt;
     }
     const core::Fixture& owner = fixtures().at(ref.fixture);
-    if (owner.kind == "Vector") {
+    if (KindOf(owner).anchored_at_subject()) {
       // "From where it is": the line starts at the subject, whose orientation it keeps.
       auto [anchor, fresh] = state.anchors.emplace(ref.fixture, subject);
       (void)fresh;
@@ -362,7 +355,7 @@ struct Planner::Search {
       out.along = *along_tsr;
       out.has_along = true;
       out.closes_chain = along->closes_chain;
-      if (fixtures().at(s.along.fixture).kind == "PlanarPath") {
+      if (KindOf(fixtures().at(s.along.fixture)).follows_at_tool_depth()) {
         // A path is followed at the depth the tool is at (past the surface, where
         // the approach pushed it): both regions move along the surface normal.
         const double depth = out.along.Coordinates(Tip(q))[2];
@@ -380,12 +373,12 @@ struct Planner::Search {
     return out;
   }
 
-  // After a step: a GraspCylinder reached at `grasp` is in the hand until the
+  // After a step: a graspable fixture reached at `grasp` is in the hand until the
   // gripper is back at its `pregrasp`.
   void NoteGrasp(int step) {
     const plan::ConstraintRef& to = request.steps[step].to;
     const auto it = fixtures().find(to.fixture);
-    if (it == fixtures().end() || it->second.kind != "GraspCylinder") return;
+    if (it == fixtures().end() || !Graspable(it->second)) return;
     if (to.constraint == "grasp") state.held.insert(to.fixture);
     if (to.constraint == "pregrasp") state.held.erase(to.fixture);
   }
@@ -862,7 +855,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
   // are part of the robot.
   checker_->ClearAttached();
   for (const auto& [name, f] : fixtures) {
-    if (f.deleted || f.kind != "Box") continue;
+    if (f.deleted || !KindOf(f).solid()) continue;
     const auto attached = AttachedLink(name, fixtures);
     if (!attached) continue;
     const int link = model_.LinkIndex(attached->first);
@@ -871,7 +864,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
                     "Box '" + name + "' is attached to link '" + attached->first +
                         "', which robot '" + model_.name() + "' does not have");
     }
-    checker_->AttachBox(name, link, attached->second, std::get<Eigen::Vector3d>(f.params.at("size")));
+    checker_->AttachBox(name, link, attached->second, KindOf(f).Extent(f));
   }
   collision::Contact contact;
   if (checker_->InCollision(start, base_, &contact)) {
