@@ -22,6 +22,7 @@
 #include "jig/execution/executor.h"
 #include "jig/execution/segment_validation.h"
 #include "jig/execution/simulator.h"
+#include "jig/plan/lever_valve.h"
 #include "jig/planning/planner.h"
 #include "jig/world/scene.h"
 
@@ -44,24 +45,6 @@ const char* kUsage =
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-core::FixtureStore LeverStore() {
-  core::FixtureStore store;
-  core::Author ana{"ana", 1};
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(-1, 0, 0);
-  r.col(1) = Eigen::Vector3d(0, 0, 1);
-  r.col(2) = Eigen::Vector3d(0, 1, 0);
-  store.Apply(store.PrepareCreate(ana, "GraspCylinder", "Handle", core::FrameRef::World(),
-                                  {Eigen::Vector3d(0.95, -0.42, 1.0), Eigen::Quaterniond(r)},
-                                  {{"radius", "0.015"}, {"length", "0.2"}, {"pregrasp_offset", "0.12"}}));
-  store.Apply(store.PrepareCreate(ana, "Axis", "Valve", core::FrameRef::World(),
-                                  {Eigen::Vector3d(0.95, -0.3, 1.0), Eigen::Quaterniond::Identity()},
-                                  {{"points", "0 0.1 0; 0 0 0.1; 0 -0.1 0"},
-                                   {"labels", "min:0 max:90deg goal:90deg"},
-                                   {"target", "Handle"}}));
-  return store;
-}
 
 int Main(int argc, char** argv) {
   double duration = 20;
@@ -89,15 +72,13 @@ int Main(int argc, char** argv) {
   }
   const robot::RobotModel model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
   const Eigen::VectorXd home = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
-  core::FixtureStore store = LeverStore();
+  core::FixtureStore store = plan::LeverValveStore();
 
   planning::Planner planner(model);
   plan::PlanRequest request;
   request.id = "valve";
   request.time_budget_s = 5;
-  request.steps = plan::ParsePlanSteps(
-      "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
-      "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
+  request.steps = plan::LeverValveSteps();
   plan::PlanResult plan = planner.Plan(request, store.all(), home);
   if (!plan.ok()) throw std::runtime_error("planning the valve turn failed: " + plan.reason);
   for (auto& s : plan.segments) execution::StampTagPoses(s, store.all());

@@ -4,17 +4,13 @@
 #include <stdexcept>
 
 #include "jig/core/frame_ref.h"
+#include "jig/core/text.h"
 #include "jig/plan/plan_result.h"
 
 namespace jig::plan {
 namespace {
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using core::Trim;
 
 PlanStep ParseOne(const std::string& raw) {
   const std::string text = Trim(raw);

@@ -4,17 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <support/expect_throw_message.h>
+
 namespace jig::client {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using ::jig::test::ErrorOf;
 
 TEST(CommandLineTest, SplitsWordsKeepingQuotedValuesWhole) {
   CommandLine cmd = CommandLine::Parse(

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <support/expect_throw_message.h>
+
 namespace jig::core {
 namespace {
 
@@ -18,14 +20,7 @@ Fixture Create(const FixtureStore& store, const Author& who, const std::string& 
   return store.PrepareCreate(who, "GraspCylinder", name, FrameRef::World(), Pose{}, Cylinder());
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using ::jig::test::ErrorOf;
 
 TEST(FixtureStoreTest, CreateFillsStampAndDefaults) {
   FixtureStore store;

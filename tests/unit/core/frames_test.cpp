@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "expect_throw_message.h"
+#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "expect_throw_message.h"
+#include <support/expect_throw_message.h>
 #include "jig/core/fixture_kind.h"
-#include "kind_test_util.h"
+#include <support/kind_test_util.h>
 
 namespace jig::core {
 namespace {

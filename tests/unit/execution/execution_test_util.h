@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "../lever_fixtures.h"
 #include "jig/core/fixture_store.h"
+#include "jig/plan/lever_valve.h"
 #include "jig/execution/segment_validation.h"
 #include "jig/planning/planner.h"
 #include "jig/robot/robot_model.h"
@@ -23,8 +23,10 @@ inline Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp
 
 constexpr double kHubX = 0.95, kHubY = -0.3, kHubZ = 1.0;
 
-/** The shared lever valve fixtures (tests/unit/lever_fixtures.h). */
-inline core::FixtureStore LeverStore() { return test_fixtures::LeverStore(kHubX, kHubY, kHubZ); }
+/** The shared lever valve fixtures (jig/plan/lever_valve.h). */
+inline core::FixtureStore LeverStore() {
+  return plan::LeverValveStore(Eigen::Vector3d(kHubX, kHubY, kHubZ));
+}
 
 /** The true valve of those fixtures: lever along world -y at angle 0, turning
  * about world +x (down); stops wider than the planned turn. */
@@ -42,9 +44,7 @@ inline plan::PlanResult PlanValve(const core::FixtureMap& fixtures) {
   plan::PlanRequest r;
   r.id = "valve";
   r.time_budget_s = 5;
-  r.steps = plan::ParsePlanSteps(
-      "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
-      "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
+  r.steps = plan::LeverValveSteps();
   plan::PlanResult result = planner.Plan(r, fixtures, Home());
   for (auto& s : result.segments) StampTagPoses(s, fixtures);
   return result;

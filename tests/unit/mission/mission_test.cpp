@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../core/expect_throw_message.h"
+#include <support/expect_throw_message.h>
 #include "jig/mission/judge.h"
 #include "jig/mission/scenario.h"
 #include "jig/mission/timeline.h"

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../lever_fixtures.h"
 #include "jig/core/fixture_store.h"
+#include "jig/plan/lever_valve.h"
 #include "jig/world/scene.h"
 
 namespace jig::planning {
@@ -18,16 +18,14 @@ const robot::RobotModel& Chimp() {
 // A horizontal lever handle along world y, 1 m in front of the robot, grasped
 // from the robot's side, and the valve axis (world +x) it turns about.
 core::FixtureMap LeverFixtures(double x = 0.95, double y = -0.3, double z = 1.0) {
-  return test_fixtures::LeverStore(x, y, z).all();
+  return plan::LeverValveStore(Eigen::Vector3d(x, y, z)).all();
 }
 
 plan::PlanRequest ValveRequest(double budget = 5) {
   plan::PlanRequest r;
   r.id = "t1";
   r.time_budget_s = budget;
-  r.steps = plan::ParsePlanSteps(
-      "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
-      "Plan(along=Valve.initial_to_goal, to=Valve.goal); Plan(along=Handle.approach, to=Handle.pregrasp)");
+  r.steps = plan::LeverValveSteps();
   return r;
 }
 

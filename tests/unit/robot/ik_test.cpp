@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../core/expect_throw_message.h"
-#include "../core/kind_test_util.h"
+#include <support/expect_throw_message.h>
+#include <support/kind_test_util.h>
 #include "jig/robot/robot_model.h"
 #include "robot_test_util.h"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../core/expect_throw_message.h"
+#include <support/expect_throw_message.h>
 #include "jig/robot/robot_model.h"
 #include "robot_test_util.h"
 

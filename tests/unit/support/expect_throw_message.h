@@ -1,5 +1,8 @@
 #pragma once
 
+// The exact-message checks of every unit test.
+
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -15,3 +18,17 @@
       EXPECT_EQ(std::string(e.what()), std::string(message));                       \
     }                                                                               \
   } while (false)
+
+namespace jig::test {
+
+// The message of the std::invalid_argument `f` throws, or "(no error)".
+inline std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace jig::test

@@ -6,19 +6,10 @@
 #include <gtest/gtest.h>
 #include <octomap/octomap.h>
 
+#include <support/expect_throw_message.h>
+
 namespace jig::world {
 namespace {
-
-// Expects `statement` to throw std::invalid_argument whose what() is exactly `message`.
-#define EXPECT_THROW_MESSAGE(statement, message)                        \
-  do {                                                                  \
-    try {                                                               \
-      statement;                                                        \
-      ADD_FAILURE() << "expected std::invalid_argument: " << (message); \
-    } catch (const std::invalid_argument& e) {                          \
-      EXPECT_EQ(std::string(e.what()), std::string(message));           \
-    }                                                                   \
-  } while (false)
 
 Scene Parse(const std::string& text) { return Scene::FromString(text, "t.scene"); }
 

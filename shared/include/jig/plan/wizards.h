@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <jig/core/fixture.h>
+#include <jig/plan/plan_request.h>
+
+namespace jig::plan {
+
+/** The wizards: composite requests for the common tasks, built from fixtures.
+ *
+ * Each builder checks the fixtures that `fixtures` holds by what their kinds can
+ * do (graspable, turns its subject, the constraints the steps use). A fixture it
+ * does not hold (one that has not reached this operator yet) is not checked: the
+ * planner refuses it if it never appears. Messages name the role of the bad
+ * fixture, e.g. "GRASP 'Lid' is a Box, which a gripper cannot hold (graspable:
+ * GraspCylinder)". */
+
+/** Turning a valve or a hinge: to `grasp`'s pregrasp, in along its approach to the
+ * grasp, along `axis`'s initial_to_goal to its goal, back out to the pregrasp.
+ * @throws std::invalid_argument when `grasp` is not graspable or `axis` turns nothing. */
+std::vector<PlanStep> TurnSteps(const std::string& grasp, const std::string& axis,
+                                const core::FixtureMap& fixtures);
+
+/** Picking up: to `grasp`'s pregrasp, in to the grasp, along `lift` (a Vector) to its
+ * end; with a `drop` (not empty), then into that box.
+ * @throws std::invalid_argument when `grasp` is not graspable, `lift` has no `along`
+ *         and `end`, or `drop` no `inside`. */
+std::vector<PlanStep> PickSteps(const std::string& grasp, const std::string& lift,
+                                const std::string& drop, const core::FixtureMap& fixtures);
+
+/** Cutting a path: the tool tip to `path`'s start, in along `approach` to its end,
+ * along every segment of the path to the vertex it ends at, and out along
+ * `approach` back to its start.
+ * @throws std::invalid_argument when `path` is not in `fixtures` (its vertices are
+ *         needed), has no segments and vertices, or `approach` no `along`, `start`
+ *         and `end`. */
+std::vector<PlanStep> CutSteps(const std::string& path, const std::string& approach,
+                               const core::FixtureMap& fixtures);
+
+}  // namespace jig::plan
