@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "../core/expect_throw_message.h"
+#include <support/expect_throw_message.h>
 #include "robot_test_util.h"
 
 namespace jig::robot {
