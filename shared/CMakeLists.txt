@@ -38,9 +38,9 @@ target_include_directories(jig_planning SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 # segment queue and validation). It runs plans; it does not make them.
 jig_component(execution PUBLIC jig::plan jig::robot jig::world jig::core)
 
-# jig::mission: DRC task scenarios, their judging against the simulator's truth
-# and the time breakdown of a run.
-jig_component(mission PUBLIC jig::world jig::core)
+# jig::mission: DRC task scenarios, their judging against the simulator's truth,
+# the accounting of a run's time and its report.
+jig_component(mission PUBLIC jig::plan jig::world jig::core)
 
 # Every domain component is listed here, so the check below covers it.
 set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission)

@@ -1,4 +1,4 @@
-#include "jig/mission/scenario.h"
+#include <jig/mission/scenario.h>
 
 #include <cmath>
 #include <fstream>
@@ -6,7 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "jig/core/words.h"
+#include <jig/core/text.h>
+#include <jig/core/words.h>
 
 namespace jig::mission {
 
@@ -25,27 +26,24 @@ bool Readable(const std::string& path) { return std::ifstream(path).good(); }
 
 // "85deg" or "1.48" (rad); "0.01" for lengths.
 double Number(const std::string& where, const std::string& key, const std::string& text, bool angle) {
-  std::string t = text;
-  double scale = 1;
-  if (angle && t.size() > 3 && t.compare(t.size() - 3, 3, "deg") == 0) {
-    t.resize(t.size() - 3);
-    scale = M_PI / 180;
+  double v = 0;
+  if (!core::ParseNumberToken(text, angle, &v) || !std::isfinite(v)) {
+    throw std::invalid_argument(where + ": " + key + " must be a number" +
+                                (angle ? " (rad, or degrees as 90deg)" : "") + " (got '" + text + "')");
   }
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (t.empty() || *end != '\0' || !std::isfinite(v)) {
-    throw std::invalid_argument(where + ": " + key + " must be a number" + (angle ? " (rad, or degrees as 90deg)" : "") +
-                                " (got '" + text + "')");
-  }
-  return v * scale;
+  return v;
 }
 
 int Integer(const std::string& where, const std::string& key, const std::string& text, int lo) {
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < lo || v > 1000000) {
-    throw std::invalid_argument(where + ": " + key + " must be a whole number >= " + std::to_string(lo) + " (got '" +
-                                text + "')");
+  long long v = -1;
+  try {
+    v = core::ParseInteger(text, key);
+  } catch (const std::invalid_argument&) {
+    v = lo - 1;
+  }
+  if (v < lo || v > 1000000) {
+    throw std::invalid_argument(where + ": " + key + " must be a whole number >= " + std::to_string(lo) +
+                                " (got '" + text + "')");
   }
   return static_cast<int>(v);
 }

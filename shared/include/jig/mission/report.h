@@ -1,0 +1,48 @@
+#pragma once
+
+#include <jig/mission/judge.h>
+#include <jig/mission/task_record.h>
+#include <jig/plan/plan_result.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace jig::mission {
+
+/** What the mission shows of operator `op`'s client line as it runs ("" for
+ * nothing): its text, a failed command with the reason, or what a command did
+ * (the first line of its message). Sleeps and queries are not shown. */
+std::string DescribeClientLine(const std::string& op, const ClientLine& line);
+
+/** "[robot t=12.3] segment_ended ana-1/0: ..." for the events a person follows
+ * (segments, stops, motions, the gripper); "" for the others. */
+std::string DescribeRobotEvent(const RobotEvent& event);
+
+/** "[planner] ana-1: success, 4 segments, 9.8 s of motion, planned in 120.5 ms". */
+std::string DescribePlan(const plan::PlanResult& result);
+
+/** How a task ended, for its report. */
+struct MissionOutcome {
+  std::string scenario;
+  int operators = 0;
+  double speed = 1;  ///< simulated seconds per wall second
+  ScoreSheet sheet;
+  TaskFigures figures;  ///< stop_reason: the executor's, also when it came from its status
+  bool stopped = false;
+  std::string failure;  ///< why it stopped ("" if it did not)
+};
+
+/** "10.0" below 10x, "20" from there: how the speed is stated with every figure. */
+std::string SpeedText(double speed);
+
+/** The report for people: the stop, the score sheet, the task time and its
+ * breakdown on the critical path (the paper's Fig. 12), and the planning share. */
+std::vector<std::string> ReportLines(const MissionOutcome& outcome);
+
+/** The one-line JSON summary (`jig-mission --json`): scenario, points, max_points,
+ * task_s, planning_share, planning_s, waiting_share, operators, speed, plans,
+ * segments, stopped, stop, stop_reason, seconds (per activity) and subtasks. */
+nlohmann::ordered_json SummaryJson(const MissionOutcome& outcome);
+
+}  // namespace jig::mission
