@@ -7,12 +7,17 @@ function(jig_idl_library target)
   foreach(_idl IN LISTS ARGN)
     get_filename_component(_base ${_idl} NAME_WE)
     get_filename_component(_idl_dir ${_idl} DIRECTORY)
+    # fastddsgen 2.x loops forever when one include directory is given twice.
+    set(_includes -I ${_idl_dir})
+    if(NOT _idl_dir STREQUAL "${PROJECT_SOURCE_DIR}/idl")
+      list(APPEND _includes -I ${PROJECT_SOURCE_DIR}/idl)
+    endif()
     set(_outs ${_gen_dir}/${_base}.cxx ${_gen_dir}/${_base}.h
               ${_gen_dir}/${_base}PubSubTypes.cxx ${_gen_dir}/${_base}PubSubTypes.h)
     add_custom_command(
       OUTPUT ${_outs}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen_dir}
-      COMMAND ${FASTDDSGEN} -replace -d ${_gen_dir} -I ${_idl_dir} -I ${PROJECT_SOURCE_DIR}/idl ${_idl}
+      COMMAND ${FASTDDSGEN} -replace -d ${_gen_dir} ${_includes} ${_idl}
       DEPENDS ${_idl}
       COMMENT "fastddsgen ${_base}.idl"
       VERBATIM)
