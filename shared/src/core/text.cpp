@@ -108,8 +108,9 @@ double ParseNumber(const std::string& token, const std::string& what, bool allow
 double ParseNumberIn(const std::string& token, const std::string& what, double lo, double hi) {
   double value = 0;
   if (!ParseNumberToken(token, false, &value) || !std::isfinite(value) || value < lo || value > hi) {
-    throw std::invalid_argument(fmt::format("{} must be a number in [{}, {}] (got '{}')", what,
-                                            FormatNumber(lo), FormatNumber(hi), token));
+    // fmt's shortest form: "[0.1, 1000]" where %g's shortest would say "1e+03".
+    throw std::invalid_argument(
+        fmt::format("{} must be a number in [{}, {}] (got '{}')", what, lo, hi, token));
   }
   return value;
 }
