@@ -43,6 +43,11 @@ class Process {
   std::thread reader_;
 };
 
+/** From now on SIGINT and SIGTERM ask the mission to stop (see StopSignal). */
+void CatchStopSignals();
+/** The signal that asked for a stop (SIGINT or SIGTERM), 0 while none did. */
+int StopSignal();
+
 /** Reads a whole file ("" if it cannot). */
 std::string ReadText(const std::string& path);
 

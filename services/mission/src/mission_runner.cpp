@@ -1,0 +1,323 @@
+#include "mission_runner.h"
+
+#include <fmt/format.h>
+#include <jig/core/cli.h>
+#include <jig/core/clock.h>
+#include <jig/core/text.h>
+#include <jig/dds/executor_channel.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/plan_channel.h>
+#include <jig/mission/judge.h>
+#include <jig/mission/report.h>
+#include <jig/mission/task_record.h>
+#include <stdlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "processes.h"
+
+namespace jig::mission {
+namespace {
+
+namespace fs = std::filesystem;
+using core::FormatFixed;
+using Clock = std::chrono::steady_clock;
+
+void Say(const std::string& line) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::cout << line << std::endl;
+}
+
+void SayIfAny(const std::string& line) {
+  if (!line.empty()) Say(line);
+}
+
+RobotEvent ToRobotEvent(const dds::ExecutorEventView& e) {
+  return {e.stamp_ns, e.sim_time_s, e.type, e.segment, e.detail, e.delay_ms};
+}
+
+std::vector<ObjectTruth> Truth(const dds::RobotStateView& s) {
+  std::vector<ObjectTruth> out;
+  for (const auto& o : s.objects) out.push_back({o.name, o.kind, o.pose, o.angles, o.trace});
+  return out;
+}
+
+// Until `ready` holds; false if `process` exits, a stop is asked for or `timeout` passes first.
+bool WaitUntil(const std::function<bool()>& ready, std::chrono::seconds timeout, Process& process) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline && !StopSignal()) {
+    if (ready()) return true;
+    if (process.Poll()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+// The logs' directory: `keep`, or a temporary one removed at the end unless kept.
+class WorkDir {
+ public:
+  explicit WorkDir(const std::string& keep) : path_(keep) {
+    if (!path_.empty()) {
+      fs::create_directories(path_);
+      return;
+    }
+    char tmpl[] = "/tmp/jig-mission.XXXXXX";
+    if (!mkdtemp(tmpl)) throw std::runtime_error("cannot make a temporary directory");
+    path_ = tmpl;
+    remove_ = true;
+  }
+  ~WorkDir() {
+    std::error_code ec;
+    if (remove_) fs::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+  /** True the first time, when the directory would have been removed. */
+  bool Keep() { return std::exchange(remove_, false); }
+
+ private:
+  std::string path_;
+  bool remove_ = false;
+};
+
+class Runner {
+ public:
+  Runner(const MissionSetup& setup, const RunOptions& options)
+      : setup_(setup),
+        options_(options),
+        judge_(setup.scenario, setup.scene),
+        bin_(core::ExecutableDir()),
+        work_(options.keep) {}
+
+  int Run() {
+    const Scenario& scenario = setup_.scenario;
+    Say("== jig mission '" + scenario.name + "': " + scenario.description + " ==");
+    Say(fmt::format("   {} operators, simulation at {}x real time, DDS domain {}, logs in {}",
+                    options_.operators, SpeedText(options_.speed), options_.domain, work_.path()));
+    int exit_code = 1;
+    try {
+      exit_code = RunTask();
+    } catch (const std::exception& e) {
+      std::cerr << "jig-mission: " << e.what() << "\n";
+      exit_code = 1;
+    }
+    clients_.clear();
+    for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
+    services_.clear();
+    return exit_code;
+  }
+
+ private:
+  void StartServices() {
+    const Scenario& scenario = setup_.scenario;
+    const std::string d = std::to_string(options_.domain);
+    std::vector<std::string> executor_args = {bin_ + "/jig-executor",
+                                              "--domain",
+                                              d,
+                                              "--scene",
+                                              scenario.scene_path,
+                                              "--speed",
+                                              FormatFixed(options_.speed, 3),
+                                              "--base",
+                                              scenario.base.ToString(),
+                                              "--link",
+                                              options_.link};
+    for (const auto& [object, error] : scenario.model_errors) {
+      executor_args.push_back("--model-error");
+      executor_args.push_back(object + "=" + error.ToString());
+      const double angle = std::acos(std::clamp(std::abs(error.orientation.w()), 0.0, 1.0)) * 2;
+      Say("   model error: the true " + object + " is off by " +
+          FormatFixed(error.position.norm() * 100, 1) + " cm / " +
+          FormatFixed(angle * 180 / M_PI, 1) + " deg");
+    }
+    world_ = Start("world", {bin_ + "/jig-world", "--domain", d, "--scene", scenario.scene_path,
+                             "--no-watch"});
+    planner_ = Start("planner", {bin_ + "/jig-planner", "--domain", d});
+    executor_ = Start("executor", executor_args);
+  }
+
+  Process* Start(const std::string& name, const std::vector<std::string>& argv) {
+    services_.push_back(std::make_unique<Process>(name, argv, work_.path() + "/" + name + ".log"));
+    return services_.back().get();
+  }
+
+  // Readiness as the topics show it: the executor matched on commands and
+  // publishing its status and the robot's state; a planner matched on plan
+  // requests. The planner gets the world map and the robot's state from the
+  // same (durable) topics; it waits for the first state before its first plan.
+  void WaitForServices(dds::ExecutorClient& executor, dds::PlanClient& plans) {
+    const auto executor_up = [&] {
+      return executor.MatchedExecutors() > 0 && executor.status().valid && executor.state().valid;
+    };
+    if (!WaitUntil(executor_up, std::chrono::seconds(30), *executor_)) {
+      throw std::runtime_error("jig-executor did not start:\n" + ReadText(executor_->log()));
+    }
+    const auto planner_up = [&] { return plans.MatchedPlanners() > 0; };
+    if (!WaitUntil(planner_up, std::chrono::seconds(30), *planner_)) {
+      throw std::runtime_error("jig-planner did not start:\n" + ReadText(planner_->log()) +
+                               ReadText(world_->log()));
+    }
+  }
+
+  void StartOperators() {
+    const std::string d = std::to_string(options_.domain);
+    for (const auto& [name, roles] : AssignRoles(options_.operators)) {
+      const std::string script = work_.path() + "/" + name + ".jig";
+      std::ofstream(script) << setup_.playbook.ScriptFor(roles);
+      Say("   " + name + " plays " + core::Join(roles, "+"));
+      const std::string op = name;
+      clients_.push_back(std::make_unique<Process>(
+          name,
+          std::vector<std::string>{bin_ + "/jig", "--operator", name, "--domain", d, "--json",
+                                   "--stop-on-error", "--script", script},
+          work_.path() + "/" + name + ".log", [this, op](const std::string& text) {
+            const ClientLine line = ClientLine::Parse(text);
+            record_.OnClientResult(op, line, core::WallClockNs());
+            SayIfAny(DescribeClientLine(op, line));
+          }));
+    }
+  }
+
+  // Until every operator is done, one fails, a service exits, the time is up or
+  // the user stops it; "" when all finished well.
+  std::string Follow(dds::ExecutorClient& executor) {
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
+    std::set<std::string> finished;
+    std::string failure;
+    while (finished.size() < clients_.size() && failure.empty()) {
+      if (const int sig = StopSignal()) {
+        return std::string("interrupted (") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ")";
+      }
+      if (Clock::now() > deadline)
+        return "timed out after " + FormatFixed(options_.timeout_s, 0) + " s";
+      for (auto& client : clients_) {
+        if (finished.count(client->name())) continue;
+        if (auto st = client->Poll()) {
+          finished.insert(client->name());
+          if (*st != 0) {
+            const std::string error = record_.LastError(client->name());
+            failure = "operator " + client->name() +
+                      " stopped: " + (error.empty() ? "exit status " + std::to_string(*st) : error);
+          }
+        }
+      }
+      if (const std::string first = record_.FirstFailure(); !first.empty()) failure = first;
+      for (auto& s : services_) {
+        if (auto st = s->Poll(); st && failure.empty()) {
+          failure = "jig-" + s->name() + " exited (status " + std::to_string(*st) +
+                    "): " + ReadText(s->log());
+        }
+      }
+      // The at=max rules need the truth as it goes.
+      const auto state = executor.state();
+      if (state.valid) judge_.Observe(Truth(state));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return failure;
+  }
+
+  // A robot state published after the last activity, with every cut trace whole.
+  dds::RobotStateView FinalState(const dds::ExecutorClient& executor) {
+    dds::RobotStateView state;
+    const auto wait_until = Clock::now() + std::chrono::seconds(5);
+    const double sim_now = executor.state().sim_time_s;
+    while (Clock::now() < wait_until) {
+      state = executor.state();
+      bool traces_complete = true;
+      for (const auto& o : state.objects) {
+        traces_complete = traces_complete && o.trace.size() == o.trace_count;
+      }
+      if (state.valid && state.sim_time_s > sim_now && traces_complete) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return state;
+  }
+
+  int RunTask() {
+    StartServices();
+    dds::Participant participant(dds::ParticipantOptions::FromEnv(options_.domain, "jig-mission"));
+    dds::PlanClient plans(participant, [this](const plan::PlanResult& r) {
+      record_.OnPlan(r, core::WallClockNs());
+      Say(DescribePlan(r));
+    });
+    dds::ExecutorClient executor(participant, "mission", [this](const dds::ExecutorEventView& e) {
+      const RobotEvent event = ToRobotEvent(e);
+      record_.OnRobotEvent(event);
+      SayIfAny(DescribeRobotEvent(event));
+    });
+    WaitForServices(executor, plans);
+    Say("[mission] world, planner and robot are up; the operators start");
+    StartOperators();
+    const std::string failure = Follow(executor);
+
+    // Stop every operator at once (one still running would go on moving the
+    // robot), and a robot left mid-segment by a stop.
+    for (auto& c : clients_) c->Terminate();
+    if (!failure.empty()) executor.Send("abort");
+    for (auto& c : clients_) c->Stop(1000);
+
+    const std::int64_t end_ns = record_.last_ns();
+    const dds::RobotStateView final_state = FinalState(executor);
+    if (final_state.valid) {
+      judge_.Observe(Truth(final_state));
+    } else {
+      Say("[mission] no robot state came from the simulator: nothing to judge against");
+    }
+    MissionOutcome outcome;
+    outcome.scenario = setup_.scenario.name;
+    outcome.operators = options_.operators;
+    outcome.speed = options_.speed;
+    outcome.sheet =
+        judge_.Score(final_state.valid ? Truth(final_state) : std::vector<ObjectTruth>{});
+    outcome.figures = record_.Figures(end_ns);
+    outcome.stopped = !failure.empty();
+    outcome.failure = failure;
+    if (outcome.stopped && outcome.figures.stop_reason.empty()) {
+      outcome.figures.stop_reason = executor.status().last_stop_reason;
+    }
+    for (const std::string& line : ReportLines(outcome)) Say(line);
+    if (options_.json) Say(SummaryJson(outcome).dump());
+
+    int exit_code = !outcome.stopped && outcome.sheet.points == outcome.sheet.max_points ? 0 : 1;
+    if (const int sig = StopSignal()) exit_code = sig == SIGTERM ? 143 : 130;
+    if (exit_code != 0 && work_.Keep())
+      Say("the logs of every process are kept in " + work_.path());
+    return exit_code;
+  }
+
+  const MissionSetup& setup_;
+  const RunOptions options_;
+  Judge judge_;
+  TaskRecord record_;
+  const std::string bin_;
+  WorkDir work_;
+  std::vector<std::unique_ptr<Process>> services_;
+  std::vector<std::unique_ptr<Process>> clients_;
+  Process* world_ = nullptr;
+  Process* planner_ = nullptr;
+  Process* executor_ = nullptr;
+};
+
+}  // namespace
+
+int RunMission(const MissionSetup& setup, const RunOptions& options) {
+  return Runner(setup, options).Run();
+}
+
+}  // namespace jig::mission

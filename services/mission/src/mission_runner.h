@@ -1,0 +1,29 @@
+// The run of one DRC task: the processes it starts, what it follows over DDS
+// while they work, and its judging and report at the end.
+#pragma once
+
+#include <jig/mission/setup.h>
+
+#include <string>
+
+namespace jig::mission {
+
+struct RunOptions {
+  int operators = 3;
+  double speed = 1;  ///< simulated seconds per wall second
+  bool json = false;
+  int domain = 0;
+  std::string link = "local";
+  double timeout_s = 900;
+  std::string keep;  ///< where the logs go; "" for a temporary directory
+};
+
+/** Starts jig-world, jig-planner, jig-executor (with the scenario's model error)
+ * once each is up, then one `jig` client per operator with its share of the
+ * playbook; shows who does what; stops every process it started (also on
+ * SIGINT/SIGTERM); then judges against the simulator's truth and reports.
+ * @return the exit status: 0 full points, 1 fewer points or a stop, 130 / 143
+ *         interrupted by SIGINT / SIGTERM. */
+int RunMission(const MissionSetup& setup, const RunOptions& options);
+
+}  // namespace jig::mission
