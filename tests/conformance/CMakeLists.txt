@@ -6,7 +6,7 @@ target_link_libraries(jig-test-inject PRIVATE jig::dds)
 # Process helpers shared by the conformance and integration tests.
 add_library(jig_test_harness STATIC harness.cpp)
 target_include_directories(jig_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jig_test_harness PUBLIC Threads::Threads)
+target_link_libraries(jig_test_harness PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_definitions(jig_test_harness PUBLIC
   JIG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work"

@@ -1,15 +1,15 @@
 // Multi-process conformance tests: real `jig` clients and `jig-store` over real
 // DDS, each test on its own domain (JIG_TEST_DOMAIN, set per test by CTest).
+#include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "harness.h"
 
@@ -29,6 +29,10 @@ std::string DigestOf(const std::string& log) {
   return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
 }
 
+long Count(const std::vector<std::string>& names, const std::string& name) {
+  return std::count(names.begin(), names.end(), name);
+}
+
 int Failures(const std::string& log) {
   int n = 0;
   for (const auto& l : JsonLines(log)) n += Field(l, "ok") == "false";
@@ -38,7 +42,7 @@ int Failures(const std::string& log) {
 std::string FailureText(const std::string& log) {
   std::string out;
   for (const auto& l : JsonLines(log)) {
-    if (Field(l, "ok") == "false") out += l + "\n";
+    if (Field(l, "ok") == "false") out += l.dump() + "\n";
   }
   return out;
 }
@@ -85,14 +89,17 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   const std::string domain = std::to_string(TestDomain());
   const std::string db = dir + "/fixtures.db";
   auto store = std::make_unique<Process>(
-      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db}, dir + "/store.log");
+      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
+      dir + "/store.log");
   ASSERT_TRUE(WaitForText(dir + "/store.log", "ready", 10s));
 
-  Process ana = StartClient(dir, "ana", Cylinder("A1") + Cylinder("A2") + Cylinder("A3") +
-                                            "fixture set A1 radius=0.09\n");
+  Process ana = StartClient(
+      dir, "ana",
+      Cylinder("A1") + Cylinder("A2") + Cylinder("A3") + "fixture set A1 radius=0.09\n");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
-  Process ben = StartClient(dir, "ben", "wait fixtures 3\nfixture delete A2\n" + Cylinder("B1") +
-                                            Cylinder("B2") + "fixture digest\n");
+  Process ben = StartClient(dir, "ben",
+                            "wait fixtures 3\nfixture delete A2\n" + Cylinder("B1") +
+                                Cylinder("B2") + "fixture digest\n");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   const std::string expected = DigestOf(dir + "/ben.log");
   EXPECT_EQ(expected.substr(expected.find('/') + 1), "4");
@@ -106,31 +113,34 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   store->Signal(SIGKILL);
   ASSERT_TRUE(store->Wait(10s).has_value());
   store = std::make_unique<Process>(
-      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db}, dir + "/store2.log");
+      std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
+      dir + "/store2.log");
   ASSERT_TRUE(WaitForText(dir + "/store2.log", "ready", 10s));
   EXPECT_NE(ReadFile(dir + "/store2.log").find("5 fixtures loaded"), std::string::npos)
       << ReadFile(dir + "/store2.log");  // 4 live and the tombstone of A2
-  Process dan = StartClient(dir, "dan",
-                            "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\nfixture show A1\n");
+  Process dan = StartClient(
+      dir, "dan", "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\nfixture show A1\n");
   ASSERT_EQ(dan.Wait(kExit), 0) << ReadFile(dir + "/dan.log");
   EXPECT_EQ(DigestOf(dir + "/dan.log"), expected);
   auto show = Results(dir + "/dan.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_NE(show[0].find("\"radius\":\"0.09\""), std::string::npos) << show[0];
+  EXPECT_EQ(show[0]["params"]["radius"], "0.09") << show[0];
   store->Signal(SIGTERM);
   EXPECT_EQ(store->Wait(10s), 0);
 }
 
 TEST(ConformanceTest, LateJoinerGetsFixturesFromWhoeverIsStillRunning) {
   const std::string dir = TestDir("relay");
-  Process ana = StartClient(dir, "ana", Cylinder("A1") + Cylinder("A2") +
-                                            "wait fixture Ready_ben timeout=30\n");
-  Process ben = StartClient(dir, "ben", "wait fixtures 2 timeout=30\n" + Cylinder("Ready_ben") +
-                                            "wait fixture Joined_cat timeout=30\nfixture digest\n");
+  Process ana = StartClient(
+      dir, "ana", Cylinder("A1") + Cylinder("A2") + "wait fixture Ready_ben timeout=30\n");
+  Process ben = StartClient(dir, "ben",
+                            "wait fixtures 2 timeout=30\n" + Cylinder("Ready_ben") +
+                                "wait fixture Joined_cat timeout=30\nfixture digest\n");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   // ana (the author of A1, A2) has quit before cat starts.
-  Process cat = StartClient(dir, "cat", "wait fixtures 3 timeout=20\n" + Cylinder("Joined_cat") +
-                                            "sleep 0.5\nfixture digest\n");
+  Process cat = StartClient(
+      dir, "cat",
+      "wait fixtures 3 timeout=20\n" + Cylinder("Joined_cat") + "sleep 0.5\nfixture digest\n");
   ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   EXPECT_EQ(DigestOf(dir + "/cat.log"), DigestOf(dir + "/ben.log"));
@@ -140,10 +150,12 @@ TEST(ConformanceTest, LateJoinerGetsFixturesFromWhoeverIsStillRunning) {
 // the speaker still runs), and waiting for what nobody said times out clearly.
 TEST(ConformanceTest, VoiceLoopReachesLateJoiners) {
   const std::string dir = TestDir("voice");
-  Process ana = StartClient(dir, "ana", "say lever fixtures ready\nwait said ben here timeout=30\n");
+  Process ana =
+      StartClient(dir, "ana", "say lever fixtures ready\nwait said ben here timeout=30\n");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  Process ben = StartClient(dir, "ben",
-                            "wait said lever fixtures ready timeout=20\nsay ben here\nwait said nobody timeout=0.5\n");
+  Process ben = StartClient(
+      dir, "ben",
+      "wait said lever fixtures ready timeout=20\nsay ben here\nwait said nobody timeout=0.5\n");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   EXPECT_EQ(ben.Wait(kExit), 1) << ReadFile(dir + "/ben.log");  // the last wait fails
   auto heard = Results(dir + "/ben.log", "wait said");
@@ -167,7 +179,8 @@ TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
     if (op == "ana") s << Cylinder("Valve");
     s << "wait fixture Valve timeout=30\n" << Cylinder("Ready_" + op);
     for (const auto& o : ops) s << "wait fixture Ready_" << o << " timeout=30\n";
-    for (int k = 0; k < 200; ++k) s << "fixture set Valve length=0." << (k % 9 + 1) << (op == "ana" ? 1 : 2) << "\n";
+    for (int k = 0; k < 200; ++k)
+      s << "fixture set Valve length=0." << (k % 9 + 1) << (op == "ana" ? 1 : 2) << "\n";
     s << Cylinder("Done_" + op);
     for (const auto& o : ops) s << "wait fixture Done_" << o << " timeout=30\n";
     s << "sleep 1\nfixture digest\nfixture show Valve\n";
@@ -196,14 +209,16 @@ TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
 TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
   const std::string dir = TestDir("conflict");
   const std::string domain = std::to_string(TestDomain());
-  Process ana = StartClient(dir, "ana",
-                            Cylinder("Valve") + "fixture set Valve length=0.4\n"
-                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture show Valve\nfixture digest\n");
-  Process ben = StartClient(dir, "ben",
-                            "wait fixture Valve revision>=2 timeout=30\nwait fixture Injected timeout=30\n"
-                            "sleep 0.5\nfixture digest\n");
-  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait fixture\",\"ok\":true", 30s))
-      << ReadFile(dir + "/ben.log");
+  Process ana = StartClient(
+      dir, "ana",
+      Cylinder("Valve") +
+          "fixture set Valve length=0.4\n"
+          "wait fixture Injected timeout=30\nsleep 0.5\nfixture show Valve\nfixture digest\n");
+  Process ben =
+      StartClient(dir, "ben",
+                  "wait fixture Valve revision>=2 timeout=30\nwait fixture Injected timeout=30\n"
+                  "sleep 0.5\nfixture digest\n");
+  ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait fixture", 30s)) << ReadFile(dir + "/ben.log");
   // zoe edited revision 1 at the same time as ana: her revision 2 was made
   // without seeing ana's, and wins the tie on the author name.
   Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "Valve", "--author", "zoe",
@@ -231,17 +246,20 @@ TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
 TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
   const std::string dir = TestDir("tombstone");
   const std::string domain = std::to_string(TestDomain());
-  Process ana = StartClient(dir, "ana",
-                            Cylinder("G1") + "wait fixture Ready_ben timeout=30\nfixture delete G1\n"
-                            "wait fixture Injected timeout=30\nsleep 0.5\nfixture list\n" + Cylinder("Listed_ana") +
-                            "wait fixture G1 timeout=20\nsleep 0.5\nfixture show G1\nfixture digest\n");
-  Process ben = StartClient(dir, "ben",
-                            "wait fixture G1 timeout=30\n" + Cylinder("Ready_ben") +
-                            "wait gone G1 timeout=30\nwait fixture Injected timeout=30\nsleep 0.5\n"
-                            "fixture list\nwait fixture Listed_ana timeout=30\n" + Cylinder("G1", "0.07") +
-                            "sleep 1\nfixture digest\n");
-  ASSERT_TRUE(WaitForText(dir + "/ben.log", "\"command\":\"wait gone\",\"ok\":true", 30s))
-      << ReadFile(dir + "/ben.log");
+  Process ana =
+      StartClient(dir, "ana",
+                  Cylinder("G1") +
+                      "wait fixture Ready_ben timeout=30\nfixture delete G1\n"
+                      "wait fixture Injected timeout=30\nsleep 0.5\nfixture list\n" +
+                      Cylinder("Listed_ana") +
+                      "wait fixture G1 timeout=20\nsleep 0.5\nfixture show G1\nfixture digest\n");
+  Process ben =
+      StartClient(dir, "ben",
+                  "wait fixture G1 timeout=30\n" + Cylinder("Ready_ben") +
+                      "wait gone G1 timeout=30\nwait fixture Injected timeout=30\nsleep 0.5\n"
+                      "fixture list\nwait fixture Listed_ana timeout=30\n" +
+                      Cylinder("G1", "0.07") + "sleep 1\nfixture digest\n");
+  ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait gone", 30s)) << ReadFile(dir + "/ben.log");
   // A writer that never saw the delete publishes revision 9 of the old incarnation.
   Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G1", "--author", "mallory",
                   "--generation", "1", "--revision", "9", "--base", "8", "--param", "radius=0.1",
@@ -255,11 +273,11 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
   for (const std::string op : {"ana", "ben"}) {
     auto lists = Results(dir + "/" + op + ".log", "fixture list");
     ASSERT_EQ(lists.size(), 1u);
-    EXPECT_EQ(lists[0].find("\"name\":\"G1\""), std::string::npos) << op << ": " << lists[0];
+    EXPECT_EQ(Count(Names(lists[0], "fixtures"), "G1"), 0) << op << ": " << lists[0];
   }
   auto show = Results(dir + "/ana.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_NE(show[0].find("\"radius\":\"0.07\""), std::string::npos) << show[0];
+  EXPECT_EQ(show[0]["params"]["radius"], "0.07") << show[0];
   EXPECT_EQ(Field(show[0], "author"), "ben");
   EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
@@ -270,22 +288,22 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   Process ben = StartClient(dir, "ben",
                             "wait fixture Checked timeout=30\nsleep 0.5\nfixture digest\n"
                             "fixture show G1\nfixture list\n");
-  Process ana = StartClient(
-      dir, "ana",
-      Cylinder("G1") + Cylinder("G0") + "fixture create Box B1 parent=fixture:G1 size=\"0.1 0.1 0.1\"\n"
-      "fixture digest\n"
-      "fixture set G1 radius=-0.1\n"
-      "fixture create GraspCylinder G2 radius=abc length=0.3\n"
-      "fixture create GraspCylinder G3 radus=0.1 length=0.3\n"
-      "fixture create Wormhole W1\n"
-      "fixture attach G1 parent=fixture:G1\n"
-      "fixture attach G1 parent=fixture:Nope\n"
-      "fixture attach G1 parent=fixture:B1\n"
-      "fixture create GraspCylinder G0 radius=0.1 length=0.3\n"
-      "fixture set G1 pose=\"1 2 nan 0 0 0\"\n"
-      "fixture delete G1\n"
-      "fixture digest\n"
-      "wait fixtures 3\n");
+  Process ana = StartClient(dir, "ana",
+                            Cylinder("G1") + Cylinder("G0") +
+                                "fixture create Box B1 parent=fixture:G1 size=\"0.1 0.1 0.1\"\n"
+                                "fixture digest\n"
+                                "fixture set G1 radius=-0.1\n"
+                                "fixture create GraspCylinder G2 radius=abc length=0.3\n"
+                                "fixture create GraspCylinder G3 radus=0.1 length=0.3\n"
+                                "fixture create Wormhole W1\n"
+                                "fixture attach G1 parent=fixture:G1\n"
+                                "fixture attach G1 parent=fixture:Nope\n"
+                                "fixture attach G1 parent=fixture:B1\n"
+                                "fixture create GraspCylinder G0 radius=0.1 length=0.3\n"
+                                "fixture set G1 pose=\"1 2 nan 0 0 0\"\n"
+                                "fixture delete G1\n"
+                                "fixture digest\n"
+                                "wait fixtures 3\n");
   ASSERT_TRUE(ana.Wait(kExit).has_value());
   const std::string alog = dir + "/ana.log";
   std::vector<std::string> errors;
@@ -329,23 +347,27 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   auto show = Results(blog, "fixture show");
   ASSERT_EQ(show.size(), 1u);
   EXPECT_EQ(Field(show[0], "revision"), "1");
-  EXPECT_EQ(Results(blog, "fixture list").at(0).find("G9"), std::string::npos);
+  EXPECT_EQ(Count(Names(Results(blog, "fixture list").at(0), "fixtures"), "G9"), 0);
 }
 
 TEST(ConformanceTest, ClientKilledMidEditLeavesTheOthersConsistent) {
   const std::string dir = TestDir("sigkill");
   std::ostringstream edits;
-  edits << Cylinder("Busy") << "wait fixture Ready_ben timeout=30\nwait fixture Ready_cat timeout=30\n";
+  edits << Cylinder("Busy")
+        << "wait fixture Ready_ben timeout=30\nwait fixture Ready_cat timeout=30\n";
   for (int k = 0; k < 20000; ++k) edits << "fixture set Busy length=0." << (k % 97 + 1) << "\n";
   Process ana = StartClient(dir, "ana", edits.str());
   const std::string watcher_tail =
       "wait fixture Busy revision>=50 timeout=30\nwait fixture Killed timeout=60\nsleep 1\n"
       "fixture digest\n";
-  Process ben = StartClient(dir, "ben", "wait fixture Busy timeout=30\n" + Cylinder("Ready_ben") + watcher_tail);
-  Process cat = StartClient(dir, "cat", "wait fixture Busy timeout=30\n" + Cylinder("Ready_cat") + watcher_tail);
+  Process ben = StartClient(
+      dir, "ben", "wait fixture Busy timeout=30\n" + Cylinder("Ready_ben") + watcher_tail);
+  Process cat = StartClient(
+      dir, "cat", "wait fixture Busy timeout=30\n" + Cylinder("Ready_cat") + watcher_tail);
   // Kill ana once ben has seen at least 50 of its edits (ben's second wait).
   const auto until = std::chrono::steady_clock::now() + 30s;
-  while (Results(dir + "/ben.log", "wait fixture").size() < 2 && std::chrono::steady_clock::now() < until) {
+  while (Results(dir + "/ben.log", "wait fixture").size() < 2 &&
+         std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(20ms);
   }
   ASSERT_EQ(Results(dir + "/ben.log", "wait fixture").size(), 2u) << ReadFile(dir + "/ben.log");
@@ -354,7 +376,8 @@ TEST(ConformanceTest, ClientKilledMidEditLeavesTheOthersConsistent) {
   EXPECT_EQ(ana.Wait(10s), 128 + SIGKILL);
   // Give the survivors time to notice that ana is gone (lease 4 s).
   std::this_thread::sleep_for(5s);
-  Process zed = StartClient(dir, "zed", Cylinder("Killed") + "wait fixtures 4 timeout=20\nsleep 1\nfixture digest\n");
+  Process zed = StartClient(
+      dir, "zed", Cylinder("Killed") + "wait fixtures 4 timeout=20\nsleep 1\nfixture digest\n");
   ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
@@ -370,7 +393,8 @@ TEST(ConformanceTest, SimultaneousAutoNamedCreatesNeverCollide) {
     std::ostringstream s;
     s << "fixture create Point Ready_" << op << "\n";
     for (const auto& o : ops) s << "wait fixture Ready_" << o << " timeout=30\n";
-    for (int k = 0; k < 5; ++k) s << "fixture create GraspCylinder radius=0.05 length=0.3 gripper=" << op << "\n";
+    for (int k = 0; k < 5; ++k)
+      s << "fixture create GraspCylinder radius=0.05 length=0.3 gripper=" << op << "\n";
     s << "fixture create Point Done_" << op << "\n";
     for (const auto& o : ops) s << "wait fixture Done_" << o << " timeout=30\n";
     s << "wait fixtures 21 timeout=30\nsleep 1\nfixture digest\nfixture list\n";
@@ -385,10 +409,10 @@ TEST(ConformanceTest, SimultaneousAutoNamedCreatesNeverCollide) {
   ASSERT_EQ(digests.size(), 1u);
   // 15 cylinders, 6 sentinels: nobody's fixture was lost to a name collision.
   EXPECT_EQ(digests.begin()->substr(digests.begin()->find('/') + 1), "21");
-  const std::string list = Results(dir + "/ana.log", "fixture list").at(0);
-  for (int k = 1; k <= 15; ++k) {
-    EXPECT_NE(list.find("\"name\":\"GraspCylinder" + std::to_string(k) + "\""), std::string::npos) << k;
-  }
+  const std::vector<std::string> names =
+      Names(Results(dir + "/ana.log", "fixture list").at(0), "fixtures");
+  for (int k = 1; k <= 15; ++k)
+    EXPECT_EQ(Count(names, "GraspCylinder" + std::to_string(k)), 1) << k;
 }
 
 }  // namespace

@@ -123,45 +123,58 @@ Process StartClient(const std::string& dir, const std::string& name, const std::
                  dir + "/" + name + log_suffix + ".log");
 }
 
-std::vector<std::string> JsonLines(const std::string& log) {
-  std::vector<std::string> out;
+std::vector<Json> JsonLines(const std::string& log) {
+  std::vector<Json> out;
   std::stringstream in(ReadFile(log));
   std::string line;
   while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '{') out.push_back(line);
+    Json j = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object()) out.push_back(std::move(j));
   }
   return out;
 }
 
-std::string Field(const std::string& line, const std::string& key) {
-  const std::string needle = "\"" + key + "\":";
-  auto pos = line.find(needle);
-  if (pos == std::string::npos) return "";
-  pos += needle.size();
-  if (line[pos] == '"') {
-    std::string value;
-    for (++pos; pos < line.size() && line[pos] != '"'; ++pos) {
-      if (line[pos] == '\\' && pos + 1 < line.size()) ++pos;
-      value += line[pos];
+std::string Field(const Json& object, const std::string& key) {
+  const auto it = object.find(key);
+  if (it == object.end()) return "";
+  return it->is_string() ? it->get<std::string>() : it->dump();
+}
+
+std::vector<Json> Results(const std::string& log, const std::string& command) {
+  std::vector<Json> out;
+  for (auto& l : JsonLines(log)) {
+    if (Field(l, "type") == "result" && Field(l, "command") == command) out.push_back(std::move(l));
+  }
+  return out;
+}
+
+std::vector<Json> Events(const std::string& log, const std::string& event) {
+  std::vector<Json> out;
+  for (auto& l : JsonLines(log)) {
+    if (Field(l, "type") == "event" && Field(l, "event") == event) out.push_back(std::move(l));
+  }
+  return out;
+}
+
+bool WaitForResult(const std::string& log, const std::string& command,
+                   std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& r : Results(log, command)) {
+      if (Field(r, "ok") == "true") return true;
     }
-    return value;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  auto end = line.find_first_of(",}", pos);
-  return line.substr(pos, end - pos);
+  return false;
 }
 
-std::vector<std::string> Results(const std::string& log, const std::string& command) {
+std::vector<std::string> Names(const Json& object, const std::string& key,
+                               const std::string& name) {
   std::vector<std::string> out;
-  for (const auto& l : JsonLines(log)) {
-    if (Field(l, "type") == "result" && Field(l, "command") == command) out.push_back(l);
-  }
-  return out;
-}
-
-std::vector<std::string> Events(const std::string& log, const std::string& event) {
-  std::vector<std::string> out;
-  for (const auto& l : JsonLines(log)) {
-    if (Field(l, "type") == "event" && Field(l, "event") == event) out.push_back(l);
+  const auto it = object.find(key);
+  if (it == object.end() || !it->is_array()) return out;
+  for (const auto& item : *it) {
+    if (item.is_object()) out.push_back(Field(item, name));
   }
   return out;
 }

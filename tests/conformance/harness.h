@@ -7,11 +7,14 @@
 
 #include <chrono>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace jig::testing {
+
+using Json = nlohmann::json;
 
 /** The DDS domain of this test: JIG_TEST_DOMAIN (set per test by CTest). */
 int TestDomain();
@@ -58,14 +61,24 @@ bool WaitForText(const std::string& path, const std::string& needle,
 Process StartClient(const std::string& dir, const std::string& name, const std::string& script,
                     const std::string& log_suffix = "");
 
-/** JSON lines of a log (lines starting with '{'). */
-std::vector<std::string> JsonLines(const std::string& log);
+/** The JSON objects of a log, one a line (the lines that are not JSON are left out). */
+std::vector<Json> JsonLines(const std::string& log);
 
-/** The string or number value of `key` in one flat JSON line ("" if absent). */
-std::string Field(const std::string& json_line, const std::string& key);
+/** The value of `key` of a JSON object: a string as it is, any other value in its
+ * JSON form ("true", "4", "0.5"); "" if absent. */
+std::string Field(const Json& object, const std::string& key);
 
-/** Lines whose "command" (results) or "event" (events) equals `name`. */
-std::vector<std::string> Results(const std::string& log, const std::string& command);
-std::vector<std::string> Events(const std::string& log, const std::string& event);
+/** The objects of a log whose "type" is "result" and "command" is `command`, or
+ * whose "type" is "event" and "event" is `event`. */
+std::vector<Json> Results(const std::string& log, const std::string& command);
+std::vector<Json> Events(const std::string& log, const std::string& event);
+
+/** Waits until `log` has a successful result of `command`; false on timeout. */
+bool WaitForResult(const std::string& log, const std::string& command,
+                   std::chrono::milliseconds timeout);
+
+/** The "name" of each element of the array `object[key]` (fixtures, objects, plans' ids...). */
+std::vector<std::string> Names(const Json& object, const std::string& key,
+                               const std::string& name = "name");
 
 }  // namespace jig::testing

@@ -1,11 +1,10 @@
 // Planning and execution over real processes: jig-world, jig-planner,
 // jig-executor (the simulated robot, faster than real time) and a client.
+#include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "harness.h"
 
@@ -26,8 +25,8 @@ struct Services {
                std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--no-watch"},
               dir + "/world.log"),
         executor({Bin("jig-executor"), "--domain", domain, "--scene",
-                  std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--speed", "20", "--base",
-                  "0 -0.55 0 0 0 0"},
+                  std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--speed", "20",
+                  "--base", "0 -0.55 0 0 0 0"},
                  dir + "/executor.log"),
         planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log") {}
   Process world, executor, planner;
@@ -38,7 +37,8 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   const std::string domain = std::to_string(TestDomain());
   Services s(dir, domain);
   ASSERT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s)) << ReadFile(dir + "/executor.log");
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s)) << ReadFile(dir + "/planner.log");
+  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s))
+      << ReadFile(dir + "/planner.log");
   Process ana = StartClient(
       dir, "ana",
       std::string(kLeverFixtures) +
@@ -46,14 +46,16 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
           "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
           "preview ana-1 step=1\nsleep 1\n"
           "execute ana-1 step=1\nexecute ana-1 step=2\nwait executed ana-1 timeout=5\n"
-          "sleep 3\ngripper close\nsleep 0.2\nexecute ana-1 step=3\nsleep 6\ngripper open\nsleep 0.2\n"
+          "sleep 3\ngripper close\nsleep 0.2\nexecute ana-1 step=3\nsleep 6\ngripper open\nsleep "
+          "0.2\n"
           "execute ana-1 step=4\nwait executed ana-1 timeout=60\nstatus\nrobot\n");
   ASSERT_TRUE(ana.Wait(120s).has_value());
   const std::string alog = dir + "/ana.log";
   const std::string elog = ReadFile(dir + "/executor.log");
   for (int step = 0; step < 4; ++step) {
     EXPECT_NE(elog.find("segment_ended ana-1/" + std::to_string(step)), std::string::npos)
-        << "step " << step + 1 << "\n" << elog;
+        << "step " << step + 1 << "\n"
+        << elog;
   }
   EXPECT_EQ(elog.find("segment_refused"), std::string::npos) << elog;
   auto status = Results(alog, "status");
@@ -65,9 +67,12 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   // are at 0 and 90).
   auto robot = Results(alog, "robot");
   ASSERT_EQ(robot.size(), 1u);
-  const auto at = robot[0].find("\"name\":\"lever_valve\"");
-  ASSERT_NE(at, std::string::npos) << robot[0];
-  const double angle = std::stod(Field(robot[0].substr(at), "angles_deg"));
+  const Json* lever = nullptr;
+  for (const auto& o : robot[0]["objects"]) {
+    if (o["name"] == "lever_valve") lever = &o;
+  }
+  ASSERT_NE(lever, nullptr) << robot[0];
+  const double angle = std::stod(Field(*lever, "angles_deg"));
   EXPECT_GT(angle, 80.0) << robot[0];
   s.executor.Signal(SIGTERM);
   s.planner.Signal(SIGTERM);
@@ -86,7 +91,8 @@ TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
       std::string(kLeverFixtures) +
           "sleep 1\nplan Plan(to=LeverHandle.pregrasp) budget=10\nwait plan timeout=60\n"
           // Another look at the valve: the handle is 6 cm higher than planned for.
-          "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 0.7071067811865476\"\n"
+          "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 "
+          "0.7071067811865476\"\n"
           "sleep 1.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
   Process ben = StartClient(dir, "ben", "wait plan ana-1 timeout=60\nsleep 4\nstatus\n");
   ASSERT_TRUE(ana.Wait(90s).has_value());
@@ -94,8 +100,8 @@ TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
   const std::string alog = dir + "/ana.log";
   auto waited = Results(alog, "wait executed");
   ASSERT_EQ(waited.size(), 1u) << ReadFile(alog);
-  EXPECT_EQ(Field(waited[0], "ok"), "false") << ReadFile(alog) << ReadFile(dir + "/executor.log")
-                                             << ReadFile(dir + "/planner.log");
+  EXPECT_EQ(Field(waited[0], "ok"), "false")
+      << ReadFile(alog) << ReadFile(dir + "/executor.log") << ReadFile(dir + "/planner.log");
   const std::string error = Field(waited[0], "error");
   EXPECT_NE(error.find("fixture 'LeverHandle' moved 6.0 cm"), std::string::npos) << error;
   EXPECT_NE(error.find("revision 1"), std::string::npos) << error;
@@ -103,7 +109,8 @@ TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
   // The stop reason reaches every operator.
   auto ben_status = Results(dir + "/ben.log", "status");
   ASSERT_EQ(ben_status.size(), 1u) << ReadFile(dir + "/ben.log");
-  EXPECT_NE(Field(ben_status[0], "last_stop_reason").find("LeverHandle"), std::string::npos) << ben_status[0];
+  EXPECT_NE(Field(ben_status[0], "last_stop_reason").find("LeverHandle"), std::string::npos)
+      << ben_status[0];
   EXPECT_FALSE(Events(dir + "/ben.log", "executor").empty());
   // The robot did not move.
   EXPECT_EQ(ReadFile(dir + "/executor.log").find("segment_started ana-1"), std::string::npos);

@@ -2,13 +2,12 @@
 // world service, the planner, the executor with the simulated robot (and the
 // scenario's model error) and three operator clients, all separate processes,
 // judged against the simulator's truth.
+#include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "harness.h"
 
@@ -19,19 +18,21 @@ using namespace std::chrono_literals;
 
 struct Mission {
   std::optional<int> status;
-  std::string log, summary;
+  std::string log;
+  Json summary;  // the last JSON line
 };
 
 Mission RunMission(const std::string& name, const std::vector<std::string>& extra = {}) {
   const std::string dir = TestDir("mission_" + name);
-  std::vector<std::string> args = {Bin("jig-mission"), name, "--fast", "--json", "--domain",
-                                   std::to_string(TestDomain()), "--keep", dir + "/logs", "--timeout", "300"};
+  std::vector<std::string> args = {
+      Bin("jig-mission"),           name,     "--fast",      "--json",    "--domain",
+      std::to_string(TestDomain()), "--keep", dir + "/logs", "--timeout", "300"};
   args.insert(args.end(), extra.begin(), extra.end());
   Process p(args, dir + "/mission.log");
   Mission m;
   m.status = p.Wait(330s);
   m.log = ReadFile(dir + "/mission.log");
-  const std::vector<std::string> json = JsonLines(dir + "/mission.log");
+  const std::vector<Json> json = JsonLines(dir + "/mission.log");
   if (!json.empty()) m.summary = json.back();
   return m;
 }
@@ -39,18 +40,20 @@ Mission RunMission(const std::string& name, const std::vector<std::string>& extr
 void ExpectFullPoints(const std::string& scenario, const std::vector<std::string>& extra = {}) {
   const Mission m = RunMission(scenario, extra);
   ASSERT_TRUE(m.status.has_value()) << m.log;
-  ASSERT_FALSE(m.summary.empty()) << m.log;
-  EXPECT_EQ(Field(m.summary, "scenario"), scenario);
-  EXPECT_EQ(Field(m.summary, "stopped"), "false") << m.log;
-  EXPECT_NE(Field(m.summary, "max_points"), "0");
-  EXPECT_EQ(Field(m.summary, "points"), Field(m.summary, "max_points")) << m.log;
-  EXPECT_GT(std::stod(Field(m.summary, "task_s")), 0.0);
-  EXPECT_GT(std::stod(Field(m.summary, "planning_share")), 0.0);
+  ASSERT_TRUE(m.summary.is_object()) << m.log;
+  EXPECT_EQ(m.summary["scenario"], scenario);
+  EXPECT_EQ(m.summary["stopped"], false) << m.log;
+  EXPECT_GT(m.summary["max_points"].get<int>(), 0);
+  EXPECT_EQ(m.summary["points"], m.summary["max_points"]) << m.log;
+  EXPECT_GT(m.summary["task_s"].get<double>(), 0.0);
+  EXPECT_GT(m.summary["planning_share"].get<double>(), 0.0);
   EXPECT_EQ(*m.status, 0) << m.log;
 }
 
 // Four operators: dan annotates the small wheel while ana did the others.
-TEST(MissionTest, ValveScenarioScoresFullPoints) { ExpectFullPoints("valve", {"--operators", "4"}); }
+TEST(MissionTest, ValveScenarioScoresFullPoints) {
+  ExpectFullPoints("valve", {"--operators", "4"});
+}
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
 TEST(MissionTest, DebrisScenarioScoresFullPoints) { ExpectFullPoints("debris"); }
 TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
@@ -59,19 +62,23 @@ TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
 // grasp and the force controller absorb. The executor refuses the turn, and
 // the run stops with its reason instead of scoring.
 TEST(MissionTest, TooLargeModelErrorStopsWithTheExecutorsReason) {
-  const Mission m = RunMission("valve", {"--model-error", "lever_valve=0 0.05 0 0 0 0", "--operators", "2"});
+  const Mission m =
+      RunMission("valve", {"--model-error", "lever_valve=0 0.05 0 0 0 0", "--operators", "2"});
   ASSERT_TRUE(m.status.has_value()) << m.log;
   EXPECT_EQ(*m.status, 1) << m.log;
-  ASSERT_FALSE(m.summary.empty()) << m.log;
-  EXPECT_EQ(Field(m.summary, "stopped"), "true") << m.log;
-  EXPECT_EQ(Field(m.summary, "stop_reason"),
-            "the gripper holds nothing for this closed-chain segment (fixture 'LeverValve'): the grasp missed, the "
+  ASSERT_TRUE(m.summary.is_object()) << m.log;
+  EXPECT_EQ(m.summary["stopped"], true) << m.log;
+  EXPECT_EQ(m.summary["stop_reason"],
+            "the gripper holds nothing for this closed-chain segment (fixture 'LeverValve'): the "
+            "grasp missed, the "
             "object is not where its fixture says")
       << m.log;
-  EXPECT_NE(m.log.find("the executor's reason: the gripper holds nothing"), std::string::npos) << m.log;
+  EXPECT_NE(m.log.find("the executor's reason: the gripper holds nothing"), std::string::npos)
+      << m.log;
   // Nothing turned: the stop came before the valve moved, and the operators
   // were stopped before going on to the next valve.
-  EXPECT_NE(m.log.find("0/1  lever valve turned 90 deg: turned 0.0 deg"), std::string::npos) << m.log;
+  EXPECT_NE(m.log.find("0/1  lever valve turned 90 deg: turned 0.0 deg"), std::string::npos)
+      << m.log;
   EXPECT_EQ(m.log.find("ben-2"), std::string::npos) << m.log;
 }
 

@@ -1,11 +1,11 @@
 // The planning service over real processes: jig-world publishes the valves
 // scene, jig-planner answers, two operators' clients send and watch plans.
+#include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "harness.h"
 
@@ -25,7 +25,8 @@ TEST(IntegrationTest, PlanningServiceAnswersEveryOperatorWithTaggedSegments) {
                   dir + "/planner.log");
   ASSERT_TRUE(WaitForText(dir + "/world.log", "ready", 20s)) << ReadFile(dir + "/world.log");
   ASSERT_TRUE(WaitForText(dir + "/planner.log", "ready", 20s)) << ReadFile(dir + "/planner.log");
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s)) << ReadFile(dir + "/planner.log");
+  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s))
+      << ReadFile(dir + "/planner.log");
 
   // ana fixtures the lever valve and asks for the valve turn; ben watches.
   Process ana = StartClient(
@@ -40,7 +41,8 @@ TEST(IntegrationTest, PlanningServiceAnswersEveryOperatorWithTaggedSegments) {
       "plan show ana-1\n"
       "plan Plan(to=Nope.grasp)\n"
       "wait plan timeout=60\n");
-  Process ben = StartClient(dir, "ben", "wait plan ana-1 timeout=60\nwait plan ana-2 timeout=60\nplans\n");
+  Process ben =
+      StartClient(dir, "ben", "wait plan ana-1 timeout=60\nwait plan ana-2 timeout=60\nplans\n");
   ASSERT_TRUE(ana.Wait(90s).has_value());
   ASSERT_TRUE(ben.Wait(90s).has_value());
   const std::string alog = dir + "/ana.log";
@@ -48,36 +50,48 @@ TEST(IntegrationTest, PlanningServiceAnswersEveryOperatorWithTaggedSegments) {
 
   auto wizard = Results(alog, "wizard");
   ASSERT_EQ(wizard.size(), 1u) << ReadFile(alog);
-  EXPECT_NE(wizard[0].find("Plan(along=LeverValve.initial_to_goal, to=LeverValve.goal)"), std::string::npos);
+  const auto steps = wizard[0]["steps"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(steps.begin(), steps.end(),
+                      "Plan(along=LeverValve.initial_to_goal, to=LeverValve.goal)"),
+            steps.end())
+      << wizard[0];
 
   auto show = Results(alog, "plan show");
   ASSERT_EQ(show.size(), 1u) << ReadFile(alog) << ReadFile(dir + "/planner.log");
-  const std::string& plan = show[0];
-  EXPECT_NE(plan.find("\"status\":\"success\""), std::string::npos) << plan;
-  EXPECT_NE(plan.find("\"segments\":4"), std::string::npos) << plan;
-  EXPECT_NE(plan.find("\"constraint\":\"along=LeverValve.initial_to_goal to=LeverValve.goal\","
-                      "\"controller\":\"workspace_force\""),
-            std::string::npos)
-      << plan;
-  EXPECT_NE(plan.find("{\"name\":\"LeverValve\",\"revision\":1},{\"name\":\"LeverHandle\",\"revision\":1}"),
-            std::string::npos)
-      << plan;
-  EXPECT_NE(plan.find("\"final_pose\""), std::string::npos) << plan;
+  const Json& plan = show[0]["plan"];
+  EXPECT_EQ(plan["status"], "success") << plan;
+  EXPECT_EQ(plan["segments"], 4) << plan;
+  // The turn: along the valve's arc, force-controlled, tagged with both fixtures.
+  const Json turn_tags = Json::array(
+      {{{"name", "LeverValve"}, {"revision", 1}}, {{"name", "LeverHandle"}, {"revision", 1}}});
+  bool turn = false, final_pose = false;
+  for (const auto& seg : plan["segment_list"]) {
+    turn = turn || (seg["constraint"] == "along=LeverValve.initial_to_goal to=LeverValve.goal" &&
+                    seg["controller"] == "workspace_force" && seg["tags"] == turn_tags);
+    final_pose = final_pose || seg.contains("final_pose");
+  }
+  EXPECT_TRUE(turn) << plan;
+  EXPECT_TRUE(final_pose) << plan;
 
   // A request naming a missing fixture is answered with the reason.
   auto waits = Results(alog, "wait plan");
   ASSERT_EQ(waits.size(), 2u);
   EXPECT_EQ(Field(waits[1], "ok"), "false");
-  EXPECT_EQ(Field(waits[1], "error"), "plan ana-2 unknown_fixture: step 1: no fixture named 'Nope'");
+  EXPECT_EQ(Field(waits[1], "error"),
+            "plan ana-2 unknown_fixture: step 1: no fixture named 'Nope'");
   EXPECT_EQ(*ana.Wait(0s), 1);  // the script had a failing command
 
   // Every operator sees every plan.
   auto plans = Results(blog, "plans");
   ASSERT_EQ(plans.size(), 1u) << ReadFile(blog);
-  EXPECT_NE(plans[0].find("{\"id\":\"ana-1\",\"operator\":\"ana\",\"status\":\"success\",\"segments\":4"),
-            std::string::npos)
-      << plans[0];
-  EXPECT_NE(plans[0].find("\"id\":\"ana-2\""), std::string::npos);
+  bool ana1 = false;
+  for (const auto& p : plans[0]["plans"]) {
+    ana1 = ana1 || (p["id"] == "ana-1" && p["operator"] == "ana" && p["status"] == "success" &&
+                    p["segments"] == 4);
+  }
+  EXPECT_TRUE(ana1) << plans[0];
+  const std::vector<std::string> ids = Names(plans[0], "plans", "id");
+  EXPECT_NE(std::find(ids.begin(), ids.end(), "ana-2"), ids.end()) << plans[0];
 
   planner.Signal(SIGTERM);
   world.Signal(SIGTERM);
