@@ -23,7 +23,8 @@ struct Mission {
 };
 
 Mission RunMission(const std::string& name, const std::vector<std::string>& extra = {}) {
-  const std::string dir = TestDir("mission_" + name);
+  // Two tests run the valve scenario, maybe at once: each has its own folder.
+  const std::string dir = TestDir("mission_" + name + "_" + std::to_string(TestDomain()));
   std::vector<std::string> args = {
       Bin("jig-mission"),           name,     "--fast",      "--json",    "--domain",
       std::to_string(TestDomain()), "--keep", dir + "/logs", "--timeout", "300"};
