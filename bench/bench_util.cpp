@@ -1,6 +1,8 @@
 #include "bench_util.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
+#include <jig/core/cli.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdlib.h>
@@ -11,10 +13,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -38,36 +41,16 @@ long RssKb() {
   return 0;
 }
 
-long ParseInt(const std::string& option, const std::string& text, long min, long max) {
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || value < min || value > max) {
-    throw std::invalid_argument(option + " must be an integer in " + std::to_string(min) + ".." +
-                                std::to_string(max) + " (got '" + text + "')");
-  }
-  return value;
+double RoundTo(double value, int digits) {
+  const double scale = std::pow(10.0, digits);
+  // Dividing by a power of ten gives the double nearest the decimal; multiplying
+  // by 0.1 would not.
+  return std::round(value * scale) / scale;
 }
 
-double ParseNumber(const std::string& option, const std::string& text, double min, double max) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(value) || value < min ||
-      value > max) {
-    std::ostringstream msg;
-    msg << option << " must be a number in " << min << ".." << max << " (got '" << text << "')";
-    throw std::invalid_argument(msg.str());
-  }
-  return value;
+std::uint64_t RandomSession() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
 }
 
 double Quantile(std::vector<double> values, double q) {
@@ -85,9 +68,7 @@ std::string HashHex(const std::string& text) {
     h ^= c;
     h *= 1099511628211ull;
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fmt::format("{:016x}", h);
 }
 
 void WriteFile(const std::string& path, const std::string& text) {
@@ -143,8 +124,7 @@ std::string SelfPath() {
 
 }  // namespace
 
-Child::Child(const std::string& name, const std::vector<std::string>& args,
-             const std::string& log)
+Child::Child(const std::string& name, const std::vector<std::string>& args, const std::string& log)
     : name_(name), log_(log) {
   const std::string self = SelfPath();
   std::vector<char*> argv;
@@ -191,8 +171,7 @@ std::optional<int> Child::Wait(std::chrono::milliseconds timeout) {
   }
 }
 
-std::string WaitAll(std::vector<Child*> children,
-                    std::chrono::steady_clock::time_point deadline) {
+std::string WaitAll(std::vector<Child*> children, std::chrono::steady_clock::time_point deadline) {
   std::string failure;
   for (;;) {
     bool running = false;
@@ -206,15 +185,16 @@ std::string WaitAll(std::vector<Child*> children,
       }
     }
     // One failed child dooms the phase: stop the others rather than wait for their timeouts.
-    const bool give_up = !failure.empty() || Interrupted() ||
-                         std::chrono::steady_clock::now() >= deadline;
+    const bool give_up =
+        !failure.empty() || Interrupted() || std::chrono::steady_clock::now() >= deadline;
     if (!running) return failure;
     if (give_up) {
       if (failure.empty()) {
         for (Child* c : children) {
           if (!c->Wait(std::chrono::milliseconds(0))) {
-            failure = (Interrupted() ? "interrupted while waiting for " : "timed out waiting for ") +
-                      c->name() + "; its log ends:\n" + Tail(c->log());
+            failure =
+                (Interrupted() ? "interrupted while waiting for " : "timed out waiting for ") +
+                c->name() + "; its log ends:\n" + Tail(c->log());
             break;
           }
         }
@@ -247,5 +227,22 @@ void CatchInterrupts() {
 }
 
 bool Interrupted() { return g_interrupted; }
+
+int RunBenchmark(CLI::App& app, int argc, char** argv, const std::function<std::string()>& role,
+                 const std::function<int()>& parent, const std::function<int()>& child) {
+  if (const auto status = core::ParseCommandLine(app, argc, argv)) return *status;
+  const std::string who = role();
+  try {
+    if (who.empty()) {
+      CatchInterrupts();
+      return parent();
+    }
+    DieWithParent();
+    return child();
+  } catch (const std::exception& e) {
+    std::cerr << app.get_name() << (who.empty() ? "" : " " + who) << ": " << e.what() << "\n";
+    return 1;
+  }
+}
 
 }  // namespace jig::bench

@@ -1,14 +1,18 @@
 #pragma once
 
 // Helpers shared by the benchmark programs: re-executing this program as a
-// child role, command-line parsing, timing, statistics and files.
+// child role, timing, statistics and files.
 
 #include <sys/types.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace jig::bench {
@@ -19,13 +23,26 @@ std::int64_t NowNs();
 /** Resident set size of this process in KiB (VmRSS), 0 if unreadable. */
 long RssKb();
 
-/** Integer option value in [min, max].
- * @throws std::invalid_argument "OPTION must be an integer in MIN..MAX (got 'TEXT')". */
-long ParseInt(const std::string& option, const std::string& text, long min, long max);
+/** `value` rounded to `digits` decimals (as a JSON figure shows it: 12.3, not 12.300000000000001).
+ */
+double RoundTo(double value, int digits);
 
-/** Finite number option value in [min, max].
- * @throws std::invalid_argument "OPTION must be a number in MIN..MAX (got 'TEXT')". */
-double ParseNumber(const std::string& option, const std::string& text, double min, double max);
+/** A session id for a benchmark's fixture session: random, and different per process. */
+std::uint64_t RandomSession();
+
+/** Polls `ready` every `poll` until it holds.
+ * @throws std::runtime_error "timed out waiting for WHAT" after `timeout`. */
+template <typename Ready>
+void WaitFor(const Ready& ready, std::chrono::seconds timeout, const std::string& what,
+             std::chrono::milliseconds poll = std::chrono::milliseconds(10)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() >= until) {
+      throw std::runtime_error("timed out waiting for " + what);
+    }
+    std::this_thread::sleep_for(poll);
+  }
+}
 
 /** Value quantile `q` in [0, 1] of `values` (linear interpolation); 0 if empty. */
 double Quantile(std::vector<double> values, double q);
@@ -87,6 +104,13 @@ std::string WaitAll(std::vector<Child*> children, std::chrono::steady_clock::tim
 
 /** In a child role: dies with the parent (PR_SET_PDEATHSIG), so no child outlives a killed run. */
 void DieWithParent();
+
+/** The main of a benchmark that runs itself again in child roles: parses `argv`
+ * into `app` (exit 0 after --help, 2 after bad input); then, when `role()` is
+ * empty, runs `parent` with interrupts caught, else `child` dying with its parent.
+ * An exception ends it with status 1 and "APP ROLE: what" on stderr. */
+int RunBenchmark(CLI::App& app, int argc, char** argv, const std::function<std::string()>& role,
+                 const std::function<int()>& parent, const std::function<int()>& child);
 
 /** Installs SIGINT/SIGTERM handlers that set Interrupted(). */
 void CatchInterrupts();

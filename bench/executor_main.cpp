@@ -15,10 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include <jig/core/cli.h>
+
 #include "bench_util.h"
 #include "jig/execution/pacer.h"
 #include "jig/core/fixture_store.h"
-#include "jig/core/json_writer.h"
 #include "jig/execution/executor.h"
 #include "jig/execution/segment_validation.h"
 #include "jig/execution/simulator.h"
@@ -28,18 +31,12 @@
 namespace jig::bench {
 namespace {
 
-const char* kUsage =
-    "usage: jig-bench-executor [--duration S] [--load] [--root DIR]\n"
-    "\n"
-    "  --duration S  seconds of the 1 kHz real-time loop (default 20)\n"
-    "  --load        run a CPU-heavy thread beside the real-time loop\n"
-    "  --root DIR    the source tree with config/ (default: the build's)\n"
-    "\n"
+constexpr const char* kFooter =
     "Summary fields: validate_us (one 10-tag segment, no adjustment needed),\n"
     "adjust_us (the same segment when its fixtures moved 1 cm), sim_speed (simulated\n"
     "seconds per wall second of the executor and simulator flat out), sim_steps_per_s,\n"
     "missed_deadline_rate (fraction of 1 kHz ticks finishing after their deadline),\n"
-    "tick_us_p50/p99/max and late_us_max.\n";
+    "tick_us_p50/p99/max and late_us_max.";
 
 using Clock = std::chrono::steady_clock;
 
@@ -67,26 +64,17 @@ int Main(int argc, char** argv) {
   double duration = 20;
   bool load = false;
   std::string root = JIG_SOURCE_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--duration") {
-      duration = ParseNumber(a, value(), 0.1, 3600);
-    } else if (a == "--load") {
-      load = true;
-    } else if (a == "--root") {
-      root = value();
-    } else if (a == "--help") {
-      std::cout << kUsage;
-      return 0;
-    } else {
-      std::cerr << kUsage;
-      return 2;
-    }
-  }
+  CLI::App app("The executor's figures: segment validation, the simulator flat out and the "
+               "1 kHz real-time loop.",
+               "jig-bench-executor");
+  app.footer(kFooter);
+  app.add_option("--duration", duration, "seconds of the 1 kHz real-time loop (default 20)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->type_name("S");
+  app.add_flag("--load", load, "run a CPU-heavy thread beside the real-time loop");
+  app.add_option("--root", root, "the source tree with config/ (default: the build's)")
+      ->type_name("DIR");
+  if (const auto status = core::ParseCommandLine(app, argc, argv)) return *status;
   const robot::RobotModel model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
   const Eigen::VectorXd home = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
   core::FixtureStore store = LeverStore();
@@ -144,14 +132,14 @@ int Main(int argc, char** argv) {
     adjust.push_back(Seconds(Clock::now() - t0) * 1e6);
     if (r.status != execution::ValidationResult::Status::kAdjusted) throw std::runtime_error(r.reason);
   }
-  core::JsonObject v;
-  v.Add("phase", "validate")
-      .Add("tags", 10)
-      .Add("waypoints", static_cast<int>(ten.waypoints.size()))
-      .Add("validate_us_p50", validate_us)
-      .Add("validate_us_p99", Quantile(us, 0.99))
-      .Add("adjust_us_p50", Quantile(adjust, 0.5));
-  std::cout << v.str() << std::endl;
+  const nlohmann::ordered_json v = {
+      {"phase", "validate"},
+      {"tags", 10},
+      {"waypoints", ten.waypoints.size()},
+      {"validate_us_p50", validate_us},
+      {"validate_us_p99", Quantile(us, 0.99)},
+      {"adjust_us_p50", Quantile(adjust, 0.5)}};
+  std::cout << v.dump() << std::endl;
 
   // --- Flat out: the valve turn (with a 1 cm / 3 deg model error) on the executor.
   const world::Scene scene = world::Scene::FromString(
@@ -206,15 +194,15 @@ int Main(int argc, char** argv) {
   const int bare_steps = 200000;
   for (int i = 0; i < bare_steps; ++i) bare.Step();
   const double steps_per_s = bare_steps / Seconds(Clock::now() - bare_start);
-  core::JsonObject f;
-  f.Add("phase", "flat_out")
-      .Add("ticks", static_cast<std::int64_t>(ticks))
-      .Add("sim_speed", sim_speed)
-      .Add("sim_steps_per_s", steps_per_s)
-      .Add("turn_peak_force_n", peak)
-      .Add("valve_angle_deg", angle * 180 / M_PI)
-      .Add("grasped", sim->grasped());
-  std::cout << f.str() << std::endl;
+  const nlohmann::ordered_json f = {
+      {"phase", "flat_out"},
+      {"ticks", ticks},
+      {"sim_speed", sim_speed},
+      {"sim_steps_per_s", steps_per_s},
+      {"turn_peak_force_n", peak},
+      {"valve_angle_deg", angle * 180 / M_PI},
+      {"grasped", sim->grasped()}};
+  std::cout << f.dump() << std::endl;
 
   // --- Real time: 1 kHz with sleep_until, the arm moving to the pregrasp and back.
   std::atomic<bool> stop{false};
@@ -263,33 +251,33 @@ int Main(int argc, char** argv) {
   stop = true;
   if (burner.joinable()) burner.join();
   const double missed_rate = static_cast<double>(missed) / n;
-  core::JsonObject r;
-  r.Add("phase", "real_time")
-      .Add("ticks", static_cast<std::int64_t>(n))
-      .Add("load", load)
-      .Add("missed", static_cast<std::int64_t>(missed))
-      .Add("missed_deadline_rate", missed_rate)
-      .Add("realtime_priority", realtime)
-      .Add("tick_us_p50", Quantile(tick_us, 0.5))
-      .Add("tick_us_p99", Quantile(tick_us, 0.99))
-      .Add("tick_us_max", Quantile(tick_us, 1.0))
-      .Add("late_us_max", late_max)
-      .Add("segments", round);
-  std::cout << r.str() << std::endl;
+  const nlohmann::ordered_json r = {
+      {"phase", "real_time"},
+      {"ticks", n},
+      {"load", load},
+      {"missed", missed},
+      {"missed_deadline_rate", missed_rate},
+      {"realtime_priority", realtime},
+      {"tick_us_p50", Quantile(tick_us, 0.5)},
+      {"tick_us_p99", Quantile(tick_us, 0.99)},
+      {"tick_us_max", Quantile(tick_us, 1.0)},
+      {"late_us_max", late_max},
+      {"segments", round}};
+  std::cout << r.dump() << std::endl;
 
-  core::JsonObject summary;
-  summary.Add("summary", true)
-      .Add("validate_us", validate_us)
-      .Add("adjust_us", Quantile(adjust, 0.5))
-      .Add("sim_speed", sim_speed)
-      .Add("sim_steps_per_s", steps_per_s)
-      .Add("missed_deadline_rate", missed_rate)
-      .Add("load", load)
-      .Add("duration_s", duration)
-      .Add("tick_us_p99", Quantile(tick_us, 0.99))
-      .Add("late_us_max", late_max)
-      .Add("turn_peak_force_n", peak);
-  std::cout << summary.str() << std::endl;
+  const nlohmann::ordered_json summary = {
+      {"summary", true},
+      {"validate_us", validate_us},
+      {"adjust_us", Quantile(adjust, 0.5)},
+      {"sim_speed", sim_speed},
+      {"sim_steps_per_s", steps_per_s},
+      {"missed_deadline_rate", missed_rate},
+      {"load", load},
+      {"duration_s", duration},
+      {"tick_us_p99", Quantile(tick_us, 0.99)},
+      {"late_us_max", late_max},
+      {"turn_peak_force_n", peak}};
+  std::cout << summary.dump() << std::endl;
   return 0;
 }
 

@@ -3,17 +3,21 @@
 // no acknowledged edit was lost and that memory stays flat, and reports the edit
 // rate and the time to converge after the last edit.
 
+#include <jig/core/cli.h>
+#include <jig/core/text.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/participant.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
@@ -23,31 +27,16 @@
 #include <tuple>
 #include <vector>
 
-#include "jig/core/cli.h"
 #include "bench_util.h"
-#include "jig/core/json_writer.h"
-#include "jig/dds/fixture_session.h"
-#include "jig/dds/participant.h"
 
 namespace jig::bench {
 namespace {
 
-const char* kUsage =
-    "usage: jig-bench-load [--seconds S] [--rate HZ] [--seed N] [--domain N] [--keep]\n"
-    "\n"
+constexpr const char* kDescription =
     "4 operators (separate processes), each with 5 fixtures of its own and 4 shared\n"
     "by all, edit at a steady rate. At the end every copy must be identical and no\n"
     "acknowledged edit lost. Prints one JSON line per operator, then a summary line\n"
-    "(edits_per_s, converge_ms, lost_edits, identical, memory). Progress on stderr.\n"
-    "\n"
-    "  --seconds S  length of the edit phase (default 60)\n"
-    "  --rate HZ    edits per second per operator (default 50)\n"
-    "  --seed N     seed of the operators' choice of fixture and values (default 1)\n"
-    "  --domain N   DDS domain 0..232 (default: $JIG_DOMAIN, else 211)\n"
-    "  --keep       keep the temporary folder with the operators' logs and dumps\n"
-    "  --help       this text\n"
-    "\n"
-    "Transport as for jig: JIG_DDS_TRANSPORT, JIG_DDS_PEERS, JIG_DDS_INTERFACES.\n";
+    "(edits_per_s, converge_ms, lost_edits, identical, memory). Progress on stderr.";
 
 constexpr int kOperators = 4;
 constexpr int kOwnFixtures = 5;
@@ -68,39 +57,32 @@ struct Options {
   long timeout_s = 120;
 };
 
-Options ParseOptions(int argc, char** argv) {
-  Options o;
-  jig::core::ArgReader args(argc, argv);
-  while (args.Next()) {
-    const std::string a = args.option();
-    if (a == "--seconds") {
-      o.seconds = ParseNumber(a, args.Value(), 1, 86400);
-    } else if (a == "--rate") {
-      o.rate = ParseNumber(a, args.Value(), 0.1, 10000);
-    } else if (a == "--seed") {
-      o.seed = ParseInt(a, args.Value(), 0, 1000000000);
-    } else if (a == "--domain") {
-      o.domain = dds::ParseDomain(args.Value());
-    } else if (a == "--keep") {
-      o.keep = true;
-    } else if (a == "--role") {
-      o.role = args.Value();
-      if (o.role != "operator") throw std::invalid_argument("unknown role '" + o.role + "'");
-    } else if (a == "--op") {
-      o.op = static_cast<int>(ParseInt(a, args.Value(), 1, kOperators));
-    } else if (a == "--dir") {
-      o.dir = args.Value();
-    } else if (a == "--timeout-s") {
-      o.timeout_s = ParseInt(a, args.Value(), 1, 1000000);
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "'");
+void AddOptions(CLI::App& app, Options& o) {
+  app.footer("Transport as for jig: JIG_DDS_TRANSPORT, JIG_DDS_PEERS, JIG_DDS_INTERFACES.");
+  app.add_option("--seconds", o.seconds, "length of the edit phase (default 60)")
+      ->check(CLI::Range(1.0, 86400.0))
+      ->type_name("S");
+  app.add_option("--rate", o.rate, "edits per second per operator (default 50)")
+      ->check(CLI::Range(0.1, 10000.0))
+      ->type_name("HZ");
+  app.add_option("--seed", o.seed,
+                 "seed of the operators' choice of fixture and values (default 1)")
+      ->check(CLI::Range(0L, 1000000000L))
+      ->type_name("N");
+  core::AddDomainOption(app, &o.domain, /*required=*/false)
+      ->description("DDS domain 0..232 (default: $JIG_DOMAIN, else 211)");
+  app.add_flag("--keep", o.keep, "keep the temporary folder with the operators' logs and dumps");
+  // The operator role's options, set by the parent.
+  app.add_option("--role", o.role)->check(CLI::IsMember({"operator"}))->group("");
+  app.add_option("--op", o.op)->check(CLI::Range(1, kOperators))->group("");
+  app.add_option("--dir", o.dir)->group("");
+  app.add_option("--timeout-s", o.timeout_s)->check(CLI::Range(1L, 1000000L))->group("");
+  app.final_callback([&o] {
+    if (o.domain < 0) o.domain = 211;
+    if (o.role == "operator" && (o.op == 0 || o.dir.empty())) {
+      throw std::invalid_argument("--role operator needs --op and --dir");
     }
-  }
-  if (o.domain < 0) o.domain = dds::DomainFromEnv(211);
-  if (o.role == "operator" && (o.op == 0 || o.dir.empty())) {
-    throw std::invalid_argument("--role operator needs --op and --dir");
-  }
-  return o;
+  });
 }
 
 std::string OperatorName(int op) { return "op" + std::to_string(op); }
@@ -133,26 +115,9 @@ std::string FormatKey(const std::string& name, const WriteKey& k) {
 std::map<std::string, std::string> RandomParams(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> radius(0.01, 0.1);
   std::uniform_real_distribution<double> length(0.1, 0.5);
-  char r[32], l[32];
-  std::snprintf(r, sizeof r, "%.5f", radius(rng));
-  std::snprintf(l, sizeof l, "%.5f", length(rng));
-  return {{"radius", r}, {"length", l}};
-}
-
-std::uint64_t RandomSession() {
-  std::random_device rd;
-  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
-}
-
-template <typename Ready>
-void WaitFor(const Ready& ready, std::chrono::seconds timeout, const std::string& what) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (!ready()) {
-    if (std::chrono::steady_clock::now() >= until) {
-      throw std::runtime_error("timed out waiting for " + what);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  // radius first: the draws keep the order they had.
+  std::string r = core::FormatFixed(radius(rng), 5);
+  return {{"radius", std::move(r)}, {"length", core::FormatFixed(length(rng), 5)}};
 }
 
 bool HasAllLive(const core::FixtureStore& store, const std::vector<std::string>& names) {
@@ -220,7 +185,7 @@ int RunOperator(const Options& o) {
     throw std::runtime_error("timed out waiting for every operator's fixtures");
   }
   WaitFor([&] { return session.MatchedReaders() >= kOperators - 1; }, timeout,
-          "every operator's reader to match");
+          "every operator's reader to match", std::chrono::milliseconds(20));
   session.Create("GraspCylinder", "Ready_" + me, core::FrameRef::World(), core::Pose::Identity(),
                  {});
   if (!session.WaitUntil([&](const core::FixtureStore& s) { return HasAllLive(s, ready); },
@@ -257,7 +222,8 @@ int RunOperator(const Options& o) {
       last_commit_ns = std::max(last_commit_ns, v.stamp.stamp_ns);
       acked << FormatKey(name, KeyOf(v)) << ' ' << v.stamp.stamp_ns << '\n';
     } catch (const std::exception& e) {
-      if (refused++ < 5) std::cerr << me << ": edit of " << name << " refused: " << e.what() << "\n";
+      if (refused++ < 5)
+        std::cerr << me << ": edit of " << name << " refused: " << e.what() << "\n";
     }
     if (i == count / 10) rss_start_kb = RssKb();
     if (i == count / 2) rss_mid_kb = RssKb();
@@ -301,10 +267,11 @@ int RunOperator(const Options& o) {
          << "live " << live << '\n'
          << "acked " << acked_count << '\n'
          << "refused " << refused << '\n'
-         << "conflicts " << [&] {
-              std::lock_guard<std::mutex> lock(conflicts_mutex);
-              return conflicts.size();
-            }() << '\n'
+         << "conflicts " <<
+      [&] {
+        std::lock_guard<std::mutex> lock(conflicts_mutex);
+        return conflicts.size();
+      }() << '\n'
          << "first_commit_ns " << first_commit_ns << '\n'
          << "last_commit_ns " << last_commit_ns << '\n'
          << "last_change_ns " << last_change_ns << '\n'
@@ -315,7 +282,8 @@ int RunOperator(const Options& o) {
 
   // Stay until every operator has reported, so no copy sees a peer leave (and
   // relays) while another is still settling.
-  WaitFor([&] { return FileExists(o.dir + "/exit"); }, timeout, "the parent's exit signal");
+  WaitFor([&] { return FileExists(o.dir + "/exit"); }, timeout, "the parent's exit signal",
+          std::chrono::milliseconds(20));
   return 0;
 }
 
@@ -381,8 +349,7 @@ int RunParent(const Options& o) {
         std::vector<std::string>{"--role", "operator", "--op", std::to_string(op), "--dir",
                                  dir.path(), "--domain", std::to_string(o.domain), "--rate",
                                  rate.str(), "--seconds", seconds.str(), "--seed",
-                                 std::to_string(o.seed), "--timeout-s",
-                                 std::to_string(timeout_s)},
+                                 std::to_string(o.seed), "--timeout-s", std::to_string(timeout_s)},
         ReportPath(dir.path(), op, "log")));
     raw.push_back(children.back().get());
   }
@@ -472,42 +439,40 @@ int RunParent(const Options& o) {
   }
   for (int i = 0; i < kOperators; ++i) {
     const auto& r = reports[i];
-    core::JsonObject line;
-    line.Add("operator", OperatorName(i + 1))
-        .Add("edits", Num(r, "acked"))
-        .Add("refused", Num(r, "refused"))
-        .Add("conflicts", Num(r, "conflicts"))
-        .Add("live", Num(r, "live"))
-        .Add("digest", r.at("digest"))
-        .Add("lost_edits", static_cast<std::int64_t>(LostEdits(all_acked, finals[i])))
-        .Add("last_change_ms_after_last_edit",
-             std::round(static_cast<double>(Num(r, "last_change_ns") - last_commit) / 1e4) / 100)
-        .Add("rss_start_kb", Num(r, "rss_start_kb"))
-        .Add("rss_mid_kb", Num(r, "rss_mid_kb"))
-        .Add("rss_end_kb", Num(r, "rss_end_kb"));
-    std::cout << line.str() << std::endl;
+    const nlohmann::ordered_json line = {
+        {"operator", OperatorName(i + 1)},
+        {"edits", Num(r, "acked")},
+        {"refused", Num(r, "refused")},
+        {"conflicts", Num(r, "conflicts")},
+        {"live", Num(r, "live")},
+        {"digest", r.at("digest")},
+        {"lost_edits", LostEdits(all_acked, finals[i])},
+        {"last_change_ms_after_last_edit",
+         RoundTo(static_cast<double>(Num(r, "last_change_ns") - last_commit) / 1e6, 2)},
+        {"rss_start_kb", Num(r, "rss_start_kb")},
+        {"rss_mid_kb", Num(r, "rss_mid_kb")},
+        {"rss_end_kb", Num(r, "rss_end_kb")}};
+    std::cout << line.dump() << std::endl;
   }
   const double duration_s = static_cast<double>(last_commit - first_commit) / 1e9;
-  core::JsonObject summary;
-  summary.Add("summary", "load")
-      .Add("operators", kOperators)
-      .Add("seconds", o.seconds)
-      .Add("rate_per_operator", o.rate)
-      .Add("edits", static_cast<std::int64_t>(total_acked))
-      .Add("refused", static_cast<std::int64_t>(refused))
-      .Add("conflicts", static_cast<std::int64_t>(conflicts))
-      .Add("edit_phase_s", std::round(duration_s * 1000) / 1000)
-      .Add("edits_per_s", duration_s > 0 ? std::round(total_acked / duration_s * 10) / 10 : 0.0)
-      .Add("converge_ms",
-           std::round(std::max<double>(0, static_cast<double>(last_change - last_commit) / 1e6) *
-                      100) /
-               100)
-      .Add("lost_edits", static_cast<std::int64_t>(lost))
-      .Add("identical", identical)
-      .Add("rss_start_kb", static_cast<std::int64_t>(rss_start))
-      .Add("rss_end_kb", static_cast<std::int64_t>(rss_end))
-      .Add("memory_growth_kb", static_cast<std::int64_t>(growth));
-  std::cout << summary.str() << std::endl;
+  const nlohmann::ordered_json summary = {
+      {"summary", "load"},
+      {"operators", kOperators},
+      {"seconds", o.seconds},
+      {"rate_per_operator", o.rate},
+      {"edits", total_acked},
+      {"refused", refused},
+      {"conflicts", conflicts},
+      {"edit_phase_s", RoundTo(duration_s, 3)},
+      {"edits_per_s", duration_s > 0 ? RoundTo(total_acked / duration_s, 1) : 0.0},
+      {"converge_ms",
+       RoundTo(std::max<double>(0, static_cast<double>(last_change - last_commit) / 1e6), 2)},
+      {"lost_edits", lost},
+      {"identical", identical},
+      {"rss_start_kb", rss_start},
+      {"rss_end_kb", rss_end},
+      {"memory_growth_kb", growth}};
+  std::cout << summary.dump() << std::endl;
   return identical && lost == 0 ? 0 : 1;
 }
 
@@ -516,30 +481,10 @@ int RunParent(const Options& o) {
 
 int main(int argc, char** argv) {
   using namespace jig::bench;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
   Options options;
-  try {
-    options = ParseOptions(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-load: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
-  try {
-    if (options.role.empty()) {
-      CatchInterrupts();
-      return RunParent(options);
-    }
-    DieWithParent();
-    return RunOperator(options);
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-load" << (options.role.empty() ? "" : " " + OperatorName(options.op))
-              << ": " << e.what() << "\n";
-    return 1;
-  }
+  CLI::App app(kDescription, "jig-bench-load");
+  AddOptions(app, options);
+  return RunBenchmark(
+      app, argc, argv, [&] { return options.role.empty() ? "" : OperatorName(options.op); },
+      [&] { return RunParent(options); }, [&] { return RunOperator(options); });
 }

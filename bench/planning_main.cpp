@@ -17,41 +17,31 @@
 
 #include <Eigen/Geometry>
 
-#include "jig/core/cli.h"
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <jig/core/cli.h>
+#include <jig/core/fixture_store.h>
+#include <jig/planning/planner.h>
+#include <jig/world/scene.h>
+
 #include "bench_util.h"
-#include "jig/core/fixture_store.h"
-#include "jig/core/json_writer.h"
-#include "jig/planning/planner.h"
-#include "jig/world/scene.h"
 
 namespace jig::bench {
 namespace {
 
-const char* kUsage =
-    "usage: jig-bench-planning [--seeds N] [--baseline-seeds N] [--baseline-budget S]\n"
-    "                          [--budget S] [--scenario NAME] [--root DIR]\n"
-    "\n"
+constexpr const char* kDescription =
     "The DRC Trials manipulation scenarios (lever valve, large and small wheel valves\n"
     "turned 360 deg, door handle, debris pick and liftoff, drill grasp and triangular\n"
     "wall cut), each planned from N random starts with N IK seeds by jig's planner and\n"
     "by two baselines that commit to the first IK solution of each goal: (a) OMPL\n"
     "RRTConnect on a ProjectedStateSpace, (b) the better of OMPL's AtlasStateSpace and\n"
     "TangentBundleStateSpace (default settings). One JSON line per scenario, then a\n"
-    "summary line. Progress and a table on stderr.\n"
-    "\n"
-    "  --seeds N            runs of jig's planner per scenario (default 100)\n"
-    "  --baseline-seeds N   runs of each baseline per scenario (default: --seeds)\n"
-    "  --baseline-budget S  time budget of a baseline request (default 10 s)\n"
-    "  --budget S           time budget of one of our requests (default 5 s)\n"
-    "  --scenario NAME      only this scenario (lever_valve, large_wheel, small_wheel,\n"
-    "                       door_handle, debris, wall_cut)\n"
-    "  --goal-samples N     goal samples per free-space step (default: the planner's)\n"
-    "  --limit-avoidance G  the planner's limit_avoidance (default: the planner's)\n"
-    "  --root DIR           the source tree with config/ (default: the build's)\n"
-    "  --help               this text\n"
-    "\n"
+    "summary line. Progress and a table on stderr.";
+
+constexpr const char* kFooter =
     "Times are per scenario run (the sum over its requests), over all runs: a failed\n"
-    "run counts the time it took to fail.\n";
+    "run counts the time it took to fail.";
 
 struct Options {
   long seeds = 100;
@@ -64,36 +54,39 @@ struct Options {
   double limit_avoidance = -1;
 };
 
-Options ParseOptions(int argc, char** argv) {
-  Options o;
-  jig::core::ArgReader args(argc, argv);
-  while (args.Next()) {
-    const std::string a = args.option();
-    if (a == "--seeds") {
-      o.seeds = ParseInt(a, args.Value(), 1, 100000);
-    } else if (a == "--baseline-seeds") {
-      o.baseline_seeds = ParseInt(a, args.Value(), 0, 100000);
-    } else if (a == "--baseline-budget") {
-      o.baseline_budget = ParseNumber(a, args.Value(), 0.01, 3600);
-    } else if (a == "--budget") {
-      o.budget = ParseNumber(a, args.Value(), 0.01, 3600);
-    } else if (a == "--scenario") {
-      o.scenario = args.Value();
-    } else if (a == "--goal-samples") {
-      o.goal_samples = ParseInt(a, args.Value(), 1, 10000);
-    } else if (a == "--limit-avoidance") {
-      o.limit_avoidance = ParseNumber(a, args.Value(), 0, 1);
-    } else if (a == "--root") {
-      o.root = args.Value();
-    } else if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
-  }
-  if (o.baseline_seeds < 0) o.baseline_seeds = o.seeds;
-  return o;
+void AddOptions(CLI::App& app, Options& o) {
+  app.footer(kFooter);
+  app.add_option("--seeds", o.seeds, "runs of jig's planner per scenario (default 100)")
+      ->check(CLI::Range(1L, 100000L))
+      ->type_name("N");
+  app.add_option("--baseline-seeds", o.baseline_seeds,
+                 "runs of each baseline per scenario (default: --seeds)")
+      ->check(CLI::Range(0L, 100000L))
+      ->type_name("N");
+  app.add_option("--baseline-budget", o.baseline_budget,
+                 "time budget of a baseline request (default 10 s)")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->type_name("S");
+  app.add_option("--budget", o.budget, "time budget of one of our requests (default 5 s)")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->type_name("S");
+  app.add_option("--scenario", o.scenario,
+                 "only this scenario (lever_valve, large_wheel, small_wheel, door_handle, debris, "
+                 "wall_cut)")
+      ->type_name("NAME");
+  app.add_option("--goal-samples", o.goal_samples,
+                 "goal samples per free-space step (default: the planner's)")
+      ->check(CLI::Range(1L, 10000L))
+      ->type_name("N");
+  app.add_option("--limit-avoidance", o.limit_avoidance,
+                 "the planner's limit_avoidance (default: the planner's)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->type_name("G");
+  app.add_option("--root", o.root, "the source tree with config/ (default: the build's)")
+      ->type_name("DIR");
+  app.final_callback([&o] {
+    if (o.baseline_seeds < 0) o.baseline_seeds = o.seeds;
+  });
 }
 
 using core::Pose;
@@ -466,21 +459,19 @@ class Runner {
   std::vector<std::unique_ptr<planning::Planner>> planners_;
 };
 
-core::JsonObject StatsJson(const Stats& s) {
-  core::JsonObject o;
-  o.Add("runs", s.runs).Add("success_rate", s.success_rate()).Add("median_ms", s.median_ms).Add("p90_ms", s.p90_ms);
-  std::vector<core::JsonObject> failures;
+nlohmann::ordered_json StatsJson(const Stats& s) {
+  nlohmann::ordered_json failures = nlohmann::ordered_json::array();
   for (const auto& [reason, count] : s.failures) {
-    core::JsonObject f;
-    f.Add("count", count).Add("reason", reason);
-    failures.push_back(f);
+    failures.push_back({{"count", count}, {"reason", reason}});
   }
-  o.Add("failures", failures);
-  return o;
+  return {{"runs", s.runs},
+          {"success_rate", s.success_rate()},
+          {"median_ms", s.median_ms},
+          {"p90_ms", s.p90_ms},
+          {"failures", failures}};
 }
 
-int Main(int argc, char** argv) {
-  const Options options = ParseOptions(argc, argv);
+int Main(const Options& options) {
   const robot::RobotModel model = robot::RobotModel::FromUrdfFile(options.root + "/config/robots/chimp.urdf");
   auto scene = [&](const std::string& name) {
     return world::Scene::FromFile(options.root + "/config/scenes/" + name + ".scene");
@@ -505,7 +496,7 @@ int Main(int argc, char** argv) {
             << options.baseline_budget << " s (baselines) per request\n";
 
   bool all_pass = true;
-  std::vector<core::JsonObject> verdicts;
+  nlohmann::ordered_json verdicts = nlohmann::ordered_json::array();
   std::string table =
       "scenario      ours: ok%  med ms   p90 ms | projected: ok%  med ms | atlas: ok%  med   p90 | "
       "tangent: ok%  med   p90 | speedup p90  med/proj\n";
@@ -549,60 +540,55 @@ int Main(int argc, char** argv) {
     const bool pass = pass_success && pass_time && pass_b && pass_a;
     all_pass = all_pass && pass;
 
-    core::JsonObject line;
-    line.Add("scenario", scenario.name)
-        .Add("description", scenario.description)
-        .Add("success_rate", ours.success_rate())
-        .Add("median_ms", ours.median_ms)
-        .Add("p90_ms", ours.p90_ms)
-        .Add("baseline_method", atlas_better ? "atlas" : "tangent_bundle")
-        .Add("baseline_success_rate", b.success_rate())
-        .Add("baseline_median_ms", b.median_ms)
-        .Add("baseline_p90_ms", b.p90_ms)
-        .Add("projected_success_rate", projected.success_rate())
-        .Add("projected_median_ms", projected.median_ms)
-        .Add("projected_p90_ms", projected.p90_ms)
-        .Add("speedup", speedup)
-        .Add("median_speedup_vs_projected", vs_projected)
-        .Add("seeds", static_cast<int>(options.seeds))
-        .Add("baseline_seeds", static_cast<int>(options.baseline_seeds))
-        .Add("baseline_budget_s", options.baseline_budget)
-        .Add("ours", StatsJson(ours))
-        .Add("atlas", StatsJson(atlas))
-        .Add("tangent_bundle", StatsJson(tangent))
-        .Add("projected", StatsJson(projected));
-    core::JsonObject goals;
-    goals.Add("success_ge_99pct", pass_success)
-        .Add("time_goal_applies", scenario.valve_composite)
-        .Add("median_lt_30ms_p90_lt_100ms", pass_time)
-        .Add("p90_2x_faster_than_b", pass_b)
-        .Add("median_100x_faster_than_a", pass_a)
-        .Add("pass", pass);
-    line.Add("goals", goals);
-    std::cout << line.str() << std::endl;
-    core::JsonObject verdict;
-    verdict.Add("scenario", scenario.name).Add("pass", pass);
-    verdicts.push_back(verdict);
-    char row[512];
-    std::snprintf(row, sizeof row,
-                  "%-13s %5.1f %8.2f %8.2f | %14.1f %7.1f | %9.1f %5.0f %5.0f | %11.1f %5.0f %5.0f | %10.1fx %8.0fx\n",
-                  scenario.name.c_str(), 100 * ours.success_rate(), ours.median_ms, ours.p90_ms,
-                  100 * projected.success_rate(), projected.median_ms, 100 * atlas.success_rate(),
-                  atlas.median_ms, atlas.p90_ms, 100 * tangent.success_rate(), tangent.median_ms,
-                  tangent.p90_ms, speedup, vs_projected);
-    table += row;
+    const nlohmann::ordered_json goals = {{"success_ge_99pct", pass_success},
+                                          {"time_goal_applies", scenario.valve_composite},
+                                          {"median_lt_30ms_p90_lt_100ms", pass_time},
+                                          {"p90_2x_faster_than_b", pass_b},
+                                          {"median_100x_faster_than_a", pass_a},
+                                          {"pass", pass}};
+    const nlohmann::ordered_json line = {
+        {"scenario", scenario.name},
+        {"description", scenario.description},
+        {"success_rate", ours.success_rate()},
+        {"median_ms", ours.median_ms},
+        {"p90_ms", ours.p90_ms},
+        {"baseline_method", atlas_better ? "atlas" : "tangent_bundle"},
+        {"baseline_success_rate", b.success_rate()},
+        {"baseline_median_ms", b.median_ms},
+        {"baseline_p90_ms", b.p90_ms},
+        {"projected_success_rate", projected.success_rate()},
+        {"projected_median_ms", projected.median_ms},
+        {"projected_p90_ms", projected.p90_ms},
+        {"speedup", speedup},
+        {"median_speedup_vs_projected", vs_projected},
+        {"seeds", options.seeds},
+        {"baseline_seeds", options.baseline_seeds},
+        {"baseline_budget_s", options.baseline_budget},
+        {"ours", StatsJson(ours)},
+        {"atlas", StatsJson(atlas)},
+        {"tangent_bundle", StatsJson(tangent)},
+        {"projected", StatsJson(projected)},
+        {"goals", goals}};
+    std::cout << line.dump() << std::endl;
+    verdicts.push_back({{"scenario", scenario.name}, {"pass", pass}});
+    table += fmt::format(
+        "{:<13} {:5.1f} {:8.2f} {:8.2f} | {:14.1f} {:7.1f} | {:9.1f} {:5.0f} {:5.0f} | "
+        "{:11.1f} {:5.0f} {:5.0f} | {:10.1f}x {:8.0f}x\n",
+        scenario.name, 100 * ours.success_rate(), ours.median_ms, ours.p90_ms,
+        100 * projected.success_rate(), projected.median_ms, 100 * atlas.success_rate(),
+        atlas.median_ms, atlas.p90_ms, 100 * tangent.success_rate(), tangent.median_ms,
+        tangent.p90_ms, speedup, vs_projected);
   }
   std::cerr << "\n" << table;
-  core::JsonObject summary;
-  summary.Add("summary", true)
-      .Add("scenarios", static_cast<int>(scenarios.size()))
-      .Add("seeds", static_cast<int>(options.seeds))
-      .Add("baseline_seeds", static_cast<int>(options.baseline_seeds))
-      .Add("baseline_budget_s", options.baseline_budget)
-      .Add("budget_s", options.budget)
-      .Add("results", verdicts)
-      .Add("all_goals_met", all_pass);
-  std::cout << summary.str() << std::endl;
+  const nlohmann::ordered_json summary = {{"summary", true},
+                                          {"scenarios", scenarios.size()},
+                                          {"seeds", options.seeds},
+                                          {"baseline_seeds", options.baseline_seeds},
+                                          {"baseline_budget_s", options.baseline_budget},
+                                          {"budget_s", options.budget},
+                                          {"results", verdicts},
+                                          {"all_goals_met", all_pass}};
+  std::cout << summary.dump() << std::endl;
   return 0;
 }
 
@@ -610,8 +596,12 @@ int Main(int argc, char** argv) {
 }  // namespace jig::bench
 
 int main(int argc, char** argv) {
+  jig::bench::Options options;
+  CLI::App app(jig::bench::kDescription, "jig-bench-planning");
+  jig::bench::AddOptions(app, options);
+  if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    return jig::bench::Main(argc, argv);
+    return jig::bench::Main(options);
   } catch (const std::exception& e) {
     std::cerr << "jig-bench-planning: " << e.what() << "\n";
     return 2;

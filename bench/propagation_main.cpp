@@ -2,66 +2,54 @@
 // it is applied in clients B, C and D (separate processes), compared in the same
 // run with a bare Fast DDS writer/reader pair sending a sample of the same size.
 
+#include <jig/core/cli.h>
+#include <jig/core/fixture_store.h>
+#include <jig/core/text.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/benchPubSubTypes.h>
+#include <jig/idl/fixturePubSubTypes.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <cstdlib>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/benchPubSubTypes.h>
-#include <jig/idl/fixturePubSubTypes.h>
-
-#include "jig/core/cli.h"
 #include "bench_util.h"
-#include "jig/core/fixture_store.h"
-#include "jig/core/json_writer.h"
-#include "jig/dds/fixture_conversion.h"
-#include "jig/dds/fixture_session.h"
-#include "jig/dds/participant.h"
-#include "jig/dds/topics.h"
 
 namespace jig::bench {
 namespace {
 
 using namespace eprosima::fastdds::dds;
 
-const char* kUsage =
-    "usage: jig-bench-propagation [--edits N] [--rate HZ] [--sequential [--rounds R]]\n"
-    "                             [--domain N] [--keep]\n"
-    "\n"
+constexpr const char* kDescription =
     "Measures the one-way time from an edit committed by client A until clients B, C\n"
     "and D (separate processes) have applied it, and the same for a bare Fast DDS\n"
     "writer/reader pair sending a sample of the same serialized size, on the same\n"
-    "transport. Prints one JSON line per phase and receiver, then a summary line.\n"
-    "\n"
-    "  --edits N    edits (and bare samples) per phase and round (default 1000)\n"
-    "  --rate HZ    edits per second (default 100)\n"
-    "  --sequential run the bare phase, then the jig phase, in fresh processes each;\n"
-    "               by default both run at once in the same processes, their writes\n"
-    "               interleaved half a period apart (so both see the same machine load)\n"
-    "  --rounds R   with --sequential: rounds of (bare, jig), edits split (default 1)\n"
-    "  --domain N   DDS domain 0..232 (default: $JIG_DOMAIN, else 210)\n"
-    "  --keep       keep the temporary folder with the children's logs\n"
-    "  --help       this text\n"
-    "\n"
+    "transport. Prints one JSON line per phase and receiver, then a summary line.";
+
+constexpr const char* kFooter =
     "The first 5% of each phase is dropped as warm-up. Transport as for jig:\n"
-    "JIG_DDS_TRANSPORT, JIG_DDS_PEERS, JIG_DDS_INTERFACES (UDP on loopback by default).\n";
+    "JIG_DDS_TRANSPORT, JIG_DDS_PEERS, JIG_DDS_INTERFACES (UDP on loopback by default).";
 
 constexpr const char* kBareTopic = "jig/bench";
 constexpr const char* kTarget = "Target";
@@ -86,54 +74,46 @@ struct Options {
   long timeout_s = 60;
 };
 
-Options ParseOptions(int argc, char** argv) {
-  Options o;
-  jig::core::ArgReader args(argc, argv);
-  while (args.Next()) {
-    const std::string a = args.option();
-    if (a == "--edits") {
-      o.edits = ParseInt(a, args.Value(), 1, 10000000);
-    } else if (a == "--rate") {
-      o.rate = ParseNumber(a, args.Value(), 0.1, 100000);
-    } else if (a == "--rounds") {
-      o.rounds = ParseInt(a, args.Value(), 1, 100);
-    } else if (a == "--domain") {
-      o.domain = dds::ParseDomain(args.Value());
-    } else if (a == "--keep") {
-      o.keep = true;
-    } else if (a == "--sequential") {
-      o.sequential = true;
-    } else if (a == "--role") {
-      o.role = args.Value();
-      if (o.role != "writer" && o.role != "reader") {
-        throw std::invalid_argument("unknown role '" + o.role + "'");
-      }
-    } else if (a == "--phases") {
-      const std::string v = args.Value();
-      if (v == "bare" || v == "jig") {
-        o.phases = {v};
-      } else if (v == "bare,jig") {
-        o.phases = {"bare", "jig"};
-      } else {
-        throw std::invalid_argument("--phases must be bare, jig or bare,jig (got '" + v + "')");
-      }
-    } else if (a == "--name") {
-      o.name = args.Value();
-    } else if (a == "--out") {
-      o.out = args.Value();
-    } else if (a == "--payload") {
-      o.payload = ParseInt(a, args.Value(), 0, 100000000);
-    } else if (a == "--timeout-s") {
-      o.timeout_s = ParseInt(a, args.Value(), 1, 1000000);
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "'");
-    }
-  }
-  if (o.domain < 0) o.domain = dds::DomainFromEnv(210);
-  if (o.rounds > o.edits) throw std::invalid_argument("--rounds must not exceed --edits");
-  if (o.rounds > 1 && !o.sequential) throw std::invalid_argument("--rounds needs --sequential");
-  if (!o.role.empty() && o.out.empty()) throw std::invalid_argument("--role needs --out");
-  return o;
+void AddOptions(CLI::App& app, Options& o) {
+  app.footer(kFooter);
+  app.add_option("--edits", o.edits, "edits (and bare samples) per phase and round (default 1000)")
+      ->check(CLI::Range(1L, 10000000L))
+      ->type_name("N");
+  app.add_option("--rate", o.rate, "edits per second (default 100)")
+      ->check(CLI::Range(0.1, 100000.0))
+      ->type_name("HZ");
+  auto* sequential = app.add_flag(
+      "--sequential", o.sequential,
+      "run the bare phase, then the jig phase, in fresh processes each; by default both run at "
+      "once in the same processes, their writes interleaved half a period apart (so both see "
+      "the same machine load)");
+  app.add_option("--rounds", o.rounds,
+                 "with --sequential: rounds of (bare, jig), edits split (default 1)")
+      ->check(CLI::Range(1L, 100L))
+      ->needs(sequential)
+      ->type_name("R");
+  core::AddDomainOption(app, &o.domain, /*required=*/false)
+      ->description("DDS domain 0..232 (default: $JIG_DOMAIN, else 210)");
+  app.add_flag("--keep", o.keep, "keep the temporary folder with the children's logs");
+  // The child roles' options, set by the parent.
+  app.add_option("--role", o.role)->check(CLI::IsMember({"writer", "reader"}))->group("");
+  app.add_option_function<std::string>("--phases",
+                                       [&o](const std::string& v) {
+                                         o.phases = v == "bare,jig"
+                                                        ? std::vector<std::string>{"bare", "jig"}
+                                                        : std::vector<std::string>{v};
+                                       })
+      ->check(CLI::IsMember({"bare", "jig", "bare,jig"}))
+      ->group("");
+  app.add_option("--name", o.name)->group("");
+  app.add_option("--out", o.out)->group("");
+  app.add_option("--payload", o.payload)->check(CLI::Range(0L, 100000000L))->group("");
+  app.add_option("--timeout-s", o.timeout_s)->check(CLI::Range(1L, 1000000L))->group("");
+  app.final_callback([&o] {
+    if (o.domain < 0) o.domain = 210;
+    if (o.rounds > o.edits) throw std::invalid_argument("--rounds must not exceed --edits");
+    if (!o.role.empty() && o.out.empty()) throw std::invalid_argument("--role needs --out");
+  });
 }
 
 // ---- Latency records, written by the receivers and read by the parent: one
@@ -185,27 +165,9 @@ class Recorder {
   bool done_ = false;
 };
 
-std::uint64_t RandomSession() {
-  std::random_device rd;
-  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
-}
-
-template <typename Ready>
-void WaitFor(const Ready& ready, std::chrono::seconds timeout, const std::string& what) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (!ready()) {
-    if (std::chrono::steady_clock::now() >= until) {
-      throw std::runtime_error("timed out waiting for " + what);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
-
 std::map<std::string, std::string> EditParams(long i) {
   // A different radius each time, so every edit changes the fixture.
-  char radius[32];
-  std::snprintf(radius, sizeof radius, "%.3f", 0.05 + 0.001 * static_cast<double>(i % 10 + 1));
-  return {{"radius", radius}};
+  return {{"radius", core::FormatFixed(0.05 + 0.001 * static_cast<double>(i % 10 + 1), 3)}};
 }
 
 // ---- The writer A: one side per phase it runs, each with its own participant
@@ -228,8 +190,7 @@ class BareWriter final : public WriterSide {
  public:
   BareWriter(int domain, long payload)
       : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-A")) {
-    Topic* topic =
-        participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
+    Topic* topic = participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
     writer_ = participant_.publisher()->create_datawriter(topic, dds::FixturesWriterQos());
     if (writer_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench writer");
     sample_.name(kTarget);
@@ -300,7 +261,8 @@ int RunWriter(const Options& o) {
   const auto timeout = std::chrono::seconds(o.timeout_s);
   std::vector<std::pair<std::string, std::unique_ptr<WriterSide>>> sides;
   for (const auto& phase : o.phases) {
-    if (phase == "bare") sides.emplace_back(phase, std::make_unique<BareWriter>(o.domain, o.payload));
+    if (phase == "bare")
+      sides.emplace_back(phase, std::make_unique<BareWriter>(o.domain, o.payload));
     if (phase == "jig") sides.emplace_back(phase, std::make_unique<JigWriter>(o.domain));
   }
   for (auto& [phase, side] : sides) side->WaitReady(timeout);
@@ -353,10 +315,9 @@ class BareReader {
   BareReader(int domain, const std::string& name)
       : listener_(recorder_),
         participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-" + name)) {
-    Topic* topic =
-        participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
-    reader_ = participant_.subscriber()->create_datareader(topic, dds::FixturesReaderQos(),
-                                                           &listener_, StatusMask::data_available());
+    Topic* topic = participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
+    reader_ = participant_.subscriber()->create_datareader(
+        topic, dds::FixturesReaderQos(), &listener_, StatusMask::data_available());
     if (reader_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench reader");
   }
   ~BareReader() { reader_->set_listener(nullptr); }
@@ -409,11 +370,11 @@ int RunReader(const Options& o) {
   }
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(o.timeout_s);
   for (auto& [phase, recorder] : recorders) {
-    const auto left = std::chrono::duration_cast<std::chrono::seconds>(
-        until - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::seconds>(until - std::chrono::steady_clock::now());
     if (!recorder->WaitDone(std::max(left, std::chrono::seconds(1)))) {
-      throw std::runtime_error("no " + phase + " end marker within " +
-                               std::to_string(o.timeout_s) + " s");
+      throw std::runtime_error("no " + phase + " end marker within " + std::to_string(o.timeout_s) +
+                               " s");
     }
   }
   for (auto& [phase, recorder] : recorders) {
@@ -452,13 +413,11 @@ long PayloadFor(std::uint32_t target) {
   return payload;
 }
 
-double Round(double value, double unit) { return std::round(value / unit) * unit; }
-
 struct PhaseStats {
-  std::vector<double> all_us;                 // every receiver's samples, pooled
-  std::map<long, double> last_us;             // per edit: when the last receiver had it
+  std::vector<double> all_us;      // every receiver's samples, pooled
+  std::map<long, double> last_us;  // per edit: when the last receiver had it
   std::map<std::string, std::vector<double>> by_receiver;
-  std::vector<double> writer_us;              // stamp until write()/Set() returned, in A
+  std::vector<double> writer_us;  // stamp until write()/Set() returned, in A
 };
 
 class Parent {
@@ -471,9 +430,9 @@ class Parent {
     const std::uint32_t sample_bytes = FixtureSampleBytes();
     const long payload = PayloadFor(sample_bytes);
     const std::uint32_t bare_bytes = BareSampleBytes(payload);
-    std::cerr << "propagation: jig sample " << sample_bytes << " bytes, bare sample "
-              << bare_bytes << " bytes (payload " << payload << "), domain " << o_.domain
-              << ", folder " << dir_.path() << "\n";
+    std::cerr << "propagation: jig sample " << sample_bytes << " bytes, bare sample " << bare_bytes
+              << " bytes (payload " << payload << "), domain " << o_.domain << ", folder "
+              << dir_.path() << "\n";
 
     const long per_round = o_.edits / o_.rounds;
     const long warmup = static_cast<long>(std::ceil(kWarmupFraction * per_round));
@@ -524,15 +483,15 @@ class Parent {
     for (const std::string phase : {"jig", "bare"}) {
       for (const auto& r : kReceivers) {
         const auto& v = stats[phase].by_receiver[r];
-        core::JsonObject line;
-        line.Add("phase", phase)
-            .Add("receiver", r)
-            .Add("samples", static_cast<std::int64_t>(v.size()))
-            .Add("missed", static_cast<std::int64_t>(expected - static_cast<long>(v.size())))
-            .Add("median_us", Round(Quantile(v, 0.5), 0.1))
-            .Add("p99_us", Round(Quantile(v, 0.99), 0.1))
-            .Add("max_us", Round(v.empty() ? 0 : *std::max_element(v.begin(), v.end()), 0.1));
-        std::cout << line.str() << std::endl;
+        const nlohmann::ordered_json line = {
+            {"phase", phase},
+            {"receiver", r},
+            {"samples", v.size()},
+            {"missed", expected - static_cast<long>(v.size())},
+            {"median_us", RoundTo(Quantile(v, 0.5), 1)},
+            {"p99_us", RoundTo(Quantile(v, 0.99), 1)},
+            {"max_us", RoundTo(v.empty() ? 0 : *std::max_element(v.begin(), v.end()), 1)}};
+        std::cout << line.dump() << std::endl;
       }
     }
 
@@ -549,34 +508,34 @@ class Parent {
     const auto bare_last = last(stats["bare"]);
     const double median_ratio = bare_median > 0 ? median / bare_median : 0;
     const double p99_ratio = bare_p99 > 0 ? p99 / bare_p99 : 0;
-    core::JsonObject summary;
-    summary.Add("summary", "propagation")
-        .Add("edits", static_cast<std::int64_t>(per_round * o_.rounds))
-        .Add("rate_hz", o_.rate)
-        .Add("mode", o_.sequential ? "sequential" : "interleaved")
-        .Add("rounds", static_cast<std::int64_t>(o_.rounds))
-        .Add("warmup_per_round", static_cast<std::int64_t>(warmup))
-        .Add("receivers", static_cast<std::int64_t>(kReceivers.size()))
-        .Add("sample_bytes", static_cast<std::int64_t>(sample_bytes))
-        .Add("bare_sample_bytes", static_cast<std::int64_t>(bare_bytes))
-        .Add("samples", static_cast<std::int64_t>(stats["jig"].all_us.size()))
-        .Add("bare_samples", static_cast<std::int64_t>(stats["bare"].all_us.size()))
-        .Add("median_us", Round(median, 0.1))
-        .Add("p99_us", Round(p99, 0.1))
-        .Add("bare_median_us", Round(bare_median, 0.1))
-        .Add("bare_p99_us", Round(bare_p99, 0.1))
-        .Add("median_ratio", Round(median_ratio, 0.001))
-        .Add("p99_ratio", Round(p99_ratio, 0.001))
+    const nlohmann::ordered_json summary = {
+        {"summary", "propagation"},
+        {"edits", per_round * o_.rounds},
+        {"rate_hz", o_.rate},
+        {"mode", o_.sequential ? "sequential" : "interleaved"},
+        {"rounds", o_.rounds},
+        {"warmup_per_round", warmup},
+        {"receivers", kReceivers.size()},
+        {"sample_bytes", sample_bytes},
+        {"bare_sample_bytes", bare_bytes},
+        {"samples", stats["jig"].all_us.size()},
+        {"bare_samples", stats["bare"].all_us.size()},
+        {"median_us", RoundTo(median, 1)},
+        {"p99_us", RoundTo(p99, 1)},
+        {"bare_median_us", RoundTo(bare_median, 1)},
+        {"bare_p99_us", RoundTo(bare_p99, 1)},
+        {"median_ratio", RoundTo(median_ratio, 3)},
+        {"p99_ratio", RoundTo(p99_ratio, 3)},
         // The time until the last of B, C and D had an edit.
-        .Add("all3_median_us", Round(Quantile(jig_last, 0.5), 0.1))
-        .Add("all3_p99_us", Round(Quantile(jig_last, 0.99), 0.1))
-        .Add("bare_all3_median_us", Round(Quantile(bare_last, 0.5), 0.1))
-        .Add("bare_all3_p99_us", Round(Quantile(bare_last, 0.99), 0.1))
+        {"all3_median_us", RoundTo(Quantile(jig_last, 0.5), 1)},
+        {"all3_p99_us", RoundTo(Quantile(jig_last, 0.99), 1)},
+        {"bare_all3_median_us", RoundTo(Quantile(bare_last, 0.5), 1)},
+        {"bare_all3_p99_us", RoundTo(Quantile(bare_last, 0.99), 1)},
         // Of that, the time spent in A from the stamp until Set() / write() returned.
-        .Add("writer_median_us", Round(Quantile(stats["jig"].writer_us, 0.5), 0.1))
-        .Add("bare_writer_median_us", Round(Quantile(stats["bare"].writer_us, 0.5), 0.1))
-        .Add("goal_met", median_ratio > 0 && median_ratio <= 1.3 && p99_ratio <= 2.0);
-    std::cout << summary.str() << std::endl;
+        {"writer_median_us", RoundTo(Quantile(stats["jig"].writer_us, 0.5), 1)},
+        {"bare_writer_median_us", RoundTo(Quantile(stats["bare"].writer_us, 0.5), 1)},
+        {"goal_met", median_ratio > 0 && median_ratio <= 1.3 && p99_ratio <= 2.0}};
+    std::cout << summary.dump() << std::endl;
     return 0;
   }
 
@@ -589,15 +548,17 @@ class Parent {
     std::string phase_list;
     for (const auto& p : phases) phase_list += (phase_list.empty() ? "" : ",") + p;
     const std::string tag = dir_.path() + "/run" + std::to_string(run);
-    const std::vector<std::string> common = {"--domain", std::to_string(o_.domain), "--timeout-s",
-                                             std::to_string(timeout_s), "--phases", phase_list};
+    const std::vector<std::string> common = {"--domain",    std::to_string(o_.domain),
+                                             "--timeout-s", std::to_string(timeout_s),
+                                             "--phases",    phase_list};
     std::vector<std::unique_ptr<Child>> children;
     for (const auto& r : kReceivers) {
       std::vector<std::string> args = {"--role", "reader", "--name", r, "--out", tag + "-" + r};
       args.insert(args.end(), common.begin(), common.end());
       children.push_back(std::make_unique<Child>("receiver " + r, args, tag + "-" + r + ".log"));
     }
-    std::vector<std::string> args = {"--role",    "writer", "--edits", std::to_string(edits),
+    std::vector<std::string> args = {"--role",    "writer",
+                                     "--edits",   std::to_string(edits),
                                      "--rate",    std::to_string(o_.rate),
                                      "--payload", std::to_string(payload),
                                      "--out",     tag + "-A"};
@@ -632,32 +593,10 @@ class Parent {
 
 int main(int argc, char** argv) {
   using namespace jig::bench;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
   Options options;
-  try {
-    options = ParseOptions(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-propagation: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
-  try {
-    if (options.role.empty()) {
-      CatchInterrupts();
-      Parent parent(options);
-      return parent.Run();
-    }
-    DieWithParent();
-    if (options.role == "writer") return RunWriter(options);
-    return RunReader(options);
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-propagation" << (options.role.empty() ? "" : " " + options.role)
-              << ": " << e.what() << "\n";
-    return 1;
-  }
+  CLI::App app(kDescription, "jig-bench-propagation");
+  AddOptions(app, options);
+  return RunBenchmark(
+      app, argc, argv, [&] { return options.role; }, [&] { return Parent(options).Run(); },
+      [&] { return options.role == "writer" ? RunWriter(options) : RunReader(options); });
 }

@@ -4,157 +4,127 @@
 // on the critical path). CHIMP at the DRC Trials spent 7.5% to 23.7% of each
 // task planning (valve: 23.7% of 1275 s); the goal here is under 2% everywhere,
 // with full points everywhere.
+#include <fmt/format.h>
+#include <jig/core/cli.h>
+#include <jig/core/text.h>
 #include <stdio.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
+#include <algorithm>
 #include <iostream>
-#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "bench_util.h"
-#include "jig/core/cli.h"
-#include "jig/core/json_writer.h"
-#include "jig/core/words.h"
-
 namespace {
 
-const char* kUsage =
-    "usage: jig-bench-tasks [--scenarios LIST] [--runs N] [--speed X] [--operators N] [--domain N]\n"
-    "\n"
+constexpr const char* kDescription =
     "Runs each DRC scenario end to end with jig-mission and reports, per run and per\n"
     "scenario, points, task time and the shares of planning and of waiting on the\n"
-    "system. Goal: planning < 2% of the task time and full points in every scenario.\n"
-    "\n"
-    "  --scenarios LIST    comma-separated (default valve,door,debris,wall)\n"
-    "  --runs N            runs per scenario (default 1)\n"
-    "  --speed X           simulated seconds per wall second (default 1: real time, as\n"
-    "                      the DRC's were timed)\n"
-    "  --operators N       2, 3 (default) or 4\n"
-    "  --domain N          DDS domain id (default 230)\n"
-    "  --help              this text\n";
+    "system. Goal: planning < 2% of the task time and full points in every scenario.";
 
-std::string Field(const std::string& line, const std::string& key) {
-  const std::string pattern = "\"" + key + "\":";
-  const auto at = line.find(pattern);
-  if (at == std::string::npos) return "";
-  std::size_t i = at + pattern.size();
-  if (i < line.size() && line[i] == '"') {
-    const auto end = line.find('"', i + 1);
-    return line.substr(i + 1, end - i - 1);
+// The last JSON object jig-mission printed (its summary), or a null value.
+nlohmann::ordered_json RunMission(const std::string& command) {
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + command);
+  nlohmann::ordered_json summary;
+  char buf[8192];
+  while (fgets(buf, sizeof buf, p)) {
+    nlohmann::ordered_json j =
+        nlohmann::ordered_json::parse(buf, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object()) summary = std::move(j);
   }
-  const auto end = line.find_first_of(",}", i);
-  return line.substr(i, end - i);
+  pclose(p);
+  return summary;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> scenarios = {"valve", "door", "debris", "wall"};
-  long runs = 1, operators = 3, domain = 230;
+  long runs = 1, operators = 3;
+  int domain = 230;
   double speed = 1;
-  try {
-    jig::core::ArgReader args(argc, argv);
-    while (args.Next()) {
-      if (args.IsHelp()) {
-        std::cout << kUsage;
-        return 0;
-      } else if (args.Is("--scenarios")) {
-        std::string list = args.Value();
-        scenarios.clear();
-        std::size_t start = 0;
-        while (start <= list.size()) {
-          const auto comma = list.find(',', start);
-          const std::string s = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-          if (s.empty()) throw std::invalid_argument("--scenarios: empty name in '" + list + "'");
-          scenarios.push_back(s);
-          if (comma == std::string::npos) break;
-          start = comma + 1;
-        }
-      } else if (args.Is("--runs")) {
-        runs = jig::bench::ParseInt("--runs", args.Value(), 1, 100);
-      } else if (args.Is("--speed")) {
-        speed = jig::bench::ParseNumber("--speed", args.Value(), 0.1, 100);
-      } else if (args.Is("--operators")) {
-        operators = jig::bench::ParseInt("--operators", args.Value(), 2, 4);
-      } else if (args.Is("--domain")) {
-        domain = jig::bench::ParseInt("--domain", args.Value(), 0, 232);
-      } else {
-        args.Unknown();
-      }
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-tasks: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
+  CLI::App app(kDescription, "jig-bench-tasks");
+  app.add_option_function<std::string>(
+         "--scenarios",
+         [&](const std::string& list) {
+           scenarios = jig::core::Split(list, ',');
+           for (const auto& s : scenarios) {
+             if (s.empty())
+               throw std::invalid_argument("--scenarios: empty name in '" + list + "'");
+           }
+         },
+         "comma-separated (default valve,door,debris,wall)")
+      ->type_name("LIST");
+  app.add_option("--runs", runs, "runs per scenario (default 1)")
+      ->check(CLI::Range(1L, 100L))
+      ->type_name("N");
+  app.add_option(
+         "--speed", speed,
+         "simulated seconds per wall second (default 1: real time, as the DRC's were timed)")
+      ->check(CLI::Range(0.1, 100.0))
+      ->type_name("X");
+  app.add_option("--operators", operators, "2, 3 (default) or 4")
+      ->check(CLI::Range(2L, 4L))
+      ->type_name("N");
+  app.add_option_function<std::string>(
+         "--domain", [&](const std::string& v) { domain = jig::core::ParseDomain(v); },
+         "DDS domain id (default 230)")
+      ->type_name("N");
+  if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
+
   const std::string mission = jig::core::ExecutableDir() + "/jig-mission";
   bool all_full = true, all_planning = true;
-  std::vector<jig::core::JsonObject> table;
+  nlohmann::ordered_json table = nlohmann::ordered_json::array();
   for (const std::string& name : scenarios) {
     double task = 0, planning = 0, waiting = 0, worst_planning = 0;
     int points = 0, max_points = 0, full_runs = 0;
     for (long run = 0; run < runs; ++run) {
-      std::cerr << "jig-bench-tasks: " << name << " run " << run + 1 << "/" << runs << " at " << speed
-                << "x real time ..." << std::endl;
-      char speed_text[32];
-      std::snprintf(speed_text, sizeof speed_text, "%g", speed);
-      const std::string cmd = "'" + mission + "' '" + name + "' --json --speed " + speed_text + " --operators " +
-                              std::to_string(operators) + " --domain " + std::to_string(domain) + " 2>&1";
-      FILE* p = popen(cmd.c_str(), "r");
-      if (!p) {
-        std::cerr << "jig-bench-tasks: cannot run " << mission << "\n";
-        return 1;
-      }
-      std::string line, summary;
-      char buf[8192];
-      while (fgets(buf, sizeof buf, p)) {
-        line = buf;
-        if (!line.empty() && line[0] == '{') summary = line;
-      }
-      const int status = pclose(p);
-      if (summary.empty()) {
-        std::cerr << "jig-bench-tasks: " << name << ": jig-mission printed no summary (status " << status << ")\n";
+      std::cerr << "jig-bench-tasks: " << name << " run " << run + 1 << "/" << runs << " at "
+                << speed << "x real time ..." << std::endl;
+      const std::string command =
+          fmt::format("'{}' '{}' --json --speed {} --operators {} --domain {} 2>&1", mission, name,
+                      speed, operators, domain);
+      const nlohmann::ordered_json summary = RunMission(command);
+      if (!summary.is_object()) {
+        std::cerr << "jig-bench-tasks: " << name << ": jig-mission printed no summary\n";
         all_full = false;
         continue;
       }
-      while (!summary.empty() && (summary.back() == '\n' || summary.back() == '\r')) summary.pop_back();
-      std::cout << summary << std::endl;  // the run, as jig-mission reported it
-      const int pts = std::atoi(Field(summary, "points").c_str());
-      max_points = std::atoi(Field(summary, "max_points").c_str());
-      const double share = std::atof(Field(summary, "planning_share").c_str());
+      std::cout << summary.dump() << std::endl;  // the run, as jig-mission reported it
+      const int pts = summary.value("points", 0);
+      max_points = summary.value("max_points", 0);
+      const double share = summary.value("planning_share", 0.0);
       points += pts;
-      full_runs += (pts == max_points && Field(summary, "stopped") == "false") ? 1 : 0;
-      task += std::atof(Field(summary, "task_s").c_str());
+      full_runs += pts == max_points && !summary.value("stopped", true) ? 1 : 0;
+      task += summary.value("task_s", 0.0);
       planning += share;
-      waiting += std::atof(Field(summary, "waiting_share").c_str());
+      waiting += summary.value("waiting_share", 0.0);
       worst_planning = std::max(worst_planning, share);
     }
     const double n = static_cast<double>(runs);
     const bool full = full_runs == runs;
     all_full = all_full && full;
     all_planning = all_planning && worst_planning < 0.02;
-    table.push_back(jig::core::JsonObject()
-                        .Add("scenario", name)
-                        .Add("runs", static_cast<int>(runs))
-                        .Add("full_point_runs", full_runs)
-                        .Add("mean_points", points / n)
-                        .Add("max_points", max_points)
-                        .Add("mean_task_s", task / n)
-                        .Add("mean_planning_share", planning / n)
-                        .Add("worst_planning_share", worst_planning)
-                        .Add("mean_waiting_share", waiting / n));
+    table.push_back({{"scenario", name},
+                     {"runs", runs},
+                     {"full_point_runs", full_runs},
+                     {"mean_points", points / n},
+                     {"max_points", max_points},
+                     {"mean_task_s", task / n},
+                     {"mean_planning_share", planning / n},
+                     {"worst_planning_share", worst_planning},
+                     {"mean_waiting_share", waiting / n}});
   }
-  std::cout << jig::core::JsonObject()
-                   .Add("benchmark", "tasks")
-                   .Add("speed", speed)
-                   .Add("operators", static_cast<int>(operators))
-                   .Add("scenarios", table)
-                   .Add("chimp_planning_share", "7.5% (door) to 23.7% (valve)")
-                   .Add("goal_planning_share_below", 0.02)
-                   .Add("all_full_points", all_full)
-                   .Add("all_goals_met", all_full && all_planning)
-                   .str()
-            << std::endl;
+  const nlohmann::ordered_json summary = {{"benchmark", "tasks"},
+                                          {"speed", speed},
+                                          {"operators", operators},
+                                          {"scenarios", table},
+                                          {"chimp_planning_share", "7.5% (door) to 23.7% (valve)"},
+                                          {"goal_planning_share_below", 0.02},
+                                          {"all_full_points", all_full},
+                                          {"all_goals_met", all_full && all_planning}};
+  std::cout << summary.dump() << std::endl;
   return all_full && all_planning ? 0 : 1;
 }

@@ -1,20 +1,25 @@
 // jig-test-inject: publishes one hand-made fixture sample, bypassing every local
 // check, the way a faulty or foreign implementation might. Test helper only.
-#include <chrono>
-#include <iostream>
-#include <string>
-#include <thread>
+#include <jig/core/cli.h>
+#include <jig/core/fixture_store.h>
+#include <jig/core/text.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/fixturePubSubTypes.h>
 
+#include <chrono>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
-#include <jig/idl/fixturePubSubTypes.h>
-
-#include "jig/core/fixture_store.h"
-#include "jig/dds/fixture_conversion.h"
-#include "jig/dds/fixture_session.h"
-#include "jig/dds/participant.h"
-#include "jig/dds/topics.h"
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 using namespace eprosima::fastdds::dds;
 
@@ -25,41 +30,46 @@ int main(int argc, char** argv) {
   int domain = 0, readers = 1;
   unsigned long generation = 1, revision = 1, base = 0;
   bool deleted = false;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      auto v = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help") {
-        std::cout << "usage: jig-test-inject --domain N --name X [--kind K] [--author A] "
-                     "[--generation G] [--revision R] [--base R] [--deleted] [--param k=v]... "
-                     "[--override k=number]... [--readers N]\n";
-        return 0;
-      } else if (a == "--domain") domain = jig::dds::ParseDomain(v());
-      else if (a == "--name") name = v();
-      else if (a == "--kind") kind = v();
-      else if (a == "--author") author = v();
-      else if (a == "--parent") parent = v();
-      else if (a == "--generation") generation = std::stoul(v());
-      else if (a == "--revision") revision = std::stoul(v());
-      else if (a == "--base") base = std::stoul(v());
-      else if (a == "--readers") readers = std::stoi(v());
-      else if (a == "--deleted") deleted = true;
-      else if (a == "--param" || a == "--override") {
-        std::string kv = v();
-        auto eq = kv.find('=');
-        if (eq == std::string::npos) throw std::invalid_argument(a + " needs k=v");
-        if (a == "--param") params[kv.substr(0, eq)] = kv.substr(eq + 1);
-        else overrides[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
-      } else throw std::invalid_argument("unknown option " + a);
-    }
-    if (name.empty()) throw std::invalid_argument("--name is required");
-  } catch (const std::exception& e) {
-    std::cerr << "jig-test-inject: " << e.what() << "\n";
-    return 2;
-  }
+  CLI::App app(
+      "Publishes one hand-made fixture sample, bypassing every local check, the way a "
+      "faulty or foreign implementation might. Test helper only.",
+      "jig-test-inject");
+  jig::core::AddDomainOption(app, &domain);
+  app.add_option("--name", name, "the fixture")->required();
+  app.add_option("--kind", kind, "its kind (default GraspCylinder)");
+  app.add_option("--author", author, "the author it claims (default mallory)");
+  app.add_option("--parent", parent, "its parent as sent (default world)");
+  app.add_option("--generation", generation, "its generation (default 1)");
+  app.add_option("--revision", revision, "its revision (default 1)");
+  app.add_option("--base", base, "the revision it claims to be made from (default 0)");
+  app.add_option("--readers", readers, "fixture readers to wait for before writing (default 1)");
+  app.add_flag("--deleted", deleted, "send it as a tombstone");
+  const auto key_value = [](const std::string& option, const std::string& kv) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument(option + " needs k=v (got '" + kv + "')");
+    return std::make_pair(kv.substr(0, eq), kv.substr(eq + 1));
+  };
+  app.add_option_function<std::vector<std::string>>(
+         "--param",
+         [&](const std::vector<std::string>& values) {
+           for (const auto& v : values) params.insert(key_value("--param", v));
+         },
+         "a parameter as text, before the store's checks; repeatable")
+      ->type_name("K=V")
+      ->allow_extra_args(false);
+  app.add_option_function<std::vector<std::string>>(
+         "--override",
+         [&](const std::vector<std::string>& values) {
+           for (const auto& v : values) {
+             const auto [key, number] = key_value("--override", v);
+             overrides[key] = jig::core::ParseNumber(number, "--override " + key);
+           }
+         },
+         "a numeric parameter replaced on the wire, after the checks; repeatable")
+      ->type_name("K=NUMBER")
+      ->allow_extra_args(false);
+  if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   try {
     jig::core::FixtureStore store;
     jig::core::Author who{author, 99};
@@ -74,13 +84,15 @@ int main(int argc, char** argv) {
     for (auto& p : msg.params()) {
       if (overrides.count(p.name())) p.numbers() = {overrides[p.name()]};
     }
-    jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject"));
+    jig::dds::Participant participant(
+        jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject"));
     Topic* topic = participant.GetTopic(jig::dds::kFixturesTopic,
                                         TypeSupport(new jig::idl::FixtureMsgPubSubType()));
     PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(jig::dds::FixturesWriterPartition(99).c_str());
     Publisher* publisher = participant.get()->create_publisher(pub_qos);
-    DataWriter* writer = publisher ? publisher->create_datawriter(topic, jig::dds::FixturesWriterQos()) : nullptr;
+    DataWriter* writer =
+        publisher ? publisher->create_datawriter(topic, jig::dds::FixturesWriterQos()) : nullptr;
     if (!writer) throw std::runtime_error("cannot create writer");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     PublicationMatchedStatus status;
