@@ -2,12 +2,11 @@
 #include <jig/mission/report.h>
 #include <jig/mission/setup.h>
 #include <jig/mission/task_record.h>
+#include <support/expect_throw_message.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include "../core/expect_throw_message.h"
 
 namespace jig::mission {
 namespace {
