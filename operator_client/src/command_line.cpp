@@ -1,6 +1,6 @@
-#include "jig/client/command_line.h"
-
-#include "jig/core/words.h"
+#include <jig/client/command_line.h>
+#include <jig/core/text.h>
+#include <jig/core/words.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -39,14 +39,8 @@ CommandLine CommandLine::Parse(const std::string& line) {
 }
 
 double ParseSeconds(const std::string& what, const std::string& text) {
-  std::size_t used = 0;
   double value = NAN;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(value) || value < 0) {
+  if (!core::ParseNumberToken(text, false, &value) || !std::isfinite(value) || value < 0) {
     throw std::invalid_argument(what + " must be a number of seconds >= 0 (got '" + text + "')");
   }
   return value;

@@ -1,4 +1,9 @@
 // jig: the operator's terminal client.
+#include <editline/readline.h>
+#include <jig/client/client.h>
+#include <jig/core/cli.h>
+#include <jig/dds/executor_channel.h>
+#include <jig/dds/participant.h>
 #include <poll.h>
 #include <signal.h>
 #include <unistd.h>
@@ -17,16 +22,10 @@
 #include <string>
 #include <thread>
 
-#include <editline/readline.h>
-
-#include "jig/core/cli.h"
-#include "jig/client/client.h"
-#include "jig/dds/executor_channel.h"
-#include "jig/dds/participant.h"
-
 namespace {
 
 std::atomic<bool> g_stop{false};
+bool g_stop_on_error = false;
 int g_wake[2] = {-1, -1};
 
 void OnSignal(int) {
@@ -37,27 +36,15 @@ void OnSignal(int) {
   }
 }
 
-const char* kUsage =
-    "usage: jig --operator NAME [--domain N] [--script FILE|-] [--stop-on-error] [--json]\n"
-    "           [--robot URDF]\n"
-    "\n"
+const char* kDescription =
     "The jig operator client: create, edit and watch the fixtures shared by every\n"
-    "operator on a DDS domain.\n"
-    "\n"
-    "  --operator NAME  your operator name (letters, digits, _ and -)\n"
-    "  --domain N       DDS domain id 0..232 (default: $JIG_DOMAIN, else 0)\n"
-    "  --script FILE    run the commands in FILE, one a line, then exit; '-' reads\n"
-    "                   standard input. Exit status 1 if any command failed.\n"
-    "  --stop-on-error  in a script, stop at the first command that fails\n"
-    "  --json           print one JSON object per line for results and events\n"
-    "  --robot URDF     the robot, for plan previews (default: $JIG_ROBOT, else the\n"
-    "                   built-in CHIMP-like robot)\n"
-    "  --help           this text\n"
-    "\n"
+    "operator on a DDS domain.";
+
+const char* kFooter =
     "Environment: JIG_DDS_TRANSPORT=udp|shm|builtin (default udp), JIG_DDS_PEERS=ip,ip\n"
     "(unicast discovery peers), JIG_DDS_INTERFACES=all|ip,ip (default: loopback only),\n"
     "JIG_DDS_MAX_MESSAGE=bytes.\n"
-    "Type `help` inside the client for its commands.\n";
+    "Type `help` inside the client for its commands.";
 
 // ---- Interactive mode: events from middleware threads are queued and printed by
 // the main loop, which redraws the line being typed around them.
@@ -154,8 +141,6 @@ int RunInteractive(jig::client::Client& client, const std::string& prompt) {
   return 0;
 }
 
-bool g_stop_on_error = false;
-
 int RunScript(jig::client::Client& client, std::istream& in) {
   int failures = 0;
   std::string line;
@@ -174,38 +159,33 @@ int main(int argc, char** argv) {
   std::string operator_name;
   std::string script;
   bool json = false;
-  int domain = -1;
+  int domain = 0;
   std::string robot_path;
-  try {
-    jig::core::ArgReader args(argc, argv);
-    while (args.Next()) {
-      const std::string& a = args.option();
-      if (args.IsHelp()) {
-        std::cout << kUsage;
-        return 0;
-      } else if (a == "--operator") {
-        operator_name = args.Value();
-      } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(args.Value());
-      } else if (a == "--script") {
-        script = args.Value();
-      } else if (a == "--json") {
-        json = true;
-      } else if (a == "--stop-on-error") {
-        g_stop_on_error = true;
-      } else if (a == "--robot") {
-        robot_path = args.Value();
-      } else {
-        args.Unknown();
-      }
-    }
-    if (operator_name.empty()) throw std::invalid_argument("--operator NAME is required");
-    jig::core::CheckName(operator_name);
-    if (domain < 0) domain = jig::dds::DomainFromEnv(0);
-  } catch (const std::exception& e) {
-    std::cerr << "jig: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
+  CLI::App app{kDescription, "jig"};
+  app.footer(kFooter);
+  app.add_option_function<std::string>(
+         "--operator",
+         [&operator_name](const std::string& name) {
+           jig::core::CheckName(name);
+           operator_name = name;
+         },
+         "your operator name (letters, digits, _ and -)")
+      ->type_name("NAME")
+      ->required();
+  jig::core::AddDomainOption(app, &domain, false)
+      ->description("DDS domain id 0..232 (default: $JIG_DOMAIN, else 0)");
+  app.add_option("--script", script,
+                 "run the commands in FILE, one a line, then exit; '-' reads standard input. Exit "
+                 "status 1 if any command failed.")
+      ->type_name("FILE");
+  app.add_flag("--stop-on-error", g_stop_on_error,
+               "in a script, stop at the first command that fails");
+  app.add_flag("--json", json, "print one JSON object per line for results and events");
+  app.add_option("--robot", robot_path,
+                 "the robot, for plan previews (default: $JIG_ROBOT, else the built-in "
+                 "CHIMP-like robot)")
+      ->type_name("URDF");
+  if (const auto exit = jig::core::ParseCommandLine(app, argc, argv)) return *exit;
 
   std::ifstream script_file;
   const bool interactive = script.empty() && isatty(STDIN_FILENO);
@@ -244,8 +224,8 @@ int main(int argc, char** argv) {
     }
     jig::client::Printer printer(json, sink);
     jig::client::Printer* events = &printer;
-    jig::dds::FixtureSession session(participant, author,
-                                     [events](const jig::dds::SessionEvent& e) { events->Event(e); });
+    jig::dds::FixtureSession session(
+        participant, author, [events](const jig::dds::SessionEvent& e) { events->Event(e); });
     jig::client::Client client(session, printer);
     jig::dds::PlanClient plans(participant,
                                [events](const jig::plan::PlanResult& r) { events->PlanEvent(r); });
@@ -260,8 +240,9 @@ int main(int argc, char** argv) {
       std::cerr << "jig: plan previews are off: " << e.what() << "\n";
     }
     client.SetPlanning(&plans, model ? &*model : nullptr);
-    jig::dds::ExecutorClient executor(participant, operator_name,
-                                      [events](const jig::dds::ExecutorEventView& e) { events->ExecutorEvent(e); });
+    jig::dds::ExecutorClient executor(
+        participant, operator_name,
+        [events](const jig::dds::ExecutorEventView& e) { events->ExecutorEvent(e); });
     client.SetExecutor(&executor);
     jig::dds::ChatChannel chat(participant, operator_name, author.session,
                                [events](const jig::dds::ChatLine& l) { events->ChatEvent(l); });

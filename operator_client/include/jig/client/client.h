@@ -1,21 +1,27 @@
 #pragma once
 
+#include <jig/client/command_line.h>
+#include <jig/dds/chat_channel.h>
+#include <jig/dds/executor_channel.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/plan_channel.h>
+#include <jig/plan/plan_request.h>
+#include <jig/robot/robot_model.h>
+
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "jig/core/json_writer.h"
-#include "jig/dds/chat_channel.h"
-#include "jig/dds/fixture_session.h"
-#include "jig/dds/executor_channel.h"
-#include "jig/dds/plan_channel.h"
-#include "jig/plan/plan_request.h"
-#include "jig/robot/robot_model.h"
-
 namespace jig::client {
+
+/** The fields of a result or an event, in the order they are added. */
+using Json = nlohmann::ordered_json;
 
 /** Where the client's results and events go: human text or one JSON object per
  * line. Thread-safe: events arrive from middleware threads. */
@@ -26,8 +32,10 @@ class Printer {
   explicit Printer(bool json, Sink sink = {});
 
   bool json() const { return json_; }
-  void Result(const std::string& command, bool ok, const std::string& human,
-              const core::JsonObject& fields, const std::string& error);
+  /** A command's outcome: `human` when it succeeded, `error` when not; in JSON
+   * {"type":"result","command":...,"ok":...} then `fields` (an object). */
+  void Result(const std::string& command, bool ok, const std::string& human, const Json& fields,
+              const std::string& error);
   void Event(const dds::SessionEvent& event);
   void Text(const std::string& line);
   void PlanEvent(const plan::PlanResult& result);
@@ -36,6 +44,7 @@ class Printer {
 
  private:
   void Emit(const std::string& line);
+  void EmitJson(const Json& object);
   bool json_;
   Sink sink_;
   std::mutex mutex_;
@@ -74,12 +83,85 @@ class Client {
   static std::string Help(const std::string& command);
 
  private:
-  bool Run(const std::vector<std::string>& words, const std::string& line);
-  bool RunPlan(const std::vector<std::string>& words, const std::string& line);
-  bool RunRobot(const std::vector<std::string>& words, const std::string& line);
-  bool RunChat(const std::vector<std::string>& words);
+  /** One command line being run: its words, the line, and its key=value options
+   * (parsed when first asked for). */
+  struct Call {
+    std::vector<std::string> words;
+    std::string line;
+    std::string name;  ///< the command's name in results ("fixture create")
+    std::optional<CommandLine> parsed;
+    CommandLine& options();
+    /** Positional word `i` ("" when absent). */
+    std::string arg(std::size_t i);
+    /** The `timeout=S` option in milliseconds, else `fallback_s`. */
+    std::chrono::milliseconds Timeout(double fallback_s, double* seconds = nullptr);
+  };
+  using Handler = bool (Client::*)(Call&);
+  /** What a command needs of the client before it runs. */
+  enum class Needs { kSession, kPlanning, kExecutor, kChat };
+  /** What the first word after a command's name completes to. */
+  enum class Completes { kNothing, kKind, kFixture, kPlan, kCommand };
+  /** One command of the language: dispatch, `help` and Tab completion read it. */
+  struct Command {
+    const char* name;  ///< one or two words
+    const char* usage;
+    const char* help;
+    Handler run;
+    Needs needs;
+    Completes completes = Completes::kNothing;
+    bool params = false;  ///< later words complete to the fixture's parameters
+  };
+  static const std::vector<Command>& Commands();
+  static const Command* Find(const std::vector<std::string>& words);
+  static std::string UsageOf(const std::string& name);
+
+  // The session's commands (client.cpp).
+  bool FixtureCreate(Call& call);
+  bool FixtureSet(Call& call);
+  bool FixtureAttach(Call& call);
+  bool FixtureDelete(Call& call);
+  bool FixtureList(Call& call);
+  bool FixtureShow(Call& call);
+  bool FixtureEdit(Call& call);
+  bool FixtureDone(Call& call);
+  bool FixtureDigest(Call& call);
+  bool Kinds(Call& call);
+  bool Activity(Call& call);
+  bool WaitFixture(Call& call);
+  bool WaitFixtures(Call& call);
+  bool WaitGone(Call& call);
+  bool Sleep(Call& call);
+  bool HelpCommand(Call& call);
+  bool Quit(Call& call);
+  bool Say(Call& call);
+  bool WaitSaid(Call& call);
+  // Planning (plan_commands.cpp).
+  bool PlanCommand(Call& call);
+  bool PlanBlockLine(Call& call);
+  bool PlanSend(Call& call);
+  bool PlanShow(Call& call);
+  bool Plans(Call& call);
+  bool Wizard(Call& call);
+  bool WaitPlan(Call& call);
   bool SendPlan(const std::vector<plan::PlanStep>& steps, double budget);
-  std::string Preview(const plan::PlanResult& result, bool joints, core::JsonObject& json) const;
+  std::string Preview(const plan::PlanResult& result, bool joints, Json& json) const;
+  // The robot (robot_commands.cpp).
+  bool ExecutePlan(Call& call);
+  bool PreviewCommand(Call& call);
+  bool Supervise(Call& call);
+  bool EStop(Call& call);
+  bool Teleop(Call& call);
+  bool Drive(Call& call);
+  bool Gripper(Call& call);
+  bool Queue(Call& call);
+  bool Robot(Call& call);
+  bool WaitIdle(Call& call);
+  bool WaitMotion(Call& call);
+  bool WaitExecuted(Call& call);
+  void WaitForExecutor();
+  std::string ExecutorNote() const;
+  bool Sent(const Call& call, const std::string& what, Json fields = Json::object());
+
   dds::FixtureSession& session_;
   Printer& printer_;
   bool quit_ = false;
@@ -89,7 +171,7 @@ class Client {
   dds::ChatChannel* chat_ = nullptr;
   std::int64_t last_motion_sent_ns_ = 0;  // wall clock of the last teleop/drive command
   const robot::RobotModel* model_ = nullptr;
-  bool in_plan_block_ = false;     // between `plan {` and `}`
+  bool in_plan_block_ = false;  // between `plan {` and `}`
   std::string plan_block_;
   double plan_block_budget_ = 5.0;
   std::vector<plan::PlanStep> pending_;  // the last wizard's expansion
