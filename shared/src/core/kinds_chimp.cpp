@@ -1,12 +1,13 @@
 // The fixture kinds of the CMU CHIMP DRC Trials system (seeds/001_*).
 
+#include <jig/core/text.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "jig/core/frame_ref.h"
 #include "kinds_internal.h"
-#include <jig/core/text.h>
 
 namespace jig::core::internal {
 namespace {
@@ -76,8 +77,8 @@ class GraspCylinder final : public KindBase {
     const double grasp = Number(f, "grasp_offset");
     const double pregrasp = Number(f, "pregrasp_offset");
     if (!(pregrasp > grasp)) {
-      Fail(f, "pregrasp_offset must be > grasp_offset (" + N(grasp) + ") (got " + N(pregrasp) +
-                  ")");
+      Fail(f,
+           "pregrasp_offset must be > grasp_offset (" + N(grasp) + ") (got " + N(pregrasp) + ")");
     }
     const double radius = Number(f, "radius");
     if (!(pregrasp > radius)) {
@@ -123,8 +124,8 @@ class GraspCylinder final : public KindBase {
                        "straight line from pregrasp to grasp standoff (angle 0), pointing at the "
                        "axis",
                        approach, context, subject, /*usable_along=*/true),
-        MakeConstraint("grasp", "gripper at the grasp standoff, pointing at the axis",
-                       ring(grasp), context, subject),
+        MakeConstraint("grasp", "gripper at the grasp standoff, pointing at the axis", ring(grasp),
+                       context, subject),
     };
   }
 };
@@ -252,15 +253,15 @@ class Axis final : public KindBase {
     Tsr turn = FixedTsr(axis, offset);
     turn.bounds.row(5) << std::min(0.0, goal), std::max(0.0, goal);
     constraints.push_back(MakeConstraint(kInitialToGoal,
-                                         "the target turning about the axis from 0 to goal",
-                                         turn, context, subject, /*usable_along=*/true,
+                                         "the target turning about the axis from 0 to goal", turn,
+                                         context, subject, /*usable_along=*/true,
                                          /*closes_chain=*/true));
     for (const auto& [label, angle] : labels) {
       Tsr at = FixedTsr(axis, offset);
       at.bounds.row(5) << angle, angle;
-      constraints.push_back(MakeConstraint(label, "the target turned to " + label + " (" +
-                                                      N(angle) + " rad)",
-                                           at, context, subject));
+      constraints.push_back(
+          MakeConstraint(label, "the target turned to " + label + " (" + N(angle) + " rad)", at,
+                         context, subject));
     }
     return constraints;
   }
@@ -272,8 +273,7 @@ class Axis final : public KindBase {
 // Segment k of a polyline: origin at its start, x along it, z = fixture z.
 Tsr SegmentTsr(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Pose& offset) {
   const Eigen::Vector3d d = b - a;
-  Tsr tsr = FixedTsr(Pose::FromXyzRpy(a.x(), a.y(), a.z(), 0, 0, std::atan2(d.y(), d.x())),
-                     offset);
+  Tsr tsr = FixedTsr(Pose::FromXyzRpy(a.x(), a.y(), a.z(), 0, 0, std::atan2(d.y(), d.x())), offset);
   tsr.bounds.row(0) << 0, std::hypot(d.x(), d.y());
   return tsr;
 }
@@ -281,15 +281,16 @@ Tsr SegmentTsr(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Pose& o
 class PlanarPath final : public KindBase {
  public:
   PlanarPath()
-      : KindBase("PlanarPath",
-                 "a path of line segments on a surface (the fixture's xy plane), e.g. a wall cut; "
-                 "vertexK is the tool at point K, the goal of a move along the segment to it",
-                 {PointsSpec("points",
-                             {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0, 0),
-                              Eigen::Vector3d(0.1, 0.2, 0)},
-                             ">= 2 vertices in the fixture's xy plane (m, z = 0)"),
-                  NumberSpec("closed", 1, "1: a segment joins the last point to the first; 0: open"),
-                  SubjectSpec()}) {}
+      : KindBase(
+            "PlanarPath",
+            "a path of line segments on a surface (the fixture's xy plane), e.g. a wall cut; "
+            "vertexK is the tool at point K, the goal of a move along the segment to it",
+            {PointsSpec("points",
+                        {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0, 0),
+                         Eigen::Vector3d(0.1, 0.2, 0)},
+                        ">= 2 vertices in the fixture's xy plane (m, z = 0)"),
+             NumberSpec("closed", 1, "1: a segment joins the last point to the first; 0: open"),
+             SubjectSpec()}) {}
 
   bool follows_at_tool_depth() const override { return true; }
 
@@ -310,8 +311,7 @@ class PlanarPath final : public KindBase {
       Fail(f, "points must have at least 2 points (got " + std::to_string(points.size()) + ")");
     }
     if (closed == 1 && points.size() < 3) {
-      Fail(f, "a closed path needs at least 3 points (got " + std::to_string(points.size()) +
-                  ")");
+      Fail(f, "a closed path needs at least 3 points (got " + std::to_string(points.size()) + ")");
     }
     for (size_t i = 0; i < points.size(); ++i) {
       if (std::abs(points[i].z()) > kOnPlaneTolerance) {
@@ -339,9 +339,8 @@ class PlanarPath final : public KindBase {
       return tsr;
     };
     std::vector<Constraint> constraints;
-    constraints.push_back(
-        MakeConstraint("start", "tool at the first point, into the surface", at(points[0]),
-                       context, subject));
+    constraints.push_back(MakeConstraint("start", "tool at the first point, into the surface",
+                                         at(points[0]), context, subject));
     const size_t count = SegmentCount(f);
     for (size_t k = 0; k < count; ++k) {
       const size_t next = (k + 1) % points.size();
@@ -350,8 +349,7 @@ class PlanarPath final : public KindBase {
       FreeAngle(&tsr, 5);
       constraints.push_back(MakeConstraint(
           "segment" + std::to_string(k),
-          "tool along the segment from point " + std::to_string(k) + " to " +
-              std::to_string(next),
+          "tool along the segment from point " + std::to_string(k) + " to " + std::to_string(next),
           tsr, context, subject, /*usable_along=*/true));
     }
     // The goals of a cut along the segments: Plan(along=P.segment0, to=P.vertex1).
@@ -467,18 +465,18 @@ class Box final : public KindBase {
 class RotaryCutTool final : public KindBase {
  public:
   RotaryCutTool()
-      : KindBase("RotaryCutTool",
-                 "a spinning cutting bit (drill) from the fixture origin along axis; usually "
-                 "parented to a gripper link",
-                 {NumberSpec("radius", 0.005, "bit radius (m, > 0)"),
-                  NumberSpec("length", 0.05, "bit length from the fixture origin to the tip (m, > 0)"),
-                  NumberSpec("depth", 0.01, "how deep the bit cuts past the surface, for cut planners (m, >= 0)"),
-                  VectorSpec("axis", Eigen::Vector3d::UnitZ(),
-                             "bit axis in the fixture frame (normalised; not zero)")}) {}
+      : KindBase(
+            "RotaryCutTool",
+            "a spinning cutting bit (drill) from the fixture origin along axis; usually "
+            "parented to a gripper link",
+            {NumberSpec("radius", 0.005, "bit radius (m, > 0)"),
+             NumberSpec("length", 0.05, "bit length from the fixture origin to the tip (m, > 0)"),
+             NumberSpec("depth", 0.01,
+                        "how deep the bit cuts past the surface, for cut planners (m, >= 0)"),
+             VectorSpec("axis", Eigen::Vector3d::UnitZ(),
+                        "bit axis in the fixture frame (normalised; not zero)")}) {}
 
-  std::vector<std::string> ConstraintNames(const Fixture&) const override {
-    return {"tip"};
-  }
+  std::vector<std::string> ConstraintNames(const Fixture&) const override { return {"tip"}; }
 
   Pose SubjectFrame(const Fixture& f) const override { return Tip(f); }
 
@@ -495,7 +493,8 @@ class RotaryCutTool final : public KindBase {
     FreeAngle(&at_tip, 5);  // the bit spins
     return {MakeConstraint("tip",
                            "the cutting tip frame (z along the bit, any spin); other fixtures "
-                           "name it as subject fixture:" + f.name,
+                           "name it as subject fixture:" +
+                               f.name,
                            at_tip, context, "fixture:" + f.name)};
   }
 

@@ -18,8 +18,9 @@ PlanStep ParseOne(const std::string& raw) {
     return std::invalid_argument("bad plan step '" + text + "': " + why);
   };
   if (text.rfind("Plan(", 0) != 0 || text.back() != ')') {
-    throw bad("expected Plan(to=Fixture.constraint) or Plan(along=Fixture.constraint, "
-              "to=Fixture.constraint)");
+    throw bad(
+        "expected Plan(to=Fixture.constraint) or Plan(along=Fixture.constraint, "
+        "to=Fixture.constraint)");
   }
   const std::string inner = text.substr(5, text.size() - 6);
   PlanStep step;
@@ -88,21 +89,31 @@ std::vector<PlanStep> ParsePlanSteps(const std::string& text) {
     }
   }
   flush();
-  if (steps.empty()) throw std::invalid_argument("a plan request needs at least one Plan(...) step");
+  if (steps.empty())
+    throw std::invalid_argument("a plan request needs at least one Plan(...) step");
   return steps;
 }
 
 const char* StatusName(PlanResult::Status status) {
   switch (status) {
-    case PlanResult::Status::kSuccess: return "success";
-    case PlanResult::Status::kInvalidRequest: return "invalid_request";
-    case PlanResult::Status::kUnknownFixture: return "unknown_fixture";
-    case PlanResult::Status::kUnknownConstraint: return "unknown_constraint";
-    case PlanResult::Status::kNotAlong: return "not_along";
-    case PlanResult::Status::kStartInCollision: return "start_in_collision";
-    case PlanResult::Status::kUnreachable: return "unreachable";
-    case PlanResult::Status::kTimeout: return "timeout";
-    case PlanResult::Status::kBusy: return "busy";
+    case PlanResult::Status::kSuccess:
+      return "success";
+    case PlanResult::Status::kInvalidRequest:
+      return "invalid_request";
+    case PlanResult::Status::kUnknownFixture:
+      return "unknown_fixture";
+    case PlanResult::Status::kUnknownConstraint:
+      return "unknown_constraint";
+    case PlanResult::Status::kNotAlong:
+      return "not_along";
+    case PlanResult::Status::kStartInCollision:
+      return "start_in_collision";
+    case PlanResult::Status::kUnreachable:
+      return "unreachable";
+    case PlanResult::Status::kTimeout:
+      return "timeout";
+    case PlanResult::Status::kBusy:
+      return "busy";
   }
   return "unknown";
 }

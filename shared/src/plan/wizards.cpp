@@ -1,11 +1,10 @@
+#include <jig/core/fixture_kind.h>
+#include <jig/core/text.h>
 #include <jig/plan/wizards.h>
 
 #include <algorithm>
 #include <functional>
 #include <stdexcept>
-
-#include <jig/core/fixture_kind.h>
-#include <jig/core/text.h>
 
 namespace jig::plan {
 namespace {
@@ -30,7 +29,8 @@ const core::Fixture* Known(const core::FixtureMap& fixtures, const std::string& 
 }
 
 // Throws unless the fixture's kind has `trait`: "ROLE 'X' is a KIND, which WHAT (TRAIT: A, B)".
-void RequireTrait(const core::FixtureMap& fixtures, const std::string& role, const std::string& name,
+void RequireTrait(const core::FixtureMap& fixtures, const std::string& role,
+                  const std::string& name,
                   const std::function<bool(const core::FixtureKind&)>& trait,
                   const std::string& lacks, const std::string& trait_name) {
   const core::Fixture* f = Known(fixtures, name);
@@ -64,9 +64,8 @@ void RequireConstraints(const core::FixtureMap& fixtures, const std::string& rol
   const std::vector<std::string> names = ConstraintNames(*f);
   for (const std::string& c : needed) {
     if (std::find(names.begin(), names.end(), c) == names.end()) {
-      throw std::invalid_argument(role + " '" + name + "' (a " + f->kind +
-                                  ") has no constraint '" + c + "' (it has: " + core::Join(names) +
-                                  ")");
+      throw std::invalid_argument(role + " '" + name + "' (a " + f->kind + ") has no constraint '" +
+                                  c + "' (it has: " + core::Join(names) + ")");
     }
   }
 }
@@ -115,7 +114,8 @@ std::vector<PlanStep> CutSteps(const std::string& path, const std::string& appro
                                const core::FixtureMap& fixtures) {
   const core::Fixture* f = Known(fixtures, path);
   if (f == nullptr) {
-    throw std::invalid_argument("no fixture named '" + path + "' (a cut needs the PATH's vertices)");
+    throw std::invalid_argument("no fixture named '" + path +
+                                "' (a cut needs the PATH's vertices)");
   }
   RequireConstraints(fixtures, "PATH", path, {"start", "segment0", "vertex0"});
   RequireConstraints(fixtures, "APPROACH", approach, {"start", "along", "end"});
@@ -125,8 +125,8 @@ std::vector<PlanStep> CutSteps(const std::string& path, const std::string& appro
   // Tool tip to the first vertex, in by the approach vector, every edge, out again.
   std::vector<PlanStep> steps{To(path, "start"), Along(approach, "along", approach, "end")};
   for (int k = 0; k < segments; ++k) {
-    steps.push_back(
-        Along(path, "segment" + std::to_string(k), path, "vertex" + std::to_string((k + 1) % vertices)));
+    steps.push_back(Along(path, "segment" + std::to_string(k), path,
+                          "vertex" + std::to_string((k + 1) % vertices)));
   }
   steps.push_back(Along(approach, "along", approach, "start"));
   return steps;

@@ -1,12 +1,11 @@
 #include "jig/core/fixture_kind.h"
 
-#include <cmath>
-#include <random>
-
 #include <gtest/gtest.h>
-
 #include <support/expect_throw_message.h>
 #include <support/kind_test_util.h>
+
+#include <cmath>
+#include <random>
 
 namespace jig::core {
 namespace {
@@ -16,10 +15,10 @@ using test::MakeFixture;
 const KindRegistry& Registry() { return KindRegistry::Builtin(); }
 
 TEST(KindRegistryTest, BuiltinHasEveryKindOfBothPapers) {
-  EXPECT_EQ(Registry().Names(),
-            (std::vector<std::string>{"Axis", "Box", "ClosestSurface", "GraspCylinder", "Line",
-                                      "Path", "PlanarPath", "Point", "RotaryCutTool", "Surface",
-                                      "Vector"}));
+  EXPECT_EQ(
+      Registry().Names(),
+      (std::vector<std::string>{"Axis", "Box", "ClosestSurface", "GraspCylinder", "Line", "Path",
+                                "PlanarPath", "Point", "RotaryCutTool", "Surface", "Vector"}));
   for (const std::string& name : Registry().Names()) {
     const FixtureKind& kind = Registry().Get(name);
     EXPECT_EQ(kind.name(), name);
@@ -55,8 +54,10 @@ TEST(KindRegistryTest, KindsSayWhatTheyCanDo) {
   EXPECT_EQ(anchored, std::vector<std::string>{"Vector"});
   EXPECT_EQ(surface_paths, std::vector<std::string>{"PlanarPath"});
 
-  const Fixture cylinder = MakeFixture("GraspCylinder", "G", {{"radius", "0.03"}, {"length", "0.4"}});
-  EXPECT_TRUE(Registry().Get("GraspCylinder").Extent(cylinder).isApprox(Eigen::Vector3d(0.06, 0.06, 0.4)));
+  const Fixture cylinder =
+      MakeFixture("GraspCylinder", "G", {{"radius", "0.03"}, {"length", "0.4"}});
+  EXPECT_TRUE(
+      Registry().Get("GraspCylinder").Extent(cylinder).isApprox(Eigen::Vector3d(0.06, 0.06, 0.4)));
   const Fixture box = MakeFixture("Box", "B", {{"size", "0.1 0.2 0.3"}});
   EXPECT_TRUE(Registry().Get("Box").Extent(box).isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
   const Fixture point = MakeFixture("Point", "P");
@@ -185,7 +186,8 @@ TEST(FitPlaneTest, FitsExactPlanesWithARightHandedNormal) {
   const Points cw(ccw.rbegin(), ccw.rend());
   EXPECT_TRUE(FitPlane(cw).normal.isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
   // Three points: the right-hand rule of their order.
-  EXPECT_TRUE(FitPlane({{0, 0, 0}, {0, 1, 0}, {0, 0, 1}}).normal.isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE(
+      FitPlane({{0, 0, 0}, {0, 1, 0}, {0, 0, 1}}).normal.isApprox(Eigen::Vector3d::UnitX()));
 }
 
 TEST(FitPlaneTest, FitsNoisyPointsOnATiltedCircle) {

@@ -1,10 +1,9 @@
 #include "jig/plan/plan_request.h"
 
-#include <functional>
-
 #include <gtest/gtest.h>
-
 #include <support/expect_throw_message.h>
+
+#include <functional>
 
 namespace jig::plan {
 namespace {
@@ -33,7 +32,8 @@ TEST(PlanRequestTest, AcceptsSemicolonsAndAnyKeyOrder) {
 }
 
 TEST(PlanRequestTest, RefusesMalformedSteps) {
-  EXPECT_EQ(ErrorOf([] { ParsePlanSteps(""); }), "a plan request needs at least one Plan(...) step");
+  EXPECT_EQ(ErrorOf([] { ParsePlanSteps(""); }),
+            "a plan request needs at least one Plan(...) step");
   EXPECT_EQ(ErrorOf([] { ParsePlanSteps("Move(to=G.grasp)"); }),
             "bad plan step 'Move(to=G.grasp)': expected Plan(to=Fixture.constraint) or "
             "Plan(along=Fixture.constraint, to=Fixture.constraint)");

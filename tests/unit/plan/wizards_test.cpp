@@ -1,9 +1,7 @@
-#include <jig/plan/wizards.h>
-
 #include <gtest/gtest.h>
-
 #include <jig/core/fixture_store.h>
 #include <jig/plan/lever_valve.h>
+#include <jig/plan/wizards.h>
 #include <support/expect_throw_message.h>
 
 namespace jig::plan {
@@ -21,7 +19,8 @@ core::FixtureMap WallFixtures(const std::string& closed = "1") {
   const core::Author ana{"ana", 1};
   const auto create = [&](const std::string& kind, const std::string& name,
                           const std::map<std::string, std::string>& params) {
-    store.Apply(store.PrepareCreate(ana, kind, name, core::FrameRef::World(), core::Pose{}, params));
+    store.Apply(
+        store.PrepareCreate(ana, kind, name, core::FrameRef::World(), core::Pose{}, params));
   };
   create("PlanarPath", "Tri", {{"points", "0 0 0; 0.2 0 0; 0.1 0.2 0"}, {"closed", closed}});
   create("Vector", "Approach", {});
@@ -40,8 +39,9 @@ TEST(WizardsTest, TurnsAValveAsThePaperDoes) {
 
 TEST(WizardsTest, LeavesFixturesItHasNotSeenToThePlanner) {
   EXPECT_EQ(TurnSteps("G", "A", {}).size(), 4u);
-  EXPECT_EQ(Text(PickSteps("G", "V", "", {})),
-            "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)");
+  EXPECT_EQ(
+      Text(PickSteps("G", "V", "", {})),
+      "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)");
 }
 
 TEST(WizardsTest, PicksAndPlaces) {

@@ -1,11 +1,10 @@
 #pragma once
 
-#include <vector>
-
-#include <Eigen/Core>
-
 #include <jig/core/fixture_store.h>
 #include <jig/plan/plan_request.h>
+
+#include <Eigen/Core>
+#include <vector>
 
 namespace jig::plan {
 

@@ -1,10 +1,10 @@
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <jig/core/fixture.h>
 #include <jig/plan/plan_request.h>
+
+#include <string>
+#include <vector>
 
 namespace jig::plan {
 
