@@ -787,12 +787,20 @@ bool Client::Activity(Call&) {
   return true;
 }
 
+// The session's waits: `wait WHAT ARG` with only the `allowed` options; their
+// timeout (default 10 s) in milliseconds, and in seconds in `*timeout`.
+std::chrono::milliseconds Client::StartWait(Call& call, const std::vector<std::string>& allowed,
+                                            double* timeout) {
+  const auto ms = call.Timeout(10.0, timeout);
+  ExpectPositional(call.options(), 3, 3, UsageOf(call.name));
+  RejectOptions(call.options(), allowed, UsageOf(call.name));
+  return ms;
+}
+
 bool Client::WaitFixture(Call& call) {
   CommandLine& cmd = call.options();
   double timeout = 0;
-  const auto ms = call.Timeout(10.0, &timeout);
-  ExpectPositional(cmd, 3, 3, UsageOf(call.name));
-  RejectOptions(cmd, {"timeout", "revision>"}, UsageOf(call.name));
+  const auto ms = StartWait(call, {"timeout", "revision>"}, &timeout);
   std::uint64_t revision = 1;
   if (cmd.options.count("revision>")) revision = WholeNumber(cmd.options["revision>"], "revision");
   const std::string name = call.arg(2);
@@ -815,11 +823,8 @@ bool Client::WaitFixture(Call& call) {
 }
 
 bool Client::WaitFixtures(Call& call) {
-  CommandLine& cmd = call.options();
   double timeout = 0;
-  const auto ms = call.Timeout(10.0, &timeout);
-  ExpectPositional(cmd, 3, 3, UsageOf(call.name));
-  RejectOptions(cmd, {"timeout"}, UsageOf(call.name));
+  const auto ms = StartWait(call, {"timeout"}, &timeout);
   const std::string wanted = call.arg(2);
   const std::uint64_t n = WholeNumber(wanted, "count");
   std::size_t have = 0;
@@ -838,11 +843,8 @@ bool Client::WaitFixtures(Call& call) {
 }
 
 bool Client::WaitGone(Call& call) {
-  CommandLine& cmd = call.options();
   double timeout = 0;
-  const auto ms = call.Timeout(10.0, &timeout);
-  ExpectPositional(cmd, 3, 3, UsageOf(call.name));
-  RejectOptions(cmd, {"timeout"}, UsageOf(call.name));
+  const auto ms = StartWait(call, {"timeout"}, &timeout);
   const std::string name = call.arg(2);
   const bool ok = session_.WaitUntil(
       [&](const core::FixtureStore& s) { return s.FindLive(name) == nullptr; }, ms);

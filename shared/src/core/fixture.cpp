@@ -1,4 +1,4 @@
-#include "jig/core/fixture.h"
+#include <jig/core/fixture.h>
 
 namespace jig::core {
 namespace {

@@ -1,4 +1,4 @@
-#include "jig/core/fixture_kind.h"
+#include <jig/core/fixture_kind.h>
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <Eigen/SVD>
 
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
 #include <jig/core/text.h>
 

@@ -1,4 +1,4 @@
-#include "jig/core/fixture_store.h"
+#include <jig/core/fixture_store.h>
 
 
 #include <chrono>
@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "jig/core/frames.h"
-#include "jig/core/clock.h"
+#include <jig/core/frames.h>
+#include <jig/core/clock.h>
 
 namespace jig::core {
 namespace {

@@ -1,4 +1,4 @@
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 
 #include <cctype>
 #include <stdexcept>

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
 
 namespace jig::core::internal {

@@ -1,7 +1,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
 #include <jig/core/text.h>
 

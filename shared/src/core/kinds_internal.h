@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/core/fixture_kind.h"
+#include <jig/core/fixture_kind.h>
 
 namespace jig::core::internal {
 

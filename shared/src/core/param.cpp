@@ -1,9 +1,9 @@
-#include "jig/core/param.h"
+#include <jig/core/param.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 #include <jig/core/text.h>
 
 namespace jig::core {

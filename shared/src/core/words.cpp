@@ -1,4 +1,4 @@
-#include "jig/core/words.h"
+#include <jig/core/words.h>
 
 #include <stdexcept>
 

@@ -1,11 +1,11 @@
-#include "jig/plan/plan_request.h"
+#include <jig/plan/plan_request.h>
 
 #include <sstream>
 #include <stdexcept>
 
-#include "jig/core/frame_ref.h"
-#include "jig/core/text.h"
-#include "jig/plan/plan_result.h"
+#include <jig/core/frame_ref.h>
+#include <jig/core/text.h>
+#include <jig/plan/plan_result.h>
 
 namespace jig::plan {
 namespace {

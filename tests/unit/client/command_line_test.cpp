@@ -1,4 +1,4 @@
-#include "jig/client/command_line.h"
+#include <jig/client/command_line.h>
 
 #include <functional>
 

@@ -1,4 +1,4 @@
-#include "jig/core/fixture_kind.h"
+#include <jig/core/fixture_kind.h>
 
 #include <gtest/gtest.h>
 #include <support/expect_throw_message.h>

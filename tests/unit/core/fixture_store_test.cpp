@@ -1,4 +1,4 @@
-#include "jig/core/fixture_store.h"
+#include <jig/core/fixture_store.h>
 
 #include <algorithm>
 #include <random>

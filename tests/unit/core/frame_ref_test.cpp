@@ -1,9 +1,9 @@
-#include "jig/core/frame_ref.h"
+#include <jig/core/frame_ref.h>
 
 #include <gtest/gtest.h>
 
 #include <support/expect_throw_message.h>
-#include "jig/core/fixture.h"
+#include <jig/core/fixture.h>
 
 namespace jig::core {
 namespace {

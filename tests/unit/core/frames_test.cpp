@@ -1,4 +1,4 @@
-#include "jig/core/frames.h"
+#include <jig/core/frames.h>
 
 #include <gtest/gtest.h>
 

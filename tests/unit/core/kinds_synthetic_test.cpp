@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <support/expect_throw_message.h>
-#include "jig/core/fixture_kind.h"
+#include <jig/core/fixture_kind.h>
 #include <support/kind_test_util.h>
 
 namespace jig::core {

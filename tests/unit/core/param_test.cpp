@@ -1,4 +1,4 @@
-#include "jig/core/param.h"
+#include <jig/core/param.h>
 
 #include <cmath>
 

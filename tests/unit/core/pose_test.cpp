@@ -1,4 +1,4 @@
-#include "jig/core/pose.h"
+#include <jig/core/pose.h>
 
 #include <cmath>
 #include <limits>

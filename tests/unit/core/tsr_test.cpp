@@ -1,4 +1,4 @@
-#include "jig/core/tsr.h"
+#include <jig/core/tsr.h>
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "jig/plan/plan_request.h"
+#include <jig/plan/plan_request.h>
 
 #include <gtest/gtest.h>
 #include <support/expect_throw_message.h>

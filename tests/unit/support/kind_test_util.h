@@ -3,7 +3,7 @@
 #include <map>
 #include <string>
 
-#include "jig/core/fixture_kind.h"
+#include <jig/core/fixture_kind.h>
 
 namespace jig::core::test {
 

@@ -127,6 +127,8 @@ class Client {
   bool FixtureDigest(Call& call);
   bool Kinds(Call& call);
   bool Activity(Call& call);
+  std::chrono::milliseconds StartWait(Call& call, const std::vector<std::string>& allowed,
+                                      double* timeout);
   bool WaitFixture(Call& call);
   bool WaitFixtures(Call& call);
   bool WaitGone(Call& call);

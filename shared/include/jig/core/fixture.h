@@ -4,9 +4,9 @@
 #include <map>
 #include <string>
 
-#include "jig/core/frame_ref.h"
-#include "jig/core/param.h"
-#include "jig/core/pose.h"
+#include <jig/core/frame_ref.h>
+#include <jig/core/param.h>
+#include <jig/core/pose.h>
 
 namespace jig::core {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "jig/core/fixture.h"
-#include "jig/core/param.h"
-#include "jig/core/tsr.h"
+#include <jig/core/fixture.h>
+#include <jig/core/param.h>
+#include <jig/core/tsr.h>
 
 namespace jig::core {
 

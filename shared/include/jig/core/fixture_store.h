@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "jig/core/fixture.h"
-#include "jig/core/fixture_kind.h"
-#include "jig/core/pose.h"
+#include <jig/core/fixture.h>
+#include <jig/core/fixture_kind.h>
+#include <jig/core/pose.h>
 
 namespace jig::core {
 

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "jig/core/pose.h"
+#include <jig/core/pose.h>
 
 namespace jig::core {
 

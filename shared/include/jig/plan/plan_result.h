@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "jig/core/pose.h"
+#include <jig/core/pose.h>
 
 namespace jig::plan {
 
