@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/expect_throw_message.h"
+#include <support/expect_throw_message.h>
 
 namespace jig::mission {
 namespace {
