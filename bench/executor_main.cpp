@@ -151,7 +151,7 @@ int Main(int argc, char** argv) {
     execution::ExecutorOptions options;
     options.limits.max_force = 1e9;
     auto ex = std::make_unique<execution::Executor>(model, std::move(sim), options);
-    ex->SetFixtures(LeverStore().all());
+    ex->SetFixtures(plan::LeverValveStore().all());
     return ex;
   };
   execution::SimulatedRobot* sim = nullptr;
