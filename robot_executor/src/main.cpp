@@ -283,6 +283,11 @@ int main(int argc, char** argv) {
         m.type(jig::execution::EventKindName(e.kind));
         m.segment(e.segment_id);
         m.detail(e.text);
+        m.command(e.command);
+        m.operator_name(e.operator_name);
+        m.plan_id(e.plan_id);
+        m.step(e.step);
+        m.delay_ms(e.delay_ms);
         msg.recent_events().push_back(m);
       }
       status_writer->write(&msg);
@@ -305,10 +310,8 @@ int main(int argc, char** argv) {
         }
       }
       // The link delay, on the operators' clocks (the same machine's here).
-      executor.Note(ExecutorEvent::Kind::kCommand, "",
-                    c.name + (c.plan_id.empty() ? "" : " " + c.plan_id) + " from " + c.operator_name + ", " +
-                        Fmt(std::max<std::int64_t>(0, jig::core::WallClockNs() - c.sent_ns) * 1e-6, 2) +
-                        " ms after it was sent");
+      executor.NoteCommand(c.name, c.operator_name, c.plan_id, c.step,
+                           std::max<std::int64_t>(0, jig::core::WallClockNs() - c.sent_ns) * 1e-6);
       if (c.name == "execute") {
         auto plan = plans.Get(c.plan_id);
         if (!plan) {

@@ -157,7 +157,9 @@ void ExecutorClient::OnStatus() {
         const std::uint64_t index = first + i;
         if (!events_.empty() && index <= events_.back().index) continue;
         const auto& e = msg.recent_events()[i];
-        ExecutorEventView v{index, e.stamp_ns(), e.sim_time_s(), e.type(), e.segment(), e.detail()};
+        ExecutorEventView v{index,       e.stamp_ns(), e.sim_time_s(), e.type(),
+                            e.segment(), e.detail(),   e.command(),    e.operator_name(),
+                            e.plan_id(), e.step(),     e.delay_ms()};
         events_.push_back(v);
         fresh.push_back(v);
       }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <fmt/format.h>
 
 namespace jig::execution {
 namespace {
@@ -107,6 +108,23 @@ void Executor::Record(ExecutorEvent::Kind kind, const std::string& id, const std
   e.segment_id = id;
   e.text = text;
   e.wrench = wrench;
+  events_.push_back(e);
+  if (callback_) callback_(events_.back());
+}
+
+void Executor::NoteCommand(const std::string& command, const std::string& operator_name,
+                           const std::string& plan_id, int step, double delay_ms) {
+  ExecutorEvent e;
+  e.time = state_.time;
+  e.wall_ns = WallNs();
+  e.kind = ExecutorEvent::Kind::kCommand;
+  e.text = fmt::format("{}{} from {}, {:.2f} ms after it was sent", command,
+                       plan_id.empty() ? "" : " " + plan_id, operator_name, delay_ms);
+  e.command = command;
+  e.operator_name = operator_name;
+  e.plan_id = plan_id;
+  e.step = step;
+  e.delay_ms = delay_ms;
   events_.push_back(e);
   if (callback_) callback_(events_.back());
 }

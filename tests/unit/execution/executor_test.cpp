@@ -307,6 +307,26 @@ TEST_F(ExecutorTest, ReportsTheStartAndEndOfEachMotion) {
   EXPECT_STREQ(EventKindName(Kind::kCommand), "command");
 }
 
+TEST_F(ExecutorTest, RecordsACommandWithTypedFieldsAndAText) {
+  Rig rig = MakeRig();
+  std::vector<ExecutorEvent> seen;
+  rig.ex->SetEventCallback([&](const ExecutorEvent& e) { seen.push_back(e); });
+  rig.ex->NoteCommand("execute", "ana", "P1", 2, 1.234);
+  rig.ex->NoteCommand("pause", "bob", "", -1, 0);
+  const auto commands = OfKind(*rig.ex, Kind::kCommand);
+  ASSERT_EQ(commands.size(), 2u);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].command, "execute");
+  EXPECT_EQ(seen[0].operator_name, "ana");
+  EXPECT_EQ(seen[0].plan_id, "P1");
+  EXPECT_EQ(seen[0].step, 2);
+  EXPECT_DOUBLE_EQ(seen[0].delay_ms, 1.234);
+  EXPECT_EQ(seen[0].text, "execute P1 from ana, 1.23 ms after it was sent");
+  EXPECT_EQ(commands[1].text, "pause from bob, 0.00 ms after it was sent");
+  EXPECT_EQ(commands[1].step, -1);
+  EXPECT_TRUE(commands[1].plan_id.empty());
+}
+
 // A closed-chain segment with nothing in the hand: the grasp missed (the object
 // is not where its fixture says). It is refused before the arm moves.
 TEST_F(ExecutorTest, RefusesAClosedChainSegmentWhenTheGraspMissed) {

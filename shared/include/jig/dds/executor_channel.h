@@ -47,7 +47,11 @@ struct ExecutorEventView {
   std::uint64_t index = 0;  ///< 0-based, in the order the executor recorded them
   std::int64_t stamp_ns = 0;
   double sim_time_s = 0;
-  std::string type, segment, detail;
+  std::string type, segment, detail;  ///< detail is for people
+  // type "command" only: the command as it arrived, and the link delay.
+  std::string command, operator_name, plan_id;
+  int step = -1;        ///< 0-based; -1: every step / none
+  double delay_ms = 0;  ///< ms from sending to arrival (wall clocks)
 };
 
 /** The executor's status (topic jig/executor_status). */

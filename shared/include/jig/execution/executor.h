@@ -52,6 +52,12 @@ struct ExecutorEvent {
   std::string segment_id;     ///< "plan_id/step", or ""
   std::string text;           ///< human reason / detail
   Wrench wrench;              ///< measured (stops) or peak (segment end)
+  // kCommand only: the command as it arrived (`text` says the same for people).
+  std::string command;        ///< "execute", "pause", ...
+  std::string operator_name;  ///< who sent it
+  std::string plan_id;        ///< the plan it names, or ""
+  int step = -1;              ///< the step it names (0-based), -1: every step / none
+  double delay_ms = 0;        ///< the link delay: ms from sending to arrival (wall clocks)
 };
 const char* EventKindName(ExecutorEvent::Kind kind);
 
@@ -138,6 +144,10 @@ class Executor {
   void Note(ExecutorEvent::Kind kind, const std::string& segment_id, const std::string& text) {
     Record(kind, segment_id, text);
   }
+  /** Records an operator's command as it arrived (a kCommand event with its typed
+   * fields and a text for people: "execute p1 from ana, 0.40 ms after it was sent"). */
+  void NoteCommand(const std::string& command, const std::string& operator_name,
+                   const std::string& plan_id, int step, double delay_ms);
 
   Mode mode() const { return mode_; }
   State state() const;
