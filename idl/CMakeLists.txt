@@ -21,7 +21,9 @@ function(jig_idl_library target)
       DEPENDS ${_idl}
       COMMENT "fastddsgen ${_base}.idl"
       VERBATIM)
-    list(APPEND _gen_sources ${_gen_dir}/${_base}.cxx ${_gen_dir}/${_base}PubSubTypes.cxx)
+    # The headers too: a file's generated code includes those of the IDL it
+    # includes (geometry.idl), which must exist before anything is compiled.
+    list(APPEND _gen_sources ${_outs})
   endforeach()
   add_library(${target} ${_gen_sources})
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${_gen_root}> PRIVATE ${_gen_dir})

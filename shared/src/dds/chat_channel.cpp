@@ -1,4 +1,4 @@
-#include "jig/dds/chat_channel.h"
+#include <jig/dds/chat_channel.h>
 
 #include <iostream>
 #include <stdexcept>
@@ -9,8 +9,8 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <jig/idl/chatPubSubTypes.h>
 
-#include "jig/core/clock.h"
-#include "jig/dds/topics.h"
+#include <jig/core/clock.h>
+#include <jig/dds/topics.h>
 
 namespace jig::dds {
 
@@ -37,17 +37,9 @@ ChatChannel::ChatChannel(Participant& participant, std::string operator_name, st
     : participant_(participant), operator_(std::move(operator_name)), session_(session), on_line_(std::move(on_line)) {
   listener_ = std::make_unique<Listener>(this);
   Topic* topic = participant_.GetTopic(kChatTopic, TypeSupport(new idl::ChatMsgPubSubType()));
-  writer_ = participant_.publisher()->create_datawriter(topic, ChatWriterQos());
-  participant_.CreateReader(topic, ChatReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
-  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the voice loop reader and writer");
-}
-
-ChatChannel::~ChatChannel() {
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  if (writer_) participant_.publisher()->delete_datawriter(writer_);
+  writer_.Open(participant_, topic, ChatWriterQos(), "voice loop");
+  reader_.Open(participant_, topic, ChatReaderQos(), listener_.get(), StatusMask::data_available(),
+               "voice loop");
 }
 
 void ChatChannel::Say(const std::string& text) {
@@ -61,7 +53,7 @@ void ChatChannel::Say(const std::string& text) {
   }
   msg.text(text);
   msg.stamp_ns(core::WallClockNs());
-  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write to the voice loop");
+  writer_.Write(&msg, "to the voice loop");
   Add({operator_, text, msg.stamp_ns()});
 }
 
@@ -86,7 +78,8 @@ void ChatChannel::Add(ChatLine line) {
 
 void ChatChannel::Flush(std::chrono::milliseconds timeout) {
   const auto ms = timeout.count();
-  writer_->wait_for_acknowledgments(
+  // A reader that does not acknowledge in time is not waited for: leaving goes on.
+  (void)writer_->wait_for_acknowledgments(
       eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
 }
 

@@ -1,4 +1,5 @@
-#include "jig/dds/fixture_conversion.h"
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/pose_conversion.h>
 
 #include <stdexcept>
 #include <string>
@@ -9,12 +10,18 @@ namespace {
 
 idl::ParamKind KindOf(core::ParamType type) {
   switch (type) {
-    case core::ParamType::kNumber: return idl::PARAM_NUMBER;
-    case core::ParamType::kText: return idl::PARAM_TEXT;
-    case core::ParamType::kVector: return idl::PARAM_VECTOR;
-    case core::ParamType::kPoints: return idl::PARAM_POINTS;
-    case core::ParamType::kLabels: return idl::PARAM_LABELS;
-    case core::ParamType::kNumbers: return idl::PARAM_NUMBERS;
+    case core::ParamType::kNumber:
+      return idl::PARAM_NUMBER;
+    case core::ParamType::kText:
+      return idl::PARAM_TEXT;
+    case core::ParamType::kVector:
+      return idl::PARAM_VECTOR;
+    case core::ParamType::kPoints:
+      return idl::PARAM_POINTS;
+    case core::ParamType::kLabels:
+      return idl::PARAM_LABELS;
+    case core::ParamType::kNumbers:
+      return idl::PARAM_NUMBERS;
   }
   return idl::PARAM_NUMBER;
 }
@@ -92,13 +99,7 @@ idl::FixtureMsg ToMsg(const core::Fixture& f) {
   msg.name(f.name);
   msg.kind(f.kind);
   msg.parent(f.parent.ToString());
-  msg.pose().position().x(f.pose.position.x());
-  msg.pose().position().y(f.pose.position.y());
-  msg.pose().position().z(f.pose.position.z());
-  msg.pose().orientation().w(f.pose.orientation.w());
-  msg.pose().orientation().x(f.pose.orientation.x());
-  msg.pose().orientation().y(f.pose.orientation.y());
-  msg.pose().orientation().z(f.pose.orientation.z());
+  msg.pose(ToMsg(f.pose));
   for (const auto& [name, value] : f.params) msg.params().push_back(ParamToMsg(name, value));
   msg.deleted(f.deleted);
   msg.auto_named(f.auto_named);
@@ -131,10 +132,7 @@ core::Fixture FromMsg(const idl::FixtureMsg& msg) {
   f.stamp.stamp_ns = s.stamp_ns();
   if (f.deleted) return f;  // a tombstone carries no geometry
   f.parent = core::FrameRef::Parse(msg.parent());
-  const auto& p = msg.pose().position();
-  const auto& q = msg.pose().orientation();
-  f.pose = core::Pose::FromQuaternion(Eigen::Vector3d(p.x(), p.y(), p.z()), q.w(), q.x(), q.y(),
-                                      q.z());
+  f.pose = FromMsg(msg.pose());
   for (const auto& param : msg.params()) {
     if (f.params.count(param.name())) {
       throw std::invalid_argument("parameter " + param.name() + " appears twice");

@@ -1,9 +1,8 @@
-#include "jig/dds/fixture_session.h"
+#include <jig/dds/fixture_session.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -17,9 +16,10 @@
 #include <jig/idl/activityPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 
-#include "jig/dds/fixture_conversion.h"
-#include "jig/dds/topics.h"
-#include "jig/core/clock.h"
+#include <fmt/format.h>
+#include <jig/core/clock.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/topics.h>
 
 namespace jig::dds {
 
@@ -47,9 +47,7 @@ void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
 }  // namespace
 
 std::string FixturesWriterPartition(std::uint64_t session) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(session));
-  return std::string("jig.") + hex;
+  return fmt::format("jig.{:016x}", session);
 }
 
 std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
@@ -140,7 +138,6 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author,
   reader_listener_ = std::make_unique<ReaderListener>(this);
   writer_listener_ = std::make_unique<WriterListener>(this);
   activity_listener_ = std::make_unique<ActivityListener>(this);
-  worker_ = std::thread([this] { WorkerLoop(); });
 
   Topic* fixtures = participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
   Topic* activity = participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
@@ -148,63 +145,35 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author,
   pub_qos.partition().push_back(FixturesWriterPartition(author_.session).c_str());
   SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
   for (const auto& p : FixturesReaderPartitions(author_.session)) sub_qos.partition().push_back(p.c_str());
-  fixtures_publisher_ = participant_.get()->create_publisher(pub_qos);
-  fixtures_subscriber_ = participant_.get()->create_subscriber(sub_qos);
-  if (!fixtures_publisher_ || !fixtures_subscriber_) {
-    Cleanup();
-    throw std::runtime_error("Fast DDS refused to create the fixtures publisher and subscriber");
-  }
-  writer_ = fixtures_publisher_->create_datawriter(fixtures, FixturesWriterQos(), writer_listener_.get(),
-                                                   StatusMask::publication_matched());
-  activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
-  participant_.CreateReader(fixtures, FixturesReaderQos(), reader_listener_.get(),
-                            StatusMask::data_available() << StatusMask::subscription_matched(), &reader_,
-                            fixtures_subscriber_);
-  participant_.CreateReader(activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available(),
-                            &activity_reader_);
-  if (!writer_ || !reader_ || !activity_writer_ || !activity_reader_) {
-    Cleanup();
-    throw std::runtime_error("Fast DDS refused to create the fixture readers and writers");
-  }
+  fixtures_publisher_ = participant_.CreatePublisher(pub_qos);
+  fixtures_subscriber_ = participant_.CreateSubscriber(sub_qos);
+  writer_.Open(participant_, fixtures, FixturesWriterQos(), "fixtures", writer_listener_.get(),
+               StatusMask::publication_matched(), fixtures_publisher_.get());
+  activity_writer_.Open(participant_, activity, ActivityWriterQos(), "activity");
+  reader_.Open(participant_, fixtures, FixturesReaderQos(), reader_listener_.get(),
+               StatusMask::data_available() << StatusMask::subscription_matched(), "fixtures",
+               fixtures_subscriber_.get());
+  activity_reader_.Open(participant_, activity, ActivityReaderQos(), activity_listener_.get(),
+                        StatusMask::data_available(), "activity");
+  // Last, so a refused entity above leaves no thread to join; tasks posted
+  // meanwhile wait in the queue.
+  worker_ = std::thread([this] { WorkerLoop(); });
 }
 
-FixtureSession::~FixtureSession() { Cleanup(); }
+FixtureSession::~FixtureSession() {
+  // Readers first, so no callback runs into a half-destroyed session.
+  reader_.Close();
+  activity_reader_.Close();
+  StopWorker();
+}
 
-void FixtureSession::Cleanup() {
-  // Listeners first, so no callback runs into a half-destroyed session.
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    fixtures_subscriber_->delete_datareader(reader_);
-    reader_ = nullptr;
-  }
-  if (activity_reader_) {
-    activity_reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(activity_reader_);
-    activity_reader_ = nullptr;
-  }
+void FixtureSession::StopWorker() {
   {
     std::lock_guard<std::mutex> lock(tasks_mutex_);
     stopping_ = true;
   }
   tasks_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
-  if (writer_) {
-    writer_->set_listener(nullptr);
-    fixtures_publisher_->delete_datawriter(writer_);
-    writer_ = nullptr;
-  }
-  if (fixtures_publisher_) {
-    participant_.get()->delete_publisher(fixtures_publisher_);
-    fixtures_publisher_ = nullptr;
-  }
-  if (fixtures_subscriber_) {
-    participant_.get()->delete_subscriber(fixtures_subscriber_);
-    fixtures_subscriber_ = nullptr;
-  }
-  if (activity_writer_) {
-    participant_.publisher()->delete_datawriter(activity_writer_);
-    activity_writer_ = nullptr;
-  }
 }
 
 void FixtureSession::Post(std::function<void()> task) {
@@ -247,9 +216,7 @@ void FixtureSession::Emit(const std::vector<SessionEvent>& events) {
 void FixtureSession::Publish(const core::Fixture& version) { Publish(version, ToMsg(version)); }
 
 void FixtureSession::Publish(const core::Fixture& version, idl::FixtureMsg msg) {
-  if (!writer_->write(&msg)) {
-    throw std::runtime_error("Fast DDS refused to write fixture '" + version.name + "'");
-  }
+  writer_.Write(&msg, "fixture '" + version.name + "'");
   std::lock_guard<std::mutex> lock(mutex_);
   written_[version.name] = {version.stamp.generation, version.stamp.revision, version.stamp.author,
                             version.stamp.session, version.deleted};
@@ -483,9 +450,7 @@ void FixtureSession::RelayMissing() {
 void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {
   Activity activity{author_.name, fixture, action, core::WallClockNs()};
   idl::ActivityMsg msg = ToMsg(activity);
-  if (!activity_writer_->write(&msg)) {
-    throw std::runtime_error("Fast DDS refused to write activity");
-  }
+  activity_writer_.Write(&msg, "activity");
 }
 
 void FixtureSession::OnActivity() {
@@ -546,6 +511,17 @@ std::map<std::string, Activity> FixtureSession::Activities() const {
 void FixtureSession::Read(const std::function<void(const core::FixtureStore&)>& read) const {
   std::lock_guard<std::mutex> lock(mutex_);
   read(store_);
+}
+
+bool FixtureSession::WaitForNames(const std::vector<std::string>& names,
+                                  std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] {
+    for (const auto& name : names) {
+      if (!name.empty() && store_.all().count(name) == 0) return false;
+    }
+    return true;
+  });
 }
 
 bool FixtureSession::WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,

@@ -1,11 +1,13 @@
-#include "jig/dds/participant.h"
+#include <jig/dds/participant.h>
 
 #include <cstdlib>
+#include <iostream>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -77,6 +79,18 @@ void ConfigureLibraryOnce() {
   (void)configured;
 }
 
+// Deletes what the participant still contains (topics, the default publisher
+// and subscriber), then the participant; a refusal is logged: it runs in destructors.
+void DeleteParticipant(DomainParticipant* participant) {
+  if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a participant's entities\n";
+  }
+  if (DomainParticipantFactory::get_instance()->delete_participant(participant) !=
+      ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a participant\n";
+  }
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
@@ -123,16 +137,42 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
-    participant_->delete_contained_entities();
-    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    DeleteParticipant(participant_);
     throw std::runtime_error("Fast DDS refused to create a publisher or subscriber");
   }
 }
 
 Participant::~Participant() {
-  if (participant_ == nullptr) return;
-  participant_->delete_contained_entities();
-  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (participant_ != nullptr) DeleteParticipant(participant_);
+}
+
+void PublisherDeleter::operator()(Publisher* publisher) const {
+  if (publisher && participant->delete_publisher(publisher) != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a publisher\n";
+  }
+}
+
+void SubscriberDeleter::operator()(Subscriber* subscriber) const {
+  if (subscriber && participant->delete_subscriber(subscriber) != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a subscriber\n";
+  }
+}
+
+PublisherPtr Participant::CreatePublisher(const PublisherQos& qos) {
+  PublisherPtr publisher(participant_->create_publisher(qos), PublisherDeleter{participant_});
+  if (!publisher) throw std::runtime_error("Fast DDS refused to create a publisher");
+  return publisher;
+}
+
+SubscriberPtr Participant::CreateSubscriber(const SubscriberQos& qos) {
+  SubscriberPtr subscriber(participant_->create_subscriber(qos), SubscriberDeleter{participant_});
+  if (!subscriber) throw std::runtime_error("Fast DDS refused to create a subscriber");
+  return subscriber;
+}
+
+DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos, DataWriterListener* listener,
+                                      const StatusMask& mask, Publisher* publisher) {
+  return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
 }
 
 // Hands a reader's callbacks to its owner's listener one at a time: the drain

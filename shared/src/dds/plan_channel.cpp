@@ -1,5 +1,4 @@
-#include "jig/dds/plan_channel.h"
-
+#include <jig/dds/plan_channel.h>
 
 #include <iostream>
 #include <stdexcept>
@@ -10,10 +9,10 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <jig/idl/planningPubSubTypes.h>
 
-#include "jig/dds/plan_request_conversion.h"
-#include "jig/dds/plan_result_conversion.h"
-#include "jig/dds/topics.h"
-#include "jig/core/clock.h"
+#include <jig/core/clock.h>
+#include <jig/dds/plan_request_conversion.h>
+#include <jig/dds/plan_result_conversion.h>
+#include <jig/dds/topics.h>
 
 namespace jig::dds {
 
@@ -53,9 +52,9 @@ PlanClient::PlanClient(Participant& participant,
   listener_ = std::make_unique<Listener>([this] { OnResults(); });
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
   Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
-  writer_ = participant_.publisher()->create_datawriter(requests, PlanRequestsWriterQos());
-  participant_.CreateReader(results, PlanResultsReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
-  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
+  writer_.Open(participant_, requests, PlanRequestsWriterQos(), "plan request");
+  reader_.Open(participant_, results, PlanResultsReaderQos(), listener_.get(),
+               StatusMask::data_available(), "plan result");
   // Watches for planners appearing and re-sends what they have not answered.
   resender_ = std::thread([this] {
     int known = 0;
@@ -73,7 +72,11 @@ PlanClient::PlanClient(Participant& participant,
         for (const auto& r : again) {
           idl::PlanRequestMsg msg = ToMsg(r);
           msg.stamp_ns(core::WallClockNs());
-          writer_->write(&msg);
+          try {
+            writer_.Write(&msg, "plan request " + r.id);
+          } catch (const std::exception& e) {
+            std::cerr << "jig: " << e.what() << " (again, for a new planner)\n";
+          }
         }
         lock.lock();
       }
@@ -89,11 +92,6 @@ PlanClient::~PlanClient() {
   }
   changed_.notify_all();
   if (resender_.joinable()) resender_.join();
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  if (writer_) participant_.publisher()->delete_datawriter(writer_);
 }
 
 void PlanClient::Send(const plan::PlanRequest& request) {
@@ -103,14 +101,10 @@ void PlanClient::Send(const plan::PlanRequest& request) {
   }
   idl::PlanRequestMsg msg = ToMsg(request);
   msg.stamp_ns(core::WallClockNs());
-  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan request " + request.id);
+  writer_.Write(&msg, "plan request " + request.id);
 }
 
-int PlanClient::MatchedPlanners() const {
-  PublicationMatchedStatus status;
-  writer_->get_publication_matched_status(status);
-  return status.current_count;
-}
+int PlanClient::MatchedPlanners() const { return writer_.MatchedReaders(); }
 
 void PlanClient::OnResults() {
   idl::PlanResultMsg msg;
@@ -158,17 +152,9 @@ PlanServer::PlanServer(Participant& participant, std::function<void(plan::PlanRe
   listener_ = std::make_unique<Listener>([this] { OnRequests(); });
   Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
   Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
-  writer_ = participant_.publisher()->create_datawriter(results, PlanResultsWriterQos());
-  participant_.CreateReader(requests, PlanRequestsReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
-  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the plan reader and writer");
-}
-
-PlanServer::~PlanServer() {
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  if (writer_) participant_.publisher()->delete_datawriter(writer_);
+  writer_.Open(participant_, results, PlanResultsWriterQos(), "plan result");
+  reader_.Open(participant_, requests, PlanRequestsReaderQos(), listener_.get(),
+               StatusMask::data_available(), "plan request");
 }
 
 void PlanServer::OnRequests() {
@@ -196,7 +182,7 @@ void PlanServer::OnRequests() {
 void PlanServer::Publish(const plan::PlanResult& result) {
   idl::PlanResultMsg msg = ToMsg(result);
   msg.stamp_ns(core::WallClockNs());
-  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write plan result " + result.id);
+  writer_.Write(&msg, "plan result " + result.id);
 }
 
 }  // namespace jig::dds

@@ -1,4 +1,5 @@
-#include "jig/dds/plan_result_conversion.h"
+#include <jig/dds/plan_result_conversion.h>
+#include <jig/dds/pose_conversion.h>
 
 #include <stdexcept>
 
@@ -35,13 +36,12 @@ idl::PlanResultMsg ToMsg(const plan::PlanResult& r) {
       tag.name(t.name);
       tag.generation(t.generation);
       tag.revision(t.revision);
-      const auto& w = t.world_pose;
-      tag.world_pose({w.position.x(), w.position.y(), w.position.z(), w.orientation.w(), w.orientation.x(),
-                      w.orientation.y(), w.orientation.z()});
+      tag.world_pose(ToMsg(t.world_pose));
       s.tags().push_back(tag);
     }
     s.times(seg.times);
-    for (const auto& w : seg.waypoints) s.positions().insert(s.positions().end(), w.data(), w.data() + w.size());
+    for (const auto& w : seg.waypoints)
+      s.positions().insert(s.positions().end(), w.data(), w.data() + w.size());
     msg.segments().push_back(s);
   }
   return msg;
@@ -63,20 +63,15 @@ plan::PlanResult FromMsg(const idl::PlanResultMsg& msg) {
     seg.constraint = s.constraint();
     seg.controller = s.controller();
     for (const auto& t : s.tags()) {
-      plan::FixtureTag tag{t.name(), t.generation(), t.revision()};
-      if (t.world_pose().size() == 7) {
-        const auto& w = t.world_pose();
-        tag.world_pose = core::Pose::FromQuaternion(Eigen::Vector3d(w[0], w[1], w[2]), w[3], w[4], w[5], w[6]);
-      }
+      plan::FixtureTag tag{t.name(), t.generation(), t.revision(), FromMsg(t.world_pose())};
       seg.tags.push_back(tag);
     }
     seg.times = s.times();
     if (n == 0 || s.positions().size() != s.times().size() * n) {
-      throw std::invalid_argument("plan result " + msg.id() + ": segment " +
-                                  std::to_string(seg.step) + " has " +
-                                  std::to_string(s.positions().size()) + " positions for " +
-                                  std::to_string(s.times().size()) + " waypoints of " +
-                                  std::to_string(n) + " joints");
+      throw std::invalid_argument(
+          "plan result " + msg.id() + ": segment " + std::to_string(seg.step) + " has " +
+          std::to_string(s.positions().size()) + " positions for " +
+          std::to_string(s.times().size()) + " waypoints of " + std::to_string(n) + " joints");
     }
     for (std::size_t i = 0; i < s.times().size(); ++i) {
       seg.waypoints.push_back(Eigen::Map<const Eigen::VectorXd>(s.positions().data() + i * n,

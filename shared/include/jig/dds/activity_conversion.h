@@ -1,9 +1,9 @@
 #pragma once
 
+#include <jig/idl/activity.h>
+
 #include <cstdint>
 #include <string>
-
-#include <jig/idl/activity.h>
 
 namespace jig::dds {
 

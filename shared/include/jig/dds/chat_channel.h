@@ -9,12 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "jig/dds/participant.h"
-
-namespace eprosima::fastdds::dds {
-class DataReader;
-class DataWriter;
-}  // namespace eprosima::fastdds::dds
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
 
 namespace jig::dds {
 
@@ -33,7 +29,6 @@ class ChatChannel {
    * @throws std::runtime_error if Fast DDS refuses the reader or writer. */
   ChatChannel(Participant& participant, std::string operator_name, std::uint64_t session,
               std::function<void(const ChatLine&)> on_line);
-  ~ChatChannel();
   ChatChannel(const ChatChannel&) = delete;
   ChatChannel& operator=(const ChatChannel&) = delete;
 
@@ -57,13 +52,14 @@ class ChatChannel {
   std::string operator_;
   std::uint64_t session_;
   std::function<void(const ChatLine&)> on_line_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::vector<ChatLine> lines_;
   std::uint32_t seq_ = 0;
+  // Last: the reader goes first, before what its listener uses.
+  std::unique_ptr<Listener> listener_;
+  Writer writer_;
+  Reader reader_;
 };
 
 }  // namespace jig::dds

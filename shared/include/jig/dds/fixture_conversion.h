@@ -1,8 +1,7 @@
 #pragma once
 
+#include <jig/core/fixture.h>
 #include <jig/idl/fixture.h>
-
-#include "jig/core/fixture.h"
 
 namespace jig::dds {
 

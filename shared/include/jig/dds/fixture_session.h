@@ -13,10 +13,11 @@
 #include <thread>
 #include <vector>
 
-#include "jig/core/fixture_store.h"
-#include "jig/dds/activity_conversion.h"
-#include "jig/dds/fixture_conversion.h"
-#include "jig/dds/participant.h"
+#include <jig/core/fixture_store.h>
+#include <jig/dds/activity_conversion.h>
+#include <jig/dds/endpoint.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/participant.h>
 
 namespace jig::dds {
 
@@ -97,6 +98,10 @@ class FixtureSession {
   /** Runs `read` on the store under the session's lock. */
   void Read(const std::function<void(const core::FixtureStore&)>& read) const;
 
+  /** Waits until a version (live or deleted) of every name in `names` is known
+   * here, or `timeout` passes; true if all are. Empty names are skipped. */
+  bool WaitForNames(const std::vector<std::string>& names, std::chrono::milliseconds timeout) const;
+
   /** Waits until `done(store)` holds or `timeout` passes; true if it holds. */
   bool WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,
                  std::chrono::milliseconds timeout) const;
@@ -116,7 +121,7 @@ class FixtureSession {
   class WriterListener;
   class ActivityListener;
 
-  void Cleanup();
+  void StopWorker();
   core::Fixture Commit(core::Fixture version);  // caller holds publish_mutex_
   static bool IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner);
   void RenameLater(const core::Fixture& mine, const std::string& taken);
@@ -154,12 +159,14 @@ class FixtureSession {
   std::unique_ptr<ReaderListener> reader_listener_;
   std::unique_ptr<WriterListener> writer_listener_;
   std::unique_ptr<ActivityListener> activity_listener_;
-  eprosima::fastdds::dds::Publisher* fixtures_publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* fixtures_subscriber_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* activity_writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* activity_reader_ = nullptr;
+  // Destroyed in reverse order: readers and writers before their publisher and
+  // subscriber and the listeners (the destructor closes the readers first).
+  PublisherPtr fixtures_publisher_;
+  SubscriberPtr fixtures_subscriber_;
+  Writer writer_;
+  Reader reader_;
+  Writer activity_writer_;
+  Reader activity_reader_;
 };
 
 }  // namespace jig::dds

@@ -15,6 +15,8 @@
 namespace eprosima::fastdds::dds {
 class DataReader;
 class DataReaderListener;
+class DataWriter;
+class DataWriterListener;
 class Subscriber;
 }  // namespace eprosima::fastdds::dds
 
@@ -56,6 +58,18 @@ struct ParticipantOptions {
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
 
+/** Deletes a publisher or subscriber of its participant (logging a refusal). */
+struct PublisherDeleter {
+  eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
+  void operator()(eprosima::fastdds::dds::Publisher* publisher) const;
+};
+struct SubscriberDeleter {
+  eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
+  void operator()(eprosima::fastdds::dds::Subscriber* subscriber) const;
+};
+using PublisherPtr = std::unique_ptr<eprosima::fastdds::dds::Publisher, PublisherDeleter>;
+using SubscriberPtr = std::unique_ptr<eprosima::fastdds::dds::Subscriber, SubscriberDeleter>;
+
 /** Owns one DomainParticipant with one publisher and one subscriber, and deletes
  * every entity it contains on destruction. */
 class Participant {
@@ -85,6 +99,19 @@ class Participant {
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataReaderQos& qos,
       eprosima::fastdds::dds::DataReaderListener* listener, const eprosima::fastdds::dds::StatusMask& mask,
       eprosima::fastdds::dds::DataReader** out, eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
+
+  /** Creates a writer in `publisher` (default: this participant's); nullptr if
+   * Fast DDS refused. Readers and writers are owned by dds::Reader and dds::Writer,
+   * which call these two. */
+  eprosima::fastdds::dds::DataWriter* CreateWriter(
+      eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
+      eprosima::fastdds::dds::DataWriterListener* listener, const eprosima::fastdds::dds::StatusMask& mask,
+      eprosima::fastdds::dds::Publisher* publisher = nullptr);
+
+  /** A publisher or subscriber of its own (partitions), deleted when released.
+   * @throws std::runtime_error if Fast DDS refuses. */
+  PublisherPtr CreatePublisher(const eprosima::fastdds::dds::PublisherQos& qos);
+  SubscriberPtr CreateSubscriber(const eprosima::fastdds::dds::SubscriberQos& qos);
 
  private:
   class SerializedListener;

@@ -11,9 +11,10 @@
 #include <thread>
 #include <vector>
 
-#include "jig/dds/participant.h"
-#include "jig/plan/plan_request.h"
-#include "jig/plan/plan_result.h"
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+#include <jig/plan/plan_request.h>
+#include <jig/plan/plan_result.h>
 
 namespace jig::dds {
 
@@ -46,11 +47,12 @@ class PlanClient {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::map<std::string, plan::PlanResult> results_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::map<std::string, plan::PlanRequest> unanswered_;
   bool stopping_ = false;
+  // Destroyed in reverse: the reader before anything its listener uses.
+  std::unique_ptr<Listener> listener_;
+  Writer writer_;
+  Reader reader_;
   std::thread resender_;
 };
 
@@ -59,7 +61,6 @@ class PlanServer {
  public:
   /** `on_request` runs on a middleware thread; it must only queue the request. */
   PlanServer(Participant& participant, std::function<void(plan::PlanRequest)> on_request);
-  ~PlanServer();
   PlanServer(const PlanServer&) = delete;
   PlanServer& operator=(const PlanServer&) = delete;
 
@@ -72,8 +73,8 @@ class PlanServer {
   Participant& participant_;
   std::function<void(plan::PlanRequest)> on_request_;
   std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Writer writer_;
+  Reader reader_;
 };
 
 }  // namespace jig::dds

@@ -1,0 +1,118 @@
+#pragma once
+
+#include <jig/dds/endpoint.h>
+#include <jig/dds/executor_types.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/plan_channel.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/simulator.h>
+#include <jig/robot/robot_model.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace jig::robot_executor {
+
+struct ExecutorServerOptions {
+  double state_rate_hz = 100;  ///< robot state publications per simulated second
+  double speed = 1.0;          ///< simulated seconds per wall second
+  /** How long a command waits for the plan it names, and the fixtures the plan's
+   * segments are tagged with (they may arrive after the command). */
+  std::chrono::milliseconds plan_wait{3000};
+  double status_period_s = 0.5;    ///< status at least this often (simulated s), and on every event
+  std::size_t recent_events = 32;  ///< events each status sample repeats
+};
+
+/** The executor's DDS side: takes the operators' commands (in order, each waiting
+ * for the plan and fixtures it needs), dispatches them to the executor, keeps the
+ * executor's fixtures current, and publishes the robot state and the executor
+ * status with its recent events. Runs on one thread (Run or Tick). */
+class ExecutorServer {
+ public:
+  /** `executor`, `simulator` (the executor's robot) and `model` must outlive this.
+   * @throws std::runtime_error if Fast DDS refuses a reader or writer. */
+  ExecutorServer(dds::Participant& participant, execution::Executor& executor,
+                 const execution::SimulatedRobot& simulator, const robot::RobotModel& model,
+                 ExecutorServerOptions options = {});
+  ~ExecutorServer();  ///< detaches from the executor's events
+  ExecutorServer(const ExecutorServer&) = delete;
+  ExecutorServer& operator=(const ExecutorServer&) = delete;
+
+  /** One control cycle: commands, fixtures, Executor::Tick, publications. */
+  void Tick();
+  /** Ticks, paced at `speed`, until `stop`; returns the ticks run. */
+  long Run(const std::atomic<bool>& stop);
+
+  /** The commands the server knows, in the table's order. */
+  static std::vector<std::string> CommandNames();
+
+ private:
+  struct Pending {
+    dds::ExecutorCommand command;
+    std::chrono::steady_clock::time_point received;
+  };
+  // A handler returns false when the command is malformed (wrong values).
+  using Handler = bool (ExecutorServer::*)(const dds::ExecutorCommand&);
+  static const std::map<std::string, Handler>& Handlers();
+
+  class CommandListener;
+  void OnCommands();
+  void OnEvent(const execution::ExecutorEvent& event);
+  bool Ready(const Pending& pending) const;
+  void Handle(const Pending& pending);
+  void Refuse(execution::ExecutorEvent::Kind kind, const std::string& text);
+  void PublishState();
+  void PublishStatus();
+
+  bool Execute(const dds::ExecutorCommand& c);
+  bool Preview(const dds::ExecutorCommand& c);
+  bool Step(const dds::ExecutorCommand& c);
+  bool Pause(const dds::ExecutorCommand& c);
+  bool Resume(const dds::ExecutorCommand& c);
+  bool Abort(const dds::ExecutorCommand& c);
+  bool Clear(const dds::ExecutorCommand& c);
+  bool EStop(const dds::ExecutorCommand& c);
+  bool Release(const dds::ExecutorCommand& c);
+  bool Teleop(const dds::ExecutorCommand& c);
+  bool Drive(const dds::ExecutorCommand& c);
+  bool Gripper(const dds::ExecutorCommand& c);
+
+  dds::Participant& participant_;
+  execution::Executor& executor_;
+  const execution::SimulatedRobot& simulator_;
+  const robot::RobotModel& model_;
+  ExecutorServerOptions options_;
+
+  std::atomic<std::uint64_t> fixture_changes_{1};
+  std::uint64_t fixtures_seen_ = 0;
+  dds::FixtureSession fixtures_;
+  dds::PlanClient plans_;
+
+  std::mutex command_mutex_;
+  std::deque<Pending> arrived_;   // filled by the middleware, under command_mutex_
+  std::deque<Pending> deferred_;  // the control thread's: commands keep their order
+
+  std::deque<execution::ExecutorEvent> recent_;
+  std::uint64_t event_count_ = 0;
+  std::string last_stop_;
+  bool status_dirty_ = true;
+  double next_state_ = 0, next_status_ = 0;
+  // The trace sent last per object, and when: it goes out only when it grew, at
+  // most once a second.
+  std::map<std::string, std::pair<std::size_t, std::chrono::steady_clock::time_point>> trace_sent_;
+
+  dds::Writer state_writer_, status_writer_;
+  std::unique_ptr<CommandListener> command_listener_;
+  dds::Reader command_reader_;  // last: closed first
+};
+
+}  // namespace jig::robot_executor

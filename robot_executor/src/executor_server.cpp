@@ -1,0 +1,408 @@
+#include <fmt/format.h>
+#include <jig/core/clock.h>
+#include <jig/dds/executor_command_conversion.h>
+#include <jig/dds/executor_status_conversion.h>
+#include <jig/dds/robot_state_conversion.h>
+#include <jig/dds/topics.h>
+#include <jig/execution/pacer.h>
+#include <jig/idl/executorPubSubTypes.h>
+#include <jig/robot_executor/executor_server.h>
+
+#include <algorithm>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <iostream>
+#include <random>
+
+namespace jig::robot_executor {
+
+using namespace eprosima::fastdds::dds;
+using execution::Executor;
+using execution::ExecutorEvent;
+using Kind = execution::ExecutorEvent::Kind;
+
+namespace {
+
+std::uint64_t RandomSession() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
+const char* ObjectKindName(execution::TaskObject::Type type) {
+  using T = execution::TaskObject::Type;
+  switch (type) {
+    case T::kValve:
+      return "valve";
+    case T::kDoor:
+      return "door";
+    case T::kDebris:
+      return "debris";
+    case T::kDrill:
+      return "drill";
+    case T::kWall:
+      return "wall";
+  }
+  return "?";
+}
+
+const char* StateName(Executor::State state) {
+  switch (state) {
+    case Executor::State::kIdle:
+      return "idle";
+    case Executor::State::kExecuting:
+      return "executing";
+    case Executor::State::kPaused:
+      return "paused";
+    case Executor::State::kEStopped:
+      return "estopped";
+  }
+  return "?";
+}
+
+dds::ExecutorEventView ToView(const ExecutorEvent& e) {
+  dds::ExecutorEventView v;
+  v.stamp_ns = e.wall_ns;
+  v.sim_time_s = e.time;
+  v.type = execution::EventKindName(e.kind);
+  v.segment = e.segment_id;
+  v.detail = e.text;
+  v.command = e.command;
+  v.operator_name = e.operator_name;
+  v.plan_id = e.plan_id;
+  v.step = e.step;
+  v.delay_ms = e.delay_ms;
+  return v;
+}
+
+}  // namespace
+
+class ExecutorServer::CommandListener : public DataReaderListener {
+ public:
+  explicit CommandListener(ExecutorServer* server) : server_(server) {}
+  void on_data_available(DataReader*) override {
+    try {
+      server_->OnCommands();
+    } catch (const std::exception& e) {
+      std::cerr << "jig-executor: error while reading commands: " << e.what() << '\n';
+    }
+  }
+
+ private:
+  ExecutorServer* server_;
+};
+
+ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor,
+                               const execution::SimulatedRobot& simulator,
+                               const robot::RobotModel& model, ExecutorServerOptions options)
+    : participant_(participant),
+      executor_(executor),
+      simulator_(simulator),
+      model_(model),
+      options_(options),
+      fixtures_(participant, {"jig-executor", RandomSession()}, [](const dds::SessionEvent&) {}),
+      plans_(participant, nullptr) {
+  fixtures_.SetOnApplied([this](const core::Fixture&) { ++fixture_changes_; });
+  executor_.SetEventCallback([this](const ExecutorEvent& e) { OnEvent(e); });
+  Topic* commands = participant_.GetTopic(dds::kExecutorCommandsTopic,
+                                          TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
+  Topic* state =
+      participant_.GetTopic(dds::kRobotStateTopic, TypeSupport(new idl::RobotStateMsgPubSubType()));
+  Topic* status = participant_.GetTopic(dds::kExecutorStatusTopic,
+                                        TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
+  state_writer_.Open(participant_, state, dds::RobotStateWriterQos(), "robot state");
+  status_writer_.Open(participant_, status, dds::ExecutorStatusWriterQos(), "executor status");
+  command_listener_ = std::make_unique<CommandListener>(this);
+  command_reader_.Open(participant_, commands, dds::ExecutorCommandsReaderQos(),
+                       command_listener_.get(), StatusMask::data_available(), "executor command");
+}
+
+ExecutorServer::~ExecutorServer() {
+  command_reader_.Close();
+  executor_.SetEventCallback(nullptr);
+}
+
+const std::map<std::string, ExecutorServer::Handler>& ExecutorServer::Handlers() {
+  static const std::map<std::string, Handler> kHandlers = {
+      {"execute", &ExecutorServer::Execute}, {"preview", &ExecutorServer::Preview},
+      {"step", &ExecutorServer::Step},       {"pause", &ExecutorServer::Pause},
+      {"resume", &ExecutorServer::Resume},   {"abort", &ExecutorServer::Abort},
+      {"clear", &ExecutorServer::Clear},     {"estop", &ExecutorServer::EStop},
+      {"release", &ExecutorServer::Release}, {"teleop", &ExecutorServer::Teleop},
+      {"drive", &ExecutorServer::Drive},     {"gripper", &ExecutorServer::Gripper},
+  };
+  return kHandlers;
+}
+
+std::vector<std::string> ExecutorServer::CommandNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, handler] : Handlers()) names.push_back(name);
+  return names;
+}
+
+void ExecutorServer::OnCommands() {
+  idl::ExecutorCommandMsg msg;
+  SampleInfo info;
+  while (command_reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    std::lock_guard<std::mutex> lock(command_mutex_);
+    arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now()});
+  }
+}
+
+void ExecutorServer::OnEvent(const ExecutorEvent& e) {
+  recent_.push_back(e);
+  if (recent_.size() > options_.recent_events) recent_.pop_front();
+  ++event_count_;
+  status_dirty_ = true;
+  if (e.kind == Kind::kSegmentRefused || e.kind == Kind::kStopped || e.kind == Kind::kEStop ||
+      e.kind == Kind::kAborted) {
+    last_stop_ = e.text;
+  }
+  std::cout << fmt::format("jig-executor: t={:.3f} {}{}{}", e.time,
+                           execution::EventKindName(e.kind),
+                           e.segment_id.empty() ? "" : " " + e.segment_id,
+                           e.text.empty() ? "" : ": " + e.text)
+            << std::endl;
+}
+
+// A plan result and the command that names it can arrive in either order; so can
+// the fixtures its segments are tagged with: an operator who just joined may have
+// written them a moment ago, and a fixture not heard of yet must not read as deleted.
+bool ExecutorServer::Ready(const Pending& p) const {
+  const auto& c = p.command;
+  if (c.command != "execute" && c.command != "preview") return true;
+  if (std::chrono::steady_clock::now() - p.received >= options_.plan_wait) return true;
+  const auto plan = plans_.Get(c.plan_id);
+  if (!plan) return false;
+  for (const auto& seg : plan->segments) {
+    for (const auto& tag : seg.tags) {
+      if (!fixtures_.Get(tag.name)) return false;
+    }
+  }
+  return true;
+}
+
+void ExecutorServer::Refuse(Kind kind, const std::string& text) { executor_.Note(kind, "", text); }
+
+void ExecutorServer::Handle(const Pending& p) {
+  const auto& c = p.command;
+  // The link delay, on the operators' clocks (the same machine's here).
+  executor_.NoteCommand(c.command, c.operator_name, c.plan_id, c.step,
+                        std::max<std::int64_t>(0, core::WallClockNs() - c.stamp_ns) * 1e-6);
+  const auto& handlers = Handlers();
+  const auto it = handlers.find(c.command);
+  if (it == handlers.end() || !(this->*(it->second))(c)) {
+    Refuse(Kind::kSegmentRefused,
+           "unknown or malformed command '" + c.command + "' from " + c.operator_name);
+  }
+}
+
+bool ExecutorServer::Execute(const dds::ExecutorCommand& c) {
+  const auto plan = plans_.Get(c.plan_id);
+  if (!plan) {
+    Refuse(Kind::kSegmentRefused, "no plan named '" + c.plan_id + "' is known to the executor");
+    return true;
+  }
+  if (!plan->ok()) {
+    Refuse(Kind::kSegmentRefused, "plan " + c.plan_id + " failed (" +
+                                      plan::StatusName(plan->status) + "): nothing to execute");
+    return true;
+  }
+  int queued = 0;
+  for (const auto& seg : plan->segments) {
+    if (c.step >= 0 && seg.step != c.step) continue;
+    queued += executor_.Enqueue(plan->id, seg) ? 1 : 0;
+  }
+  if (c.step >= 0 && queued == 0 && static_cast<std::size_t>(c.step) >= plan->segments.size()) {
+    Refuse(Kind::kSegmentRefused, fmt::format("plan {} has no step {}", c.plan_id, c.step + 1));
+    return true;
+  }
+  executor_.Run();
+  return true;
+}
+
+bool ExecutorServer::Preview(const dds::ExecutorCommand& c) {
+  const auto plan = plans_.Get(c.plan_id);
+  const int step = c.step < 0 ? 0 : c.step;
+  if (!plan || !plan->ok() || static_cast<std::size_t>(step) >= plan->segments.size()) {
+    Refuse(Kind::kPreview,
+           fmt::format("cannot preview {} step {}: no such planned segment", c.plan_id, step + 1));
+    return true;
+  }
+  const auto r = executor_.Preview(plan->segments[step]);
+  executor_.Note(Kind::kPreview, Executor::SegmentId(c.plan_id, step),
+                 r.ok ? fmt::format("ok in {:.2f} s, gripper ends at {}, peak force {:.1f} N",
+                                    r.duration, r.tcp.ToShortString(), r.peak.force.norm())
+                      : "would stop: " + r.reason);
+  return true;
+}
+
+bool ExecutorServer::Step(const dds::ExecutorCommand&) {
+  executor_.Step();
+  return true;
+}
+
+bool ExecutorServer::Pause(const dds::ExecutorCommand&) {
+  executor_.Pause();
+  return true;
+}
+
+bool ExecutorServer::Resume(const dds::ExecutorCommand&) {
+  executor_.Resume();
+  return true;
+}
+
+bool ExecutorServer::Abort(const dds::ExecutorCommand& c) {
+  executor_.Abort("aborted by " + c.operator_name);
+  return true;
+}
+
+bool ExecutorServer::Clear(const dds::ExecutorCommand&) {
+  executor_.Clear();
+  return true;
+}
+
+bool ExecutorServer::EStop(const dds::ExecutorCommand&) {
+  executor_.EStop();
+  return true;
+}
+
+bool ExecutorServer::Release(const dds::ExecutorCommand&) {
+  executor_.ReleaseEStop();
+  return true;
+}
+
+bool ExecutorServer::Teleop(const dds::ExecutorCommand& c) {
+  const auto& v = c.values;
+  if (v.size() != 3 && v.size() != 6) return false;
+  const Eigen::Vector3d rot =
+      v.size() == 6 ? Eigen::Vector3d(v[3], v[4], v[5]) : Eigen::Vector3d::Zero();
+  executor_.Teleop(Eigen::Vector3d(v[0], v[1], v[2]), rot);
+  return true;
+}
+
+bool ExecutorServer::Drive(const dds::ExecutorCommand& c) {
+  if (c.values.size() != 3) return false;
+  executor_.Drive(Eigen::Vector3d(c.values[0], c.values[1], c.values[2]));
+  return true;
+}
+
+bool ExecutorServer::Gripper(const dds::ExecutorCommand& c) {
+  if (c.values.size() != 1) return false;
+  executor_.SetGripper(c.values[0] > 0.5);
+  return true;
+}
+
+void ExecutorServer::PublishState() {
+  const auto& s = executor_.robot_state();
+  dds::RobotStateView v;
+  v.robot = model_.name();
+  v.stamp_ns = core::WallClockNs();
+  v.sim_time_s = s.time;
+  v.joint_names = model_.VariableNames();
+  v.q = s.q;
+  v.qd = s.qd;
+  v.base_x = s.base.position.x();
+  v.base_y = s.base.position.y();
+  v.base_yaw = s.base.Rpy().z();
+  v.tcp = s.tcp;
+  v.wrench << s.wrist.force, s.wrist.torque;
+  v.gripper_opening = s.gripper_closed ? 0.0 : 0.1;
+  v.grasped = s.holding ? "object" : "";
+  v.mode = execution::ModeName(executor_.mode());
+  const auto now = std::chrono::steady_clock::now();
+  for (const auto& o : simulator_.objects()) {
+    using T = execution::TaskObject::Type;
+    dds::RobotStateView::Object obj;
+    obj.name = o.name;
+    obj.kind = ObjectKindName(o.type);
+    obj.pose = (o.type == T::kDebris || o.type == T::kDrill) ? o.body_pose : o.TruePose();
+    for (std::size_t j = 0; j < o.joints.size(); ++j) {
+      obj.angles.push_back(simulator_.ObjectAngle(o.name, static_cast<int>(j)));
+    }
+    obj.trace_count = o.trace.size();
+    // The trace is the judge's, not the operators': keep it off most state
+    // samples so a slow link is not filled with it.
+    auto& sent = trace_sent_[o.name];
+    if (o.trace.size() != sent.first && now - sent.second >= std::chrono::seconds(1)) {
+      for (const Eigen::Vector3d& point : o.trace) obj.trace.push_back(point);
+      sent = {o.trace.size(), now};
+    }
+    v.objects.push_back(std::move(obj));
+  }
+  idl::RobotStateMsg msg = dds::ToMsg(v);
+  state_writer_.Write(&msg, "the robot state");
+}
+
+void ExecutorServer::PublishStatus() {
+  dds::ExecutorStatusView s;
+  s.robot = model_.name();
+  s.stamp_ns = core::WallClockNs();
+  s.mode = execution::ModeName(executor_.mode());
+  s.state = StateName(executor_.state());
+  s.current_segment = executor_.active_id();
+  s.last_stop_reason = last_stop_;
+  s.event_count = event_count_;
+  for (const auto& e : recent_) s.recent_events.push_back(ToView(e));
+  idl::ExecutorStatusMsg msg = dds::ToMsg(s);
+  status_dirty_ = false;  // a refused status is not retried every cycle: the next one says it all
+  status_writer_.Write(&msg, "the executor status");
+}
+
+void ExecutorServer::Tick() {
+  {
+    std::lock_guard<std::mutex> lock(command_mutex_);
+    for (auto& p : arrived_) deferred_.push_back(std::move(p));
+    arrived_.clear();
+  }
+  if (const auto changes = fixture_changes_.load(); changes != fixtures_seen_) {
+    fixtures_seen_ = changes;
+    core::FixtureMap map;
+    for (const auto& f : fixtures_.All()) map.emplace(f.name, f);
+    executor_.SetFixtures(std::move(map));
+  }
+  // Commands keep their order: once one waits for its plan, later ones wait too.
+  while (!deferred_.empty() && Ready(deferred_.front())) {
+    const Pending p = std::move(deferred_.front());
+    deferred_.pop_front();
+    Handle(p);
+  }
+  executor_.Tick();
+  const double t = executor_.robot_state().time;
+  // A refused write is said and the robot goes on: the next sample supersedes it.
+  if (t >= next_state_) {
+    next_state_ = t + 1.0 / options_.state_rate_hz;
+    try {
+      PublishState();
+    } catch (const std::exception& e) {
+      std::cerr << "jig-executor: " << e.what() << '\n';
+    }
+  }
+  if (status_dirty_ || t >= next_status_) {
+    next_status_ = t + options_.status_period_s;
+    try {
+      PublishStatus();
+    } catch (const std::exception& e) {
+      std::cerr << "jig-executor: " << e.what() << '\n';
+    }
+  }
+}
+
+long ExecutorServer::Run(const std::atomic<bool>& stop) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double sim_start = executor_.robot_state().time;
+  long ticks = 0;
+  while (!stop) {
+    Tick();
+    ++ticks;
+    // Pace the simulation: `speed` simulated seconds per wall second.
+    const double t = executor_.robot_state().time;
+    execution::WaitUntil(wall_start +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>((t - sim_start) / options_.speed)));
+  }
+  return ticks;
+}
+
+}  // namespace jig::robot_executor
