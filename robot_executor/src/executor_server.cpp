@@ -13,7 +13,6 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
-#include <random>
 
 namespace jig::robot_executor {
 
@@ -23,11 +22,6 @@ using execution::ExecutorEvent;
 using Kind = execution::ExecutorEvent::Kind;
 
 namespace {
-
-std::uint64_t RandomSession() {
-  std::random_device rd;
-  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
-}
 
 const char* ObjectKindName(execution::TaskObject::Type type) {
   using T = execution::TaskObject::Type;
@@ -100,7 +94,8 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
       simulator_(simulator),
       model_(model),
       options_(options),
-      fixtures_(participant, {"jig-executor", RandomSession()}, [](const dds::SessionEvent&) {}),
+      fixtures_(participant, {"jig-executor", dds::NewSessionId()},
+                [](const dds::SessionEvent&) {}),
       plans_(participant, nullptr) {
   fixtures_.SetOnApplied([this](const core::Fixture&) { ++fixture_changes_; });
   executor_.SetEventCallback([this](const ExecutorEvent& e) { OnEvent(e); });

@@ -1,35 +1,32 @@
 // jig-store: keeps every fixture of a domain durably, so fixtures outlive their
 // authors and survive restarts. It keeps copies; it never decides between edits
 // (every participant merges by the same rule).
-#include <signal.h>
-#include <unistd.h>
+#include <jig/core/cli.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/participant.h>
+#include <jig/store/fixture_db.h>
 
 #include <atomic>
 #include <chrono>
 #include <iostream>
-#include <random>
+#include <mutex>
 #include <string>
 #include <thread>
-
-#include "jig/core/cli.h"
-#include "jig/dds/fixture_session.h"
-#include "jig/dds/participant.h"
-#include "jig/store/fixture_db.h"
+#include <vector>
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 
-const char* kUsage =
-    "usage: jig-store --domain N [--db FILE] [--quiet]\n"
-    "\n"
-    "Keeps every fixture shared on DDS domain N in a SQLite file, and serves them to\n"
-    "operators who join later, also after every operator quit or the store restarted.\n"
-    "\n"
-    "  --domain N   DDS domain id 0..232 (default: $JIG_DOMAIN)\n"
-    "  --db FILE    the SQLite file (default: jig-store-<N>.db in the current folder)\n"
-    "  --quiet      print only errors\n"
-    "  --help       this text\n";
+void Log(bool quiet, const jig::dds::SessionEvent& e) {
+  if (e.type == jig::dds::SessionEvent::Type::kDropped) {
+    std::cerr << "jig-store: dropped an invalid sample of " << e.fixture << " from " << e.author
+              << ": " << e.detail << "\n";
+  } else if (!quiet && e.type != jig::dds::SessionEvent::Type::kActivity) {
+    std::cout << "jig-store: " << jig::dds::EventTypeName(e.type) << " " << e.fixture << " r"
+              << e.revision << " by " << e.author << std::endl;
+  }
+}
 
 }  // namespace
 
@@ -37,52 +34,29 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string db_path;
   bool quiet = false;
-  try {
-    jig::core::ArgReader args(argc, argv);
-    while (args.Next()) {
-      const std::string& a = args.option();
-      if (args.IsHelp()) {
-        std::cout << kUsage;
-        return 0;
-      } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(args.Value());
-      } else if (a == "--db") {
-        db_path = args.Value();
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else {
-        args.Unknown();
-      }
-    }
-    if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
-    if (domain < 0) throw std::invalid_argument("--domain N is required");
-  } catch (const std::exception& e) {
-    std::cerr << "jig-store: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
+  CLI::App app(
+      "Keeps every fixture shared on DDS domain N in a SQLite file, and serves them to\n"
+      "operators who join later, also after every operator quit or the store restarted.",
+      "jig-store");
+  jig::core::AddDomainOption(app, &domain);
+  app.add_option("--db", db_path,
+                 "the SQLite file (default: jig-store-<N>.db in the current folder)")
+      ->type_name("FILE");
+  app.add_flag("--quiet", quiet, "print only errors");
+  if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   if (db_path.empty()) db_path = "jig-store-" + std::to_string(domain) + ".db";
 
   jig::core::StopOnSignals(&g_stop);
-
   try {
     jig::store::FixtureDb db(db_path);
     std::vector<std::string> errors;
     std::vector<jig::core::Fixture> stored = db.LoadAll(&errors);
     for (const auto& e : errors) std::cerr << "jig-store: skipped " << e << "\n";
 
-    std::random_device rd;
-    jig::core::Author author{"jig-store", (static_cast<std::uint64_t>(rd()) << 32) ^ rd()};
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-store"));
     std::mutex db_mutex;
-    jig::dds::FixtureSession session(participant, author, [quiet](const jig::dds::SessionEvent& e) {
-      if (e.type == jig::dds::SessionEvent::Type::kDropped) {
-        std::cerr << "jig-store: dropped an invalid sample of " << e.fixture << " from " << e.author
-                  << ": " << e.detail << "\n";
-      } else if (!quiet && e.type != jig::dds::SessionEvent::Type::kActivity) {
-        std::cout << "jig-store: " << jig::dds::EventTypeName(e.type) << " " << e.fixture << " r"
-                  << e.revision << " by " << e.author << std::endl;
-      }
-    });
+    jig::dds::FixtureSession session(participant, {"jig-store", jig::dds::NewSessionId()},
+                                     [quiet](const jig::dds::SessionEvent& e) { Log(quiet, e); });
     // Every new winner goes to disk before anything else sees this store's copy.
     session.SetOnApplied([&db, &db_mutex](const jig::core::Fixture& f) {
       std::lock_guard<std::mutex> lock(db_mutex);
@@ -99,7 +73,9 @@ int main(int argc, char** argv) {
     }
     std::cout << "jig-store: ready" << std::endl;
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    session.Flush(std::chrono::milliseconds(2000));
+    if (!session.Flush(std::chrono::milliseconds(2000))) {
+      std::cerr << "jig-store: not every reader acknowledged the last fixtures before leaving\n";
+    }
   } catch (const std::exception& e) {
     std::cerr << "jig-store: " << e.what() << "\n";
     return 3;

@@ -1,58 +1,33 @@
 // jig-world: publishes the voxel world (an OctoMap) built from a scene file on
 // the durable world-map topic, so planners that start later still get it, and
 // publishes again only when the scene file changes.
-#include <signal.h>
+#include <jig/core/cli.h>
+#include <jig/core/clock.h>
+#include <jig/core/text.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/world_map_channel.h>
+#include <jig/world/scene.h>
+#include <jig/world/world_map.h>
+#include <octomap/octomap.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <thread>
 
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <jig/idl/worldPubSubTypes.h>
-#include <octomap/octomap.h>
-
-#include "jig/core/cli.h"
-#include "jig/dds/participant.h"
-#include "jig/dds/topics.h"
-#include "jig/dds/world_map_conversion.h"
-#include "jig/world/scene.h"
-#include "jig/world/world_map.h"
-
 namespace {
 
 std::atomic<bool> g_stop{false};
-
-const char* kUsage =
-    "usage: jig-world --domain N --scene FILE [--resolution M] [--name NAME] [--no-watch]\n"
-    "\n"
-    "Builds the voxel world (OctoMap) of a scene file and publishes it on the durable\n"
-    "topic jig/world_map of DDS domain N: planners that start later still receive it.\n"
-    "Publishes again when the scene file changes (checked every second).\n"
-    "\n"
-    "  --domain N       DDS domain id 0..232 (default: $JIG_DOMAIN)\n"
-    "  --scene FILE     the scene file (see config/scenes/)\n"
-    "  --resolution M   voxel edge in metres (default: the scene's `resolution`, else 0.02)\n"
-    "  --name NAME      the map's key on the topic (default: the file name without .scene)\n"
-    "  --no-watch       publish once, never re-read the file\n"
-    "  --help           this text\n";
 
 std::optional<std::filesystem::file_time_type> ModifiedTime(const std::string& path) {
   std::error_code ec;
   const auto t = std::filesystem::last_write_time(path, ec);
   if (ec) return std::nullopt;
   return t;
-}
-
-std::int64_t NowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 // Reads and voxelises the scene; prints what it built.
@@ -63,7 +38,7 @@ jig::world::WorldMap Build(const std::string& path, const std::string& name, dou
   map.scene = name;
   map.resolution = tree->getResolution();
   map.octree = jig::world::EncodeOctree(*tree);
-  map.stamp_ns = NowNs();
+  map.stamp_ns = jig::core::WallClockNs();
   std::cout << "jig-world: " << path << ": " << jig::world::CountOccupiedVoxels(*tree)
             << " occupied voxels at " << map.resolution << " m, " << map.octree.size() << " bytes"
             << std::endl;
@@ -78,40 +53,33 @@ int main(int argc, char** argv) {
   std::string name;
   double resolution = 0;
   bool watch = true;
-  try {
-    jig::core::ArgReader args(argc, argv);
-    while (args.Next()) {
-      const std::string& a = args.option();
-      if (args.IsHelp()) {
-        std::cout << kUsage;
-        return 0;
-      } else if (a == "--domain") {
-        domain = jig::dds::ParseDomain(args.Value());
-      } else if (a == "--scene") {
-        scene_path = args.Value();
-      } else if (a == "--resolution") {
-        const std::string text = args.Value();
-        char* end = nullptr;
-        resolution = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(resolution) || resolution < 0.001) {
-          throw std::invalid_argument("--resolution must be a number of metres >= 0.001 (got '" +
-                                      text + "')");
-        }
-      } else if (a == "--name") {
-        name = args.Value();
-      } else if (a == "--no-watch") {
-        watch = false;
-      } else {
-        args.Unknown();
-      }
-    }
-    if (domain < 0) domain = jig::dds::DomainFromEnv(-1);
-    if (domain < 0) throw std::invalid_argument("--domain N is required");
-    if (scene_path.empty()) throw std::invalid_argument("--scene FILE is required");
-  } catch (const std::exception& e) {
-    std::cerr << "jig-world: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
+  CLI::App app(
+      "Builds the voxel world (OctoMap) of a scene file and publishes it on the durable\n"
+      "topic jig/world_map of DDS domain N: planners that start later still receive it.\n"
+      "Publishes again when the scene file changes (checked every second).",
+      "jig-world");
+  jig::core::AddDomainOption(app, &domain);
+  app.add_option("--scene", scene_path, "the scene file (see config/scenes/)")
+      ->type_name("FILE")
+      ->required();
+  app.add_option_function<std::string>(
+         "--resolution",
+         [&](const std::string& text) {
+           if (!jig::core::ParseNumberToken(text, false, &resolution) ||
+               !std::isfinite(resolution) || resolution < 0.001) {
+             throw std::invalid_argument("--resolution must be a number of metres >= 0.001 (got '" +
+                                         text + "')");
+           }
+         },
+         "voxel edge in metres (default: the scene's `resolution`, else 0.02)")
+      ->type_name("M");
+  app.add_option("--name", name,
+                 "the map's key on the topic (default: the file name without .scene)")
+      ->type_name("NAME");
+  bool no_watch = false;
+  app.add_flag("--no-watch", no_watch, "publish once, never re-read the file");
+  if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
+  watch = !no_watch;
   if (name.empty()) name = std::filesystem::path(scene_path).stem().string();
 
   // A bad scene is the operator's mistake, like a bad option: say so before any DDS.
@@ -128,17 +96,14 @@ int main(int argc, char** argv) {
   jig::core::StopOnSignals(&g_stop);
 
   try {
-    using namespace eprosima::fastdds::dds;
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-world"));
-    Topic* topic = participant.GetTopic(jig::dds::kWorldMapTopic,
-                                        TypeSupport(new jig::idl::WorldMapMsgPubSubType()));
-    DataWriter* writer =
-        participant.publisher()->create_datawriter(topic, jig::dds::WorldMapWriterQos());
-    if (writer == nullptr) throw std::runtime_error("cannot create the world-map writer");
-    const auto publish = [writer](const jig::world::WorldMap& m) {
-      jig::idl::WorldMapMsg msg = jig::dds::ToMsg(m);
-      if (!writer->write(&msg)) {
-        std::cerr << "jig-world: writing the map of " << m.scene << " failed\n";
+    jig::dds::WorldMapPublisher publisher(participant);
+    // A refused write is said; the last good map stays on the topic.
+    const auto publish = [&publisher](const jig::world::WorldMap& m) {
+      try {
+        publisher.Publish(m);
+      } catch (const std::exception& e) {
+        std::cerr << "jig-world: " << e.what() << "\n";
       }
     };
     publish(map);

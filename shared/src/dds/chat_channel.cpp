@@ -42,6 +42,8 @@ ChatChannel::ChatChannel(Participant& participant, std::string operator_name, st
                "voice loop");
 }
 
+ChatChannel::~ChatChannel() = default;
+
 void ChatChannel::Say(const std::string& text) {
   if (text.empty()) throw std::invalid_argument("say needs something to say");
   idl::ChatMsg msg;

@@ -53,6 +53,8 @@ ExecutorClient::ExecutorClient(Participant& participant, std::string operator_na
                       StatusMask::data_available(), "executor status");
 }
 
+ExecutorClient::~ExecutorClient() = default;
+
 void ExecutorClient::Send(const std::string& command, const std::string& plan_id, int step,
                           const std::vector<double>& values) {
   ExecutorCommand c;

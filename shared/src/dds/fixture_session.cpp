@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <iostream>
+#include <random>
 #include <stdexcept>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -45,6 +46,11 @@ void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
 }
 
 }  // namespace
+
+std::uint64_t NewSessionId() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
 
 std::string FixturesWriterPartition(std::uint64_t session) {
   return fmt::format("jig.{:016x}", session);

@@ -157,6 +157,8 @@ PlanServer::PlanServer(Participant& participant, std::function<void(plan::PlanRe
                StatusMask::data_available(), "plan request");
 }
 
+PlanServer::~PlanServer() = default;
+
 void PlanServer::OnRequests() {
   idl::PlanRequestMsg msg;
   SampleInfo info;

@@ -56,4 +56,6 @@ WorldMapSubscriber::WorldMapSubscriber(Participant& participant,
                StatusMask::data_available(), "world map");
 }
 
+WorldMapSubscriber::~WorldMapSubscriber() = default;
+
 }  // namespace jig::dds

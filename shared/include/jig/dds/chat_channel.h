@@ -29,6 +29,7 @@ class ChatChannel {
    * @throws std::runtime_error if Fast DDS refuses the reader or writer. */
   ChatChannel(Participant& participant, std::string operator_name, std::uint64_t session,
               std::function<void(const ChatLine&)> on_line);
+  ~ChatChannel();
   ChatChannel(const ChatChannel&) = delete;
   ChatChannel& operator=(const ChatChannel&) = delete;
 

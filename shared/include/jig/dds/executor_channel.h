@@ -22,6 +22,7 @@ class ExecutorClient {
   /** `on_event` runs on a middleware thread once for every new executor event. */
   ExecutorClient(Participant& participant, std::string operator_name,
                  std::function<void(const ExecutorEventView&)> on_event);
+  ~ExecutorClient();
   ExecutorClient(const ExecutorClient&) = delete;
   ExecutorClient& operator=(const ExecutorClient&) = delete;
 

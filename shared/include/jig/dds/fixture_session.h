@@ -44,6 +44,9 @@ struct SessionEvent {
 
 const char* EventTypeName(SessionEvent::Type type);
 
+/** A random 64-bit session id for an author of fixtures (each process its own). */
+std::uint64_t NewSessionId();
+
 /** The DDS partition a fixtures writer of session `session` publishes in, and the
  * partition patterns its reader subscribes to: every writer's partition but its
  * own, so a session's writer does not also send each edit to its own reader. */

@@ -61,6 +61,7 @@ class PlanServer {
  public:
   /** `on_request` runs on a middleware thread; it must only queue the request. */
   PlanServer(Participant& participant, std::function<void(plan::PlanRequest)> on_request);
+  ~PlanServer();
   PlanServer(const PlanServer&) = delete;
   PlanServer& operator=(const PlanServer&) = delete;
 

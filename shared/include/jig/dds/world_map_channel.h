@@ -28,6 +28,7 @@ class WorldMapSubscriber {
  public:
   /** @throws std::runtime_error if Fast DDS refuses the reader. */
   WorldMapSubscriber(Participant& participant, std::function<void(world::WorldMap)> on_map);
+  ~WorldMapSubscriber();
   WorldMapSubscriber(const WorldMapSubscriber&) = delete;
   WorldMapSubscriber& operator=(const WorldMapSubscriber&) = delete;
 
