@@ -1,14 +1,11 @@
-#include "jig/store/fixture_db.h"
-
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/idl/fixturePubSubTypes.h>
+#include <jig/store/fixture_db.h>
 #include <sqlite3.h>
 
 #include <cstring>
 #include <stdexcept>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
-#include <jig/idl/fixturePubSubTypes.h>
-
-#include "jig/dds/fixture_conversion.h"
 
 namespace jig::store {
 namespace {

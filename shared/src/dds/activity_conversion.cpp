@@ -1,4 +1,4 @@
-#include "jig/dds/activity_conversion.h"
+#include <jig/dds/activity_conversion.h>
 
 namespace jig::dds {
 

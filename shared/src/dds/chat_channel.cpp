@@ -1,16 +1,14 @@
+#include <jig/core/clock.h>
 #include <jig/dds/chat_channel.h>
-
-#include <iostream>
-#include <stdexcept>
+#include <jig/dds/topics.h>
+#include <jig/idl/chatPubSubTypes.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/chatPubSubTypes.h>
-
-#include <jig/core/clock.h>
-#include <jig/dds/topics.h>
+#include <iostream>
+#include <stdexcept>
 
 namespace jig::dds {
 
@@ -34,7 +32,10 @@ class ChatChannel::Listener : public DataReaderListener {
 
 ChatChannel::ChatChannel(Participant& participant, std::string operator_name, std::uint64_t session,
                          std::function<void(const ChatLine&)> on_line)
-    : participant_(participant), operator_(std::move(operator_name)), session_(session), on_line_(std::move(on_line)) {
+    : participant_(participant),
+      operator_(std::move(operator_name)),
+      session_(session),
+      on_line_(std::move(on_line)) {
   listener_ = std::make_unique<Listener>(this);
   Topic* topic = participant_.GetTopic(kChatTopic, TypeSupport(new idl::ChatMsgPubSubType()));
   writer_.Open(participant_, topic, ChatWriterQos(), "voice loop");
@@ -81,8 +82,8 @@ void ChatChannel::Add(ChatLine line) {
 void ChatChannel::Flush(std::chrono::milliseconds timeout) {
   const auto ms = timeout.count();
   // A reader that does not acknowledge in time is not waited for: leaving goes on.
-  (void)writer_->wait_for_acknowledgments(
-      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+  (void)writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+      static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
 }
 
 std::vector<ChatLine> ChatChannel::lines() const {

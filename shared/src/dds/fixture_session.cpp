@@ -1,26 +1,24 @@
+#include <fmt/format.h>
+#include <jig/core/clock.h>
+#include <jig/dds/fixture_conversion.h>
 #include <jig/dds/fixture_session.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/activityPubSubTypes.h>
+#include <jig/idl/fixturePubSubTypes.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <iostream>
-#include <random>
-#include <stdexcept>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
-#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/activityPubSubTypes.h>
-#include <jig/idl/fixturePubSubTypes.h>
-
-#include <fmt/format.h>
-#include <jig/core/clock.h>
-#include <jig/dds/fixture_conversion.h>
-#include <jig/dds/topics.h>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <iostream>
+#include <random>
+#include <stdexcept>
 
 namespace jig::dds {
 
@@ -69,13 +67,20 @@ std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
 
 const char* EventTypeName(SessionEvent::Type type) {
   switch (type) {
-    case SessionEvent::Type::kCreated: return "created";
-    case SessionEvent::Type::kUpdated: return "updated";
-    case SessionEvent::Type::kDeleted: return "deleted";
-    case SessionEvent::Type::kConflictLost: return "conflict";
-    case SessionEvent::Type::kRenamed: return "renamed";
-    case SessionEvent::Type::kDropped: return "dropped";
-    case SessionEvent::Type::kActivity: return "activity";
+    case SessionEvent::Type::kCreated:
+      return "created";
+    case SessionEvent::Type::kUpdated:
+      return "updated";
+    case SessionEvent::Type::kDeleted:
+      return "deleted";
+    case SessionEvent::Type::kConflictLost:
+      return "conflict";
+    case SessionEvent::Type::kRenamed:
+      return "renamed";
+    case SessionEvent::Type::kDropped:
+      return "dropped";
+    case SessionEvent::Type::kActivity:
+      return "activity";
   }
   return "unknown";
 }
@@ -137,20 +142,22 @@ class FixtureSession::ActivityListener : public DataReaderListener {
   FixtureSession* session_;
 };
 
-FixtureSession::FixtureSession(Participant& participant, core::Author author,
-                               EventHandler on_event)
+FixtureSession::FixtureSession(Participant& participant, core::Author author, EventHandler on_event)
     : participant_(participant), author_(std::move(author)), on_event_(std::move(on_event)) {
   core::CheckName(author_.name);
   reader_listener_ = std::make_unique<ReaderListener>(this);
   writer_listener_ = std::make_unique<WriterListener>(this);
   activity_listener_ = std::make_unique<ActivityListener>(this);
 
-  Topic* fixtures = participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
-  Topic* activity = participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
+  Topic* fixtures =
+      participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
+  Topic* activity =
+      participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
   PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
   pub_qos.partition().push_back(FixturesWriterPartition(author_.session).c_str());
   SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
-  for (const auto& p : FixturesReaderPartitions(author_.session)) sub_qos.partition().push_back(p.c_str());
+  for (const auto& p : FixturesReaderPartitions(author_.session))
+    sub_qos.partition().push_back(p.c_str());
   fixtures_publisher_ = participant_.CreatePublisher(pub_qos);
   fixtures_subscriber_ = participant_.CreateSubscriber(sub_qos);
   writer_.Open(participant_, fixtures, FixturesWriterQos(), "fixtures", writer_listener_.get(),
@@ -337,7 +344,8 @@ void FixtureSession::OnSamples() {
   // an operator who sees a peer's later fixture (a "ready" marker) also has
   // that peer's earlier ones.
   std::vector<std::pair<idl::FixtureMsg, SampleInfo>> batch(1);
-  while (reader_->take_next_sample(&batch.back().first, &batch.back().second) == ReturnCode_t::RETCODE_OK) {
+  while (reader_->take_next_sample(&batch.back().first, &batch.back().second) ==
+         ReturnCode_t::RETCODE_OK) {
     if (batch.back().second.valid_data) batch.emplace_back();
   }
   batch.pop_back();  // the slot the last take did not fill
@@ -372,8 +380,7 @@ void FixtureSession::OnSamples() {
       std::lock_guard<std::mutex> lock(mutex_);
       result = store_.Apply(f, author_);
       // Two creates of one auto-chosen name: the loser keeps its fixture under a new name.
-      rename = result.local_edit_lost && result.previous &&
-               IsCreateCollision(*result.previous, f);
+      rename = result.local_edit_lost && result.previous && IsCreateCollision(*result.previous, f);
     }
     if (result.status != core::ApplyResult::Status::kApplied) continue;
     changed_.notify_all();

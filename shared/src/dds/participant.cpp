@@ -1,20 +1,19 @@
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <jig/dds/participant.h>
 
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace jig::dds {
 
@@ -103,7 +102,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
   auto& builtin = qos.wire_protocol().builtin;
-  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
+  builtin.discovery_config.leaseDuration =
+      eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
   builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(options.lease_duration_s > 2 ? 1 : 0, 500000000);
   if (options.transport != Transport::kBuiltin) {
@@ -170,8 +170,9 @@ SubscriberPtr Participant::CreateSubscriber(const SubscriberQos& qos) {
   return subscriber;
 }
 
-DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos, DataWriterListener* listener,
-                                      const StatusMask& mask, Publisher* publisher) {
+DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
+                                      DataWriterListener* listener, const StatusMask& mask,
+                                      Publisher* publisher) {
   return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
 }
 
@@ -201,11 +202,13 @@ class Participant::SerializedListener : public DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_liveliness_changed(r, s);
   }
-  void on_requested_deadline_missed(DataReader* r, const RequestedDeadlineMissedStatus& s) override {
+  void on_requested_deadline_missed(DataReader* r,
+                                    const RequestedDeadlineMissedStatus& s) override {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_requested_deadline_missed(r, s);
   }
-  void on_requested_incompatible_qos(DataReader* r, const RequestedIncompatibleQosStatus& s) override {
+  void on_requested_incompatible_qos(DataReader* r,
+                                     const RequestedIncompatibleQosStatus& s) override {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_requested_incompatible_qos(r, s);
   }
@@ -215,8 +218,9 @@ class Participant::SerializedListener : public DataReaderListener {
   std::mutex mutex_;
 };
 
-DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos, DataReaderListener* listener,
-                                      const StatusMask& mask, DataReader** out, Subscriber* subscriber) {
+DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
+                                      DataReaderListener* listener, const StatusMask& mask,
+                                      DataReader** out, Subscriber* subscriber) {
   Subscriber* sub = subscriber ? subscriber : subscriber_;
   *out = sub->create_datareader(topic, qos, nullptr, StatusMask::none());
   if (!*out) return nullptr;

@@ -1,18 +1,16 @@
+#include <jig/core/clock.h>
 #include <jig/dds/plan_channel.h>
-
-#include <iostream>
-#include <stdexcept>
+#include <jig/dds/plan_request_conversion.h>
+#include <jig/dds/plan_result_conversion.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/planningPubSubTypes.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/planningPubSubTypes.h>
-
-#include <jig/core/clock.h>
-#include <jig/dds/plan_request_conversion.h>
-#include <jig/dds/plan_result_conversion.h>
-#include <jig/dds/topics.h>
+#include <iostream>
+#include <stdexcept>
 
 namespace jig::dds {
 
@@ -50,8 +48,10 @@ PlanClient::PlanClient(Participant& participant,
                        std::function<void(const plan::PlanResult&)> on_result)
     : participant_(participant), on_result_(std::move(on_result)) {
   listener_ = std::make_unique<Listener>([this] { OnResults(); });
-  Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
-  Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
+  Topic* requests =
+      participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
+  Topic* results =
+      participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
   writer_.Open(participant_, requests, PlanRequestsWriterQos(), "plan request");
   reader_.Open(participant_, results, PlanResultsReaderQos(), listener_.get(),
                StatusMask::data_available(), "plan result");
@@ -150,8 +150,10 @@ bool PlanClient::WaitFor(const std::string& id, std::chrono::milliseconds timeou
 PlanServer::PlanServer(Participant& participant, std::function<void(plan::PlanRequest)> on_request)
     : participant_(participant), on_request_(std::move(on_request)) {
   listener_ = std::make_unique<Listener>([this] { OnRequests(); });
-  Topic* requests = participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
-  Topic* results = participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
+  Topic* requests =
+      participant_.GetTopic(kPlanRequestsTopic, TypeSupport(new idl::PlanRequestMsgPubSubType()));
+  Topic* results =
+      participant_.GetTopic(kPlanResultsTopic, TypeSupport(new idl::PlanResultMsgPubSubType()));
   writer_.Open(participant_, results, PlanResultsWriterQos(), "plan result");
   reader_.Open(participant_, requests, PlanRequestsReaderQos(), listener_.get(),
                StatusMask::data_available(), "plan request");

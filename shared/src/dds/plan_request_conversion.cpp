@@ -1,4 +1,4 @@
-#include "jig/dds/plan_request_conversion.h"
+#include <jig/dds/plan_request_conversion.h>
 
 #include <stdexcept>
 

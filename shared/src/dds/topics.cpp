@@ -1,4 +1,4 @@
-#include "jig/dds/topics.h"
+#include <jig/dds/topics.h>
 
 namespace jig::dds {
 
@@ -16,8 +16,7 @@ void UnlimitedInstances(Qos& qos) {
   qos.resource_limits().max_samples = 0;
   qos.resource_limits().max_samples_per_instance = 1;
   qos.resource_limits().allocated_samples = 64;
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "jig/dds/world_map_conversion.h"
+#include <jig/dds/world_map_conversion.h>
 
 namespace jig::dds {
 

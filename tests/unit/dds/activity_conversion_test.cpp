@@ -1,6 +1,5 @@
-#include "jig/dds/activity_conversion.h"
-
 #include <gtest/gtest.h>
+#include <jig/dds/activity_conversion.h>
 
 namespace jig::dds {
 namespace {

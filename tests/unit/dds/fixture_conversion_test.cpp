@@ -1,8 +1,6 @@
-#include "jig/dds/fixture_conversion.h"
-
 #include <gtest/gtest.h>
-
-#include "jig/core/fixture_store.h"
+#include <jig/core/fixture_store.h>
+#include <jig/dds/fixture_conversion.h>
 
 namespace jig::dds {
 namespace {

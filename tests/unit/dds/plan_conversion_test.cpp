@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
-
-#include "jig/dds/plan_request_conversion.h"
-#include "jig/dds/plan_result_conversion.h"
+#include <jig/dds/plan_request_conversion.h>
+#include <jig/dds/plan_result_conversion.h>
 
 namespace jig::dds {
 namespace {

@@ -1,6 +1,5 @@
-#include "jig/dds/world_map_conversion.h"
-
 #include <gtest/gtest.h>
+#include <jig/dds/world_map_conversion.h>
 
 namespace jig::dds {
 namespace {

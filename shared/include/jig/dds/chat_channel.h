@@ -1,5 +1,8 @@
 #pragma once
 
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -8,9 +11,6 @@
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include <jig/dds/endpoint.h>
-#include <jig/dds/participant.h>
 
 namespace jig::dds {
 

@@ -1,5 +1,11 @@
 #pragma once
 
+#include <jig/core/fixture_store.h>
+#include <jig/dds/activity_conversion.h>
+#include <jig/dds/endpoint.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/participant.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -12,12 +18,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <jig/core/fixture_store.h>
-#include <jig/dds/activity_conversion.h>
-#include <jig/dds/endpoint.h>
-#include <jig/dds/fixture_conversion.h>
-#include <jig/dds/participant.h>
 
 namespace jig::dds {
 
@@ -109,7 +109,8 @@ class FixtureSession {
   bool WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,
                  std::chrono::milliseconds timeout) const;
 
-  /** Waits until every matched reader acknowledged every write; true if they did within `timeout`. */
+  /** Waits until every matched reader acknowledged every write; true if they did within `timeout`.
+   */
   bool Flush(std::chrono::milliseconds timeout) const;
 
   /** Number of matched readers of the fixtures topic: the other participants'

@@ -1,9 +1,5 @@
 #pragma once
 
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <jig/core/cli.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -11,6 +7,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace eprosima::fastdds::dds {
 class DataReader;
@@ -97,15 +96,17 @@ class Participant {
    * once it is set. Returns `*out` (nullptr if Fast DDS refused). */
   eprosima::fastdds::dds::DataReader* CreateReader(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataReaderQos& qos,
-      eprosima::fastdds::dds::DataReaderListener* listener, const eprosima::fastdds::dds::StatusMask& mask,
-      eprosima::fastdds::dds::DataReader** out, eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
+      eprosima::fastdds::dds::DataReaderListener* listener,
+      const eprosima::fastdds::dds::StatusMask& mask, eprosima::fastdds::dds::DataReader** out,
+      eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
 
   /** Creates a writer in `publisher` (default: this participant's); nullptr if
    * Fast DDS refused. Readers and writers are owned by dds::Reader and dds::Writer,
    * which call these two. */
   eprosima::fastdds::dds::DataWriter* CreateWriter(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
-      eprosima::fastdds::dds::DataWriterListener* listener, const eprosima::fastdds::dds::StatusMask& mask,
+      eprosima::fastdds::dds::DataWriterListener* listener,
+      const eprosima::fastdds::dds::StatusMask& mask,
       eprosima::fastdds::dds::Publisher* publisher = nullptr);
 
   /** A publisher or subscriber of its own (partitions), deleted when released.

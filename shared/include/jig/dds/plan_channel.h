@@ -1,5 +1,10 @@
 #pragma once
 
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+#include <jig/plan/plan_request.h>
+#include <jig/plan/plan_result.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -10,11 +15,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <jig/dds/endpoint.h>
-#include <jig/dds/participant.h>
-#include <jig/plan/plan_request.h>
-#include <jig/plan/plan_result.h>
 
 namespace jig::dds {
 

@@ -1,8 +1,7 @@
 #pragma once
 
 #include <jig/idl/planning.h>
-
-#include "jig/plan/plan_request.h"
+#include <jig/plan/plan_request.h>
 
 namespace jig::dds {
 

@@ -1,8 +1,7 @@
 #pragma once
 
 #include <jig/idl/planning.h>
-
-#include "jig/plan/plan_result.h"
+#include <jig/plan/plan_result.h>
 
 namespace jig::dds {
 

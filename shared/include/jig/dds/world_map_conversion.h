@@ -1,8 +1,7 @@
 #pragma once
 
 #include <jig/idl/world.h>
-
-#include "jig/world/world_map.h"
+#include <jig/world/world_map.h>
 
 namespace jig::dds {
 

@@ -1,9 +1,9 @@
 #pragma once
 
+#include <jig/core/fixture.h>
+
 #include <string>
 #include <vector>
-
-#include "jig/core/fixture.h"
 
 struct sqlite3;
 struct sqlite3_stmt;
