@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "expect_throw_message.h"
+#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {
@@ -47,6 +47,12 @@ TEST(PoseTest, RpyAtGimbalLockStillGivesTheSameRotation) {
                 RpyByAngleAxis(rpy.x(), rpy.y(), rpy.z()).coeffs().isApprox(
                     -pose.orientation.coeffs(), 1e-9));
   }
+}
+
+TEST(PoseTest, RpyOfARotationMatrixIsThePosesRpy) {
+  const Pose p = Pose::FromXyzRpy(0, 0, 0, 0.3, -0.7, 2.0);
+  EXPECT_TRUE(Pose::RpyOf(p.orientation.toRotationMatrix()).isApprox(p.Rpy(), 1e-14));
+  EXPECT_TRUE(Pose::RpyOf(p.ToIsometry().linear()).isApprox(Eigen::Vector3d(0.3, -0.7, 2.0), 1e-12));
 }
 
 TEST(PoseTest, ParsesSixAndSevenNumbers) {
