@@ -1,16 +1,14 @@
-#include "jig/dds/chat_channel.h"
-
-#include <iostream>
-#include <stdexcept>
+#include <jig/core/clock.h>
+#include <jig/dds/chat_channel.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/chatPubSubTypes.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/chatPubSubTypes.h>
-
-#include "jig/core/clock.h"
-#include "jig/dds/topics.h"
+#include <iostream>
+#include <stdexcept>
 
 namespace jig::dds {
 
@@ -34,21 +32,18 @@ class ChatChannel::Listener : public DataReaderListener {
 
 ChatChannel::ChatChannel(Participant& participant, std::string operator_name, std::uint64_t session,
                          std::function<void(const ChatLine&)> on_line)
-    : participant_(participant), operator_(std::move(operator_name)), session_(session), on_line_(std::move(on_line)) {
+    : participant_(participant),
+      operator_(std::move(operator_name)),
+      session_(session),
+      on_line_(std::move(on_line)) {
   listener_ = std::make_unique<Listener>(this);
   Topic* topic = participant_.GetTopic(kChatTopic, TypeSupport(new idl::ChatMsgPubSubType()));
-  writer_ = participant_.publisher()->create_datawriter(topic, ChatWriterQos());
-  participant_.CreateReader(topic, ChatReaderQos(), listener_.get(), StatusMask::data_available(), &reader_);
-  if (!writer_ || !reader_) throw std::runtime_error("Fast DDS refused to create the voice loop reader and writer");
+  writer_.Open(participant_, topic, ChatWriterQos(), "voice loop");
+  reader_.Open(participant_, topic, ChatReaderQos(), listener_.get(), StatusMask::data_available(),
+               "voice loop");
 }
 
-ChatChannel::~ChatChannel() {
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  if (writer_) participant_.publisher()->delete_datawriter(writer_);
-}
+ChatChannel::~ChatChannel() = default;
 
 void ChatChannel::Say(const std::string& text) {
   if (text.empty()) throw std::invalid_argument("say needs something to say");
@@ -61,7 +56,7 @@ void ChatChannel::Say(const std::string& text) {
   }
   msg.text(text);
   msg.stamp_ns(core::WallClockNs());
-  if (!writer_->write(&msg)) throw std::runtime_error("Fast DDS refused to write to the voice loop");
+  writer_.Write(&msg, "to the voice loop");
   Add({operator_, text, msg.stamp_ns()});
 }
 
@@ -86,8 +81,9 @@ void ChatChannel::Add(ChatLine line) {
 
 void ChatChannel::Flush(std::chrono::milliseconds timeout) {
   const auto ms = timeout.count();
-  writer_->wait_for_acknowledgments(
-      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
+  // A reader that does not acknowledge in time is not waited for: leaving goes on.
+  (void)writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+      static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1000000)));
 }
 
 std::vector<ChatLine> ChatChannel::lines() const {

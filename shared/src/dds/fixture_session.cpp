@@ -1,25 +1,24 @@
-#include "jig/dds/fixture_session.h"
+#include <fmt/format.h>
+#include <jig/core/clock.h>
+#include <jig/dds/fixture_conversion.h>
+#include <jig/dds/fixture_session.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/activityPubSubTypes.h>
+#include <jig/idl/fixturePubSubTypes.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
-#include <iostream>
-#include <stdexcept>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
-#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <jig/idl/activityPubSubTypes.h>
-#include <jig/idl/fixturePubSubTypes.h>
-
-#include "jig/dds/fixture_conversion.h"
-#include "jig/dds/topics.h"
-#include "jig/core/clock.h"
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <iostream>
+#include <random>
+#include <stdexcept>
 
 namespace jig::dds {
 
@@ -46,10 +45,13 @@ void ValidateReceived(const core::Fixture& f, const core::KindRegistry& kinds) {
 
 }  // namespace
 
+std::uint64_t NewSessionId() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
 std::string FixturesWriterPartition(std::uint64_t session) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(session));
-  return std::string("jig.") + hex;
+  return fmt::format("jig.{:016x}", session);
 }
 
 std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
@@ -65,13 +67,20 @@ std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
 
 const char* EventTypeName(SessionEvent::Type type) {
   switch (type) {
-    case SessionEvent::Type::kCreated: return "created";
-    case SessionEvent::Type::kUpdated: return "updated";
-    case SessionEvent::Type::kDeleted: return "deleted";
-    case SessionEvent::Type::kConflictLost: return "conflict";
-    case SessionEvent::Type::kRenamed: return "renamed";
-    case SessionEvent::Type::kDropped: return "dropped";
-    case SessionEvent::Type::kActivity: return "activity";
+    case SessionEvent::Type::kCreated:
+      return "created";
+    case SessionEvent::Type::kUpdated:
+      return "updated";
+    case SessionEvent::Type::kDeleted:
+      return "deleted";
+    case SessionEvent::Type::kConflictLost:
+      return "conflict";
+    case SessionEvent::Type::kRenamed:
+      return "renamed";
+    case SessionEvent::Type::kDropped:
+      return "dropped";
+    case SessionEvent::Type::kActivity:
+      return "activity";
   }
   return "unknown";
 }
@@ -133,78 +142,51 @@ class FixtureSession::ActivityListener : public DataReaderListener {
   FixtureSession* session_;
 };
 
-FixtureSession::FixtureSession(Participant& participant, core::Author author,
-                               EventHandler on_event)
+FixtureSession::FixtureSession(Participant& participant, core::Author author, EventHandler on_event)
     : participant_(participant), author_(std::move(author)), on_event_(std::move(on_event)) {
   core::CheckName(author_.name);
   reader_listener_ = std::make_unique<ReaderListener>(this);
   writer_listener_ = std::make_unique<WriterListener>(this);
   activity_listener_ = std::make_unique<ActivityListener>(this);
-  worker_ = std::thread([this] { WorkerLoop(); });
 
-  Topic* fixtures = participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
-  Topic* activity = participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
+  Topic* fixtures =
+      participant_.GetTopic(kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
+  Topic* activity =
+      participant_.GetTopic(kActivityTopic, TypeSupport(new idl::ActivityMsgPubSubType()));
   PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
   pub_qos.partition().push_back(FixturesWriterPartition(author_.session).c_str());
   SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
-  for (const auto& p : FixturesReaderPartitions(author_.session)) sub_qos.partition().push_back(p.c_str());
-  fixtures_publisher_ = participant_.get()->create_publisher(pub_qos);
-  fixtures_subscriber_ = participant_.get()->create_subscriber(sub_qos);
-  if (!fixtures_publisher_ || !fixtures_subscriber_) {
-    Cleanup();
-    throw std::runtime_error("Fast DDS refused to create the fixtures publisher and subscriber");
-  }
-  writer_ = fixtures_publisher_->create_datawriter(fixtures, FixturesWriterQos(), writer_listener_.get(),
-                                                   StatusMask::publication_matched());
-  activity_writer_ = participant_.publisher()->create_datawriter(activity, ActivityWriterQos());
-  participant_.CreateReader(fixtures, FixturesReaderQos(), reader_listener_.get(),
-                            StatusMask::data_available() << StatusMask::subscription_matched(), &reader_,
-                            fixtures_subscriber_);
-  participant_.CreateReader(activity, ActivityReaderQos(), activity_listener_.get(), StatusMask::data_available(),
-                            &activity_reader_);
-  if (!writer_ || !reader_ || !activity_writer_ || !activity_reader_) {
-    Cleanup();
-    throw std::runtime_error("Fast DDS refused to create the fixture readers and writers");
-  }
+  for (const auto& p : FixturesReaderPartitions(author_.session))
+    sub_qos.partition().push_back(p.c_str());
+  fixtures_publisher_ = participant_.CreatePublisher(pub_qos);
+  fixtures_subscriber_ = participant_.CreateSubscriber(sub_qos);
+  writer_.Open(participant_, fixtures, FixturesWriterQos(), "fixtures", writer_listener_.get(),
+               StatusMask::publication_matched(), fixtures_publisher_.get());
+  activity_writer_.Open(participant_, activity, ActivityWriterQos(), "activity");
+  reader_.Open(participant_, fixtures, FixturesReaderQos(), reader_listener_.get(),
+               StatusMask::data_available() << StatusMask::subscription_matched(), "fixtures",
+               fixtures_subscriber_.get());
+  activity_reader_.Open(participant_, activity, ActivityReaderQos(), activity_listener_.get(),
+                        StatusMask::data_available(), "activity");
+  // Last, so a refused entity above leaves no thread to join; tasks posted
+  // meanwhile wait in the queue.
+  worker_ = std::thread([this] { WorkerLoop(); });
 }
 
-FixtureSession::~FixtureSession() { Cleanup(); }
+FixtureSession::~FixtureSession() {
+  // Readers first, so no callback runs into a half-destroyed session.
+  reader_.Close();
+  activity_reader_.Close();
+  StopWorker();
+}
 
-void FixtureSession::Cleanup() {
-  // Listeners first, so no callback runs into a half-destroyed session.
-  if (reader_) {
-    reader_->set_listener(nullptr);
-    fixtures_subscriber_->delete_datareader(reader_);
-    reader_ = nullptr;
-  }
-  if (activity_reader_) {
-    activity_reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(activity_reader_);
-    activity_reader_ = nullptr;
-  }
+void FixtureSession::StopWorker() {
   {
     std::lock_guard<std::mutex> lock(tasks_mutex_);
     stopping_ = true;
   }
   tasks_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
-  if (writer_) {
-    writer_->set_listener(nullptr);
-    fixtures_publisher_->delete_datawriter(writer_);
-    writer_ = nullptr;
-  }
-  if (fixtures_publisher_) {
-    participant_.get()->delete_publisher(fixtures_publisher_);
-    fixtures_publisher_ = nullptr;
-  }
-  if (fixtures_subscriber_) {
-    participant_.get()->delete_subscriber(fixtures_subscriber_);
-    fixtures_subscriber_ = nullptr;
-  }
-  if (activity_writer_) {
-    participant_.publisher()->delete_datawriter(activity_writer_);
-    activity_writer_ = nullptr;
-  }
 }
 
 void FixtureSession::Post(std::function<void()> task) {
@@ -247,9 +229,7 @@ void FixtureSession::Emit(const std::vector<SessionEvent>& events) {
 void FixtureSession::Publish(const core::Fixture& version) { Publish(version, ToMsg(version)); }
 
 void FixtureSession::Publish(const core::Fixture& version, idl::FixtureMsg msg) {
-  if (!writer_->write(&msg)) {
-    throw std::runtime_error("Fast DDS refused to write fixture '" + version.name + "'");
-  }
+  writer_.Write(&msg, "fixture '" + version.name + "'");
   std::lock_guard<std::mutex> lock(mutex_);
   written_[version.name] = {version.stamp.generation, version.stamp.revision, version.stamp.author,
                             version.stamp.session, version.deleted};
@@ -364,7 +344,8 @@ void FixtureSession::OnSamples() {
   // an operator who sees a peer's later fixture (a "ready" marker) also has
   // that peer's earlier ones.
   std::vector<std::pair<idl::FixtureMsg, SampleInfo>> batch(1);
-  while (reader_->take_next_sample(&batch.back().first, &batch.back().second) == ReturnCode_t::RETCODE_OK) {
+  while (reader_->take_next_sample(&batch.back().first, &batch.back().second) ==
+         ReturnCode_t::RETCODE_OK) {
     if (batch.back().second.valid_data) batch.emplace_back();
   }
   batch.pop_back();  // the slot the last take did not fill
@@ -399,8 +380,7 @@ void FixtureSession::OnSamples() {
       std::lock_guard<std::mutex> lock(mutex_);
       result = store_.Apply(f, author_);
       // Two creates of one auto-chosen name: the loser keeps its fixture under a new name.
-      rename = result.local_edit_lost && result.previous &&
-               IsCreateCollision(*result.previous, f);
+      rename = result.local_edit_lost && result.previous && IsCreateCollision(*result.previous, f);
     }
     if (result.status != core::ApplyResult::Status::kApplied) continue;
     changed_.notify_all();
@@ -483,9 +463,7 @@ void FixtureSession::RelayMissing() {
 void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {
   Activity activity{author_.name, fixture, action, core::WallClockNs()};
   idl::ActivityMsg msg = ToMsg(activity);
-  if (!activity_writer_->write(&msg)) {
-    throw std::runtime_error("Fast DDS refused to write activity");
-  }
+  activity_writer_.Write(&msg, "activity");
 }
 
 void FixtureSession::OnActivity() {
@@ -546,6 +524,17 @@ std::map<std::string, Activity> FixtureSession::Activities() const {
 void FixtureSession::Read(const std::function<void(const core::FixtureStore&)>& read) const {
   std::lock_guard<std::mutex> lock(mutex_);
   read(store_);
+}
+
+bool FixtureSession::WaitForNames(const std::vector<std::string>& names,
+                                  std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] {
+    for (const auto& name : names) {
+      if (!name.empty() && store_.all().count(name) == 0) return false;
+    }
+    return true;
+  });
 }
 
 bool FixtureSession::WaitUntil(const std::function<bool(const core::FixtureStore&)>& done,

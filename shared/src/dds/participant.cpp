@@ -1,18 +1,19 @@
-#include "jig/dds/participant.h"
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <jig/dds/participant.h>
 
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <iostream>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace jig::dds {
 
@@ -77,6 +78,18 @@ void ConfigureLibraryOnce() {
   (void)configured;
 }
 
+// Deletes what the participant still contains (topics, the default publisher
+// and subscriber), then the participant; a refusal is logged: it runs in destructors.
+void DeleteParticipant(DomainParticipant* participant) {
+  if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a participant's entities\n";
+  }
+  if (DomainParticipantFactory::get_instance()->delete_participant(participant) !=
+      ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a participant\n";
+  }
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
@@ -89,7 +102,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
   auto& builtin = qos.wire_protocol().builtin;
-  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
+  builtin.discovery_config.leaseDuration =
+      eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
   builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(options.lease_duration_s > 2 ? 1 : 0, 500000000);
   if (options.transport != Transport::kBuiltin) {
@@ -123,16 +137,43 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
-    participant_->delete_contained_entities();
-    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    DeleteParticipant(participant_);
     throw std::runtime_error("Fast DDS refused to create a publisher or subscriber");
   }
 }
 
 Participant::~Participant() {
-  if (participant_ == nullptr) return;
-  participant_->delete_contained_entities();
-  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (participant_ != nullptr) DeleteParticipant(participant_);
+}
+
+void PublisherDeleter::operator()(Publisher* publisher) const {
+  if (publisher && participant->delete_publisher(publisher) != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a publisher\n";
+  }
+}
+
+void SubscriberDeleter::operator()(Subscriber* subscriber) const {
+  if (subscriber && participant->delete_subscriber(subscriber) != ReturnCode_t::RETCODE_OK) {
+    std::cerr << "jig: Fast DDS refused to delete a subscriber\n";
+  }
+}
+
+PublisherPtr Participant::CreatePublisher(const PublisherQos& qos) {
+  PublisherPtr publisher(participant_->create_publisher(qos), PublisherDeleter{participant_});
+  if (!publisher) throw std::runtime_error("Fast DDS refused to create a publisher");
+  return publisher;
+}
+
+SubscriberPtr Participant::CreateSubscriber(const SubscriberQos& qos) {
+  SubscriberPtr subscriber(participant_->create_subscriber(qos), SubscriberDeleter{participant_});
+  if (!subscriber) throw std::runtime_error("Fast DDS refused to create a subscriber");
+  return subscriber;
+}
+
+DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
+                                      DataWriterListener* listener, const StatusMask& mask,
+                                      Publisher* publisher) {
+  return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
 }
 
 // Hands a reader's callbacks to its owner's listener one at a time: the drain
@@ -161,11 +202,13 @@ class Participant::SerializedListener : public DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_liveliness_changed(r, s);
   }
-  void on_requested_deadline_missed(DataReader* r, const RequestedDeadlineMissedStatus& s) override {
+  void on_requested_deadline_missed(DataReader* r,
+                                    const RequestedDeadlineMissedStatus& s) override {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_requested_deadline_missed(r, s);
   }
-  void on_requested_incompatible_qos(DataReader* r, const RequestedIncompatibleQosStatus& s) override {
+  void on_requested_incompatible_qos(DataReader* r,
+                                     const RequestedIncompatibleQosStatus& s) override {
     std::lock_guard<std::mutex> lock(mutex_);
     inner_->on_requested_incompatible_qos(r, s);
   }
@@ -175,8 +218,9 @@ class Participant::SerializedListener : public DataReaderListener {
   std::mutex mutex_;
 };
 
-DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos, DataReaderListener* listener,
-                                      const StatusMask& mask, DataReader** out, Subscriber* subscriber) {
+DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
+                                      DataReaderListener* listener, const StatusMask& mask,
+                                      DataReader** out, Subscriber* subscriber) {
   Subscriber* sub = subscriber ? subscriber : subscriber_;
   *out = sub->create_datareader(topic, qos, nullptr, StatusMask::none());
   if (!*out) return nullptr;

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -8,13 +11,6 @@
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include "jig/dds/participant.h"
-
-namespace eprosima::fastdds::dds {
-class DataReader;
-class DataWriter;
-}  // namespace eprosima::fastdds::dds
 
 namespace jig::dds {
 
@@ -57,13 +53,14 @@ class ChatChannel {
   std::string operator_;
   std::uint64_t session_;
   std::function<void(const ChatLine&)> on_line_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::vector<ChatLine> lines_;
   std::uint32_t seq_ = 0;
+  // Last: the reader goes first, before what its listener uses.
+  std::unique_ptr<Listener> listener_;
+  Writer writer_;
+  Reader reader_;
 };
 
 }  // namespace jig::dds
