@@ -29,6 +29,12 @@ std::string DigestOf(const std::string& log) {
   return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
 }
 
+// The fixture a `fixture show` result describes.
+const Json& Shown(const Json& result) {
+  const auto it = result.find("fixture");
+  return it != result.end() ? *it : result;
+}
+
 long Count(const std::vector<std::string>& names, const std::string& name) {
   return std::count(names.begin(), names.end(), name);
 }
@@ -124,7 +130,7 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   EXPECT_EQ(DigestOf(dir + "/dan.log"), expected);
   auto show = Results(dir + "/dan.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(show[0]["params"]["radius"], "0.09") << show[0];
+  EXPECT_EQ(Field(Shown(show[0]).at("params"), "radius"), "0.09") << show[0];
   store->Signal(SIGTERM);
   EXPECT_EQ(store->Wait(10s), 0);
 }
@@ -239,7 +245,7 @@ TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
   EXPECT_TRUE(Events(dir + "/ben.log", "conflict").empty());  // ben made no edit
   auto show = Results(dir + "/ana.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(Field(show[0], "author"), "zoe");
+  EXPECT_EQ(Field(Shown(show[0]), "author"), "zoe") << show[0];
   EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
 
@@ -277,8 +283,8 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
   }
   auto show = Results(dir + "/ana.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(show[0]["params"]["radius"], "0.07") << show[0];
-  EXPECT_EQ(Field(show[0], "author"), "ben");
+  EXPECT_EQ(Field(Shown(show[0]).at("params"), "radius"), "0.07") << show[0];
+  EXPECT_EQ(Field(Shown(show[0]), "author"), "ben") << show[0];
   EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
 
@@ -346,7 +352,7 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   EXPECT_EQ(Field(dropped[0], "detail"), "GraspCylinder 'G9': radius must be > 0 (got -1)");
   auto show = Results(blog, "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(Field(show[0], "revision"), "1");
+  EXPECT_EQ(Field(Shown(show[0]), "revision"), "1") << show[0];
   EXPECT_EQ(Count(Names(Results(blog, "fixture list").at(0), "fixtures"), "G9"), 0);
 }
 
