@@ -124,7 +124,7 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   EXPECT_EQ(DigestOf(dir + "/dan.log"), expected);
   auto show = Results(dir + "/dan.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(show[0]["params"]["radius"], "0.09") << show[0];
+  EXPECT_EQ(show[0]["fixture"]["params"]["radius"], "0.09") << show[0];
   store->Signal(SIGTERM);
   EXPECT_EQ(store->Wait(10s), 0);
 }
@@ -239,7 +239,7 @@ TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
   EXPECT_TRUE(Events(dir + "/ben.log", "conflict").empty());  // ben made no edit
   auto show = Results(dir + "/ana.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(Field(show[0], "author"), "zoe");
+  EXPECT_EQ(Field(show[0]["fixture"], "author"), "zoe");
   EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
 
@@ -277,8 +277,8 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
   }
   auto show = Results(dir + "/ana.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(show[0]["params"]["radius"], "0.07") << show[0];
-  EXPECT_EQ(Field(show[0], "author"), "ben");
+  EXPECT_EQ(show[0]["fixture"]["params"]["radius"], "0.07") << show[0];
+  EXPECT_EQ(Field(show[0]["fixture"], "author"), "ben");
   EXPECT_EQ(DigestOf(dir + "/ana.log"), DigestOf(dir + "/ben.log"));
 }
 
@@ -346,7 +346,7 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   EXPECT_EQ(Field(dropped[0], "detail"), "GraspCylinder 'G9': radius must be > 0 (got -1)");
   auto show = Results(blog, "fixture show");
   ASSERT_EQ(show.size(), 1u);
-  EXPECT_EQ(Field(show[0], "revision"), "1");
+  EXPECT_EQ(Field(show[0]["fixture"], "revision"), "1");
   EXPECT_EQ(Count(Names(Results(blog, "fixture list").at(0), "fixtures"), "G9"), 0);
 }
 
