@@ -29,11 +29,8 @@ std::string DigestOf(const std::string& log) {
   return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
 }
 
-// The fixture a `fixture show` result describes.
-const Json& Shown(const Json& result) {
-  const auto it = result.find("fixture");
-  return it != result.end() ? *it : result;
-}
+// The fixture a `fixture show` result describes (the client prints it under "fixture").
+const Json& Shown(const Json& result) { return result.at("fixture"); }
 
 long Count(const std::vector<std::string>& names, const std::string& name) {
   return std::count(names.begin(), names.end(), name);
