@@ -4,6 +4,16 @@
 // sleep_until (optionally beside a CPU-heavy thread). JSON lines on stdout, the
 // last one a summary.
 
+#include <jig/core/cli.h>
+#include <jig/core/fixture_store.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/pacer.h>
+#include <jig/execution/segment_validation.h>
+#include <jig/execution/simulator.h>
+#include <jig/plan/lever_valve.h>
+#include <jig/planning/planner.h>
+#include <jig/world/scene.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,23 +21,12 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include <jig/core/cli.h>
-
 #include "bench_util.h"
-#include "jig/execution/pacer.h"
-#include "jig/core/fixture_store.h"
-#include "jig/execution/executor.h"
-#include "jig/execution/segment_validation.h"
-#include "jig/execution/simulator.h"
-#include "jig/plan/lever_valve.h"
-#include "jig/planning/planner.h"
-#include "jig/world/scene.h"
 
 namespace jig::bench {
 namespace {
@@ -47,9 +46,10 @@ int Main(int argc, char** argv) {
   double duration = 20;
   bool load = false;
   std::string root = JIG_SOURCE_DIR;
-  CLI::App app("The executor's figures: segment validation, the simulator flat out and the "
-               "1 kHz real-time loop.",
-               "jig-bench-executor");
+  CLI::App app(
+      "The executor's figures: segment validation, the simulator flat out and the "
+      "1 kHz real-time loop.",
+      "jig-bench-executor");
   app.footer(kFooter);
   app.add_option("--duration", duration, "seconds of the 1 kHz real-time loop (default 20)")
       ->check(CLI::Range(0.1, 3600.0))
@@ -58,7 +58,8 @@ int Main(int argc, char** argv) {
   app.add_option("--root", root, "the source tree with config/ (default: the build's)")
       ->type_name("DIR");
   if (const auto status = core::ParseCommandLine(app, argc, argv)) return *status;
-  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
+  const robot::RobotModel model =
+      robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
   const Eigen::VectorXd home = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
   core::FixtureStore store = plan::LeverValveStore();
 
@@ -111,15 +112,15 @@ int Main(int argc, char** argv) {
     execution::ValidationResult r =
         adjuster.Validate(ten, moved.all(), ten.waypoints.front(), core::Pose::Identity());
     adjust.push_back(Seconds(Clock::now() - t0) * 1e6);
-    if (r.status != execution::ValidationResult::Status::kAdjusted) throw std::runtime_error(r.reason);
+    if (r.status != execution::ValidationResult::Status::kAdjusted)
+      throw std::runtime_error(r.reason);
   }
-  const nlohmann::ordered_json v = {
-      {"phase", "validate"},
-      {"tags", 10},
-      {"waypoints", ten.waypoints.size()},
-      {"validate_us_p50", validate_us},
-      {"validate_us_p99", Quantile(us, 0.99)},
-      {"adjust_us_p50", Quantile(adjust, 0.5)}};
+  const nlohmann::ordered_json v = {{"phase", "validate"},
+                                    {"tags", 10},
+                                    {"waypoints", ten.waypoints.size()},
+                                    {"validate_us_p50", validate_us},
+                                    {"validate_us_p99", Quantile(us, 0.99)},
+                                    {"adjust_us_p50", Quantile(adjust, 0.5)}};
   std::cout << v.dump() << std::endl;
 
   // --- Flat out: the valve turn (with a 1 cm / 3 deg model error) on the executor.
@@ -132,7 +133,8 @@ int Main(int argc, char** argv) {
     sim->LoadScene(scene);
     core::Pose error;
     error.position = Eigen::Vector3d(0, 0.01, 0);
-    error.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+    error.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
     sim->SetModelError("lever", error);
     sim->SetConfiguration(home);
     if (sim_out) *sim_out = sim.get();
@@ -176,12 +178,9 @@ int Main(int argc, char** argv) {
   for (int i = 0; i < bare_steps; ++i) bare.Step();
   const double steps_per_s = bare_steps / Seconds(Clock::now() - bare_start);
   const nlohmann::ordered_json f = {
-      {"phase", "flat_out"},
-      {"ticks", ticks},
-      {"sim_speed", sim_speed},
-      {"sim_steps_per_s", steps_per_s},
-      {"turn_peak_force_n", peak},
-      {"valve_angle_deg", angle * 180 / M_PI},
+      {"phase", "flat_out"},       {"ticks", ticks},
+      {"sim_speed", sim_speed},    {"sim_steps_per_s", steps_per_s},
+      {"turn_peak_force_n", peak}, {"valve_angle_deg", angle * 180 / M_PI},
       {"grasped", sim->grasped()}};
   std::cout << f.dump() << std::endl;
 
@@ -232,32 +231,30 @@ int Main(int argc, char** argv) {
   stop = true;
   if (burner.joinable()) burner.join();
   const double missed_rate = static_cast<double>(missed) / n;
-  const nlohmann::ordered_json r = {
-      {"phase", "real_time"},
-      {"ticks", n},
-      {"load", load},
-      {"missed", missed},
-      {"missed_deadline_rate", missed_rate},
-      {"realtime_priority", realtime},
-      {"tick_us_p50", Quantile(tick_us, 0.5)},
-      {"tick_us_p99", Quantile(tick_us, 0.99)},
-      {"tick_us_max", Quantile(tick_us, 1.0)},
-      {"late_us_max", late_max},
-      {"segments", round}};
+  const nlohmann::ordered_json r = {{"phase", "real_time"},
+                                    {"ticks", n},
+                                    {"load", load},
+                                    {"missed", missed},
+                                    {"missed_deadline_rate", missed_rate},
+                                    {"realtime_priority", realtime},
+                                    {"tick_us_p50", Quantile(tick_us, 0.5)},
+                                    {"tick_us_p99", Quantile(tick_us, 0.99)},
+                                    {"tick_us_max", Quantile(tick_us, 1.0)},
+                                    {"late_us_max", late_max},
+                                    {"segments", round}};
   std::cout << r.dump() << std::endl;
 
-  const nlohmann::ordered_json summary = {
-      {"summary", true},
-      {"validate_us", validate_us},
-      {"adjust_us", Quantile(adjust, 0.5)},
-      {"sim_speed", sim_speed},
-      {"sim_steps_per_s", steps_per_s},
-      {"missed_deadline_rate", missed_rate},
-      {"load", load},
-      {"duration_s", duration},
-      {"tick_us_p99", Quantile(tick_us, 0.99)},
-      {"late_us_max", late_max},
-      {"turn_peak_force_n", peak}};
+  const nlohmann::ordered_json summary = {{"summary", true},
+                                          {"validate_us", validate_us},
+                                          {"adjust_us", Quantile(adjust, 0.5)},
+                                          {"sim_speed", sim_speed},
+                                          {"sim_steps_per_s", steps_per_s},
+                                          {"missed_deadline_rate", missed_rate},
+                                          {"load", load},
+                                          {"duration_s", duration},
+                                          {"tick_us_p99", Quantile(tick_us, 0.99)},
+                                          {"late_us_max", late_max},
+                                          {"turn_peak_force_n", peak}};
   std::cout << summary.dump() << std::endl;
   return 0;
 }

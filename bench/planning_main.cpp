@@ -2,28 +2,26 @@
 // with their fixtures placed as the paper describes, planned by jig's planner
 // and, in the same process from the same starts, by two OMPL baselines.
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <iostream>
-#include <map>
-#include <memory>
-#include <random>
-#include <sstream>
-#include <functional>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
-#include <Eigen/Geometry>
-
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include <jig/core/cli.h>
 #include <jig/core/fixture_store.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "bench_util.h"
 
@@ -163,16 +161,22 @@ Scenario LeverValve(const world::Scene& scene) {
   // The grasp near the lever's end, the gripper coming from the robot's side (-z).
   f.Add("GraspCylinder", "G", core::FrameRef::World(),
         v.pose * At(Eigen::Vector3d(0.68 * length, 0, 0),
-                    Columns(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX())),
+                    Columns(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
+                            Eigen::Vector3d::UnitX())),
         {{"radius", Num(radius)}, {"length", "0.12"}, {"pregrasp_offset", "0.12"}});
   f.Add("Axis", "A", core::FrameRef::World(), v.pose,
-        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:90deg goal:90deg"}, {"target", "G"}});
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"},
+         {"labels", "min:0 max:90deg goal:90deg"},
+         {"target", "G"}});
   const core::FixtureMap fixtures = f.all();
-  Scenario s{"lever_valve", "90 deg lever valve: GraspCylinder on the lever, Axis 0..90 deg", true, {}};
+  Scenario s{
+      "lever_valve", "90 deg lever valve: GraspCylinder on the lever, Axis 0..90 deg", true, {}};
   s.phases.push_back({kValveComposite,
                       Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
                       World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+                        return fixtures;
+                      }});
   return s;
 }
 
@@ -190,13 +194,17 @@ Scenario Wheel(const world::Scene& scene, const std::string& object, const std::
         v.pose * At(r * radial, Columns(-Eigen::Vector3d::UnitZ(), -radial, tangent)),
         {{"radius", Num(radius)}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
   f.Add("Axis", "A", core::FrameRef::World(), v.pose,
-        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:360deg goal:360deg"}, {"target", "G"}});
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"},
+         {"labels", "min:0 max:360deg goal:360deg"},
+         {"target", "G"}});
   const core::FixtureMap fixtures = f.all();
   Scenario s{name, object + " (r = " + Num(r) + " m): rim grasp, Axis 0..360 deg", true, {}};
   s.phases.push_back({kValveComposite,
                       Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
                       World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+                        return fixtures;
+                      }});
   return s;
 }
 
@@ -216,8 +224,11 @@ Scenario DoorHandle(const world::Scene& scene) {
   Fixtures f;
   f.Add("GraspCylinder", "G", core::FrameRef::World(),
         d.pose * At(grip + toward_hinge * (0.6 * length),
-                    Columns(Eigen::Vector3d::UnitX(), toward_hinge.cross(Eigen::Vector3d::UnitX()), toward_hinge)),
-        {{"radius", Num(Param(d, "handle_radius"))}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
+                    Columns(Eigen::Vector3d::UnitX(), toward_hinge.cross(Eigen::Vector3d::UnitX()),
+                            toward_hinge)),
+        {{"radius", Num(Param(d, "handle_radius"))},
+         {"length", "0.08"},
+         {"pregrasp_offset", "0.12"}});
   // Turning down: about -toward_hinge x ... the door normal (+x), right-handed so
   // that a positive turn takes the handle's free end down.
   const Eigen::Vector3d axis = toward_hinge.cross(-Eigen::Vector3d::UnitZ()).normalized();
@@ -227,18 +238,25 @@ Scenario DoorHandle(const world::Scene& scene) {
       "min:0 max:" + Num(latch_deg + 15) + "deg goal:" + Num(latch_deg) + "deg";
   // Three points on the plane normal to `axis`, in the order that makes it the normal.
   const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
-  auto point = [](const Eigen::Vector3d& p) { return Num(p.x()) + " " + Num(p.y()) + " " + Num(p.z()); };
+  auto point = [](const Eigen::Vector3d& p) {
+    return Num(p.x()) + " " + Num(p.y()) + " " + Num(p.z());
+  };
   f.Add("Axis", "A", core::FrameRef::World(), d.pose * At(grip),
         {{"points", point(0.1 * u) + "; " + point(0.1 * w) + "; " + point(-0.1 * u)},
-         {"labels", labels}, {"target", "G"}});
+         {"labels", labels},
+         {"target", "G"}});
   const core::FixtureMap fixtures = f.all();
-  Scenario s{"door_handle", "door lever handle: GraspCylinder on the lever, Axis latch turn " +
-                                Num(latch_deg) + " deg",
-             true, {}};
+  Scenario s{
+      "door_handle",
+      "door lever handle: GraspCylinder on the lever, Axis latch turn " + Num(latch_deg) + " deg",
+      true,
+      {}};
   const Eigen::Vector3d front = d.pose * grip;
-  s.phases.push_back({kValveComposite, Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0),
-                      World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  s.phases.push_back({kValveComposite,
+                      Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0), World(scene),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+                        return fixtures;
+                      }});
   return s;
 }
 
@@ -250,16 +268,22 @@ Scenario Debris(const world::Scene& scene) {
   Fixtures f;
   f.Add("GraspCylinder", "G", core::FrameRef::World(),
         b.pose * At(Eigen::Vector3d(0.25 * size.x(), 0, 0),
-                    Columns(Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX())),
+                    Columns(Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitY(),
+                            Eigen::Vector3d::UnitX())),
         {{"radius", Num(0.5 * size.z())}, {"length", "0.15"}, {"pregrasp_offset", "0.12"}});
   f.Add("Vector", "V", core::FrameRef::World(), Pose::Identity(),
         {{"direction", "0 0 1"}, {"distance", "0.15"}});
   const core::FixtureMap fixtures = f.all();
-  Scenario s{"debris", "debris board3 (leaning on the backstop): grasp, then Vector liftoff 0.15 m up", false, {}};
-  s.phases.push_back({"Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)",
-                      Pose::FromXyzRpy(b.pose.position.x() - 0.78, b.pose.position.y(), 0, 0, 0, 0),
-                      World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) { return fixtures; }});
+  Scenario s{"debris",
+             "debris board3 (leaning on the backstop): grasp, then Vector liftoff 0.15 m up",
+             false,
+             {}};
+  s.phases.push_back(
+      {"Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)",
+       Pose::FromXyzRpy(b.pose.position.x() - 0.78, b.pose.position.y(), 0, 0, 0, 0), World(scene),
+       [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+         return fixtures;
+       }});
   return s;
 }
 
@@ -279,29 +303,35 @@ Scenario WallCut(const world::Scene& scene) {
   // Cylinder axis up the handle; the gripper on the robot's side (-x), approaching +x.
   grasp.Add("GraspCylinder", "Drill", core::FrameRef::World(),
             handle * At(Eigen::Vector3d::Zero(),
-                        Columns(-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ())),
+                        Columns(-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+                                Eigen::Vector3d::UnitZ())),
             {{"radius", Num(hr)}, {"length", Num(hl * 0.7)}, {"pregrasp_offset", "0.12"}});
   const core::FixtureMap grasp_fixtures = grasp.all();
-  Scenario s{"wall_cut", "drill grasp, then a triangular cut (3 edges of 0.3 m, 15 mm deep) as one request", false, {}};
+  Scenario s{"wall_cut",
+             "drill grasp, then a triangular cut (3 edges of 0.3 m, 15 mm deep) as one request",
+             false,
+             {}};
   s.phases.push_back({"Plan(to=Drill.pregrasp); Plan(along=Drill.approach, to=Drill.grasp)",
                       Pose::FromXyzRpy(handle.position.x() - 1.15, handle.position.y(), 0, 0, 0, 0),
                       World(scene),
-                      [grasp_fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
-                        return grasp_fixtures;
-                      }});
+                      [grasp_fixtures](const robot::RobotModel&, const Eigen::VectorXd&,
+                                       const Pose&) { return grasp_fixtures; }});
   // The drill is in the hand now: the world model no longer has it on the table.
   world::Scene without = scene;
-  without.objects.erase(std::remove_if(without.objects.begin(), without.objects.end(),
-                                       [](const world::SceneObject& o) { return o.name == "drill"; }),
-                        without.objects.end());
+  without.objects.erase(
+      std::remove_if(without.objects.begin(), without.objects.end(),
+                     [](const world::SceneObject& o) { return o.name == "drill"; }),
+      without.objects.end());
   const Pose body_world = drill.pose;
   const Pose bit_world = drill.pose * At(Eigen::Vector3d(body.x() / 2, 0, 0),
-                                         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
-                                                                            Eigen::Vector3d::UnitX()));
-  const Eigen::Vector3d face = wall.pose.position - Eigen::Vector3d(VectorOf(wall, "size").x() / 2, 0, 0);
+                                         Eigen::Quaterniond::FromTwoVectors(
+                                             Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+  const Eigen::Vector3d face =
+      wall.pose.position - Eigen::Vector3d(VectorOf(wall, "size").x() / 2, 0, 0);
   // Path frame on the robot-facing surface: z out of the wall, y up.
-  const Pose path = At(face + Eigen::Vector3d(0, 0, -0.1),
-                       Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX()));
+  const Pose path =
+      At(face + Eigen::Vector3d(0, 0, -0.1),
+         Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX()));
   const double depth = 0.015;
   s.phases.push_back(
       {"Plan(to=Tri.start); Plan(along=Approach.along, to=Approach.end); "
@@ -314,10 +344,13 @@ Scenario WallCut(const world::Scene& scene) {
          Fixtures f;
          f.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"), tcp.Inverse() * body_world,
                {{"size", Num(body.x()) + " " + Num(body.y()) + " " + Num(body.z())}});
-         f.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"), tcp.Inverse() * bit_world,
+         f.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"),
+               tcp.Inverse() * bit_world,
                {{"radius", "0.004"}, {"length", "0.05"}, {"depth", Num(depth)}, {"axis", "0 0 1"}});
          f.Add("PlanarPath", "Tri", core::FrameRef::World(), path,
-               {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"}, {"closed", "1"}, {"subject", "fixture:Bit"}});
+               {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"},
+                {"closed", "1"},
+                {"subject", "fixture:Bit"}});
          f.Add("Vector", "Approach", core::FrameRef::OfFixture("Tri"), Pose::Identity(),
                {{"direction", "0 0 -1"}, {"distance", Num(depth)}, {"subject", "fixture:Bit"}});
          return f.all();
@@ -358,10 +391,14 @@ enum class Method { kOurs, kProjected, kAtlas, kTangentBundle };
 
 const char* MethodName(Method m) {
   switch (m) {
-    case Method::kOurs: return "ours";
-    case Method::kProjected: return "projected";
-    case Method::kAtlas: return "atlas";
-    case Method::kTangentBundle: return "tangent_bundle";
+    case Method::kOurs:
+      return "ours";
+    case Method::kProjected:
+      return "projected";
+    case Method::kAtlas:
+      return "atlas";
+    case Method::kTangentBundle:
+      return "tangent_bundle";
   }
   return "?";
 }
@@ -385,8 +422,10 @@ Stats Summarise(const std::vector<RunResult>& runs) {
   std::vector<double> ms;
   for (const auto& r : runs) {
     ++s.runs;
-    if (r.ok) ++s.ok;
-    else ++s.failures[r.failure];
+    if (r.ok)
+      ++s.ok;
+    else
+      ++s.failures[r.failure];
     ms.push_back(r.ms);
   }
   s.median_ms = Quantile(ms, 0.5);
@@ -467,7 +506,8 @@ nlohmann::ordered_json StatsJson(const Stats& s) {
 }
 
 int Main(const Options& options) {
-  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(options.root + "/config/robots/chimp.urdf");
+  const robot::RobotModel model =
+      robot::RobotModel::FromUrdfFile(options.root + "/config/robots/chimp.urdf");
   auto scene = [&](const std::string& name) {
     return world::Scene::FromFile(options.root + "/config/scenes/" + name + ".scene");
   };
@@ -484,11 +524,12 @@ int Main(const Options& options) {
     scenarios.erase(std::remove_if(scenarios.begin(), scenarios.end(),
                                    [&](const Scenario& s) { return s.name != options.scenario; }),
                     scenarios.end());
-    if (scenarios.empty()) throw std::invalid_argument("no scenario '" + options.scenario + "' (see --help)");
+    if (scenarios.empty())
+      throw std::invalid_argument("no scenario '" + options.scenario + "' (see --help)");
   }
-  std::cerr << "jig-bench-planning: " << options.seeds << " seeds (ours), " << options.baseline_seeds
-            << " seeds per baseline, budget " << options.budget << " s (ours), "
-            << options.baseline_budget << " s (baselines) per request\n";
+  std::cerr << "jig-bench-planning: " << options.seeds << " seeds (ours), "
+            << options.baseline_seeds << " seeds per baseline, budget " << options.budget
+            << " s (ours), " << options.baseline_budget << " s (baselines) per request\n";
 
   bool all_pass = true;
   nlohmann::ordered_json verdicts = nlohmann::ordered_json::array();
@@ -535,12 +576,10 @@ int Main(const Options& options) {
     const bool pass = pass_success && pass_time && pass_b && pass_a;
     all_pass = all_pass && pass;
 
-    const nlohmann::ordered_json goals = {{"success_ge_99pct", pass_success},
-                                          {"time_goal_applies", scenario.valve_composite},
-                                          {"median_lt_30ms_p90_lt_100ms", pass_time},
-                                          {"p90_2x_faster_than_b", pass_b},
-                                          {"median_100x_faster_than_a", pass_a},
-                                          {"pass", pass}};
+    const nlohmann::ordered_json goals = {
+        {"success_ge_99pct", pass_success},         {"time_goal_applies", scenario.valve_composite},
+        {"median_lt_30ms_p90_lt_100ms", pass_time}, {"p90_2x_faster_than_b", pass_b},
+        {"median_100x_faster_than_a", pass_a},      {"pass", pass}};
     const nlohmann::ordered_json line = {
         {"scenario", scenario.name},
         {"description", scenario.description},

@@ -1,10 +1,10 @@
 // Every executable refuses bad options and files with a clear message and a
 // non-zero exit, and documents itself with --help.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "harness.h"
 
@@ -22,33 +22,50 @@ struct Case {
 TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
   const std::string dir = TestDir("cli");
   WriteFile(dir + "/bad.scene", "box b size=\"1 2\"\n");
-  WriteFile(dir + "/bad.urdf", "<robot name=\"r\"><link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\">"
-                               "<parent link=\"a\"/><child link=\"nope\"/></joint></robot>\n");
+  WriteFile(dir + "/bad.urdf",
+            "<robot name=\"r\"><link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\">"
+            "<parent link=\"a\"/><child link=\"nope\"/></joint></robot>\n");
   const std::vector<Case> cases = {
       {{"jig", "--operator", "bad name"}, 2, "'bad name' is not a valid name"},
-      {{"jig", "--operator", "ana", "--domain", "999"}, 2, "domain id must be an integer in 0..232 (got '999')"},
+      {{"jig", "--operator", "ana", "--domain", "999"},
+       2,
+       "domain id must be an integer in 0..232 (got '999')"},
       {{"jig", "--operator", "ana", "--script", dir + "/missing.jig"}, 2, "cannot open script"},
-      {{"jig", "--operator", "ana", "--bogus"}, 2, "jig: The following argument was not expected: --bogus"},
+      {{"jig", "--operator", "ana", "--bogus"},
+       2,
+       "jig: The following argument was not expected: --bogus"},
       {{"jig"}, 2, "jig: --operator is required"},
       {{"jig-store", "--domain", "x"}, 2, "domain id must be an integer in 0..232 (got 'x')"},
-      {{"jig-world", "--domain", "5", "--scene", dir + "/bad.scene"}, 2,
+      {{"jig-world", "--domain", "5", "--scene", dir + "/bad.scene"},
+       2,
        "bad.scene:1: box 'b': size must have 3 positive numbers (got \"1 2\")"},
       {{"jig-world", "--domain", "5", "--scene", dir + "/missing.scene"}, 2, "missing.scene"},
-      {{"jig-planner", "--domain", "5", "--robot", dir + "/bad.urdf"}, 2, "refers to unknown link 'nope'"},
+      {{"jig-planner", "--domain", "5", "--robot", dir + "/bad.urdf"},
+       2,
+       "refers to unknown link 'nope'"},
       {{"jig-planner", "--domain", "5", "--robot", dir + "/missing.urdf"}, 2, "cannot read file"},
       {{"jig-executor", "--domain", "5"}, 2, "--scene FILE is required"},
       {{"jig-mission", "nope"}, 2, "no scenario 'nope' (known: "},
       {{"jig-mission", "valve", "--operators", "5"}, 2, "--operators must be 2, 3 or 4 (got '5')"},
-      {{"jig-mission", "valve", "--model-error", "lever"}, 2, "--model-error needs OBJECT=\"x y z roll pitch yaw\" (got 'lever')"},
+      {{"jig-mission", "valve", "--model-error", "lever"},
+       2,
+       "--model-error needs OBJECT=\"x y z roll pitch yaw\" (got 'lever')"},
       {{"jig-mission", "valve", "--model-error", "nope=0 0 0 0 0 0"}, 2, "has no object 'nope'"},
-      {{"jig-mission", "valve", "--speed", "fast"}, 2, "--speed must be a number in [0.1, 1000] (got 'fast')"},
-      {{"jig-executor", "--domain", "5", "--scene", dir + "/bad.scene"}, 2, "size must have 3 positive numbers"},
-      {{"jig-executor", "--domain", "5", "--scene", std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene",
-        "--link", "moon"},
-       2, "--link must be local, drc-good, drc-bad or teleprogramming (got 'moon')"},
-      {{"jig-executor", "--domain", "5", "--scene", std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene",
-        "--model-error", "nope=0 0 0 0 0 0"},
-       2, "the scene has no task object 'nope'"},
+      {{"jig-mission", "valve", "--speed", "fast"},
+       2,
+       "--speed must be a number in [0.1, 1000] (got 'fast')"},
+      {{"jig-executor", "--domain", "5", "--scene", dir + "/bad.scene"},
+       2,
+       "size must have 3 positive numbers"},
+      {{"jig-executor", "--domain", "5", "--scene",
+        std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--link", "moon"},
+       2,
+       "--link must be local, drc-good, drc-bad or teleprogramming (got 'moon')"},
+      {{"jig-executor", "--domain", "5", "--scene",
+        std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--model-error",
+        "nope=0 0 0 0 0 0"},
+       2,
+       "the scene has no task object 'nope'"},
   };
   int n = 0;
   for (const auto& c : cases) {
@@ -57,9 +74,11 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
     const std::string log = dir + "/case" + std::to_string(n++) + ".log";
     Process p(args, log);
     EXPECT_EQ(p.Wait(20s), c.code) << c.args[0] << ": " << ReadFile(log);
-    EXPECT_NE(ReadFile(log).find(c.message), std::string::npos) << c.args[0] << ": " << ReadFile(log);
+    EXPECT_NE(ReadFile(log).find(c.message), std::string::npos)
+        << c.args[0] << ": " << ReadFile(log);
   }
-  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor", "jig-mission"}) {
+  for (const std::string exe :
+       {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor", "jig-mission"}) {
     const std::string log = dir + "/" + exe + "-help.log";
     Process p({Bin(exe), "--help"}, log);
     EXPECT_EQ(p.Wait(20s), 0) << exe;

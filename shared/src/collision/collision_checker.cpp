@@ -12,7 +12,10 @@
 // lies in an exclusion box are free is built once when the world or the exclusions
 // change (cost proportional to the excluded volume, ~ms), so checks themselves
 // pay nothing for them and a contact with a voxel just outside a box still counts.
+#include <fcl/fcl.h>
+#include <fmt/format.h>
 #include <jig/collision/collision_checker.h>
+#include <octomap/octomap.h>
 
 #include <algorithm>
 #include <iterator>
@@ -20,18 +23,14 @@
 #include <set>
 #include <stdexcept>
 
-#include <fcl/fcl.h>
-#include <fmt/format.h>
-#include <octomap/octomap.h>
-
 namespace jig::collision {
 namespace {
 
 using Geometry = fcl::CollisionGeometryd;
 
 struct Shape {
-  int link = -1;         // the robot link it moves with
-  std::string name;      // link name, or the attached object's name
+  int link = -1;     // the robot link it moves with
+  std::string name;  // link name, or the attached object's name
   bool attached = false;
   Eigen::Isometry3d in_link = Eigen::Isometry3d::Identity();
   std::shared_ptr<Geometry> geometry;
@@ -96,7 +95,8 @@ std::shared_ptr<const octomap::OcTree> Filter(const octomap::OcTree& world,
       for (int ix = first[0]; ix <= last[0]; ++ix) {
         for (int iy = first[1]; iy <= last[1]; ++iy) {
           for (int iz = first[2]; iz <= last[2]; ++iz) {
-            const Eigen::Vector3d centre = corner + res * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+            const Eigen::Vector3d centre =
+                corner + res * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
             const Eigen::Vector3d local = to_box * centre;
             if ((local.cwiseAbs() - half).maxCoeff() > 0) continue;
             // Marked free rather than deleted: OctoMap 1.9's deleteNode frees a node that
@@ -148,7 +148,8 @@ struct CollisionChecker::Impl {
     for (const auto& b : boxes) {
       const auto& p = b.pose.position;
       const auto& q = b.pose.orientation;
-      for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), b.size.x(), b.size.y(), b.size.z()}) {
+      for (double v :
+           {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), b.size.x(), b.size.y(), b.size.z()}) {
         fmt::format_to(std::back_inserter(key), "{:.17g},", v);
       }
       key += ';';
@@ -161,12 +162,14 @@ struct CollisionChecker::Impl {
       allowed.insert({std::min(a, b), std::max(a, b)});
     }
     for (const robot::Joint& j : model.joints()) {
-      adjacent.insert({std::min(j.parent_link, j.child_link), std::max(j.parent_link, j.child_link)});
+      adjacent.insert(
+          {std::min(j.parent_link, j.child_link), std::max(j.parent_link, j.child_link)});
     }
     const auto& links = model.links();
     for (int l = 0; l < static_cast<int>(links.size()); ++l) {
       for (const robot::CollisionShape& s : links[l].collision) {
-        shapes.push_back(MakeShape(l, links[l].name, false, s.origin.ToIsometry(), MakeGeometry(s)));
+        shapes.push_back(
+            MakeShape(l, links[l].name, false, s.origin.ToIsometry(), MakeGeometry(s)));
       }
     }
     num_link_shapes = shapes.size();
@@ -236,8 +239,7 @@ struct CollisionChecker::Impl {
     world_empty = false;
     world_bounds = fcl::AABBd(lo, hi);
     fcl_tree = std::make_shared<fcl::OcTreed>(filtered);
-    world_object =
-        std::make_shared<fcl::CollisionObjectd>(fcl_tree, fcl::Transform3d::Identity());
+    world_object = std::make_shared<fcl::CollisionObjectd>(fcl_tree, fcl::Transform3d::Identity());
   }
 };
 
@@ -266,7 +268,8 @@ void CollisionChecker::AttachBox(const std::string& name, int link, const core::
                                 std::to_string(num_links) + " links)");
   }
   if (!(size.array() > 0).all() || !size.allFinite()) {
-    throw std::invalid_argument("cannot attach '" + name + "': box size must be 3 positive numbers");
+    throw std::invalid_argument("cannot attach '" + name +
+                                "': box size must be 3 positive numbers");
   }
   impl_->shapes.push_back(MakeShape(link, name, true, in_link.ToIsometry(),
                                     std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z())));

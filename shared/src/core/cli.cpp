@@ -1,7 +1,5 @@
-#include "jig/core/cli.h"
-
+#include <jig/core/cli.h>
 #include <jig/core/text.h>
-
 #include <limits.h>
 #include <signal.h>
 #include <unistd.h>
@@ -29,8 +27,8 @@ int ParseDomain(const std::string& text) {
     value = -1;
   }
   if (value < 0 || value > kMaxDomainId) {
-    throw std::invalid_argument("domain id must be an integer in 0.." + std::to_string(kMaxDomainId) +
-                                " (got '" + text + "')");
+    throw std::invalid_argument("domain id must be an integer in 0.." +
+                                std::to_string(kMaxDomainId) + " (got '" + text + "')");
   }
   return static_cast<int>(value);
 }
@@ -69,19 +67,6 @@ CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required) {
   return option;
 }
 
-bool ArgReader::Next() {
-  if (++index_ >= argc_) return false;
-  option_ = argv_[index_];
-  return true;
-}
-
-std::string ArgReader::Value() {
-  if (index_ + 1 >= argc_) throw std::invalid_argument("option " + option_ + " needs a value");
-  return argv_[++index_];
-}
-
-void ArgReader::Unknown() const { throw std::invalid_argument("unknown option '" + option_ + "'"); }
-
 void StopOnSignals(std::atomic<bool>* flag) {
   g_stop_flag = flag;
   struct sigaction sa {};
@@ -93,7 +78,8 @@ void StopOnSignals(std::atomic<bool>* flag) {
 std::pair<std::string, Pose> ParseNamedPose(const std::string& option, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument(option + " needs OBJECT=\"x y z roll pitch yaw\" (got '" + text + "')");
+    throw std::invalid_argument(option + " needs OBJECT=\"x y z roll pitch yaw\" (got '" + text +
+                                "')");
   }
   return {text.substr(0, eq), Pose::Parse(text.substr(eq + 1))};
 }

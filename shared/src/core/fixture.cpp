@@ -26,8 +26,8 @@ bool ParamsEqual(const ParamMap& a, const ParamMap& b) {
 
 bool operator==(const Fixture& a, const Fixture& b) {
   return a.name == b.name && a.kind == b.kind && a.parent == b.parent &&
-         PoseEquals(a.pose, b.pose) && ParamsEqual(a.params, b.params) &&
-         a.deleted == b.deleted && a.auto_named == b.auto_named && StampEquals(a.stamp, b.stamp);
+         PoseEquals(a.pose, b.pose) && ParamsEqual(a.params, b.params) && a.deleted == b.deleted &&
+         a.auto_named == b.auto_named && StampEquals(a.stamp, b.stamp);
 }
 
 }  // namespace jig::core

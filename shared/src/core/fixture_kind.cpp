@@ -1,14 +1,13 @@
 #include <jig/core/fixture_kind.h>
+#include <jig/core/frame_ref.h>
+#include <jig/core/text.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/SVD>
-
-#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
-#include <jig/core/text.h>
 
 namespace jig::core {
 namespace {
@@ -65,8 +64,7 @@ void ValidateParent(const Fixture& fixture) {
     return;
   }
   if (!IsValidName(parent.name)) {
-    Fail(fixture, "parent " + parent.ToString() +
-                      " is not a valid frame ('" + parent.name +
+    Fail(fixture, "parent " + parent.ToString() + " is not a valid frame ('" + parent.name +
                       "' is not a valid name)");
   }
   if (parent.kind == FrameRef::Kind::kFixture && parent.name == fixture.name) {
@@ -79,13 +77,13 @@ void ValidatePose(const Fixture& fixture) {
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) {
     const auto& q = pose.orientation;
     Fail(fixture, "pose is not finite (got " + FormatVector(pose.position) + " " +
-                      FormatNumber(q.w()) + " " + FormatNumber(q.x()) + " " +
-                      FormatNumber(q.y()) + " " + FormatNumber(q.z()) + ")");
+                      FormatNumber(q.w()) + " " + FormatNumber(q.x()) + " " + FormatNumber(q.y()) +
+                      " " + FormatNumber(q.z()) + ")");
   }
   const double norm = pose.orientation.norm();
   if (std::abs(norm - 1.0) > 1e-6) {
-    Fail(fixture, "pose orientation must be a unit quaternion (got norm " + FormatNumber(norm) +
-                      ")");
+    Fail(fixture,
+         "pose orientation must be a unit quaternion (got norm " + FormatNumber(norm) + ")");
   }
 }
 
@@ -122,8 +120,8 @@ const FixtureKind* KindRegistry::Find(const std::string& kind) const {
 const FixtureKind& KindRegistry::Get(const std::string& kind) const {
   const FixtureKind* found = Find(kind);
   if (found == nullptr) {
-    throw std::invalid_argument("unknown fixture kind '" + kind + "' (known: " +
-                                Join(Names()) + ")");
+    throw std::invalid_argument("unknown fixture kind '" + kind + "' (known: " + Join(Names()) +
+                                ")");
   }
   return *found;
 }
@@ -178,8 +176,8 @@ void KindRegistry::Validate(const Fixture& fixture) const {
                         " (got a " + ParamTypeName(TypeOf(it->second)) + ")");
     }
     if (!AllFinite(it->second)) {
-      Fail(fixture, "parameter '" + spec.name + "' must be finite (got " +
-                        FormatParam(it->second) + ")");
+      Fail(fixture,
+           "parameter '" + spec.name + "' must be finite (got " + FormatParam(it->second) + ")");
     }
   }
   kind.Validate(fixture);

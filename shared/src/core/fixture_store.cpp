@@ -1,13 +1,11 @@
+#include <jig/core/clock.h>
 #include <jig/core/fixture_store.h>
-
+#include <jig/core/frames.h>
 
 #include <chrono>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
-
-#include <jig/core/frames.h>
-#include <jig/core/clock.h>
 
 namespace jig::core {
 namespace {
@@ -56,8 +54,8 @@ ApplyResult FixtureStore::Apply(const Fixture& incoming, const Author& local) {
   // A local edit lost when a write that was not made on top of it replaces it.
   // A write whose base is newer than the local edit was made by someone who had
   // already seen at least that revision, so it is a normal later edit.
-  const bool held_is_local = !local.name.empty() && held.stamp.author == local.name &&
-                             held.stamp.session == local.session;
+  const bool held_is_local =
+      !local.name.empty() && held.stamp.author == local.name && held.stamp.session == local.session;
   if (held_is_local && !IsBasedOn(incoming, held)) {
     const bool newer_base = incoming.stamp.generation == held.stamp.generation &&
                             incoming.stamp.base_revision > held.stamp.revision;
@@ -186,8 +184,7 @@ Fixture FixtureStore::PrepareSet(const Author& author, const std::string& name,
 }
 
 Fixture FixtureStore::PrepareAttach(const Author& author, const std::string& name,
-                                    const FrameRef& parent,
-                                    const std::optional<Pose>& pose) const {
+                                    const FrameRef& parent, const std::optional<Pose>& pose) const {
   const Fixture* held = FindLive(name);
   if (!held) throw std::invalid_argument("no fixture named '" + name + "'");
   CheckParent(name, parent, fixtures_);

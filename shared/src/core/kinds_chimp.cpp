@@ -1,12 +1,12 @@
 // The fixture kinds of the CMU CHIMP DRC Trials system (seeds/001_*).
 
+#include <jig/core/frame_ref.h>
 #include <jig/core/text.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
 
 namespace jig::core::internal {

@@ -1,9 +1,10 @@
+#include <jig/core/frame_ref.h>
+#include <jig/core/text.h>
+
 #include <cmath>
 #include <stdexcept>
 
-#include <jig/core/frame_ref.h>
 #include "kinds_internal.h"
-#include <jig/core/text.h>
 
 namespace jig::core::internal {
 namespace {
@@ -126,8 +127,8 @@ Eigen::Quaterniond RotationWithZAlong(const Eigen::Vector3d& z) {
 }
 
 Constraint MakeConstraint(std::string name, std::string description, Tsr tsr_in_fixture,
-                          const ConstraintContext& context, std::string subject,
-                          bool usable_along, bool closes_chain) {
+                          const ConstraintContext& context, std::string subject, bool usable_along,
+                          bool closes_chain) {
   Constraint constraint;
   constraint.name = std::move(name);
   constraint.description = std::move(description);

@@ -1,10 +1,10 @@
 #pragma once
 
+#include <jig/core/fixture_kind.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <jig/core/fixture_kind.h>
 
 namespace jig::core::internal {
 

@@ -2,12 +2,13 @@
 // (seeds/000_*). Only their geometry (as constraints) lives here; their force
 // fields W(d) = 1/(1 + k1 d^k2) are computed elsewhere from these parameters.
 
+#include <jig/core/text.h>
+
 #include <cmath>
 #include <set>
 #include <stdexcept>
 
 #include "kinds_internal.h"
-#include <jig/core/text.h>
 
 namespace jig::core::internal {
 namespace {
@@ -101,12 +102,13 @@ class Point final : public KindBase {
 class Line final : public KindBase {
  public:
   Line()
-      : KindBase("Line",
-                 "line fixture: brings the subject's origin onto a segment from the fixture origin",
-                 WithFieldSpecs(
-                     {VectorSpec("direction", Eigen::Vector3d::UnitZ(),
-                                 "direction of the line in the fixture frame (normalised; not zero)"),
-                      NumberSpec("length", 0.1, "length of the segment from the origin (m, > 0)")})) {}
+      : KindBase(
+            "Line",
+            "line fixture: brings the subject's origin onto a segment from the fixture origin",
+            WithFieldSpecs(
+                {VectorSpec("direction", Eigen::Vector3d::UnitZ(),
+                            "direction of the line in the fixture frame (normalised; not zero)"),
+                 NumberSpec("length", 0.1, "length of the segment from the origin (m, > 0)")})) {}
   std::vector<std::string> ConstraintNames(const Fixture&) const override { return {"on"}; }
   void Validate(const Fixture& f) const override {
     RequireDirection(f, "direction");
@@ -146,7 +148,8 @@ class Path final : public KindBase {
 
   std::vector<std::string> ConstraintNames(const Fixture& f) const override {
     std::vector<std::string> names{"start"};
-    for (size_t k = 0; k < Segments(f).size(); ++k) names.push_back("on_segment" + std::to_string(k));
+    for (size_t k = 0; k < Segments(f).size(); ++k)
+      names.push_back("on_segment" + std::to_string(k));
     names.push_back("end");
     return names;
   }
@@ -202,19 +205,19 @@ class Path final : public KindBase {
       const PathSegment& s = segments[k];
       const std::string name = "on_segment" + std::to_string(k);
       if (!s.arc) {
-        constraints.push_back(MakeConstraint(
-            name,
-            "subject's origin on the line from point " + std::to_string(s.first) + " to " +
-                std::to_string(s.first + 1) + ", any orientation",
-            LineTsr(points[s.first], points[s.first + 1]), context, subject, true));
+        constraints.push_back(
+            MakeConstraint(name,
+                           "subject's origin on the line from point " + std::to_string(s.first) +
+                               " to " + std::to_string(s.first + 1) + ", any orientation",
+                           LineTsr(points[s.first], points[s.first + 1]), context, subject, true));
       } else {
-        constraints.push_back(MakeConstraint(
-            name,
-            "subject on the arc through points " + std::to_string(s.first) + ", " +
-                std::to_string(s.first + 1) + ", " + std::to_string(s.first + 2) +
-                " (x radial outwards, z along the arc normal)",
-            ArcTsr(points[s.first], points[s.first + 1], points[s.first + 2]), context, subject,
-            true));
+        constraints.push_back(
+            MakeConstraint(name,
+                           "subject on the arc through points " + std::to_string(s.first) + ", " +
+                               std::to_string(s.first + 1) + ", " + std::to_string(s.first + 2) +
+                               " (x radial outwards, z along the arc normal)",
+                           ArcTsr(points[s.first], points[s.first + 1], points[s.first + 2]),
+                           context, subject, true));
       }
     }
     constraints.push_back(MakeConstraint("end", "subject's origin at the last point",
@@ -244,8 +247,7 @@ class Path final : public KindBase {
   // The arc from a through m to b: a TSR cannot keep a point on a circle with a
   // free orientation (it translates before it rotates), so the subject turns with
   // the arc: region yaw = angle about the arc normal, offset = radius along x.
-  static Tsr ArcTsr(const Eigen::Vector3d& a, const Eigen::Vector3d& m,
-                    const Eigen::Vector3d& b) {
+  static Tsr ArcTsr(const Eigen::Vector3d& a, const Eigen::Vector3d& m, const Eigen::Vector3d& b) {
     // Circumcentre of the triangle a m b.
     const Eigen::Vector3d u = a - b;
     const Eigen::Vector3d v = m - b;
@@ -277,9 +279,10 @@ class Path final : public KindBase {
 class Surface final : public KindBase {
  public:
   Surface(std::string name, std::string summary)
-      : KindBase(std::move(name), std::move(summary),
-                 WithFieldSpecs({NumberSpec("size_x", 0.2, "extent along the fixture x (m, > 0)"),
-                                 NumberSpec("size_y", 0.2, "extent along the fixture y (m, > 0)")})) {}
+      : KindBase(
+            std::move(name), std::move(summary),
+            WithFieldSpecs({NumberSpec("size_x", 0.2, "extent along the fixture x (m, > 0)"),
+                            NumberSpec("size_y", 0.2, "extent along the fixture y (m, > 0)")})) {}
   std::vector<std::string> ConstraintNames(const Fixture&) const override { return {"on"}; }
   void Validate(const Fixture& f) const override {
     RequirePositive(f, "size_x");

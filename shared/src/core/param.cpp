@@ -1,14 +1,12 @@
+#include <jig/core/frame_ref.h>
 #include <jig/core/param.h>
+#include <jig/core/text.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include <jig/core/frame_ref.h>
-#include <jig/core/text.h>
-
 namespace jig::core {
 namespace {
-
 
 std::string Prefix(const std::string& param_name) { return "parameter " + param_name + ": "; }
 
@@ -86,8 +84,8 @@ ParamValue ParseParam(const std::string& param_name, ParamType type, const std::
         Eigen::Vector3d p;
         if (!ParseThree(param_name, pieces[i], " (in \"" + text + "\")", &p)) {
           throw std::invalid_argument(Prefix(param_name) + "point " + std::to_string(i) + " \"" +
-                                      Trim(pieces[i]) +
-                                      "\" is not 3 numbers \"x y z\" (in \"" + text + "\")");
+                                      Trim(pieces[i]) + "\" is not 3 numbers \"x y z\" (in \"" +
+                                      text + "\")");
         }
         points.push_back(p);
       }

@@ -1,17 +1,14 @@
+#include <fmt/format.h>
 #include <jig/core/pose.h>
+#include <jig/core/text.h>
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include <jig/core/text.h>
-
 namespace jig::core {
 namespace {
-
 
 constexpr double kMinQuaternionNorm = 1e-9;
 
@@ -58,9 +55,8 @@ Pose Pose::FromQuaternion(const Eigen::Vector3d& position, double qw, double qx,
   const double norm = q.norm();
   if (!(norm >= kMinQuaternionNorm)) {
     throw std::invalid_argument("pose: quaternion (qw qx qy qz) = (" + FormatNumber(qw) + " " +
-                                FormatNumber(qx) + " " + FormatNumber(qy) + " " +
-                                FormatNumber(qz) + ") cannot be normalised (norm " +
-                                FormatNumber(norm) + " < 1e-09)");
+                                FormatNumber(qx) + " " + FormatNumber(qy) + " " + FormatNumber(qz) +
+                                ") cannot be normalised (norm " + FormatNumber(norm) + " < 1e-09)");
   }
   // A quaternion that is already unit to rounding is kept bit for bit, so that the
   // 7-number form (ToExactString) reads back exactly; dividing by a norm of

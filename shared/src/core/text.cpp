@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <jig/core/text.h>
 
 #include <cerrno>
@@ -5,8 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace jig::core {
 
@@ -107,7 +106,8 @@ double ParseNumber(const std::string& token, const std::string& what, bool allow
 
 double ParseNumberIn(const std::string& token, const std::string& what, double lo, double hi) {
   double value = 0;
-  if (!ParseNumberToken(token, false, &value) || !std::isfinite(value) || value < lo || value > hi) {
+  if (!ParseNumberToken(token, false, &value) || !std::isfinite(value) || value < lo ||
+      value > hi) {
     // fmt's shortest form: "[0.1, 1000]" where %g's shortest would say "1e+03".
     throw std::invalid_argument(
         fmt::format("{} must be a number in [{}, {}] (got '{}')", what, lo, hi, token));
@@ -127,7 +127,8 @@ long long ParseInteger(const std::string& token, const std::string& what) {
     value = std::strtoll(trimmed.c_str(), nullptr, 10);
     ok = errno == 0;
   }
-  if (!ok) throw std::invalid_argument(fmt::format("{} must be an integer (got '{}')", what, token));
+  if (!ok)
+    throw std::invalid_argument(fmt::format("{} must be an integer (got '{}')", what, token));
   return value;
 }
 

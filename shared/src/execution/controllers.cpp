@@ -1,12 +1,10 @@
+#include <fmt/format.h>
 #include <jig/execution/controllers.h>
+#include <jig/robot/kinematics.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
-
-#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -28,8 +26,7 @@ Eigen::Matrix3d Directional(const Eigen::Vector3d& dir, double k_free, double k_
 
 }  // namespace
 
-TrajectorySampler::TrajectorySampler(const robot::RobotModel& model,
-                                     const plan::Segment& segment)
+TrajectorySampler::TrajectorySampler(const robot::RobotModel& model, const plan::Segment& segment)
     : segment_(segment), lower_(model.LowerLimits()), upper_(model.UpperLimits()) {
   if (segment_.waypoints.empty()) throw std::invalid_argument("segment has no waypoints");
   if (segment_.times.size() != segment_.waypoints.size()) {
@@ -96,16 +93,14 @@ std::string CheckWrench(const Wrench& wrench, const SafetyLimits& limits) {
 
 JointTrackingController::JointTrackingController(const robot::RobotModel& model,
                                                  const std::vector<int>& arm,
-                                                 const plan::Segment& segment,
-                                                 JointGains gains)
+                                                 const plan::Segment& segment, JointGains gains)
     : model_(model), arm_(arm), sampler_(model, segment) {
   const int n = static_cast<int>(arm.size());
   kp_ = PerJoint(gains.kp, n, model.num_variables(), arm);
   kd_ = PerJoint(gains.kd, n, model.num_variables(), arm);
 }
 
-Eigen::VectorXd JointTrackingController::Torque(const RobotState& state,
-                                                const Eigen::VectorXd& q_d,
+Eigen::VectorXd JointTrackingController::Torque(const RobotState& state, const Eigen::VectorXd& q_d,
                                                 const Eigen::VectorXd& qd_d) const {
   return kp_.cwiseProduct(q_d - state.q) + kd_.cwiseProduct(qd_d - state.qd);
 }
@@ -140,8 +135,7 @@ WorkspaceForceController::WorkspaceForceController(const robot::RobotModel& mode
       chain_(model, tip_, arm),
       gains_(gains) {}
 
-Eigen::VectorXd WorkspaceForceController::Compute(const RobotState& state, double t,
-                                                  bool frozen) {
+Eigen::VectorXd WorkspaceForceController::Compute(const RobotState& state, double t, bool frozen) {
   Eigen::VectorXd q_d, qd_d;
   sampler_.Sample(t, &q_d, &qd_d);
   if (frozen) qd_d.setZero();

@@ -1,15 +1,13 @@
-#include "jig/execution/executor.h"
+#include <fmt/format.h>
+#include <jig/execution/executor.h>
+#include <jig/robot/kinematics.h>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
-#include <Eigen/LU>
-#include <fmt/format.h>
-
-#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -41,9 +39,12 @@ std::string Newtons(const Wrench& w) {
 
 const char* ModeName(Mode mode) {
   switch (mode) {
-    case Mode::kTrj: return "Trj";
-    case Mode::kTel: return "Tel";
-    case Mode::kDrv: return "Drv";
+    case Mode::kTrj:
+      return "Trj";
+    case Mode::kTel:
+      return "Tel";
+    case Mode::kDrv:
+      return "Drv";
   }
   return "?";
 }
@@ -51,35 +52,51 @@ const char* ModeName(Mode mode) {
 const char* EventKindName(ExecutorEvent::Kind kind) {
   using K = ExecutorEvent::Kind;
   switch (kind) {
-    case K::kModeChanged: return "mode_changed";
-    case K::kQueued: return "queued";
-    case K::kDuplicate: return "duplicate";
-    case K::kSegmentStarted: return "segment_started";
-    case K::kSegmentAdjusted: return "segment_adjusted";
-    case K::kSegmentEnded: return "segment_ended";
-    case K::kSegmentRefused: return "segment_refused";
-    case K::kStopped: return "stopped";
-    case K::kPaused: return "paused";
-    case K::kResumed: return "resumed";
-    case K::kAborted: return "aborted";
-    case K::kCleared: return "cleared";
-    case K::kEStop: return "estop";
-    case K::kEStopReleased: return "estop_released";
-    case K::kGripper: return "gripper";
-    case K::kPreview: return "preview";
-    case K::kMotionStarted: return "motion_started";
-    case K::kMotionEnded: return "motion_ended";
-    case K::kCommand: return "command";
+    case K::kModeChanged:
+      return "mode_changed";
+    case K::kQueued:
+      return "queued";
+    case K::kDuplicate:
+      return "duplicate";
+    case K::kSegmentStarted:
+      return "segment_started";
+    case K::kSegmentAdjusted:
+      return "segment_adjusted";
+    case K::kSegmentEnded:
+      return "segment_ended";
+    case K::kSegmentRefused:
+      return "segment_refused";
+    case K::kStopped:
+      return "stopped";
+    case K::kPaused:
+      return "paused";
+    case K::kResumed:
+      return "resumed";
+    case K::kAborted:
+      return "aborted";
+    case K::kCleared:
+      return "cleared";
+    case K::kEStop:
+      return "estop";
+    case K::kEStopReleased:
+      return "estop_released";
+    case K::kGripper:
+      return "gripper";
+    case K::kPreview:
+      return "preview";
+    case K::kMotionStarted:
+      return "motion_started";
+    case K::kMotionEnded:
+      return "motion_ended";
+    case K::kCommand:
+      return "command";
   }
   return "?";
 }
 
 Executor::Executor(const robot::RobotModel& model, std::unique_ptr<RobotInterface> robot,
                    ExecutorOptions options)
-    : model_(model),
-      robot_(std::move(robot)),
-      options_(std::move(options)),
-      validator_(model, [&] {
+    : model_(model), robot_(std::move(robot)), options_(std::move(options)), validator_(model, [&] {
         ValidationOptions v = options_.validation;
         v.tip_link = options_.tip_link;
         return v;
@@ -315,8 +332,7 @@ void Executor::StartNext() {
                         : reason + " (" + std::to_string(dropped) + " later segments of plan '" +
                               plan + "' dropped)");
   };
-  std::string limits =
-      CheckSegmentLimits(model_, item.segment, arm_, options_.limits);
+  std::string limits = CheckSegmentLimits(model_, item.segment, arm_, options_.limits);
   if (!limits.empty()) return refuse(limits);
   const core::Pose base = state_.base;
   const Eigen::VectorXd q = state_.q;
@@ -498,7 +514,8 @@ PreviewResult Executor::Preview(const plan::Segment& segment, double timeout_s) 
       r.reason = e.text;
     }
   }
-  if (!r.ok && r.reason.empty()) r.reason = "did not end within " + std::to_string(timeout_s) + " s";
+  if (!r.ok && r.reason.empty())
+    r.reason = "did not end within " + std::to_string(timeout_s) + " s";
   return r;
 }
 

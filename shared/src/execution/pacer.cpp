@@ -1,5 +1,4 @@
-#include "jig/execution/pacer.h"
-
+#include <jig/execution/pacer.h>
 #include <pthread.h>
 #include <sched.h>
 

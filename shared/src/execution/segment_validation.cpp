@@ -1,13 +1,11 @@
+#include <fmt/format.h>
+#include <jig/core/text.h>
 #include <jig/execution/segment_validation.h>
+#include <jig/robot/kinematics.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
-
-#include <jig/core/text.h>
-#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -43,8 +41,7 @@ SegmentValidator::SegmentValidator(const robot::RobotModel& model, ValidationOpt
 
 ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
                                             const core::FixtureMap& fixtures,
-                                            const Eigen::VectorXd& current,
-                                            const core::Pose& base,
+                                            const Eigen::VectorXd& current, const core::Pose& base,
                                             const core::LinkPoseProvider& links) const {
   ValidationResult r;
   const std::string seg_name = "segment " + std::to_string(segment.step + 1);
@@ -69,10 +66,9 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
     }
     const core::Fixture& f = it->second;
     if (f.stamp.generation != tag.generation) {
-      r.reason = "fixture '" + tag.name +
-                 "' was deleted and created again after the plan (generation " +
-                 std::to_string(tag.generation) + ", now " + std::to_string(f.stamp.generation) +
-                 ")";
+      r.reason =
+          "fixture '" + tag.name + "' was deleted and created again after the plan (generation " +
+          std::to_string(tag.generation) + ", now " + std::to_string(f.stamp.generation) + ")";
       return r;
     }
     if (OnRobot(tag.name, fixtures)) continue;
@@ -94,10 +90,10 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
               ? "at revision " + std::to_string(tag.revision) + " (a parent moved)"
               : "since revision " + std::to_string(tag.revision) + " (now revision " +
                     std::to_string(f.stamp.revision) + ")";
-      r.reason = "fixture '" + tag.name + "' moved " + Cm(dp) + " / " + Deg(da) + " " + since +
-                 fmt::format(": beyond the {:g} cm / {:g}\u00b0 tolerance",
-                             options_.position_tolerance * 100,
-                             options_.angle_tolerance * kRadToDeg);
+      r.reason =
+          "fixture '" + tag.name + "' moved " + Cm(dp) + " / " + Deg(da) + " " + since +
+          fmt::format(": beyond the {:g} cm / {:g}\u00b0 tolerance",
+                      options_.position_tolerance * 100, options_.angle_tolerance * kRadToDeg);
       return r;
     }
     moves.push_back(Move{&tag, now, now * tag.world_pose.Inverse()});
@@ -196,8 +192,8 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
     return r;
   }
   if (distance > options_.start_tolerance) {
-    r.reason = "the robot is " + core::FormatFixed(distance, 2) + " rad from the start of " +
-               seg_name;
+    r.reason =
+        "the robot is " + core::FormatFixed(distance, 2) + " rad from the start of " + seg_name;
     r.segment = {};
     r.moved.clear();
     return r;

@@ -1,12 +1,10 @@
 #include <jig/execution/simulator.h>
+#include <jig/robot/kinematics.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
-
-#include <jig/robot/kinematics.h>
 
 namespace jig::execution {
 namespace {
@@ -374,8 +372,8 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
         const core::Pose body = o.Body(k);
         const Eigen::Vector3d axis = body.orientation * o.joints[k].axis;
         const Eigen::Vector3d center = body * o.joints[k].center;
-        coupling[k] = axis.dot((h.position - center).cross(on_object.head<3>()) +
-                               on_object.tail<3>());
+        coupling[k] =
+            axis.dot((h.position - center).cross(on_object.head<3>()) + on_object.tail<3>());
       }
     }
     for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
@@ -417,8 +415,9 @@ void SimulatedRobot::SetExternalTorque(const std::string& object, int joint, dou
   for (auto& o : objects_) {
     if (o.name != object) continue;
     if (joint < 0 || joint >= static_cast<int>(o.joints.size())) {
-      throw std::invalid_argument("task object '" + object + "' has no joint " + std::to_string(joint) +
-                                  " (it has " + std::to_string(o.joints.size()) + ")");
+      throw std::invalid_argument("task object '" + object + "' has no joint " +
+                                  std::to_string(joint) + " (it has " +
+                                  std::to_string(o.joints.size()) + ")");
     }
     o.joints[joint].external = torque;
     return;
@@ -497,11 +496,13 @@ void SimulatedRobot::RecordCut() {
   if (drill.type != TaskObject::Type::kDrill || drill.bit_length <= 0) return;
   const Eigen::Vector3d tip = drill.body_pose * drill.bit_tip;
   for (TaskObject& wall : objects_) {
-    if (wall.type != TaskObject::Type::kWall || wall.trace.size() >= options_.cut_trace_max) continue;
+    if (wall.type != TaskObject::Type::kWall || wall.trace.size() >= options_.cut_trace_max)
+      continue;
     const Eigen::Vector3d margin = wall.half_size - (wall.TruePose().Inverse() * tip).cwiseAbs();
     // Inside the slab, and past the skin of either face (x: the slab's thickness).
     if (margin.minCoeff() < 0 || margin.x() < options_.cut_min_depth) continue;
-    if (!wall.trace.empty() && (tip - wall.trace.back()).norm() < options_.cut_trace_spacing) continue;
+    if (!wall.trace.empty() && (tip - wall.trace.back()).norm() < options_.cut_trace_spacing)
+      continue;
     wall.trace.push_back(tip);
   }
 }

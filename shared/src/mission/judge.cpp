@@ -1,4 +1,4 @@
-#include "jig/mission/judge.h"
+#include <jig/mission/judge.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +20,11 @@ std::string Fixed(double v, int digits = 1) {
 double Deg(double rad) { return rad * 180 / M_PI; }
 
 // Distance from p to the segment ab (2-D, the wall's plane).
-double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
-  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double t =
+      ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
 
@@ -38,31 +40,35 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
   };
   for (const ScoreRule& r : rules_) {
     const world::SceneObject* o = scene.Find(r.object);
-    if (!o) throw std::invalid_argument("score '" + r.label + "': the scene has no object '" + r.object + "'");
+    if (!o)
+      throw std::invalid_argument("score '" + r.label + "': the scene has no object '" + r.object +
+                                  "'");
     if (r.kind == ScoreRule::Kind::kInZone) {
       const world::SceneObject* z = scene.Find(r.zone);
       if (!z || z->type != "drop_zone") {
-        throw std::invalid_argument("score '" + r.label + "': the scene has no drop_zone '" + r.zone + "'");
+        throw std::invalid_argument("score '" + r.label + "': the scene has no drop_zone '" +
+                                    r.zone + "'");
       }
       zones_[r.zone] = {z->pose, z->Vector("size")};
     }
     if (r.kind == ScoreRule::Kind::kCutEdge) {
       if (!o->Has("cut")) {
-        throw std::invalid_argument("score '" + r.label + "': '" + r.object + "' has no cut= polygon");
+        throw std::invalid_argument("score '" + r.label + "': '" + r.object +
+                                    "' has no cut= polygon");
       }
       if (!polygons_.count(r.object)) {
         const std::vector<Eigen::Vector3d>& poly = o->PointList("cut");
         if (poly.size() < 2) {
-          throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object + "' has " +
-                                      std::to_string(poly.size()) + " vertices");
+          throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object +
+                                      "' has " + std::to_string(poly.size()) + " vertices");
         }
         polygons_[r.object] = poly;
         wall_poses_[r.object] = true_pose(*o);
       }
       if (r.edge >= static_cast<int>(polygons_[r.object].size())) {
-        throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object + "' has " +
-                                    std::to_string(polygons_[r.object].size()) + " edges (got edge=" +
-                                    std::to_string(r.edge) + ")");
+        throw std::invalid_argument("score '" + r.label + "': the cut polygon of '" + r.object +
+                                    "' has " + std::to_string(polygons_[r.object].size()) +
+                                    " edges (got edge=" + std::to_string(r.edge) + ")");
       }
     }
   }
@@ -71,7 +77,8 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
 void Judge::Observe(const std::vector<ObjectTruth>& objects) {
   for (const ObjectTruth& o : objects) {
     std::vector<double>& m = max_angles_[o.name];
-    if (m.size() < o.angles.size()) m.resize(o.angles.size(), -std::numeric_limits<double>::infinity());
+    if (m.size() < o.angles.size())
+      m.resize(o.angles.size(), -std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < o.angles.size(); ++i) m[i] = std::max(m[i], o.angles[i]);
   }
 }
@@ -102,7 +109,8 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
       double angle = std::numeric_limits<double>::quiet_NaN();
       if (r.at_max) {
         auto it = max_angles_.find(r.object);
-        if (it != max_angles_.end() && r.joint < static_cast<int>(it->second.size())) angle = it->second[r.joint];
+        if (it != max_angles_.end() && r.joint < static_cast<int>(it->second.size()))
+          angle = it->second[r.joint];
       } else if (r.joint < static_cast<int>(truth->angles.size())) {
         angle = truth->angles[r.joint];
       }
@@ -112,18 +120,20 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
       }
       const bool ok = angle >= r.min - 1e-9;
       s.points = ok ? r.points : 0;
-      s.detail = std::string(r.at_max ? "turned at most " : "turned ") + Fixed(Deg(angle)) + " deg (needs " +
-                 Fixed(Deg(r.min)) + ")";
+      s.detail = std::string(r.at_max ? "turned at most " : "turned ") + Fixed(Deg(angle)) +
+                 " deg (needs " + Fixed(Deg(r.min)) + ")";
       return s;
     }
     case ScoreRule::Kind::kInZone: {
       const Zone& z = zones_.at(r.zone);
       const Eigen::Vector3d local = z.pose.Inverse() * truth->pose.position;
-      const bool inside = std::abs(local.x()) <= z.size.x() / 2 && std::abs(local.y()) <= z.size.y() / 2 &&
+      const bool inside = std::abs(local.x()) <= z.size.x() / 2 &&
+                          std::abs(local.y()) <= z.size.y() / 2 &&
                           local.z() <= z.size.z() / 2 + 0.3;
       s.points = inside ? r.points : 0;
-      s.detail = "at " + Fixed(truth->pose.position.x(), 2) + " " + Fixed(truth->pose.position.y(), 2) + " " +
-                 Fixed(truth->pose.position.z(), 2) + (inside ? ", inside '" : ", outside '") + r.zone + "'";
+      s.detail = "at " + Fixed(truth->pose.position.x(), 2) + " " +
+                 Fixed(truth->pose.position.y(), 2) + " " + Fixed(truth->pose.position.z(), 2) +
+                 (inside ? ", inside '" : ", outside '") + r.zone + "'";
       return s;
     }
     case ScoreRule::Kind::kCutEdge: {
@@ -164,8 +174,9 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
       const double coverage = static_cast<double>(covered) / samples;
       const bool ok = coverage >= 0.95 && damage == 0;
       s.points = ok ? r.points : 0;
-      s.detail = Fixed(100 * coverage, 0) + "% of the edge cut within " + Fixed(r.tolerance * 100, 1) +
-                 " cm (farthest " + (trace.empty() ? std::string("-") : Fixed(worst * 100, 1) + " cm") + "), " +
+      s.detail = Fixed(100 * coverage, 0) + "% of the edge cut within " +
+                 Fixed(r.tolerance * 100, 1) + " cm (farthest " +
+                 (trace.empty() ? std::string("-") : Fixed(worst * 100, 1) + " cm") + "), " +
                  (damage == 0 ? std::string("no damage beside it")
                               : std::to_string(damage) + " cut points beside it (damage)");
       return s;

@@ -1,3 +1,5 @@
+#include <jig/core/text.h>
+#include <jig/core/words.h>
 #include <jig/mission/scenario.h>
 
 #include <cmath>
@@ -5,9 +7,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-
-#include <jig/core/text.h>
-#include <jig/core/words.h>
 
 namespace jig::mission {
 
@@ -25,11 +24,13 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 bool Readable(const std::string& path) { return std::ifstream(path).good(); }
 
 // "85deg" or "1.48" (rad); "0.01" for lengths.
-double Number(const std::string& where, const std::string& key, const std::string& text, bool angle) {
+double Number(const std::string& where, const std::string& key, const std::string& text,
+              bool angle) {
   double v = 0;
   if (!core::ParseNumberToken(text, angle, &v) || !std::isfinite(v)) {
     throw std::invalid_argument(where + ": " + key + " must be a number" +
-                                (angle ? " (rad, or degrees as 90deg)" : "") + " (got '" + text + "')");
+                                (angle ? " (rad, or degrees as 90deg)" : "") + " (got '" + text +
+                                "')");
   }
   return v;
 }
@@ -42,8 +43,8 @@ int Integer(const std::string& where, const std::string& key, const std::string&
     v = lo - 1;
   }
   if (v < lo || v > 1000000) {
-    throw std::invalid_argument(where + ": " + key + " must be a whole number >= " + std::to_string(lo) +
-                                " (got '" + text + "')");
+    throw std::invalid_argument(where + ": " + key + " must be a whole number >= " +
+                                std::to_string(lo) + " (got '" + text + "')");
   }
   return static_cast<int>(v);
 }
@@ -67,7 +68,8 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     r.kind = ScoreRule::Kind::kCutEdge;
     allowed.insert({"edge", "tolerance"});
   } else {
-    throw std::invalid_argument(where + ": unknown score kind '" + kind + "' (angle, in_zone or cut_edge)");
+    throw std::invalid_argument(where + ": unknown score kind '" + kind +
+                                "' (angle, in_zone or cut_edge)");
   }
   bool has_min = false;
   for (std::size_t i = 4; i < w.size(); ++i) {
@@ -75,7 +77,8 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     const std::string key = w[i].substr(0, eq);
     const std::string value = eq == std::string::npos ? "" : w[i].substr(eq + 1);
     if (eq == std::string::npos || !allowed.count(key)) {
-      throw std::invalid_argument(where + ": '" + w[i] + "' is not an option of a " + kind + " score");
+      throw std::invalid_argument(where + ": '" + w[i] + "' is not an option of a " + kind +
+                                  " score");
     }
     if (key == "points") r.points = Integer(where, key, value, 1);
     if (key == "joint") r.joint = Integer(where, key, value, 0);
@@ -86,7 +89,8 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     }
     if (key == "tolerance") {
       r.tolerance = Number(where, key, value, false);
-      if (r.tolerance <= 0) throw std::invalid_argument(where + ": tolerance must be > 0 (got '" + value + "')");
+      if (r.tolerance <= 0)
+        throw std::invalid_argument(where + ": tolerance must be > 0 (got '" + value + "')");
     }
     if (key == "zone") r.zone = value;
     if (key == "at") {
@@ -96,7 +100,8 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
       r.at_max = value == "max";
     }
   }
-  if (r.kind == ScoreRule::Kind::kAngle && !has_min) throw std::invalid_argument(where + ": an angle score needs min=");
+  if (r.kind == ScoreRule::Kind::kAngle && !has_min)
+    throw std::invalid_argument(where + ": an angle score needs min=");
   if (r.kind == ScoreRule::Kind::kInZone && r.zone.empty()) {
     throw std::invalid_argument(where + ": an in_zone score needs zone=");
   }
@@ -141,7 +146,8 @@ Scenario Scenario::FromFile(const std::string& path, const std::string& config_d
         expect(2, "scene FILE");
         const std::string in_config = config_dir + "/scenes/" + w[1];
         s.scene_path = Readable(in_config) ? in_config : Resolve(dir, w[1]);
-        if (!Readable(s.scene_path)) throw std::invalid_argument(where + ": no scene file '" + w[1] + "'");
+        if (!Readable(s.scene_path))
+          throw std::invalid_argument(where + ": no scene file '" + w[1] + "'");
       } else if (key == "base") {
         expect(2, "base \"x y z roll pitch yaw\"");
         s.base = core::Pose::Parse(w[1]);
@@ -153,7 +159,8 @@ Scenario Scenario::FromFile(const std::string& path, const std::string& config_d
       } else if (key == "playbook") {
         expect(2, "playbook FILE");
         s.playbook_path = Resolve(dir, w[1]);
-        if (!Readable(s.playbook_path)) throw std::invalid_argument(where + ": no playbook file '" + w[1] + "'");
+        if (!Readable(s.playbook_path))
+          throw std::invalid_argument(where + ": no playbook file '" + w[1] + "'");
       } else {
         throw std::invalid_argument(where + ": unknown directive '" + key +
                                     "' (description, scene, base, model_error, score, playbook)");
@@ -166,7 +173,8 @@ Scenario Scenario::FromFile(const std::string& path, const std::string& config_d
   }
   if (s.scene_path.empty()) throw std::invalid_argument(path + ": no `scene` directive");
   if (s.playbook_path.empty()) throw std::invalid_argument(path + ": no `playbook` directive");
-  if (s.scores.empty()) throw std::invalid_argument(path + ": no `score` directive: nothing to judge");
+  if (s.scores.empty())
+    throw std::invalid_argument(path + ": no `score` directive: nothing to judge");
   return s;
 }
 
@@ -184,9 +192,10 @@ Playbook Playbook::FromFile(const std::string& path) {
     const auto colon = line.find(':', first);
     const std::string role = colon == std::string::npos ? "" : line.substr(first, colon - first);
     if (!kRoles.count(role)) {
-      throw std::invalid_argument(path + ":" + std::to_string(number) +
-                                  ": a playbook line starts with its role (fix:, fix2:, sup: or tel:), got '" +
-                                  line.substr(first) + "'");
+      throw std::invalid_argument(
+          path + ":" + std::to_string(number) +
+          ": a playbook line starts with its role (fix:, fix2:, sup: or tel:), got '" +
+          line.substr(first) + "'");
     }
     const auto start = line.find_first_not_of(" \t", colon + 1);
     if (start == std::string::npos) continue;
@@ -211,11 +220,15 @@ std::string Playbook::ScriptFor(const std::vector<std::string>& roles) const {
 
 std::map<std::string, std::vector<std::string>> AssignRoles(int operators) {
   switch (operators) {
-    case 2: return {{"ana", {"fix", "fix2"}}, {"ben", {"sup", "tel"}}};
-    case 3: return {{"ana", {"fix", "fix2"}}, {"ben", {"sup"}}, {"cat", {"tel"}}};
-    case 4: return {{"ana", {"fix"}}, {"ben", {"sup"}}, {"cat", {"tel"}}, {"dan", {"fix2"}}};
+    case 2:
+      return {{"ana", {"fix", "fix2"}}, {"ben", {"sup", "tel"}}};
+    case 3:
+      return {{"ana", {"fix", "fix2"}}, {"ben", {"sup"}}, {"cat", {"tel"}}};
+    case 4:
+      return {{"ana", {"fix"}}, {"ben", {"sup"}}, {"cat", {"tel"}}, {"dan", {"fix2"}}};
     default:
-      throw std::invalid_argument("--operators must be 2, 3 or 4 (got " + std::to_string(operators) + ")");
+      throw std::invalid_argument("--operators must be 2, 3 or 4 (got " +
+                                  std::to_string(operators) + ")");
   }
 }
 

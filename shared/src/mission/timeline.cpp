@@ -1,4 +1,4 @@
-#include "jig/mission/timeline.h"
+#include <jig/mission/timeline.h>
 
 #include <algorithm>
 
@@ -6,13 +6,20 @@ namespace jig::mission {
 
 const char* ActivityName(Activity a) {
   switch (a) {
-    case Activity::kTrajExec: return "traj_exec";
-    case Activity::kTeleop: return "teleop";
-    case Activity::kDriving: return "driving";
-    case Activity::kPlanning: return "planning";
-    case Activity::kComms: return "comms";
-    case Activity::kFixturing: return "fixturing";
-    case Activity::kOther: return "other";
+    case Activity::kTrajExec:
+      return "traj_exec";
+    case Activity::kTeleop:
+      return "teleop";
+    case Activity::kDriving:
+      return "driving";
+    case Activity::kPlanning:
+      return "planning";
+    case Activity::kComms:
+      return "comms";
+    case Activity::kFixturing:
+      return "fixturing";
+    case Activity::kOther:
+      return "other";
   }
   return "?";
 }

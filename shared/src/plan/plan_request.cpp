@@ -1,11 +1,10 @@
+#include <jig/core/frame_ref.h>
+#include <jig/core/text.h>
 #include <jig/plan/plan_request.h>
+#include <jig/plan/plan_result.h>
 
 #include <sstream>
 #include <stdexcept>
-
-#include <jig/core/frame_ref.h>
-#include <jig/core/text.h>
-#include <jig/plan/plan_result.h>
 
 namespace jig::plan {
 namespace {

@@ -1,13 +1,7 @@
-#include "jig/planning/planner.h"
-
-#include <algorithm>
-#include <cmath>
-#include <map>
-#include <set>
-#include <sstream>
-
-#include <Eigen/SVD>
-
+#include <jig/core/fixture_kind.h>
+#include <jig/core/frames.h>
+#include <jig/planning/planner.h>
+#include <jig/robot/kinematics.h>
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/Constraint.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -20,9 +14,12 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
-#include "jig/core/fixture_kind.h"
-#include "jig/core/frames.h"
-#include <jig/robot/kinematics.h>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
 
 namespace jig::planning {
 namespace {
@@ -60,9 +57,10 @@ struct ResolvedStep {
 
 // What the search carries from step to step and restores when it backtracks.
 struct SearchState {
-  core::FixtureMap fixtures;               // with fixtures the gripper carried moved as planned
-  std::map<std::string, core::Pose> anchors;  // Vector fixtures: the subject's pose where first used
-  std::set<std::string> held;              // GraspCylinders grasped and not yet released
+  core::FixtureMap fixtures;  // with fixtures the gripper carried moved as planned
+  std::map<std::string, core::Pose>
+      anchors;                 // Vector fixtures: the subject's pose where first used
+  std::set<std::string> held;  // GraspCylinders grasped and not yet released
 };
 
 bool SameFrame(const core::Tsr& a, const core::Tsr& b) {
@@ -92,7 +90,8 @@ bool SameBoxes(const std::vector<collision::OrientedBox>& a,
                const std::vector<collision::OrientedBox>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].pose.IsApprox(b[i].pose, 1e-12) || !a[i].size.isApprox(b[i].size, 1e-12)) return false;
+    if (!a[i].pose.IsApprox(b[i].pose, 1e-12) || !a[i].size.isApprox(b[i].size, 1e-12))
+      return false;
   }
   return true;
 }
@@ -121,7 +120,12 @@ class TsrConstraint : public ob::Constraint {
                 const core::Tsr& tsr, const Eigen::VectorXd& full, const core::Pose& base,
                 std::vector<int> fixed)
       : ob::Constraint(static_cast<unsigned>(arm.size()), static_cast<unsigned>(fixed.size())),
-        model_(model), arm_(arm), tip_(tip), tsr_(tsr), full_(full), base_(base),
+        model_(model),
+        arm_(arm),
+        tip_(tip),
+        tsr_(tsr),
+        full_(full),
+        base_(base),
         fixed_(std::move(fixed)) {}
 
   void function(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -186,7 +190,8 @@ struct Planner::Search {
 
   Eigen::VectorXd Full(const Eigen::VectorXd& base_q, const Eigen::VectorXd& arm_values) const {
     Eigen::VectorXd q = base_q;
-    for (std::size_t i = 0; i < p.arm_.size(); ++i) q[p.arm_[i]] = arm_values[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0; i < p.arm_.size(); ++i)
+      q[p.arm_[i]] = arm_values[static_cast<Eigen::Index>(i)];
     return q;
   }
 
@@ -205,7 +210,8 @@ struct Planner::Search {
                                          const Eigen::VectorXd& q, bool along) {
     auto it = fixtures().find(ref.fixture);
     if (it == fixtures().end() || it->second.deleted) {
-      Fail(Status::kUnknownFixture, step, StepName(step) + ": no fixture named '" + ref.fixture + "'");
+      Fail(Status::kUnknownFixture, step,
+           StepName(step) + ": no fixture named '" + ref.fixture + "'");
       return std::nullopt;
     }
     const core::Fixture& f = it->second;
@@ -307,7 +313,8 @@ struct Planner::Search {
       if (KindOf(fixtures().at(ref.fixture)).turns_subject()) {
         // The whole disc the target sweeps about the axis is the object being turned.
         const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
-        out.exclusions.push_back({tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
+        out.exclusions.push_back(
+            {tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
       }
     } else {
       Fail(Status::kInvalidRequest, step,
@@ -320,8 +327,9 @@ struct Planner::Search {
       auto [anchor, fresh] = state.anchors.emplace(ref.fixture, subject);
       (void)fresh;
       tsr.origin.position = anchor->second.position;
-      tsr.offset = core::Pose{Eigen::Vector3d::Zero(),
-                              (tsr.origin.orientation.inverse() * anchor->second.orientation).normalized()};
+      tsr.offset =
+          core::Pose{Eigen::Vector3d::Zero(),
+                     (tsr.origin.orientation.inverse() * anchor->second.orientation).normalized()};
     }
     tsr.offset = tsr.offset * (subject.Inverse() * tip);
     return tsr;
@@ -415,7 +423,8 @@ struct Planner::Search {
     og::SimpleSetup setup(space);
     setup.setStateValidityChecker([this, &a](const ob::State* s) {
       const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-      return p.Valid(Full(a, Eigen::Map<const Eigen::VectorXd>(v, static_cast<Eigen::Index>(p.arm_.size()))));
+      return p.Valid(
+          Full(a, Eigen::Map<const Eigen::VectorXd>(v, static_cast<Eigen::Index>(p.arm_.size()))));
     });
     setup.getSpaceInformation()->setStateValidityCheckingResolution(0.01);
     ob::ScopedState<> start(space), goal(space);
@@ -427,7 +436,8 @@ struct Planner::Search {
     setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
     const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
     if (budget <= 0) return std::nullopt;
-    if (setup.solve(std::min(budget, 2.0)) != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
+    if (setup.solve(std::min(budget, 2.0)) != ob::PlannerStatus::EXACT_SOLUTION)
+      return std::nullopt;
     setup.simplifySolution(0.05);
     std::vector<Eigen::VectorXd> path;
     for (const ob::State* s : setup.getSolutionPath().getStates()) {
@@ -506,11 +516,12 @@ struct Planner::Search {
     const auto& [w0, wg] = *ends;
     double linear = 0, angular = 0;
     for (int i = 0; i < 6; ++i) {
-      (IsAngular(i) ? angular : linear) = std::max(IsAngular(i) ? angular : linear, std::abs(wg[i] - w0[i]));
+      (IsAngular(i) ? angular : linear) =
+          std::max(IsAngular(i) ? angular : linear, std::abs(wg[i] - w0[i]));
     }
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(
-                                  linear / p.options_.continuation_step,
-                                  angular / p.options_.continuation_angle_step))));
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(std::max(linear / p.options_.continuation_step,
+                                               angular / p.options_.continuation_angle_step))));
     std::vector<Eigen::VectorXd> path{q0};
     Eigen::VectorXd q = q0;
     robot::IkOptions ik;
@@ -526,7 +537,8 @@ struct Planner::Search {
       const Vec6 w = w0 + (wg - w0) * (static_cast<double>(k) / n);
       core::Tsr point;
       point.origin = A.PoseAt(w);
-      const robot::IkResult r = robot::SolveIk(p.model_, point, p.tip_, CentredSeed(q), p.base_, p.rng_, ik);
+      const robot::IkResult r =
+          robot::SolveIk(p.model_, point, p.tip_, CentredSeed(q), p.base_, p.rng_, ik);
       const double fraction = static_cast<double>(k - 1) / n;
       if (r.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,
@@ -543,9 +555,8 @@ struct Planner::Search {
       collision::Contact contact;
       if (p.checker_->InCollision(r.q, p.base_, &contact)) {
         Fail(Status::kUnreachable, step,
-             StepName(step) + ": moving along " + along + " collides at " +
-                 Fmt(100 * fraction, 0) + "% of the way (" + contact.first + " with " +
-                 contact.second + ")");
+             StepName(step) + ": moving along " + along + " collides at " + Fmt(100 * fraction, 0) +
+                 "% of the way (" + contact.first + " with " + contact.second + ")");
         return std::nullopt;
       }
       q = r.q;
@@ -605,16 +616,17 @@ struct Planner::Search {
     robot::IkOptions ik;
     ik.variables = p.arm_;
     ik.restarts = 10;
-    const robot::IkResult goal_ik = robot::SolveIk(
-        p.model_, rs.to, p.tip_, q0, p.base_, p.rng_, ik,
-        [this](const Eigen::VectorXd& q) { return p.Valid(q); });
+    const robot::IkResult goal_ik =
+        robot::SolveIk(p.model_, rs.to, p.tip_, q0, p.base_, p.rng_, ik,
+                       [this](const Eigen::VectorXd& q) { return p.Valid(q); });
     if (goal_ik.status != robot::IkResult::Status::kSolved) {
       Fail(Status::kUnreachable, step, StepName(step) + ": " + goal_ik.reason);
       return std::nullopt;
     }
     const int n = static_cast<int>(p.arm_.size());
     auto rvss = ArmSpace();
-    auto constraint = std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
+    auto constraint =
+        std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
     std::shared_ptr<ob::ConstrainedStateSpace> css;
     ob::SpaceInformationPtr si;
     switch (p.options_.along_method) {
@@ -635,7 +647,8 @@ struct Planner::Search {
     auto to_full = [this, &q0](const ob::State* s) {
       const auto& x = *s->as<ob::ConstrainedStateSpace::StateType>();
       Eigen::VectorXd q = q0;
-      for (std::size_t i = 0; i < p.arm_.size(); ++i) q[p.arm_[i]] = x[static_cast<Eigen::Index>(i)];
+      for (std::size_t i = 0; i < p.arm_.size(); ++i)
+        q[p.arm_[i]] = x[static_cast<Eigen::Index>(i)];
       return q;
     };
     setup.setStateValidityChecker([this, &A, free, to_full](const ob::State* s) {
@@ -673,11 +686,13 @@ struct Planner::Search {
     return out;
   }
 
-  plan::Segment Timed(int step, const ResolvedStep& rs, const std::vector<Eigen::VectorXd>& path) const {
+  plan::Segment Timed(int step, const ResolvedStep& rs,
+                      const std::vector<Eigen::VectorXd>& path) const {
     plan::Segment seg;
     seg.step = step;
     const plan::PlanStep& s = request.steps[step];
-    seg.constraint = (s.along.empty() ? "" : "along=" + s.along.ToString() + " ") + "to=" + s.to.ToString();
+    seg.constraint =
+        (s.along.empty() ? "" : "along=" + s.along.ToString() + " ") + "to=" + s.to.ToString();
     seg.controller = rs.closes_chain ? "workspace_force" : "joint";
     seg.tags = rs.tags;
     const Eigen::VectorXd vmax = p.model_.VelocityLimits() * p.options_.velocity_scale;
@@ -716,8 +731,9 @@ struct Planner::Search {
     }
     SetExclusions(rs->exclusions);
     if (rs->has_along) {
-      auto path = p.options_.along_method == AlongMethod::kContinuation ? Continue(q, *rs, step)
-                                                                        : ConstrainedOmpl(q, *rs, step);
+      auto path = p.options_.along_method == AlongMethod::kContinuation
+                      ? Continue(q, *rs, step)
+                      : ConstrainedOmpl(q, *rs, step);
       if (!path) {
         restore();
         return false;
@@ -757,9 +773,9 @@ struct Planner::Search {
       }
       ik.restarts = k == 0 ? 5 : 2;
       SetExclusions(rs->exclusions);
-      const robot::IkResult goal = robot::SolveIk(
-          p.model_, rs->to, p.tip_, seed, p.base_, p.rng_, ik,
-          [this](const Eigen::VectorXd& c) { return p.Valid(c); });
+      const robot::IkResult goal =
+          robot::SolveIk(p.model_, rs->to, p.tip_, seed, p.base_, p.rng_, ik,
+                         [this](const Eigen::VectorXd& c) { return p.Valid(c); });
       if (goal.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,
              StepName(step) + ": " + request.steps[step].to.ToString() + " " + goal.reason);
@@ -804,12 +820,14 @@ Planner::Planner(const robot::RobotModel& model, PlannerOptions options)
 
 Planner::~Planner() = default;
 
-void Planner::SetWorld(std::shared_ptr<const octomap::OcTree> world) { checker_->SetWorld(std::move(world)); }
+void Planner::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
+  checker_->SetWorld(std::move(world));
+}
 
 bool Planner::Valid(const Eigen::VectorXd& q) const { return !checker_->InCollision(q, base_); }
 
 plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
-                         const Eigen::VectorXd& current) {
+                               const Eigen::VectorXd& current) {
   const auto started = Clock::now();
   plan::PlanResult result;
   result.id = request.id;
@@ -862,10 +880,14 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
                   "the start configuration is in collision (" + contact.first + " with " +
                       contact.second + ")");
   }
-  Search search{*this, request, SearchState{fixtures, {}, {}},
+  Search search{*this,
+                request,
+                SearchState{fixtures, {}, {}},
                 started + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(request.time_budget_s)),
-                {}, {}, &fixtures};
+                {},
+                {},
+                &fixtures};
   if (search.Run(0, start)) {
     result.segments = std::move(search.segments);
     // Each tag carries its fixture's world pose as planned, so the executor can
@@ -873,7 +895,8 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
     // search moved along with the gripper).
     for (auto& seg : result.segments) {
       const Eigen::VectorXd& q0 = seg.waypoints.front();
-      const core::LinkPoseProvider links = [this, &q0](const std::string& link) -> std::optional<core::Pose> {
+      const core::LinkPoseProvider links =
+          [this, &q0](const std::string& link) -> std::optional<core::Pose> {
         const int index = model_.LinkIndex(link);
         if (index < 0) return std::nullopt;
         return model_.LinkPose(q0, index, base_);

@@ -2,14 +2,13 @@
 // 6-D pose error to the nearest point of the region, with joint-limit clamping,
 // from the seed and then from random restarts.
 
+#include <fmt/format.h>
+#include <jig/robot/kinematics.h>
+#include <jig/robot/robot_model.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
-
-#include <jig/robot/kinematics.h>
-#include <jig/robot/robot_model.h>
 
 namespace jig::robot {
 namespace {
@@ -103,8 +102,8 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
   }
   if (seed.size() != n) {
     throw std::invalid_argument("SolveIk: seed has " + std::to_string(seed.size()) +
-                                " values, robot '" + model.name() + "' has " +
-                                std::to_string(n) + " variables");
+                                " values, robot '" + model.name() + "' has " + std::to_string(n) +
+                                " variables");
   }
   const std::vector<int> variables =
       options.variables.empty() ? model.ChainVariables(tip) : options.variables;
@@ -160,8 +159,8 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
       // one factor for both parts keeps it parallel to e, so that with heavy
       // damping the step is plain gradient descent on |e|^2.
       const double p = e.head<3>().norm(), r = e.tail<3>().norm();
-      const double scale = std::min({1.0, kMaxPositionStep / std::max(p, 1e-300),
-                                     kMaxRotationStep / std::max(r, 1e-300)});
+      const double scale = std::min(
+          {1.0, kMaxPositionStep / std::max(p, 1e-300), kMaxRotationStep / std::max(r, 1e-300)});
       const Vector6 step_error = e * scale;
       // dq = J^T (J J^T + mu I)^-1 e, without the columns of variables pinned at a
       // limit that the step would push further out.
@@ -251,8 +250,8 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
   result.status = IkResult::Status::kUnreachable;
   result.q = best.q;
   result.residual = region.Displacement(model.LinkPose(best.q, tip, base)).norm();
-  const std::string residual =
-      fmt::format("{:.3g} m / {:.3g} rad", best.error.head<3>().norm(), best.error.tail<3>().norm());
+  const std::string residual = fmt::format("{:.3g} m / {:.3g} rad", best.error.head<3>().norm(),
+                                           best.error.tail<3>().norm());
   if (rejected == total) {
     result.reason = "all " + std::to_string(total) + " solutions rejected (e.g. in collision)";
   } else if (rejected > 0) {

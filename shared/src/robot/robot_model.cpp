@@ -1,9 +1,8 @@
+#include <jig/robot/kinematics.h>
 #include <jig/robot/robot_model.h>
 
 #include <algorithm>
 #include <stdexcept>
-
-#include <jig/robot/kinematics.h>
 
 namespace jig::robot {
 
@@ -61,8 +60,8 @@ namespace {
 void CheckSize(const Eigen::VectorXd& q, int expected, const std::string& robot) {
   if (q.size() != expected) {
     throw std::invalid_argument("configuration has " + std::to_string(q.size()) +
-                                " values, robot '" + robot + "' has " +
-                                std::to_string(expected) + " variables");
+                                " values, robot '" + robot + "' has " + std::to_string(expected) +
+                                " variables");
   }
 }
 }  // namespace
@@ -97,8 +96,7 @@ std::vector<core::Pose> RobotModel::LinkPoses(const Eigen::VectorXd& q,
   return poses;
 }
 
-core::Pose RobotModel::LinkPose(const Eigen::VectorXd& q, int link,
-                                const core::Pose& base) const {
+core::Pose RobotModel::LinkPose(const Eigen::VectorXd& q, int link, const core::Pose& base) const {
   CheckSize(q, num_variables(), name_);
   return core::Pose::FromIsometry(KinematicChain(*this, link).TipPose(q, base.ToIsometry()));
 }

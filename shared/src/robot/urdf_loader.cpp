@@ -6,6 +6,12 @@
 // <disable_collisions> extension; urdfdom then reads the values (origins, axes,
 // limits, shapes) with its own URDF semantics and defaults.
 
+#include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <jig/robot/robot_model.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -16,13 +22,6 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
-
-#include <console_bridge/console.h>
-#include <fmt/format.h>
-#include <tinyxml2.h>
-#include <urdf_parser/urdf_parser.h>
-
-#include <jig/robot/robot_model.h>
 
 namespace jig::robot {
 namespace {
@@ -237,10 +236,12 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
       }
       (std::strcmp(end, "parent") == 0 ? j.parent : j.child) = found->second;
     }
-    if ((j.type == "revolute" || j.type == "prismatic") && joint->FirstChildElement("limit") == nullptr) {
+    if ((j.type == "revolute" || j.type == "prismatic") &&
+        joint->FirstChildElement("limit") == nullptr) {
       fail(j.type + " joint '" + j.name + "' has no <limit>");
     }
-    if (j.parent == j.child) fail("joint '" + j.name + "' joins link '" + link_names[j.parent] + "' to itself");
+    if (j.parent == j.child)
+      fail("joint '" + j.name + "' joins link '" + link_names[j.parent] + "' to itself");
     if (parent_joint_of[j.child] >= 0) {
       fail("link '" + link_names[j.child] + "' is the child of two joints ('" +
            raw[parent_joint_of[j.child]].name + "' and '" + j.name + "')");
@@ -260,7 +261,8 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
          "'); a URDF is one tree");
   }
   std::vector<std::vector<int>> child_joints(link_names.size());
-  for (size_t j = 0; j < raw.size(); ++j) child_joints[raw[j].parent].push_back(static_cast<int>(j));
+  for (size_t j = 0; j < raw.size(); ++j)
+    child_joints[raw[j].parent].push_back(static_cast<int>(j));
 
   // Depth-first order from the root, children in document order: a chain's
   // variables come out contiguous and root-first.
@@ -276,23 +278,25 @@ RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string&
   }
   if (link_order.size() != link_names.size()) {
     for (size_t i = 0; i < link_names.size(); ++i) {
-      if (std::find(link_order.begin(), link_order.end(), static_cast<int>(i)) == link_order.end()) {
+      if (std::find(link_order.begin(), link_order.end(), static_cast<int>(i)) ==
+          link_order.end()) {
         fail("link '" + link_names[i] + "' is not connected to the root link '" +
              link_names[roots[0]] + "' (the joints form a cycle)");
       }
     }
   }
   std::vector<int> new_link_index(link_names.size());
-  for (size_t i = 0; i < link_order.size(); ++i) new_link_index[link_order[i]] = static_cast<int>(i);
-  for (size_t i = 1; i < link_order.size(); ++i) joint_order.push_back(parent_joint_of[link_order[i]]);
+  for (size_t i = 0; i < link_order.size(); ++i)
+    new_link_index[link_order[i]] = static_cast<int>(i);
+  for (size_t i = 1; i < link_order.size(); ++i)
+    joint_order.push_back(parent_joint_of[link_order[i]]);
 
   // Values, read by urdfdom.
   std::string urdfdom_error;
   const urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, &urdfdom_error);
   if (!model) {
-    fail("not a valid URDF (" + (urdfdom_error.empty() ? std::string("rejected by urdfdom")
-                                                       : urdfdom_error) +
-         ")");
+    fail("not a valid URDF (" +
+         (urdfdom_error.empty() ? std::string("rejected by urdfdom") : urdfdom_error) + ")");
   }
 
   RobotModel robot;

@@ -1,16 +1,14 @@
 // Object geometry, voxelisation and OctoMap's binary encoding.
+#include <fmt/format.h>
+#include <jig/core/text.h>
+#include <jig/world/scene.h>
+#include <octomap/octomap.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
-#include <octomap/octomap.h>
-
-#include <fmt/format.h>
-
-#include <jig/core/text.h>
-#include <jig/world/scene.h>
 
 namespace jig::world {
 namespace {
@@ -183,8 +181,8 @@ std::vector<Primitive> ObjectPrimitives(const SceneObject& object) {
   if (t == "box" || t == "wall" || t == "debris") {
     local.push_back(MakeBox(Eigen::Vector3d::Zero(), object.Vector("size")));
   } else if (t == "cylinder") {
-    local.push_back(MakeCylinder(core::Pose::Identity(), object.Number("radius"),
-                                 object.Number("length")));
+    local.push_back(
+        MakeCylinder(core::Pose::Identity(), object.Number("radius"), object.Number("length")));
   } else if (t == "sphere") {
     local.push_back(MakeSphere(Eigen::Vector3d::Zero(), object.Number("radius")));
   } else if (t == "valve") {
@@ -223,10 +221,10 @@ std::shared_ptr<octomap::OcTree> BuildOctree(const Scene& scene, double resoluti
       Job job{&object, p, {}, {}};
       if (!tree->coordToKeyChecked(lo.x(), lo.y(), lo.z(), job.min) ||
           !tree->coordToKeyChecked(hi.x(), hi.y(), hi.z(), job.max)) {
-        throw std::invalid_argument(
-            scene.source + ": " + object.type + " '" + object.name +
-            "' lies outside the octree's range (+-" +
-            fmt::format("{:g}", res * 32768) + " m at " + fmt::format("{:g}", res) + " m)");
+        throw std::invalid_argument(scene.source + ": " + object.type + " '" + object.name +
+                                    "' lies outside the octree's range (+-" +
+                                    fmt::format("{:g}", res * 32768) + " m at " +
+                                    fmt::format("{:g}", res) + " m)");
       }
       double n = 1;
       for (int i = 0; i < 3; ++i) n *= job.max[i] - job.min[i] + 1.0;

@@ -1,10 +1,8 @@
+#include <gtest/gtest.h>
 #include <jig/client/command_line.h>
+#include <support/expect_throw_message.h>
 
 #include <functional>
-
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 
 namespace jig::client {
 namespace {

@@ -1,15 +1,13 @@
-#include "jig/collision/collision_checker.h"
+#include <gtest/gtest.h>
+#include <jig/collision/collision_checker.h>
+#include <jig/world/scene.h>
+#include <octomap/octomap.h>
 
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <octomap/octomap.h>
-
-#include "jig/world/scene.h"
 
 namespace jig::collision {
 namespace {
@@ -62,7 +60,8 @@ TEST(CollisionCheckerTest, ArmAgainstBoxWorld) {
   // The hand pointing up clears the box.
   EXPECT_FALSE(checker.InCollision(Q(0, -M_PI / 2), core::Pose::Identity()));
   // Moving the base moves the robot into the box.
-  EXPECT_TRUE(checker.InCollision(Q(M_PI / 2, 0), core::Pose::FromXyzRpy(0, 0, 0, 0, 0, -M_PI / 2)));
+  EXPECT_TRUE(
+      checker.InCollision(Q(M_PI / 2, 0), core::Pose::FromXyzRpy(0, 0, 0, 0, 0, -M_PI / 2)));
   EXPECT_FALSE(checker.InCollision(Q(0, 0), core::Pose::FromXyzRpy(0, 0, 1.0, 0, 0, 0)));
   // Repeating a configuration gives the same answer (results of unmoved shapes are reused).
   EXPECT_TRUE(checker.InCollision(Q(0, 0), core::Pose::Identity()));
@@ -164,7 +163,8 @@ TEST(CollisionCheckerTest, ChimpInValveSceneCost) {
   const std::string root = JIG_SOURCE_DIR;
   const auto model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
   CollisionChecker checker(model);
-  const auto tree = world::BuildOctree(world::Scene::FromFile(root + "/config/scenes/valves.scene"));
+  const auto tree =
+      world::BuildOctree(world::Scene::FromFile(root + "/config/scenes/valves.scene"));
   checker.SetWorld(tree);
   const Eigen::VectorXd lo = model.LowerLimits(), hi = model.UpperLimits();
   std::mt19937 rng(7);
@@ -178,8 +178,8 @@ TEST(CollisionCheckerTest, ChimpInValveSceneCost) {
     }
     qs.push_back(q);
   }
-  EXPECT_FALSE(checker.InCollision(Eigen::VectorXd::Zero(model.num_variables()),
-                                   core::Pose::Identity()));
+  EXPECT_FALSE(
+      checker.InCollision(Eigen::VectorXd::Zero(model.num_variables()), core::Pose::Identity()));
   int hits = 0, world_hits = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& q : qs) {
@@ -229,8 +229,10 @@ TEST(CollisionCheckerTest, ChimpInValveSceneCost) {
             << " voxels): InCollision " << us << " us a call (" << us_uncached
             << " us without reuse), " << hits << "/" << qs.size() << " random configurations in "
             << "collision (" << world_hits << " with the world); base 0.35 m closer: " << us_near
-            << " us a call, " << near_hits << " in collision (" << near_world << " with the world); "
-            << "SetWorldExclusions (one 0.3 x 0.5 x 0.5 m box) " << ms_exclude << " ms" << std::endl;
+            << " us a call, " << near_hits << " in collision (" << near_world
+            << " with the world); "
+            << "SetWorldExclusions (one 0.3 x 0.5 x 0.5 m box) " << ms_exclude << " ms"
+            << std::endl;
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
-#include <jig/core/fixture_kind.h>
-
 #include <gtest/gtest.h>
+#include <jig/core/fixture_kind.h>
 #include <support/expect_throw_message.h>
 #include <support/kind_test_util.h>
 

@@ -1,11 +1,9 @@
+#include <gtest/gtest.h>
 #include <jig/core/fixture_store.h>
+#include <support/expect_throw_message.h>
 
 #include <algorithm>
 #include <random>
-
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {
@@ -152,10 +150,14 @@ TEST(FixtureStoreTest, RefusedEditsChangeNothing) {
   s.Apply(Create(s, kAlice));
   const std::string before = s.Digest();
   EXPECT_EQ(ErrorOf([&] { Create(s, kBob); }), "fixture 'G1' already exists");
-  EXPECT_EQ(ErrorOf([&] { s.PrepareSet(kBob, "nope", {{"radius", "1"}}, std::nullopt); }),
+  EXPECT_EQ(ErrorOf([&] {
+              s.PrepareSet(kBob, "nope", {{"radius", "1"}}, std::nullopt);
+            }),
             "no fixture named 'nope'");
   EXPECT_EQ(ErrorOf([&] { s.PrepareDelete(kBob, "nope"); }), "no fixture named 'nope'");
-  EXPECT_EQ(ErrorOf([&] { s.PrepareSet(kBob, "G1", {{"radius", "-0.1"}}, std::nullopt); }),
+  EXPECT_EQ(ErrorOf([&] {
+              s.PrepareSet(kBob, "G1", {{"radius", "-0.1"}}, std::nullopt);
+            }),
             "GraspCylinder 'G1': radius must be > 0 (got -0.1)");
   EXPECT_EQ(s.Digest(), before);
 }

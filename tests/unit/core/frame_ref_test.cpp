@@ -1,9 +1,7 @@
-#include <jig/core/frame_ref.h>
-
 #include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 #include <jig/core/fixture.h>
+#include <jig/core/frame_ref.h>
+#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {
@@ -25,7 +23,8 @@ TEST(FrameRefTest, RefusesOtherText) {
                        "frame \"World\" is not world, link:<name> or fixture:<name>");
   EXPECT_THROW_MESSAGE(FrameRef::Parse("gripper:right"),
                        "frame \"gripper:right\" is not world, link:<name> or fixture:<name>");
-  EXPECT_THROW_MESSAGE(FrameRef::Parse(""), "frame \"\" is not world, link:<name> or fixture:<name>");
+  EXPECT_THROW_MESSAGE(FrameRef::Parse(""),
+                       "frame \"\" is not world, link:<name> or fixture:<name>");
   EXPECT_THROW_MESSAGE(FrameRef::Parse("fixture:"),
                        "frame \"fixture:\": '' is not a valid name (letters, digits, '_' and '-', "
                        "starting with a letter, at most 64 characters)");

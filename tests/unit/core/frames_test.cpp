@@ -1,7 +1,5 @@
-#include <jig/core/frames.h>
-
 #include <gtest/gtest.h>
-
+#include <jig/core/frames.h>
 #include <support/expect_throw_message.h>
 
 namespace jig::core {
@@ -27,7 +25,8 @@ TEST(FramesTest, ResolvesAChainOfFixtures) {
   Put(&map, Make("B", FrameRef::OfFixture("A"), b));
   Put(&map, Make("C", FrameRef::OfFixture("B"), c));
   EXPECT_TRUE(ResolveInWorld("A", map, nullptr).IsApprox(a));
-  EXPECT_TRUE(ResolveInWorld("B", map, nullptr).IsApprox(Pose::FromXyzRpy(1, 1, 0, 0, 0, M_PI / 2)));
+  EXPECT_TRUE(
+      ResolveInWorld("B", map, nullptr).IsApprox(Pose::FromXyzRpy(1, 1, 0, 0, 0, M_PI / 2)));
   EXPECT_TRUE(ResolveInWorld("C", map, nullptr).IsApprox(a * b * c));
 }
 

@@ -1,14 +1,13 @@
 // GraspCylinder, Axis, PlanarPath, Vector, Box, RotaryCutTool.
 
-#include <cmath>
-#include <random>
-
 #include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 #include <jig/core/fixture_kind.h>
 #include <jig/core/frames.h>
+#include <support/expect_throw_message.h>
 #include <support/kind_test_util.h>
+
+#include <cmath>
+#include <random>
 
 namespace jig::core {
 namespace {
@@ -77,7 +76,8 @@ TEST(GraspCylinderTest, RefusesBadParameters) {
                 "GraspCylinder 'F1': roll_range must be in [0, 2pi] (got -0.017453292519943295)");
   ExpectRefused(k, {}, {{"slide_range", "1.5"}},
                 "GraspCylinder 'F1': slide_range must be in [0, 1] (got 1.5)");
-  ExpectRefused(k, {}, {{"gripper", ""}}, "GraspCylinder 'F1': gripper must be a valid name (got \"\")");
+  ExpectRefused(k, {}, {{"gripper", ""}},
+                "GraspCylinder 'F1': gripper must be a valid name (got \"\")");
   ExpectRefused(k, {}, {{"gripper", "left hand"}},
                 "GraspCylinder 'F1': gripper must be a valid name (got \"left hand\")");
   // A full turn written in degrees is accepted.
@@ -112,7 +112,7 @@ TEST_F(GraspCylinderConstraintsTest, Flags) {
 
 TEST_F(GraspCylinderConstraintsTest, GraspHoldsTheGripperAtTheStandoffPointingAtTheAxis) {
   EXPECT_TRUE(In("grasp", Gripper(0, 0, 0.03)));
-  EXPECT_TRUE(In("grasp", Gripper(2.5, 0.07, 0.03)));   // turned about the axis, slid along it
+  EXPECT_TRUE(In("grasp", Gripper(2.5, 0.07, 0.03)));    // turned about the axis, slid along it
   EXPECT_TRUE(In("grasp", Gripper(-3.0, -0.08, 0.03)));  // at the slide limit (0.8 * 0.1)
   EXPECT_FALSE(In("grasp", Gripper(0, 0, 0.05)));        // wrong standoff
   EXPECT_FALSE(In("grasp", Gripper(1, 0.09, 0.03)));     // beyond the slide range
@@ -139,7 +139,8 @@ TEST_F(GraspCylinderConstraintsTest, ApproachIsTheLineFromPregraspToGrasp) {
   EXPECT_FALSE(In("approach", Gripper(0.3, 0, 0.1)));
   // Its ends are the nominal pregrasp and grasp.
   const Tsr& approach = Find(constraints_, "approach").tsr;
-  EXPECT_TRUE(approach.PoseAt(Eigen::Matrix<double, 6, 1>::Zero()).IsApprox(pose_ * Gripper(0, 0, 0.03)));
+  EXPECT_TRUE(
+      approach.PoseAt(Eigen::Matrix<double, 6, 1>::Zero()).IsApprox(pose_ * Gripper(0, 0, 0.03)));
   Eigen::Matrix<double, 6, 1> far = Eigen::Matrix<double, 6, 1>::Zero();
   far[0] = 1;
   EXPECT_TRUE(approach.PoseAt(far).IsApprox(pose_ * Gripper(0, 0, 0.15)));
@@ -163,10 +164,12 @@ TEST(AxisTest, FillsDefaultsAndNamesOneConstraintPerLabel) {
   const Fixture f = MakeFixture("Axis", "A1", {{"target", "G1"}});
   EXPECT_EQ(std::get<Eigen::Vector3d>(f.params.at("center")), Eigen::Vector3d::Zero());
   EXPECT_EQ(std::get<Points>(f.params.at("points")).size(), 3u);
-  EXPECT_EQ(FormatParam(f.params.at("labels")), "goal:1.5707963267948966 max:1.5707963267948966 min:0");
+  EXPECT_EQ(FormatParam(f.params.at("labels")),
+            "goal:1.5707963267948966 max:1.5707963267948966 min:0");
   EXPECT_EQ(Registry().Get("Axis").ConstraintNames(f),
             (std::vector<std::string>{"initial_to_goal", "goal", "max", "min"}));
-  const Fixture g = MakeFixture("Axis", "A2", {{"target", "G1"}, {"labels", "goal:-270deg open:-10deg"}});
+  const Fixture g =
+      MakeFixture("Axis", "A2", {{"target", "G1"}, {"labels", "goal:-270deg open:-10deg"}});
   EXPECT_EQ(Registry().Get("Axis").ConstraintNames(g),
             (std::vector<std::string>{"initial_to_goal", "goal", "open"}));
 }
@@ -216,13 +219,14 @@ class AxisTurnTest : public ::testing::Test {
       points += (i ? "; " : "") + FormatParam(p);
       points_.push_back(p);
     }
-    fixtures_["G1"] = MakeFixture("GraspCylinder", "G1", {},
-                                  Pose::FromXyzRpy(1.1, 0.3, 1.0, 0.2, 0.1, -0.4));
-    fixtures_["A1"] = MakeFixture(
-        "Axis", "A1",
-        {{"target", "G1"}, {"center", FormatParam(center_)}, {"points", points},
-         {"labels", "min:-10deg goal:120deg max:130deg"}},
-        Pose::Identity());
+    fixtures_["G1"] =
+        MakeFixture("GraspCylinder", "G1", {}, Pose::FromXyzRpy(1.1, 0.3, 1.0, 0.2, 0.1, -0.4));
+    fixtures_["A1"] = MakeFixture("Axis", "A1",
+                                  {{"target", "G1"},
+                                   {"center", FormatParam(center_)},
+                                   {"points", points},
+                                   {"labels", "min:-10deg goal:120deg max:130deg"}},
+                                  Pose::Identity());
     ConstraintContext context = ContextAt(Pose::Identity());
     context.fixture_in_world_of = [this](const std::string& name) {
       return ResolveInWorld(name, fixtures_, nullptr);
@@ -350,9 +354,11 @@ TEST(PlanarPathTest, RefusesBadParameters) {
                 "PlanarPath 'F1': points 1 and 2 coincide (segment 1 would have zero length)");
   ExpectRefused("PlanarPath", {}, {{"points", "0 0 0; 1 0 0; 0 0 0"}},
                 "PlanarPath 'F1': points 2 and 0 coincide (segment 2 would have zero length)");
-  ExpectRefused("PlanarPath", {}, {{"closed", "2"}}, "PlanarPath 'F1': closed must be 0 or 1 (got 2)");
-  ExpectRefused("PlanarPath", {}, {{"subject", "right"}},
-                "PlanarPath 'F1': subject must be gripper:<name> or fixture:<name> (got \"right\")");
+  ExpectRefused("PlanarPath", {}, {{"closed", "2"}},
+                "PlanarPath 'F1': closed must be 0 or 1 (got 2)");
+  ExpectRefused(
+      "PlanarPath", {}, {{"subject", "right"}},
+      "PlanarPath 'F1': subject must be gripper:<name> or fixture:<name> (got \"right\")");
   ExpectRefused("PlanarPath", {}, {{"subject", "fixture:F1"}},
                 "PlanarPath 'F1': subject must not be the fixture itself (got \"fixture:F1\")");
   EXPECT_NO_THROW(MakeFixture("PlanarPath", "P", {{"points", "0 0 0; 1 0 1e-7"}, {"closed", "0"}}));
@@ -369,8 +375,8 @@ TEST(PlanarPathTest, SegmentsHoldTheToolOnTheSurfaceAlongThem) {
   EXPECT_TRUE(s1.tsr.Contains(pose * ToolAt(0.15, 0.1, 0.7)));
   EXPECT_TRUE(s1.tsr.Contains(pose * ToolAt(0.2, 0, -2)));
   EXPECT_TRUE(s1.tsr.Contains(pose * ToolAt(0.1, 0.2, 3)));
-  EXPECT_FALSE(s1.tsr.Contains(pose * ToolAt(0.15, 0.12, 0)));   // off the line
-  EXPECT_FALSE(s1.tsr.Contains(pose * ToolAt(0.05, 0.3, 0)));    // past its end
+  EXPECT_FALSE(s1.tsr.Contains(pose * ToolAt(0.15, 0.12, 0)));                    // off the line
+  EXPECT_FALSE(s1.tsr.Contains(pose * ToolAt(0.05, 0.3, 0)));                     // past its end
   EXPECT_FALSE(s1.tsr.Contains(pose * Pose::FromXyzRpy(0.15, 0.1, 0, 0, 0, 0)));  // z out
   EXPECT_FALSE(s1.tsr.Contains(pose * Pose::FromXyzRpy(0.15, 0.1, 0.01, M_PI, 0, 0)));  // above
   EXPECT_TRUE(Find(constraints, "segment2").tsr.Contains(pose * ToolAt(0.05, 0.1, 0)));

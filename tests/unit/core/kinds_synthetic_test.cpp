@@ -1,12 +1,11 @@
 // Point, Line, Path, Surface, ClosestSurface (Sayers & Paul's synthetic fixtures).
 
-#include <cmath>
-
 #include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 #include <jig/core/fixture_kind.h>
+#include <support/expect_throw_message.h>
 #include <support/kind_test_util.h>
+
+#include <cmath>
 
 namespace jig::core {
 namespace {
@@ -80,17 +79,19 @@ TEST(LineFixtureTest, OnIsTheSegment) {
   EXPECT_TRUE(on.tsr.Contains(Pose::FromXyzRpy(0, 0.5, 0, 0, 0, 0)));
   EXPECT_FALSE(on.tsr.Contains(Pose::FromXyzRpy(0, 0.51, 0, 0, 0, 0)));
   EXPECT_FALSE(on.tsr.Contains(Pose::FromXyzRpy(0.01, 0.2, 0, 0, 0, 0)));
-  ExpectRefused("Line", {{"direction", "0 0 0"}}, "Line 'F1': direction must not be zero (got 0 0 0)");
+  ExpectRefused("Line", {{"direction", "0 0 0"}},
+                "Line 'F1': direction must not be zero (got 0 0 0)");
   ExpectRefused("Line", {{"length", "0"}}, "Line 'F1': length must be > 0 (got 0)");
 }
 
 TEST(PathFixtureTest, LinesAndArcs) {
   // A line from (0,0,0) to (1,0,0), then a half circle through (2,1,0) to (1,2,0)?
   // No: an arc from (1,0,0) through (2,1,0) to (1,2,0) is a half circle about (1,1,0).
-  const Fixture f = MakeFixture("Path", "P1",
-                                {{"points", "0 0 0; 1 0 0; 2 1 0; 1 2 0; 0 2 0"}, {"arcs", "2"}});
-  EXPECT_EQ(Registry().Get("Path").ConstraintNames(f),
-            (std::vector<std::string>{"start", "on_segment0", "on_segment1", "on_segment2", "end"}));
+  const Fixture f =
+      MakeFixture("Path", "P1", {{"points", "0 0 0; 1 0 0; 2 1 0; 1 2 0; 0 2 0"}, {"arcs", "2"}});
+  EXPECT_EQ(
+      Registry().Get("Path").ConstraintNames(f),
+      (std::vector<std::string>{"start", "on_segment0", "on_segment1", "on_segment2", "end"}));
   const auto constraints = ConstraintsOf(f);
   const Tsr& line = Find(constraints, "on_segment0").tsr;
   EXPECT_TRUE(line.Contains(Pose::FromXyzRpy(0.5, 0, 0, 1, 1, 1)));
@@ -120,9 +121,11 @@ TEST(PathFixtureTest, AnArcLongerThanHalfACircle) {
 }
 
 TEST(PathFixtureTest, RefusesBadParameters) {
-  ExpectRefused("Path", {{"points", "0 0 0"}}, "Path 'F1': points must have at least 2 points (got 1)");
-  ExpectRefused("Path", {{"arcs", "0"}},
-                "Path 'F1': arcs must hold point indices from 1 to 3 - 2, midpoints of arcs (got 0)");
+  ExpectRefused("Path", {{"points", "0 0 0"}},
+                "Path 'F1': points must have at least 2 points (got 1)");
+  ExpectRefused(
+      "Path", {{"arcs", "0"}},
+      "Path 'F1': arcs must hold point indices from 1 to 3 - 2, midpoints of arcs (got 0)");
   ExpectRefused("Path", {{"arcs", "1.5"}},
                 "Path 'F1': arcs must hold point indices from 1 to 3 - 2, midpoints of arcs (got "
                 "1.5)");
@@ -131,8 +134,7 @@ TEST(PathFixtureTest, RefusesBadParameters) {
                 "Path 'F1': arcs at points 1 and 2 overlap (an arc uses points i-1, i and i+1)");
   ExpectRefused("Path", {{"points", "0 0 0; 1 0 0; 2 0 0"}, {"arcs", "1"}},
                 "Path 'F1': arc at point 1 is degenerate (points 0, 1, 2 are collinear)");
-  ExpectRefused("Path", {{"points", "0 0 0; 0 0 0; 1 0 0"}},
-                "Path 'F1': points 0 and 1 coincide");
+  ExpectRefused("Path", {{"points", "0 0 0; 0 0 0; 1 0 0"}}, "Path 'F1': points 0 and 1 coincide");
 }
 
 TEST(SurfaceFixtureTest, OnIsFaceContactWithinTheExtent) {
@@ -146,10 +148,11 @@ TEST(SurfaceFixtureTest, OnIsFaceContactWithinTheExtent) {
     EXPECT_TRUE(on.tsr.Contains(pose * Pose::FromXyzRpy(0.19, -0.09, 0, 0, 0, 2) * down)) << kind;
     EXPECT_FALSE(on.tsr.Contains(pose * Pose::FromXyzRpy(0.21, 0, 0, 0, 0, 0) * down));
     EXPECT_FALSE(on.tsr.Contains(pose * Pose::FromXyzRpy(0, 0, 0.01, 0, 0, 0) * down));
-    EXPECT_FALSE(on.tsr.Contains(pose * Pose::FromXyzRpy(0, 0, 0, 0, 0, 0)));  // face up
+    EXPECT_FALSE(on.tsr.Contains(pose * Pose::FromXyzRpy(0, 0, 0, 0, 0, 0)));           // face up
     EXPECT_FALSE(on.tsr.Contains(pose * Pose::FromXyzRpy(0, 0, 0, 0.2, 0, 0) * down));  // tilted
     ExpectRefused(kind, {{"size_x", "0"}}, std::string(kind) + " 'F1': size_x must be > 0 (got 0)");
-    ExpectRefused(kind, {{"size_y", "-1"}}, std::string(kind) + " 'F1': size_y must be > 0 (got -1)");
+    ExpectRefused(kind, {{"size_y", "-1"}},
+                  std::string(kind) + " 'F1': size_y must be > 0 (got -1)");
   }
 }
 

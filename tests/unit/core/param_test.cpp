@@ -1,10 +1,8 @@
+#include <gtest/gtest.h>
 #include <jig/core/param.h>
+#include <support/expect_throw_message.h>
 
 #include <cmath>
-
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {
@@ -30,7 +28,8 @@ TEST(ParamTest, ParsesEveryType) {
   EXPECT_EQ(std::get<std::string>(ParseParam("g", ParamType::kText, "left")), "left");
   EXPECT_EQ(std::get<Eigen::Vector3d>(ParseParam("d", ParamType::kVector, "0 0 1")),
             Eigen::Vector3d(0, 0, 1));
-  const Points points = std::get<Points>(ParseParam("p", ParamType::kPoints, "0 0 0; 1 0 0;1 1 0;"));
+  const Points points =
+      std::get<Points>(ParseParam("p", ParamType::kPoints, "0 0 0; 1 0 0;1 1 0;"));
   ASSERT_EQ(points.size(), 3u);
   EXPECT_EQ(points[2], Eigen::Vector3d(1, 1, 0));
   EXPECT_TRUE(std::get<Points>(ParseParam("p", ParamType::kPoints, " ")).empty());

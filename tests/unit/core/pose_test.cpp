@@ -1,12 +1,10 @@
+#include <gtest/gtest.h>
 #include <jig/core/pose.h>
+#include <support/expect_throw_message.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
 
 namespace jig::core {
 namespace {
@@ -44,15 +42,17 @@ TEST(PoseTest, RpyAtGimbalLockStillGivesTheSameRotation) {
     const Pose pose = Pose::FromXyzRpy(0, 0, 0, 0.4, pitch, -0.7);
     const Eigen::Vector3d rpy = pose.Rpy();
     EXPECT_TRUE(RpyByAngleAxis(rpy.x(), rpy.y(), rpy.z()).isApprox(pose.orientation, 1e-9) ||
-                RpyByAngleAxis(rpy.x(), rpy.y(), rpy.z()).coeffs().isApprox(
-                    -pose.orientation.coeffs(), 1e-9));
+                RpyByAngleAxis(rpy.x(), rpy.y(), rpy.z())
+                    .coeffs()
+                    .isApprox(-pose.orientation.coeffs(), 1e-9));
   }
 }
 
 TEST(PoseTest, RpyOfARotationMatrixIsThePosesRpy) {
   const Pose p = Pose::FromXyzRpy(0, 0, 0, 0.3, -0.7, 2.0);
   EXPECT_TRUE(Pose::RpyOf(p.orientation.toRotationMatrix()).isApprox(p.Rpy(), 1e-14));
-  EXPECT_TRUE(Pose::RpyOf(p.ToIsometry().linear()).isApprox(Eigen::Vector3d(0.3, -0.7, 2.0), 1e-12));
+  EXPECT_TRUE(
+      Pose::RpyOf(p.ToIsometry().linear()).isApprox(Eigen::Vector3d(0.3, -0.7, 2.0), 1e-12));
 }
 
 TEST(PoseTest, ParsesSixAndSevenNumbers) {

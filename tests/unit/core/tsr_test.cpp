@@ -1,8 +1,7 @@
+#include <gtest/gtest.h>
 #include <jig/core/tsr.h>
 
 #include <cmath>
-
-#include <gtest/gtest.h>
 
 namespace jig::core {
 namespace {
@@ -37,7 +36,8 @@ TEST(TsrTest, ContainsWhatIsInsideOnly) {
   EXPECT_TRUE(tsr.Contains(tsr.PoseAt(V(1, 0, 0, 0, 0, 0.3))));
   EXPECT_TRUE(tsr.Contains(tsr.PoseAt(V(2, 0, 0, 0, 0, -0.5))));
   // origin * (x=1) is world (1, 1, 0); its offset puts the ee 0.1 above.
-  EXPECT_TRUE(tsr.PoseAt(V(1, 0, 0, 0, 0, 0)).IsApprox(Pose::FromXyzRpy(1, 1, 0.1, 0, 0, M_PI / 2)));
+  EXPECT_TRUE(
+      tsr.PoseAt(V(1, 0, 0, 0, 0, 0)).IsApprox(Pose::FromXyzRpy(1, 1, 0.1, 0, 0, M_PI / 2)));
   EXPECT_FALSE(tsr.Contains(tsr.origin * Pose::FromXyzRpy(2.1, 0, 0, 0, 0, 0) * tsr.offset));
   EXPECT_FALSE(tsr.Contains(tsr.origin * Pose::FromXyzRpy(1, 0.01, 0, 0, 0, 0) * tsr.offset));
   EXPECT_FALSE(tsr.Contains(tsr.origin * Pose::FromXyzRpy(1, 0, 0, 0, 0, 0.6) * tsr.offset));
@@ -61,8 +61,8 @@ TEST(TsrTest, AnglesWrap) {
   // The short way round: 2.9 is 0.1 below the interval.
   EXPECT_NEAR(tsr.Displacement(Pose::FromXyzRpy(0, 0, 0, 0, 0, 2.9))[5], -0.1, 1e-12);
   // -2.9 is 3.3 + 0.0832: just above it.
-  EXPECT_NEAR(tsr.Displacement(Pose::FromXyzRpy(0, 0, 0, 0, 0, -2.9))[5],
-              -2.9 + 2 * M_PI - 3.3, 1e-12);
+  EXPECT_NEAR(tsr.Displacement(Pose::FromXyzRpy(0, 0, 0, 0, 0, -2.9))[5], -2.9 + 2 * M_PI - 3.3,
+              1e-12);
   // A full turn is free.
   tsr.bounds.row(5) << -M_PI, M_PI;
   EXPECT_TRUE(tsr.Contains(Pose::FromXyzRpy(0, 0, 0, 0, 0, M_PI)));

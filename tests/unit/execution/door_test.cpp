@@ -1,10 +1,10 @@
 // The DRC door: a lever handle that must be turned before the hinge moves, and
 // a spring that closes the door again.
 #include <gtest/gtest.h>
+#include <jig/execution/simulator.h>
+#include <jig/world/scene.h>
 
 #include "execution_test_util.h"
-#include "jig/execution/simulator.h"
-#include "jig/world/scene.h"
 
 namespace jig::execution {
 namespace {
@@ -21,9 +21,10 @@ TEST(DoorTest, OpensOnlyOnceTheHandleIsTurnedAndItsSpringClosesIt) {
   SimulatedRobot sim(Chimp());
   // The DRC's third door (pull, spring closure); config/scenes/door.scene is the
   // first, a push door without a spring.
-  sim.LoadScene(world::Scene::FromString(
-      "door door pose=\"1.0 0 0 0 0 180deg\" size=\"0.04 0.88 2.0\" hinge=left spring=5 latch_turn=45deg opens=pull\n",
-      "spring_door.scene"));
+  sim.LoadScene(
+      world::Scene::FromString("door door pose=\"1.0 0 0 0 0 180deg\" size=\"0.04 0.88 2.0\" "
+                               "hinge=left spring=5 latch_turn=45deg opens=pull\n",
+                               "spring_door.scene"));
   // Latched: a pull on the door does nothing.
   sim.SetExternalTorque("door", 0, 20);
   Simulate(sim, 1.0);

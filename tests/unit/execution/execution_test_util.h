@@ -2,14 +2,14 @@
 
 // Fixtures, scenes and plans shared by the execution tests.
 
-#include <string>
+#include <jig/core/fixture_store.h>
+#include <jig/execution/segment_validation.h>
+#include <jig/plan/lever_valve.h>
+#include <jig/planning/planner.h>
+#include <jig/robot/robot_model.h>
+#include <jig/world/scene.h>
 
-#include "jig/core/fixture_store.h"
-#include "jig/plan/lever_valve.h"
-#include "jig/execution/segment_validation.h"
-#include "jig/planning/planner.h"
-#include "jig/robot/robot_model.h"
-#include "jig/world/scene.h"
+#include <string>
 
 namespace jig::execution::testing {
 
@@ -19,7 +19,9 @@ inline const robot::RobotModel& Chimp() {
   return model;
 }
 
-inline Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
+inline Eigen::VectorXd Home() {
+  return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables()));
+}
 
 constexpr double kHubX = 0.95, kHubY = -0.3, kHubZ = 1.0;
 
@@ -33,7 +35,8 @@ inline core::FixtureStore LeverStore() {
 inline world::Scene LeverScene(double coulomb = 2.0) {
   return world::Scene::FromString(
       "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 "
-      "stops=\"-10deg 110deg\" friction_coulomb=" + std::to_string(coulomb) + " friction_viscous=0.5\n",
+      "stops=\"-10deg 110deg\" friction_coulomb=" +
+          std::to_string(coulomb) + " friction_viscous=0.5\n",
       "lever.scene");
 }
 

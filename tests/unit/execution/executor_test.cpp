@@ -1,12 +1,11 @@
-#include "jig/execution/executor.h"
+#include <gtest/gtest.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/simulator.h>
 
 #include <chrono>
 #include <cstdio>
 
-#include <gtest/gtest.h>
-
 #include "execution_test_util.h"
-#include "jig/execution/simulator.h"
 
 namespace jig::execution {
 namespace {
@@ -249,8 +248,10 @@ TEST_F(ExecutorTest, PreviewRunsOnACopy) {
 TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
   ExecutorOptions options;
   options.limits.max_force = 80;
-  Rig rig = MakeRig(options, testing::LeverScene().objects.empty() ? "" :
-      "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever handle_length=0.25 stops=\"-10deg 110deg\"\n");
+  Rig rig = MakeRig(options, testing::LeverScene().objects.empty()
+                                 ? ""
+                                 : "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever "
+                                   "handle_length=0.25 stops=\"-10deg 110deg\"\n");
   core::Pose error;
   error.position = Eigen::Vector3d(0, 0.01, 0);
   rig.sim->SetModelError("lever", error);
@@ -341,7 +342,8 @@ TEST_F(ExecutorTest, RefusesAClosedChainSegmentWhenTheGraspMissed) {
   TickUntilIdle(*rig.ex);
   ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentRefused).size(), 1u);
   EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentRefused)[0].text,
-            "the gripper holds nothing for this closed-chain segment (fixture 'Valve'): the grasp missed, the object "
+            "the gripper holds nothing for this closed-chain segment (fixture 'Valve'): the grasp "
+            "missed, the object "
             "is not where its fixture says");
   EXPECT_TRUE(OfKind(*rig.ex, Kind::kSegmentStarted).empty());
   EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, before), 5e-3);  // the hold's sag only

@@ -1,9 +1,8 @@
-#include "jig/execution/segment_validation.h"
+#include <gtest/gtest.h>
+#include <jig/execution/segment_validation.h>
 
 #include <chrono>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "execution_test_util.h"
 
@@ -69,7 +68,8 @@ TEST_F(SegmentValidationTest, RejectsAFixtureMovedBeyondTheTolerance) {
   const core::Pose handle = store_.all().at("Handle").pose;
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, Moved(handle, {0.042, 0, 0}, 1.0)));
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, Moved(handle, {0.042, 0, 0}, 1.0)));
-  ValidationResult r = validator_.Validate(Approach(), store_.all(), Approach().waypoints.front(), {});
+  ValidationResult r =
+      validator_.Validate(Approach(), store_.all(), Approach().waypoints.front(), {});
   EXPECT_EQ(r.status, ValidationResult::Status::kRefused);
   EXPECT_EQ(r.reason,
             "fixture 'Handle' moved 4.2 cm / 1.0\u00b0 since revision 1 (now revision 3): beyond "
@@ -95,7 +95,8 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   // Every waypoint moves with the handle: first find where the segment now starts.
   ValidationOptions loose;
   loose.start_tolerance = 10;
-  ValidationResult r = SegmentValidator(Chimp(), loose).Validate(s, store_.all(), s.waypoints.front(), {});
+  ValidationResult r =
+      SegmentValidator(Chimp(), loose).Validate(s, store_.all(), s.waypoints.front(), {});
   ASSERT_EQ(r.status, ValidationResult::Status::kAdjusted) << r.reason;
   ASSERT_EQ(r.moved, std::vector<std::string>{"Handle"});
   EXPECT_LT(r.max_ik_residual, 1e-4);
@@ -118,7 +119,8 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   ValidationOptions tight;
   tight.start_tolerance = 1e-3;
   tight.join_tolerance = 1e-3;
-  ValidationResult far = SegmentValidator(Chimp(), tight).Validate(s, store_.all(), s.waypoints.front(), {});
+  ValidationResult far =
+      SegmentValidator(Chimp(), tight).Validate(s, store_.all(), s.waypoints.front(), {});
   EXPECT_NE(far.reason.find("rad from the start of segment 2"), std::string::npos) << far.reason;
 }
 
@@ -132,7 +134,8 @@ TEST_F(SegmentValidationTest, AdjustsAMotionToAFixtureFromWhereTheRobotIs) {
   EXPECT_EQ(r.segment.waypoints.front(), s.waypoints.front());
   const int tip = Chimp().LinkIndex("gripper_tcp");
   const core::Pose want = (moved * handle.Inverse()) * Chimp().LinkPose(s.waypoints.back(), tip);
-  EXPECT_LT((Chimp().LinkPose(r.segment.waypoints.back(), tip).position - want.position).norm(), 2e-4);
+  EXPECT_LT((Chimp().LinkPose(r.segment.waypoints.back(), tip).position - want.position).norm(),
+            2e-4);
 }
 
 TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {
@@ -161,7 +164,8 @@ TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
   EXPECT_NEAR(r.segment.duration() - r.segment.times[1], s.duration(), 1e-9);
   // Beyond the join tolerance it is refused, and a closed-chain segment is never joined.
   q[3] += 0.4;
-  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason, "the robot is 0.59 rad from the start of segment 4");
+  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason,
+            "the robot is 0.59 rad from the start of segment 4");
 }
 
 TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {
@@ -169,7 +173,9 @@ TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, Moved(handle, {0.015, 0, 0}, 0)));
   const plan::Segment& s = Turn();
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
-  EXPECT_EQ(r.reason, "fixtures 'Handle' and 'Valve' moved differently (1.5 cm / 0.0\u00b0 apart): cannot adjust");
+  EXPECT_EQ(
+      r.reason,
+      "fixtures 'Handle' and 'Valve' moved differently (1.5 cm / 0.0\u00b0 apart): cannot adjust");
 }
 
 TEST_F(SegmentValidationTest, ValidatesTenTagsQuickly) {
@@ -192,8 +198,11 @@ TEST_F(SegmentValidationTest, ValidatesTenTagsQuickly) {
     ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
     ASSERT_EQ(r.status, ValidationResult::Status::kOk) << r.reason;
   }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / n;
-  std::printf("validate (10 tags, no adjustment, %zu waypoints): %.1f us\n", s.waypoints.size(), us);
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
+      n;
+  std::printf("validate (10 tags, no adjustment, %zu waypoints): %.1f us\n", s.waypoints.size(),
+              us);
 }
 
 }  // namespace

@@ -1,12 +1,11 @@
-#include "jig/execution/simulator.h"
+#include <gtest/gtest.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/simulator.h>
 
 #include <chrono>
 #include <cstdio>
 
-#include <gtest/gtest.h>
-
 #include "execution_test_util.h"
-#include "jig/execution/executor.h"
 
 namespace jig::execution {
 namespace {
@@ -48,7 +47,8 @@ TEST(SimulatorTest, DebrisFollowsTheGripperAndFallsWhenReleased) {
   probe.SetConfiguration(Reach());
   const Eigen::Vector3d p = probe.tcp().position;
   char line[256];
-  std::snprintf(line, sizeof line, "debris board pose=\"%.4f %.4f %.4f 0 0 0\" size=\"0.09 0.9 0.04\" mass=1.8\n",
+  std::snprintf(line, sizeof line,
+                "debris board pose=\"%.4f %.4f %.4f 0 0 0\" size=\"0.09 0.9 0.04\" mass=1.8\n",
                 p.x() + 0.005, p.y(), p.z());
   auto sim = std::make_unique<SimulatedRobot>(Chimp());
   sim->LoadScene(world::Scene::FromString(line, "debris.scene"));
@@ -86,7 +86,8 @@ TEST(SimulatorTest, NothingToGraspClosesTheFingers) {
 
 TEST(SimulatorTest, ModelErrorMovesTheTrueValve) {
   SimulatedRobot sim(Chimp());
-  sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene"));
+  sim.LoadScene(
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene"));
   sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door.scene"));
   ASSERT_NE(sim.FindObject("lever_valve"), nullptr);
   ASSERT_NE(sim.FindObject("door"), nullptr);

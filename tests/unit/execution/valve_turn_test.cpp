@@ -1,14 +1,14 @@
 // The valve turn of a real plan on the simulated robot, with a model error between
 // the Axis fixture and the true valve, under both controllers.
 
+#include <gtest/gtest.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/simulator.h>
+
 #include <cmath>
 #include <cstdio>
 
-#include <gtest/gtest.h>
-
 #include "execution_test_util.h"
-#include "jig/execution/executor.h"
-#include "jig/execution/simulator.h"
 
 namespace jig::execution {
 namespace {
@@ -17,8 +17,8 @@ using testing::Chimp;
 using testing::Home;
 
 struct TurnOutcome {
-  double peak_force = 0;  // N, during the turn
-  double valve_angle = 0; // rad reached
+  double peak_force = 0;   // N, during the turn
+  double valve_angle = 0;  // rad reached
   bool grasped = false;
   std::vector<ExecutorEvent> events;
 };
@@ -73,10 +73,11 @@ TurnOutcome RunTurn(const std::string& controller, const core::Pose& error) {
 TEST(ValveTurnTest, ForceControllerFightsTheModelErrorFarLessThanJointTracking) {
   const TurnOutcome joint = RunTurn("joint", ModelError());
   const TurnOutcome force = RunTurn("workspace_force", ModelError());
-  std::printf("valve turn, 1 cm / 3 deg model error: joint tracking peak %.1f N, valve %.1f deg; "
-              "workspace force peak %.1f N, valve %.1f deg\n",
-              joint.peak_force, joint.valve_angle * 180 / M_PI, force.peak_force,
-              force.valve_angle * 180 / M_PI);
+  std::printf(
+      "valve turn, 1 cm / 3 deg model error: joint tracking peak %.1f N, valve %.1f deg; "
+      "workspace force peak %.1f N, valve %.1f deg\n",
+      joint.peak_force, joint.valve_angle * 180 / M_PI, force.peak_force,
+      force.valve_angle * 180 / M_PI);
   for (const auto& e : force.events) {
     if (e.kind == ExecutorEvent::Kind::kSegmentRefused) ADD_FAILURE() << e.text;
   }

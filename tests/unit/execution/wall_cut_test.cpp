@@ -1,13 +1,13 @@
 // The simulator's wall cut trace: the held drill's true bit tip inside a wall.
+#include <gtest/gtest.h>
+#include <jig/execution/executor.h>
+#include <jig/execution/simulator.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "execution_test_util.h"
-#include "jig/execution/executor.h"
-#include "jig/execution/simulator.h"
 
 namespace jig::execution {
 namespace {
@@ -22,8 +22,8 @@ Eigen::VectorXd Reach() { return testing::ValvePlan().segments.at(0).waypoints.b
 // so the bit points along world +x), and a wall with a cut whose robot-facing
 // face is `gap` (m) beyond the bit tip.
 struct Bench {
-  Eigen::Vector3d tip;   // the bit tip before anything moves
-  double face_x = 0;     // the wall's nominal robot-facing face
+  Eigen::Vector3d tip;  // the bit tip before anything moves
+  double face_x = 0;    // the wall's nominal robot-facing face
   world::Scene scene;
 };
 
@@ -42,8 +42,8 @@ Bench MakeBench(double gap) {
                 "wall drywall pose=\"%.6f %.6f %.6f 0 0 0\" size=\"%g 1.2 1.2\" "
                 "cut=\"-0.015 -0.1 -0.1; -0.015 0.1 -0.1; -0.015 0 0.1\"\n"
                 "wall plain pose=\"%.6f 0 0 0 0 0\" size=\"0.03 5 5\"\n",
-                drill.x(), drill.y(), drill.z(), kBody, kBodyZ, kHandle, kBit, b.face_x + kThick / 2,
-                b.tip.y(), b.tip.z(), kThick, b.face_x + kThick / 2);
+                drill.x(), drill.y(), drill.z(), kBody, kBodyZ, kHandle, kBit,
+                b.face_x + kThick / 2, b.tip.y(), b.tip.z(), kThick, b.face_x + kThick / 2);
   b.scene = world::Scene::FromString(text, "wall.scene");
   return b;
 }
@@ -161,7 +161,8 @@ TEST(WallCutTest, ModelErrorMovesTheWall) {
   const TaskObject* wall = r.sim->FindObject("drywall");
   EXPECT_NEAR(wall->TruePose().position.x() - wall->nominal.position.x(), 0.02, 1e-12);
   Grasp(r);
-  r.executor->Teleop(Eigen::Vector3d(0.02, 0, 0));  // 10 mm into the nominal wall: short of the true one
+  r.executor->Teleop(
+      Eigen::Vector3d(0.02, 0, 0));  // 10 mm into the nominal wall: short of the true one
   r.Run(2000);
   EXPECT_TRUE(r.trace().empty());
   r.executor->Teleop(Eigen::Vector3d(0.02, 0, 0));  // 10 mm into the true wall

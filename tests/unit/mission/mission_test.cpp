@@ -1,3 +1,11 @@
+#include <gtest/gtest.h>
+#include <jig/mission/judge.h>
+#include <jig/mission/scenario.h>
+#include <jig/mission/timeline.h>
+#include <jig/world/scene.h>
+#include <support/expect_throw_message.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -5,23 +13,14 @@
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
-#include "jig/mission/judge.h"
-#include "jig/mission/scenario.h"
-#include "jig/mission/timeline.h"
-#include "jig/world/scene.h"
-
 namespace jig::mission {
 namespace {
 
 const std::string kConfig = std::string(JIG_SOURCE_DIR) + "/config";
 
 std::string Write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("jig_mission_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("jig_mission_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -44,17 +43,29 @@ TEST(ScenarioTest, EveryShippedScenarioLoads) {
 
 TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
   Write("play.jig", "fix: sleep 1\n");
-  const std::string bad_kind = Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_kind, kConfig), bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
-  const std::string bad_min = Write("b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_min, kConfig), bad_min + ":3: min must be a number (rad, or degrees as 90deg) (got 'ninety')");
+  const std::string bad_kind =
+      Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_kind, kConfig),
+                       bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
+  const std::string bad_min = Write(
+      "b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
+  EXPECT_THROW_MESSAGE(
+      Scenario::FromFile(bad_min, kConfig),
+      bad_min + ":3: min must be a number (rad, or degrees as 90deg) (got 'ninety')");
   const std::string unknown = Write("c", "scene valves.scene\nspeed 3\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(unknown, kConfig), unknown + ":2: unknown directive 'speed' (description, scene, base, model_error, score, playbook)");
+  EXPECT_THROW_MESSAGE(
+      Scenario::FromFile(unknown, kConfig),
+      unknown +
+          ":2: unknown directive 'speed' (description, scene, base, model_error, score, playbook)");
   const std::string no_scene = Write("d", "scene nowhere.scene\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_scene, kConfig), no_scene + ":1: no scene file 'nowhere.scene'");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_scene, kConfig),
+                       no_scene + ":1: no scene file 'nowhere.scene'");
   const std::string no_score = Write("e", "scene valves.scene\nplaybook play.jig\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_score, kConfig), no_score + ": no `score` directive: nothing to judge");
-  const std::string ok = Write("f", "scene valves.scene\nplaybook play.jig\nscore \"lever\" lever_valve angle min=85deg points=2\n");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_score, kConfig),
+                       no_score + ": no `score` directive: nothing to judge");
+  const std::string ok = Write("f",
+                               "scene valves.scene\nplaybook play.jig\nscore \"lever\" lever_valve "
+                               "angle min=85deg points=2\n");
   Scenario s = Scenario::FromFile(ok, kConfig);
   ASSERT_EQ(s.scores.size(), 1u);
   EXPECT_NEAR(s.scores[0].min, 85 * M_PI / 180, 1e-12);
@@ -62,12 +73,17 @@ TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
 }
 
 TEST(PlaybookTest, SplitsByRoleInOrderAndRefusesUntaggedLines) {
-  const std::string path = Write("p.jig", "# comment\nfix: fixture create Point P\nsup: wait fixture P\n\ntel: gripper close\nsup: say done\n");
+  const std::string path = Write("p.jig",
+                                 "# comment\nfix: fixture create Point P\nsup: wait fixture "
+                                 "P\n\ntel: gripper close\nsup: say done\n");
   Playbook p = Playbook::FromFile(path);
   EXPECT_EQ(p.ScriptFor({"sup"}), "wait fixture P\nsay done\n");
   EXPECT_EQ(p.ScriptFor({"sup", "tel"}), "wait fixture P\ngripper close\nsay done\n");
   const std::string bad = Write("q.jig", "fix: sleep 1\ngripper close\n");
-  EXPECT_THROW_MESSAGE(Playbook::FromFile(bad), bad + ":2: a playbook line starts with its role (fix:, fix2:, sup: or tel:), got 'gripper close'");
+  EXPECT_THROW_MESSAGE(Playbook::FromFile(bad),
+                       bad +
+                           ":2: a playbook line starts with its role (fix:, fix2:, sup: or tel:), "
+                           "got 'gripper close'");
   EXPECT_EQ(AssignRoles(2).at("ben"), (std::vector<std::string>{"sup", "tel"}));
   EXPECT_EQ(AssignRoles(4).size(), 4u);
   EXPECT_THROW_MESSAGE(AssignRoles(5), "--operators must be 2, 3 or 4 (got 5)");
@@ -77,13 +93,16 @@ class JudgeTest : public ::testing::Test {
  protected:
   Scenario Make(const std::string& scores, const std::string& scene_name) {
     Write("play.jig", "fix: sleep 1\n");
-    return Scenario::FromFile(Write("s", "scene " + scene_name + "\nplaybook play.jig\n" + scores), kConfig);
+    return Scenario::FromFile(Write("s", "scene " + scene_name + "\nplaybook play.jig\n" + scores),
+                              kConfig);
   }
 };
 
 TEST_F(JudgeTest, AnglesAtTheEndOrTheMost) {
-  Scenario s = Make("score \"turned\" lever_valve angle min=85deg\nscore \"opened\" lever_valve angle min=30deg at=max\n",
-                    "valves.scene");
+  Scenario s = Make(
+      "score \"turned\" lever_valve angle min=85deg\nscore \"opened\" lever_valve angle min=30deg "
+      "at=max\n",
+      "valves.scene");
   Judge judge(s, world::Scene::FromFile(s.scene_path));
   ObjectTruth lever{"lever_valve", "valve", {}, {40 * M_PI / 180}, {}};
   judge.Observe({lever});
@@ -105,18 +124,23 @@ TEST_F(JudgeTest, DropZoneFootprint) {
   const world::Scene scene = world::Scene::FromFile(s.scene_path);
   Judge judge(s, scene);
   const core::Pose zone = scene.Find("drop")->pose;
-  ObjectTruth board{"board1", "debris", core::Pose{zone.position + Eigen::Vector3d(0.1, 0.1, 0.02), {}}, {}, {}};
+  ObjectTruth board{
+      "board1", "debris", core::Pose{zone.position + Eigen::Vector3d(0.1, 0.1, 0.02), {}}, {}, {}};
   EXPECT_EQ(judge.Score({board}).points, 1);
   board.pose.position = zone.position + Eigen::Vector3d(2, 0, 0.02);
   EXPECT_EQ(judge.Score({board}).points, 0);
   board.pose.position = zone.position + Eigen::Vector3d(0, 0, 1.2);  // still in the hand above it
   EXPECT_EQ(judge.Score({board}).points, 0);
-  EXPECT_THROW_MESSAGE(Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene), "score 'x': the scene has no drop_zone 'nowhere'");
+  EXPECT_THROW_MESSAGE(
+      Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene),
+      "score 'x': the scene has no drop_zone 'nowhere'");
 }
 
 TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
-  Scenario s = Make("score \"e0\" drywall cut_edge edge=0 tolerance=0.01\nscore \"e1\" drywall cut_edge edge=1 tolerance=0.01\n",
-                    "wall.scene");
+  Scenario s = Make(
+      "score \"e0\" drywall cut_edge edge=0 tolerance=0.01\nscore \"e1\" drywall cut_edge edge=1 "
+      "tolerance=0.01\n",
+      "wall.scene");
   const world::Scene scene = world::Scene::FromFile(s.scene_path);
   Judge judge(s, scene);
   const world::SceneObject& wall = *scene.Find("drywall");
@@ -124,7 +148,8 @@ TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
   // A cut along edge 0 only, 4 mm off the line, every 2 mm.
   ObjectTruth truth{"drywall", "wall", wall.pose, {}, {}};
   for (double t = 0; t <= 1.0; t += 0.002 / (v[1] - v[0]).norm()) {
-    truth.trace.push_back(wall.pose * (v[0] + t * (v[1] - v[0]) + Eigen::Vector3d(-0.005, 0, 0.004)));
+    truth.trace.push_back(wall.pose *
+                          (v[0] + t * (v[1] - v[0]) + Eigen::Vector3d(-0.005, 0, 0.004)));
   }
   ScoreSheet sheet = judge.Score({truth});
   EXPECT_EQ(sheet.subtasks[0].points, 1) << sheet.subtasks[0].detail;
@@ -133,14 +158,16 @@ TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
   truth.trace.push_back(wall.pose * (0.5 * (v[0] + v[1]) + Eigen::Vector3d(0, 0, -0.05)));
   sheet = judge.Score({truth});
   EXPECT_EQ(sheet.subtasks[0].points, 0) << sheet.subtasks[0].detail;
-  EXPECT_NE(sheet.subtasks[0].detail.find("1 cut points beside it (damage)"), std::string::npos) << sheet.subtasks[0].detail;
+  EXPECT_NE(sheet.subtasks[0].detail.find("1 cut points beside it (damage)"), std::string::npos)
+      << sheet.subtasks[0].detail;
 }
 
 TEST(TimelineTest, CriticalPathCountsEachInstantOnce) {
   Timeline t;
   const std::int64_t s = 1'000'000'000;
   t.Add(Activity::kTrajExec, 2 * s, 5 * s);
-  t.Add(Activity::kFixturing, 1 * s, 4 * s);  // pipelined: fixtures for the next piece while the robot moves
+  t.Add(Activity::kFixturing, 1 * s,
+        4 * s);  // pipelined: fixtures for the next piece while the robot moves
   t.Add(Activity::kPlanning, 6 * s, 7 * s);
   t.Add(Activity::kComms, 5 * s, 6500'000'000);
   t.Add(Activity::kDriving, 9 * s, 8 * s);  // reversed: ignored

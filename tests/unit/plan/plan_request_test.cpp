@@ -1,6 +1,5 @@
-#include <jig/plan/plan_request.h>
-
 #include <gtest/gtest.h>
+#include <jig/plan/plan_request.h>
 #include <support/expect_throw_message.h>
 
 #include <functional>

@@ -1,12 +1,11 @@
 // The planner's reading of Vector, PlanarPath, RotaryCutTool and Box fixtures,
 // and full turns of wheel valves.
-#include <cmath>
-
 #include <gtest/gtest.h>
+#include <jig/core/fixture_store.h>
+#include <jig/planning/planner.h>
+#include <jig/world/scene.h>
 
-#include "jig/core/fixture_store.h"
-#include "jig/planning/planner.h"
-#include "jig/world/scene.h"
+#include <cmath>
 
 namespace jig::planning {
 namespace {
@@ -23,7 +22,8 @@ core::Pose TipAt(const Eigen::VectorXd& q, const core::Pose& base = core::Pose::
   return Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base);
 }
 
-Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& z) {
+Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
+                           const Eigen::Vector3d& z) {
   Eigen::Matrix3d r;
   r.col(0) = x;
   r.col(1) = y;
@@ -56,8 +56,9 @@ class Store {
 core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
   Store s;
   s.Add("GraspCylinder", "G", core::FrameRef::World(),
-        core::Pose{Eigen::Vector3d(1.0, -0.2, 1.0),
-                   Columns(-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY())},
+        core::Pose{
+            Eigen::Vector3d(1.0, -0.2, 1.0),
+            Columns(-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY())},
         {{"radius", "0.02"}, {"length", "0.2"}, {"pregrasp_offset", "0.12"}});
   // Placed far from the bar: a Vector moves the gripper from where it is.
   s.Add("Vector", "V", core::FrameRef::World(), core::Pose::FromXyzRpy(5, 5, 0, 0.3, 0, 0),
@@ -68,14 +69,16 @@ core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
 TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
   Planner planner(Chimp());
   plan::PlanResult r = planner.Plan(
-      Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)"),
+      Request(
+          "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)"),
       BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 3u);
   const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
   const core::Pose lifted = TipAt(r.segments[2].waypoints.back());
   // The fixture's frame is rolled, but the direction (0 0 1) is in it: rolled 0.3 rad about x.
-  const Eigen::Vector3d up = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
   EXPECT_LT((lifted.position - (grasp.position + 0.15 * up)).norm(), 1e-3);
   EXPECT_LT(lifted.orientation.angularDistance(grasp.orientation), 1e-3);
   for (const auto& q : r.segments[2].waypoints) {
@@ -87,9 +90,10 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
 
 TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
   Planner planner(Chimp());
-  plan::PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
-                                      "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
-                              BarAndLiftoff(), Home());
+  plan::PlanResult r =
+      planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+                           "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
+                   BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
   const core::Pose back = TipAt(r.segments[3].waypoints.back());
@@ -105,13 +109,15 @@ struct Drill {
 
 Drill DrillAndTriangle(const Eigen::Vector3d& body_size = Eigen::Vector3d(0.07, 0.08, 0.22)) {
   Store s;
-  s.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"), core::Pose::FromXyzRpy(0, 0.1, 0.055, 0, 0, 0),
+  s.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"),
+        core::Pose::FromXyzRpy(0, 0.1, 0.055, 0, 0, 0),
         {{"size", std::to_string(body_size.x()) + " " + std::to_string(body_size.y()) + " " +
                       std::to_string(body_size.z())}});
-  s.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"), core::Pose::FromXyzRpy(0, 0.1, 0.165, 0, 0, 0),
-        {{"length", "0.05"}, {"depth", "0.015"}});
-  const core::Pose path{Eigen::Vector3d(1.05, 0, 1.1),
-                        Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX())};
+  s.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"),
+        core::Pose::FromXyzRpy(0, 0.1, 0.165, 0, 0, 0), {{"length", "0.05"}, {"depth", "0.015"}});
+  const core::Pose path{
+      Eigen::Vector3d(1.05, 0, 1.1),
+      Columns(-Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX())};
   s.Add("PlanarPath", "Tri", core::FrameRef::World(), path,
         {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"}, {"subject", "fixture:Bit"}});
   s.Add("Vector", "In", core::FrameRef::OfFixture("Tri"), core::Pose::Identity(),
@@ -120,7 +126,8 @@ Drill DrillAndTriangle(const Eigen::Vector3d& body_size = Eigen::Vector3d(0.07, 
 }
 
 const char* kCut =
-    "Plan(to=Tri.start); Plan(along=In.along, to=In.end); Plan(along=Tri.segment0, to=Tri.vertex1); "
+    "Plan(to=Tri.start); Plan(along=In.along, to=In.end); Plan(along=Tri.segment0, "
+    "to=Tri.vertex1); "
     "Plan(along=Tri.segment1, to=Tri.vertex2); Plan(along=Tri.segment2, to=Tri.vertex0); "
     "Plan(along=In.along, to=In.start)";
 
@@ -145,13 +152,15 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   EXPECT_LT((tip(r.segments[4].waypoints.back()) - (v0 + in)).norm(), 1e-3);
   EXPECT_LT((tip(r.segments[5].waypoints.back()) - v0).norm(), 1e-3);
   for (int k = 2; k <= 4; ++k) {
-    for (const auto& q : r.segments[k].waypoints) EXPECT_NEAR(tip(q).z(), -0.015, 1e-3);  // at depth
+    for (const auto& q : r.segments[k].waypoints)
+      EXPECT_NEAR(tip(q).z(), -0.015, 1e-3);  // at depth
     EXPECT_EQ(r.segments[k].tags[0].name, "Tri");
     EXPECT_EQ(r.segments[k].tags[1].name, "Bit");
   }
   // The bit points into the wall all along.
   for (const auto& q : r.segments[3].waypoints) {
-    const Eigen::Vector3d axis = d.path.orientation.inverse() * (TipAt(q, base).orientation * Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d axis =
+        d.path.orientation.inverse() * (TipAt(q, base).orientation * Eigen::Vector3d::UnitZ());
     EXPECT_LT((axis - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
   }
 }
@@ -180,7 +189,8 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
   const world::SceneObject& wheel = *scene.Find("large_wheel");
   Planner planner(Chimp());
   planner.SetWorld(world::BuildOctree(scene));
-  const core::Pose base = core::Pose::FromXyzRpy(wheel.pose.position.x() - 1.2, wheel.pose.position.y(), 0, 0, 0, 0);
+  const core::Pose base =
+      core::Pose::FromXyzRpy(wheel.pose.position.x() - 1.2, wheel.pose.position.y(), 0, 0, 0, 0);
   planner.SetBase(base);
   Store s;
   // A rim segment at the top of the wheel (wheel frame -y is up), the gripper in front.
@@ -189,11 +199,14 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
         wheel.pose * core::Pose{0.2 * radial, Columns(-Eigen::Vector3d::UnitZ(), -radial, tangent)},
         {{"radius", "0.02"}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
   s.Add("Axis", "A", core::FrameRef::World(), wheel.pose,
-        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"}, {"labels", "min:0 max:360deg goal:360deg"}, {"target", "G"}});
-  plan::PlanResult r = planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
-                                      "Plan(along=A.initial_to_goal, to=A.goal); "
-                                      "Plan(along=G.approach, to=G.pregrasp)"),
-                              s.all(), Home());
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"},
+         {"labels", "min:0 max:360deg goal:360deg"},
+         {"target", "G"}});
+  plan::PlanResult r =
+      planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+                           "Plan(along=A.initial_to_goal, to=A.goal); "
+                           "Plan(along=G.approach, to=G.pregrasp)"),
+                   s.all(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   // The turn winds once around the hub: the summed angle of the tip about the axis.
   const Eigen::Vector3d hub = wheel.pose.position;
@@ -201,7 +214,8 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
   double turned = 0;
   const auto& turn = r.segments[2].waypoints;
   for (std::size_t i = 1; i < turn.size(); ++i) {
-    Eigen::Vector3d a = TipAt(turn[i - 1], base).position - hub, b = TipAt(turn[i], base).position - hub;
+    Eigen::Vector3d a = TipAt(turn[i - 1], base).position - hub,
+                    b = TipAt(turn[i], base).position - hub;
     a -= a.dot(axis) * axis;
     b -= b.dot(axis) * axis;
     turned += std::atan2(a.cross(b).dot(axis), a.dot(b));

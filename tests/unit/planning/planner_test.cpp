@@ -1,10 +1,8 @@
-#include "jig/planning/planner.h"
-
 #include <gtest/gtest.h>
-
-#include "jig/core/fixture_store.h"
-#include "jig/plan/lever_valve.h"
-#include "jig/world/scene.h"
+#include <jig/core/fixture_store.h>
+#include <jig/plan/lever_valve.h>
+#include <jig/planning/planner.h>
+#include <jig/world/scene.h>
 
 namespace jig::planning {
 namespace {
@@ -86,7 +84,8 @@ TEST(PlannerTest, FailuresNameTheStepAndTheFixture) {
   res = planner.Plan(r, fixtures, Home());
   EXPECT_EQ(res.status, plan::PlanResult::Status::kUnknownConstraint);
   EXPECT_EQ(res.reason,
-            "step 1: GraspCylinder 'Handle' has no constraint 'grip' (it has: pregrasp, approach, grasp)");
+            "step 1: GraspCylinder 'Handle' has no constraint 'grip' (it has: pregrasp, approach, "
+            "grasp)");
 
   r.steps = plan::ParsePlanSteps("Plan(along=Handle.grasp, to=Handle.grasp)");
   res = planner.Plan(r, fixtures, Home());
@@ -114,7 +113,8 @@ TEST(PlannerTest, StartInCollisionIsRefused) {
   planner.SetWorld(world::BuildOctree(scene));
   plan::PlanResult res = planner.Plan(ValveRequest(), LeverFixtures(), Home());
   EXPECT_EQ(res.status, plan::PlanResult::Status::kStartInCollision);
-  EXPECT_NE(res.reason.find("the start configuration is in collision"), std::string::npos) << res.reason;
+  EXPECT_NE(res.reason.find("the start configuration is in collision"), std::string::npos)
+      << res.reason;
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
+#include <gtest/gtest.h>
+#include <jig/robot/robot_model.h>
+#include <support/expect_throw_message.h>
+#include <support/kind_test_util.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
-#include <support/kind_test_util.h>
-#include "jig/robot/robot_model.h"
 #include "robot_test_util.h"
 
 namespace jig::robot {
@@ -56,9 +56,10 @@ TEST_F(IkTest, SolvesRandomReachablePosesWithinLimits) {
     EXPECT_LT(result.residual, 2e-4);
     EXPECT_EQ(result.q.tail<2>(), Eigen::Vector2d::Zero());  // fingers untouched
   }
-  std::printf("[ IK timing ] random reachable poses from a fixed seed: %d/%d solved, %.2f attempts "
-              "and %.1f us per solve\n",
-              solved, kTrials, double(attempts) / kTrials, 1e6 * seconds / kTrials);
+  std::printf(
+      "[ IK timing ] random reachable poses from a fixed seed: %d/%d solved, %.2f attempts "
+      "and %.1f us per solve\n",
+      solved, kTrials, double(attempts) / kTrials, 1e6 * seconds / kTrials);
 }
 
 TEST_F(IkTest, NearbySeedIsFast) {
@@ -77,9 +78,10 @@ TEST_F(IkTest, NearbySeedIsFast) {
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (result.status == IkResult::Status::kSolved && result.attempts == 1) ++solved;
   }
-  std::printf("[ IK timing ] nearby seed (0.1 rad noise): %d/%d solved on the first attempt, "
-              "%.1f us per solve\n",
-              solved, kTrials, 1e6 * seconds / kTrials);
+  std::printf(
+      "[ IK timing ] nearby seed (0.1 rad noise): %d/%d solved on the first attempt, "
+      "%.1f us per solve\n",
+      solved, kTrials, 1e6 * seconds / kTrials);
   EXPECT_GT(solved, kTrials * 9 / 10);
 }
 
@@ -174,13 +176,14 @@ TEST_F(IkTest, AcceptCanRejectSomeSolutions) {
 TEST_F(IkTest, MovesOnlyTheGivenVariables) {
   std::mt19937 rng(6);
   Eigen::VectorXd seed = Ready();
-  seed[7] = 0.03;   // fingers: not on the tcp chain, kept
-  seed[0] = 0.4;    // arm_joint_1 held by restricting the variables
+  seed[7] = 0.03;  // fingers: not on the tcp chain, kept
+  seed[0] = 0.4;   // arm_joint_1 held by restricting the variables
   const Pose target = chimp_.LinkPose(
       (Eigen::VectorXd(9) << 0.4, 0.6, 0.2, -1.0, 0.1, 1.0, 0.3, 0, 0).finished(), tcp_);
   IkOptions options;
   options.variables = {1, 2, 3, 4, 5, 6};
-  const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, seed, Pose::Identity(), rng, options);
+  const IkResult result =
+      SolveIk(chimp_, FixedAt(target), tcp_, seed, Pose::Identity(), rng, options);
   ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
   EXPECT_EQ(result.q[0], 0.4);
   EXPECT_EQ(result.q[7], 0.03);
@@ -206,8 +209,9 @@ TEST_F(IkTest, ReachesAGraspCylinderOnATable) {
   const core::Fixture fixture = core::test::MakeFixture(
       "GraspCylinder", "bottle", {{"roll_range", "6.283185307179586"}, {"slide_range", "0.5"}},
       cylinder);
-  const auto constraints = core::KindRegistry::Builtin().Get("GraspCylinder").Constraints(
-      fixture, core::test::ContextAt(cylinder));
+  const auto constraints = core::KindRegistry::Builtin()
+                               .Get("GraspCylinder")
+                               .Constraints(fixture, core::test::ContextAt(cylinder));
   std::mt19937 rng(12);
   for (const char* name : {"pregrasp", "grasp"}) {
     const Tsr tsr = core::test::Find(constraints, name).tsr;

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 #include <jig/robot/kinematics.h>
+#include <support/expect_throw_message.h>
 
 #include <cmath>
 #include <random>
 
-#include <support/expect_throw_message.h>
 #include "robot_test_util.h"
 
 namespace jig::robot {

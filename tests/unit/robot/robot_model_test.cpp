@@ -1,12 +1,12 @@
+#include <gtest/gtest.h>
+#include <jig/robot/kinematics.h>
+#include <jig/robot/robot_model.h>
+#include <support/expect_throw_message.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
-#include <jig/robot/kinematics.h>
-#include <jig/robot/robot_model.h>
 #include "robot_test_util.h"
 
 namespace jig::robot {
@@ -48,14 +48,17 @@ TEST(RobotModelTest, ForwardKinematicsOfTheTwoLinkArm) {
   // j1 = 90 deg, j2 = -90 deg: link1 along y, link2 back along x.
   const Eigen::VectorXd q = Q({M_PI / 2, -M_PI / 2, 0.1});
   const std::vector<Pose> poses = model.LinkPoses(q);
-  EXPECT_TRUE(poses[model.RequireLink("link1")].IsApprox(Pose::FromXyzRpy(0, 0, 0.1, 0, 0, M_PI / 2), 1e-12));
-  EXPECT_TRUE(poses[model.RequireLink("link2")].IsApprox(Pose::FromXyzRpy(0, 1, 0.1, 0, 0, 0), 1e-12));
+  EXPECT_TRUE(poses[model.RequireLink("link1")].IsApprox(
+      Pose::FromXyzRpy(0, 0, 0.1, 0, 0, M_PI / 2), 1e-12));
+  EXPECT_TRUE(
+      poses[model.RequireLink("link2")].IsApprox(Pose::FromXyzRpy(0, 1, 0.1, 0, 0, 0), 1e-12));
   EXPECT_TRUE(poses[tip].IsApprox(Pose::FromXyzRpy(0.5, 1, 0.1, 0, 0, 0), 1e-12));
   // The slider moves along its joint frame's x, which is the tip's y.
   EXPECT_TRUE(poses[slider].IsApprox(Pose::FromXyzRpy(0.5, 1.1, 0.1, 0, 0, M_PI / 2), 1e-12));
   // A base pose moves everything.
   const Pose base = Pose::FromXyzRpy(1, 2, 3, 0, 0, M_PI);
-  EXPECT_TRUE(model.LinkPose(q, tip, base).IsApprox(Pose::FromXyzRpy(0.5, 1, 3.1, 0, 0, M_PI), 1e-12));
+  EXPECT_TRUE(
+      model.LinkPose(q, tip, base).IsApprox(Pose::FromXyzRpy(0.5, 1, 3.1, 0, 0, M_PI), 1e-12));
   for (size_t l = 0; l < poses.size(); ++l) {
     EXPECT_TRUE(model.LinkPose(q, static_cast<int>(l)).IsApprox(poses[l], 1e-12)) << l;
   }
@@ -115,7 +118,8 @@ TEST(RobotModelTest, ChimpKnownPoses) {
   q[1] = M_PI / 2;
   const Pose level = chimp.LinkPose(q, tcp);
   EXPECT_TRUE(level.position.isApprox(Eigen::Vector3d(1.34, 0, 1.1), 1e-12)) << level.ToString();
-  EXPECT_TRUE((level.orientation * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE(
+      (level.orientation * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
 }
 
 TEST(RobotModelTest, GripperTcpFollowsTheGraspConvention) {
@@ -134,10 +138,11 @@ TEST(RobotModelTest, GripperTcpFollowsTheGraspConvention) {
     const std::vector<Pose> poses = chimp.LinkPoses(q);
     const Eigen::Matrix3d r = poses[tcp].orientation.toRotationMatrix();
     // Fingertips: the finger links' frames sit on the palm, the pads run 0.08 m along z.
-    const Eigen::Vector3d tips =
-        0.5 * (poses[left] * Eigen::Vector3d(0, 0, 0.08) + poses[right] * Eigen::Vector3d(0, 0, 0.08));
+    const Eigen::Vector3d tips = 0.5 * (poses[left] * Eigen::Vector3d(0, 0, 0.08) +
+                                        poses[right] * Eigen::Vector3d(0, 0, 0.08));
     const Eigen::Vector3d approach = (tips - poses[flange].position).normalized();
-    EXPECT_TRUE(r.col(2).isApprox(approach, 1e-9)) << r.col(2).transpose() << " vs " << approach.transpose();
+    EXPECT_TRUE(r.col(2).isApprox(approach, 1e-9))
+        << r.col(2).transpose() << " vs " << approach.transpose();
     // Origin on the line between the fingers, between the palm and the tips.
     const Eigen::Vector3d mid_left = poses[left].position, mid_right = poses[right].position;
     const Eigen::Vector3d closing = (mid_left - mid_right).normalized();

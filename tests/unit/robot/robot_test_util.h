@@ -1,10 +1,9 @@
 #pragma once
 
-#include <string>
+#include <jig/robot/robot_model.h>
 
 #include <Eigen/Geometry>
-
-#include "jig/robot/robot_model.h"
+#include <string>
 
 namespace jig::robot::test {
 

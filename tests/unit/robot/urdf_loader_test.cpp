@@ -1,11 +1,11 @@
+#include <gtest/gtest.h>
+#include <jig/robot/robot_model.h>
+#include <support/expect_throw_message.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include <gtest/gtest.h>
-
-#include <support/expect_throw_message.h>
-#include "jig/robot/robot_model.h"
 #include "robot_test_util.h"
 
 namespace jig::robot {
@@ -84,8 +84,8 @@ TEST(UrdfLoaderTest, ReadsLinksJointsAndVariablesInTreeOrder) {
   ASSERT_EQ(link2.collision.size(), 2u);
   EXPECT_EQ(link2.collision[0].type, CollisionShape::Type::kBox);
   EXPECT_TRUE(link2.collision[0].box_size.isApprox(Eigen::Vector3d(0.1, 0.1, 0.5)));
-  EXPECT_TRUE(link2.collision[0].origin.IsApprox(
-      core::Pose::FromXyzRpy(0.25, 0, 0, 0, M_PI / 2, 0), 1e-12));
+  EXPECT_TRUE(link2.collision[0].origin.IsApprox(core::Pose::FromXyzRpy(0.25, 0, 0, 0, M_PI / 2, 0),
+                                                 1e-12));
   EXPECT_EQ(link2.collision[1].type, CollisionShape::Type::kSphere);
   EXPECT_EQ(link2.collision[1].radius, 0.06);
   const Link& link1 = model.links()[model.LinkIndex("link1")];
@@ -100,13 +100,13 @@ TEST(UrdfLoaderTest, AllowsAdjacentPairsAcrossFixedJointsAndListedPairs) {
   const auto& allowed = model.AllowedCollisionPairs();
   auto has = [&](const std::string& a, const std::string& b) {
     const int i = model.LinkIndex(a), j = model.LinkIndex(b);
-    return std::find(allowed.begin(), allowed.end(), std::make_pair(std::min(i, j), std::max(i, j))) !=
-           allowed.end();
+    return std::find(allowed.begin(), allowed.end(),
+                     std::make_pair(std::min(i, j), std::max(i, j))) != allowed.end();
   };
   EXPECT_TRUE(has("base", "link1"));
   EXPECT_TRUE(has("link1", "link2"));
-  EXPECT_TRUE(has("link2", "tip"));   // same rigid body
-  EXPECT_TRUE(has("link1", "tip"));   // across the fixed joint
+  EXPECT_TRUE(has("link2", "tip"));  // same rigid body
+  EXPECT_TRUE(has("link1", "tip"));  // across the fixed joint
   EXPECT_FALSE(has("base", "link2"));
   EXPECT_FALSE(has("base", "tip"));
   EXPECT_EQ(allowed.size(), 4u);
@@ -128,8 +128,8 @@ TEST(UrdfLoaderTest, MissingFileNamesThePathAndTheReason) {
 
 TEST(UrdfLoaderTest, UnknownLinkInAJointIsNamed) {
   EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString(Replace(kTwoLink, "<child link=\"link2\"/>", "<child link=\"foo\"/>"),
-                                 "robot.urdf"),
+      RobotModel::FromUrdfString(
+          Replace(kTwoLink, "<child link=\"link2\"/>", "<child link=\"foo\"/>"), "robot.urdf"),
       "robot.urdf: joint 'j2' refers to unknown link 'foo'");
 }
 
@@ -164,7 +164,8 @@ TEST(UrdfLoaderTest, RevoluteJointWithoutLimitIsRefused) {
 TEST(UrdfLoaderTest, MalformedXmlGivesTheLine) {
   // Syntax errors are classified by tinyxml2: the line it reports and what kind of error.
   EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString("<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", "robot.urdf"),
+      RobotModel::FromUrdfString("<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n",
+                                 "robot.urdf"),
       "robot.urdf: not a valid URDF (line 2: the element opened here is closed by a different "
       "tag)");
   EXPECT_THROW_MESSAGE(
@@ -178,10 +179,9 @@ TEST(UrdfLoaderTest, MalformedXmlGivesTheLine) {
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<!-- a\n\n comment --><model name=\"r\"/>", "robot.urdf"),
       "robot.urdf: not a valid URDF (line 3: the root element is <model>, expected <robot>)");
-  EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString("<robot name=\"r\"><link name=\"a\" name=\"b\"/></robot>",
-                                 "robot.urdf"),
-      "robot.urdf: not a valid URDF (line 1: a malformed or repeated attribute)");
+  EXPECT_THROW_MESSAGE(RobotModel::FromUrdfString(
+                           "<robot name=\"r\"><link name=\"a\" name=\"b\"/></robot>", "robot.urdf"),
+                       "robot.urdf: not a valid URDF (line 1: a malformed or repeated attribute)");
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString("<robot name=\"r\"/>\n<robot name=\"s\"/>", "robot.urdf"),
       "robot.urdf: not a valid URDF (line 2: content after the root element <robot>)");
@@ -192,8 +192,8 @@ TEST(UrdfLoaderTest, MalformedXmlGivesTheLine) {
 TEST(UrdfLoaderTest, UrdfdomsReasonIsPassedOn) {
   // Well-formed XML and a sound tree, but a number urdfdom cannot read.
   try {
-    RobotModel::FromUrdfString(Replace(kTwoLink, "<origin xyz=\"1 0 0\"/>", "<origin xyz=\"1 zero 0\"/>"),
-                               "robot.urdf");
+    RobotModel::FromUrdfString(
+        Replace(kTwoLink, "<origin xyz=\"1 0 0\"/>", "<origin xyz=\"1 zero 0\"/>"), "robot.urdf");
     ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -209,21 +209,22 @@ TEST(UrdfLoaderTest, RefusesOtherBadTrees) {
       "robot.urdf: joint 'j2' has type 'floating'; only revolute, continuous, prismatic and fixed "
       "are supported");
   EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString(Replace(kTwoLink, "<link name=\"tip\"/>", "<link name=\"tip\"/><link name=\"loose\"/>"),
-                                 "robot.urdf"),
+      RobotModel::FromUrdfString(
+          Replace(kTwoLink, "<link name=\"tip\"/>", "<link name=\"tip\"/><link name=\"loose\"/>"),
+          "robot.urdf"),
       "robot.urdf: more than one root link ('base' and 'loose'); a URDF is one tree");
   EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString(Replace(kTwoLink, "<link name=\"tip\"/>", "<link name=\"link1\"/>"),
-                                 "robot.urdf"),
+      RobotModel::FromUrdfString(
+          Replace(kTwoLink, "<link name=\"tip\"/>", "<link name=\"link1\"/>"), "robot.urdf"),
       "robot.urdf: duplicate link 'link1'");
+  EXPECT_THROW_MESSAGE(RobotModel::FromUrdfString(
+                           Replace(kTwoLink, "</robot>",
+                                   "<disable_collisions link1=\"link2\" link2=\"bar\"/></robot>"),
+                           "robot.urdf"),
+                       "robot.urdf: disable_collisions refers to unknown link 'bar'");
   EXPECT_THROW_MESSAGE(
       RobotModel::FromUrdfString(
-          Replace(kTwoLink, "</robot>", "<disable_collisions link1=\"link2\" link2=\"bar\"/></robot>"),
-          "robot.urdf"),
-      "robot.urdf: disable_collisions refers to unknown link 'bar'");
-  EXPECT_THROW_MESSAGE(
-      RobotModel::FromUrdfString(Replace(kTwoLink, "lower=\"-3\" upper=\"3\"", "lower=\"1\" upper=\"0\""),
-                                 "robot.urdf"),
+          Replace(kTwoLink, "lower=\"-3\" upper=\"3\"", "lower=\"1\" upper=\"0\""), "robot.urdf"),
       "robot.urdf: joint 'j1' has lower limit 1 > upper limit 0");
 }
 

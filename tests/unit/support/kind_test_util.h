@@ -1,9 +1,9 @@
 #pragma once
 
+#include <jig/core/fixture_kind.h>
+
 #include <map>
 #include <string>
-
-#include <jig/core/fixture_kind.h>
 
 namespace jig::core::test {
 

@@ -1,11 +1,10 @@
+#include <gtest/gtest.h>
+#include <jig/world/scene.h>
+#include <octomap/octomap.h>
+
 #include <cmath>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <octomap/octomap.h>
-
-#include "jig/world/scene.h"
 
 namespace jig::world {
 namespace {
@@ -50,8 +49,8 @@ TEST(OctreeTest, SphereAndCylinderVolumes) {
   const auto sphere = BuildOctree(Parse("sphere s pose=\"0.5 0.5 0.5 0 0 0\" radius=0.1"), res);
   const double sphere_volume = 4.0 / 3.0 * M_PI * std::pow(0.1, 3);
   EXPECT_NEAR(CountOccupiedVoxels(*sphere) * std::pow(res, 3), sphere_volume, 0.05 * sphere_volume);
-  const auto cyl = BuildOctree(
-      Parse("cylinder c pose=\"0.5 0.5 0.5 1.5708 0 0\" radius=0.05 length=0.4"), res);
+  const auto cyl =
+      BuildOctree(Parse("cylinder c pose=\"0.5 0.5 0.5 1.5708 0 0\" radius=0.05 length=0.4"), res);
   const double cyl_volume = M_PI * 0.05 * 0.05 * 0.4;
   EXPECT_NEAR(CountOccupiedVoxels(*cyl) * std::pow(res, 3), cyl_volume, 0.08 * cyl_volume);
   // Roll 90 deg puts the cylinder's axis along -y.
@@ -66,13 +65,13 @@ TEST(OctreeTest, DropZoneIsNotAnObstacle) {
 
 TEST(OctreeTest, ValveGeometryHasRimHubAndBody) {
   // Wheel axis (z) along world +x: pitch 90 deg.
-  const auto tree = BuildOctree(Parse(
-      "valve w pose=\"1 0 1 0 1.5708 0\" kind=wheel radius=0.2 handle_radius=0.02 "
-      "stem_length=0.1 body=\"0.15 0.15 0.1\""),
+  const auto tree = BuildOctree(
+      Parse("valve w pose=\"1 0 1 0 1.5708 0\" kind=wheel radius=0.2 handle_radius=0.02 "
+            "stem_length=0.1 body=\"0.15 0.15 0.1\""),
       0.01);
-  EXPECT_TRUE(Occupied(*tree, 1.0, 0.2, 1.0));    // rim
-  EXPECT_TRUE(Occupied(*tree, 1.0, -0.2, 1.0));   // rim
-  EXPECT_TRUE(Occupied(*tree, 1.0, 0.0, 1.2));    // rim
+  EXPECT_TRUE(Occupied(*tree, 1.0, 0.2, 1.0));   // rim
+  EXPECT_TRUE(Occupied(*tree, 1.0, -0.2, 1.0));  // rim
+  EXPECT_TRUE(Occupied(*tree, 1.0, 0.0, 1.2));   // rim
   // Object x is world -z, so the spoke at 90 deg (object +y) points along world +y.
   EXPECT_TRUE(Occupied(*tree, 1.0, 0.1, 1.0));    // spoke
   EXPECT_FALSE(Occupied(*tree, 1.0, -0.1, 1.0));  // between spokes
@@ -90,10 +89,10 @@ TEST(OctreeTest, ValveGeometryHasRimHubAndBody) {
 
 TEST(OctreeTest, DoorHasPanelAndHandlesOnBothFaces) {
   // Approach side towards the robot (-x world): yaw 180 deg; hinge on the robot's left (+y).
-  const auto tree = BuildOctree(
-      Parse("door d pose=\"1 0 0 0 0 180deg\" size=\"0.04 0.9 2\" hinge=left "
-            "handle_height=1.0 handle_length=0.12 handle_radius=0.015"),
-      0.01);
+  const auto tree =
+      BuildOctree(Parse("door d pose=\"1 0 0 0 0 180deg\" size=\"0.04 0.9 2\" hinge=left "
+                        "handle_height=1.0 handle_length=0.12 handle_radius=0.015"),
+                  0.01);
   EXPECT_TRUE(Occupied(*tree, 1.0, 0.0, 1.5));  // panel
   // Handle near the latch edge (robot's right, -y), standing off 6 cm from each face.
   EXPECT_TRUE(Occupied(*tree, 1.0 - 0.08, -0.38, 1.0));
@@ -105,9 +104,9 @@ TEST(OctreeTest, DoorHasPanelAndHandlesOnBothFaces) {
 }
 
 TEST(OctreeTest, EncodeDecodeRoundTrip) {
-  const auto tree = BuildOctree(Parse(
-      "box b pose=\"0.3 0.1 0.2 0.1 0.2 0.3\" size=\"0.3 0.2 0.1\"\n"
-      "valve w pose=\"1 0 1 0 1.5708 0\" kind=wheel radius=0.2\n"));
+  const auto tree =
+      BuildOctree(Parse("box b pose=\"0.3 0.1 0.2 0.1 0.2 0.3\" size=\"0.3 0.2 0.1\"\n"
+                        "valve w pose=\"1 0 1 0 1.5708 0\" kind=wheel radius=0.2\n"));
   const std::string bytes = EncodeOctree(*tree);
   const auto back = DecodeOctree(bytes);
   EXPECT_DOUBLE_EQ(back->getResolution(), tree->getResolution());
@@ -143,8 +142,8 @@ TEST(OctreeTest, EmptyTreeRoundTrips) {
 TEST(OctreeTest, DecodeRefusesOtherBytes) {
   EXPECT_THROW(DecodeOctree(""), std::invalid_argument);
   EXPECT_THROW(DecodeOctree("hello world"), std::invalid_argument);
-  const std::string bytes =
-      EncodeOctree(*BuildOctree(Parse("box b pose=\"0.3 0.1 0.2 0.1 0.2 0.3\" size=\"0.3 0.2 0.1\"")));
+  const std::string bytes = EncodeOctree(
+      *BuildOctree(Parse("box b pose=\"0.3 0.1 0.2 0.1 0.2 0.3\" size=\"0.3 0.2 0.1\"")));
   EXPECT_THROW(DecodeOctree(bytes.substr(0, bytes.size() - 7)), std::invalid_argument);
   EXPECT_THROW(DecodeOctree(bytes + "xx"), std::invalid_argument);
 }

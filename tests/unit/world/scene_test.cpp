@@ -1,12 +1,10 @@
+#include <gtest/gtest.h>
 #include <jig/world/scene.h>
+#include <octomap/octomap.h>
+#include <support/expect_throw_message.h>
 
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <octomap/octomap.h>
-
-#include <support/expect_throw_message.h>
 
 namespace jig::world {
 namespace {
@@ -73,8 +71,9 @@ TEST(SceneTest, AnglesAreInRadiansOrDegreesWithTheUnit) {
   EXPECT_EQ(s.Find("b")->Numbers("stops"), (std::vector<double>{0, 6.5}));
   EXPECT_EQ(s.Find("d")->Number("latch_turn"), 0.5);
   // A latch turn in bare degrees (the old format) is out of range.
-  EXPECT_THROW_MESSAGE(Parse("door d size=\"0.04 0.9 2\" hinge=left latch_turn=45"),
-                       "t.scene:1: door 'd': latch_turn must be an angle in (0, 90deg] (got \"45\")");
+  EXPECT_THROW_MESSAGE(
+      Parse("door d size=\"0.04 0.9 2\" hinge=left latch_turn=45"),
+      "t.scene:1: door 'd': latch_turn must be an angle in (0, 90deg] (got \"45\")");
 }
 
 TEST(SceneTest, TypedAccessorsNameAMissingParameter) {
@@ -88,8 +87,9 @@ TEST(SceneTest, TypedAccessorsNameAMissingParameter) {
 TEST(SceneTest, RefusesBadParameterValuesWithFileAndLine) {
   EXPECT_THROW_MESSAGE(Parse("\nbox table size=\"1 2\"\n"),
                        "t.scene:2: box 'table': size must have 3 positive numbers (got \"1 2\")");
-  EXPECT_THROW_MESSAGE(Parse("box table size=\"1 -2 3\""),
-                       "t.scene:1: box 'table': size must have 3 positive numbers (got \"1 -2 3\")");
+  EXPECT_THROW_MESSAGE(
+      Parse("box table size=\"1 -2 3\""),
+      "t.scene:1: box 'table': size must have 3 positive numbers (got \"1 -2 3\")");
   EXPECT_THROW_MESSAGE(Parse("cylinder c radius=0 length=1"),
                        "t.scene:1: cylinder 'c': radius must be a positive number (got \"0\")");
   EXPECT_THROW_MESSAGE(Parse("sphere s radius=abc"),
@@ -102,9 +102,8 @@ TEST(SceneTest, RefusesBadParameterValuesWithFileAndLine) {
   EXPECT_THROW_MESSAGE(Parse("valve v kind=lever handle_length=0.2 stops=\"0 x\""),
                        "t.scene:1: valve 'v': stops must be 2 angles, lower < upper, e.g. \"0 "
                        "90deg\" (got \"0 x\")");
-  EXPECT_THROW_MESSAGE(
-      Parse("valve v kind=lever handle_length=0.2 friction_viscous=-1"),
-      "t.scene:1: valve 'v': friction_viscous must be a number >= 0 (got \"-1\")");
+  EXPECT_THROW_MESSAGE(Parse("valve v kind=lever handle_length=0.2 friction_viscous=-1"),
+                       "t.scene:1: valve 'v': friction_viscous must be a number >= 0 (got \"-1\")");
   EXPECT_THROW_MESSAGE(Parse("door d size=\"0.04 0.9 2\" hinge=up"),
                        "t.scene:1: door 'd': hinge must be left or right (got \"up\")");
   EXPECT_THROW_MESSAGE(
@@ -122,11 +121,13 @@ TEST(SceneTest, RefusesMissingUnknownAndRepeatedParameters) {
                        "t.scene:1: box 'table': size is given twice");
   EXPECT_THROW_MESSAGE(Parse("box table size=\"1 1 1\" heavy"),
                        "t.scene:1: box 'table': expected key=value, got 'heavy'");
-  EXPECT_THROW_MESSAGE(Parse("valve v kind=wheel"), "t.scene:1: valve 'v': kind=wheel needs radius");
+  EXPECT_THROW_MESSAGE(Parse("valve v kind=wheel"),
+                       "t.scene:1: valve 'v': kind=wheel needs radius");
   EXPECT_THROW_MESSAGE(Parse("valve v kind=lever radius=0.1"),
                        "t.scene:1: valve 'v': kind=lever needs handle_length");
-  EXPECT_THROW_MESSAGE(Parse("valve v kind=lever handle_length=0.2 radius=0.1"),
-                       "t.scene:1: valve 'v': radius is for kind=wheel (a lever has handle_length)");
+  EXPECT_THROW_MESSAGE(
+      Parse("valve v kind=lever handle_length=0.2 radius=0.1"),
+      "t.scene:1: valve 'v': radius is for kind=wheel (a lever has handle_length)");
   EXPECT_THROW_MESSAGE(
       Parse("door d size=\"0.04 0.9 2\" hinge=left handle_height=2.5"),
       "t.scene:1: door 'd': handle_height (2.5) must be below the panel height (2)");
@@ -145,15 +146,15 @@ TEST(SceneTest, RefusesBadLines) {
   EXPECT_THROW_MESSAGE(Parse("box a size=\"1 1 1\"\n\nsphere a radius=1"),
                        "t.scene:3: sphere 'a': duplicate name (first on line 1)");
   EXPECT_THROW_MESSAGE(Parse("box a size=\"1 1 1"), "t.scene:1: unterminated quote");
-  EXPECT_THROW_MESSAGE(Parse("box a pose=\"1 2 3\" size=\"1 1 1\""),
-                       "t.scene:1: box 'a': pose: " + [] {
-                         try {
-                           core::Pose::Parse("1 2 3");
-                         } catch (const std::invalid_argument& e) {
-                           return std::string(e.what());
-                         }
-                         return std::string();
-                       }());
+  EXPECT_THROW_MESSAGE(
+      Parse("box a pose=\"1 2 3\" size=\"1 1 1\""), "t.scene:1: box 'a': pose: " + [] {
+        try {
+          core::Pose::Parse("1 2 3");
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }());
   EXPECT_THROW_MESSAGE(Parse("resolution 0\n"),
                        "t.scene:1: resolution must be a positive number (got \"0\")");
   EXPECT_THROW_MESSAGE(Parse("resolution\n"),

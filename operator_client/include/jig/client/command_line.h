@@ -10,7 +10,7 @@ namespace jig::client {
  * (`pose="1 2 3 0 0 0"` is one word `pose=1 2 3 0 0 0`); `#` outside quotes
  * starts a comment. */
 struct CommandLine {
-  std::vector<std::string> positional;        ///< words without '='
+  std::vector<std::string> positional;         ///< words without '='
   std::map<std::string, std::string> options;  ///< key=value words, in any order
   std::vector<std::string> option_order;       ///< keys as written
 

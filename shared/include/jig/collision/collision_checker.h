@@ -1,13 +1,12 @@
 #pragma once
 
+#include <jig/core/pose.h>
+#include <jig/robot/robot_model.h>
+
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include "jig/core/pose.h"
-#include "jig/robot/robot_model.h"
 
 namespace octomap {
 class OcTree;

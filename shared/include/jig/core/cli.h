@@ -1,13 +1,12 @@
 #pragma once
 
+#include <jig/core/pose.h>
+
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <optional>
 #include <string>
 #include <utility>
-
-#include <CLI/CLI.hpp>
-
-#include "jig/core/pose.h"
 
 namespace jig::core {
 
@@ -31,33 +30,6 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
 /** Adds `--domain N` to `app`: validated with ParseDomain, taken from `JIG_DOMAIN`
  * when not given; required when `required`, else `*domain` keeps its value. */
 CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required = true);
-
-/** Walks a program's options:
- *   ArgReader args(argc, argv);
- *   while (args.Next()) {
- *     if (args.IsHelp()) ...; else if (args.Is("--domain")) domain = ParseDomain(args.Value());
- *     else args.Unknown();
- *   } */
-class ArgReader {
- public:
-  ArgReader(int argc, char** argv) : argc_(argc), argv_(argv) {}
-  /** Moves to the next option; false when there is none left. */
-  bool Next();
-  const std::string& option() const { return option_; }
-  bool Is(const char* name) const { return option_ == name; }
-  bool IsHelp() const { return option_ == "--help" || option_ == "-h"; }
-  /** The option's value (the next word).
-   * @throws std::invalid_argument "option --x needs a value". */
-  std::string Value();
-  /** @throws std::invalid_argument "unknown option '--x'". */
-  [[noreturn]] void Unknown() const;
-
- private:
-  int argc_;
-  char** argv_;
-  int index_ = 0;
-  std::string option_;
-};
 
 /** `NAME=POSE` (as `--model-error lever_valve="0 0.01 0 0 0 2deg"` takes it).
  * @throws std::invalid_argument "OPTION needs NAME=\"x y z roll pitch yaw\" (got '...')",

@@ -1,15 +1,15 @@
 #pragma once
 
+#include <jig/core/fixture.h>
+#include <jig/core/param.h>
+#include <jig/core/tsr.h>
+
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <jig/core/fixture.h>
-#include <jig/core/param.h>
-#include <jig/core/tsr.h>
 
 namespace jig::core {
 

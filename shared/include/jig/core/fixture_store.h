@@ -1,14 +1,14 @@
 #pragma once
 
+#include <jig/core/fixture.h>
+#include <jig/core/fixture_kind.h>
+#include <jig/core/pose.h>
+
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <jig/core/fixture.h>
-#include <jig/core/fixture_kind.h>
-#include <jig/core/pose.h>
 
 namespace jig::core {
 

@@ -21,9 +21,7 @@ struct FrameRef {
   static FrameRef Parse(const std::string& text);
   std::string ToString() const;
 
-  bool operator==(const FrameRef& other) const {
-    return kind == other.kind && name == other.name;
-  }
+  bool operator==(const FrameRef& other) const { return kind == other.kind && name == other.name; }
   bool operator!=(const FrameRef& other) const { return !(*this == other); }
 };
 

@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace jig::core {
 

@@ -1,8 +1,8 @@
 #pragma once
 
-#include <Eigen/Core>
-
 #include <jig/core/pose.h>
+
+#include <Eigen/Core>
 
 namespace jig::core {
 

@@ -1,14 +1,13 @@
 #pragma once
 
-#include <string>
-#include <vector>
-
-#include <Eigen/Core>
-
 #include <jig/execution/robot_interface.h>
 #include <jig/plan/plan_result.h>
 #include <jig/robot/kinematics.h>
 #include <jig/robot/robot_model.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
 
 namespace jig::execution {
 
@@ -45,23 +44,23 @@ struct JointGains {
  * Axis or Vector), and likewise for rotations about the planned angular velocity;
  *   tau = J^T [F; M] + (I - J^T J^+^T) (k_posture (q_d - q) - d_posture qd) - d_joint qd. */
 struct ImpedanceGains {
-  double k_free = 4000;       ///< N/m along the planned motion
-  double d_free = 80;         ///< N s/m
-  double k_compliant = 150;   ///< N/m across it (the overconstrained directions)
-  double d_compliant = 25;    ///< N s/m
-  double k_rot_free = 100;    ///< N m/rad about the planned angular velocity
-  double k_rot_compliant = 3; ///< N m/rad about the other axes
-  double d_rot = 1.0;         ///< N m s/rad
-  double k_posture = 30;      ///< N m/rad, joint posture in the null space
-  double d_posture = 3;       ///< N m s/rad
-  double d_joint = 2;         ///< N m s/rad on every joint
+  double k_free = 4000;        ///< N/m along the planned motion
+  double d_free = 80;          ///< N s/m
+  double k_compliant = 150;    ///< N/m across it (the overconstrained directions)
+  double d_compliant = 25;     ///< N s/m
+  double k_rot_free = 100;     ///< N m/rad about the planned angular velocity
+  double k_rot_compliant = 3;  ///< N m/rad about the other axes
+  double d_rot = 1.0;          ///< N m s/rad
+  double k_posture = 30;       ///< N m/rad, joint posture in the null space
+  double d_posture = 3;        ///< N m s/rad
+  double d_joint = 2;          ///< N m s/rad on every joint
 };
 
 /** Limits the supervisor checks every cycle. */
 struct SafetyLimits {
-  double max_force = 300;      ///< N at the wrist; above it the robot stops
-  double max_torque = 40;      ///< N m at the wrist
-  double velocity_scale = 1.0; ///< of the URDF velocity limits a segment may use
+  double max_force = 300;       ///< N at the wrist; above it the robot stops
+  double max_torque = 40;       ///< N m at the wrist
+  double velocity_scale = 1.0;  ///< of the URDF velocity limits a segment may use
 };
 
 /** "" when `segment` stays within the joint and velocity limits; else the reason,

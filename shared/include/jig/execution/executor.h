@@ -1,5 +1,13 @@
 #pragma once
 
+#include <jig/core/fixture.h>
+#include <jig/execution/controllers.h>
+#include <jig/execution/robot_interface.h>
+#include <jig/execution/segment_validation.h>
+#include <jig/plan/plan_result.h>
+#include <jig/robot/robot_model.h>
+
+#include <Eigen/Core>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -7,15 +15,6 @@
 #include <set>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include "jig/core/fixture.h"
-#include "jig/execution/controllers.h"
-#include "jig/execution/robot_interface.h"
-#include "jig/execution/segment_validation.h"
-#include "jig/plan/plan_result.h"
-#include "jig/robot/robot_model.h"
 
 namespace jig::execution {
 
@@ -28,12 +27,12 @@ struct ExecutorEvent {
   enum class Kind {
     kModeChanged,
     kQueued,
-    kDuplicate,        ///< a segment id seen before: ignored
+    kDuplicate,  ///< a segment id seen before: ignored
     kSegmentStarted,
     kSegmentAdjusted,  ///< fixtures moved within tolerance: the segment was adjusted
     kSegmentEnded,
-    kSegmentRefused,   ///< validation or limits refused it; later segments of its plan dropped
-    kStopped,          ///< a running segment stopped: wrench limit, teleoperation, mode change
+    kSegmentRefused,  ///< validation or limits refused it; later segments of its plan dropped
+    kStopped,         ///< a running segment stopped: wrench limit, teleoperation, mode change
     kPaused,
     kResumed,
     kAborted,
@@ -41,17 +40,17 @@ struct ExecutorEvent {
     kEStop,
     kEStopReleased,
     kGripper,
-    kPreview,          ///< the outcome of a preview (the robot did not move)
-    kMotionStarted,    ///< a teleoperation or driving motion began ("teleop", "drive")
-    kMotionEnded,      ///< ... reached its goal
-    kCommand,          ///< an operator's command arrived: "execute p1 from ana, 0.4 ms after it was sent"
+    kPreview,        ///< the outcome of a preview (the robot did not move)
+    kMotionStarted,  ///< a teleoperation or driving motion began ("teleop", "drive")
+    kMotionEnded,    ///< ... reached its goal
+    kCommand,  ///< an operator's command arrived: "execute p1 from ana, 0.4 ms after it was sent"
   };
-  double time = 0;            ///< robot time (s)
-  std::int64_t wall_ns = 0;   ///< wall clock, ns since the epoch
+  double time = 0;           ///< robot time (s)
+  std::int64_t wall_ns = 0;  ///< wall clock, ns since the epoch
   Kind kind = Kind::kQueued;
-  std::string segment_id;     ///< "plan_id/step", or ""
-  std::string text;           ///< human reason / detail
-  Wrench wrench;              ///< measured (stops) or peak (segment end)
+  std::string segment_id;  ///< "plan_id/step", or ""
+  std::string text;        ///< human reason / detail
+  Wrench wrench;           ///< measured (stops) or peak (segment end)
   // kCommand only: the command as it arrived (`text` says the same for people).
   std::string command;        ///< "execute", "pause", ...
   std::string operator_name;  ///< who sent it
@@ -63,25 +62,25 @@ const char* EventKindName(ExecutorEvent::Kind kind);
 
 struct ExecutorOptions {
   std::string tip_link = "gripper_tcp";
-  double dt = 1e-3;               ///< s per Tick
+  double dt = 1e-3;  ///< s per Tick
   ValidationOptions validation;
   SafetyLimits limits;
   JointGains joint_gains;
   ImpedanceGains impedance_gains;
-  double teleop_speed = 0.1;      ///< m/s of the tcp in Tel
-  double teleop_turn = 0.5;       ///< rad/s of the tcp in Tel
-  double drive_speed = 0.3;       ///< m/s of the base in Drv
-  double drive_turn = 0.5;        ///< rad/s of the base in Drv
+  double teleop_speed = 0.1;  ///< m/s of the tcp in Tel
+  double teleop_turn = 0.5;   ///< rad/s of the tcp in Tel
+  double drive_speed = 0.3;   ///< m/s of the base in Drv
+  double drive_turn = 0.5;    ///< rad/s of the base in Drv
 };
 
 /** The outcome of a segment run on a copy of the simulation. */
 struct PreviewResult {
-  bool ok = false;            ///< ran to its end
-  std::string reason;         ///< why not
-  Eigen::VectorXd q;          ///< final configuration
-  core::Pose tcp;             ///< final tcp pose (world)
-  Wrench peak;                ///< largest wrist wrench (by force)
-  double duration = 0;        ///< s of robot time
+  bool ok = false;      ///< ran to its end
+  std::string reason;   ///< why not
+  Eigen::VectorXd q;    ///< final configuration
+  core::Pose tcp;       ///< final tcp pose (world)
+  Wrench peak;          ///< largest wrist wrench (by force)
+  double duration = 0;  ///< s of robot time
 };
 
 /** The robot executor's core: a queue of segments, validated just before each

@@ -1,10 +1,9 @@
 #pragma once
 
-#include <memory>
+#include <jig/core/pose.h>
 
 #include <Eigen/Core>
-
-#include "jig/core/pose.h"
+#include <memory>
 
 namespace jig::execution {
 
@@ -16,11 +15,11 @@ struct Wrench {
 
 /** What the executor reads from the robot each control cycle. */
 struct RobotState {
-  double time = 0;         ///< s since the robot started
-  Eigen::VectorXd q;       ///< full configuration (arm and fingers)
-  Eigen::VectorXd qd;      ///< rad/s (m/s for fingers)
-  core::Pose base;         ///< base link in the world
-  core::Pose tcp;          ///< tip link in the world
+  double time = 0;     ///< s since the robot started
+  Eigen::VectorXd q;   ///< full configuration (arm and fingers)
+  Eigen::VectorXd qd;  ///< rad/s (m/s for fingers)
+  core::Pose base;     ///< base link in the world
+  core::Pose tcp;      ///< tip link in the world
   /** Wrench the environment exerts on the tcp (wrist force/torque sensor). */
   Wrench wrist;
   bool gripper_closed = false;  ///< last gripper command

@@ -1,27 +1,26 @@
 #pragma once
 
-#include <string>
-#include <vector>
+#include <jig/core/fixture.h>
+#include <jig/core/frames.h>
+#include <jig/plan/plan_result.h>
+#include <jig/robot/robot_model.h>
 
 #include <Eigen/Core>
-
-#include "jig/core/fixture.h"
-#include "jig/core/frames.h"
-#include "jig/plan/plan_result.h"
-#include "jig/robot/robot_model.h"
+#include <string>
+#include <vector>
 
 namespace jig::execution {
 
 struct ValidationOptions {
-  double position_tolerance = 0.02;        ///< m a fixture may have moved (then adjusted)
-  double angle_tolerance = 3 * M_PI / 180; ///< rad
-  double start_tolerance = 0.05;           ///< rad (Euclidean over the arm joints)
+  double position_tolerance = 0.02;         ///< m a fixture may have moved (then adjusted)
+  double angle_tolerance = 3 * M_PI / 180;  ///< rad
+  double start_tolerance = 0.05;            ///< rad (Euclidean over the arm joints)
   /** rad: a joint-controlled segment up to this far from the robot gets a
    * straight joint move from the robot to its start prepended (after a compliant
    * segment that ended off its plan); farther is refused. */
   double join_tolerance = 0.5;
   std::string tip_link = "gripper_tcp";
-  double ik_tolerance = 1e-4;              ///< m and rad per adjusted waypoint
+  double ik_tolerance = 1e-4;  ///< m and rad per adjusted waypoint
   int ik_iterations = 50;
 };
 

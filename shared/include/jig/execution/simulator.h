@@ -1,18 +1,17 @@
 #pragma once
 
+#include <jig/core/pose.h>
+#include <jig/execution/robot_interface.h>
+#include <jig/robot/robot_model.h>
+#include <jig/world/scene.h>
+
+#include <Eigen/Core>
 #include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include "jig/core/pose.h"
-#include "jig/execution/robot_interface.h"
-#include "jig/robot/robot_model.h"
-#include "jig/world/scene.h"
 
 namespace jig::execution {
 
@@ -28,28 +27,28 @@ namespace jig::execution {
  * velocity limit and q_i to the URDF position limits (hard stops: the velocity
  * into a stop is zeroed). w is the wrench the grasped object exerts on the tcp. */
 struct SimulatorOptions {
-  double dt = 1e-3;                     ///< s (1 kHz)
+  double dt = 1e-3;  ///< s (1 kHz)
   std::string tip_link = "gripper_tcp";
   /** kg m^2 per arm joint, root first; empty = the defaults below for chimp's 7 joints
    * (others 0.5). */
   std::vector<double> inertia;
-  std::vector<double> damping;          ///< N m s/rad per arm joint; empty = 2 each
-  double grasp_distance = 0.02;         ///< m from the tcp to a handle's centre line / a body
-  double finger_speed = 0.1;            ///< m/s of each finger (URDF limit)
+  std::vector<double> damping;   ///< N m s/rad per arm joint; empty = 2 each
+  double grasp_distance = 0.02;  ///< m from the tcp to a handle's centre line / a body
+  double finger_speed = 0.1;     ///< m/s of each finger (URDF limit)
   /** The grasp: a stiff spring and damper between the tcp and the grasped handle
    * frame, both ways (tcp and object). */
-  double coupling_stiffness = 20000;    ///< N/m
-  double coupling_damping = 150;        ///< N s/m
+  double coupling_stiffness = 20000;       ///< N/m
+  double coupling_damping = 150;           ///< N s/m
   double coupling_angular_stiffness = 50;  ///< N m/rad
   double coupling_angular_damping = 1;     ///< N m s/rad
-  double max_base_speed = 0.5;          ///< m/s
-  double max_base_turn = 1.0;           ///< rad/s
-  double gravity = 9.81;                ///< m/s^2, for held and falling bodies only
+  double max_base_speed = 0.5;             ///< m/s
+  double max_base_turn = 1.0;              ///< rad/s
+  double gravity = 9.81;                   ///< m/s^2, for held and falling bodies only
   /** The cut trace of a wall (see SimulatedRobot): the held drill's bit tip is
    * recorded once it is this far past a face of the slab (m)... */
   double cut_min_depth = 0.003;
-  double cut_trace_spacing = 0.002;     ///< ... and moved this far since the last point (m)
-  std::size_t cut_trace_max = 5000;     ///< points kept per wall (later ones are dropped)
+  double cut_trace_spacing = 0.002;  ///< ... and moved this far since the last point (m)
+  std::size_t cut_trace_max = 5000;  ///< points kept per wall (later ones are dropped)
 };
 
 /** One revolute joint of a task object (valve stem, door hinge, door handle). */
@@ -57,14 +56,14 @@ struct ObjectJoint {
   std::string name;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< a point of the axis, parent body frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit, parent body frame
-  double angle = 0;                ///< rad
-  double velocity = 0;             ///< rad/s
-  double inertia = 0.05;           ///< kg m^2
-  double coulomb = 0;              ///< N m (dry friction, with stiction)
-  double viscous = 0;              ///< N m s/rad
-  double spring = 0;               ///< N m/rad towards angle 0
-  double lower = -1e9, upper = 1e9;  ///< rad (hard stops)
-  double external = 0;             ///< N m applied from outside (a gust of wind, a push)
+  double angle = 0;                                  ///< rad
+  double velocity = 0;                               ///< rad/s
+  double inertia = 0.05;                             ///< kg m^2
+  double coulomb = 0;                                ///< N m (dry friction, with stiction)
+  double viscous = 0;                                ///< N m s/rad
+  double spring = 0;                                 ///< N m/rad towards angle 0
+  double lower = -1e9, upper = 1e9;                  ///< rad (hard stops)
+  double external = 0;  ///< N m applied from outside (a gust of wind, a push)
 };
 
 /** A task object of the scene as the simulator models it. */
@@ -83,13 +82,13 @@ struct TaskObject {
   bool latched = false;
   /** Graspable centre lines (pairs of points) in the last body's frame. */
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> handles;
-  double wheel_radius = 0;  ///< wheel valve: the rim circle (z = 0) is graspable
+  double wheel_radius = 0;     ///< wheel valve: the rim circle (z = 0) is graspable
   double grip_half_width = 0;  ///< m: where the closing fingers stop on it
   /** Free bodies (debris, drill): the box half size and the pose of the body in the world. */
   Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
-  core::Pose body_pose;     ///< true world pose of a free body (nominal * error at load)
-  double mass = 0;          ///< kg
-  double fall_speed = 0;    ///< m/s downwards while falling
+  core::Pose body_pose;   ///< true world pose of a free body (nominal * error at load)
+  double mass = 0;        ///< kg
+  double fall_speed = 0;  ///< m/s downwards while falling
   /** A free body stays where the scene put it (on a table, leaning on a backstop)
    * until it is first grasped; once released it falls to the ground. */
   bool supported = false;

@@ -1,14 +1,13 @@
 #pragma once
 
+#include <jig/core/pose.h>
+#include <jig/mission/scenario.h>
+#include <jig/world/scene.h>
+
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include "jig/core/pose.h"
-#include "jig/mission/scenario.h"
-#include "jig/world/scene.h"
 
 namespace jig::mission {
 

@@ -1,11 +1,11 @@
 #pragma once
 
+#include <jig/core/pose.h>
+
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "jig/core/pose.h"
 
 namespace jig::mission {
 
@@ -14,16 +14,17 @@ struct ScoreRule {
   enum class Kind {
     kAngle,    ///< a joint of a task object turned to at least `min` (valve turned, door open)
     kInZone,   ///< a free body's true position inside a drop zone's footprint
-    kCutEdge,  ///< edge `edge` of a wall's cut polygon cut (within `tolerance`, no damage beside it)
+    kCutEdge,  ///< edge `edge` of a wall's cut polygon cut (within `tolerance`, no damage beside
+               ///< it)
   };
   std::string label;   ///< "lever valve turned 90 deg"
   std::string object;  ///< the scene's task object
   Kind kind = Kind::kAngle;
   int joint = 0;
-  double min = 0;         ///< rad (kAngle)
-  bool at_max = false;    ///< kAngle: the largest angle seen during the run, not the final one
-  std::string zone;       ///< kInZone: a drop_zone object of the scene
-  int edge = 0;           ///< kCutEdge: from vertex `edge` to the next one
+  double min = 0;           ///< rad (kAngle)
+  bool at_max = false;      ///< kAngle: the largest angle seen during the run, not the final one
+  std::string zone;         ///< kInZone: a drop_zone object of the scene
+  int edge = 0;             ///< kCutEdge: from vertex `edge` to the next one
   double tolerance = 0.01;  ///< m (kCutEdge)
   int points = 1;
 };
@@ -43,9 +44,9 @@ struct ScoreRule {
  *     score "edge 1 cut" drywall cut_edge edge=0 tolerance=0.01
  *     playbook playbook.jig                   # relative to the scenario file */
 struct Scenario {
-  std::string name;         ///< the scenario directory's name
+  std::string name;  ///< the scenario directory's name
   std::string description;
-  std::string scene_path;   ///< resolved
+  std::string scene_path;  ///< resolved
   std::string playbook_path;
   core::Pose base;
   std::vector<std::pair<std::string, core::Pose>> model_errors;

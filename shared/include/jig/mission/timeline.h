@@ -11,7 +11,8 @@ namespace jig::mission {
  * "other" (operators deciding, talking, previewing). */
 enum class Activity { kTrajExec, kTeleop, kDriving, kPlanning, kComms, kFixturing, kOther };
 inline constexpr int kActivities = 7;
-const char* ActivityName(Activity a);  ///< "traj_exec", "teleop", "driving", "planning", "comms", "fixturing", "other"
+const char* ActivityName(
+    Activity a);  ///< "traj_exec", "teleop", "driving", "planning", "comms", "fixturing", "other"
 
 /** Seconds per activity on the critical path of a task. */
 struct Breakdown {

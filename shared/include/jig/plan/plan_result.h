@@ -1,12 +1,11 @@
 #pragma once
 
+#include <jig/core/pose.h>
+
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include <jig/core/pose.h>
 
 namespace jig::plan {
 
@@ -24,8 +23,8 @@ struct Segment {
   std::string constraint;  ///< "to" and "along" references, e.g. "along=A.b to=C.d"
   std::string controller;  ///< "joint" or "workspace_force"
   std::vector<FixtureTag> tags;
-  std::vector<double> times;              ///< s from the segment start, increasing
-  std::vector<Eigen::VectorXd> waypoints; ///< full configurations
+  std::vector<double> times;               ///< s from the segment start, increasing
+  std::vector<Eigen::VectorXd> waypoints;  ///< full configurations
   double duration() const { return times.empty() ? 0 : times.back(); }
 };
 
@@ -33,14 +32,14 @@ struct Segment {
 struct PlanResult {
   enum class Status {
     kSuccess,
-    kInvalidRequest,      ///< malformed (no steps, bad start)
-    kUnknownFixture,      ///< a step names a fixture that does not exist
-    kUnknownConstraint,   ///< the fixture has no such constraint
-    kNotAlong,            ///< the constraint cannot be used with along=
-    kStartInCollision,    ///< the start configuration collides
-    kUnreachable,         ///< no collision-free configuration or path found
-    kTimeout,             ///< the time budget ran out
-    kBusy,                ///< the planner's queue is full
+    kInvalidRequest,     ///< malformed (no steps, bad start)
+    kUnknownFixture,     ///< a step names a fixture that does not exist
+    kUnknownConstraint,  ///< the fixture has no such constraint
+    kNotAlong,           ///< the constraint cannot be used with along=
+    kStartInCollision,   ///< the start configuration collides
+    kUnreachable,        ///< no collision-free configuration or path found
+    kTimeout,            ///< the time budget ran out
+    kBusy,               ///< the planner's queue is full
   };
   std::string id;
   std::string operator_name;

@@ -1,16 +1,16 @@
 #pragma once
 
+#include <jig/collision/collision_checker.h>
+#include <jig/core/fixture.h>
+#include <jig/plan/plan_request.h>
+#include <jig/plan/plan_result.h>
+#include <jig/robot/robot_model.h>
+
 #include <chrono>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
-
-#include "jig/collision/collision_checker.h"
-#include "jig/core/fixture.h"
-#include "jig/plan/plan_request.h"
-#include "jig/plan/plan_result.h"
-#include "jig/robot/robot_model.h"
 
 namespace octomap {
 class OcTree;
@@ -40,13 +40,13 @@ struct PlannerOptions {
   bool lookahead = true;
   double continuation_step = 0.01;        ///< m between continuation waypoints
   double continuation_angle_step = 0.05;  ///< rad between continuation waypoints
-  double max_joint_jump = 0.25;     ///< rad between consecutive continuation waypoints
+  double max_joint_jump = 0.25;           ///< rad between consecutive continuation waypoints
   /** Continuation: each waypoint's IK starts from the previous one moved this
    * fraction of its way to the middle of the joint ranges in the tip's null space
    * (keeps range for long turns); 0 turns it off. */
   double limit_avoidance = 0.05;
   double collision_resolution = 0.03;  ///< rad between checked states on joint paths
-  double velocity_scale = 0.5;      ///< fraction of the URDF velocity limits used
+  double velocity_scale = 0.5;         ///< fraction of the URDF velocity limits used
   std::uint32_t seed = 1;
 };
 
@@ -93,7 +93,7 @@ class Planner {
   /** Plans `request` against `fixtures` (live fixtures by name) starting from
    * request.start or `current`. Never throws for a planning failure. */
   plan::PlanResult Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
-                  const Eigen::VectorXd& current);
+                        const Eigen::VectorXd& current);
 
   /** True if q is collision-free. */
   bool Valid(const Eigen::VectorXd& q) const;

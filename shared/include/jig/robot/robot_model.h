@@ -1,16 +1,15 @@
 #pragma once
 
+#include <jig/core/pose.h>
+#include <jig/core/tsr.h>
+
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include <jig/core/pose.h>
-#include <jig/core/tsr.h>
 
 namespace jig::robot {
 
@@ -38,8 +37,8 @@ struct Joint {
   int child_link = -1;
   core::Pose origin;  ///< child joint frame in the parent link frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, in the joint frame
-  double lower = 0, upper = 0;  ///< rad or m (continuous: -inf, inf)
-  double velocity = 0;          ///< rad/s or m/s (URDF limit)
+  double lower = 0, upper = 0;                      ///< rad or m (continuous: -inf, inf)
+  double velocity = 0;                              ///< rad/s or m/s (URDF limit)
   double effort = 0;
   int variable = -1;  ///< index into the full configuration vector; -1 for fixed joints
 };
@@ -116,10 +115,10 @@ class RobotModel {
 
 /** Options of inverse kinematics into a TSR. */
 struct IkOptions {
-  int restarts = 20;          ///< random restarts after the seed
-  int max_iterations = 200;   ///< per attempt
-  double tolerance = 1e-4;    ///< m and rad (TSR displacement)
-  double damping = 1e-3;      ///< damped least squares lambda
+  int restarts = 20;         ///< random restarts after the seed
+  int max_iterations = 200;  ///< per attempt
+  double tolerance = 1e-4;   ///< m and rad (TSR displacement)
+  double damping = 1e-3;     ///< damped least squares lambda
   /** Variables IK may move (e.g. the arm); empty = the tip's whole chain. */
   std::vector<int> variables;
 };
@@ -127,9 +126,9 @@ struct IkOptions {
 struct IkResult {
   enum class Status { kSolved, kUnreachable };
   Status status = Status::kUnreachable;
-  Eigen::VectorXd q;       ///< full configuration (seed values for variables not moved)
-  std::string reason;      ///< for kUnreachable: best residual and why
-  double residual = 0;     ///< norm of the TSR displacement of the best attempt
+  Eigen::VectorXd q;    ///< full configuration (seed values for variables not moved)
+  std::string reason;   ///< for kUnreachable: best residual and why
+  double residual = 0;  ///< norm of the TSR displacement of the best attempt
   int attempts = 0;
 };
 

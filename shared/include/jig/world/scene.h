@@ -1,14 +1,13 @@
 #pragma once
 
+#include <jig/core/param.h>
+#include <jig/core/pose.h>
+
+#include <Eigen/Core>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-
-#include <jig/core/param.h>
-#include <jig/core/pose.h>
 
 namespace octomap {
 class OcTree;
@@ -22,7 +21,7 @@ namespace jig::world {
 struct SceneObject {
   std::string type;  ///< box | cylinder | sphere | valve | door | debris | drill | ...
   std::string name;
-  core::Pose pose;   ///< in the world
+  core::Pose pose;  ///< in the world
   /** Type-specific parameters, typed and validated, defaults filled in (angles in
    * radians, lengths in m). An optional parameter without a default is absent. */
   core::ParamMap params;
