@@ -411,7 +411,7 @@ void Printer::Event(const dds::SessionEvent& e) {
 // ---- Dispatch
 
 CommandLine& Client::Call::options() {
-  if (!parsed) parsed = CommandLine::Parse(line);
+  if (!parsed) parsed = CommandLine::FromWords(words);
   return *parsed;
 }
 

@@ -15,9 +15,11 @@ std::vector<std::string> SplitWords(const std::string& line) {
   }
 }
 
-CommandLine CommandLine::Parse(const std::string& line) {
+CommandLine CommandLine::Parse(const std::string& line) { return FromWords(SplitWords(line)); }
+
+CommandLine CommandLine::FromWords(const std::vector<std::string>& words) {
   CommandLine cmd;
-  for (const std::string& word : SplitWords(line)) {
+  for (const std::string& word : words) {
     const auto eq = word.find('=');
     // ">=" belongs to a comparison word such as revision>=3.
     if (eq == std::string::npos) {

@@ -353,8 +353,9 @@ void ExecutorServer::Tick() {
   }
   if (const auto changes = fixture_changes_.load(); changes != fixtures_seen_) {
     fixtures_seen_ = changes;
+    // One copy of the store (tombstones included: a deleted tag must read as deleted).
     core::FixtureMap map;
-    for (const auto& f : fixtures_.All()) map.emplace(f.name, f);
+    fixtures_.Read([&map](const core::FixtureStore& store) { map = store.all(); });
     executor_.SetFixtures(std::move(map));
   }
   // Commands keep their order: once one waits for its plan, later ones wait too.

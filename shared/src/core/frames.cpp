@@ -68,8 +68,13 @@ ParentChain WalkParents(const std::string& name, const FixtureMap& fixtures) {
 
 Pose ResolveInWorld(const std::string& name, const FixtureMap& fixtures,
                     const LinkPoseProvider& links) {
-  const ParentChain chain = WalkParents(name, fixtures);
-  if (chain.fixtures.empty()) throw std::invalid_argument("fixture '" + name + "' does not exist");
+  return ResolveInWorld(WalkParents(name, fixtures), links);
+}
+
+Pose ResolveInWorld(const ParentChain& chain, const LinkPoseProvider& links) {
+  if (chain.fixtures.empty()) {
+    throw std::invalid_argument("fixture '" + chain.end_name + "' does not exist");
+  }
   const std::string& top = chain.fixtures.back()->name;
   switch (chain.end) {
     case ParentChain::End::kWorld:

@@ -16,11 +16,6 @@ double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.angularDistance(b);
 }
 
-// True when the fixture's parent chain ends at a robot link.
-bool OnRobot(const std::string& name, const core::FixtureMap& fixtures) {
-  return core::WalkParents(name, fixtures).end == core::ParentChain::End::kLink;
-}
-
 std::string Cm(double metres) { return fmt::format("{:.1f} cm", metres * 100); }
 
 std::string Deg(double radians) { return fmt::format("{:.1f}\u00b0", radians * kRadToDeg); }
@@ -71,10 +66,13 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
           std::to_string(tag.generation) + ", now " + std::to_string(f.stamp.generation) + ")";
       return r;
     }
-    if (OnRobot(tag.name, fixtures)) continue;
+    // One walk of the parent chain per tag: it says whether the fixture rides on
+    // the robot and, if not, where it is now.
+    const core::ParentChain chain = core::WalkParents(tag.name, fixtures);
+    if (chain.end == core::ParentChain::End::kLink) continue;
     core::Pose now;
     try {
-      now = core::ResolveInWorld(tag.name, fixtures, links);
+      now = core::ResolveInWorld(chain, links);
     } catch (const std::invalid_argument& e) {
       r.reason = "fixture '" + tag.name + "' cannot be resolved: " + e.what();
       return r;

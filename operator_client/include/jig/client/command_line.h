@@ -18,6 +18,10 @@ struct CommandLine {
    *         ("=3"), or a key given twice. */
   static CommandLine Parse(const std::string& line);
 
+  /** The same from words already split (so a line is split once).
+   * @throws std::invalid_argument for an empty key or a key given twice. */
+  static CommandLine FromWords(const std::vector<std::string>& words);
+
   bool empty() const { return positional.empty() && options.empty(); }
 };
 

@@ -45,6 +45,10 @@ using LinkPoseProvider = std::function<std::optional<Pose>(const std::string& li
 Pose ResolveInWorld(const std::string& name, const FixtureMap& fixtures,
                     const LinkPoseProvider& links);
 
+/** The world pose at the start of a chain already walked (so a caller that looks
+ * at the chain first does not walk it again). @throws as ResolveInWorld. */
+Pose ResolveInWorld(const ParentChain& chain, const LinkPoseProvider& links);
+
 /** Checks that live fixtures in `fixtures` plus `name` with parent `parent`
  * form no cycle and that a fixture parent exists and is live.
  * @throws std::invalid_argument "fixture 'A' cannot be its own parent",
