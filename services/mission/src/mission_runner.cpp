@@ -7,12 +7,14 @@
 #include <jig/dds/executor_channel.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
+#include <jig/dds/world_map_channel.h>
 #include <jig/mission/judge.h>
 #include <jig/mission/report.h>
 #include <jig/mission/task_record.h>
 #include <stdlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -160,7 +162,13 @@ class Runner {
   // publishing its status and the robot's state; a planner matched on plan
   // requests. The planner gets the world map and the robot's state from the
   // same (durable) topics; it waits for the first state before its first plan.
-  void WaitForServices(dds::ExecutorClient& executor, dds::PlanClient& plans) {
+  void WaitForServices(dds::ExecutorClient& executor, dds::PlanClient& plans,
+                       const std::atomic<bool>& world_published) {
+    // The world map is durable: the planner and the mission both get it once
+    // jig-world has published it.
+    if (!WaitUntil([&] { return world_published.load(); }, std::chrono::seconds(30), *world_)) {
+      throw std::runtime_error("jig-world published no world map:\n" + ReadText(world_->log()));
+    }
     const auto executor_up = [&] {
       return executor.MatchedExecutors() > 0 && executor.status().valid && executor.state().valid;
     };
@@ -261,7 +269,10 @@ class Runner {
       record_.OnRobotEvent(event);
       SayIfAny(DescribeRobotEvent(event));
     });
-    WaitForServices(executor, plans);
+    std::atomic<bool> world_published{false};
+    dds::WorldMapSubscriber world_map(
+        participant, [&world_published](world::WorldMap) { world_published = true; });
+    WaitForServices(executor, plans, world_published);
     Say("[mission] world, planner and robot are up; the operators start");
     StartOperators();
     const std::string failure = Follow(executor);
