@@ -118,13 +118,31 @@ ExecutorServer::~ExecutorServer() {
 }
 
 const std::map<std::string, ExecutorServer::Handler>& ExecutorServer::Handlers() {
+  // Commands that take no values forward to the executor as they are.
+  const auto forward = [](void (execution::Executor::*call)()) {
+    return [call](ExecutorServer& s, const dds::ExecutorCommand&) {
+      (s.executor_.*call)();
+      return true;
+    };
+  };
+  using S = ExecutorServer;
   static const std::map<std::string, Handler> kHandlers = {
-      {"execute", &ExecutorServer::Execute}, {"preview", &ExecutorServer::Preview},
-      {"step", &ExecutorServer::Step},       {"pause", &ExecutorServer::Pause},
-      {"resume", &ExecutorServer::Resume},   {"abort", &ExecutorServer::Abort},
-      {"clear", &ExecutorServer::Clear},     {"estop", &ExecutorServer::EStop},
-      {"release", &ExecutorServer::Release}, {"teleop", &ExecutorServer::Teleop},
-      {"drive", &ExecutorServer::Drive},     {"gripper", &ExecutorServer::Gripper},
+      {"execute", &S::Execute},
+      {"preview", &S::Preview},
+      {"step", forward(&execution::Executor::Step)},
+      {"pause", forward(&execution::Executor::Pause)},
+      {"resume", forward(&execution::Executor::Resume)},
+      {"abort",
+       [](S& s, const dds::ExecutorCommand& c) {
+         s.executor_.Abort("aborted by " + c.operator_name);
+         return true;
+       }},
+      {"clear", forward(&execution::Executor::Clear)},
+      {"estop", forward(&execution::Executor::EStop)},
+      {"release", forward(&execution::Executor::ReleaseEStop)},
+      {"teleop", &S::Teleop},
+      {"drive", &S::Drive},
+      {"gripper", &S::Gripper},
   };
   return kHandlers;
 }
@@ -187,7 +205,7 @@ void ExecutorServer::Handle(const Pending& p) {
                         std::max<std::int64_t>(0, core::WallClockNs() - c.stamp_ns) * 1e-6);
   const auto& handlers = Handlers();
   const auto it = handlers.find(c.command);
-  if (it == handlers.end() || !(this->*(it->second))(c)) {
+  if (it == handlers.end() || !it->second(*this, c)) {
     Refuse(Kind::kSegmentRefused,
            "unknown or malformed command '" + c.command + "' from " + c.operator_name);
   }
@@ -230,41 +248,6 @@ bool ExecutorServer::Preview(const dds::ExecutorCommand& c) {
                  r.ok ? fmt::format("ok in {:.2f} s, gripper ends at {}, peak force {:.1f} N",
                                     r.duration, r.tcp.ToShortString(), r.peak.force.norm())
                       : "would stop: " + r.reason);
-  return true;
-}
-
-bool ExecutorServer::Step(const dds::ExecutorCommand&) {
-  executor_.Step();
-  return true;
-}
-
-bool ExecutorServer::Pause(const dds::ExecutorCommand&) {
-  executor_.Pause();
-  return true;
-}
-
-bool ExecutorServer::Resume(const dds::ExecutorCommand&) {
-  executor_.Resume();
-  return true;
-}
-
-bool ExecutorServer::Abort(const dds::ExecutorCommand& c) {
-  executor_.Abort("aborted by " + c.operator_name);
-  return true;
-}
-
-bool ExecutorServer::Clear(const dds::ExecutorCommand&) {
-  executor_.Clear();
-  return true;
-}
-
-bool ExecutorServer::EStop(const dds::ExecutorCommand&) {
-  executor_.EStop();
-  return true;
-}
-
-bool ExecutorServer::Release(const dds::ExecutorCommand&) {
-  executor_.ReleaseEStop();
   return true;
 }
 

@@ -113,21 +113,23 @@ Executor::Executor(const robot::RobotModel& model, std::unique_ptr<RobotInterfac
 void Executor::Record(ExecutorEvent::Kind kind, const std::string& id, const std::string& text,
                       const Wrench& wrench) {
   ExecutorEvent e;
-  e.time = state_.time;
-  e.wall_ns = WallNs();
   e.kind = kind;
   e.segment_id = id;
   e.text = text;
   e.wrench = wrench;
-  events_.push_back(e);
+  Record(std::move(e));
+}
+
+void Executor::Record(ExecutorEvent e) {
+  e.time = state_.time;
+  e.wall_ns = WallNs();
+  events_.push_back(std::move(e));
   if (callback_) callback_(events_.back());
 }
 
 void Executor::NoteCommand(const std::string& command, const std::string& operator_name,
                            const std::string& plan_id, int step, double delay_ms) {
   ExecutorEvent e;
-  e.time = state_.time;
-  e.wall_ns = WallNs();
   e.kind = ExecutorEvent::Kind::kCommand;
   e.text = fmt::format("{}{} from {}, {:.2f} ms after it was sent", command,
                        plan_id.empty() ? "" : " " + plan_id, operator_name, delay_ms);
@@ -136,8 +138,7 @@ void Executor::NoteCommand(const std::string& command, const std::string& operat
   e.plan_id = plan_id;
   e.step = step;
   e.delay_ms = delay_ms;
-  events_.push_back(e);
-  if (callback_) callback_(events_.back());
+  Record(std::move(e));
 }
 
 std::vector<ExecutorEvent> Executor::TakeEvents() {

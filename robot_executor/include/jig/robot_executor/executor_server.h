@@ -61,7 +61,7 @@ class ExecutorServer {
     std::chrono::steady_clock::time_point received;
   };
   // A handler returns false when the command is malformed (wrong values).
-  using Handler = bool (ExecutorServer::*)(const dds::ExecutorCommand&);
+  using Handler = std::function<bool(ExecutorServer&, const dds::ExecutorCommand&)>;
   static const std::map<std::string, Handler>& Handlers();
 
   class CommandListener;
@@ -75,13 +75,6 @@ class ExecutorServer {
 
   bool Execute(const dds::ExecutorCommand& c);
   bool Preview(const dds::ExecutorCommand& c);
-  bool Step(const dds::ExecutorCommand& c);
-  bool Pause(const dds::ExecutorCommand& c);
-  bool Resume(const dds::ExecutorCommand& c);
-  bool Abort(const dds::ExecutorCommand& c);
-  bool Clear(const dds::ExecutorCommand& c);
-  bool EStop(const dds::ExecutorCommand& c);
-  bool Release(const dds::ExecutorCommand& c);
   bool Teleop(const dds::ExecutorCommand& c);
   bool Drive(const dds::ExecutorCommand& c);
   bool Gripper(const dds::ExecutorCommand& c);

@@ -171,6 +171,8 @@ class Executor {
   };
   void Record(ExecutorEvent::Kind kind, const std::string& id, const std::string& text,
               const Wrench& wrench = {});
+  // Stamps `e` with the simulated and wall times, keeps it and hands it to the callback.
+  void Record(ExecutorEvent e);
   void StartNext();
   void EndActive(ExecutorEvent::Kind kind, const std::string& text, const Wrench& wrench);
   void HoldHere();
