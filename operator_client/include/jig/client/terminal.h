@@ -1,0 +1,61 @@
+#pragma once
+
+#include <jig/client/client.h>
+#include <jig/dds/chat_channel.h>
+#include <jig/dds/fixture_session.h>
+
+#include <atomic>
+#include <chrono>
+#include <istream>
+#include <optional>
+#include <string>
+
+namespace jig::client {
+
+/** The operator's terminal: SIGINT/SIGTERM handling, the interactive line editor
+ * (history, Tab completion, events printed above the line being typed) and the
+ * script runner. One per process: it owns the signal handlers. */
+class Terminal {
+ public:
+  /** Installs the SIGINT and SIGTERM handlers (they set stop() and wake the
+   * interactive loop) and ignores SIGPIPE.
+   * @throws std::logic_error if a Terminal already exists;
+   *         std::runtime_error if the wake-up pipe cannot be made. */
+  Terminal();
+  ~Terminal();
+  Terminal(const Terminal&) = delete;
+  Terminal& operator=(const Terminal&) = delete;
+
+  /** True once a stop signal arrived. */
+  const std::atomic<bool>& stop() const { return stop_; }
+
+  /** A Printer sink for interactive mode: lines from any thread are queued and
+   * printed by the interactive loop above the line being typed. */
+  Printer::Sink QueueingSink();
+
+  /** Reads lines with the line editor (history in $HOME/.jig_history) until
+   * Ctrl-D, `quit` or a stop signal. @return 0. */
+  int RunInteractive(Client& client, const std::string& prompt);
+
+  /** Runs every line of `in`. @return 0 when every command succeeded, else 1
+   * (after the first failure when `stop_on_error`). */
+  int RunScript(Client& client, std::istream& in, bool stop_on_error);
+
+  /** Before leaving: waits until `discovery_window` has passed since `started`
+   * (peers running when we started need that long to discover us, or a short
+   * script would take its edits with it), then lets every matched peer
+   * acknowledge the session's and the chat's last writes (up to 3 s each). */
+  void Linger(std::chrono::steady_clock::time_point started, dds::FixtureSession& session,
+              dds::ChatChannel& chat,
+              std::chrono::milliseconds discovery_window = std::chrono::milliseconds(1500));
+
+ private:
+  std::atomic<bool> stop_{false};
+};
+
+/** The robot model for plan previews: `path`, else $JIG_ROBOT, else `fallback`.
+ * A model that does not load turns previews off (said on stderr): std::nullopt. */
+std::optional<robot::RobotModel> LoadPreviewModel(const std::string& path,
+                                                  const std::string& fallback);
+
+}  // namespace jig::client
