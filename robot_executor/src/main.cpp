@@ -1,46 +1,27 @@
 // jig-executor: the robot executor over DDS. It wires the execution core (the
 // queue of tagged segments, its validation, the controllers and the simulated
 // robot) to its DDS side, the ExecutorServer.
-#include <fmt/format.h>
 #include <jig/core/cli.h>
-#include <jig/core/text.h>
 #include <jig/dds/link_profile.h>
 #include <jig/dds/participant.h>
-#include <jig/execution/executor.h>
 #include <jig/execution/pacer.h>
-#include <jig/execution/simulator.h>
 #include <jig/robot_executor/executor_server.h>
+#include <jig/robot_executor/simulated_executor.h>
 #include <jig/world/scene.h>
 
 #include <atomic>
-#include <cmath>
 #include <iostream>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
-namespace {
-
-std::atomic<bool> g_stop{false};
-
-// (0, 10000]: a rate or a speed.
-double ParsePositive(const std::string& option, const std::string& text) {
-  double v = 0;
-  if (!jig::core::ParseNumberToken(text, false, &v) || !std::isfinite(v) || v <= 0 || v > 10000) {
-    throw std::invalid_argument(option + " must be a number in (0, 10000] (got '" + text + "')");
-  }
-  return v;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  namespace rx = jig::robot_executor;
   int domain = -1;
   std::string scene_path, robot_path = JIG_DEFAULT_ROBOT, link = "local";
   double speed = 1.0, state_rate = 0;
   jig::core::Pose base;
-  std::vector<std::pair<std::string, jig::core::Pose>> model_errors;
+  std::vector<rx::ModelError> model_errors;
   CLI::App app(
       "Runs the robot: a queue of trajectory segments from plans, each validated against\n"
       "the current fixtures right before it runs, executed with the controller it needs,\n"
@@ -52,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot_path, "the robot (default: the built-in CHIMP-like robot)")
       ->type_name("URDF");
   app.add_option_function<std::string>(
-         "--speed", [&](const std::string& t) { speed = ParsePositive("--speed", t); },
+         "--speed", [&](const std::string& t) { speed = rx::ParseRate("--speed", t); },
          "simulated seconds per wall second (default 1: real time)")
       ->type_name("X");
   app.add_option_function<std::string>(
@@ -68,19 +49,15 @@ int main(int argc, char** argv) {
          "the true pose of scene object O is its nominal pose times P (\"x y z roll pitch yaw\"\n"
          "in the object's frame); repeatable")
       ->type_name("O=P");
-  std::string links;
-  for (const auto& p : jig::dds::LinkProfiles()) {
-    links += fmt::format("{}{} ({} Hz)", links.empty() ? "" : ", ", p.name, p.robot_state_hz);
-  }
   app.add_option_function<std::string>(
          "--link", [&](const std::string& t) { link = jig::dds::FindLinkProfile(t).name; },
          "the link to the operators, which sets the robot state rate so it takes about 12% of\n"
          "the link: " +
-             links + "; default local")
+             rx::LinkRatesText() + "; default local")
       ->type_name("PROFILE");
   app.add_option_function<std::string>(
          "--state-rate",
-         [&](const std::string& t) { state_rate = ParsePositive("--state-rate", t); },
+         [&](const std::string& t) { state_rate = rx::ParseRate("--state-rate", t); },
          "robot state publications per simulated second (overrides --link)")
       ->type_name("HZ");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
@@ -92,43 +69,30 @@ int main(int argc, char** argv) {
   }
   if (state_rate == 0) state_rate = jig::dds::FindLinkProfile(link).robot_state_hz;
 
+  // A bad robot, scene or model error is the operator's mistake: said before any DDS.
   std::optional<jig::robot::RobotModel> model;
-  std::optional<jig::world::Scene> scene;
+  std::optional<rx::SimulatedExecutor> robot;
   try {
     model = jig::robot::RobotModel::FromUrdfFile(robot_path);
-    scene = jig::world::Scene::FromFile(scene_path);
+    robot.emplace(*model, jig::world::Scene::FromFile(scene_path), base, model_errors);
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 2;
   }
-  jig::core::StopOnSignals(&g_stop);
+  static std::atomic<bool> stop{false};
+  jig::core::StopOnSignals(&stop);
   try {
-    auto sim = std::make_unique<jig::execution::SimulatedRobot>(*model);
-    sim->LoadScene(*scene);
-    for (const auto& [object, delta] : model_errors) {
-      if (!sim->FindObject(object)) {
-        std::cerr << "jig-executor: --model-error: the scene has no task object '" << object
-                  << "'\n";
-        return 2;
-      }
-      sim->SetModelError(object, delta);
-    }
-    sim->SetBase(base);
-    const jig::execution::SimulatedRobot& simulator = *sim;  // owned by the executor
-    jig::execution::Executor executor(*model, std::move(sim));
-
     jig::dds::Participant participant(
         jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
-    jig::robot_executor::ExecutorServer server(participant, executor, simulator, *model,
-                                               {state_rate, speed});
+    rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
+                              {state_rate, speed});
     // Real time needs a real-time thread where the system grants one.
     const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed
               << ", domain " << domain << ", state at " << state_rate << " Hz (" << link << ")"
               << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
-    const long ticks = server.Run(g_stop);
-    std::cout << "jig-executor: stopped after " << ticks << " ticks" << std::endl;
+    std::cout << "jig-executor: stopped after " << server.Run(stop) << " ticks" << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 3;
