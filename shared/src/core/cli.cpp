@@ -4,8 +4,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 namespace jig::core {
@@ -17,7 +19,47 @@ void OnStopSignal(int) {
   if (g_stop_flag) *g_stop_flag = true;
 }
 
+// CLI11's help with every line folded to kHelpWidth: an option's description
+// goes on in its column, any other line at its own indentation.
+class FoldingFormatter : public CLI::Formatter {
+ public:
+  // A description is prose: its line breaks were made for a narrower column.
+  std::string make_option_desc(const CLI::Option* option) const override {
+    std::string text = CLI::Formatter::make_option_desc(option);
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    return text;
+  }
+  std::string make_help(const CLI::App* app, std::string name,
+                        CLI::AppFormatMode mode) const override {
+    return FoldLines(CLI::Formatter::make_help(app, std::move(name), mode), kHelpWidth,
+                     get_column_width());
+  }
+};
+
 }  // namespace
+
+std::string FoldLines(const std::string& text, std::size_t width, std::size_t column) {
+  std::string out;
+  for (const std::string& line : Split(text, '\n')) {
+    std::size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos) indent = 0;
+    // An option's line: the name in the left column, the description from `column`.
+    if (indent == 2 && line.size() > column && line[column - 1] == ' ' && line[column] != ' ') {
+      indent = column;
+    }
+    std::string rest = line;
+    while (rest.size() > width) {
+      const std::size_t cut = rest.rfind(' ', width);
+      if (cut == std::string::npos || cut <= indent) break;  // one word longer than the line
+      out += rest.substr(0, cut) + "\n";
+      const std::size_t next = rest.find_first_not_of(' ', cut);
+      rest = std::string(indent, ' ') + (next == std::string::npos ? "" : rest.substr(next));
+    }
+    out += rest + "\n";
+  }
+  out.pop_back();  // Split gave one line more than there were newlines
+  return out;
+}
 
 int ParseDomain(const std::string& text) {
   long long value = -1;
@@ -40,6 +82,7 @@ int DomainFromEnv(int fallback) {
 }
 
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  app.formatter(std::make_shared<FoldingFormatter>());
   try {
     app.parse(argc, argv);
     return std::nullopt;

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +13,15 @@ namespace jig::core {
 
 /** The largest DDS domain id Fast DDS accepts with the default port mapping. */
 constexpr int kMaxDomainId = 232;
+
+/** The widest line of any executable's `--help`, in columns. */
+constexpr std::size_t kHelpWidth = 100;
+
+/** `text` with every line longer than `width` folded at spaces: the rest of an
+ * option's line (two spaces, the option, its description from `column` on) goes
+ * on at `column`, the rest of any other line at that line's indentation. A word
+ * longer than a line is left whole. */
+std::string FoldLines(const std::string& text, std::size_t width, std::size_t column);
 
 /** Parses a domain id.
  * @throws std::invalid_argument "domain id must be an integer in 0..232 (got 'x')". */
@@ -22,7 +32,8 @@ int DomainFromEnv(int fallback = 0);
 
 /** Parses `argv` into `app` (CLI11), the one way every jig executable reads its
  * options. Returns std::nullopt to go on, or the status to exit with: 0 after
- * `--help` (the help, generated from the option declarations, on stdout), 2 after
+ * `--help` (the help, generated from the option declarations and folded to
+ * kHelpWidth, on stdout), 2 after
  * bad input ("NAME: what is wrong" and a hint on stderr). Exceptions thrown by
  * option callbacks (a bad value) count as bad input. */
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
