@@ -1,13 +1,10 @@
 #include "bench_util.h"
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <signal.h>
-#include <spawn.h>
 #include <stdlib.h>
 #include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,8 +18,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-extern char** environ;
 
 namespace jig::bench {
 
@@ -125,51 +120,14 @@ std::string SelfPath() {
 }  // namespace
 
 Child::Child(const std::string& name, const std::vector<std::string>& args, const std::string& log)
-    : name_(name), log_(log) {
-  const std::string self = SelfPath();
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(self.c_str()));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  const int rc = posix_spawn(&pid_, self.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    pid_ = -1;
-    throw std::runtime_error("cannot start " + name + " (" + self + "): " + std::strerror(rc));
-  }
-}
-
-Child::~Child() { Kill(); }
-
-void Child::Kill() {
-  if (pid_ > 0 && !status_) {
-    kill(pid_, SIGKILL);
-    int st = 0;
-    waitpid(pid_, &st, 0);
-    status_ = 128 + SIGKILL;
-  }
-}
-
-std::optional<int> Child::Wait(std::chrono::milliseconds timeout) {
-  if (status_ || pid_ <= 0) return status_;
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    int st = 0;
-    const pid_t r = waitpid(pid_, &st, WNOHANG);
-    if (r == pid_) {
-      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      return status_;
-    }
-    if (std::chrono::steady_clock::now() >= until) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
+    : name_(name),
+      process_(
+          [&args] {
+            std::vector<std::string> argv{SelfPath()};
+            argv.insert(argv.end(), args.begin(), args.end());
+            return argv;
+          }(),
+          log) {}
 
 std::string WaitAll(std::vector<Child*> children, std::chrono::steady_clock::time_point deadline) {
   std::string failure;

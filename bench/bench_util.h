@@ -3,7 +3,7 @@
 // Helpers shared by the benchmark programs: re-executing this program as a
 // child role, timing, statistics and files.
 
-#include <sys/types.h>
+#include <jig/core/subprocess.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -81,21 +81,16 @@ class Child {
  public:
   /** @throws std::runtime_error if it cannot be started. */
   Child(const std::string& name, const std::vector<std::string>& args, const std::string& log);
-  ~Child();
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
 
   /** Exit code, 128 + signal, or nullopt if still running after `timeout`. */
-  std::optional<int> Wait(std::chrono::milliseconds timeout);
-  void Kill();
+  std::optional<int> Wait(std::chrono::milliseconds timeout) { return process_.Wait(timeout); }
+  void Kill() { process_.Kill(); }
   const std::string& name() const { return name_; }
-  const std::string& log() const { return log_; }
+  const std::string& log() const { return process_.log(); }
 
  private:
   std::string name_;
-  std::string log_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  core::Subprocess process_;
 };
 
 /** Waits for every child, killing all of them once `deadline` passes.
@@ -111,6 +106,22 @@ void DieWithParent();
  * An exception ends it with status 1 and "APP ROLE: what" on stderr. */
 int RunBenchmark(CLI::App& app, int argc, char** argv, const std::function<std::string()>& role,
                  const std::function<int()>& parent, const std::function<int()>& child);
+
+/** RunBenchmark for a benchmark whose options are an `Options`, declared on the
+ * app `name` by `add_options`; `role`, `parent` and `child` read the parsed options. */
+template <typename Options>
+int RunBenchmark(int argc, char** argv, const char* name, const char* description,
+                 void (*add_options)(CLI::App&, Options&),
+                 const std::function<std::string(const Options&)>& role,
+                 const std::function<int(const Options&)>& parent,
+                 const std::function<int(const Options&)>& child) {
+  Options options;
+  CLI::App app(description, name);
+  add_options(app, options);
+  return RunBenchmark(
+      app, argc, argv, [&] { return role(options); }, [&] { return parent(options); },
+      [&] { return child(options); });
+}
 
 /** Installs SIGINT/SIGTERM handlers that set Interrupted(). */
 void CatchInterrupts();

@@ -18,6 +18,20 @@ endforeach()
 # The execution tests run segments that the real planner made.
 target_link_libraries(jig_execution_tests PRIVATE jig::planning)
 
+# jig_add_dds_tests(EXE SUITE NAME_PREFIX FIRST_DOMAIN LABELS TIMEOUT CASES...): one CTest
+# test NAME_PREFIX.CASE per GoogleTest case SUITE.CASE of EXE, each on its own DDS
+# domain id (JIG_TEST_DOMAIN, counting up from FIRST_DOMAIN) so `ctest -j` runs them
+# in parallel without cross-talk.
+function(jig_add_dds_tests exe suite prefix first_domain labels timeout)
+  set(_domain ${first_domain})
+  foreach(_t IN LISTS ARGN)
+    add_test(NAME ${prefix}.${_t} COMMAND ${exe} --gtest_filter=${suite}.${_t})
+    set_tests_properties(${prefix}.${_t} PROPERTIES
+      LABELS "${labels}" ENVIRONMENT "JIG_TEST_DOMAIN=${_domain}" TIMEOUT ${timeout})
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endfunction()
+
 if(JIG_WITH_DDS)
   add_subdirectory(conformance)
   add_subdirectory(integration)

@@ -3,10 +3,10 @@
 add_executable(jig-test-inject inject_main.cpp)
 target_link_libraries(jig-test-inject PRIVATE jig::dds)
 
-# Process helpers shared by the conformance and integration tests.
-add_library(jig_test_harness STATIC harness.cpp)
+# Process and readiness helpers shared by the conformance and integration tests.
+add_library(jig_test_harness STATIC harness.cpp readiness.cpp)
 target_include_directories(jig_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jig_test_harness PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(jig_test_harness PUBLIC jig::dds)
 target_compile_definitions(jig_test_harness PUBLIC
   JIG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work"
@@ -27,10 +27,5 @@ set(_conformance_tests
   ClientKilledMidEditLeavesTheOthersConsistent
   SimultaneousAutoNamedCreatesNeverCollide
   VoiceLoopReachesLateJoiners)
-set(_domain 100)
-foreach(_t IN LISTS _conformance_tests)
-  add_test(NAME Conformance.${_t} COMMAND jig_conformance_tests --gtest_filter=ConformanceTest.${_t})
-  set_tests_properties(Conformance.${_t} PROPERTIES
-    LABELS conformance ENVIRONMENT "JIG_TEST_DOMAIN=${_domain}" TIMEOUT 180)
-  math(EXPR _domain "${_domain} + 1")
-endforeach()
+jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 100 conformance 180
+  ${_conformance_tests})

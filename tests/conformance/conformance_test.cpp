@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "harness.h"
+#include "readiness.h"
 
 namespace jig::testing {
 namespace {
@@ -94,7 +95,8 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   auto store = std::make_unique<Process>(
       std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
       dir + "/store.log");
-  ASSERT_TRUE(WaitForText(dir + "/store.log", "ready", 10s));
+  Readiness ready;
+  ASSERT_TRUE(ready.WaitForFixtureReaders(1, 10s)) << ready.missing() << ReadFile(store->log());
 
   Process ana = StartClient(
       dir, "ana",
@@ -118,9 +120,8 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   store = std::make_unique<Process>(
       std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
       dir + "/store2.log");
-  ASSERT_TRUE(WaitForText(dir + "/store2.log", "ready", 10s));
-  EXPECT_NE(ReadFile(dir + "/store2.log").find("5 fixtures loaded"), std::string::npos)
-      << ReadFile(dir + "/store2.log");  // 4 live and the tombstone of A2
+  // It serves what it had: 4 live and the tombstone of A2.
+  ASSERT_TRUE(ready.WaitForFixtures(5, 10s)) << ready.missing() << ReadFile(store->log());
   Process dan = StartClient(
       dir, "dan", "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\nfixture show A1\n");
   ASSERT_EQ(dan.Wait(kExit), 0) << ReadFile(dir + "/dan.log");

@@ -3,10 +3,9 @@
 // Process-level helpers for the multi-process tests: start real executables,
 // feed them scripts, read their JSON lines, and always stop them.
 
-#include <sys/types.h>
+#include <jig/core/subprocess.h>
 
 #include <chrono>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -25,28 +24,9 @@ std::string TestDir(const std::string& name);
 /** Path of a built executable. */
 std::string Bin(const std::string& name);
 
-/** One started child process; killed (SIGKILL) on destruction if still running. */
-class Process {
- public:
-  /** Starts `args[0]` (a path) with stdout and stderr appended to `log`. */
-  Process(const std::vector<std::string>& args, const std::string& log,
-          const std::map<std::string, std::string>& env = {});
-  ~Process();
-  Process(Process&& other) noexcept;
-  Process(const Process&) = delete;
-
-  /** Waits for exit; returns the exit code, 128+signal, or nullopt on timeout. */
-  std::optional<int> Wait(std::chrono::milliseconds timeout);
-  void Signal(int sig);
-  bool running();
-  pid_t pid() const { return pid_; }
-  const std::string& log() const { return log_; }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-  std::string log_;
-};
+/** One started child process (stdout and stderr appended to its log); killed
+ * (SIGKILL) on destruction if still running. */
+using Process = core::Subprocess;
 
 /** Writes `text` to `path`. */
 void WriteFile(const std::string& path, const std::string& text);

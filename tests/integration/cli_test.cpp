@@ -1,8 +1,11 @@
 // Every executable refuses bad options and files with a clear message and a
 // non-zero exit, and documents itself with --help.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -87,6 +90,40 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
     EXPECT_TRUE(help.find("Usage: " + exe) != std::string::npos ||
                 help.find("usage: " + exe) != std::string::npos)
         << help;
+  }
+}
+
+// Every executable built (the services, the client, the benchmarks, the test
+// helpers; not the test programs) documents itself in lines of at most 100 columns.
+TEST(IntegrationTest, EveryExecutablesHelpFitsOneHundredColumns) {
+  const std::string dir = TestDir("help");
+  std::vector<std::string> executables;
+  for (const auto& entry : std::filesystem::directory_iterator(JIG_BIN_DIR)) {
+    const std::string name = entry.path().filename().string();
+    const bool test_program = name.size() > 6 && name.substr(name.size() - 6) == "_tests";
+    if (entry.is_regular_file() && name.rfind("jig", 0) == 0 && !test_program &&
+        access(entry.path().c_str(), X_OK) == 0) {
+      executables.push_back(name);
+    }
+  }
+  std::sort(executables.begin(), executables.end());
+  // The ones this test was built with, at least.
+  for (const std::string exe : {"jig", "jig-store", "jig-world", "jig-planner", "jig-executor",
+                                "jig-mission", "jig-test-inject"}) {
+    EXPECT_NE(std::find(executables.begin(), executables.end(), exe), executables.end()) << exe;
+  }
+  for (const std::string& exe : executables) {
+    const std::string log = dir + "/" + exe + ".log";
+    Process p({Bin(exe), "--help"}, log);
+    EXPECT_EQ(p.Wait(20s), 0) << exe << ": " << ReadFile(log);
+    const std::string help = ReadFile(log);
+    EXPECT_NE(help.find("Usage: " + exe), std::string::npos) << exe << ": " << help;
+    std::size_t start = 0, number = 1;
+    for (std::size_t end; (end = help.find('\n', start)) != std::string::npos;
+         start = end + 1, ++number) {
+      EXPECT_LE(end - start, 100u)
+          << exe << " --help, line " << number << ": " << help.substr(start, end - start);
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "harness.h"
+#include "readiness.h"
 
 namespace jig::testing {
 namespace {
@@ -29,6 +30,14 @@ struct Services {
                   "--base", "0 -0.55 0 0 0 0"},
                  dir + "/executor.log"),
         planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log") {}
+  // The world map published, the executor's status and state on their topics, a
+  // planner reading requests (it gets the durable map as the test did).
+  void WaitUntilReady() {
+    Readiness ready;
+    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
+    ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
+    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
+  }
   Process world, executor, planner;
 };
 
@@ -36,9 +45,7 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   const std::string dir = TestDir("execution");
   const std::string domain = std::to_string(TestDomain());
   Services s(dir, domain);
-  ASSERT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s)) << ReadFile(dir + "/executor.log");
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s))
-      << ReadFile(dir + "/planner.log");
+  s.WaitUntilReady();
   Process ana = StartClient(
       dir, "ana",
       std::string(kLeverFixtures) +
@@ -84,8 +91,7 @@ TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
   const std::string dir = TestDir("execution_moved");
   const std::string domain = std::to_string(TestDomain());
   Services s(dir, domain);
-  ASSERT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s));
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s));
+  s.WaitUntilReady();
   Process ana = StartClient(
       dir, "ana",
       std::string(kLeverFixtures) +

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "harness.h"
+#include "readiness.h"
 
 namespace jig::testing {
 namespace {
@@ -23,10 +24,11 @@ TEST(IntegrationTest, PlanningServiceAnswersEveryOperatorWithTaggedSegments) {
   // The robot has driven up to the lever valve.
   Process planner({Bin("jig-planner"), "--domain", domain, "--base", "0 -0.55 0 0 0 0"},
                   dir + "/planner.log");
-  ASSERT_TRUE(WaitForText(dir + "/world.log", "ready", 20s)) << ReadFile(dir + "/world.log");
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "ready", 20s)) << ReadFile(dir + "/planner.log");
-  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s))
-      << ReadFile(dir + "/planner.log");
+  {
+    Readiness ready;
+    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
+    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
+  }
 
   // ana fixtures the lever valve and asks for the valve turn; ben watches.
   Process ana = StartClient(

@@ -3,18 +3,18 @@
 // each told to die with the mission (PR_SET_PDEATHSIG) should it be killed.
 #pragma once
 
-#include <sys/types.h>
+#include <jig/core/subprocess.h>
+#include <signal.h>
 
+#include <chrono>
 #include <functional>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace jig::mission {
 
+/** A service or an operator of the mission, by name. */
 class Process {
  public:
   /** Starts argv[0] with its stdout and stderr appended to `log`. When `on_line`
@@ -23,24 +23,20 @@ class Process {
    * @throws std::runtime_error if it cannot be started. */
   Process(std::string name, const std::vector<std::string>& argv, const std::string& log,
           std::function<void(const std::string&)> on_line = {});
-  ~Process();  ///< stops it (Stop) if still running
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
+  ~Process() { Stop(); }
 
   const std::string& name() const { return name_; }
-  const std::string& log() const { return log_; }
+  const std::string& log() const { return process_.log(); }
   /** The exit status once it ended (128 + signal when killed), else nullopt. */
-  std::optional<int> Poll();
+  std::optional<int> Poll() { return process_.Poll(); }
   /** SIGTERM to its group, without waiting. */
-  void Terminate();
+  void Terminate() { process_.Signal(SIGTERM); }
   /** SIGTERM to its group, then SIGKILL after `grace_ms`; waits for it. */
-  void Stop(int grace_ms = 3000);
+  void Stop(int grace_ms = 3000) { process_.Stop(std::chrono::milliseconds(grace_ms)); }
 
  private:
-  std::string name_, log_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-  std::thread reader_;
+  std::string name_;
+  core::Subprocess process_;
 };
 
 /** From now on SIGINT and SIGTERM ask the mission to stop (see StopSignal). */
