@@ -481,10 +481,8 @@ int RunParent(const Options& o) {
 
 int main(int argc, char** argv) {
   using namespace jig::bench;
-  Options options;
-  CLI::App app(kDescription, "jig-bench-load");
-  AddOptions(app, options);
-  return RunBenchmark(
-      app, argc, argv, [&] { return options.role.empty() ? "" : OperatorName(options.op); },
-      [&] { return RunParent(options); }, [&] { return RunOperator(options); });
+  return RunBenchmark<Options>(
+      argc, argv, "jig-bench-load", kDescription, AddOptions,
+      [](const Options& o) { return o.role.empty() ? "" : OperatorName(o.op); }, RunParent,
+      RunOperator);
 }

@@ -5,6 +5,7 @@
 #include <jig/core/cli.h>
 #include <jig/core/fixture_store.h>
 #include <jig/core/text.h>
+#include <jig/dds/endpoint.h>
 #include <jig/dds/fixture_conversion.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
@@ -191,38 +192,32 @@ class BareWriter final : public WriterSide {
   BareWriter(int domain, long payload)
       : participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-A")) {
     Topic* topic = participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
-    writer_ = participant_.publisher()->create_datawriter(topic, dds::FixturesWriterQos());
-    if (writer_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench writer");
+    writer_.Open(participant_, topic, dds::FixturesWriterQos(), "the bench sample");
     sample_.name(kTarget);
     sample_.payload(std::vector<std::uint8_t>(static_cast<std::size_t>(payload), 0x5a));
   }
   void WaitReady(std::chrono::seconds timeout) override {
-    WaitFor(
-        [&] {
-          PublicationMatchedStatus status;
-          writer_->get_publication_matched_status(status);
-          return status.current_count >= static_cast<int>(kReceivers.size());
-        },
-        timeout, "the bare readers to match");
+    WaitFor([&] { return writer_.MatchedReaders() >= static_cast<int>(kReceivers.size()); },
+            timeout, "the bare readers to match");
   }
   void Write(long i) override {
     sample_.seq(static_cast<std::uint64_t>(i));
     sample_.stamp_ns(NowNs());
-    if (!writer_->write(&sample_)) throw std::runtime_error("Fast DDS refused a bench write");
+    writer_.Write(&sample_, "a bench sample");
     write_ns_.emplace_back(i, NowNs() - sample_.stamp_ns());
   }
   void Finish(std::chrono::seconds timeout) override {
     idl::BenchSample done;
     done.name(kDone);
     done.stamp_ns(NowNs());
-    if (!writer_->write(&done)) throw std::runtime_error("Fast DDS refused the end marker");
+    writer_.Write(&done, "the end marker");
     writer_->wait_for_acknowledgments(
         eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeout.count()), 0));
   }
 
  private:
   dds::Participant participant_;
-  DataWriter* writer_ = nullptr;
+  dds::Writer writer_;  // after the participant: closed first
   idl::BenchSample sample_;
 };
 
@@ -316,18 +311,16 @@ class BareReader {
       : listener_(recorder_),
         participant_(dds::ParticipantOptions::FromEnv(domain, "jig-bench:bare-" + name)) {
     Topic* topic = participant_.GetTopic(kBareTopic, TypeSupport(new idl::BenchSamplePubSubType()));
-    reader_ = participant_.subscriber()->create_datareader(
-        topic, dds::FixturesReaderQos(), &listener_, StatusMask::data_available());
-    if (reader_ == nullptr) throw std::runtime_error("Fast DDS refused to create the bench reader");
+    reader_.Open(participant_, topic, dds::FixturesReaderQos(), &listener_,
+                 StatusMask::data_available(), "the bench sample");
   }
-  ~BareReader() { reader_->set_listener(nullptr); }
   Recorder& recorder() { return recorder_; }
 
  private:
   Recorder recorder_;
   BareListener listener_;
   dds::Participant participant_;
-  DataReader* reader_ = nullptr;
+  dds::Reader reader_;  // last: closed before the listener goes
 };
 
 class JigReader {
@@ -593,10 +586,8 @@ class Parent {
 
 int main(int argc, char** argv) {
   using namespace jig::bench;
-  Options options;
-  CLI::App app(kDescription, "jig-bench-propagation");
-  AddOptions(app, options);
-  return RunBenchmark(
-      app, argc, argv, [&] { return options.role; }, [&] { return Parent(options).Run(); },
-      [&] { return options.role == "writer" ? RunWriter(options) : RunReader(options); });
+  return RunBenchmark<Options>(
+      argc, argv, "jig-bench-propagation", kDescription, AddOptions,
+      [](const Options& o) { return o.role; }, [](const Options& o) { return Parent(o).Run(); },
+      [](const Options& o) { return o.role == "writer" ? RunWriter(o) : RunReader(o); });
 }

@@ -3,6 +3,7 @@
 #include <jig/core/cli.h>
 #include <jig/core/fixture_store.h>
 #include <jig/core/text.h>
+#include <jig/dds/endpoint.h>
 #include <jig/dds/fixture_conversion.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
@@ -11,7 +12,6 @@
 
 #include <chrono>
 #include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <iostream>
 #include <map>
@@ -90,23 +90,18 @@ int main(int argc, char** argv) {
                                         TypeSupport(new jig::idl::FixtureMsgPubSubType()));
     PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(jig::dds::FixturesWriterPartition(99).c_str());
-    Publisher* publisher = participant.get()->create_publisher(pub_qos);
-    DataWriter* writer =
-        publisher ? publisher->create_datawriter(topic, jig::dds::FixturesWriterQos()) : nullptr;
-    if (!writer) throw std::runtime_error("cannot create writer");
+    const jig::dds::PublisherPtr publisher = participant.CreatePublisher(pub_qos);
+    jig::dds::Writer writer;
+    writer.Open(participant, topic, jig::dds::FixturesWriterQos(), "fixture " + name, nullptr,
+                StatusMask::none(), publisher.get());
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    PublicationMatchedStatus status;
-    do {
-      writer->get_publication_matched_status(status);
-      if (status.current_count >= readers) break;
+    while (writer.MatchedReaders() < readers && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    } while (std::chrono::steady_clock::now() < until);
-    if (status.current_count < readers) throw std::runtime_error("no readers matched");
-    if (!writer->write(&msg)) throw std::runtime_error("write refused");
+    }
+    if (writer.MatchedReaders() < readers) throw std::runtime_error("no readers matched");
+    writer.Write(&msg, "fixture " + name);
     writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
     std::cout << "injected " << name << " r" << revision << std::endl;
-    publisher->delete_datawriter(writer);
-    participant.get()->delete_publisher(publisher);
   } catch (const std::exception& e) {
     std::cerr << "jig-test-inject: " << e.what() << "\n";
     return 3;
