@@ -90,14 +90,7 @@ void AddOptions(CLI::App& app, Options& o) {
 using core::Pose;
 
 // A rotation from its columns (the new frame's axes in the old one).
-Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
-                           const Eigen::Vector3d& z) {
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return Eigen::Quaterniond(r).normalized();
-}
+const auto Columns = Pose::RotationFromAxes;
 
 Pose At(const Eigen::Vector3d& p, const Eigen::Quaterniond& r = Eigen::Quaterniond::Identity()) {
   return Pose{p, r};
@@ -143,6 +136,14 @@ struct Scenario {
   std::vector<Phase> phases;
 };
 
+// A phase whose fixtures do not depend on how the previous phase ended.
+Phase FixedPhase(std::string steps, const Pose& base, std::shared_ptr<const octomap::OcTree> world,
+                 core::FixtureMap fixtures) {
+  return {std::move(steps), base, std::move(world),
+          [fixtures = std::move(fixtures)](const robot::RobotModel&, const Eigen::VectorXd&,
+                                           const Pose&) { return fixtures; }};
+}
+
 const char* kValveComposite =
     "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
     "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
@@ -171,12 +172,10 @@ Scenario LeverValve(const world::Scene& scene) {
   const core::FixtureMap fixtures = f.all();
   Scenario s{
       "lever_valve", "90 deg lever valve: GraspCylinder on the lever, Axis 0..90 deg", true, {}};
-  s.phases.push_back({kValveComposite,
-                      Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
-                      World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
-                        return fixtures;
-                      }});
+  s.phases.push_back(
+      FixedPhase(kValveComposite,
+                 Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
+                 World(scene), fixtures));
   return s;
 }
 
@@ -199,12 +198,10 @@ Scenario Wheel(const world::Scene& scene, const std::string& object, const std::
          {"target", "G"}});
   const core::FixtureMap fixtures = f.all();
   Scenario s{name, object + " (r = " + Num(r) + " m): rim grasp, Axis 0..360 deg", true, {}};
-  s.phases.push_back({kValveComposite,
-                      Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
-                      World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
-                        return fixtures;
-                      }});
+  s.phases.push_back(
+      FixedPhase(kValveComposite,
+                 Pose::FromXyzRpy(v.pose.position.x() - 1.20, v.pose.position.y(), 0, 0, 0, 0),
+                 World(scene), fixtures));
   return s;
 }
 
@@ -252,11 +249,9 @@ Scenario DoorHandle(const world::Scene& scene) {
       true,
       {}};
   const Eigen::Vector3d front = d.pose * grip;
-  s.phases.push_back({kValveComposite,
-                      Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0), World(scene),
-                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
-                        return fixtures;
-                      }});
+  s.phases.push_back(FixedPhase(kValveComposite,
+                                Pose::FromXyzRpy(front.x() - 1.20, front.y() + 0.1, 0, 0, 0, 0),
+                                World(scene), fixtures));
   return s;
 }
 
@@ -278,12 +273,10 @@ Scenario Debris(const world::Scene& scene) {
              "debris board3 (leaning on the backstop): grasp, then Vector liftoff 0.15 m up",
              false,
              {}};
-  s.phases.push_back(
-      {"Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)",
-       Pose::FromXyzRpy(b.pose.position.x() - 0.78, b.pose.position.y(), 0, 0, 0, 0), World(scene),
-       [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
-         return fixtures;
-       }});
+  s.phases.push_back(FixedPhase(
+      "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)",
+      Pose::FromXyzRpy(b.pose.position.x() - 0.78, b.pose.position.y(), 0, 0, 0, 0), World(scene),
+      fixtures));
   return s;
 }
 
@@ -311,11 +304,10 @@ Scenario WallCut(const world::Scene& scene) {
              "drill grasp, then a triangular cut (3 edges of 0.3 m, 15 mm deep) as one request",
              false,
              {}};
-  s.phases.push_back({"Plan(to=Drill.pregrasp); Plan(along=Drill.approach, to=Drill.grasp)",
-                      Pose::FromXyzRpy(handle.position.x() - 1.15, handle.position.y(), 0, 0, 0, 0),
-                      World(scene),
-                      [grasp_fixtures](const robot::RobotModel&, const Eigen::VectorXd&,
-                                       const Pose&) { return grasp_fixtures; }});
+  s.phases.push_back(
+      FixedPhase("Plan(to=Drill.pregrasp); Plan(along=Drill.approach, to=Drill.grasp)",
+                 Pose::FromXyzRpy(handle.position.x() - 1.15, handle.position.y(), 0, 0, 0, 0),
+                 World(scene), grasp_fixtures));
   // The drill is in the hand now: the world model no longer has it on the table.
   world::Scene without = scene;
   without.objects.erase(

@@ -84,6 +84,15 @@ Pose Pose::Parse(const std::string& text) {
   return FromQuaternion(Eigen::Vector3d(v[0], v[1], v[2]), v[3], v[4], v[5], v[6]);
 }
 
+Eigen::Quaterniond Pose::RotationFromAxes(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
+                                          const Eigen::Vector3d& z) {
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = z;
+  return Eigen::Quaterniond(r).normalized();
+}
+
 Eigen::Vector3d Pose::Rpy() const { return RpyOf(orientation.normalized().toRotationMatrix()); }
 
 Eigen::Vector3d Pose::RpyOf(const Eigen::Matrix3d& r) {

@@ -2,6 +2,7 @@
 #include <jig/collision/collision_checker.h>
 #include <jig/world/scene.h>
 #include <octomap/octomap.h>
+#include <support/urdf_text.h>
 
 #include <chrono>
 #include <cmath>
@@ -26,15 +27,12 @@ std::string ToyUrdf(bool disable_base_hand) {
   <link name="hand">
     <collision><origin xyz="0.225 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.02" length="0.45"/></geometry></collision>
   </link>
-  <joint name="j1" type="revolute">
-    <parent link="base"/><child link="arm"/><origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
-    <limit lower="-3.1" upper="3.1" effort="10" velocity="1"/>
-  </joint>
-  <joint name="j2" type="revolute">
-    <parent link="arm"/><child link="hand"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-2.5" upper="2.5" effort="10" velocity="1"/>
-  </joint>
-)") + (disable_base_hand ? "  <disable_collisions link1=\"base\" link2=\"hand\"/>\n" : "") +
+)") +
+         test::JointXml({"j1", "revolute", "base", "arm", "0 0 0.3", "0 0 1",
+                         R"(lower="-3.1" upper="3.1" effort="10" velocity="1")"}) +
+         test::JointXml({"j2", "revolute", "arm", "hand", "0.4 0 0", "0 1 0",
+                         R"(lower="-2.5" upper="2.5" effort="10" velocity="1")"}) +
+         (disable_base_hand ? "  <disable_collisions link1=\"base\" link2=\"hand\"/>\n" : "") +
          "</robot>\n";
 }
 

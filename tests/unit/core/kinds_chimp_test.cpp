@@ -12,24 +12,7 @@
 namespace jig::core {
 namespace {
 
-using test::ContextAt;
-using test::Find;
-using test::MakeFixture;
-
-const KindRegistry& Registry() { return KindRegistry::Builtin(); }
-
-std::vector<Constraint> ConstraintsOf(const Fixture& f, const ConstraintContext& context) {
-  return Registry().Get(f.kind).Constraints(f, context);
-}
-
-// Refusing `params` on a valid fixture of `kind` gives `message` and changes nothing.
-void ExpectRefused(const std::string& kind, const std::map<std::string, std::string>& base,
-                   const std::map<std::string, std::string>& params, const std::string& message) {
-  Fixture f = MakeFixture(kind, "F1", base);
-  const Fixture before = f;
-  EXPECT_THROW_MESSAGE(Registry().ApplyParams(f, params), message);
-  EXPECT_EQ(f, before);
-}
+using namespace test;
 
 // ---------------------------------------------------------------------------
 // GraspCylinder

@@ -10,23 +10,7 @@
 namespace jig::core {
 namespace {
 
-using test::ContextAt;
-using test::Find;
-using test::MakeFixture;
-
-const KindRegistry& Registry() { return KindRegistry::Builtin(); }
-
-std::vector<Constraint> ConstraintsOf(const Fixture& f, const Pose& pose = Pose::Identity()) {
-  return Registry().Get(f.kind).Constraints(f, ContextAt(pose));
-}
-
-void ExpectRefused(const std::string& kind, const std::map<std::string, std::string>& params,
-                   const std::string& message) {
-  Fixture f = MakeFixture(kind, "F1");
-  const Fixture before = f;
-  EXPECT_THROW_MESSAGE(Registry().ApplyParams(f, params), message);
-  EXPECT_EQ(f, before);
-}
+using namespace test;
 
 const char* const kSynthetic[] = {"Point", "Line", "Path", "Surface", "ClosestSurface"};
 

@@ -8,20 +8,14 @@
 #include <jig/planning/planner.h>
 #include <jig/robot/robot_model.h>
 #include <jig/world/scene.h>
+#include <support/chimp.h>
 
 #include <string>
 
 namespace jig::execution::testing {
 
-inline const robot::RobotModel& Chimp() {
-  static const robot::RobotModel model =
-      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
-  return model;
-}
-
-inline Eigen::VectorXd Home() {
-  return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables()));
-}
+using jig::test::Chimp;
+using jig::test::Home;
 
 constexpr double kHubX = 0.95, kHubY = -0.3, kHubZ = 1.0;
 

@@ -4,32 +4,22 @@
 #include <jig/core/fixture_store.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+#include <support/chimp.h>
 
 #include <cmath>
 
 namespace jig::planning {
 namespace {
 
-const robot::RobotModel& Chimp() {
-  static const robot::RobotModel model =
-      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
-  return model;
-}
-
-Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
+using test::Chimp;
+using test::Home;
+using Store = test::FixtureBuilder;
 
 core::Pose TipAt(const Eigen::VectorXd& q, const core::Pose& base = core::Pose::Identity()) {
   return Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base);
 }
 
-Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
-                           const Eigen::Vector3d& z) {
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return Eigen::Quaterniond(r);
-}
+const auto Columns = core::Pose::RotationFromAxes;
 
 plan::PlanRequest Request(const std::string& steps, double budget = 5) {
   plan::PlanRequest r;
@@ -38,19 +28,6 @@ plan::PlanRequest Request(const std::string& steps, double budget = 5) {
   r.steps = plan::ParsePlanSteps(steps);
   return r;
 }
-
-class Store {
- public:
-  void Add(const std::string& kind, const std::string& name, const core::FrameRef& parent,
-           const core::Pose& pose, const std::map<std::string, std::string>& params) {
-    store_.Apply(store_.PrepareCreate(ana_, kind, name, parent, pose, params));
-  }
-  core::FixtureMap all() const { return store_.all(); }
-
- private:
-  core::FixtureStore store_;
-  core::Author ana_{"ana", 1};
-};
 
 // A horizontal bar 1 m ahead, grasped from the robot's side, and a liftoff.
 core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {

@@ -3,15 +3,13 @@
 #include <jig/plan/lever_valve.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+#include <support/chimp.h>
 
 namespace jig::planning {
 namespace {
 
-const robot::RobotModel& Chimp() {
-  static const robot::RobotModel model =
-      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
-  return model;
-}
+using test::Chimp;
+using test::Home;
 
 // A horizontal lever handle along world y, 1 m in front of the robot, grasped
 // from the robot's side, and the valve axis (world +x) it turns about.
@@ -26,8 +24,6 @@ plan::PlanRequest ValveRequest(double budget = 5) {
   r.steps = plan::LeverValveSteps();
   return r;
 }
-
-Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
 
 TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
   Planner planner(Chimp());

@@ -2,6 +2,7 @@
 #include <jig/robot/kinematics.h>
 #include <jig/robot/robot_model.h>
 #include <support/expect_throw_message.h>
+#include <support/urdf_text.h>
 
 #include <cmath>
 #include <limits>
@@ -14,24 +15,19 @@ namespace {
 
 using core::Pose;
 
-const char* const kTwoLink = R"(<robot name="two_link">
-  <link name="base"/><link name="link1"/><link name="link2"/><link name="tip"/><link name="slider"/>
-  <joint name="j1" type="revolute">
-    <parent link="base"/><child link="link1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" velocity="2" effort="10"/>
-  </joint>
-  <joint name="j2" type="revolute">
-    <parent link="link1"/><child link="link2"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2" upper="2" velocity="2" effort="10"/>
-  </joint>
-  <joint name="j3" type="fixed">
-    <parent link="link2"/><child link="tip"/><origin xyz="0.5 0 0"/>
-  </joint>
-  <joint name="j4" type="prismatic">
-    <parent link="tip"/><child link="slider"/><origin xyz="0 0 0" rpy="0 0 1.5707963267948966"/>
-    <axis xyz="1 0 0"/><limit lower="0" upper="0.2" velocity="0.1" effort="10"/>
-  </joint>
-</robot>)";
+const std::string kTwoLink =
+    "<robot name=\"two_link\">\n"
+    "  <link name=\"base\"/><link name=\"link1\"/><link name=\"link2\"/><link name=\"tip\"/>"
+    "<link name=\"slider\"/>\n" +
+    jig::test::JointXml({"j1", "revolute", "base", "link1", "0 0 0.1", "0 0 1",
+                         R"(lower="-3" upper="3" velocity="2" effort="10")"}) +
+    jig::test::JointXml({"j2", "revolute", "link1", "link2", "1 0 0", "0 0 1",
+                         R"(lower="-2" upper="2" velocity="2" effort="10")"}) +
+    jig::test::JointXml({"j3", "fixed", "link2", "tip", "0.5 0 0"}) +
+    jig::test::JointXml({"j4", "prismatic", "tip", "slider", "0 0 0", "1 0 0",
+                         R"(lower="0" upper="0.2" velocity="0.1" effort="10")",
+                         "0 0 1.5707963267948966"}) +
+    "</robot>";
 
 Eigen::VectorXd Q(std::initializer_list<double> values) {
   Eigen::VectorXd q(values.size());

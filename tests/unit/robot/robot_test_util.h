@@ -1,18 +1,15 @@
 #pragma once
 
 #include <jig/robot/robot_model.h>
+#include <support/chimp.h>
 
 #include <Eigen/Geometry>
 #include <string>
 
 namespace jig::robot::test {
 
-inline std::string ChimpPath() { return std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf"; }
-
-inline const RobotModel& Chimp() {
-  static const RobotModel model = RobotModel::FromUrdfFile(ChimpPath());
-  return model;
-}
+using jig::test::Chimp;
+using jig::test::ChimpPath;
 
 // Rotation angle between two orientations (rad).
 inline double AngleBetween(const core::Pose& a, const core::Pose& b) {

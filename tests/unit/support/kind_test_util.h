@@ -1,6 +1,8 @@
 #pragma once
 
+#include <gtest/gtest.h>
 #include <jig/core/fixture_kind.h>
+#include <support/expect_throw_message.h>
 
 #include <map>
 #include <string>
@@ -30,6 +32,34 @@ inline Constraint Find(const std::vector<Constraint>& constraints, const std::st
     if (c.name == name) return c;
   }
   throw std::invalid_argument("no constraint " + name);
+}
+
+inline const KindRegistry& Registry() { return KindRegistry::Builtin(); }
+
+inline std::vector<Constraint> ConstraintsOf(const Fixture& f, const ConstraintContext& context) {
+  return Registry().Get(f.kind).Constraints(f, context);
+}
+
+// The constraints of `f` placed at `pose` in the world.
+inline std::vector<Constraint> ConstraintsOf(const Fixture& f,
+                                             const Pose& pose = Pose::Identity()) {
+  return ConstraintsOf(f, ContextAt(pose));
+}
+
+// Refusing `params` on a valid fixture of `kind` (made with `base`) gives
+// `message` and changes nothing.
+inline void ExpectRefused(const std::string& kind, const std::map<std::string, std::string>& base,
+                          const std::map<std::string, std::string>& params,
+                          const std::string& message) {
+  Fixture f = MakeFixture(kind, "F1", base);
+  const Fixture before = f;
+  EXPECT_THROW_MESSAGE(Registry().ApplyParams(f, params), message);
+  EXPECT_EQ(f, before);
+}
+
+inline void ExpectRefused(const std::string& kind, const std::map<std::string, std::string>& params,
+                          const std::string& message) {
+  ExpectRefused(kind, {}, params, message);
 }
 
 }  // namespace jig::core::test

@@ -30,6 +30,10 @@ struct Pose {
    * @throws std::invalid_argument quoting the text if it is neither. */
   static Pose Parse(const std::string& text);
 
+  /** The rotation whose columns are `x`, `y`, `z` (a frame's axes in its parent's),
+   * normalised. @pre the axes are orthonormal and right-handed. */
+  static Eigen::Quaterniond RotationFromAxes(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
+                                             const Eigen::Vector3d& z);
   /** Roll, pitch, yaw in radians (see the class comment for the convention). */
   Eigen::Vector3d Rpy() const;
   /** Roll, pitch, yaw of a rotation matrix; at gimbal lock (pitch = +-pi/2) the
