@@ -266,49 +266,43 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
   return version;
 }
 
-core::Fixture FixtureSession::Create(const std::string& kind, const std::string& name,
-                                     const core::FrameRef& parent, const core::Pose& pose,
-                                     const std::map<std::string, std::string>& params) {
+core::Fixture FixtureSession::PrepareAndCommit(
+    const std::function<core::Fixture(const core::FixtureStore&)>& prepare) {
   std::lock_guard<std::mutex> commit(publish_mutex_);
   core::Fixture version;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    version = store_.PrepareCreate(author_, kind, name, parent, pose, params);
+    version = prepare(store_);
   }
   return Commit(version);
+}
+
+core::Fixture FixtureSession::Create(const std::string& kind, const std::string& name,
+                                     const core::FrameRef& parent, const core::Pose& pose,
+                                     const std::map<std::string, std::string>& params) {
+  return PrepareAndCommit([&](const core::FixtureStore& store) {
+    return store.PrepareCreate(author_, kind, name, parent, pose, params);
+  });
 }
 
 core::Fixture FixtureSession::Set(const std::string& name,
                                   const std::map<std::string, std::string>& params,
                                   const std::optional<core::Pose>& pose) {
-  std::lock_guard<std::mutex> commit(publish_mutex_);
-  core::Fixture version;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    version = store_.PrepareSet(author_, name, params, pose);
-  }
-  return Commit(version);
+  return PrepareAndCommit([&](const core::FixtureStore& store) {
+    return store.PrepareSet(author_, name, params, pose);
+  });
 }
 
 core::Fixture FixtureSession::Attach(const std::string& name, const core::FrameRef& parent,
                                      const std::optional<core::Pose>& pose) {
-  std::lock_guard<std::mutex> commit(publish_mutex_);
-  core::Fixture version;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    version = store_.PrepareAttach(author_, name, parent, pose);
-  }
-  return Commit(version);
+  return PrepareAndCommit([&](const core::FixtureStore& store) {
+    return store.PrepareAttach(author_, name, parent, pose);
+  });
 }
 
 core::Fixture FixtureSession::Delete(const std::string& name) {
-  std::lock_guard<std::mutex> commit(publish_mutex_);
-  core::Fixture version;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    version = store_.PrepareDelete(author_, name);
-  }
-  return Commit(version);
+  return PrepareAndCommit(
+      [&](const core::FixtureStore& store) { return store.PrepareDelete(author_, name); });
 }
 
 bool FixtureSession::Inject(const core::Fixture& fixture) {

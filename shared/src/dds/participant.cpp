@@ -187,33 +187,34 @@ class Participant::SerializedListener : public DataReaderListener {
     inner_->on_data_available(r);
   }
   void on_subscription_matched(DataReader* r, const SubscriptionMatchedStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_subscription_matched(r, s);
+    Forward(&DataReaderListener::on_subscription_matched, r, s);
   }
   void on_sample_lost(DataReader* r, const SampleLostStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_sample_lost(r, s);
+    Forward(&DataReaderListener::on_sample_lost, r, s);
   }
   void on_sample_rejected(DataReader* r, const SampleRejectedStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_sample_rejected(r, s);
+    Forward(&DataReaderListener::on_sample_rejected, r, s);
   }
   void on_liveliness_changed(DataReader* r, const LivelinessChangedStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_liveliness_changed(r, s);
+    Forward(&DataReaderListener::on_liveliness_changed, r, s);
   }
   void on_requested_deadline_missed(DataReader* r,
                                     const RequestedDeadlineMissedStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_requested_deadline_missed(r, s);
+    Forward(&DataReaderListener::on_requested_deadline_missed, r, s);
   }
   void on_requested_incompatible_qos(DataReader* r,
                                      const RequestedIncompatibleQosStatus& s) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_requested_incompatible_qos(r, s);
+    Forward(&DataReaderListener::on_requested_incompatible_qos, r, s);
   }
 
  private:
+  template <typename Status>
+  void Forward(void (DataReaderListener::*callback)(DataReader*, const Status&), DataReader* r,
+               const Status& s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    (inner_->*callback)(r, s);
+  }
+
   DataReaderListener* inner_;
   std::mutex mutex_;
 };

@@ -19,45 +19,58 @@ void UnlimitedInstances(Qos& qos) {
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
-}  // namespace
-
-DataWriterQos FixturesWriterQos() {
-  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+// A keyed topic's reader or writer QoS (`qos` is the default one) with the given
+// reliability and durability, its instances unlimited.
+template <typename Qos>
+Qos Keyed(Qos qos, ReliabilityQosPolicyKind reliability, DurabilityQosPolicyKind durability) {
+  qos.reliability().kind = reliability;
+  qos.durability().kind = durability;
   UnlimitedInstances(qos);
-  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 200000000);
   return qos;
 }
 
-DataReaderQos FixturesReaderQos() {
-  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  UnlimitedInstances(qos);
-  // Several writers write one instance: a reader history of one sample per
-  // instance would replace a winning sample by a later-arriving losing one
-  // before it is taken, and the copies would diverge. Keep every sample until
-  // the merge rule has seen it.
+// Every sample kept, until taken (readers) or for late joiners (writers).
+template <typename Qos>
+Qos KeepAll(Qos qos) {
   qos.history().kind = KEEP_ALL_HISTORY_QOS;
   qos.resource_limits().max_samples_per_instance = 0;
   return qos;
 }
 
-DataWriterQos ActivityWriterQos() {
-  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
+// A chat line is an unkeyed sample, each one kept for late joiners.
+template <typename Qos>
+Qos Transcript(Qos qos) {
   qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = VOLATILE_DURABILITY_QOS;
-  UnlimitedInstances(qos);
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return qos;
 }
 
-DataReaderQos ActivityReaderQos() {
-  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = VOLATILE_DURABILITY_QOS;
-  UnlimitedInstances(qos);
+}  // namespace
+
+DataWriterQos FixturesWriterQos() {
+  DataWriterQos qos =
+      Keyed(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 200000000);
   return qos;
+}
+
+DataReaderQos FixturesReaderQos() {
+  // Several writers write one instance: a reader history of one sample per
+  // instance would replace a winning sample by a later-arriving losing one
+  // before it is taken, and the copies would diverge. Keep every sample until
+  // the merge rule has seen it.
+  return KeepAll(
+      Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS));
+}
+
+DataWriterQos ActivityWriterQos() {
+  return Keyed(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
+}
+
+DataReaderQos ActivityReaderQos() {
+  return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
 
 DataWriterQos PlanRequestsWriterQos() { return ActivityWriterQos(); }
@@ -66,63 +79,28 @@ DataWriterQos PlanResultsWriterQos() { return FixturesWriterQos(); }
 DataReaderQos PlanResultsReaderQos() { return FixturesReaderQos(); }
 
 DataWriterQos WorldMapWriterQos() {
-  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  UnlimitedInstances(qos);
-  return qos;
+  return Keyed(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
 DataReaderQos WorldMapReaderQos() {
-  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  UnlimitedInstances(qos);
-  return qos;
+  return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
 DataWriterQos RobotStateWriterQos() {
-  DataWriterQos qos = ActivityWriterQos();
-  qos.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
-  return qos;
+  return Keyed(DATAWRITER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
 DataReaderQos RobotStateReaderQos() {
-  DataReaderQos qos = ActivityReaderQos();
-  qos.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
-  return qos;
+  return Keyed(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
 DataWriterQos ExecutorCommandsWriterQos() { return ActivityWriterQos(); }
-DataReaderQos ExecutorCommandsReaderQos() {
-  DataReaderQos qos = ActivityReaderQos();
-  qos.history().kind = KEEP_ALL_HISTORY_QOS;
-  qos.resource_limits().max_samples_per_instance = 0;
-  return qos;
-}
+DataReaderQos ExecutorCommandsReaderQos() { return KeepAll(ActivityReaderQos()); }
 DataWriterQos ExecutorStatusWriterQos() { return FixturesWriterQos(); }
 DataReaderQos ExecutorStatusReaderQos() {
-  DataReaderQos qos = FixturesReaderQos();
-  qos.history().kind = KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  qos.resource_limits().max_samples_per_instance = 1;
-  return qos;
+  return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
-DataWriterQos ChatWriterQos() {
-  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = KEEP_ALL_HISTORY_QOS;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-  return qos;
-}
+DataWriterQos ChatWriterQos() { return Transcript(DATAWRITER_QOS_DEFAULT); }
 
-DataReaderQos ChatReaderQos() {
-  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = KEEP_ALL_HISTORY_QOS;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-  return qos;
-}
+DataReaderQos ChatReaderQos() { return Transcript(DATAREADER_QOS_DEFAULT); }
 
 }  // namespace jig::dds

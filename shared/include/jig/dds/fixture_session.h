@@ -127,6 +127,9 @@ class FixtureSession {
 
   void StopWorker();
   core::Fixture Commit(core::Fixture version);  // caller holds publish_mutex_
+  // The version `prepare` makes from the store (under the lock), committed.
+  core::Fixture PrepareAndCommit(
+      const std::function<core::Fixture(const core::FixtureStore&)>& prepare);
   static bool IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner);
   void RenameLater(const core::Fixture& mine, const std::string& taken);
   void Publish(const core::Fixture& version);
