@@ -135,7 +135,7 @@ int Main(int argc, char** argv) {
     error.position = Eigen::Vector3d(0, 0.01, 0);
     error.orientation =
         Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
-    sim->SetModelError("lever", error);
+    sim->SetModelError("lever", error.ToIsometry());
     sim->SetConfiguration(home);
     if (sim_out) *sim_out = sim.get();
     execution::ExecutorOptions options;

@@ -295,7 +295,8 @@ void ExecutorServer::PublishState() {
     dds::RobotStateView::Object obj;
     obj.name = o.name;
     obj.kind = ObjectKindName(o.type);
-    obj.pose = (o.type == T::kDebris || o.type == T::kDrill) ? o.body_pose : o.TruePose();
+    obj.pose = core::Pose::FromIsometry(
+        (o.type == T::kDebris || o.type == T::kDrill) ? o.body_pose : o.TruePose());
     for (std::size_t j = 0; j < o.joints.size(); ++j) {
       obj.angles.push_back(simulator_.ObjectAngle(o.name, static_cast<int>(j)));
     }

@@ -17,7 +17,7 @@ std::unique_ptr<execution::SimulatedRobot> SimulatedExecutor::MakeSimulator(
     if (!sim->FindObject(object)) {
       throw std::invalid_argument("--model-error: the scene has no task object '" + object + "'");
     }
-    sim->SetModelError(object, delta);
+    sim->SetModelError(object, delta.ToIsometry());
   }
   sim->SetBase(base);
   return sim;

@@ -272,7 +272,7 @@ void Executor::SetMode(Mode mode) {
   if (mode == Mode::kTel) {
     // Teleoperation starts from where the robot is.
     tel_q_ = state_.q;
-    tel_ref_ = model_.LinkPose(tel_q_, tip_, state_.base);
+    tel_ref_ = model_.LinkPose(tel_q_, tip_, state_.base).ToIsometry();
     tel_goal_ = tel_ref_;
   }
   HoldHere();
@@ -281,13 +281,8 @@ void Executor::SetMode(Mode mode) {
 void Executor::Teleop(const Eigen::Vector3d& translation, const Eigen::Vector3d& rotation) {
   if (estop_) return;
   if (mode_ != Mode::kTel) SetMode(Mode::kTel);
-  tel_goal_.position += translation;
-  if (rotation.norm() > 0) {
-    tel_goal_.orientation =
-        (Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation.normalized())) *
-         tel_goal_.orientation)
-            .normalized();
-  }
+  tel_goal_.translation() += translation;
+  tel_goal_ = robot::RotatedBy(rotation, tel_goal_);
   // Every command is acknowledged (the operator's `wait motion` waits for it),
   // also one that extends a motion under way.
   Record(ExecutorEvent::Kind::kMotionStarted, "", "teleop");
@@ -297,11 +292,9 @@ void Executor::Teleop(const Eigen::Vector3d& translation, const Eigen::Vector3d&
 void Executor::Drive(const Eigen::Vector3d& delta) {
   if (estop_) return;
   if (mode_ != Mode::kDrv) SetMode(Mode::kDrv);
-  if (!drive_active_) drive_goal_ = state_.base;
-  core::Pose d;
-  d.position = Eigen::Vector3d(delta.x(), delta.y(), 0);
-  d.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()));
-  drive_goal_ = drive_goal_ * d;
+  if (!drive_active_) drive_goal_ = state_.base.ToIsometry();
+  drive_goal_ = drive_goal_ * Eigen::Translation3d(delta.x(), delta.y(), 0) *
+                Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ());
   Record(ExecutorEvent::Kind::kMotionStarted, "", "drive");
   drive_active_ = true;
 }
@@ -381,22 +374,18 @@ Eigen::VectorXd Executor::TeleopTorque() {
   if (tel_active_) {
     // Move the reference towards the goal at a bounded speed, then one
     // resolved-rate step of the joint reference.
-    Eigen::Vector3d dp = tel_goal_.position - tel_ref_.position;
-    Eigen::Vector3d dr = RotationError(tel_goal_.orientation, tel_ref_.orientation);
+    Eigen::Vector3d dp = tel_goal_.translation() - tel_ref_.translation();
+    Eigen::Vector3d dr = RotationError(tel_goal_.linear(), tel_ref_.linear());
     const double max_p = options_.teleop_speed * dt, max_r = options_.teleop_turn * dt;
     if (dp.norm() > max_p) dp *= max_p / dp.norm();
     if (dr.norm() > max_r) dr *= max_r / dr.norm();
-    tel_ref_.position += dp;
-    if (dr.norm() > 0) {
-      tel_ref_.orientation =
-          (Eigen::Quaterniond(Eigen::AngleAxisd(dr.norm(), dr.normalized())) * tel_ref_.orientation)
-              .normalized();
-    }
+    tel_ref_.translation() += dp;
+    tel_ref_ = robot::RotatedBy(dr, tel_ref_);
     robot::Matrix6Xd j(6, arm_.size());
     const Eigen::Isometry3d x =
         robot::KinematicChain(model_, tip_, arm_).Evaluate(tel_q_, state_.base.ToIsometry(), j);
     const Eigen::VectorXd dq =
-        robot::DampedLeastSquaresStep(j, robot::PoseError(tel_ref_.ToIsometry(), x), 1e-4);
+        robot::DampedLeastSquaresStep(j, robot::PoseError(tel_ref_, x), 1e-4);
     Eigen::VectorXd qd = Eigen::VectorXd::Zero(tel_q_.size());
     const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
     for (std::size_t i = 0; i < arm_.size(); ++i) {
@@ -405,8 +394,8 @@ Eigen::VectorXd Executor::TeleopTorque() {
       qd[v] = (next - tel_q_[v]) / dt;
       tel_q_[v] = next;
     }
-    if ((tel_goal_.position - tel_ref_.position).norm() < 1e-9 &&
-        RotationError(tel_goal_.orientation, tel_ref_.orientation).norm() < 1e-9) {
+    const robot::Vector6d left = robot::PoseError(tel_goal_, tel_ref_);
+    if (left.head<3>().norm() < 1e-9 && left.tail<3>().norm() < 1e-9) {
       tel_active_ = false;
       Record(ExecutorEvent::Kind::kMotionEnded, "", "teleop");
       holder_ = std::make_unique<JointTrackingController>(model_, arm_, HoldSegment(tel_q_),
@@ -420,14 +409,15 @@ Eigen::VectorXd Executor::TeleopTorque() {
 
 Eigen::VectorXd Executor::DriveTorque() {
   if (drive_active_) {
-    const core::Pose e = state_.base.Inverse() * drive_goal_;
-    const double yaw = e.Rpy().z();
+    const Eigen::Isometry3d goal = state_.base.ToIsometry().inverse() * drive_goal_;
+    const Eigen::Vector3d to_goal = goal.translation();
+    const double yaw = core::Pose::RpyOf(goal.linear()).z();
     const double gain = 4.0;  // 1/s: slows down over the last ~8 cm
-    Eigen::Vector3d v(gain * e.position.x(), gain * e.position.y(), gain * yaw);
+    Eigen::Vector3d v(gain * to_goal.x(), gain * to_goal.y(), gain * yaw);
     const double speed = v.head<2>().norm();
     if (speed > options_.drive_speed) v.head<2>() *= options_.drive_speed / speed;
     v.z() = std::clamp(v.z(), -options_.drive_turn, options_.drive_turn);
-    if (e.position.head<2>().norm() < 5e-4 && std::abs(yaw) < 1e-3) {
+    if (to_goal.head<2>().norm() < 5e-4 && std::abs(yaw) < 1e-3) {
       v.setZero();
       drive_active_ = false;
       Record(ExecutorEvent::Kind::kMotionEnded, "", "drive");

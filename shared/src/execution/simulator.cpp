@@ -16,10 +16,11 @@ constexpr double kDeg = M_PI / 180.0;
 const double kDefaultInertia[] = {1.2, 1.2, 0.6, 0.6, 0.25, 0.08, 0.08};
 
 // The rotation by `angle` about the line through `center` along `axis`.
-core::Pose RotationAbout(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double angle) {
-  core::Pose p;
-  p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
-  p.position = center - p.orientation * center;
+Eigen::Isometry3d RotationAbout(const Eigen::Vector3d& center, const Eigen::Vector3d& axis,
+                                double angle) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  p.translation() = center - p.linear() * center;
   return p;
 }
 
@@ -47,16 +48,16 @@ double LowestPoint(const TaskObject& o) {
 
 }  // namespace
 
-core::Pose TaskObject::Body(int k) const {
+Eigen::Isometry3d TaskObject::Body(int k) const {
   if (joints.empty()) return body_pose;
-  core::Pose b = TruePose();
+  Eigen::Isometry3d b = TruePose();
   for (int i = 0; i < k && i < static_cast<int>(joints.size()); ++i) {
     b = b * RotationAbout(joints[i].center, joints[i].axis, joints[i].angle);
   }
   return b;
 }
 
-core::Pose TaskObject::HandleBody() const { return Body(static_cast<int>(joints.size())); }
+Eigen::Isometry3d TaskObject::HandleBody() const { return Body(static_cast<int>(joints.size())); }
 
 SimulatedRobot::SimulatedRobot(const robot::RobotModel& model, SimulatorOptions options)
     : model_(&model), options_(std::move(options)) {
@@ -100,7 +101,7 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
   for (const world::SceneObject& o : scene.objects) {
     TaskObject t;
     t.name = o.name;
-    t.nominal = o.pose;
+    t.nominal = o.pose.ToIsometry();
     if (o.type == "valve") {
       t.type = TaskObject::Type::kValve;
       ObjectJoint j;
@@ -165,7 +166,7 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       const Eigen::Vector3d size = o.Vector("size");
       t.half_size = size / 2;
       t.mass = o.Number("mass");
-      t.body_pose = o.pose;
+      t.body_pose = t.nominal;
       t.supported = true;
       if (o.type == "drill") {
         const double hl = o.Number("handle_length");
@@ -180,7 +181,7 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
     } else if (o.type == "wall" && o.Has("cut")) {
       t.type = TaskObject::Type::kWall;
       t.half_size = o.Vector("size") / 2;
-      t.body_pose = o.pose;
+      t.body_pose = t.nominal;
       // In the wall's frame (the scene checked it has >= 3 points).
       t.cut = o.PointList("cut");
     } else {
@@ -198,7 +199,7 @@ const TaskObject* SimulatedRobot::FindObject(const std::string& name) const {
   return nullptr;
 }
 
-void SimulatedRobot::SetModelError(const std::string& object, const core::Pose& delta) {
+void SimulatedRobot::SetModelError(const std::string& object, const Eigen::Isometry3d& delta) {
   for (TaskObject& o : objects_) {
     if (o.name != object) continue;
     o.error = delta;
@@ -282,8 +283,7 @@ int SimulatedRobot::NearestGraspable(double* distance) const {
   double best_d = options_.grasp_distance;
   for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
     const TaskObject& o = objects_[i];
-    const core::Pose body = o.HandleBody();
-    const Eigen::Vector3d local = body.Inverse() * p;
+    const Eigen::Vector3d local = o.HandleBody().inverse() * p;
     double d = 1e9;
     for (const auto& h : o.handles) d = std::min(d, DistanceToSegment(local, h.first, h.second));
     if (o.wheel_radius > 0) {
@@ -304,7 +304,7 @@ int SimulatedRobot::NearestGraspable(double* distance) const {
 void SimulatedRobot::Grasp(int object) {
   grasped_ = object;
   objects_[object].supported = false;
-  grasp_offset_ = objects_[object].HandleBody().Inverse() * state_.tcp;
+  grasp_offset_ = objects_[object].HandleBody().inverse() * state_.tcp.ToIsometry();
   state_.holding = true;
 }
 
@@ -316,26 +316,27 @@ void SimulatedRobot::UpdateKinematics() {
   if (grasped_ >= 0) {
     const TaskObject& o = objects_[grasped_];
     if (!o.joints.empty()) {
-      const core::Pose h = o.HandleBody() * grasp_offset_;
+      const Eigen::Isometry3d h = o.HandleBody() * grasp_offset_;
       // Velocity of the handle frame: the sum over the object's joints.
       Eigen::Vector3d v_h = Eigen::Vector3d::Zero(), w_h = Eigen::Vector3d::Zero();
       for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
-        const core::Pose body = o.Body(k);
-        const Eigen::Vector3d axis = body.orientation * o.joints[k].axis;
+        const Eigen::Isometry3d body = o.Body(k);
+        const Eigen::Vector3d axis = body.linear() * o.joints[k].axis;
         const Eigen::Vector3d center = body * o.joints[k].center;
         w_h += o.joints[k].velocity * axis;
-        v_h += o.joints[k].velocity * axis.cross(h.position - center);
+        v_h += o.joints[k].velocity * axis.cross(h.translation() - center);
       }
       const Eigen::Matrix<double, 6, 1> twist = jacobian_ * state_.qd;
-      w.force = options_.coupling_stiffness * (h.position - state_.tcp.position) +
+      // The coupling spring: the pose error from the tcp to the handle frame.
+      const robot::Vector6d e = robot::PoseError(h, state_.tcp.ToIsometry());
+      w.force = options_.coupling_stiffness * e.head<3>() +
                 options_.coupling_damping * (v_h - twist.head<3>());
-      w.torque = options_.coupling_angular_stiffness *
-                     robot::RotationError(h.orientation, state_.tcp.orientation) +
+      w.torque = options_.coupling_angular_stiffness * e.tail<3>() +
                  options_.coupling_angular_damping * (w_h - twist.tail<3>());
     } else {
       // A carried body: its weight at its centre.
       w.force = Eigen::Vector3d(0, 0, -o.mass * options_.gravity);
-      w.torque = (o.body_pose.position - state_.tcp.position).cross(w.force);
+      w.torque = (o.body_pose.translation() - state_.tcp.position).cross(w.force);
     }
   }
   state_.wrist = w;
@@ -348,16 +349,16 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
     if (o.type == TaskObject::Type::kWall) continue;
     if (o.joints.empty()) {
       if (i == grasped_) {
-        o.body_pose = state_.tcp * grasp_offset_.Inverse();
+        o.body_pose = state_.tcp.ToIsometry() * grasp_offset_.inverse();
       } else if (!o.supported) {
         // Falls until its lowest point reaches the ground.
         const double low = LowestPoint(o);
         if (low > 1e-6 || o.fall_speed != 0) {
           o.fall_speed += options_.gravity * dt;
-          o.body_pose.position.z() -= o.fall_speed * dt;
+          o.body_pose.translation().z() -= o.fall_speed * dt;
           const double now = LowestPoint(o);
           if (now <= 0) {
-            o.body_pose.position.z() -= now;
+            o.body_pose.translation().z() -= now;
             o.fall_speed = 0;
           }
         }
@@ -367,13 +368,13 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
     // Torques of the coupling about each true joint axis, computed before any joint moves.
     std::vector<double> coupling(o.joints.size(), 0.0);
     if (i == grasped_) {
-      const core::Pose h = o.HandleBody() * grasp_offset_;
+      const Eigen::Isometry3d h = o.HandleBody() * grasp_offset_;
       for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
-        const core::Pose body = o.Body(k);
-        const Eigen::Vector3d axis = body.orientation * o.joints[k].axis;
+        const Eigen::Isometry3d body = o.Body(k);
+        const Eigen::Vector3d axis = body.linear() * o.joints[k].axis;
         const Eigen::Vector3d center = body * o.joints[k].center;
         coupling[k] =
-            axis.dot((h.position - center).cross(on_object.head<3>()) + on_object.tail<3>());
+            axis.dot((h.translation() - center).cross(on_object.head<3>()) + on_object.tail<3>());
       }
     }
     for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
@@ -498,7 +499,7 @@ void SimulatedRobot::RecordCut() {
   for (TaskObject& wall : objects_) {
     if (wall.type != TaskObject::Type::kWall || wall.trace.size() >= options_.cut_trace_max)
       continue;
-    const Eigen::Vector3d margin = wall.half_size - (wall.TruePose().Inverse() * tip).cwiseAbs();
+    const Eigen::Vector3d margin = wall.half_size - (wall.TruePose().inverse() * tip).cwiseAbs();
     // Inside the slab, and past the skin of either face (x: the slab's thickness).
     if (margin.minCoeff() < 0 || margin.x() < options_.cut_min_depth) continue;
     if (!wall.trace.empty() && (tip - wall.trace.back()).norm() < options_.cut_trace_spacing)

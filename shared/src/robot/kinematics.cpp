@@ -49,6 +49,18 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& 
   return RotationVector(Eigen::Matrix3d(to * from.transpose()));
 }
 
+Eigen::Isometry3d RotatedBy(const Eigen::Vector3d& rotation, const Eigen::Isometry3d& transform) {
+  Eigen::Isometry3d out = transform;
+  const double angle = rotation.norm();
+  if (angle > 0) {
+    const Eigen::Quaterniond turned =
+        Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle)) *
+        Eigen::Quaterniond(transform.linear());
+    out.linear() = turned.normalized().toRotationMatrix();
+  }
+  return out;
+}
+
 Vector6d PoseError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current) {
   Vector6d e;
   e.head<3>() = target.translation() - current.translation();

@@ -254,7 +254,7 @@ TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
                                    "handle_length=0.25 stops=\"-10deg 110deg\"\n");
   core::Pose error;
   error.position = Eigen::Vector3d(0, 0.01, 0);
-  rig.sim->SetModelError("lever", error);
+  rig.sim->SetModelError("lever", error.ToIsometry());
   rig.ex->SetGripper(false);
   for (int i = 0; i < 600; ++i) rig.ex->Tick();
   rig.ex->Enqueue("p1", Seg(0));

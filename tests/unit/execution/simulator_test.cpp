@@ -59,15 +59,15 @@ TEST(SimulatorTest, DebrisFollowsTheGripperAndFallsWhenReleased) {
   for (int i = 0; i < 800; ++i) ex.Tick();
   ASSERT_EQ(robot->grasped(), "board");
   EXPECT_NEAR(ex.robot().ReadState().wrist.force.z(), -1.8 * 9.81, 1e-6);
-  const double z0 = robot->FindObject("board")->body_pose.position.z();
+  const double z0 = robot->FindObject("board")->body_pose.translation().z();
   ex.Teleop(Eigen::Vector3d(0, 0, 0.05));
   for (int i = 0; i < 1500; ++i) ex.Tick();
-  EXPECT_NEAR(robot->FindObject("board")->body_pose.position.z() - z0, 0.05, 0.005);
+  EXPECT_NEAR(robot->FindObject("board")->body_pose.translation().z() - z0, 0.05, 0.005);
   ex.SetGripper(false);
   for (int i = 0; i < 2000; ++i) ex.Tick();
   EXPECT_EQ(robot->grasped(), "");
   // On the ground (it keeps the slight tilt it was carried with).
-  EXPECT_NEAR(robot->FindObject("board")->body_pose.position.z(), 0.02, 0.002);
+  EXPECT_NEAR(robot->FindObject("board")->body_pose.translation().z(), 0.02, 0.002);
   EXPECT_EQ(robot->FindObject("board")->fall_speed, 0);
   EXPECT_TRUE(ex.robot().ReadState().wrist.force.isZero());
 }
@@ -94,11 +94,10 @@ TEST(SimulatorTest, ModelErrorMovesTheTrueValve) {
   EXPECT_TRUE(sim.FindObject("door")->latched);
   EXPECT_NEAR(sim.FindObject("door")->latch_turn, M_PI / 4, 1e-12);
   EXPECT_NEAR(sim.FindObject("lever_valve")->joints[0].upper, M_PI / 2, 1e-12);
-  core::Pose e;
-  e.position = Eigen::Vector3d(0, 0.01, 0);
+  const Eigen::Isometry3d e(Eigen::Translation3d(0, 0.01, 0));
   sim.SetModelError("lever_valve", e);
   const TaskObject* v = sim.FindObject("lever_valve");
-  EXPECT_LT((v->TruePose().position - v->nominal.position).norm() - 0.01, 1e-12);
+  EXPECT_LT((v->TruePose().translation() - v->nominal.translation()).norm() - 0.01, 1e-12);
   EXPECT_THROW(sim.SetModelError("nope", e), std::invalid_argument);
 }
 

@@ -42,7 +42,7 @@ TurnOutcome RunTurn(const std::string& controller, const core::Pose& error) {
   if (!plan.ok()) return out;
   auto sim = std::make_unique<SimulatedRobot>(Chimp());
   sim->LoadScene(testing::LeverScene());
-  sim->SetModelError("lever", error);
+  sim->SetModelError("lever", error.ToIsometry());
   sim->SetConfiguration(Home());
   SimulatedRobot* robot = sim.get();
   ExecutorOptions options;

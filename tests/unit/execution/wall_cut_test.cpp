@@ -61,7 +61,7 @@ Rig MakeRig(const Bench& b, const core::Pose* wall_error = nullptr) {
   auto sim = std::make_unique<SimulatedRobot>(Chimp());
   sim->LoadScene(b.scene);
   sim->SetConfiguration(Reach());
-  if (wall_error != nullptr) sim->SetModelError("drywall", *wall_error);
+  if (wall_error != nullptr) sim->SetModelError("drywall", wall_error->ToIsometry());
   Rig r;
   r.sim = sim.get();
   r.executor = std::make_unique<Executor>(Chimp(), std::move(sim));
@@ -159,7 +159,7 @@ TEST(WallCutTest, ModelErrorMovesTheWall) {
   const Bench b = MakeBench(0.01);
   Rig r = MakeRig(b, &error);
   const TaskObject* wall = r.sim->FindObject("drywall");
-  EXPECT_NEAR(wall->TruePose().position.x() - wall->nominal.position.x(), 0.02, 1e-12);
+  EXPECT_NEAR(wall->TruePose().translation().x() - wall->nominal.translation().x(), 0.02, 1e-12);
   Grasp(r);
   r.executor->Teleop(
       Eigen::Vector3d(0.02, 0, 0));  // 10 mm into the nominal wall: short of the true one
@@ -169,7 +169,7 @@ TEST(WallCutTest, ModelErrorMovesTheWall) {
   r.Run(2000);
   ASSERT_FALSE(r.trace().empty());
   for (const Eigen::Vector3d& p : r.trace()) EXPECT_GE(p.x(), b.face_x + 0.02 + 0.003 - 1e-9);
-  EXPECT_THROW(r.sim->SetModelError("plain", error), std::invalid_argument);
+  EXPECT_THROW(r.sim->SetModelError("plain", error.ToIsometry()), std::invalid_argument);
 }
 
 }  // namespace

@@ -206,10 +206,11 @@ class Executor {
   double hold_t_ = 0;
   // Teleoperation: the reference and the goal of the tcp, and the joint reference.
   Eigen::VectorXd tel_q_;
-  core::Pose tel_ref_, tel_goal_;
+  Eigen::Isometry3d tel_ref_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d tel_goal_ = Eigen::Isometry3d::Identity();
   bool tel_active_ = false;
   // Driving: the base goal in the world.
-  core::Pose drive_goal_;
+  Eigen::Isometry3d drive_goal_ = Eigen::Isometry3d::Identity();
   bool drive_active_ = false;
 
   RobotState state_;

@@ -71,8 +71,10 @@ struct TaskObject {
   enum class Type { kValve, kDoor, kDebris, kDrill, kWall };
   std::string name;
   Type type = Type::kValve;
-  core::Pose nominal;  ///< the scene's pose (what the operators' fixtures were made from)
-  core::Pose error;    ///< model error in the object's frame: true pose = nominal * error
+  /** The scene's pose (what the operators' fixtures were made from). */
+  Eigen::Isometry3d nominal = Eigen::Isometry3d::Identity();
+  /** Model error in the object's frame: true pose = nominal * error. */
+  Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
   /** Serial chain of joints: body k+1 turns about joint k in body k (body 0 = the
    * object frame). Valve: the stem; door: the hinge, then the handle. */
   std::vector<ObjectJoint> joints;
@@ -86,7 +88,8 @@ struct TaskObject {
   double grip_half_width = 0;  ///< m: where the closing fingers stop on it
   /** Free bodies (debris, drill): the box half size and the pose of the body in the world. */
   Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
-  core::Pose body_pose;   ///< true world pose of a free body (nominal * error at load)
+  /** True world pose of a free body (nominal * error at load). */
+  Eigen::Isometry3d body_pose = Eigen::Isometry3d::Identity();
   double mass = 0;        ///< kg
   double fall_speed = 0;  ///< m/s downwards while falling
   /** A free body stays where the scene put it (on a table, leaning on a backstop)
@@ -103,12 +106,12 @@ struct TaskObject {
   std::vector<Eigen::Vector3d> trace;
 
   /** True pose of the object frame. */
-  core::Pose TruePose() const { return nominal * error; }
+  Eigen::Isometry3d TruePose() const { return nominal * error; }
   /** World pose of the last body (the graspable one) for articulated objects;
    * the body pose for free bodies. */
-  core::Pose HandleBody() const;
+  Eigen::Isometry3d HandleBody() const;
   /** World pose of body k (0 = the object frame). */
-  core::Pose Body(int k) const;
+  Eigen::Isometry3d Body(int k) const;
 };
 
 /** The simulated CHIMP arm, its gripper and the scene's task objects with their
@@ -142,7 +145,7 @@ class SimulatedRobot final : public RobotInterface {
   void LoadScene(const world::Scene& scene);
   /** Sets the true pose of `object` to nominal * delta (delta in the object's frame).
    * @throws std::invalid_argument "no task object named 'x'". */
-  void SetModelError(const std::string& object, const core::Pose& delta);
+  void SetModelError(const std::string& object, const Eigen::Isometry3d& delta);
   const std::vector<TaskObject>& objects() const { return objects_; }
   /** nullptr if unknown. */
   const TaskObject* FindObject(const std::string& name) const;
@@ -202,7 +205,7 @@ class SimulatedRobot final : public RobotInterface {
   double finger_stop_ = 0;
   std::vector<TaskObject> objects_;
   int grasped_ = -1;
-  core::Pose grasp_offset_;  // tcp in the grasped body's frame, at the grasp
+  Eigen::Isometry3d grasp_offset_ = Eigen::Isometry3d::Identity();  // tcp in the grasped body
 };
 
 }  // namespace jig::execution

@@ -26,6 +26,10 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& rotation);
 Eigen::Vector3d RotationError(const Eigen::Quaterniond& to, const Eigen::Quaterniond& from);
 Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from);
 
+/** `transform` turned by the rotation vector `rotation` about the world axes
+ * (its translation kept), its rotation re-orthonormalised. */
+Eigen::Isometry3d RotatedBy(const Eigen::Vector3d& rotation, const Eigen::Isometry3d& transform);
+
 /** The 6-D pose error (target - current): the translation, then RotationError,
  * both in the world frame. */
 Vector6d PoseError(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current);
