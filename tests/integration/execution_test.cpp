@@ -20,9 +20,13 @@ const char* kLeverFixtures =
     "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
     "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n";
 
+// The services of one test, in its own folder and on its own domain.
 struct Services {
+  explicit Services(const std::string& test)
+      : Services(TestDir(test), std::to_string(TestDomain())) {}
   Services(const std::string& dir, const std::string& domain)
-      : world({Bin("jig-world"), "--domain", domain, "--scene",
+      : dir(dir),
+        world({Bin("jig-world"), "--domain", domain, "--scene",
                std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--no-watch"},
               dir + "/world.log"),
         executor({Bin("jig-executor"), "--domain", domain, "--scene",
@@ -38,24 +42,26 @@ struct Services {
     ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
     ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
   }
+  // ana's client: the lever valve's fixtures, a moment for the planner and the
+  // executor to see them and the robot state, then `script`.
+  Process StartAna(const std::string& script) const {
+    return StartClient(dir, "ana", std::string(kLeverFixtures) + "sleep 1\n" + script);
+  }
+  std::string dir;
   Process world, executor, planner;
 };
 
 TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
-  const std::string dir = TestDir("execution");
-  const std::string domain = std::to_string(TestDomain());
-  Services s(dir, domain);
+  Services s("execution");
+  const std::string& dir = s.dir;
   s.WaitUntilReady();
-  Process ana = StartClient(
-      dir, "ana",
-      std::string(kLeverFixtures) +
-          "sleep 1\n"  // the planner and executor see the fixtures and the robot state
-          "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
-          "preview ana-1 step=1\nsleep 1\n"
-          "execute ana-1 step=1\nexecute ana-1 step=2\nwait executed ana-1 timeout=5\n"
-          "sleep 3\ngripper close\nsleep 0.2\nexecute ana-1 step=3\nsleep 6\ngripper open\nsleep "
-          "0.2\n"
-          "execute ana-1 step=4\nwait executed ana-1 timeout=60\nstatus\nrobot\n");
+  Process ana = s.StartAna(
+      "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
+      "preview ana-1 step=1\nsleep 1\n"
+      "execute ana-1 step=1\nexecute ana-1 step=2\nwait executed ana-1 timeout=5\n"
+      "sleep 3\ngripper close\nsleep 0.2\nexecute ana-1 step=3\nsleep 6\ngripper open\nsleep "
+      "0.2\n"
+      "execute ana-1 step=4\nwait executed ana-1 timeout=60\nstatus\nrobot\n");
   ASSERT_TRUE(ana.Wait(120s).has_value());
   const std::string alog = dir + "/ana.log";
   const std::string elog = ReadFile(dir + "/executor.log");
@@ -88,18 +94,15 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
 }
 
 TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
-  const std::string dir = TestDir("execution_moved");
-  const std::string domain = std::to_string(TestDomain());
-  Services s(dir, domain);
+  Services s("execution_moved");
+  const std::string& dir = s.dir;
   s.WaitUntilReady();
-  Process ana = StartClient(
-      dir, "ana",
-      std::string(kLeverFixtures) +
-          "sleep 1\nplan Plan(to=LeverHandle.pregrasp) budget=10\nwait plan timeout=60\n"
-          // Another look at the valve: the handle is 6 cm higher than planned for.
-          "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 "
-          "0.7071067811865476\"\n"
-          "sleep 1.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
+  Process ana = s.StartAna(
+      "plan Plan(to=LeverHandle.pregrasp) budget=10\nwait plan timeout=60\n"
+      // Another look at the valve: the handle is 6 cm higher than planned for.
+      "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 "
+      "0.7071067811865476\"\n"
+      "sleep 1.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
   Process ben = StartClient(dir, "ben", "wait plan ana-1 timeout=60\nsleep 4\nstatus\n");
   ASSERT_TRUE(ana.Wait(90s).has_value());
   ASSERT_TRUE(ben.Wait(90s).has_value());

@@ -11,14 +11,6 @@
 #include <string>
 #include <vector>
 
-namespace eprosima::fastdds::dds {
-class DataReader;
-class DataReaderListener;
-class DataWriter;
-class DataWriterListener;
-class Subscriber;
-}  // namespace eprosima::fastdds::dds
-
 namespace jig::dds {
 
 // Domain ids are parsed in core (every executable's --domain goes through CLI11 there).
