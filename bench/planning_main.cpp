@@ -332,7 +332,8 @@ Scenario WallCut(const world::Scene& scene) {
        Pose::FromXyzRpy(face.x() - 1.35, 0, 0, 0, 0, 0), World(without),
        [=](const robot::RobotModel& model, const Eigen::VectorXd& q, const Pose& grasp_base) {
          // Where the drill is in the hand: from the pose the grasp ended in.
-         const Pose tcp = model.LinkPose(q, model.LinkIndex("gripper_tcp"), grasp_base);
+         const Pose tcp = Pose::FromIsometry(
+             model.LinkPose(q, model.LinkIndex("gripper_tcp"), grasp_base.ToIsometry()));
          Fixtures f;
          f.Add("Box", "DrillBody", core::FrameRef::Link("gripper_tcp"), tcp.Inverse() * body_world,
                {{"size", Num(body.x()) + " " + Num(body.y()) + " " + Num(body.z())}});

@@ -250,7 +250,8 @@ std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session,
       }
       robot.emplace(q, r.base());
     }
-    return model->LinkPose(robot->first, index, robot->second);
+    return core::Pose::FromIsometry(
+        model->LinkPose(robot->first, index, robot->second.ToIsometry()));
   };
   const core::Pose world = core::ResolveInWorld(name, all, links);
   core::Pose parent_world;

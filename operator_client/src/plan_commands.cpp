@@ -88,11 +88,12 @@ std::string Client::Preview(const plan::PlanResult& r, bool joints, Json& json) 
         std::vector<std::string> path;
         const std::size_t stride = std::max<std::size_t>(1, seg.waypoints.size() / 5);
         for (std::size_t i = 0; i < seg.waypoints.size(); i += stride) {
-          const auto p = model_->LinkPose(seg.waypoints[i], tip).position;
+          const Eigen::Vector3d p = model_->LinkPose(seg.waypoints[i], tip).translation();
           path.push_back(fmt::format("{} {} {}", FormatFixed(p.x(), 3), FormatFixed(p.y(), 3),
                                      FormatFixed(p.z(), 3)));
         }
-        const core::Pose end = model_->LinkPose(seg.waypoints.back(), tip);
+        const core::Pose end =
+            core::Pose::FromIsometry(model_->LinkPose(seg.waypoints.back(), tip));
         js["final_pose"] = end.ToShortString();
         js["tip_path"] = path;
         out += "\n    gripper path: ";

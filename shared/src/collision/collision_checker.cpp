@@ -284,9 +284,7 @@ void CollisionChecker::ClearAttached() {
 bool CollisionChecker::InCollision(const Eigen::VectorXd& q, const core::Pose& base,
                                    Contact* contact) const {
   Impl& m = *impl_;
-  const std::vector<core::Pose> poses = m.model.LinkPoses(q, base);
-  std::vector<Eigen::Isometry3d> link_tf(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) link_tf[i] = poses[i].ToIsometry();
+  const std::vector<Eigen::Isometry3d> link_tf = m.model.LinkPoses(q, base.ToIsometry());
   for (Shape& s : m.shapes) {
     const Eigen::Isometry3d tf = link_tf[s.link] * s.in_link;
     s.object->setTransform(tf);

@@ -272,7 +272,7 @@ void Executor::SetMode(Mode mode) {
   if (mode == Mode::kTel) {
     // Teleoperation starts from where the robot is.
     tel_q_ = state_.q;
-    tel_ref_ = model_.LinkPose(tel_q_, tip_, state_.base).ToIsometry();
+    tel_ref_ = model_.LinkPose(tel_q_, tip_, state_.base.ToIsometry());
     tel_goal_ = tel_ref_;
   }
   HoldHere();
@@ -334,7 +334,7 @@ void Executor::StartNext() {
   const core::LinkPoseProvider links = [&](const std::string& link) -> std::optional<core::Pose> {
     const int index = model.LinkIndex(link);
     if (index < 0) return std::nullopt;
-    return model.LinkPose(q, index, base);
+    return core::Pose::FromIsometry(model.LinkPose(q, index, base.ToIsometry()));
   };
   ValidationResult v = validator_.Validate(item.segment, fixtures_, state_.q, base, links);
   if (!v.ok()) return refuse(v.reason);

@@ -309,8 +309,9 @@ void SimulatedRobot::Grasp(int object) {
 }
 
 void SimulatedRobot::UpdateKinematics() {
-  state_.tcp = model_->LinkPose(state_.q, tip_, state_.base);
-  jacobian_ = model_->Jacobian(state_.q, tip_, state_.base);
+  const Eigen::Isometry3d base = state_.base.ToIsometry();
+  state_.tcp = core::Pose::FromIsometry(model_->LinkPose(state_.q, tip_, base));
+  jacobian_ = model_->Jacobian(state_.q, tip_, base);
   // The coupling wrench on the tcp.
   Wrench w;
   if (grasped_ >= 0) {

@@ -132,7 +132,8 @@ class TsrConstraint : public ob::Constraint {
                 Eigen::Ref<Eigen::VectorXd> out) const override {
     Eigen::VectorXd q = full_;
     for (std::size_t i = 0; i < arm_.size(); ++i) q[arm_[i]] = x[static_cast<Eigen::Index>(i)];
-    const Vec6 w = tsr_.Coordinates(model_.LinkPose(q, tip_, base_));
+    const Vec6 w =
+        tsr_.Coordinates(core::Pose::FromIsometry(model_.LinkPose(q, tip_, base_.ToIsometry())));
     for (std::size_t i = 0; i < fixed_.size(); ++i) {
       double d = w[fixed_[i]] - tsr_.bounds(fixed_[i], 0);
       if (IsAngular(fixed_[i])) d = std::remainder(d, 2 * M_PI);
@@ -195,13 +196,15 @@ struct Planner::Search {
     return q;
   }
 
-  core::Pose Tip(const Eigen::VectorXd& q) const { return p.model_.LinkPose(q, p.tip_, p.base_); }
+  core::Pose Tip(const Eigen::VectorXd& q) const {
+    return core::Pose::FromIsometry(p.model_.LinkPose(q, p.tip_, p.base_.ToIsometry()));
+  }
 
   core::LinkPoseProvider Links(const Eigen::VectorXd& q) const {
     return [this, q](const std::string& link) -> std::optional<core::Pose> {
       const int index = p.model_.LinkIndex(link);
       if (index < 0) return std::nullopt;
-      return p.model_.LinkPose(q, index, p.base_);
+      return core::Pose::FromIsometry(p.model_.LinkPose(q, index, p.base_.ToIsometry()));
     };
   }
 
@@ -899,7 +902,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
           [this, &q0](const std::string& link) -> std::optional<core::Pose> {
         const int index = model_.LinkIndex(link);
         if (index < 0) return std::nullopt;
-        return model_.LinkPose(q0, index, base_);
+        return core::Pose::FromIsometry(model_.LinkPose(q0, index, base_.ToIsometry()));
       };
       for (auto& tag : seg.tags) {
         try {

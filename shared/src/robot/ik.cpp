@@ -233,7 +233,10 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
     if (attempt.converged) {
       if (!accept || accept(attempt.q)) {
         result.status = IkResult::Status::kSolved;
-        result.residual = region.Displacement(model.LinkPose(attempt.q, tip, base)).norm();
+        result.residual =
+            region
+                .Displacement(core::Pose::FromIsometry(model.LinkPose(attempt.q, tip, base_frame)))
+                .norm();
         result.q = std::move(attempt.q);
         return result;
       }
@@ -249,7 +252,8 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
 
   result.status = IkResult::Status::kUnreachable;
   result.q = best.q;
-  result.residual = region.Displacement(model.LinkPose(best.q, tip, base)).norm();
+  result.residual =
+      region.Displacement(core::Pose::FromIsometry(model.LinkPose(best.q, tip, base_frame))).norm();
   const std::string residual = fmt::format("{:.3g} m / {:.3g} rad", best.error.head<3>().norm(),
                                            best.error.tail<3>().norm());
   if (rejected == total) {

@@ -86,28 +86,25 @@ bool RobotModel::WithinLimits(const Eigen::VectorXd& q, double tolerance) const 
   return true;
 }
 
-std::vector<core::Pose> RobotModel::LinkPoses(const Eigen::VectorXd& q,
-                                              const core::Pose& base) const {
+std::vector<Eigen::Isometry3d> RobotModel::LinkPoses(const Eigen::VectorXd& q,
+                                                     const Eigen::Isometry3d& base) const {
   CheckSize(q, num_variables(), name_);
-  const std::vector<Eigen::Isometry3d> frames = ForwardKinematics(*this, q, base.ToIsometry());
-  std::vector<core::Pose> poses;
-  poses.reserve(frames.size());
-  for (const Eigen::Isometry3d& frame : frames) poses.push_back(core::Pose::FromIsometry(frame));
-  return poses;
+  return ForwardKinematics(*this, q, base);
 }
 
-core::Pose RobotModel::LinkPose(const Eigen::VectorXd& q, int link, const core::Pose& base) const {
+Eigen::Isometry3d RobotModel::LinkPose(const Eigen::VectorXd& q, int link,
+                                       const Eigen::Isometry3d& base) const {
   CheckSize(q, num_variables(), name_);
-  return core::Pose::FromIsometry(KinematicChain(*this, link).TipPose(q, base.ToIsometry()));
+  return KinematicChain(*this, link).TipPose(q, base);
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::Jacobian(const Eigen::VectorXd& q, int link,
-                                                              const core::Pose& base) const {
+                                                              const Eigen::Isometry3d& base) const {
   CheckSize(q, num_variables(), name_);
   std::vector<int> all(num_variables());
   for (int v = 0; v < num_variables(); ++v) all[v] = v;
   Matrix6Xd jacobian(6, num_variables());
-  KinematicChain(*this, link, all).Evaluate(q, base.ToIsometry(), jacobian);
+  KinematicChain(*this, link, all).Evaluate(q, base, jacobian);
   return jacobian;
 }
 

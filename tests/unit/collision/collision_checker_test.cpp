@@ -28,10 +28,10 @@ std::string ToyUrdf(bool disable_base_hand) {
     <collision><origin xyz="0.225 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.02" length="0.45"/></geometry></collision>
   </link>
 )") +
-         test::JointXml({"j1", "revolute", "base", "arm", "0 0 0.3", "0 0 1",
-                         R"(lower="-3.1" upper="3.1" effort="10" velocity="1")"}) +
-         test::JointXml({"j2", "revolute", "arm", "hand", "0.4 0 0", "0 1 0",
-                         R"(lower="-2.5" upper="2.5" effort="10" velocity="1")"}) +
+         test::JointXml("j1", "revolute", "base", "arm", "0 0 0.3", "0 0 1",
+                        R"(lower="-3.1" upper="3.1" effort="10" velocity="1")") +
+         test::JointXml("j2", "revolute", "arm", "hand", "0.4 0 0", "0 1 0",
+                        R"(lower="-2.5" upper="2.5" effort="10" velocity="1")") +
          (disable_base_hand ? "  <disable_collisions link1=\"base\" link2=\"hand\"/>\n" : "") +
          "</robot>\n";
 }

@@ -18,8 +18,6 @@ const core::Author kBob{"bob", 2};
 
 const plan::Segment& Seg(int i) { return testing::ValvePlan().segments.at(i); }
 
-int TipIndex() { return Chimp().LinkIndex("gripper_tcp"); }
-
 struct Rig {
   SimulatedRobot* sim = nullptr;
   std::unique_ptr<Executor> ex;
@@ -145,7 +143,7 @@ TEST_F(ExecutorTest, AdjustsForAFixtureMovedWithinTheToleranceAndEndsNearTheMove
   TickUntilIdle(*rig.ex);
   EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentAdjusted).size(), 2u);
   ASSERT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
-  const core::Pose planned = Chimp().LinkPose(Seg(1).waypoints.back(), TipIndex());
+  const core::Pose planned = jig::test::TcpPose(Seg(1).waypoints.back());
   const core::Pose reached = rig.ex->robot().ReadState().tcp;
   EXPECT_LT((reached.position - (planned.position + shift)).norm(), 0.003)
       << "reached " << reached.ToShortString() << ", planned " << planned.ToShortString();
@@ -236,7 +234,7 @@ TEST_F(ExecutorTest, PreviewRunsOnACopy) {
   Rig rig = MakeRig();
   PreviewResult p = rig.ex->Preview(Seg(0));
   EXPECT_TRUE(p.ok) << p.reason;
-  const core::Pose planned = Chimp().LinkPose(Seg(0).waypoints.back(), TipIndex());
+  const core::Pose planned = jig::test::TcpPose(Seg(0).waypoints.back());
   EXPECT_LT((p.tcp.position - planned.position).norm(), 0.005);
   EXPECT_GT(p.duration, Seg(0).duration() - 0.01);
   EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Home()), 1e-9);

@@ -91,7 +91,6 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   store_.Apply(store_.PrepareSet(kBob, "Handle", {}, moved));
   const plan::Segment& s = Approach();
   const core::Pose delta = moved * handle.Inverse();
-  const int tip = Chimp().LinkIndex("gripper_tcp");
   // Every waypoint moves with the handle: first find where the segment now starts.
   ValidationOptions loose;
   loose.start_tolerance = 10;
@@ -101,8 +100,8 @@ TEST_F(SegmentValidationTest, AdjustsASegmentAlongAFixtureMovedWithinTheToleranc
   ASSERT_EQ(r.moved, std::vector<std::string>{"Handle"});
   EXPECT_LT(r.max_ik_residual, 1e-4);
   for (std::size_t i = 1; i < s.waypoints.size(); ++i) {
-    const core::Pose want = delta * Chimp().LinkPose(s.waypoints[i], tip);
-    const core::Pose got = Chimp().LinkPose(r.segment.waypoints[i], tip);
+    const core::Pose want = delta * jig::test::TcpPose(s.waypoints[i]);
+    const core::Pose got = jig::test::TcpPose(r.segment.waypoints[i]);
     EXPECT_LT((want.position - got.position).norm(), 2e-4) << i;
     EXPECT_LT(want.orientation.angularDistance(got.orientation), 2e-4) << i;
     EXPECT_LT((r.segment.waypoints[i] - s.waypoints[i]).norm(), 0.2) << i;  // a small change
@@ -132,10 +131,8 @@ TEST_F(SegmentValidationTest, AdjustsAMotionToAFixtureFromWhereTheRobotIs) {
   ValidationResult r = validator_.Validate(s, store_.all(), s.waypoints.front(), {});
   ASSERT_EQ(r.status, ValidationResult::Status::kAdjusted) << r.reason;
   EXPECT_EQ(r.segment.waypoints.front(), s.waypoints.front());
-  const int tip = Chimp().LinkIndex("gripper_tcp");
-  const core::Pose want = (moved * handle.Inverse()) * Chimp().LinkPose(s.waypoints.back(), tip);
-  EXPECT_LT((Chimp().LinkPose(r.segment.waypoints.back(), tip).position - want.position).norm(),
-            2e-4);
+  const core::Pose want = (moved * handle.Inverse()) * jig::test::TcpPose(s.waypoints.back());
+  EXPECT_LT((jig::test::TcpPose(r.segment.waypoints.back()).position - want.position).norm(), 2e-4);
 }
 
 TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {

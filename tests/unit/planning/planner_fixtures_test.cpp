@@ -15,9 +15,7 @@ using test::Chimp;
 using test::Home;
 using Store = test::FixtureBuilder;
 
-core::Pose TipAt(const Eigen::VectorXd& q, const core::Pose& base = core::Pose::Identity()) {
-  return Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base);
-}
+using test::TcpPose;
 
 const auto Columns = core::Pose::RotationFromAxes;
 
@@ -51,15 +49,15 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
       BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 3u);
-  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
-  const core::Pose lifted = TipAt(r.segments[2].waypoints.back());
+  const core::Pose grasp = TcpPose(r.segments[2].waypoints.front());
+  const core::Pose lifted = TcpPose(r.segments[2].waypoints.back());
   // The fixture's frame is rolled, but the direction (0 0 1) is in it: rolled 0.3 rad about x.
   const Eigen::Vector3d up =
       Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
   EXPECT_LT((lifted.position - (grasp.position + 0.15 * up)).norm(), 1e-3);
   EXPECT_LT(lifted.orientation.angularDistance(grasp.orientation), 1e-3);
   for (const auto& q : r.segments[2].waypoints) {
-    const Eigen::Vector3d d = TipAt(q).position - grasp.position;
+    const Eigen::Vector3d d = TcpPose(q).position - grasp.position;
     EXPECT_LT((d - d.dot(up) * up).norm(), 2e-3);  // on the line
   }
   EXPECT_EQ(r.segments[2].tags[0].name, "V");
@@ -72,8 +70,8 @@ TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
                            "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
                    BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
-  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
-  const core::Pose back = TipAt(r.segments[3].waypoints.back());
+  const core::Pose grasp = TcpPose(r.segments[2].waypoints.front());
+  const core::Pose back = TcpPose(r.segments[3].waypoints.back());
   EXPECT_LT((back.position - grasp.position).norm(), 1e-3);
 }
 
@@ -118,7 +116,7 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   const core::Pose base = core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0);
   // The bit's tip in the path frame.
   auto tip = [&](const Eigen::VectorXd& q) {
-    return d.path.Inverse() * (TipAt(q, base) * Eigen::Vector3d(0, 0.1, 0.215));
+    return d.path.Inverse() * (TcpPose(q, base) * Eigen::Vector3d(0, 0.1, 0.215));
   };
   const Eigen::Vector3d v0(-0.15, -0.1, 0), v1(0.15, -0.1, 0), v2(0, 0.16, 0);
   EXPECT_LT((tip(r.segments[0].waypoints.back()) - v0).norm(), 1e-3);
@@ -137,7 +135,7 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   // The bit points into the wall all along.
   for (const auto& q : r.segments[3].waypoints) {
     const Eigen::Vector3d axis =
-        d.path.orientation.inverse() * (TipAt(q, base).orientation * Eigen::Vector3d::UnitZ());
+        d.path.orientation.inverse() * (TcpPose(q, base).orientation * Eigen::Vector3d::UnitZ());
     EXPECT_LT((axis - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
   }
 }
@@ -191,14 +189,15 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
   double turned = 0;
   const auto& turn = r.segments[2].waypoints;
   for (std::size_t i = 1; i < turn.size(); ++i) {
-    Eigen::Vector3d a = TipAt(turn[i - 1], base).position - hub,
-                    b = TipAt(turn[i], base).position - hub;
+    Eigen::Vector3d a = TcpPose(turn[i - 1], base).position - hub,
+                    b = TcpPose(turn[i], base).position - hub;
     a -= a.dot(axis) * axis;
     b -= b.dot(axis) * axis;
     turned += std::atan2(a.cross(b).dot(axis), a.dot(b));
   }
   EXPECT_NEAR(turned, 2 * M_PI, 0.02);
-  EXPECT_LT((TipAt(turn.back(), base).position - TipAt(turn.front(), base).position).norm(), 1e-3);
+  EXPECT_LT((TcpPose(turn.back(), base).position - TcpPose(turn.front(), base).position).norm(),
+            1e-3);
   EXPECT_EQ(r.segments[2].controller, "workspace_force");
 }
 

@@ -41,9 +41,8 @@ TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
     EXPECT_LT((r.segments[i].waypoints.front() - r.segments[i - 1].waypoints.back()).norm(), 1e-9);
   }
   // The turn ends with the handle turned by the goal angle about the axis.
-  const int tip = Chimp().LinkIndex("gripper_tcp");
-  const core::Pose before = Chimp().LinkPose(r.segments[2].waypoints.front(), tip);
-  const core::Pose after = Chimp().LinkPose(r.segments[2].waypoints.back(), tip);
+  const core::Pose before = test::TcpPose(r.segments[2].waypoints.front());
+  const core::Pose after = test::TcpPose(r.segments[2].waypoints.back());
   const Eigen::Vector3d hub(0.95, -0.3, 1.0);
   const Eigen::Vector3d a = (before.position - hub), b = (after.position - hub);
   EXPECT_NEAR(std::acos(a.normalized().dot(b.normalized())), M_PI / 2, 0.02);

@@ -33,6 +33,10 @@ class IkTest : public ::testing::Test {
     q.head<7>() << 0, 0.8, 0, -1.2, 0, 0.9, 0;
     return q;
   }
+  // The tcp's pose at `q`, the base at `base`.
+  Pose TcpAt(const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const {
+    return Pose::FromIsometry(chimp_.LinkPose(q, tcp_, base.ToIsometry()));
+  }
 };
 
 TEST_F(IkTest, SolvesRandomReachablePosesWithinLimits) {
@@ -42,7 +46,7 @@ TEST_F(IkTest, SolvesRandomReachablePosesWithinLimits) {
   constexpr int kTrials = 200;
   for (int trial = 0; trial < kTrials; ++trial) {
     const Eigen::VectorXd goal = test::RandomArm(chimp_, rng);
-    const Pose target = chimp_.LinkPose(goal, tcp_);
+    const Pose target = TcpAt(goal);
     const auto start = std::chrono::steady_clock::now();
     const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -50,7 +54,7 @@ TEST_F(IkTest, SolvesRandomReachablePosesWithinLimits) {
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
     ++solved;
     EXPECT_TRUE(chimp_.WithinLimits(result.q));
-    const Pose reached = chimp_.LinkPose(result.q, tcp_);
+    const Pose reached = TcpAt(result.q);
     EXPECT_LT((reached.position - target.position).norm(), 1e-4);
     EXPECT_LT(test::AngleBetween(reached, target), 1e-4);
     EXPECT_LT(result.residual, 2e-4);
@@ -70,7 +74,7 @@ TEST_F(IkTest, NearbySeedIsFast) {
   double seconds = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     const Eigen::VectorXd goal = test::RandomArm(chimp_, rng);
-    const Pose target = chimp_.LinkPose(goal, tcp_);
+    const Pose target = TcpAt(goal);
     Eigen::VectorXd seed = goal;
     for (int v = 0; v < 7; ++v) seed[v] += noise(rng);
     const auto start = std::chrono::steady_clock::now();
@@ -110,8 +114,8 @@ TEST_F(IkTest, FreeYawSolutionLiesInTheRegion) {
   region.bounds.row(5) << -M_PI / 2, M_PI / 2;
   const IkResult result = SolveIk(chimp_, region, tcp_, Ready(), Pose::Identity(), rng);
   ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
-  EXPECT_TRUE(region.Contains(chimp_.LinkPose(result.q, tcp_), 2e-4))
-      << region.Displacement(chimp_.LinkPose(result.q, tcp_)).transpose();
+  EXPECT_TRUE(region.Contains(TcpAt(result.q), 2e-4))
+      << region.Displacement(TcpAt(result.q)).transpose();
   EXPECT_TRUE(chimp_.WithinLimits(result.q));
 }
 
@@ -136,7 +140,7 @@ TEST_F(IkTest, AcceptRejectingEverySolutionIsUnreachable) {
 
 TEST_F(IkTest, SomeRejectedSomeNotConvergedSaysBoth) {
   std::mt19937 rng(2);
-  const Pose target = chimp_.LinkPose(Ready(), tcp_);
+  const Pose target = TcpAt(Ready());
   int calls = 0;
   const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng, {},
                                   [&](const Eigen::VectorXd&) {
@@ -157,7 +161,7 @@ TEST_F(IkTest, SomeRejectedSomeNotConvergedSaysBoth) {
 
 TEST_F(IkTest, AcceptCanRejectSomeSolutions) {
   std::mt19937 rng(4);
-  const Pose target = chimp_.LinkPose(Ready(), tcp_);
+  const Pose target = TcpAt(Ready());
   int calls = 0;
   // Refuses elbow-down solutions of the kind the seed gives (q4 < 0).
   const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng, {},
@@ -170,7 +174,7 @@ TEST_F(IkTest, AcceptCanRejectSomeSolutions) {
   EXPECT_GE(result.attempts, 2);
   EXPECT_GE(calls, 2);  // the seed's own solution was refused
   EXPECT_LE(calls, result.attempts);
-  EXPECT_LT((chimp_.LinkPose(result.q, tcp_).position - target.position).norm(), 1e-4);
+  EXPECT_LT((TcpAt(result.q).position - target.position).norm(), 1e-4);
 }
 
 TEST_F(IkTest, MovesOnlyTheGivenVariables) {
@@ -178,8 +182,8 @@ TEST_F(IkTest, MovesOnlyTheGivenVariables) {
   Eigen::VectorXd seed = Ready();
   seed[7] = 0.03;  // fingers: not on the tcp chain, kept
   seed[0] = 0.4;   // arm_joint_1 held by restricting the variables
-  const Pose target = chimp_.LinkPose(
-      (Eigen::VectorXd(9) << 0.4, 0.6, 0.2, -1.0, 0.1, 1.0, 0.3, 0, 0).finished(), tcp_);
+  const Pose target =
+      TcpAt((Eigen::VectorXd(9) << 0.4, 0.6, 0.2, -1.0, 0.1, 1.0, 0.3, 0, 0).finished());
   IkOptions options;
   options.variables = {1, 2, 3, 4, 5, 6};
   const IkResult result =
@@ -195,10 +199,10 @@ TEST_F(IkTest, WorksWithABasePose) {
   const Pose base = Pose::FromXyzRpy(2, -1, 0, 0, 0, 2.5);
   std::mt19937 qrng(11);
   for (int trial = 0; trial < 20; ++trial) {
-    const Pose target = chimp_.LinkPose(test::RandomArm(chimp_, qrng), tcp_, base);
+    const Pose target = TcpAt(test::RandomArm(chimp_, qrng), base);
     const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), base, rng);
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
-    EXPECT_LT((chimp_.LinkPose(result.q, tcp_, base).position - target.position).norm(), 1e-4);
+    EXPECT_LT((TcpAt(result.q, base).position - target.position).norm(), 1e-4);
   }
 }
 
@@ -217,7 +221,7 @@ TEST_F(IkTest, ReachesAGraspCylinderOnATable) {
     const Tsr tsr = core::test::Find(constraints, name).tsr;
     const IkResult result = SolveIk(chimp_, tsr, tcp_, Ready(), Pose::Identity(), rng);
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << name << ": " << result.reason;
-    const Pose tcp = chimp_.LinkPose(result.q, tcp_);
+    const Pose tcp = TcpAt(result.q);
     EXPECT_TRUE(tsr.Contains(tcp, 2e-4)) << name;
     // y along the cylinder axis (world z), z pointing at the axis (horizontal).
     const Eigen::Matrix3d r = tcp.orientation.toRotationMatrix();

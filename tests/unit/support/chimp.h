@@ -25,6 +25,14 @@ inline Eigen::VectorXd Home() {
   return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables()));
 }
 
+/** The gripper tool frame's pose at `q`, the base at `base`, as fixtures and
+ * TSRs take poses. */
+inline core::Pose TcpPose(const Eigen::VectorXd& q,
+                          const core::Pose& base = core::Pose::Identity()) {
+  return core::Pose::FromIsometry(
+      Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base.ToIsometry()));
+}
+
 /** Fixtures made the way an operator makes them: validated by the store. */
 class FixtureBuilder {
  public:

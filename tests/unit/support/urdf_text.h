@@ -6,24 +6,18 @@
 
 namespace jig::test {
 
-/** One URDF <joint>: `limit` is the <limit> element's attributes (none when
- * empty), `axis` and `rpy` are left out when empty. */
-struct UrdfJoint {
-  std::string name, type, parent, child;
-  std::string xyz = "0 0 0";
-  std::string axis;
-  std::string limit;
-  std::string rpy;
-};
-
-inline std::string JointXml(const UrdfJoint& j) {
-  std::string xml = "  <joint name=\"" + j.name + "\" type=\"" + j.type +
-                    "\">\n    <parent link=\"" + j.parent + "\"/><child link=\"" + j.child +
-                    "\"/><origin xyz=\"" + j.xyz + "\"";
-  if (!j.rpy.empty()) xml += " rpy=\"" + j.rpy + "\"";
+/** One URDF <joint>: `limit` holds the <limit> element's attributes (no element
+ * when empty); `axis` and `rpy` are left out when empty. */
+inline std::string JointXml(const std::string& name, const std::string& type,
+                            const std::string& parent, const std::string& child,
+                            const std::string& xyz = "0 0 0", const std::string& axis = "",
+                            const std::string& limit = "", const std::string& rpy = "") {
+  std::string xml = "  <joint name=\"" + name + "\" type=\"" + type + "\">\n    <parent link=\"" +
+                    parent + "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz + "\"";
+  if (!rpy.empty()) xml += " rpy=\"" + rpy + "\"";
   xml += "/>";
-  if (!j.axis.empty()) xml += "<axis xyz=\"" + j.axis + "\"/>";
-  if (!j.limit.empty()) xml += "\n    <limit " + j.limit + "/>";
+  if (!axis.empty()) xml += "<axis xyz=\"" + axis + "\"/>";
+  if (!limit.empty()) xml += "\n    <limit " + limit + "/>";
   return xml + "\n  </joint>\n";
 }
 

@@ -50,8 +50,8 @@ struct Joint {
  * Links are numbered depth-first from the root (link 0), children in document
  * order; joints and variables follow the same order, so a chain's variables are
  * contiguous and root-first (chimp.urdf: arm_joint_1..7, then the two fingers).
- * LinkPose(s) and Jacobian take and give core::Pose; they are the kinematics
- * toolkit (<jig/robot/kinematics.h>, on Eigen::Isometry3d) for one call. */
+ * LinkPose(s) and Jacobian are the kinematics toolkit (<jig/robot/kinematics.h>)
+ * for one call, on Eigen::Isometry3d like it. */
 class RobotModel {
  public:
   /** @throws std::invalid_argument naming the file and the element for a missing
@@ -86,16 +86,18 @@ class RobotModel {
 
   /** Every link's pose for configuration `q` (size num_variables()), in the frame of
    * `base` (the root link's pose in the world). */
-  std::vector<core::Pose> LinkPoses(const Eigen::VectorXd& q,
-                                    const core::Pose& base = core::Pose::Identity()) const;
-  core::Pose LinkPose(const Eigen::VectorXd& q, int link,
-                      const core::Pose& base = core::Pose::Identity()) const;
+  std::vector<Eigen::Isometry3d> LinkPoses(
+      const Eigen::VectorXd& q,
+      const Eigen::Isometry3d& base = Eigen::Isometry3d::Identity()) const;
+  Eigen::Isometry3d LinkPose(const Eigen::VectorXd& q, int link,
+                             const Eigen::Isometry3d& base = Eigen::Isometry3d::Identity()) const;
 
   /** The 6 x num_variables() geometric Jacobian of the point `link` origin (rows:
    * linear velocity, then angular velocity, world frame) w.r.t. q. Columns of
    * variables not on the root-to-link chain are zero. */
   Eigen::Matrix<double, 6, Eigen::Dynamic> Jacobian(
-      const Eigen::VectorXd& q, int link, const core::Pose& base = core::Pose::Identity()) const;
+      const Eigen::VectorXd& q, int link,
+      const Eigen::Isometry3d& base = Eigen::Isometry3d::Identity()) const;
 
   /** Variables that move `link` (root-to-link chain), in order from the root. */
   std::vector<int> ChainVariables(int link) const;
