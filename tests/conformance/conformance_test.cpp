@@ -30,6 +30,21 @@ std::string DigestOf(const std::string& log) {
   return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
 }
 
+// Runs jig-test-inject with `args` on this test's domain, then a client `zed` who
+// creates `marker` (written after the injected sample, so a reader that has the
+// marker has had its chance at the sample). Returns why it failed, "" if not.
+std::string Inject(const std::string& dir, const std::vector<std::string>& args,
+                   const std::string& marker) {
+  std::vector<std::string> argv = {Bin("jig-test-inject"), "--domain",
+                                   std::to_string(TestDomain())};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Process inject(argv, dir + "/inject.log");
+  if (inject.Wait(30s) != 0) return "jig-test-inject failed: " + ReadFile(dir + "/inject.log");
+  Process zed = StartClient(dir, "zed", Cylinder(marker));
+  if (zed.Wait(kExit) != 0) return "zed failed: " + ReadFile(dir + "/zed.log");
+  return "";
+}
+
 // The fixture a `fixture show` result describes (the client prints it under "fixture").
 const Json& Shown(const Json& result) { return result.at("fixture"); }
 
@@ -225,13 +240,12 @@ TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
   ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait fixture", 30s)) << ReadFile(dir + "/ben.log");
   // zoe edited revision 1 at the same time as ana: her revision 2 was made
   // without seeing ana's, and wins the tie on the author name.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "Valve", "--author", "zoe",
-                  "--generation", "1", "--revision", "2", "--base", "1", "--param", "radius=0.05",
-                  "--param", "length=0.6", "--readers", "2"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
-  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(
+      Inject(dir,
+             {"--name", "Valve", "--author", "zoe", "--generation", "1", "--revision", "2",
+              "--base", "1", "--param", "radius=0.05", "--param", "length=0.6", "--readers", "2"},
+             "Injected"),
+      "");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   auto conflicts = Events(dir + "/ana.log", "conflict");
@@ -265,13 +279,12 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
                       Cylinder("G1", "0.07") + "sleep 1\nfixture digest\n");
   ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait gone", 30s)) << ReadFile(dir + "/ben.log");
   // A writer that never saw the delete publishes revision 9 of the old incarnation.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G1", "--author", "mallory",
-                  "--generation", "1", "--revision", "9", "--base", "8", "--param", "radius=0.1",
-                  "--param", "length=0.5", "--readers", "2"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
-  ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(
+      Inject(dir,
+             {"--name", "G1", "--author", "mallory", "--generation", "1", "--revision", "9",
+              "--base", "8", "--param", "radius=0.1", "--param", "length=0.5", "--readers", "2"},
+             "Injected"),
+      "");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   for (const std::string op : {"ana", "ben"}) {
@@ -335,12 +348,11 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   EXPECT_EQ(ana.Wait(1s), 1);  // the script had failing commands
 
   // A sample that a faulty peer publishes is dropped by every client, with the reason.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G9", "--author", "mallory",
-                  "--param", "radius=0.05", "--param", "length=0.3", "--override", "radius=-1"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Checked"));
-  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(Inject(dir,
+                   {"--name", "G9", "--author", "mallory", "--param", "radius=0.05", "--param",
+                    "length=0.3", "--override", "radius=-1"},
+                   "Checked"),
+            "");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   const std::string blog = dir + "/ben.log";
   EXPECT_EQ(Field(Results(blog, "fixture digest").at(0), "count"), "4");  // G1 G0 B1 Checked

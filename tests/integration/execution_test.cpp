@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
 
 #include "harness.h"
@@ -33,14 +34,20 @@ struct Services {
                   std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--speed", "20",
                   "--base", "0 -0.55 0 0 0 0"},
                  dir + "/executor.log"),
-        planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log") {}
-  // The world map published, the executor's status and state on their topics, a
-  // planner reading requests (it gets the durable map as the test did).
+        planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log") {
+    WaitUntilReady();
+  }
+  // Until the world map is published, the executor's status and state are on
+  // their topics and a planner reads requests (it gets the durable map as this
+  // test did). @throws std::runtime_error (failing the test) with what is missing.
   void WaitUntilReady() {
     Readiness ready;
-    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
-    ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
-    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
+    const auto check = [&ready](bool ok, const Process& process) {
+      if (!ok) throw std::runtime_error(ready.missing() + "\n" + ReadFile(process.log()));
+    };
+    check(ready.WaitForWorld("valves", 20s), world);
+    check(ready.WaitForExecutor(20s), executor);
+    check(ready.WaitForPlanner(20s), planner);
   }
   // ana's client: the lever valve's fixtures, a moment for the planner and the
   // executor to see them and the robot state, then `script`.
@@ -53,8 +60,6 @@ struct Services {
 
 TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   Services s("execution");
-  const std::string& dir = s.dir;
-  s.WaitUntilReady();
   Process ana = s.StartAna(
       "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
       "preview ana-1 step=1\nsleep 1\n"
@@ -63,8 +68,8 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
       "0.2\n"
       "execute ana-1 step=4\nwait executed ana-1 timeout=60\nstatus\nrobot\n");
   ASSERT_TRUE(ana.Wait(120s).has_value());
-  const std::string alog = dir + "/ana.log";
-  const std::string elog = ReadFile(dir + "/executor.log");
+  const std::string alog = s.dir + "/ana.log";
+  const std::string elog = ReadFile(s.dir + "/executor.log");
   for (int step = 0; step < 4; ++step) {
     EXPECT_NE(elog.find("segment_ended ana-1/" + std::to_string(step)), std::string::npos)
         << "step " << step + 1 << "\n"
@@ -95,34 +100,32 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
 
 TEST(IntegrationTest, ExecutorRefusesASegmentWhoseFixtureMovedTooFar) {
   Services s("execution_moved");
-  const std::string& dir = s.dir;
-  s.WaitUntilReady();
   Process ana = s.StartAna(
       "plan Plan(to=LeverHandle.pregrasp) budget=10\nwait plan timeout=60\n"
       // Another look at the valve: the handle is 6 cm higher than planned for.
       "fixture set LeverHandle pose=\"1.10 -0.67 1.06 0 0 0.7071067811865475 "
       "0.7071067811865476\"\n"
       "sleep 1.5\nexecute ana-1\nwait executed ana-1 timeout=30\nstatus\n");
-  Process ben = StartClient(dir, "ben", "wait plan ana-1 timeout=60\nsleep 4\nstatus\n");
+  Process ben = StartClient(s.dir, "ben", "wait plan ana-1 timeout=60\nsleep 4\nstatus\n");
   ASSERT_TRUE(ana.Wait(90s).has_value());
   ASSERT_TRUE(ben.Wait(90s).has_value());
-  const std::string alog = dir + "/ana.log";
+  const std::string alog = s.dir + "/ana.log";
   auto waited = Results(alog, "wait executed");
   ASSERT_EQ(waited.size(), 1u) << ReadFile(alog);
   EXPECT_EQ(Field(waited[0], "ok"), "false")
-      << ReadFile(alog) << ReadFile(dir + "/executor.log") << ReadFile(dir + "/planner.log");
+      << ReadFile(alog) << ReadFile(s.dir + "/executor.log") << ReadFile(s.dir + "/planner.log");
   const std::string error = Field(waited[0], "error");
   EXPECT_NE(error.find("fixture 'LeverHandle' moved 6.0 cm"), std::string::npos) << error;
   EXPECT_NE(error.find("revision 1"), std::string::npos) << error;
   EXPECT_NE(error.find("revision 2"), std::string::npos) << error;
   // The stop reason reaches every operator.
-  auto ben_status = Results(dir + "/ben.log", "status");
-  ASSERT_EQ(ben_status.size(), 1u) << ReadFile(dir + "/ben.log");
+  auto ben_status = Results(s.dir + "/ben.log", "status");
+  ASSERT_EQ(ben_status.size(), 1u) << ReadFile(s.dir + "/ben.log");
   EXPECT_NE(Field(ben_status[0], "last_stop_reason").find("LeverHandle"), std::string::npos)
       << ben_status[0];
-  EXPECT_FALSE(Events(dir + "/ben.log", "executor").empty());
+  EXPECT_FALSE(Events(s.dir + "/ben.log", "executor").empty());
   // The robot did not move.
-  EXPECT_EQ(ReadFile(dir + "/executor.log").find("segment_started ana-1"), std::string::npos);
+  EXPECT_EQ(ReadFile(s.dir + "/executor.log").find("segment_started ana-1"), std::string::npos);
 }
 
 }  // namespace
