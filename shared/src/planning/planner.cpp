@@ -541,7 +541,7 @@ struct Planner::Search {
       core::Tsr point;
       point.origin = A.PoseAt(w);
       const robot::IkResult r =
-          robot::SolveIk(p.model_, point, p.tip_, CentredSeed(q), p.base_, p.rng_, ik);
+          robot::SolveIk(p.model_, point, p.tip_, CentredSeed(q), p.base_.ToIsometry(), p.rng_, ik);
       const double fraction = static_cast<double>(k - 1) / n;
       if (r.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,
@@ -620,7 +620,7 @@ struct Planner::Search {
     ik.variables = p.arm_;
     ik.restarts = 10;
     const robot::IkResult goal_ik =
-        robot::SolveIk(p.model_, rs.to, p.tip_, q0, p.base_, p.rng_, ik,
+        robot::SolveIk(p.model_, rs.to, p.tip_, q0, p.base_.ToIsometry(), p.rng_, ik,
                        [this](const Eigen::VectorXd& q) { return p.Valid(q); });
     if (goal_ik.status != robot::IkResult::Status::kSolved) {
       Fail(Status::kUnreachable, step, StepName(step) + ": " + goal_ik.reason);
@@ -777,7 +777,7 @@ struct Planner::Search {
       ik.restarts = k == 0 ? 5 : 2;
       SetExclusions(rs->exclusions);
       const robot::IkResult goal =
-          robot::SolveIk(p.model_, rs->to, p.tip_, seed, p.base_, p.rng_, ik,
+          robot::SolveIk(p.model_, rs->to, p.tip_, seed, p.base_.ToIsometry(), p.rng_, ik,
                          [this](const Eigen::VectorXd& c) { return p.Valid(c); });
       if (goal.status != robot::IkResult::Status::kSolved) {
         Fail(Status::kUnreachable, step,

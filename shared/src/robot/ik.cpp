@@ -91,7 +91,7 @@ struct Attempt {
 }  // namespace
 
 IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
-                 const Eigen::VectorXd& seed, const core::Pose& base, std::mt19937& rng,
+                 const Eigen::VectorXd& seed, const Eigen::Isometry3d& base, std::mt19937& rng,
                  const IkOptions& options,
                  const std::function<bool(const Eigen::VectorXd&)>& accept) {
   const int n = model.num_variables();
@@ -126,7 +126,7 @@ IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
                                 std::to_string(kMaxFixed) + " are supported");
   }
   const KinematicChain chain(model, tip, variables);
-  const Eigen::Isometry3d base_frame = base.ToIsometry();
+  const Eigen::Isometry3d& base_frame = base;
   const Region target(region);
   Eigen::VectorXd lower(k), upper(k);
   for (int c = 0; c < k; ++c) {

@@ -48,7 +48,8 @@ TEST_F(IkTest, SolvesRandomReachablePosesWithinLimits) {
     const Eigen::VectorXd goal = test::RandomArm(chimp_, rng);
     const Pose target = TcpAt(goal);
     const auto start = std::chrono::steady_clock::now();
-    const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng);
+    const IkResult result =
+        SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Eigen::Isometry3d::Identity(), rng);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     attempts += result.attempts;
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
@@ -78,7 +79,8 @@ TEST_F(IkTest, NearbySeedIsFast) {
     Eigen::VectorXd seed = goal;
     for (int v = 0; v < 7; ++v) seed[v] += noise(rng);
     const auto start = std::chrono::steady_clock::now();
-    const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, seed, Pose::Identity(), rng);
+    const IkResult result =
+        SolveIk(chimp_, FixedAt(target), tcp_, seed, Eigen::Isometry3d::Identity(), rng);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (result.status == IkResult::Status::kSolved && result.attempts == 1) ++solved;
   }
@@ -92,7 +94,8 @@ TEST_F(IkTest, NearbySeedIsFast) {
 TEST_F(IkTest, FarPoseIsUnreachableWithTheBestResidual) {
   std::mt19937 rng(1);
   const Pose far = Pose::FromXyzRpy(3.5, 0, 1.1, 0, M_PI / 2, 0);
-  const IkResult result = SolveIk(chimp_, FixedAt(far), tcp_, Ready(), Pose::Identity(), rng);
+  const IkResult result =
+      SolveIk(chimp_, FixedAt(far), tcp_, Ready(), Eigen::Isometry3d::Identity(), rng);
   EXPECT_EQ(result.status, IkResult::Status::kUnreachable);
   EXPECT_EQ(result.attempts, 21);
   // About 3.5 - 1.34 (the reach forward at shoulder height) = 2.16 m short.
@@ -112,7 +115,8 @@ TEST_F(IkTest, FreeYawSolutionLiesInTheRegion) {
   region.origin = Pose::FromXyzRpy(0.8, 0.1, 0.9, M_PI, 0, 0);  // z down
   region.bounds.row(0) << -0.05, 0.05;
   region.bounds.row(5) << -M_PI / 2, M_PI / 2;
-  const IkResult result = SolveIk(chimp_, region, tcp_, Ready(), Pose::Identity(), rng);
+  const IkResult result =
+      SolveIk(chimp_, region, tcp_, Ready(), Eigen::Isometry3d::Identity(), rng);
   ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
   EXPECT_TRUE(region.Contains(TcpAt(result.q), 2e-4))
       << region.Displacement(TcpAt(result.q)).transpose();
@@ -126,8 +130,8 @@ TEST_F(IkTest, AcceptRejectingEverySolutionIsUnreachable) {
   anywhere.bounds.topRows<3>() << -10, 10, -10, 10, -10, 10;
   anywhere.bounds.bottomRows<3>() << -M_PI, M_PI, -M_PI, M_PI, -M_PI, M_PI;
   int calls = 0;
-  const IkResult result = SolveIk(chimp_, anywhere, tcp_, Ready(), Pose::Identity(), rng, {},
-                                  [&](const Eigen::VectorXd&) {
+  const IkResult result = SolveIk(chimp_, anywhere, tcp_, Ready(), Eigen::Isometry3d::Identity(),
+                                  rng, {}, [&](const Eigen::VectorXd&) {
                                     ++calls;
                                     return false;
                                   });
@@ -142,11 +146,12 @@ TEST_F(IkTest, SomeRejectedSomeNotConvergedSaysBoth) {
   std::mt19937 rng(2);
   const Pose target = TcpAt(Ready());
   int calls = 0;
-  const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng, {},
-                                  [&](const Eigen::VectorXd&) {
-                                    ++calls;
-                                    return false;
-                                  });
+  const IkResult result =
+      SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Eigen::Isometry3d::Identity(), rng, {},
+              [&](const Eigen::VectorXd&) {
+                ++calls;
+                return false;
+              });
   EXPECT_EQ(result.status, IkResult::Status::kUnreachable);
   EXPECT_EQ(result.attempts, 21);
   ASSERT_GT(calls, 0);
@@ -164,11 +169,12 @@ TEST_F(IkTest, AcceptCanRejectSomeSolutions) {
   const Pose target = TcpAt(Ready());
   int calls = 0;
   // Refuses elbow-down solutions of the kind the seed gives (q4 < 0).
-  const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Pose::Identity(), rng, {},
-                                  [&](const Eigen::VectorXd& q) {
-                                    ++calls;
-                                    return q[3] > 0;
-                                  });
+  const IkResult result =
+      SolveIk(chimp_, FixedAt(target), tcp_, Ready(), Eigen::Isometry3d::Identity(), rng, {},
+              [&](const Eigen::VectorXd& q) {
+                ++calls;
+                return q[3] > 0;
+              });
   ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
   EXPECT_GT(result.q[3], 0);
   EXPECT_GE(result.attempts, 2);
@@ -187,7 +193,7 @@ TEST_F(IkTest, MovesOnlyTheGivenVariables) {
   IkOptions options;
   options.variables = {1, 2, 3, 4, 5, 6};
   const IkResult result =
-      SolveIk(chimp_, FixedAt(target), tcp_, seed, Pose::Identity(), rng, options);
+      SolveIk(chimp_, FixedAt(target), tcp_, seed, Eigen::Isometry3d::Identity(), rng, options);
   ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
   EXPECT_EQ(result.q[0], 0.4);
   EXPECT_EQ(result.q[7], 0.03);
@@ -200,7 +206,7 @@ TEST_F(IkTest, WorksWithABasePose) {
   std::mt19937 qrng(11);
   for (int trial = 0; trial < 20; ++trial) {
     const Pose target = TcpAt(test::RandomArm(chimp_, qrng), base);
-    const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), base, rng);
+    const IkResult result = SolveIk(chimp_, FixedAt(target), tcp_, Ready(), base.ToIsometry(), rng);
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << result.reason;
     EXPECT_LT((TcpAt(result.q, base).position - target.position).norm(), 1e-4);
   }
@@ -219,7 +225,7 @@ TEST_F(IkTest, ReachesAGraspCylinderOnATable) {
   std::mt19937 rng(12);
   for (const char* name : {"pregrasp", "grasp"}) {
     const Tsr tsr = core::test::Find(constraints, name).tsr;
-    const IkResult result = SolveIk(chimp_, tsr, tcp_, Ready(), Pose::Identity(), rng);
+    const IkResult result = SolveIk(chimp_, tsr, tcp_, Ready(), Eigen::Isometry3d::Identity(), rng);
     ASSERT_EQ(result.status, IkResult::Status::kSolved) << name << ": " << result.reason;
     const Pose tcp = TcpAt(result.q);
     EXPECT_TRUE(tsr.Contains(tcp, 2e-4)) << name;
@@ -238,14 +244,16 @@ TEST_F(IkTest, ReachesAGraspCylinderOnATable) {
 TEST_F(IkTest, RefusesBadArguments) {
   std::mt19937 rng(0);
   const Tsr tsr = FixedAt(Pose::Identity());
-  EXPECT_THROW_MESSAGE(SolveIk(chimp_, tsr, 99, zero_, Pose::Identity(), rng),
+  EXPECT_THROW_MESSAGE(SolveIk(chimp_, tsr, 99, zero_, Eigen::Isometry3d::Identity(), rng),
                        "SolveIk: tip link index 99 out of range (robot 'chimp' has 14 links)");
-  EXPECT_THROW_MESSAGE(SolveIk(chimp_, tsr, tcp_, Eigen::VectorXd::Zero(3), Pose::Identity(), rng),
-                       "SolveIk: seed has 3 values, robot 'chimp' has 9 variables");
+  EXPECT_THROW_MESSAGE(
+      SolveIk(chimp_, tsr, tcp_, Eigen::VectorXd::Zero(3), Eigen::Isometry3d::Identity(), rng),
+      "SolveIk: seed has 3 values, robot 'chimp' has 9 variables");
   IkOptions options;
   options.variables = {12};
-  EXPECT_THROW_MESSAGE(SolveIk(chimp_, tsr, tcp_, zero_, Pose::Identity(), rng, options),
-                       "SolveIk: variable 12 out of range (robot 'chimp' has 9 variables)");
+  EXPECT_THROW_MESSAGE(
+      SolveIk(chimp_, tsr, tcp_, zero_, Eigen::Isometry3d::Identity(), rng, options),
+      "SolveIk: variable 12 out of range (robot 'chimp' has 9 variables)");
 }
 
 }  // namespace

@@ -140,7 +140,7 @@ struct IkResult {
  * coordinates are chosen by the solver (nearest point of the region).
  * `accept` may reject solutions (e.g. in collision), which counts as a failed attempt. */
 IkResult SolveIk(const RobotModel& model, const core::Tsr& region, int tip,
-                 const Eigen::VectorXd& seed, const core::Pose& base, std::mt19937& rng,
+                 const Eigen::VectorXd& seed, const Eigen::Isometry3d& base, std::mt19937& rng,
                  const IkOptions& options = {},
                  const std::function<bool(const Eigen::VectorXd&)>& accept = {});
 
