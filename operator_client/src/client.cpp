@@ -55,6 +55,10 @@ const std::vector<Client::Command>& Client::Commands() {
        &Client::WaitFixtures, Needs::kSession},
       {"wait gone", "wait gone NAME [timeout=S]", "Waits until fixture NAME is deleted or absent.",
        &Client::WaitGone, Needs::kSession, C::kFixture},
+      {"wait readers", "wait readers N [timeout=S]",
+       "Waits until at least N other participants (jig-store, clients) read the fixtures. "
+       "Default timeout 10 s.",
+       &Client::WaitReaders, Needs::kSession},
       {"plan", "plan Plan(...)[; Plan(...)...] [budget=S]  |  plan {  Plan(...) lines  }",
        "Sends a composite plan request in the paper's syntax: Plan(to=F.c) or "
        "Plan(along=F.c, to=G.d). A block starts with `plan {` (or `plan budget=S {`) and ends "
@@ -840,6 +844,28 @@ bool Client::WaitFixtures(Call& call) {
                                          core::FormatNumber(timeout), wanted, have));
   }
   printer_.Result(call.name, true, fmt::format("{} fixtures", have), {{"count", have}}, "");
+  return true;
+}
+
+bool Client::WaitReaders(Call& call) {
+  double timeout = 0;
+  const auto ms = StartWait(call, {"timeout"}, &timeout);
+  const std::string wanted = call.arg(2);
+  const std::uint64_t n = WholeNumber(wanted, "count");
+  const auto until = std::chrono::steady_clock::now() + ms;
+  int have = session_.MatchedReaders();
+  // Discovery has no event to wait on here; a short poll is cheap next to a match.
+  while (have < static_cast<int>(n) && std::chrono::steady_clock::now() < until &&
+         !(interrupt_ && *interrupt_)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    have = session_.MatchedReaders();
+  }
+  if (have < static_cast<int>(n)) {
+    throw std::runtime_error(
+        fmt::format("timed out after {} s waiting for {} fixture readers (have {})",
+                    core::FormatNumber(timeout), wanted, have));
+  }
+  printer_.Result(call.name, true, fmt::format("{} fixture readers", have), {{"count", have}}, "");
   return true;
 }
 

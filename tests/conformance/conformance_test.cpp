@@ -113,14 +113,24 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   Readiness ready;
   ASSERT_TRUE(ready.WaitForFixtureReaders(1, 10s)) << ready.missing() << ReadFile(store->log());
 
-  Process ana = StartClient(
-      dir, "ana",
-      Cylinder("A1") + Cylinder("A2") + Cylinder("A3") + "fixture set A1 radius=0.09\n");
+  // A script sees the store on the topic too.
+  Process ana = StartClient(dir, "ana",
+                            "wait readers 1 timeout=10\n" + Cylinder("A1") + Cylinder("A2") +
+                                Cylinder("A3") + "fixture set A1 radius=0.09\n");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  auto readers = Results(dir + "/ana.log", "wait readers");
+  ASSERT_EQ(readers.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Field(readers[0], "ok"), "true");
   Process ben = StartClient(dir, "ben",
                             "wait fixtures 3\nfixture delete A2\n" + Cylinder("B1") +
-                                Cylinder("B2") + "fixture digest\n");
-  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+                                Cylinder("B2") + "fixture digest\nwait readers 50 timeout=0.3\n");
+  ASSERT_EQ(ben.Wait(kExit), 1) << ReadFile(dir + "/ben.log");  // the last wait fails
+  readers = Results(dir + "/ben.log", "wait readers");
+  ASSERT_EQ(readers.size(), 1u) << ReadFile(dir + "/ben.log");
+  const std::string error = Field(readers[0], "error");
+  EXPECT_EQ(error.substr(0, error.find("(have")),
+            "timed out after 0.3 s waiting for 50 fixture readers ")
+      << error;
   const std::string expected = DigestOf(dir + "/ben.log");
   EXPECT_EQ(expected.substr(expected.find('/') + 1), "4");
 

@@ -131,6 +131,7 @@ class Client {
                                       double* timeout);
   bool WaitFixture(Call& call);
   bool WaitFixtures(Call& call);
+  bool WaitReaders(Call& call);
   bool WaitGone(Call& call);
   bool Sleep(Call& call);
   bool HelpCommand(Call& call);
