@@ -64,6 +64,7 @@ int Main(int argc, char** argv) {
   core::FixtureStore store = plan::LeverValveStore();
 
   planning::Planner planner(model);
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // the lever alone: free space
   plan::PlanRequest request;
   request.id = "valve";
   request.time_budget_s = 5;

@@ -8,7 +8,8 @@ set(_integration_tests
   PlanningServiceAnswersEveryOperatorWithTaggedSegments
   ExecutablesRefuseBadInputClearly
   PlannedValveTurnRunsOnTheSimulatedRobot
-  ExecutorRefusesASegmentWhoseFixtureMovedTooFar)
+  ExecutorRefusesASegmentWhoseFixtureMovedTooFar
+  PlannerWithoutAWorldServiceRefusesUntilTheMapArrives)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints

@@ -99,5 +99,47 @@ TEST(IntegrationTest, PlanningServiceAnswersEveryOperatorWithTaggedSegments) {
   EXPECT_EQ(world.Wait(10s), 0);
 }
 
+TEST(IntegrationTest, PlannerWithoutAWorldServiceRefusesUntilTheMapArrives) {
+  const std::string dir = TestDir("planning_no_world");
+  const std::string domain = std::to_string(TestDomain());
+  Process planner(
+      {Bin("jig-planner"), "--domain", domain, "--base", "0 -0.55 0 0 0 0", "--world-wait", "1"},
+      dir + "/planner.log");
+  ASSERT_TRUE(WaitForText(dir + "/planner.log", "ready", 20s)) << ReadFile(dir + "/planner.log");
+  Process ana = StartClient(
+      dir, "ana",
+      "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
+      "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n"
+      "plan Plan(to=LeverHandle.pregrasp)\n"
+      "wait plan timeout=60\n");
+  ASSERT_TRUE(ana.Wait(90s).has_value());
+  auto waits = Results(dir + "/ana.log", "wait plan");
+  ASSERT_EQ(waits.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Field(waits[0], "ok"), "false");
+  EXPECT_EQ(Field(waits[0], "error"),
+            "plan ana-1 no_world: the planner has no world map: nothing to check collisions "
+            "against (no world service heard from in 1 s)");
+  EXPECT_EQ(*ana.Wait(0s), 1);
+
+  // Once the world service is up, the same planner plans against its map.
+  Process world({Bin("jig-world"), "--domain", domain, "--scene",
+                 std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--no-watch"},
+                dir + "/world.log");
+  ASSERT_TRUE(WaitForText(dir + "/planner.log", "world 'valves'", 20s))
+      << ReadFile(dir + "/planner.log");
+  Process ben =
+      StartClient(dir, "ben", "plan Plan(to=LeverHandle.pregrasp)\nwait plan timeout=60\n");
+  ASSERT_TRUE(ben.Wait(90s).has_value());
+  waits = Results(dir + "/ben.log", "wait plan");
+  ASSERT_EQ(waits.size(), 1u) << ReadFile(dir + "/ben.log");
+  EXPECT_EQ(Field(waits[0], "ok"), "true") << waits[0] << ReadFile(dir + "/planner.log");
+  EXPECT_EQ(*ben.Wait(0s), 0);
+
+  planner.Signal(SIGTERM);
+  world.Signal(SIGTERM);
+  EXPECT_EQ(planner.Wait(10s), 0);
+  EXPECT_EQ(world.Wait(10s), 0);
+}
+
 }  // namespace
 }  // namespace jig::testing

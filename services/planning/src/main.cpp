@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   std::string robot_path = JIG_DEFAULT_ROBOT;
   std::string start_text;
   jig::core::Pose base;
+  double world_wait_s = 5;
   CLI::App app(
       "Answers plan requests that reference fixtures (Plan(to=F.c), Plan(along=F.c, to=G.d))\n"
       "with trajectory segments tagged with the fixtures they satisfy, planning against the\n"
@@ -41,6 +42,11 @@ int main(int argc, char** argv) {
          "--base", [&](const std::string& t) { base = jig::core::Pose::Parse(t); },
          "the robot base's pose in the world while its state is unknown (default: the origin)")
       ->type_name("POSE");
+  app.add_option("--world-wait", world_wait_s,
+                 "seconds a request waits for the first world map before it is refused as "
+                 "no_world (default: 5)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->type_name("S");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
 
   std::optional<jig::robot::RobotModel> loaded;
@@ -68,7 +74,10 @@ int main(int argc, char** argv) {
     jig::planning::Planner planner(model);
     planner.SetBase(base);
     jig::dds::Participant participant(jig::dds::ParticipantOptions::FromEnv(domain, "jig-planner"));
-    jig::planning_service::PlanningServer server(participant, planner, home);
+    jig::planning_service::PlanningServerOptions server_options;
+    server_options.world_wait =
+        std::chrono::milliseconds(static_cast<std::int64_t>(world_wait_s * 1000 + 0.5));
+    jig::planning_service::PlanningServer server(participant, planner, home, server_options);
     std::cout << "jig-planner: " << model.name() << " (" << model.num_variables()
               << " joints), domain " << domain << std::endl;
     std::cout << "jig-planner: ready" << std::endl;

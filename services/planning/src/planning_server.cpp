@@ -120,7 +120,25 @@ void PlanningServer::Answer(const plan::PlanRequest& request, const std::atomic<
     current = state.q;
     planner_.SetBase(state.base());
   }
-  const plan::PlanResult result = planner_.Plan(request, map, current);
+  // Without a world map there is nothing to check collisions against: wait a
+  // moment for it (the map is durable, so it comes with discovery), then refuse
+  // rather than call an unchecked plan a success.
+  if (!planner_.has_world()) {
+    const auto until = std::chrono::steady_clock::now() + options_.world_wait;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (world_ == nullptr && !stop && std::chrono::steady_clock::now() < until) {
+      cv_.wait_for(lock, std::chrono::milliseconds(100));
+    }
+    if (world_changed_) {
+      planner_.SetWorld(world_);
+      world_changed_ = false;
+    }
+  }
+  plan::PlanResult result = planner_.Plan(request, map, current);
+  if (result.status == plan::PlanResult::Status::kNoWorld) {
+    result.reason += fmt::format(" (no world service heard from in {:g} s)",
+                                 options_.world_wait.count() / 1000.0);
+  }
   std::string line = fmt::format("jig-planner: {}: {}", result.id, plan::StatusName(result.status));
   line += result.ok() ? fmt::format(", {} segments", result.segments.size()) : ": " + result.reason;
   std::cout << line

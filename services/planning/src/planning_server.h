@@ -28,6 +28,9 @@ struct PlanningServerOptions {
   /** How long a request waits for fixtures it names that are not known yet (a
    * request can overtake them), and for the robot's first state. */
   std::chrono::milliseconds name_wait{2000}, state_wait{2000};
+  /** How long a request waits for the first world map before it is refused as
+   * kNoWorld (nothing to check collisions against). */
+  std::chrono::milliseconds world_wait{5000};
 };
 
 class PlanningServer {

@@ -18,6 +18,7 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <map>
 #include <set>
@@ -118,6 +119,9 @@ struct CollisionChecker::Impl {
   const robot::RobotModel& model;
   std::vector<Shape> shapes;
   size_t num_link_shapes = 0;
+  // Per variable: the farthest any shape beyond its joint can be from the joint's
+  // origin (m), over every configuration.
+  std::vector<double> reach;
   std::vector<std::pair<int, int>> self_pairs;  // indices into shapes
   std::set<std::pair<int, int>> allowed;        // link pairs, (min, max)
   std::set<std::pair<int, int>> adjacent;       // link pairs joined by a joint, (min, max)
@@ -178,7 +182,56 @@ struct CollisionChecker::Impl {
 
   static std::pair<int, int> Key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 
+  // Bounding radius of a shape about its link's origin.
+  static double ShapeReach(const Shape& s) {
+    double r = 0;
+    switch (s.geometry->getNodeType()) {
+      case fcl::GEOM_BOX:
+        r = 0.5 * static_cast<const fcl::Boxd&>(*s.geometry).side.norm();
+        break;
+      case fcl::GEOM_CYLINDER: {
+        const auto& c = static_cast<const fcl::Cylinderd&>(*s.geometry);
+        r = std::hypot(c.radius, 0.5 * c.lz);
+        break;
+      }
+      case fcl::GEOM_SPHERE:
+        r = static_cast<const fcl::Sphered&>(*s.geometry).radius;
+        break;
+      default:
+        r = s.geometry->aabb_radius;
+        break;
+    }
+    return s.in_link.translation().norm() + r;
+  }
+
+  // Walks from each shape's link to the root: the distance from a joint's origin
+  // to the shape is at most the shape's reach plus the joint offsets (and
+  // prismatic travel) between them.
+  void RebuildReach() {
+    const auto& links = model.links();
+    const auto& joints = model.joints();
+    reach.assign(model.num_variables(), 0.0);
+    for (const Shape& s : shapes) {
+      double acc = ShapeReach(s);
+      int link = s.link;
+      while (links[link].parent_joint >= 0) {
+        const robot::Joint& j = joints[links[link].parent_joint];
+        if (j.variable >= 0) reach[j.variable] = std::max(reach[j.variable], acc);
+        acc += j.origin.position.norm();
+        if (j.type == robot::Joint::Type::kPrismatic) {
+          acc += std::max(std::abs(j.lower), std::abs(j.upper));
+        }
+        link = j.parent_link;
+      }
+    }
+    for (int v = 0; v < model.num_variables(); ++v) {
+      // A prismatic joint moves everything beyond it by its travel.
+      if (joints[model.VariableJoint(v)].type == robot::Joint::Type::kPrismatic) reach[v] = 1;
+    }
+  }
+
   void RebuildPairs() {
+    RebuildReach();
     self_pairs.clear();
     for (size_t i = 0; i < shapes.size(); ++i) {
       for (size_t j = i + 1; j < shapes.size(); ++j) {
@@ -328,5 +381,32 @@ bool CollisionChecker::InCollision(const Eigen::VectorXd& q, const core::Pose& b
   }
   return false;
 }
+
+double CollisionChecker::SweepBound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  double sweep = 0;
+  for (int v = 0; v < static_cast<int>(impl_->reach.size()); ++v) {
+    sweep += impl_->reach[v] * std::abs(b[v] - a[v]);
+  }
+  return sweep;
+}
+
+bool CollisionChecker::MotionInCollision(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                         const core::Pose& base, double max_step, Contact* contact,
+                                         double* fraction) const {
+  if (!(max_step > 0)) {
+    throw std::invalid_argument(fmt::format("the step bound must be > 0 m (got {})", max_step));
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil(SweepBound(a, b) / max_step)));
+  for (int i = 1; i <= n; ++i) {
+    const double s = static_cast<double>(i) / n;
+    if (InCollision(a + (b - a) * s, base, contact)) {
+      if (fraction != nullptr) *fraction = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CollisionChecker::has_world() const { return impl_->world != nullptr; }
 
 }  // namespace jig::collision

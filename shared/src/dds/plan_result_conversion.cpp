@@ -8,8 +8,9 @@ namespace {
 
 plan::PlanResult::Status StatusFromName(const std::string& name) {
   using S = plan::PlanResult::Status;
-  for (S s : {S::kSuccess, S::kInvalidRequest, S::kUnknownFixture, S::kUnknownConstraint,
-              S::kNotAlong, S::kStartInCollision, S::kUnreachable, S::kTimeout, S::kBusy}) {
+  for (S s :
+       {S::kSuccess, S::kInvalidRequest, S::kUnknownFixture, S::kUnknownConstraint, S::kNotAlong,
+        S::kStartInCollision, S::kUnreachable, S::kTimeout, S::kBusy, S::kNoWorld}) {
     if (name == plan::StatusName(s)) return s;
   }
   throw std::invalid_argument("unknown plan status '" + name + "'");

@@ -113,6 +113,8 @@ const char* StatusName(PlanResult::Status status) {
       return "timeout";
     case PlanResult::Status::kBusy:
       return "busy";
+    case PlanResult::Status::kNoWorld:
+      return "no_world";
   }
   return "unknown";
 }

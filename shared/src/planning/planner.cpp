@@ -4,6 +4,7 @@
 #include <jig/robot/kinematics.h>
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/Constraint.h>
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/base/spaces/constraint/ProjectedStateSpace.h>
@@ -165,6 +166,52 @@ class TsrConstraint : public ob::Constraint {
   Eigen::VectorXd full_;
   core::Pose base_;
   std::vector<int> fixed_;
+};
+
+// OMPL's motion check for free-space trees on the arm's joints: the planner's
+// own sweep-bounded check (no point of the robot moves more than max_sweep
+// between checked states).
+class SweepMotionValidator : public ob::MotionValidator {
+ public:
+  SweepMotionValidator(const ob::SpaceInformationPtr& si, const Planner& planner,
+                       Eigen::VectorXd full)
+      : ob::MotionValidator(si), planner_(planner), full_(std::move(full)) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    if (!si_->isValid(s2)) {
+      ++invalid_;
+      return false;
+    }
+    if (!planner_.ValidMotion(Full(s1), Full(s2))) {
+      ++invalid_;
+      return false;
+    }
+    ++valid_;
+    return true;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    // Only RRTConnect's plain form is used; the bisection OMPL offers is not needed.
+    const bool ok = checkMotion(s1, s2);
+    if (!ok) {
+      if (last_valid.first != nullptr) si_->copyState(last_valid.first, s1);
+      last_valid.second = 0;
+    }
+    return ok;
+  }
+
+ private:
+  Eigen::VectorXd Full(const ob::State* s) const {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    Eigen::VectorXd q = full_;
+    const auto& arm = planner_.arm_variables();
+    for (std::size_t i = 0; i < arm.size(); ++i) q[arm[i]] = v[i];
+    return q;
+  }
+
+  const Planner& planner_;
+  Eigen::VectorXd full_;
 };
 
 }  // namespace
@@ -393,10 +440,20 @@ struct Planner::Search {
   // ---- Paths.
 
   bool ValidLine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-    const double span = (b - a).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(span / p.options_.collision_resolution)));
-    for (int i = 1; i <= n; ++i) {
-      if (!p.Valid(a + (b - a) * (static_cast<double>(i) / n))) return false;
+    return p.ValidMotion(a, b);
+  }
+
+  // Every joint line of `path` checked at the sweep bound; false after recording
+  // where it collides.
+  bool ValidPath(const std::vector<Eigen::VectorXd>& path, int step, const std::string& what) {
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      std::string why;
+      if (!p.ValidMotion(path[i - 1], path[i], &why)) {
+        Fail(Status::kUnreachable, step,
+             StepName(step) + ": " + what + " collides between waypoints " + std::to_string(i) +
+                 " and " + std::to_string(i + 1) + " (" + why + ")");
+        return false;
+      }
     }
     return true;
   }
@@ -426,7 +483,10 @@ struct Planner::Search {
       return p.Valid(
           Full(a, Eigen::Map<const Eigen::VectorXd>(v, static_cast<Eigen::Index>(p.arm_.size()))));
     });
-    setup.getSpaceInformation()->setStateValidityCheckingResolution(0.01);
+    // Motions between tree states are checked at the sweep bound, not at a
+    // fraction of the space's extent.
+    setup.getSpaceInformation()->setMotionValidator(
+        std::make_shared<SweepMotionValidator>(setup.getSpaceInformation(), p, a));
     ob::ScopedState<> start(space), goal(space);
     for (int i = 0; i < n; ++i) {
       start[i] = a[p.arm_[i]];
@@ -553,7 +613,7 @@ struct Planner::Search {
         return std::nullopt;
       }
       collision::Contact contact;
-      if (p.checker_->InCollision(r.q, p.base_, &contact)) {
+      if (p.checker_->MotionInCollision(q, r.q, p.base_, p.options_.max_sweep, &contact)) {
         Fail(Status::kUnreachable, step,
              StepName(step) + ": moving along " + along + " collides at " + Fmt(100 * fraction, 0) +
                  "% of the way (" + contact.first + " with " + contact.second + ")");
@@ -643,6 +703,16 @@ struct Planner::Search {
         si = std::make_shared<ob::ConstrainedSpaceInformation>(css);
         break;
     }
+    // Configured as OMPL's constrained-planning demos configure them
+    // (demos/constraint/ConstrainedPlanningCommon.h, OMPL's defaults named):
+    // projection tolerance and iterations, the manifold step and wandering
+    // factor, the space set up before use, and for the atlas-based spaces the
+    // chart options and RRTConnect's range at the chart radius.
+    constraint->setTolerance(ompl::magic::CONSTRAINT_PROJECTION_TOLERANCE);
+    constraint->setMaxIterations(ompl::magic::CONSTRAINT_PROJECTION_MAX_ITERATIONS);
+    css->setDelta(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA);
+    css->setLambda(ompl::magic::CONSTRAINED_STATE_SPACE_LAMBDA);
+    css->setup();
     og::SimpleSetup setup(si);
     auto to_full = [this, &q0](const ob::State* s) {
       const auto& x = *s->as<ob::ConstrainedStateSpace::StateType>();
@@ -665,14 +735,30 @@ struct Planner::Search {
       xs[i] = q0[p.arm_[i]];
       xg[i] = goal_ik.q[p.arm_[i]];
     }
+    // On the manifold to OMPL's tolerance, as the demos' start and goal are (IK
+    // and the step before stop at their own tolerances).
+    constraint->project(xs);
+    constraint->project(xg);
     start->as<ob::ConstrainedStateSpace::StateType>()->copy(xs);
     goal->as<ob::ConstrainedStateSpace::StateType>()->copy(xg);
-    setup.setStartAndGoalStates(start, goal);
+    auto rrt = std::make_shared<og::RRTConnect>(si);
+    if (auto* atlas = dynamic_cast<ob::AtlasStateSpace*>(css.get())) {
+      atlas->setExploration(ompl::magic::ATLAS_STATE_SPACE_EXPLORATION);
+      atlas->setEpsilon(ompl::magic::ATLAS_STATE_SPACE_EPSILON);
+      atlas->setRho(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA *
+                    ompl::magic::ATLAS_STATE_SPACE_RHO_MULTIPLIER);
+      atlas->setAlpha(ompl::magic::ATLAS_STATE_SPACE_ALPHA);
+      atlas->setMaxChartsPerExtension(ompl::magic::ATLAS_STATE_SPACE_MAX_CHARTS_PER_EXTENSION);
+      if (p.options_.along_method == AlongMethod::kAtlas) atlas->setSeparated(true);
+      atlas->setup();
+      rrt->setRange(atlas->getRho_s());
+    }
     if (auto* atlas = dynamic_cast<ob::AtlasStateSpace*>(css.get())) {
       atlas->anchorChart(start.get());
       atlas->anchorChart(goal.get());
     }
-    setup.setPlanner(std::make_shared<og::RRTConnect>(si));
+    setup.setStartAndGoalStates(start, goal);
+    setup.setPlanner(rrt);
     const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
     if (budget <= 0 || setup.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) {
       Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
@@ -683,6 +769,9 @@ struct Planner::Search {
     path.interpolate();
     std::vector<Eigen::VectorXd> out;
     for (const ob::State* s : path.getStates()) out.push_back(to_full(s));
+    if (!ValidPath(out, step, "OMPL's path along " + request.steps[step].along.ToString())) {
+      return std::nullopt;
+    }
     return out;
   }
 
@@ -824,7 +913,23 @@ void Planner::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
   checker_->SetWorld(std::move(world));
 }
 
+bool Planner::has_world() const { return checker_->has_world(); }
+
 bool Planner::Valid(const Eigen::VectorXd& q) const { return !checker_->InCollision(q, base_); }
+
+bool Planner::ValidMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                          std::string* why) const {
+  collision::Contact contact;
+  double fraction = 0;
+  if (!checker_->MotionInCollision(a, b, base_, options_.max_sweep, &contact, &fraction)) {
+    return true;
+  }
+  if (why != nullptr) {
+    *why = contact.first + " with " + contact.second + " at " + Fmt(100 * fraction, 0) +
+           "% of the way, checked every " + Fmt(100 * options_.max_sweep, 1) + " cm";
+  }
+  return false;
+}
 
 plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
                                const Eigen::VectorXd& current) {
@@ -854,6 +959,14 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
   }
   if (!model_.WithinLimits(start, 1e-6)) {
     return finish(Status::kInvalidRequest, -1, "the start is outside the joint limits");
+  }
+  if (!checker_->has_world()) {
+    return finish(Status::kNoWorld, -1,
+                  "the planner has no world map: nothing to check collisions against");
+  }
+  if (!(options_.max_sweep > 0)) {
+    return finish(Status::kInvalidRequest, -1,
+                  "the collision step bound must be > 0 m (got " + Fmt(options_.max_sweep) + ")");
   }
   if (!exclusions_.empty()) {
     exclusions_.clear();

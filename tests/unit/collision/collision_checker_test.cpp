@@ -2,6 +2,8 @@
 #include <jig/collision/collision_checker.h>
 #include <jig/world/scene.h>
 #include <octomap/octomap.h>
+#include <support/expect_throw_message.h>
+#include <support/toy_arm.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,31 +14,7 @@
 namespace jig::collision {
 namespace {
 
-// A toy arm: a base block, an arm turning about z above it, a hand pitching at
-// the arm's tip. Folded back (j2 = 135 deg) the hand dips into the base.
-std::string ToyUrdf(bool disable_base_hand) {
-  return std::string(R"(<?xml version="1.0"?>
-<robot name="toy">
-  <link name="base">
-    <collision><origin xyz="0 0 0.1"/><geometry><box size="0.4 0.4 0.2"/></geometry></collision>
-  </link>
-  <link name="arm">
-    <collision><origin xyz="0.2 0 0"/><geometry><box size="0.4 0.04 0.04"/></geometry></collision>
-  </link>
-  <link name="hand">
-    <collision><origin xyz="0.225 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.02" length="0.45"/></geometry></collision>
-  </link>
-  <joint name="j1" type="revolute">
-    <parent link="base"/><child link="arm"/><origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
-    <limit lower="-3.1" upper="3.1" effort="10" velocity="1"/>
-  </joint>
-  <joint name="j2" type="revolute">
-    <parent link="arm"/><child link="hand"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-2.5" upper="2.5" effort="10" velocity="1"/>
-  </joint>
-)") + (disable_base_hand ? "  <disable_collisions link1=\"base\" link2=\"hand\"/>\n" : "") +
-         "</robot>\n";
-}
+using test::ToyUrdf;
 
 std::shared_ptr<const octomap::OcTree> World(const std::string& scene_text) {
   return world::BuildOctree(world::Scene::FromString(scene_text, "test.scene"), 0.01);
@@ -68,6 +46,43 @@ TEST(CollisionCheckerTest, ArmAgainstBoxWorld) {
   EXPECT_TRUE(checker.InCollision(Q(0, 0), core::Pose::Identity()));
   checker.SetWorld(nullptr);
   EXPECT_FALSE(checker.InCollision(Q(0, 0), core::Pose::Identity()));
+}
+
+TEST(CollisionCheckerTest, SweepBoundIsTheFarthestReachTimesTheJointMotion) {
+  const auto model = robot::RobotModel::FromUrdfString(ToyUrdf(false), "toy");
+  CollisionChecker checker(model);
+  // Beyond j2: the hand's cylinder, 0.225 m out, half-diagonal hypot(0.02, 0.225).
+  const double hand = 0.225 + std::hypot(0.02, 0.225);
+  EXPECT_NEAR(checker.SweepBound(Q(0, 0), Q(0, 1)), hand, 1e-12);
+  // Beyond j1: the hand again, 0.4 m further out.
+  EXPECT_NEAR(checker.SweepBound(Q(0, 0), Q(-0.5, 0)), 0.5 * (0.4 + hand), 1e-12);
+  EXPECT_NEAR(checker.SweepBound(Q(0, 0), Q(1, 1)), 0.4 + 2 * hand, 1e-12);
+  // A box in the hand reaches farther.
+  checker.AttachBox("tool", 2, core::Pose::FromXyzRpy(0.5, 0, 0, 0, 0, 0),
+                    Eigen::Vector3d(0.1, 0.02, 0.02));
+  EXPECT_NEAR(checker.SweepBound(Q(0, 0), Q(0, 1)), 0.5 + 0.5 * std::sqrt(0.0108), 1e-12);
+}
+
+TEST(CollisionCheckerTest, MotionThroughAThinPlateBetweenTwoFreeWaypointsCollides) {
+  const auto model = robot::RobotModel::FromUrdfString(ToyUrdf(false), "toy");
+  CollisionChecker checker(model);
+  // A 1 cm plate across the hand's sweep at j1 = 0, 0.6 to 0.8 m out.
+  checker.SetWorld(World("box plate pose=\"0.7 0.005 0.3 0 0 0\" size=\"0.2 0.01 0.2\"\n"));
+  const Eigen::VectorXd a = Q(-0.25, 0), b = Q(0.25, 0);
+  ASSERT_FALSE(checker.InCollision(a, core::Pose::Identity()));
+  ASSERT_FALSE(checker.InCollision(b, core::Pose::Identity()));
+  // Checking 5 cm apart steps over the plate; 1 cm apart cannot.
+  EXPECT_FALSE(checker.MotionInCollision(a, b, core::Pose::Identity(), 0.5));
+  Contact contact;
+  double fraction = 0;
+  EXPECT_TRUE(checker.MotionInCollision(a, b, core::Pose::Identity(), 0.01, &contact, &fraction));
+  EXPECT_EQ(contact.first, "hand");
+  EXPECT_EQ(contact.second, "world");
+  EXPECT_GT(fraction, 0.4);
+  EXPECT_LT(fraction, 0.6);
+  EXPECT_FALSE(checker.MotionInCollision(a, Q(-0.6, 0), core::Pose::Identity(), 0.01));
+  EXPECT_THROW_MESSAGE(checker.MotionInCollision(a, b, core::Pose::Identity(), 0),
+                       "the step bound must be > 0 m (got 0)");
 }
 
 TEST(CollisionCheckerTest, SelfCollisionSkipsAllowedPairs) {

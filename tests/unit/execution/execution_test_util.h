@@ -44,6 +44,7 @@ inline world::Scene LeverScene(double coulomb = 2.0) {
  * the fixtures' world poses. */
 inline plan::PlanResult PlanValve(const core::FixtureMap& fixtures) {
   planning::Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // the lever alone: free space
   plan::PlanRequest r;
   r.id = "valve";
   r.time_budget_s = 5;

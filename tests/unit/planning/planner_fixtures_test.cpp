@@ -68,6 +68,7 @@ core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
 
 TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
   Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
   plan::PlanResult r = planner.Plan(
       Request(
           "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); Plan(along=V.along, to=V.end)"),
@@ -90,6 +91,7 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
 
 TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
   Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
   plan::PlanResult r =
       planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
                            "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
@@ -133,6 +135,7 @@ const char* kCut =
 
 TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
   planner.SetBase(core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0));
   const Drill d = DrillAndTriangle();
   plan::PlanResult r = planner.Plan(Request(kCut), d.fixtures, Home());

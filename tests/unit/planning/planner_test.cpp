@@ -3,6 +3,7 @@
 #include <jig/plan/lever_valve.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+#include <support/toy_arm.h>
 
 namespace jig::planning {
 namespace {
@@ -31,6 +32,7 @@ Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_
 
 TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
   Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
   const core::FixtureMap fixtures = LeverFixtures();
   plan::PlanResult r = planner.Plan(ValveRequest(), fixtures, Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
@@ -72,6 +74,7 @@ TEST(PlannerTest, PlansEachValveOfTheValvesScene) {
 
 TEST(PlannerTest, FailuresNameTheStepAndTheFixture) {
   Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));
   const core::FixtureMap fixtures = LeverFixtures();
   plan::PlanRequest r = ValveRequest();
   r.steps = plan::ParsePlanSteps("Plan(to=Handle.pregrasp); Plan(to=Nope.grasp)");
@@ -115,6 +118,41 @@ TEST(PlannerTest, StartInCollisionIsRefused) {
   EXPECT_EQ(res.status, plan::PlanResult::Status::kStartInCollision);
   EXPECT_NE(res.reason.find("the start configuration is in collision"), std::string::npos)
       << res.reason;
+}
+
+TEST(PlannerTest, WithoutAWorldMapNothingIsReportedAsASuccess) {
+  Planner planner(Chimp());
+  EXPECT_FALSE(planner.has_world());
+  plan::PlanResult res = planner.Plan(ValveRequest(), LeverFixtures(), Home());
+  EXPECT_EQ(res.status, plan::PlanResult::Status::kNoWorld);
+  EXPECT_EQ(res.reason, "the planner has no world map: nothing to check collisions against");
+  EXPECT_TRUE(res.segments.empty());
+  // An empty map is a world known to be free.
+  planner.SetWorld(world::BuildOctree(world::Scene{}));
+  EXPECT_TRUE(planner.has_world());
+  res = planner.Plan(ValveRequest(), LeverFixtures(), Home());
+  EXPECT_TRUE(res.ok()) << res.reason;
+  planner.SetWorld(nullptr);
+  EXPECT_EQ(planner.Plan(ValveRequest(), LeverFixtures(), Home()).status,
+            plan::PlanResult::Status::kNoWorld);
+}
+
+TEST(PlannerTest, AThinPlateBetweenTwoWaypointsRefusesTheMotion) {
+  const auto toy = robot::RobotModel::FromUrdfString(test::ToyUrdf(), "toy");
+  PlannerOptions options;
+  options.tip_link = "hand";
+  Planner planner(toy, options);
+  planner.SetWorld(world::BuildOctree(
+      world::Scene::FromString("box plate pose=\"0.7 0.005 0.3 0 0 0\" size=\"0.2 0.01 0.2\"\n",
+                               "plate.scene"),
+      0.01));
+  const Eigen::VectorXd a = Eigen::Vector2d(-0.25, 0), b = Eigen::Vector2d(0.25, 0);
+  ASSERT_TRUE(planner.Valid(a));
+  ASSERT_TRUE(planner.Valid(b));
+  std::string why;
+  EXPECT_FALSE(planner.ValidMotion(a, b, &why));
+  EXPECT_EQ(why, "hand with world at 44% of the way, checked every 1.0 cm");
+  EXPECT_TRUE(planner.ValidMotion(a, Eigen::Vector2d(-0.6, 0)));
 }
 
 }  // namespace

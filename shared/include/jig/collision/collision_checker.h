@@ -52,6 +52,26 @@ class CollisionChecker {
   bool InCollision(const Eigen::VectorXd& q, const core::Pose& base,
                    Contact* contact = nullptr) const;
 
+  /** An upper bound (m) on how far any point of the robot (its links' shapes and
+   * the attached boxes) moves on the straight joint motion from `a` to `b`: the
+   * sum over the joints of |b - a| times the farthest any shape beyond the joint
+   * can be from it (arc length for revolute joints, travel for prismatic ones).
+   * It holds for every configuration, so it needs no kinematics. */
+  double SweepBound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+
+  /** Checks the straight joint motion from `a` to `b` (a itself is not checked) at
+   * states close enough that no point of the robot moves more than `max_step` (m)
+   * between two checked states (see SweepBound), so an obstacle at least
+   * `max_step` thick cannot slip between them. True if one collides; `contact`
+   * names the first pair found and `fraction` (optional) where, in (0, 1].
+   * @throws std::invalid_argument if max_step is not > 0. */
+  bool MotionInCollision(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const core::Pose& base,
+                         double max_step, Contact* contact = nullptr,
+                         double* fraction = nullptr) const;
+
+  /** True once a world has been set (even an empty one); false after SetWorld(nullptr). */
+  bool has_world() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -40,6 +40,7 @@ struct PlanResult {
     kUnreachable,        ///< no collision-free configuration or path found
     kTimeout,            ///< the time budget ran out
     kBusy,               ///< the planner's queue is full
+    kNoWorld,            ///< the planner has no world map: nothing to check collisions against
   };
   std::string id;
   std::string operator_name;

@@ -45,8 +45,13 @@ struct PlannerOptions {
    * fraction of its way to the middle of the joint ranges in the tip's null space
    * (keeps range for long turns); 0 turns it off. */
   double limit_avoidance = 0.05;
-  double collision_resolution = 0.03;  ///< rad between checked states on joint paths
-  double velocity_scale = 0.5;         ///< fraction of the URDF velocity limits used
+  /** m: on every joint path the planner returns (free motions, and between the
+   * waypoints of constrained ones) no point of the robot, tools in the hand
+   * included, moves more than this between two states checked for collision
+   * (CollisionChecker::MotionInCollision). An obstacle at least this thick
+   * cannot slip between them. */
+  double max_sweep = 0.01;
+  double velocity_scale = 0.5;  ///< fraction of the URDF velocity limits used
   std::uint32_t seed = 1;
 };
 
@@ -76,7 +81,11 @@ class Planner {
   Planner(const robot::RobotModel& model, PlannerOptions options = {});
   ~Planner();
 
+  /** The voxel world plans are checked against; an empty tree is a world known
+   * to be free. Until one is set (or after nullptr) Plan() refuses with kNoWorld:
+   * a plan checked against nothing is not a success. */
   void SetWorld(std::shared_ptr<const octomap::OcTree> world);
+  bool has_world() const;
   /** The robot's base pose in the world. */
   void SetBase(const core::Pose& base) { base_ = base; }
   /** Restarts the planner's random numbers (IK seeds, sampling) from `seed`. */
@@ -97,6 +106,11 @@ class Planner {
 
   /** True if q is collision-free. */
   bool Valid(const Eigen::VectorXd& q) const;
+  /** True if the straight joint motion from a to b is collision-free, checked at
+   * the options' max_sweep (a is not checked); `why` (optional) says where and
+   * what collides. */
+  bool ValidMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                   std::string* why = nullptr) const;
 
  private:
   struct Search;
