@@ -36,7 +36,7 @@ target_include_directories(jig_planning SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 
 # jig::execution: the robot executor's core (simulated robot, controllers,
 # segment queue and validation). It runs plans; it does not make them.
-jig_component(execution PUBLIC jig::plan jig::robot jig::world jig::core)
+jig_component(execution PUBLIC jig::plan jig::robot jig::collision jig::world jig::core)
 
 # jig::mission: DRC task scenarios, their judging against the simulator's truth,
 # the accounting of a run's time and its report.

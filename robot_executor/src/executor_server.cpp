@@ -7,6 +7,9 @@
 #include <jig/execution/pacer.h>
 #include <jig/idl/executorPubSubTypes.h>
 #include <jig/robot_executor/executor_server.h>
+#include <jig/world/scene.h>
+#include <jig/world/world_map.h>
+#include <octomap/octomap.h>
 
 #include <algorithm>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -96,7 +99,17 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
       options_(options),
       fixtures_(participant, {"jig-executor", dds::NewSessionId()},
                 [](const dds::SessionEvent&) {}),
-      plans_(participant, nullptr) {
+      plans_(participant, nullptr),
+      world_reader_(participant, [this](world::WorldMap map) {
+        try {
+          std::shared_ptr<const octomap::OcTree> tree = world::DecodeOctree(map.octree);
+          std::lock_guard<std::mutex> lock(world_mutex_);
+          world_ = std::move(tree);
+          world_changed_ = true;
+        } catch (const std::exception& e) {
+          std::cerr << "jig-executor: dropped a world map: " << e.what() << "\n";
+        }
+      }) {
   fixtures_.SetOnApplied([this](const core::Fixture&) { ++fixture_changes_; });
   executor_.SetEventCallback([this](const ExecutorEvent& e) { OnEvent(e); });
   Topic* commands = participant_.GetTopic(dds::kExecutorCommandsTopic,
@@ -340,6 +353,13 @@ void ExecutorServer::Tick() {
     core::FixtureMap map;
     fixtures_.Read([&map](const core::FixtureStore& store) { map = store.all(); });
     executor_.SetFixtures(std::move(map));
+  }
+  {
+    std::lock_guard<std::mutex> lock(world_mutex_);
+    if (world_changed_) {
+      executor_.SetWorld(world_);
+      world_changed_ = false;
+    }
   }
   // Commands keep their order: once one waits for its plan, later ones wait too.
   while (!deferred_.empty() && Ready(deferred_.front())) {

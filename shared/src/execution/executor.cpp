@@ -104,10 +104,16 @@ Executor::Executor(const robot::RobotModel& model, std::unique_ptr<RobotInterfac
   if (!robot_) throw std::invalid_argument("Executor needs a robot");
   tip_ = model.RequireLink(options_.tip_link);
   arm_ = model.ChainVariables(tip_);
+  checker_ = std::make_unique<collision::CollisionChecker>(model_);
   state_ = robot_->ReadState();
   pd_ = std::make_unique<JointTrackingController>(model_, arm_, HoldSegment(state_.q),
                                                   options_.joint_gains);
   HoldHere();
+}
+
+void Executor::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
+  has_world_ = world != nullptr;
+  checker_->SetWorld(std::move(world));
 }
 
 void Executor::Record(ExecutorEvent::Kind kind, const std::string& id, const std::string& text,
@@ -359,6 +365,20 @@ void Executor::StartNext() {
     return refuse("the gripper holds nothing for this closed-chain segment" +
                   (fixture.empty() ? std::string() : " (fixture '" + fixture + "')") +
                   ": the grasp missed, the object is not where its fixture says");
+  }
+  if (!v.moved.empty()) {
+    // Moved waypoints were never checked where they now go: joint and velocity
+    // limits, and collisions against the world map, again.
+    const std::string again = CheckSegmentLimits(model_, v.segment, arm_, options_.limits);
+    if (!again.empty()) return refuse("adjusted " + again);
+    if (!has_world_) {
+      return refuse("segment " + std::to_string(item.segment.step + 1) +
+                    " was adjusted for moved fixtures and the executor has no world map to "
+                    "check it against");
+    }
+    const std::string hit = CheckSegmentCollisions(*checker_, model_, v.segment, fixtures_, base,
+                                                   links, options_.max_sweep);
+    if (!hit.empty()) return refuse("adjusted " + hit);
   }
   if (v.status == ValidationResult::Status::kAdjusted) {
     std::string names;

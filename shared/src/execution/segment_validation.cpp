@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <jig/core/fixture_kind.h>
 #include <jig/core/text.h>
 #include <jig/execution/segment_validation.h>
 #include <jig/robot/kinematics.h>
@@ -209,6 +210,64 @@ void StampTagPoses(plan::Segment& segment, const core::FixtureMap& fixtures,
     } catch (const std::invalid_argument&) {
     }
   }
+}
+
+std::string CheckSegmentCollisions(collision::CollisionChecker& checker,
+                                   const robot::RobotModel& model, const plan::Segment& segment,
+                                   const core::FixtureMap& fixtures, const core::Pose& base,
+                                   const core::LinkPoseProvider& links, double max_sweep) {
+  const core::KindRegistry& kinds = core::KindRegistry::Builtin();
+  std::vector<collision::OrientedBox> exclusions;
+  for (const plan::FixtureTag& tag : segment.tags) {
+    auto it = fixtures.find(tag.name);
+    if (it == fixtures.end() || it->second.deleted) continue;
+    const core::Fixture& f = it->second;
+    const core::FixtureKind& kind = kinds.Get(f.kind);
+    std::optional<core::Pose> now;
+    try {
+      now = core::ResolveInWorld(tag.name, fixtures, links);
+    } catch (const std::invalid_argument&) {
+    }
+    std::vector<core::Pose> where{tag.world_pose};
+    if (now && !now->IsApprox(tag.world_pose, 1e-9)) where.push_back(*now);
+    if (kind.graspable()) {
+      const Eigen::Vector3d size = kind.Extent(f) + Eigen::Vector3d::Constant(0.08);
+      for (const core::Pose& p : where) exclusions.push_back({p, size});
+    }
+    if (kind.turns_subject()) {
+      // The other tags are what it turns (a valve handle): the volume they sweep.
+      double reach = 0;
+      for (const plan::FixtureTag& other : segment.tags) {
+        if (other.name == tag.name) continue;
+        reach = std::max(reach, (other.world_pose.position - tag.world_pose.position).norm());
+      }
+      const Eigen::Vector3d size = Eigen::Vector3d::Constant(2 * reach + 0.15);
+      for (const core::Pose& p : where) exclusions.push_back({p, size});
+    }
+  }
+  checker.SetWorldExclusions(std::move(exclusions));
+  checker.ClearAttached();
+  for (const auto& [name, f] : fixtures) {
+    if (f.deleted || !kinds.Get(f.kind).solid()) continue;
+    const core::ParentChain chain = core::WalkParents(name, fixtures);
+    if (chain.end != core::ParentChain::End::kLink) continue;
+    const int link = model.LinkIndex(chain.end_name);
+    if (link < 0) continue;  // refused by the planner already
+    checker.AttachBox(name, link, chain.InEndFrame(), kinds.Get(f.kind).Extent(f));
+  }
+  const std::string seg_name = "segment " + std::to_string(segment.step + 1);
+  for (std::size_t i = 1; i < segment.waypoints.size(); ++i) {
+    collision::Contact contact;
+    double fraction = 0;
+    if (checker.MotionInCollision(segment.waypoints[i - 1], segment.waypoints[i], base, max_sweep,
+                                  &contact, &fraction)) {
+      return fmt::format(
+          "{} collides between waypoints {} and {} ({} with {} at {:.0f}% of the way, checked "
+          "every {:.1f} cm)",
+          seg_name, i - 1, i, contact.first, contact.second, 100 * fraction, 100 * max_sweep);
+    }
+  }
+  return "";
 }
 
 }  // namespace jig::execution

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <jig/execution/executor.h>
 #include <jig/execution/simulator.h>
@@ -33,6 +34,9 @@ Rig MakeRig(ExecutorOptions options = {}, const std::string& scene = "") {
   rig.sim = sim.get();
   rig.ex = std::make_unique<Executor>(Chimp(), std::move(sim), options);
   rig.ex->SetFixtures(testing::LeverStore().all());
+  // The operators' world map: what the simulator holds (the plans were made in free space).
+  rig.ex->SetWorld(world::BuildOctree(
+      scene.empty() ? world::Scene{} : world::Scene::FromString(scene, "test.scene")));
   return rig;
 }
 
@@ -149,6 +153,56 @@ TEST_F(ExecutorTest, AdjustsForAFixtureMovedWithinTheToleranceAndEndsNearTheMove
   const core::Pose reached = rig.ex->robot().ReadState().tcp;
   EXPECT_LT((reached.position - (planned.position + shift)).norm(), 0.003)
       << "reached " << reached.ToShortString() << ", planned " << planned.ToShortString();
+}
+
+// The lever fixtures moved by `shift`, within the tolerance.
+core::FixtureMap ShiftedLever(const Eigen::Vector3d& shift) {
+  core::FixtureStore store = testing::LeverStore();
+  for (const char* name : {"Handle", "Valve"}) {
+    core::Pose p = store.all().at(name).pose;
+    p.position += shift;
+    store.Apply(store.PrepareSet(kBob, name, {}, p));
+  }
+  return store.all();
+}
+
+TEST_F(ExecutorTest, AnAdjustedSegmentWithoutAWorldMapIsRefused) {
+  Rig rig = MakeRig();
+  rig.ex->SetWorld(nullptr);
+  rig.ex->SetFixtures(ShiftedLever(Eigen::Vector3d(0.01, 0, 0)));
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  const auto refused = OfKind(*rig.ex, Kind::kSegmentRefused);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].text,
+            "segment 1 was adjusted for moved fixtures and the executor has no world map to "
+            "check it against");
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Home()), 1e-3);
+}
+
+TEST_F(ExecutorTest, AnAdjustedSegmentIsCheckedAgainstTheWorldMapAndRefusedWhereItCollides) {
+  // A 5 cm block where the gripper passes half way to the pregrasp: the world map
+  // has it (the plan was made without it), so the adjusted motion hits it.
+  const plan::Segment& seg = Seg(0);
+  const Eigen::VectorXd mid = 0.5 * (seg.waypoints.front() + seg.waypoints.back());
+  const Eigen::VectorXd at =
+      seg.waypoints.size() == 2 ? mid : seg.waypoints[seg.waypoints.size() / 2];
+  const Eigen::Vector3d p = Chimp().LinkPose(at, TipIndex()).position;
+  Rig rig = MakeRig({}, fmt::format("box block pose=\"{} {} {} 0 0 0\" size=\"0.05 0.05 0.05\"\n",
+                                    p.x(), p.y(), p.z()));
+  rig.ex->SetFixtures(ShiftedLever(Eigen::Vector3d(0.01, 0, 0)));
+  rig.ex->Enqueue("p1", seg);
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  const auto refused = OfKind(*rig.ex, Kind::kSegmentRefused);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].text.rfind("adjusted segment 1 collides between waypoints ", 0), 0u)
+      << refused[0].text;
+  EXPECT_NE(refused[0].text.find(" with world at "), std::string::npos) << refused[0].text;
+  EXPECT_NE(refused[0].text.find("checked every 1.0 cm)"), std::string::npos) << refused[0].text;
+  EXPECT_TRUE(OfKind(*rig.ex, Kind::kSegmentStarted).empty());
+  EXPECT_LT(ArmDistance(rig.ex->robot().ReadState().q, Home()), 1e-3);
 }
 
 TEST_F(ExecutorTest, TeleoperationInterruptsARunningTrajectory) {

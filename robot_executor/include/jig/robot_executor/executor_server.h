@@ -5,6 +5,7 @@
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
+#include <jig/dds/world_map_channel.h>
 #include <jig/execution/executor.h>
 #include <jig/execution/simulator.h>
 #include <jig/robot/robot_model.h>
@@ -34,7 +35,7 @@ struct ExecutorServerOptions {
 
 /** The executor's DDS side: takes the operators' commands (in order, each waiting
  * for the plan and fixtures it needs), dispatches them to the executor, keeps the
- * executor's fixtures current, and publishes the robot state and the executor
+ * executor's fixtures and world map current, and publishes the robot state and the executor
  * status with its recent events. Runs on one thread (Run or Tick). */
 class ExecutorServer {
  public:
@@ -102,6 +103,13 @@ class ExecutorServer {
   // The trace sent last per object, and when: it goes out only when it grew, at
   // most once a second.
   std::map<std::string, std::pair<std::size_t, std::chrono::steady_clock::time_point>> trace_sent_;
+
+  // The latest world map, decoded by the middleware's thread, handed to the
+  // executor by the control thread.
+  std::mutex world_mutex_;
+  std::shared_ptr<const octomap::OcTree> world_;
+  bool world_changed_ = false;
+  dds::WorldMapSubscriber world_reader_;
 
   dds::Writer state_writer_, status_writer_;
   std::unique_ptr<CommandListener> command_listener_;

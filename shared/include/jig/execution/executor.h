@@ -71,6 +71,9 @@ struct ExecutorOptions {
   double teleop_turn = 0.5;   ///< rad/s of the tcp in Tel
   double drive_speed = 0.3;   ///< m/s of the base in Drv
   double drive_turn = 0.5;    ///< rad/s of the base in Drv
+  /** m: adjusted segments are checked for collisions at states no point of the
+   * robot moves more than this between. */
+  double max_sweep = 0.01;
 };
 
 /** The outcome of a segment run on a copy of the simulation. */
@@ -105,6 +108,10 @@ class Executor {
   std::size_t queue_size() const { return queue_.size(); }
   /** The fixtures segments are validated against (the latest the service knows). */
   void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
+  /** The world map that segments adjusted for moved fixtures are checked against
+   * again (CheckSegmentCollisions); nullptr: none yet, and an adjusted segment is
+   * refused (it was never checked where it now goes). */
+  void SetWorld(std::shared_ptr<const octomap::OcTree> world);
 
   /** Runs queued segments one after the other (mode Trj). */
   void Run();
@@ -184,6 +191,8 @@ class Executor {
   std::unique_ptr<RobotInterface> robot_;
   ExecutorOptions options_;
   SegmentValidator validator_;
+  std::unique_ptr<collision::CollisionChecker> checker_;  // for adjusted segments
+  bool has_world_ = false;
   int tip_;
   std::vector<int> arm_;
   core::FixtureMap fixtures_;

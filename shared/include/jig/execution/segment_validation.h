@@ -1,5 +1,6 @@
 #pragma once
 
+#include <jig/collision/collision_checker.h>
 #include <jig/core/fixture.h>
 #include <jig/core/frames.h>
 #include <jig/plan/plan_result.h>
@@ -85,6 +86,22 @@ class SegmentValidator {
   int tip_;
   std::vector<int> arm_;
 };
+
+/** Checks a segment (one the validator adjusted) against the world map the
+ * checker holds: every joint line between waypoints, at states no point of the
+ * robot moves more than `max_sweep` (m) between (CollisionChecker::MotionInCollision).
+ * The voxels of the objects the segment handles are ignored, as the planner
+ * ignores them: around each tagged graspable fixture (where it is now and where
+ * it was planned), and for a tagged fixture that turns another (an Axis) the
+ * volume its targets sweep about it. Solid fixtures riding on a robot link (a
+ * tool in the hand) are checked as part of the robot. Returns "" or the reason:
+ * "segment 3 collides between waypoints 4 and 5 (arm_link_5 with world at 40% of
+ * the way, checked every 1.0 cm)". The checker's exclusions and attached boxes
+ * are replaced. */
+std::string CheckSegmentCollisions(collision::CollisionChecker& checker,
+                                   const robot::RobotModel& model, const plan::Segment& segment,
+                                   const core::FixtureMap& fixtures, const core::Pose& base,
+                                   const core::LinkPoseProvider& links, double max_sweep = 0.01);
 
 /** Fills each tag's world_pose from `fixtures` (as the planner does when it plans);
  * tags of fixtures that cannot be resolved are left as they are. */
