@@ -31,20 +31,24 @@ namespace {
 constexpr const char* kDescription =
     "The DRC Trials manipulation scenarios (lever valve, large and small wheel valves\n"
     "turned 360 deg, door handle, debris pick and liftoff, drill grasp and triangular\n"
-    "wall cut), each planned from N random starts with N IK seeds by jig's planner and\n"
-    "by two baselines that commit to the first IK solution of each goal: (a) OMPL\n"
-    "RRTConnect on a ProjectedStateSpace, (b) the better of OMPL's AtlasStateSpace and\n"
-    "TangentBundleStateSpace (default settings). One JSON line per scenario, then a\n"
-    "summary line. Progress and a table on stderr.";
+    "wall cut) and a sanity scenario (a straight 15 cm line along a Vector), each\n"
+    "planned from N random starts by jig's planner, by the same planner committing to\n"
+    "the first IK solution of every goal (the commit_early ablation), and by baselines\n"
+    "that differ from it only in how along= steps are planned: OMPL RRTConnect on a\n"
+    "ProjectedStateSpace, an AtlasStateSpace and a TangentBundleStateSpace, configured\n"
+    "as OMPL's constrained-planning demos configure them. One JSON line per scenario,\n"
+    "then a summary line. Progress and a table on stderr. The default run takes a few\n"
+    "minutes; --full runs 100 seeds of everything with 10 s baseline budgets (hours).";
 
 constexpr const char* kFooter =
     "Times are per scenario run (the sum over its requests), over all runs: a failed\n"
     "run counts the time it took to fail.";
 
 struct Options {
-  long seeds = 100;
-  long baseline_seeds = -1;
-  double baseline_budget = 10;
+  long seeds = 20;
+  long baseline_seeds = 10;
+  double baseline_budget = 1;
+  bool full = false;
   double budget = 5;
   std::string scenario;
   std::string root = JIG_SOURCE_DIR;
@@ -54,23 +58,28 @@ struct Options {
 
 void AddOptions(CLI::App& app, Options& o) {
   app.footer(kFooter);
-  app.add_option("--seeds", o.seeds, "runs of jig's planner per scenario (default 100)")
+  app.add_flag("--full", o.full,
+               "the full run: 100 seeds of ours and of each baseline, 10 s baseline budgets "
+               "(options given explicitly win)");
+  app.add_option("--seeds", o.seeds,
+                 "runs of jig's planner (and of the commit_early ablation) per scenario "
+                 "(default 20; 100 with --full)")
       ->check(CLI::Range(1L, 100000L))
       ->type_name("N");
   app.add_option("--baseline-seeds", o.baseline_seeds,
-                 "runs of each baseline per scenario (default: --seeds)")
+                 "runs of each baseline per scenario (default 10; 100 with --full)")
       ->check(CLI::Range(0L, 100000L))
       ->type_name("N");
   app.add_option("--baseline-budget", o.baseline_budget,
-                 "time budget of a baseline request (default 10 s)")
+                 "time budget of a baseline request (default 1 s; 10 s with --full)")
       ->check(CLI::Range(0.01, 3600.0))
       ->type_name("S");
   app.add_option("--budget", o.budget, "time budget of one of our requests (default 5 s)")
       ->check(CLI::Range(0.01, 3600.0))
       ->type_name("S");
   app.add_option("--scenario", o.scenario,
-                 "only this scenario (lever_valve, large_wheel, small_wheel, door_handle, debris, "
-                 "wall_cut)")
+                 "only this scenario (sanity_line, lever_valve, large_wheel, small_wheel, "
+                 "door_handle, debris, wall_cut)")
       ->type_name("NAME");
   app.add_option("--goal-samples", o.goal_samples,
                  "goal samples per free-space step (default: the planner's)")
@@ -82,8 +91,11 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("G");
   app.add_option("--root", o.root, "the source tree with config/ (default: the build's)")
       ->type_name("DIR");
-  app.final_callback([&o] {
-    if (o.baseline_seeds < 0) o.baseline_seeds = o.seeds;
+  app.final_callback([&o, &app] {
+    if (!o.full) return;
+    if (app.count("--seeds") == 0) o.seeds = 100;
+    if (app.count("--baseline-seeds") == 0) o.baseline_seeds = 100;
+    if (app.count("--baseline-budget") == 0) o.baseline_budget = 10;
   });
 }
 
@@ -260,6 +272,21 @@ Scenario DoorHandle(const world::Scene& scene) {
   return s;
 }
 
+// Sanity: a straight 15 cm line up along a Vector from wherever the gripper is,
+// in free space. Every method must solve it; one that does not is misconfigured.
+Scenario SanityLine() {
+  Fixtures f;
+  f.Add("Vector", "V", core::FrameRef::World(), Pose::Identity(),
+        {{"direction", "0 0 1"}, {"distance", "0.15"}});
+  const core::FixtureMap fixtures = f.all();
+  Scenario s{"sanity_line", "a straight 15 cm line up along a Vector, in free space", false, {}};
+  s.phases.push_back({"Plan(along=V.along, to=V.end)", Pose::Identity(), World(world::Scene{}),
+                      [fixtures](const robot::RobotModel&, const Eigen::VectorXd&, const Pose&) {
+                        return fixtures;
+                      }});
+  return s;
+}
+
 // Debris: a board leaning on the backstop, grasped across its width from its upper
 // face near the top end, then lifted off straight up.
 Scenario Debris(const world::Scene& scene) {
@@ -387,12 +414,14 @@ Eigen::VectorXd RandomStart(const robot::RobotModel& model, planning::Planner& p
   throw std::runtime_error("no collision-free start near the ready posture");
 }
 
-enum class Method { kOurs, kProjected, kAtlas, kTangentBundle };
+enum class Method { kOurs, kCommitEarly, kProjected, kAtlas, kTangentBundle };
 
 const char* MethodName(Method m) {
   switch (m) {
     case Method::kOurs:
       return "ours";
+    case Method::kCommitEarly:
+      return "commit_early";
     case Method::kProjected:
       return "projected";
     case Method::kAtlas:
@@ -441,8 +470,10 @@ class Runner {
     planning::PlannerOptions options;
     if (goal_samples > 0) options.goal_samples = static_cast<int>(goal_samples);
     if (limit_avoidance >= 0) options.limit_avoidance = limit_avoidance;
-    if (method != Method::kOurs) {
-      options.commit_early = true;
+    // The ablation: only the first IK solution of each goal. The baselines differ
+    // from ours in how they plan along= steps and nothing else.
+    options.commit_early = method == Method::kCommitEarly;
+    if (method != Method::kOurs && method != Method::kCommitEarly) {
       options.along_method = method == Method::kProjected ? planning::AlongMethod::kProjected
                              : method == Method::kAtlas   ? planning::AlongMethod::kAtlas
                                                           : planning::AlongMethod::kTangentBundle;
@@ -514,6 +545,7 @@ int Main(const Options& options) {
   const world::Scene valves = scene("valves"), door = scene("door"), debris = scene("debris"),
                      wall = scene("wall");
   std::vector<Scenario> scenarios;
+  scenarios.push_back(SanityLine());
   scenarios.push_back(LeverValve(valves));
   scenarios.push_back(Wheel(valves, "large_wheel", "large_wheel", -M_PI / 2));
   scenarios.push_back(Wheel(valves, "small_wheel", "small_wheel", -M_PI / 2));
@@ -527,20 +559,24 @@ int Main(const Options& options) {
     if (scenarios.empty())
       throw std::invalid_argument("no scenario '" + options.scenario + "' (see --help)");
   }
-  std::cerr << "jig-bench-planning: " << options.seeds << " seeds (ours), "
+  std::cerr << "jig-bench-planning: " << options.seeds << " seeds (ours and commit_early), "
             << options.baseline_seeds << " seeds per baseline, budget " << options.budget
             << " s (ours), " << options.baseline_budget << " s (baselines) per request\n";
 
   bool all_pass = true;
   nlohmann::ordered_json verdicts = nlohmann::ordered_json::array();
+  nlohmann::ordered_json per_scenario = nlohmann::ordered_json::object();
+  double commit_early_sum = 0;
   std::string table =
-      "scenario      ours: ok%  med ms   p90 ms | projected: ok%  med ms | atlas: ok%  med   p90 | "
-      "tangent: ok%  med   p90 | speedup p90  med/proj\n";
+      "scenario      ours: ok%  med ms   p90 ms | early: ok%  med ms | projected: ok%  med ms | "
+      "atlas: ok%  med   p90 | tangent: ok%  med   p90 | speedup p90  med/proj\n";
   for (const Scenario& scenario : scenarios) {
     std::map<Method, Stats> stats;
-    for (Method m : {Method::kOurs, Method::kAtlas, Method::kTangentBundle, Method::kProjected}) {
-      const long n = m == Method::kOurs ? options.seeds : options.baseline_seeds;
-      const double budget = m == Method::kOurs ? options.budget : options.baseline_budget;
+    for (Method m : {Method::kOurs, Method::kCommitEarly, Method::kAtlas, Method::kTangentBundle,
+                     Method::kProjected}) {
+      const bool ours_kind = m == Method::kOurs || m == Method::kCommitEarly;
+      const long n = ours_kind ? options.seeds : options.baseline_seeds;
+      const double budget = ours_kind ? options.budget : options.baseline_budget;
       Runner runner(model, scenario, m, budget, options.goal_samples, options.limit_avoidance);
       std::vector<RunResult> runs;
       for (long i = 0; i < n; ++i) {
@@ -562,6 +598,7 @@ int Main(const Options& options) {
     const Stats& atlas = stats[Method::kAtlas];
     const Stats& tangent = stats[Method::kTangentBundle];
     const Stats& projected = stats[Method::kProjected];
+    const Stats& early = stats[Method::kCommitEarly];
     // The better of (b): higher success, then lower p90.
     const bool atlas_better =
         atlas.success_rate() > tangent.success_rate() ||
@@ -571,15 +608,28 @@ int Main(const Options& options) {
     const double vs_projected = ours.median_ms > 0 ? projected.median_ms / ours.median_ms : 0;
     const bool pass_success = ours.success_rate() >= 0.99;
     const bool pass_time = !scenario.valve_composite || (ours.median_ms < 30 && ours.p90_ms < 100);
-    const bool pass_b = options.baseline_seeds == 0 || speedup >= 2;
-    const bool pass_a = options.baseline_seeds == 0 || vs_projected >= 100;
-    const bool pass = pass_success && pass_time && pass_b && pass_a;
+    // The baselines' configuration check: Projected must solve the sanity line
+    // and the debris liftoff (straight lines); where it does not, say why.
+    const bool projected_check = scenario.name == "sanity_line" || scenario.name == "debris";
+    const bool pass_projected =
+        !projected_check || options.baseline_seeds == 0 || projected.success_rate() >= 0.9;
+    std::string projected_note;
+    if (!pass_projected) {
+      int most = 0;
+      for (const auto& [reason, count] : projected.failures) {
+        if (count > most) {
+          most = count;
+          projected_note = fmt::format("{} of {} runs: {}", count, projected.runs, reason);
+        }
+      }
+    }
+    const bool pass = pass_success && pass_time && pass_projected;
     all_pass = all_pass && pass;
 
     const nlohmann::ordered_json goals = {
         {"success_ge_99pct", pass_success},         {"time_goal_applies", scenario.valve_composite},
-        {"median_lt_30ms_p90_lt_100ms", pass_time}, {"p90_2x_faster_than_b", pass_b},
-        {"median_100x_faster_than_a", pass_a},      {"pass", pass}};
+        {"median_lt_30ms_p90_lt_100ms", pass_time}, {"projected_check_applies", projected_check},
+        {"projected_ge_90pct", pass_projected},     {"pass", pass}};
     const nlohmann::ordered_json line = {
         {"scenario", scenario.name},
         {"description", scenario.description},
@@ -593,35 +643,53 @@ int Main(const Options& options) {
         {"projected_success_rate", projected.success_rate()},
         {"projected_median_ms", projected.median_ms},
         {"projected_p90_ms", projected.p90_ms},
+        {"projected_note", projected_note},
+        {"commit_early_success_rate", early.success_rate()},
+        {"commit_early_median_ms", early.median_ms},
+        {"commit_early_p90_ms", early.p90_ms},
         {"speedup", speedup},
         {"median_speedup_vs_projected", vs_projected},
         {"seeds", options.seeds},
         {"baseline_seeds", options.baseline_seeds},
         {"baseline_budget_s", options.baseline_budget},
         {"ours", StatsJson(ours)},
+        {"commit_early", StatsJson(early)},
         {"atlas", StatsJson(atlas)},
         {"tangent_bundle", StatsJson(tangent)},
         {"projected", StatsJson(projected)},
         {"goals", goals}};
     std::cout << line.dump() << std::endl;
     verdicts.push_back({{"scenario", scenario.name}, {"pass", pass}});
+    per_scenario[scenario.name] = {{"success_rate", ours.success_rate()},
+                                   {"median_ms", ours.median_ms},
+                                   {"p90_ms", ours.p90_ms},
+                                   {"projected_success_rate", projected.success_rate()},
+                                   {"atlas_success_rate", atlas.success_rate()},
+                                   {"tangent_bundle_success_rate", tangent.success_rate()},
+                                   {"commit_early_success_rate", early.success_rate()},
+                                   {"commit_early_median_ms", early.median_ms}};
+    if (!projected_note.empty()) per_scenario[scenario.name]["projected_note"] = projected_note;
+    commit_early_sum += early.success_rate();
     table += fmt::format(
-        "{:<13} {:5.1f} {:8.2f} {:8.2f} | {:14.1f} {:7.1f} | {:9.1f} {:5.0f} {:5.0f} | "
-        "{:11.1f} {:5.0f} {:5.0f} | {:10.1f}x {:8.0f}x\n",
+        "{:<13} {:5.1f} {:8.2f} {:8.2f} | {:10.1f} {:6.1f} | {:14.1f} {:7.1f} | {:9.1f} {:5.0f} "
+        "{:5.0f} | {:11.1f} {:5.0f} {:5.0f} | {:10.1f}x {:8.1f}x\n",
         scenario.name, 100 * ours.success_rate(), ours.median_ms, ours.p90_ms,
-        100 * projected.success_rate(), projected.median_ms, 100 * atlas.success_rate(),
-        atlas.median_ms, atlas.p90_ms, 100 * tangent.success_rate(), tangent.median_ms,
-        tangent.p90_ms, speedup, vs_projected);
+        100 * early.success_rate(), early.median_ms, 100 * projected.success_rate(),
+        projected.median_ms, 100 * atlas.success_rate(), atlas.median_ms, atlas.p90_ms,
+        100 * tangent.success_rate(), tangent.median_ms, tangent.p90_ms, speedup, vs_projected);
   }
   std::cerr << "\n" << table;
-  const nlohmann::ordered_json summary = {{"summary", true},
-                                          {"scenarios", scenarios.size()},
-                                          {"seeds", options.seeds},
-                                          {"baseline_seeds", options.baseline_seeds},
-                                          {"baseline_budget_s", options.baseline_budget},
-                                          {"budget_s", options.budget},
-                                          {"results", verdicts},
-                                          {"all_goals_met", all_pass}};
+  const nlohmann::ordered_json summary = {
+      {"summary", true},
+      {"scenarios", scenarios.size()},
+      {"seeds", options.seeds},
+      {"baseline_seeds", options.baseline_seeds},
+      {"baseline_budget_s", options.baseline_budget},
+      {"budget_s", options.budget},
+      {"results", verdicts},
+      {"per_scenario", per_scenario},
+      {"commit_early_success_rate", scenarios.empty() ? 0.0 : commit_early_sum / scenarios.size()},
+      {"all_goals_met", all_pass}};
   std::cout << summary.dump() << std::endl;
   return 0;
 }

@@ -76,6 +76,9 @@ constexpr double kMaxPathDepth = 0.1;  // m
 // The baselines plan a turn of more than this in pieces: a wrapped angle cannot
 // tell a full turn from none.
 constexpr double kMaxBaselinePiece = M_PI / 2;  // rad
+// How far (rad) beyond the span of its start and goal each joint of a baseline's
+// ambient space reaches.
+constexpr double kBaselineMargin = 0.5;
 
 // w[i] within the bounds of coordinate i of `tsr`; angles the short way round
 // from the middle of their interval.
@@ -685,6 +688,20 @@ struct Planner::Search {
     }
     const int n = static_cast<int>(p.arm_.size());
     auto rvss = ArmSpace();
+    {
+      // The ambient space bounded around the piece of the manifold the step
+      // crosses, as the demos bound theirs around their manifolds (a unit sphere
+      // in [-2, 2]^3): RRTConnect's extensions follow discrete geodesics that must
+      // reach their sample, and samples projected from the whole joint range land
+      // on far parts of the manifold that no geodesic reaches.
+      ob::RealVectorBounds bounds = rvss->getBounds();
+      for (int i = 0; i < n; ++i) {
+        const double a = q0[p.arm_[i]], b = goal_ik.q[p.arm_[i]];
+        bounds.setLow(i, std::max(bounds.low[i], std::min(a, b) - kBaselineMargin));
+        bounds.setHigh(i, std::min(bounds.high[i], std::max(a, b) + kBaselineMargin));
+      }
+      rvss->setBounds(bounds);
+    }
     auto constraint =
         std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
     std::shared_ptr<ob::ConstrainedStateSpace> css;
