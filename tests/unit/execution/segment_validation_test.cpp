@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 #include <jig/execution/segment_validation.h>
+#include <jig/world/scene.h>
+#include <support/toy_arm.h>
 
 #include <chrono>
 #include <cstdio>
@@ -176,6 +178,31 @@ TEST_F(SegmentValidationTest, RefusesFixturesThatMovedDifferently) {
   EXPECT_EQ(
       r.reason,
       "fixtures 'Handle' and 'Valve' moved differently (1.5 cm / 0.0\u00b0 apart): cannot adjust");
+}
+
+TEST(SegmentCollisionTest, AThinPlateBetweenTwoWaypointsRefusesTheSegment) {
+  const auto toy = robot::RobotModel::FromUrdfString(test::ToyUrdf(), "toy");
+  collision::CollisionChecker checker(toy);
+  checker.SetWorld(world::BuildOctree(
+      world::Scene::FromString("box plate pose=\"0.7 0.005 0.3 0 0 0\" size=\"0.2 0.01 0.2\"\n",
+                               "plate.scene"),
+      0.01));
+  plan::Segment seg;
+  seg.step = 2;
+  seg.waypoints = {Eigen::Vector2d(-0.6, 0), Eigen::Vector2d(-0.25, 0), Eigen::Vector2d(0.25, 0)};
+  seg.times = {0, 1, 2};
+  EXPECT_EQ(CheckSegmentCollisions(checker, toy, seg, {}, core::Pose::Identity(), {}, 0.01),
+            "segment 3 collides between waypoints 1 and 2 (hand with world at 44% of the way, "
+            "checked every 1.0 cm)");
+  // The plate is the object the segment grasps (a cylinder along it): its voxels
+  // are not an obstacle.
+  core::FixtureStore store;
+  store.Apply(store.PrepareCreate(kBob, "GraspCylinder", "Plate", core::FrameRef::World(),
+                                  core::Pose::FromXyzRpy(0.7, 0.005, 0.3, 0, M_PI / 2, 0),
+                                  {{"radius", "0.01"}, {"length", "0.2"}}));
+  seg.tags = {plan::FixtureTag{"Plate", 1, 1, store.all().at("Plate").pose}};
+  EXPECT_EQ(
+      CheckSegmentCollisions(checker, toy, seg, store.all(), core::Pose::Identity(), {}, 0.01), "");
 }
 
 TEST_F(SegmentValidationTest, ValidatesTenTagsQuickly) {
