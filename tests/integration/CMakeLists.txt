@@ -10,7 +10,8 @@ set(_integration_tests
   ExecutablesRefuseBadInputClearly
   EveryExecutablesHelpFitsOneHundredColumns
   PlannedValveTurnRunsOnTheSimulatedRobot
-  ExecutorRefusesASegmentWhoseFixtureMovedTooFar)
+  ExecutorRefusesASegmentWhoseFixtureMovedTooFar
+  PlannerWithoutAWorldServiceRefusesUntilTheMapArrives)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints
