@@ -42,13 +42,18 @@ jig_component(execution PUBLIC jig::plan jig::robot jig::world jig::core)
 # the accounting of a run's time and its report.
 jig_component(mission PUBLIC jig::plan jig::world jig::core)
 
-# Every domain component is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission)
+# jig::link: the link profiles (the one table of them) and the experiment harness
+# that shapes a link between two network namespaces (tc, and a TUN delay line).
+# Plain C++ like the domain stack; it builds without DDS.
+jig_component(link PUBLIC jig::core Threads::Threads)
+
+# Every component without DDS is listed here, so the check below covers it.
+set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)
   # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels).
-  jig_component(dds PUBLIC jig::core jig::plan jig::idl fastrtps Threads::Threads)
+  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::idl fastrtps Threads::Threads)
 endif()
 
 # The boundary: no domain target may reach DDS through any of its dependencies.

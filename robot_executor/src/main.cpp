@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
-#include <jig/dds/link_profile.h>
+#include <jig/link/profile.h>
 #include <jig/dds/participant.h>
 #include <jig/execution/executor.h>
 #include <jig/execution/pacer.h>
@@ -69,11 +69,11 @@ int main(int argc, char** argv) {
          "in the object's frame); repeatable")
       ->type_name("O=P");
   std::string links;
-  for (const auto& p : jig::dds::LinkProfiles()) {
+  for (const auto& p : jig::link::LinkProfiles()) {
     links += fmt::format("{}{} ({} Hz)", links.empty() ? "" : ", ", p.name, p.robot_state_hz);
   }
   app.add_option_function<std::string>(
-         "--link", [&](const std::string& t) { link = jig::dds::FindLinkProfile(t).name; },
+         "--link", [&](const std::string& t) { link = jig::link::FindLinkProfile(t).name; },
          "the link to the operators, which sets the robot state rate so it takes about 12% of\n"
          "the link: " +
              links + "; default local")
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
               << "Run 'jig-executor --help' for the options.\n";
     return 2;
   }
-  if (state_rate == 0) state_rate = jig::dds::FindLinkProfile(link).robot_state_hz;
+  if (state_rate == 0) state_rate = jig::link::FindLinkProfile(link).robot_state_hz;
 
   std::optional<jig::robot::RobotModel> model;
   std::optional<jig::world::Scene> scene;

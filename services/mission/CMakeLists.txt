@@ -1,5 +1,5 @@
 # jig-mission: runs a DRC task end to end (services, simulated robot, operators),
 # judges it against the simulator's truth and breaks its time down.
 add_executable(jig-mission src/main.cpp src/mission_runner.cpp src/processes.cpp)
-target_link_libraries(jig-mission PRIVATE jig::mission jig::dds jig::idl)
+target_link_libraries(jig-mission PRIVATE jig::mission jig::link jig::dds jig::idl)
 target_compile_definitions(jig-mission PRIVATE JIG_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -29,3 +29,10 @@ foreach(_t IN LISTS _mission_tests)
     LABELS "integration;mission" ENVIRONMENT "JIG_TEST_DOMAIN=${_domain}" TIMEOUT 360)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
+
+# The link harness: real namespaces, veth, tc and the delay line (label "link";
+# each test skips, saying why, where namespaces cannot be made).
+add_executable(jig_link_harness_tests link_test.cpp)
+target_link_libraries(jig_link_harness_tests PRIVATE jig_test_harness jig::link GTest::gtest_main)
+add_dependencies(jig_link_harness_tests jig-link)
+gtest_discover_tests(jig_link_harness_tests PROPERTIES LABELS link TIMEOUT 120 DISCOVERY_TIMEOUT 60)

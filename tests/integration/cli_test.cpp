@@ -60,7 +60,7 @@ TEST(IntegrationTest, ExecutablesRefuseBadInputClearly) {
       {{"jig-executor", "--domain", "5", "--scene",
         std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--link", "moon"},
        2,
-       "--link must be local, drc-good, drc-bad or teleprogramming (got 'moon')"},
+       "link profile must be local, drc-good, drc-bad, drc or acoustic (got 'moon')"},
       {{"jig-executor", "--domain", "5", "--scene",
         std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--model-error",
         "nope=0 0 0 0 0 0"},

@@ -2,6 +2,7 @@
 // hands them to the mission's run (mission_runner.h).
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
+#include <jig/link/profile.h>
 #include <jig/mission/setup.h>
 
 #include <iostream>
@@ -74,15 +75,9 @@ int main(int argc, char** argv) {
       ->description("DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)");
   app.add_option_function<std::string>(
          "--link",
-         [&](const std::string& v) {
-           if (v != "local" && v != "drc-good" && v != "drc-bad" && v != "teleprogramming") {
-             throw std::invalid_argument(
-                 "--link must be local, drc-good, drc-bad or teleprogramming (got '" + v + "')");
-           }
-           options.link = v;
-         },
-         "the link to the robot, which sets the rate of its state messages (local, drc-good, "
-         "drc-bad, teleprogramming; see jig-executor --help)")
+         [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
+         "the link to the robot, which sets the rate of its state messages:\n" +
+             jig::link::DescribeLinkProfiles())
       ->type_name("PROFILE");
   app.add_option_function<std::vector<std::string>>(
          "--model-error",

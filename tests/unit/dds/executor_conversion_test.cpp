@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <jig/dds/executor_command_conversion.h>
 #include <jig/dds/executor_status_conversion.h>
-#include <jig/dds/link_profile.h>
 #include <jig/dds/pose_conversion.h>
 #include <jig/dds/robot_state_conversion.h>
 
@@ -159,20 +158,6 @@ TEST(ExecutorCommandConversionTest, RoundTripsEveryField) {
   EXPECT_EQ(back.step, c.step);
   EXPECT_EQ(back.values, c.values);
   EXPECT_EQ(back.stamp_ns, c.stamp_ns);
-}
-
-TEST(LinkProfileTest, FindsEveryProfileAndRefusesAnUnknownOne) {
-  EXPECT_EQ(FindLinkProfile("local").robot_state_hz, 100);
-  EXPECT_EQ(FindLinkProfile("drc-good").robot_state_hz, 50);
-  EXPECT_EQ(FindLinkProfile("drc-bad").robot_state_hz, 5);
-  EXPECT_EQ(FindLinkProfile("teleprogramming").robot_state_hz, 0.5);
-  try {
-    FindLinkProfile("moon");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "--link must be local, drc-good, drc-bad or teleprogramming (got 'moon')");
-  }
 }
 
 }  // namespace

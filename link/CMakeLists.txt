@@ -1,0 +1,3 @@
+# jig-link: runs processes on both ends of a shaped link (network namespaces).
+add_executable(jig-link src/main.cpp)
+target_link_libraries(jig-link PRIVATE jig::link)

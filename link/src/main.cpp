@@ -1,0 +1,251 @@
+// jig-link: runs processes at both ends of a shaped link. The robot side and the
+// operator side are network namespaces joined by a veth pair, shaped below every
+// process (discovery included); everything made is removed at the end, also after
+// Ctrl-C or a child's crash.
+#include <fmt/format.h>
+#include <jig/core/cli.h>
+#include <jig/core/text.h>
+#include <jig/link/harness.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using jig::link::Side;
+
+struct Child {
+  pid_t pid;
+  std::string what;
+  bool own_group;
+  std::optional<int> status;
+};
+
+int ExitCode(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+std::string Describe(int status) {
+  if (WIFSIGNALED(status)) return fmt::format("was killed by {}", strsignal(WTERMSIG(status)));
+  return fmt::format("exited with status {}", WEXITSTATUS(status));
+}
+
+void Reap(std::vector<Child>& children, bool quiet) {
+  for (auto& c : children) {
+    if (c.status) continue;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.status = status;
+      if (!quiet) std::cerr << "jig-link: " << c.what << " " << Describe(status) << "\n";
+    }
+  }
+}
+
+// SIGTERM to every child still running (its whole group), SIGKILL after `grace`.
+void StopAll(std::vector<Child>& children, std::chrono::seconds grace) {
+  for (auto& c : children) {
+    if (!c.status) kill(c.own_group ? -c.pid : c.pid, SIGTERM);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  for (;;) {
+    Reap(children, true);
+    bool running = false;
+    for (auto& c : children) running = running || !c.status;
+    if (!running) return;
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (auto& c : children) {
+    if (!c.status) kill(c.own_group ? -c.pid : c.pid, SIGKILL);
+  }
+  for (auto& c : children) {
+    int status = 0;
+    if (!c.status && waitpid(c.pid, &status, 0) == c.pid) c.status = status;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Everything after "--" is the command, left to it unparsed.
+  std::vector<std::string> command;
+  int own_argc = argc;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--") {
+      own_argc = i;
+      for (int j = i + 1; j < argc; ++j) command.push_back(argv[j]);
+      break;
+    }
+  }
+  CLI::App app(
+      "Runs COMMAND on the operator side of a shaped link, and each --robot command on the\n"
+      "robot side: two network namespaces joined by a veth pair, shaped in both directions\n"
+      "below every process (tc tbf for the rate; tc netem for delay and loss where the kernel\n"
+      "has it, else jig's packet delay line on TUN devices). Processes get JIG_DDS_PEERS and\n"
+      "JIG_DDS_INTERFACES for their side, and JIG_LINK_* (profile, namespaces, addresses,\n"
+      "shaper). Needs root. Everything made is removed at the end, also after Ctrl-C.\n"
+      "Exit status: COMMAND's; 2 for bad input; 1 when the link cannot be made.\n\n"
+      "Profiles:\n" +
+          jig::link::DescribeLinkProfiles(),
+      "jig-link");
+  app.footer("Usage: jig-link PROFILE [OPTIONS] -- COMMAND [ARGS...]");
+  std::string profile_name;
+  std::optional<double> period, rate, delay, loss;
+  std::vector<std::string> robot_commands;
+  jig::link::Shaper shaper = jig::link::Shaper::kAuto;
+  std::string tag;
+  bool clean = false;
+  bool quiet = false;
+  app.add_option("PROFILE", profile_name, "local, drc-good, drc-bad, drc or acoustic");
+  app.add_option_function<std::string>(
+         "--period",
+         [&](const std::string& t) { period = jig::core::ParseNumberIn(t, "--period", 1, 86400); },
+         "seconds each state of an alternating profile (drc) lasts; default 60")
+      ->type_name("S");
+  app.add_option_function<std::string>(
+         "--rate", [&](const std::string& t) { rate = jig::link::ParseRate("--rate", t); },
+         "the rate of every state instead of the profile's (bits/s: 100k, 1M; 0: not limited)")
+      ->type_name("BPS");
+  app.add_option_function<std::string>(
+         "--delay",
+         [&](const std::string& t) { delay = jig::core::ParseNumberIn(t, "--delay", 0, 3600); },
+         "the one-way delay of every state instead of the profile's (seconds)")
+      ->type_name("S");
+  app.add_option_function<std::string>(
+         "--loss",
+         [&](const std::string& t) { loss = jig::core::ParseNumberIn(t, "--loss", 0, 1); },
+         "the fraction of packets lost instead of the profile's (0..1)")
+      ->type_name("F");
+  app.add_option_function<std::string>(
+         "--shaper", [&](const std::string& t) { shaper = jig::link::ParseShaper(t); },
+         "what delays and drops packets: auto (netem where the kernel has it), netem, delay-line")
+      ->type_name("KIND");
+  app.add_option("--robot", robot_commands,
+                 "a shell command to run on the robot side while COMMAND runs; repeatable")
+      ->type_name("CMD");
+  app.add_option("--tag", tag,
+                 "names the namespaces jig-TAG-robot and jig-TAG-operator (default: the process "
+                 "id)")
+      ->type_name("TAG");
+  app.add_flag("--clean", clean,
+               "remove namespaces left by jig-link processes that are gone, then exit");
+  app.add_flag("--quiet", quiet, "say nothing about the link (errors still go to stderr)");
+  if (auto status = jig::core::ParseCommandLine(app, own_argc, argv)) return *status;
+
+  if (clean) {
+    if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
+      std::cerr << "jig-link: " << why << "\n";
+      return 1;
+    }
+    for (const auto& ns : jig::link::RemoveStaleNamespaces()) std::cout << "removed " << ns << "\n";
+    return 0;
+  }
+  jig::link::HarnessOptions options;
+  try {
+    if (profile_name.empty()) throw std::invalid_argument("PROFILE is required");
+    options.profile = jig::link::FindLinkProfile(profile_name);
+    if (period) {
+      if (!options.profile.alternating()) {
+        throw std::invalid_argument(fmt::format(
+            "--period applies to an alternating profile (drc); '{}' is steady", profile_name));
+      }
+      options.profile.period_s = *period;
+    }
+    for (auto& s : options.profile.states) {
+      if (rate) s.rate_bps = *rate;
+      if (delay) s.delay_s = *delay;
+      if (loss) s.loss = *loss;
+    }
+    if (command.empty()) throw std::invalid_argument("a COMMAND after -- is required");
+  } catch (const std::exception& e) {
+    std::cerr << "jig-link: " << e.what() << "\nRun 'jig-link --help' for the options.\n";
+    return 2;
+  }
+  options.shaper = shaper;
+  options.tag = tag;
+  if (!quiet) {
+    options.on_change = [](const jig::link::LinkState& s) {
+      std::cerr << "jig-link: the link is now " << jig::link::DescribeState(s) << "\n";
+    };
+  }
+
+  // Signals wait for the loop below, so the link is always taken down.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&signals, s);
+  sigprocmask(SIG_BLOCK, &signals, nullptr);
+
+  std::optional<jig::link::LinkHarness> harness;
+  try {
+    harness.emplace(options);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "jig-link: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "jig-link: " << e.what() << "\n";
+    return 1;
+  }
+  if (!quiet) {
+    std::string states;
+    for (const auto& s : harness->profile().states) {
+      states += (states.empty() ? "" : " / ") + jig::link::DescribeState(s);
+    }
+    if (harness->profile().alternating()) {
+      states += fmt::format(", alternating every {} s", harness->profile().period_s);
+    }
+    std::cerr << fmt::format(
+        "jig-link: {} ({}): robot side {} ({}), operator side {} ({}); delay and loss: {} "
+        "({})\n",
+        harness->profile().name, states, harness->ns(Side::kRobot),
+        harness->address(Side::kRobot), harness->ns(Side::kOperator),
+        harness->address(Side::kOperator),
+        harness->profile().shaped() ? jig::link::ShaperName(harness->shaper()) : "nothing",
+        harness->shaper_reason());
+  }
+
+  std::vector<Child> children;
+  int code = 0;
+  int caught = 0;
+  try {
+    for (const auto& c : robot_commands) {
+      const pid_t pid = jig::link::Spawn(harness->Command(Side::kRobot, {"sh", "-c", c}),
+                                         harness->Environment(Side::kRobot), true);
+      children.push_back({pid, "robot command '" + c + "'", true, std::nullopt});
+    }
+    const pid_t pid = jig::link::Spawn(harness->Command(Side::kOperator, command),
+                                       harness->Environment(Side::kOperator), false);
+    children.push_back(
+        {pid, "command '" + jig::core::Join(command, " ") + "'", false, std::nullopt});
+    Child* main_child = &children.back();
+    const timespec tick{0, 100 * 1000 * 1000};
+    while (!main_child->status) {
+      const int s = sigtimedwait(&signals, nullptr, &tick);
+      if (s > 0) {
+        caught = s;
+        break;
+      }
+      Reap(children, quiet);
+      main_child = &children.back();
+    }
+    if (main_child->status) code = ExitCode(*main_child->status);
+  } catch (const std::exception& e) {
+    std::cerr << "jig-link: " << e.what() << "\n";
+    code = 1;
+  }
+  if (caught) {
+    if (!quiet) std::cerr << "jig-link: " << strsignal(caught) << ": stopping\n";
+    code = 128 + caught;
+  }
+  StopAll(children, std::chrono::seconds(5));
+  harness.reset();
+  return code;
+}
