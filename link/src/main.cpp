@@ -25,7 +25,6 @@ using jig::link::Side;
 struct Child {
   pid_t pid;
   std::string what;
-  bool own_group;
   std::optional<int> status;
 };
 
@@ -50,23 +49,22 @@ void Reap(std::vector<Child>& children, bool quiet) {
   }
 }
 
-// SIGTERM to every child still running (its whole group), SIGKILL after `grace`.
+// SIGTERM to every child's process group, SIGKILL after `grace` to what is left of
+// them: a group outlives its first process when a shell started others in it.
 void StopAll(std::vector<Child>& children, std::chrono::seconds grace) {
-  for (auto& c : children) {
-    if (!c.status) kill(c.own_group ? -c.pid : c.pid, SIGTERM);
-  }
+  for (auto& c : children) kill(-c.pid, SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + grace;
-  for (;;) {
+  auto alive = [&] {
     Reap(children, true);
-    bool running = false;
-    for (auto& c : children) running = running || !c.status;
-    if (!running) return;
-    if (std::chrono::steady_clock::now() > deadline) break;
+    for (auto& c : children) {
+      if (!c.status || kill(-c.pid, 0) == 0) return true;
+    }
+    return false;
+  };
+  while (alive() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  for (auto& c : children) {
-    if (!c.status) kill(c.own_group ? -c.pid : c.pid, SIGKILL);
-  }
+  for (auto& c : children) kill(-c.pid, SIGKILL);
   for (auto& c : children) {
     int status = 0;
     if (!c.status && waitpid(c.pid, &status, 0) == c.pid) c.status = status;
@@ -205,9 +203,8 @@ int main(int argc, char** argv) {
     std::cerr << fmt::format(
         "jig-link: {} ({}): robot side {} ({}), operator side {} ({}); delay and loss: {} "
         "({})\n",
-        harness->profile().name, states, harness->ns(Side::kRobot),
-        harness->address(Side::kRobot), harness->ns(Side::kOperator),
-        harness->address(Side::kOperator),
+        harness->profile().name, states, harness->ns(Side::kRobot), harness->address(Side::kRobot),
+        harness->ns(Side::kOperator), harness->address(Side::kOperator),
         harness->profile().shaped() ? jig::link::ShaperName(harness->shaper()) : "nothing",
         harness->shaper_reason());
   }
@@ -219,12 +216,17 @@ int main(int argc, char** argv) {
     for (const auto& c : robot_commands) {
       const pid_t pid = jig::link::Spawn(harness->Command(Side::kRobot, {"sh", "-c", c}),
                                          harness->Environment(Side::kRobot), true);
-      children.push_back({pid, "robot command '" + c + "'", true, std::nullopt});
+      children.push_back({pid, "robot command '" + c + "'", std::nullopt});
     }
+    // COMMAND gets a process group of its own too, and the terminal with it: Ctrl-C
+    // reaches COMMAND, whose end then takes the link down.
     const pid_t pid = jig::link::Spawn(harness->Command(Side::kOperator, command),
-                                       harness->Environment(Side::kOperator), false);
-    children.push_back(
-        {pid, "command '" + jig::core::Join(command, " ") + "'", false, std::nullopt});
+                                       harness->Environment(Side::kOperator), true);
+    if (isatty(STDIN_FILENO)) {
+      signal(SIGTTOU, SIG_IGN);
+      tcsetpgrp(STDIN_FILENO, pid);
+    }
+    children.push_back({pid, "command '" + jig::core::Join(command, " ") + "'", std::nullopt});
     Child* main_child = &children.back();
     const timespec tick{0, 100 * 1000 * 1000};
     while (!main_child->status) {
@@ -246,6 +248,7 @@ int main(int argc, char** argv) {
     code = 128 + caught;
   }
   StopAll(children, std::chrono::seconds(5));
+  if (isatty(STDIN_FILENO)) tcsetpgrp(STDIN_FILENO, getpgrp());
   harness.reset();
   return code;
 }

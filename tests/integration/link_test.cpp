@@ -3,6 +3,7 @@
 // clean-up after a crash and after Ctrl-C. Needs root; says so and skips otherwise.
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <harness.h>
 #include <jig/link/harness.h>
 #include <netinet/in.h>
@@ -16,7 +17,6 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <gtest/gtest.h>
 #include <thread>
 
 namespace jig::link {
@@ -28,9 +28,9 @@ using jig::testing::Process;
 using jig::testing::ReadFile;
 using jig::testing::TestDir;
 
-#define SKIP_WITHOUT_NAMESPACES()                                                 \
-  do {                                                                            \
-    const std::string why = NamespacesUnavailable();                              \
+#define SKIP_WITHOUT_NAMESPACES()                                                     \
+  do {                                                                                \
+    const std::string why = NamespacesUnavailable();                                  \
     if (!why.empty()) GTEST_SKIP() << "skipped: no network namespaces here: " << why; \
   } while (0)
 
@@ -249,8 +249,9 @@ TEST(JigLinkTest, RefusesBadInputClearlyAndLeavesNothingBehind) {
   const std::vector<Case> cases = {
       {{"moon", "--", "true"},
        "jig-link: link profile must be local, drc-good, drc-bad, drc or acoustic (got 'moon')"},
-      {{"drc", "--rate", "-100k", "--", "true"}, "jig-link: --rate must not be negative (got "
-                                                 "'-100k')"},
+      {{"drc", "--rate", "-100k", "--", "true"},
+       "jig-link: --rate must not be negative (got "
+       "'-100k')"},
       {{"drc", "--period", "0", "--", "true"},
        "jig-link: --period must be a number in [1, 86400] (got '0')"},
       {{"drc", "--period", "soon", "--", "true"},
@@ -323,6 +324,79 @@ TEST(JigLinkTest, CleansUpAfterCtrlC) {
   EXPECT_FALSE(NamespaceExists("jig-t7-operator"));
   const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
   EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+}
+
+// The real services on the robot side, two operators' clients on either side of a
+// drc-bad link (100 kbit/s, 1 s one way), shaped below DDS. Disabled: today the
+// services' participants each send at up to their own flow controller's rate and
+// together overfill the link; a fixture edit then takes tens of seconds or does not
+// arrive at all, and the planner refuses a request that overtook its fixtures. Run it
+// with --gtest_also_run_disabled_tests.
+TEST(LinkDdsTest, DISABLED_FixtureEditsAndPlansCrossADrcBadLink) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("link_dds");
+  HarnessOptions options;
+  options.profile = FindLinkProfile("drc-bad");
+  options.tag = "t8";
+  LinkHarness link(options);
+  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
+  auto robot = [&](std::vector<std::string> args, const std::string& log) {
+    return Process(link.Command(Side::kRobot, args), dir + "/" + log,
+                   link.Environment(Side::kRobot));
+  };
+  const std::string domain = "7";
+  Process world =
+      robot({Bin("jig-world"), "--domain", domain, "--scene", scene, "--no-watch"}, "world.log");
+  Process executor = robot({Bin("jig-executor"), "--domain", domain, "--scene", scene, "--base",
+                            "0 -0.55 0 0 0 0", "--link", "drc-bad"},
+                           "executor.log");
+  Process planner = robot({Bin("jig-planner"), "--domain", domain}, "planner.log");
+  ASSERT_TRUE(
+      jig::testing::WaitForText(dir + "/planner.log", "world 'valves'", std::chrono::seconds(30)))
+      << ReadFile(dir + "/planner.log");
+  // ben stands next to the robot; ana is across the link.
+  auto client = [&](Side side, const std::string& name, const std::string& script) {
+    jig::testing::WriteFile(dir + "/" + name + ".jig", script);
+    return Process(link.Command(side, {Bin("jig"), "--operator", name, "--domain", domain, "--json",
+                                       "--script", dir + "/" + name + ".jig"}),
+                   dir + "/" + name + ".log", link.Environment(side));
+  };
+  // ben's mark reaching ana says that both sides have found each other.
+  Process ben = client(Side::kRobot, "ben",
+                       "fixture create Point BenMark pose=\"0 0 0 0 0 0\"\n"
+                       "wait fixture LeverValve timeout=120\nwait plan ana-1 timeout=150\n");
+  Process ana = client(
+      Side::kOperator, "ana",
+      "wait fixture BenMark timeout=90\nsleep 3\n"
+      "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
+      "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n"
+      "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
+      "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n"
+      "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=150\n");
+  ASSERT_TRUE(ana.Wait(std::chrono::seconds(240)).has_value()) << ReadFile(dir + "/ana.log");
+  ASSERT_TRUE(ben.Wait(std::chrono::seconds(60)).has_value()) << ReadFile(dir + "/ben.log");
+  const std::string alog = dir + "/ana.log", blog = dir + "/ben.log";
+
+  // The edit arrived on the robot's side, one link delay after it was written.
+  const auto waited = jig::testing::Results(blog, "wait fixture");
+  ASSERT_EQ(waited.size(), 1u) << ReadFile(blog);
+  EXPECT_EQ(jig::testing::Field(waited[0], "ok"), "true") << waited[0];
+  double latency = -1;
+  for (const auto& e : jig::testing::Events(blog, "created")) {
+    if (e["fixture"] == "LeverValve") {
+      latency = (e["applied_ns"].get<double>() - e["written_ns"].get<double>()) / 1e9;
+    }
+  }
+  std::cout << "a fixture edit took " << latency << " s to cross the link\n";
+  EXPECT_NEAR(latency, 1.0, 0.2) << ReadFile(blog);
+
+  // A plan round trip across the link: the request out, the answer back to both.
+  const auto plans = jig::testing::Results(alog, "wait plan");
+  ASSERT_EQ(plans.size(), 1u) << ReadFile(alog) << ReadFile(dir + "/planner.log");
+  EXPECT_EQ(jig::testing::Field(plans[0], "ok"), "true") << plans[0];
+  const auto ben_plans = jig::testing::Results(blog, "wait plan");
+  ASSERT_EQ(ben_plans.size(), 1u) << ReadFile(blog);
+  EXPECT_EQ(jig::testing::Field(ben_plans[0], "ok"), "true") << ben_plans[0];
 }
 
 }  // namespace

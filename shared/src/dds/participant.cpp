@@ -2,13 +2,17 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <jig/dds/participant.h>
+#include <jig/dds/topics.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -53,10 +57,28 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   if (const char* m = std::getenv("JIG_DDS_MAX_MESSAGE"); m && *m) {
     options.max_message_size = static_cast<std::uint32_t>(std::stoul(m));
   }
+  if (const char* l = std::getenv("JIG_LINK_PROFILE"); l && *l) {
+    options.link = link::FindLinkProfile(l).name;
+  }
   return options;
 }
 
 namespace {
+
+constexpr const char* kLinkFlowController = "jig.link";
+// Under a 1500-byte path MTU with IP and UDP headers: nothing is IP-fragmented.
+constexpr std::uint32_t kLinkMaxMessage = 1400;
+
+// The link's round trip in seconds (its longest state).
+double RoundTrip(const link::LinkProfile& profile) { return 2 * profile.max_delay_s(); }
+
+// A writer's place in the link's queue: lower goes first.
+int LinkPriority(const std::string& topic) {
+  if (topic == kExecutorCommandsTopic) return -10;
+  if (topic == kRobotStateTopic || topic == kExecutorStatusTopic) return 10;
+  if (topic == kWorldMapTopic) return 5;
+  return 0;
+}
 
 // Fast DDS 2.9 delivers a writer's samples to readers of the same process
 // inside write(), before any datagram leaves: every jig session's own reader
@@ -99,20 +121,43 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
                                 std::to_string(kMaxDomainId) + " (got '" +
                                 std::to_string(options.domain) + "')");
   }
+  if (!options.link.empty()) {
+    const link::LinkProfile& profile = link::FindLinkProfile(options.link);
+    if (profile.shaped()) link_ = &profile;
+  }
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
   auto& builtin = qos.wire_protocol().builtin;
-  builtin.discovery_config.leaseDuration =
-      eprosima::fastrtps::Duration_t(options.lease_duration_s, 0);
+  int lease_s = options.lease_duration_s;
+  double announce_s = options.lease_duration_s > 2 ? 1.5 : 0.5;
+  std::uint32_t max_message = options.max_message_size;
+  if (link_) {
+    // A peer is gone only after several round trips without a word; announcements
+    // are rarer, since each crosses the link to every peer.
+    lease_s = std::max(lease_s, static_cast<int>(std::ceil(4 + 5 * RoundTrip(*link_))));
+    announce_s = std::max(announce_s, lease_s / 4.0);
+    if (max_message == 0) max_message = kLinkMaxMessage;
+    auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+    controller->name = kLinkFlowController;
+    controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::HIGH_PRIORITY;
+    // 3/4 of the slowest rate, in periods that hold at least one full datagram; the
+    // rest is left to discovery, heartbeats and acknowledgements.
+    const double bytes_per_s = 0.75 * link_->min_rate_bps() / 8;
+    const double period_ms = std::max(100.0, std::ceil(kLinkMaxMessage / bytes_per_s * 1000));
+    controller->period_ms = static_cast<std::uint64_t>(period_ms);
+    controller->max_bytes_per_period = static_cast<int32_t>(bytes_per_s * period_ms / 1000);
+    if (link_->min_rate_bps() > 0) qos.flow_controllers().push_back(controller);
+  }
+  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(lease_s, 0);
   builtin.discovery_config.leaseDuration_announcementperiod =
-      eprosima::fastrtps::Duration_t(options.lease_duration_s > 2 ? 1 : 0, 500000000);
+      eprosima::fastrtps::Duration_t(announce_s);
   if (options.transport != Transport::kBuiltin) {
     qos.transport().use_builtin_transports = false;
     if (options.transport == Transport::kUdp) {
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
-      if (options.max_message_size > 0) {
-        udp->maxMessageSize = options.max_message_size;
+      if (max_message > 0) {
+        udp->maxMessageSize = max_message;
         udp->sendBufferSize = 0;
       }
       qos.transport().user_transports.push_back(udp);
@@ -173,7 +218,22 @@ SubscriberPtr Participant::CreateSubscriber(const SubscriberQos& qos) {
 DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
                                       DataWriterListener* listener, const StatusMask& mask,
                                       Publisher* publisher) {
-  return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
+  if (!link_)
+    return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
+  DataWriterQos sized = qos;
+  const double rtt = RoundTrip(*link_);
+  if (link_->min_rate_bps() > 0) {
+    sized.publish_mode().kind = ASYNCHRONOUS_PUBLISH_MODE;
+    sized.publish_mode().flow_controller_name = kLinkFlowController;
+    sized.properties().properties().emplace_back("fastdds.sfc.priority",
+                                                 std::to_string(LinkPriority(topic->get_name())));
+  }
+  // A heartbeat per round trip and a half, and one repair per NACK within a round
+  // trip: faster ones only resend what is still on its way.
+  auto& times = sized.reliable_writer_qos().times;
+  times.heartbeatPeriod = eprosima::fastrtps::Duration_t(std::max(3.0, 1.5 * rtt));
+  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(rtt);
+  return (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask);
 }
 
 // Hands a reader's callbacks to its owner's listener one at a time: the drain

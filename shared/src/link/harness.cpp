@@ -164,9 +164,9 @@ LinkHarness::LinkHarness(const HarnessOptions& options)
     }
   }
   if (profile_.alternating() && !(profile_.period_s > 0)) {
-    throw std::invalid_argument(fmt::format(
-        "link profile '{}' alternates but its period is not positive (got {} s)", profile_.name,
-        profile_.period_s));
+    throw std::invalid_argument(
+        fmt::format("link profile '{}' alternates but its period is not positive (got {} s)",
+                    profile_.name, profile_.period_s));
   }
   if (const std::string why = NamespacesUnavailable(); !why.empty()) {
     throw std::runtime_error(why);
@@ -188,14 +188,27 @@ LinkHarness::LinkHarness(const HarnessOptions& options)
       }
       created_.push_back(ns);
     }
-    Check({"ip", "link", "add", veth_[0], "netns", ns_[0], "type", "veth", "peer", "name",
-           veth_[1], "netns", ns_[1]});
+    Check({"ip", "link", "add", veth_[0], "netns", ns_[0], "type", "veth", "peer", "name", veth_[1],
+           "netns", ns_[1]});
     for (int i = 0; i < 2; ++i) {
       Check({"ip", "-n", ns_[i], "addr", "add", address_[i] + "/24", "dev", veth_[i]});
       Check({"ip", "-n", ns_[i], "link", "set", "lo", "up"});
       Check({"ip", "-n", ns_[i], "link", "set", veth_[i], "up"});
       // IPv6's own chatter (router solicitations, MLD) would cross the link and count.
       Check(In(ns_[i], {"sysctl", "-qw", "net.ipv6.conf.all.disable_ipv6=1"}));
+    }
+    // Processes started before both ends have a carrier would find no usable address
+    // (Fast DDS leaves out interfaces that are not running).
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    for (int i = 0; i < 2; ++i) {
+      std::string state;
+      while (RunTool({"ip", "-n", ns_[i], "-o", "link", "show", "dev", veth_[i]}, &state) == 0 &&
+             state.find("state UP") == std::string::npos) {
+        if (std::chrono::steady_clock::now() > until) {
+          throw std::runtime_error("the veth pair did not come up: " + core::Trim(state));
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
     }
     const bool shaped = profile_.shaped();
     std::string probe;
@@ -213,8 +226,8 @@ LinkHarness::LinkHarness(const HarnessOptions& options)
           core::Trim(probe)));
     } else if (options.shaper == Shaper::kDelayLine || !has_netem) {
       shaper_ = Shaper::kDelayLine;
-      shaper_reason_ = options.shaper == Shaper::kDelayLine ? "asked for"
-                                                            : "this kernel has no netem";
+      shaper_reason_ =
+          options.shaper == Shaper::kDelayLine ? "asked for" : "this kernel has no netem";
     } else {
       shaper_ = Shaper::kNetem;
       shaper_reason_ = options.shaper == Shaper::kNetem ? "asked for" : "the kernel has netem";
@@ -234,8 +247,8 @@ LinkHarness::LinkHarness(const HarnessOptions& options)
                           "net.ipv4.conf." + tun_[i] + ".rp_filter=0"}));
         Check(In(ns_[i], {"tc", "qdisc", "add", "dev", veth_[i], "clsact"}));
         Check(In(ns_[i], {"tc", "filter", "add", "dev", veth_[i], "ingress", "protocol", "ip",
-                          "u32", "match", "u32", "0", "0", "action", "mirred", "egress",
-                          "redirect", "dev", tun_[i]}));
+                          "u32", "match", "u32", "0", "0", "action", "mirred", "egress", "redirect",
+                          "dev", tun_[i]}));
       }
       delay_line_ = std::make_unique<DelayLine>(std::move(fds), profile_.states[0]);
     }
@@ -272,15 +285,24 @@ void LinkHarness::Apply(const LinkState& state, bool first) {
   for (int i = 0; i < 2; ++i) {
     const std::string& dev = veth_[i];
     if (shaper_ == Shaper::kNetem) {
-      std::vector<std::string> netem = {"tc", "qdisc", verb, "dev", dev, "root", "handle", "1:",
-                                        "netem", "delay", Ms(state.delay_s) + "ms"};
+      std::vector<std::string> netem = {"tc",
+                                        "qdisc",
+                                        verb,
+                                        "dev",
+                                        dev,
+                                        "root",
+                                        "handle",
+                                        "1:",
+                                        "netem",
+                                        "delay",
+                                        Ms(state.delay_s) + "ms"};
       if (state.loss > 0) {
         netem.insert(netem.end(), {"loss", Num(state.loss * 100) + "%"});
       }
       Check(In(ns_[i], netem));
       if (state.rate_bps > 0) {
-        auto tbf = std::vector<std::string>{"tc", "qdisc", verb, "dev", dev, "parent", "1:",
-                                            "handle", "2:"};
+        auto tbf = std::vector<std::string>{"tc",     "qdisc", verb,     "dev", dev,
+                                            "parent", "1:",    "handle", "2:"};
         for (auto& a : TbfArgs(state.rate_bps)) tbf.push_back(a);
         Check(In(ns_[i], tbf));
       }
@@ -351,8 +373,18 @@ std::map<std::string, std::string> LinkHarness::Environment(Side side) const {
   };
 }
 
-std::vector<std::string> LinkHarness::Command(Side side, const std::vector<std::string>& args) const {
-  std::vector<std::string> command = {"ip", "netns", "exec", ns(side)};
+std::vector<std::string> LinkHarness::Command(Side side,
+                                              const std::vector<std::string>& args) const {
+  // A full path: callers may start it with execv, which does not search PATH.
+  std::string ip = "ip";
+  const char* path = std::getenv("PATH");
+  for (const auto& dir : core::Split(std::string(path ? path : "") + ":/usr/sbin:/sbin", ':')) {
+    if (!dir.empty() && access((dir + "/ip").c_str(), X_OK) == 0) {
+      ip = dir + "/ip";
+      break;
+    }
+  }
+  std::vector<std::string> command = {ip, "netns", "exec", ns(side)};
   command.insert(command.end(), args.begin(), args.end());
   return command;
 }

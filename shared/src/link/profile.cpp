@@ -72,10 +72,9 @@ std::string DescribeState(const LinkState& state) {
   } else if (state.rate_bps > 0) {
     rate = Num(state.rate_bps) + " bit/s";
   }
-  std::string text = fmt::format("{}, {} one way", rate,
-                                 state.delay_s >= 1 ? Num(state.delay_s) + " s"
-                                                    : Num(state.delay_s * 1e3) +
-                                                          " ms");
+  std::string text = fmt::format(
+      "{}, {} one way", rate,
+      state.delay_s >= 1 ? Num(state.delay_s) + " s" : Num(state.delay_s * 1e3) + " ms");
   if (state.loss > 0) text += fmt::format(", {} % loss", Num(state.loss * 100));
   return text;
 }

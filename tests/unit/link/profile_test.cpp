@@ -1,6 +1,6 @@
+#include <gtest/gtest.h>
 #include <jig/link/profile.h>
 
-#include <gtest/gtest.h>
 #include <stdexcept>
 
 namespace jig::link {

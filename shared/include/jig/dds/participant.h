@@ -1,6 +1,7 @@
 #pragma once
 
 #include <jig/core/cli.h>
+#include <jig/link/profile.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -50,10 +51,17 @@ struct ParticipantOptions {
   std::vector<std::string> interfaces = {"127.0.0.1"};
   /** Seconds without announcements after which a peer is considered gone. */
   int lease_duration_s = 4;
+  /** The link to the other side (`JIG_LINK_PROFILE`, set by jig-link); "local" or empty:
+   * none. A shaped link sizes the participant to it: datagrams under the path MTU, one
+   * flow controller at 3/4 of the slowest rate with executor commands first, fixtures
+   * and plans next and robot state and executor status last, leases longer than the
+   * link's round trip, heartbeats and NACK suppression that suit it. */
+  std::string link;
 
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
-   * addresses, or `all`) and `JIG_DDS_MAX_MESSAGE`. */
+   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE` and `JIG_LINK_PROFILE`.
+   * @throws std::invalid_argument for an unknown link profile. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
 
@@ -83,6 +91,8 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   int domain() const { return domain_; }
+  /** The shaped link this participant is sized for; nullptr when there is none. */
+  const link::LinkProfile* link() const { return link_; }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -117,6 +127,7 @@ class Participant {
  private:
   class SerializedListener;
   int domain_;
+  const link::LinkProfile* link_ = nullptr;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -1,0 +1,332 @@
+// scripts/bench links: jig across shaped links (network namespaces, tc, the delay
+// line), every process real. Per profile: the link's own round trip, what crosses
+// the link with every service and three clients idle, fixture edits made across
+// the link (time to reach the robot side, bytes on the wire for each, repairs and
+// acknowledgements included). Bytes are counted per packet (IP headers included)
+// where the link delivers them; the last line is the summary.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <jig/core/cli.h>
+#include <jig/core/text.h>
+#include <jig/link/harness.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_util.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using jig::link::Side;
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kDescription =
+    "Runs jig's services on the robot side and three clients on the operator side of a\n"
+    "shaped link (jig-link's namespaces; needs root) and measures, per profile: the\n"
+    "link's round trip (rtt_ms), bytes per second crossing it with everything idle\n"
+    "(idle_bytes_per_s; goal <= 125), bytes on the wire for one fixture edit delivered to\n"
+    "the robot side, acknowledgements included (bytes_per_edit; goal <= 300), and the time\n"
+    "an edit takes to reach the robot side (edit_s; over acoustic the summary's\n"
+    "acoustic_edit_s, median of 5; goal <= 6 s).";
+
+// A process in one of the link's namespaces; SIGTERM, then SIGKILL, when destroyed.
+class Proc {
+ public:
+  Proc(const jig::link::LinkHarness& link, Side side, const std::vector<std::string>& args,
+       const std::string& log)
+      : log_(log) {
+    std::vector<std::string> command = {"sh", "-c", "exec \"$@\" >>'" + log + "' 2>&1", "sh"};
+    command.insert(command.end(), args.begin(), args.end());
+    pid_ = jig::link::Spawn(link.Command(side, command), link.Environment(side), true);
+  }
+  ~Proc() {
+    kill(-pid_, SIGTERM);
+    bool reaped = false;
+    for (int i = 0; i < 50; ++i) {
+      reaped = reaped || waitpid(pid_, nullptr, WNOHANG) == pid_;
+      if (reaped && kill(-pid_, 0) != 0) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    kill(-pid_, SIGKILL);
+    if (!reaped) waitpid(pid_, nullptr, 0);
+  }
+  const std::string& log() const { return log_; }
+
+ private:
+  pid_t pid_;
+  std::string log_;
+};
+
+int SocketIn(const std::string& ns, int type) {
+  int fd = -1;
+  std::thread([&] {
+    const int nsfd = open(("/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
+    if (nsfd >= 0 && setns(nsfd, CLONE_NEWNET) == 0) fd = socket(AF_INET, type, 0);
+    if (nsfd >= 0) close(nsfd);
+  }).join();
+  return fd;
+}
+
+// The link's own round trip (a UDP echo below jig), median of `n`, in ms.
+double LinkRoundTripMs(const jig::link::LinkHarness& link, int n) {
+  const int server = SocketIn(link.ns(Side::kRobot), SOCK_DGRAM);
+  const int client = SocketIn(link.ns(Side::kOperator), SOCK_DGRAM);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(7399);
+  inet_pton(AF_INET, link.address(Side::kRobot).c_str(), &a.sin_addr);
+  bind(server, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  std::vector<double> rtts;
+  for (int i = 0; i < n; ++i) {
+    const auto start = Clock::now();
+    sendto(client, "p", 1, 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    pollfd p{server, POLLIN, 0};
+    if (poll(&p, 1, 15000) <= 0) continue;
+    char b[8];
+    sockaddr_in from{};
+    socklen_t len = sizeof from;
+    recvfrom(server, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&from), &len);
+    sendto(server, "p", 1, 0, reinterpret_cast<sockaddr*>(&from), len);
+    pollfd q{client, POLLIN, 0};
+    if (poll(&q, 1, 15000) <= 0) continue;
+    recv(client, b, sizeof b, 0);
+    rtts.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+  }
+  close(server);
+  close(client);
+  return rtts.empty() ? -1 : jig::bench::Quantile(rtts, 0.5);
+}
+
+std::uint64_t Bytes(const jig::link::LinkHarness& link) {
+  return link.Delivered(Side::kRobot).bytes + link.Delivered(Side::kOperator).bytes;
+}
+
+// How often `needle` occurs in `log`.
+std::size_t Count(const std::string& log, const std::string& needle) {
+  const std::string text = jig::bench::ReadFile(log);
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+Json RunProfile(const std::string& profile_name, const std::string& dir, int edits, double idle_s,
+                double settle_s, std::vector<double>* edit_s, std::vector<double>* edit_bytes,
+                double* idle_rate) {
+  jig::link::HarnessOptions options;
+  options.profile = jig::link::FindLinkProfile(profile_name);
+  jig::link::LinkHarness link(options);
+  if (link.shaper() != jig::link::Shaper::kDelayLine) {
+    throw std::runtime_error("bytes are counted by jig's delay line: run with it (got " +
+                             jig::link::ShaperName(link.shaper()) + ")");
+  }
+  const double rtt_ms = LinkRoundTripMs(link, 3);
+  const std::string bin = jig::core::ExecutableDir();
+  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
+  const std::string d = "7";
+  std::vector<std::unique_ptr<Proc>> procs;
+  auto start = [&](Side side, std::vector<std::string> args, const std::string& name) {
+    procs.push_back(std::make_unique<Proc>(link, side, args, dir + "/" + name + ".log"));
+  };
+  start(Side::kRobot, {bin + "/jig-world", "--domain", d, "--scene", scene, "--no-watch"}, "world");
+  start(Side::kRobot, {bin + "/jig-planner", "--domain", d}, "planner");
+  start(Side::kRobot,
+        {bin + "/jig-executor", "--domain", d, "--scene", scene, "--link", profile_name},
+        "executor");
+  start(Side::kRobot, {bin + "/jig-store", "--domain", d, "--db", dir + "/robot.db"},
+        "robot-store");
+  start(Side::kOperator, {bin + "/jig-store", "--domain", d, "--db", dir + "/operator.db"},
+        "operator-store");
+  // ben watches at the robot's side; ana edits, cat and dan look on across the link.
+  const double window_s = std::max(3.0, 4 * rtt_ms / 1000);
+  std::string ben = "fixture create Point BenMark pose=\"0 0 0 0 0 0\"\n";
+  std::string ana =
+      "wait fixture BenMark timeout=300\nsleep 3\nfixture create Point Probe pose=\"1 0 1 0 0 "
+      "0\"\n";
+  ana += fmt::format("sleep {}\n", settle_s + idle_s + 1);
+  for (int i = 0; i < edits; ++i) {
+    ben += fmt::format("wait fixture Probe revision>={} timeout=900\n", i + 2);
+    ana += fmt::format("fixture set Probe pose=\"1 0 {} 0 0 0\"\nsleep {}\n", 1 + 0.01 * (i + 1),
+                       window_s);
+  }
+  ben += "sleep 3600\n";
+  ana += "sleep 3600\n";
+  jig::bench::WriteFile(dir + "/ben.jig", ben);
+  jig::bench::WriteFile(dir + "/ana.jig", ana);
+  jig::bench::WriteFile(dir + "/idle.jig", "sleep 3600\n");
+  auto client = [&](Side side, const std::string& name, const std::string& script) {
+    start(side,
+          {bin + "/jig", "--operator", name, "--domain", d, "--json", "--script",
+           dir + "/" + script + ".jig"},
+          name);
+  };
+  client(Side::kRobot, "ben", "ben");
+  client(Side::kOperator, "ana", "ana");
+  client(Side::kOperator, "cat", "idle");
+  client(Side::kOperator, "dan", "idle");
+  const std::string alog = dir + "/ana.log", blog = dir + "/ben.log";
+  // Samples of the bytes delivered, and the moments each edit was made and arrived.
+  std::vector<std::pair<Clock::time_point, std::uint64_t>> samples;
+  std::vector<Clock::time_point> made, arrived;
+  const auto deadline =
+      Clock::now() +
+      std::chrono::seconds(static_cast<int>(300 + settle_s + idle_s + edits * (window_s + 60)));
+  Clock::time_point up{};
+  while (Clock::now() < deadline && arrived.size() < static_cast<std::size_t>(edits)) {
+    if (jig::bench::Interrupted()) throw std::runtime_error("interrupted");
+    const auto now = Clock::now();
+    samples.push_back({now, Bytes(link)});
+    if (up == Clock::time_point{} && Count(alog, "\"command\":\"fixture create\"") == 1) {
+      up = now;
+      std::cerr << "links: " << profile_name << ": everyone is up; idle from " << settle_s
+                << " s on\n";
+    }
+    const std::size_t m = Count(alog, "\"command\":\"fixture set\"");
+    while (made.size() < m) made.push_back(now);
+    const std::size_t a = Count(blog, "\"command\":\"wait fixture\"");
+    while (arrived.size() < a) arrived.push_back(now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (arrived.size() < static_cast<std::size_t>(edits)) {
+    throw std::runtime_error(fmt::format("{}: {} of {} edits arrived (logs in {})", profile_name,
+                                         arrived.size(), edits, dir));
+  }
+  auto bytes_at = [&](Clock::time_point t) {
+    std::uint64_t b = samples.front().second;
+    for (const auto& [when, value] : samples) {
+      if (when > t) break;
+      b = value;
+    }
+    return static_cast<double>(b);
+  };
+  const auto idle_from =
+      up + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settle_s));
+  const auto idle_to = idle_from + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(idle_s));
+  *idle_rate = (bytes_at(idle_to) - bytes_at(idle_from)) / idle_s;
+  const auto window =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(window_s));
+  // Each edit's way to the robot side: written at ana's, applied at ben's (one clock).
+  std::istringstream lines(jig::bench::ReadFile(blog));
+  for (std::string text; std::getline(lines, text);) {
+    const Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.value("event", "") == "updated" && j.value("fixture", "") == "Probe") {
+      edit_s->push_back((j["applied_ns"].get<double>() - j["written_ns"].get<double>()) / 1e9);
+    }
+  }
+  for (int i = 0; i < edits; ++i) {
+    edit_bytes->push_back(bytes_at(made[i] + window) - bytes_at(made[i]) - *idle_rate * window_s);
+  }
+  Json line = {{"profile", profile_name},
+               {"scenario", "edits"},
+               {"task_s", nullptr},
+               {"points", nullptr},
+               {"rx_bytes", link.Delivered(Side::kRobot).bytes},
+               {"tx_bytes", link.Delivered(Side::kOperator).bytes},
+               {"rtt_ms", jig::bench::RoundTo(rtt_ms, 1)},
+               {"idle_bytes_per_s", jig::bench::RoundTo(*idle_rate, 1)},
+               {"edit_s", jig::bench::RoundTo(jig::bench::Quantile(*edit_s, 0.5), 3)},
+               {"bytes_per_edit", jig::bench::RoundTo(jig::bench::Quantile(*edit_bytes, 0.5), 0)},
+               {"edits", edits},
+               {"shaper", jig::link::ShaperName(link.shaper())}};
+  return line;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> profiles = {"drc-bad", "acoustic"};
+  long edits = 5;
+  double idle_s = 60, settle_s = 30;
+  bool keep = false;
+  CLI::App app(kDescription, "jig-bench-links");
+  app.add_option_function<std::string>(
+         "--profiles",
+         [&](const std::string& list) {
+           profiles = jig::core::Split(list, ',');
+           for (const auto& p : profiles) jig::link::FindLinkProfile(p);
+         },
+         "comma-separated link profiles (default drc-bad,acoustic)")
+      ->type_name("LIST");
+  app.add_option_function<std::string>(
+         "--edits",
+         [&](const std::string& t) {
+           edits = static_cast<long>(jig::core::ParseNumberIn(t, "--edits", 1, 100));
+         },
+         "fixture edits per profile (default 5)")
+      ->type_name("N");
+  app.add_option_function<std::string>(
+         "--idle",
+         [&](const std::string& t) { idle_s = jig::core::ParseNumberIn(t, "--idle", 5, 3600); },
+         "seconds of idle traffic measured (default 60)")
+      ->type_name("S");
+  app.add_option_function<std::string>(
+         "--settle",
+         [&](const std::string& t) { settle_s = jig::core::ParseNumberIn(t, "--settle", 0, 3600); },
+         "seconds after everyone is up before idle traffic is measured (default 30)")
+      ->type_name("S");
+  app.add_flag("--keep", keep, "keep the processes' logs (their folder is printed)");
+  if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
+  if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
+    std::cerr << "jig-bench-links: " << why << "\n";
+    return 1;
+  }
+  jig::bench::CatchInterrupts();
+  try {
+    jig::bench::TempDir dir("jig-bench-links");
+    if (keep) {
+      dir.Keep();
+      std::cerr << "links: logs in " << dir.path() << "\n";
+    }
+    Json summary = {{"type", "summary"}};
+    double idle = -1, acoustic_edit = -1, edit_bytes = -1;
+    for (const auto& p : profiles) {
+      std::vector<double> edit_s, bytes;
+      double idle_rate = 0;
+      const std::string sub = dir.path() + "/" + p;
+      std::filesystem::create_directories(sub);
+      Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, &edit_s, &bytes,
+                             &idle_rate);
+      std::cout << line.dump() << std::endl;
+      if (p == "acoustic") {
+        acoustic_edit = jig::bench::Quantile(edit_s, 0.5);
+        idle = idle_rate;
+        edit_bytes = jig::bench::Quantile(bytes, 0.5);
+      } else if (idle < 0) {
+        idle = idle_rate;
+        edit_bytes = jig::bench::Quantile(bytes, 0.5);
+      }
+    }
+    auto figure = [](double v, int digits) -> Json {
+      return v < 0 ? Json(nullptr) : Json(jig::bench::RoundTo(v, digits));
+    };
+    summary["drc_valve_ratio"] = nullptr;
+    summary["drc_valve_points_full"] = nullptr;
+    summary["bytes_per_edit"] = figure(edit_bytes, 0);
+    summary["idle_bytes_per_s"] = figure(idle, 1);
+    summary["acoustic_edit_s"] = figure(acoustic_edit, 3);
+    summary["estop_ms_drc_bad"] = nullptr;
+    summary["not_measured"] = "drc_valve_ratio, drc_valve_points_full, estop_ms_drc_bad";
+    std::cout << summary.dump() << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "jig-bench-links: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
