@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "harness.h"
+#include "readiness.h"
 
 namespace jig::testing {
 namespace {
@@ -27,6 +28,21 @@ std::string Cylinder(const std::string& name, const std::string& radius = "0.05"
 std::string DigestOf(const std::string& log) {
   auto r = Results(log, "fixture digest");
   return r.empty() ? "(no digest)" : Field(r.back(), "digest") + "/" + Field(r.back(), "count");
+}
+
+// Runs jig-test-inject with `args` on this test's domain, then a client `zed` who
+// creates `marker` (written after the injected sample, so a reader that has the
+// marker has had its chance at the sample). Returns why it failed, "" if not.
+std::string Inject(const std::string& dir, const std::vector<std::string>& args,
+                   const std::string& marker) {
+  std::vector<std::string> argv = {Bin("jig-test-inject"), "--domain",
+                                   std::to_string(TestDomain())};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Process inject(argv, dir + "/inject.log");
+  if (inject.Wait(30s) != 0) return "jig-test-inject failed: " + ReadFile(dir + "/inject.log");
+  Process zed = StartClient(dir, "zed", Cylinder(marker));
+  if (zed.Wait(kExit) != 0) return "zed failed: " + ReadFile(dir + "/zed.log");
+  return "";
 }
 
 // The fixture a `fixture show` result describes (the client prints it under "fixture").
@@ -94,16 +110,27 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   auto store = std::make_unique<Process>(
       std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
       dir + "/store.log");
-  ASSERT_TRUE(WaitForText(dir + "/store.log", "ready", 10s));
+  Readiness ready;
+  ASSERT_TRUE(ready.WaitForFixtureReaders(1, 10s)) << ready.missing() << ReadFile(store->log());
 
-  Process ana = StartClient(
-      dir, "ana",
-      Cylinder("A1") + Cylinder("A2") + Cylinder("A3") + "fixture set A1 radius=0.09\n");
+  // A script sees the store on the topic too.
+  Process ana = StartClient(dir, "ana",
+                            "wait readers 1 timeout=10\n" + Cylinder("A1") + Cylinder("A2") +
+                                Cylinder("A3") + "fixture set A1 radius=0.09\n");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  auto readers = Results(dir + "/ana.log", "wait readers");
+  ASSERT_EQ(readers.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Field(readers[0], "ok"), "true");
   Process ben = StartClient(dir, "ben",
                             "wait fixtures 3\nfixture delete A2\n" + Cylinder("B1") +
-                                Cylinder("B2") + "fixture digest\n");
-  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+                                Cylinder("B2") + "fixture digest\nwait readers 50 timeout=0.3\n");
+  ASSERT_EQ(ben.Wait(kExit), 1) << ReadFile(dir + "/ben.log");  // the last wait fails
+  readers = Results(dir + "/ben.log", "wait readers");
+  ASSERT_EQ(readers.size(), 1u) << ReadFile(dir + "/ben.log");
+  const std::string error = Field(readers[0], "error");
+  EXPECT_EQ(error.substr(0, error.find("(have")),
+            "timed out after 0.3 s waiting for 50 fixture readers ")
+      << error;
   const std::string expected = DigestOf(dir + "/ben.log");
   EXPECT_EQ(expected.substr(expected.find('/') + 1), "4");
 
@@ -118,9 +145,8 @@ TEST(ConformanceTest, LateJoinerGetsEverythingFromTheStoreAlsoAfterItsRestart) {
   store = std::make_unique<Process>(
       std::vector<std::string>{Bin("jig-store"), "--domain", domain, "--db", db},
       dir + "/store2.log");
-  ASSERT_TRUE(WaitForText(dir + "/store2.log", "ready", 10s));
-  EXPECT_NE(ReadFile(dir + "/store2.log").find("5 fixtures loaded"), std::string::npos)
-      << ReadFile(dir + "/store2.log");  // 4 live and the tombstone of A2
+  // It serves what it had: 4 live and the tombstone of A2.
+  ASSERT_TRUE(ready.WaitForFixtures(5, 10s)) << ready.missing() << ReadFile(store->log());
   Process dan = StartClient(
       dir, "dan", "wait fixtures 4 timeout=20\nsleep 0.5\nfixture digest\nfixture show A1\n");
   ASSERT_EQ(dan.Wait(kExit), 0) << ReadFile(dir + "/dan.log");
@@ -224,13 +250,12 @@ TEST(ConformanceTest, TheLoserOfAConcurrentEditIsToldTheWinner) {
   ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait fixture", 30s)) << ReadFile(dir + "/ben.log");
   // zoe edited revision 1 at the same time as ana: her revision 2 was made
   // without seeing ana's, and wins the tie on the author name.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "Valve", "--author", "zoe",
-                  "--generation", "1", "--revision", "2", "--base", "1", "--param", "radius=0.05",
-                  "--param", "length=0.6", "--readers", "2"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
-  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(
+      Inject(dir,
+             {"--name", "Valve", "--author", "zoe", "--generation", "1", "--revision", "2",
+              "--base", "1", "--param", "radius=0.05", "--param", "length=0.6", "--readers", "2"},
+             "Injected"),
+      "");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   auto conflicts = Events(dir + "/ana.log", "conflict");
@@ -264,13 +289,12 @@ TEST(ConformanceTest, DeleteBeatsAStaleWriteAndTheNameCanBeReused) {
                       Cylinder("G1", "0.07") + "sleep 1\nfixture digest\n");
   ASSERT_TRUE(WaitForResult(dir + "/ben.log", "wait gone", 30s)) << ReadFile(dir + "/ben.log");
   // A writer that never saw the delete publishes revision 9 of the old incarnation.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G1", "--author", "mallory",
-                  "--generation", "1", "--revision", "9", "--base", "8", "--param", "radius=0.1",
-                  "--param", "length=0.5", "--readers", "2"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Injected"));
-  ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(
+      Inject(dir,
+             {"--name", "G1", "--author", "mallory", "--generation", "1", "--revision", "9",
+              "--base", "8", "--param", "radius=0.1", "--param", "length=0.5", "--readers", "2"},
+             "Injected"),
+      "");
   ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   for (const std::string op : {"ana", "ben"}) {
@@ -334,12 +358,11 @@ TEST(ConformanceTest, InvalidEditsAreRefusedAndChangeNoPeer) {
   EXPECT_EQ(ana.Wait(1s), 1);  // the script had failing commands
 
   // A sample that a faulty peer publishes is dropped by every client, with the reason.
-  Process inject({Bin("jig-test-inject"), "--domain", domain, "--name", "G9", "--author", "mallory",
-                  "--param", "radius=0.05", "--param", "length=0.3", "--override", "radius=-1"},
-                 dir + "/inject.log");
-  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(dir, "zed", Cylinder("Checked"));
-  ASSERT_EQ(zed.Wait(kExit), 0);
+  ASSERT_EQ(Inject(dir,
+                   {"--name", "G9", "--author", "mallory", "--param", "radius=0.05", "--param",
+                    "length=0.3", "--override", "radius=-1"},
+                   "Checked"),
+            "");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   const std::string blog = dir + "/ben.log";
   EXPECT_EQ(Field(Results(blog, "fixture digest").at(0), "count"), "4");  // G1 G0 B1 Checked

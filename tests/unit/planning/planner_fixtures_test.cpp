@@ -4,32 +4,20 @@
 #include <jig/core/fixture_store.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+#include <support/chimp.h>
 
 #include <cmath>
 
 namespace jig::planning {
 namespace {
 
-const robot::RobotModel& Chimp() {
-  static const robot::RobotModel model =
-      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
-  return model;
-}
+using test::Chimp;
+using test::Home;
+using Store = test::FixtureBuilder;
 
-Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
+using test::TcpPose;
 
-core::Pose TipAt(const Eigen::VectorXd& q, const core::Pose& base = core::Pose::Identity()) {
-  return Chimp().LinkPose(q, Chimp().LinkIndex("gripper_tcp"), base);
-}
-
-Eigen::Quaterniond Columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
-                           const Eigen::Vector3d& z) {
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return Eigen::Quaterniond(r);
-}
+const auto Columns = core::Pose::RotationFromAxes;
 
 plan::PlanRequest Request(const std::string& steps, double budget = 5) {
   plan::PlanRequest r;
@@ -38,19 +26,6 @@ plan::PlanRequest Request(const std::string& steps, double budget = 5) {
   r.steps = plan::ParsePlanSteps(steps);
   return r;
 }
-
-class Store {
- public:
-  void Add(const std::string& kind, const std::string& name, const core::FrameRef& parent,
-           const core::Pose& pose, const std::map<std::string, std::string>& params) {
-    store_.Apply(store_.PrepareCreate(ana_, kind, name, parent, pose, params));
-  }
-  core::FixtureMap all() const { return store_.all(); }
-
- private:
-  core::FixtureStore store_;
-  core::Author ana_{"ana", 1};
-};
 
 // A horizontal bar 1 m ahead, grasped from the robot's side, and a liftoff.
 core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
@@ -74,15 +49,15 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
       BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 3u);
-  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
-  const core::Pose lifted = TipAt(r.segments[2].waypoints.back());
+  const core::Pose grasp = TcpPose(r.segments[2].waypoints.front());
+  const core::Pose lifted = TcpPose(r.segments[2].waypoints.back());
   // The fixture's frame is rolled, but the direction (0 0 1) is in it: rolled 0.3 rad about x.
   const Eigen::Vector3d up =
       Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
   EXPECT_LT((lifted.position - (grasp.position + 0.15 * up)).norm(), 1e-3);
   EXPECT_LT(lifted.orientation.angularDistance(grasp.orientation), 1e-3);
   for (const auto& q : r.segments[2].waypoints) {
-    const Eigen::Vector3d d = TipAt(q).position - grasp.position;
+    const Eigen::Vector3d d = TcpPose(q).position - grasp.position;
     EXPECT_LT((d - d.dot(up) * up).norm(), 2e-3);  // on the line
   }
   EXPECT_EQ(r.segments[2].tags[0].name, "V");
@@ -95,8 +70,8 @@ TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
                            "Plan(along=V.along, to=V.end); Plan(along=V.along, to=V.start)"),
                    BarAndLiftoff(), Home());
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
-  const core::Pose grasp = TipAt(r.segments[2].waypoints.front());
-  const core::Pose back = TipAt(r.segments[3].waypoints.back());
+  const core::Pose grasp = TcpPose(r.segments[2].waypoints.front());
+  const core::Pose back = TcpPose(r.segments[3].waypoints.back());
   EXPECT_LT((back.position - grasp.position).norm(), 1e-3);
 }
 
@@ -141,7 +116,7 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   const core::Pose base = core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0);
   // The bit's tip in the path frame.
   auto tip = [&](const Eigen::VectorXd& q) {
-    return d.path.Inverse() * (TipAt(q, base) * Eigen::Vector3d(0, 0.1, 0.215));
+    return d.path.Inverse() * (TcpPose(q, base) * Eigen::Vector3d(0, 0.1, 0.215));
   };
   const Eigen::Vector3d v0(-0.15, -0.1, 0), v1(0.15, -0.1, 0), v2(0, 0.16, 0);
   EXPECT_LT((tip(r.segments[0].waypoints.back()) - v0).norm(), 1e-3);
@@ -160,7 +135,7 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
   // The bit points into the wall all along.
   for (const auto& q : r.segments[3].waypoints) {
     const Eigen::Vector3d axis =
-        d.path.orientation.inverse() * (TipAt(q, base).orientation * Eigen::Vector3d::UnitZ());
+        d.path.orientation.inverse() * (TcpPose(q, base).orientation * Eigen::Vector3d::UnitZ());
     EXPECT_LT((axis - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
   }
 }
@@ -214,14 +189,15 @@ TEST(PlannerFixturesTest, TurnsTheLargeWheelAFullTurn) {
   double turned = 0;
   const auto& turn = r.segments[2].waypoints;
   for (std::size_t i = 1; i < turn.size(); ++i) {
-    Eigen::Vector3d a = TipAt(turn[i - 1], base).position - hub,
-                    b = TipAt(turn[i], base).position - hub;
+    Eigen::Vector3d a = TcpPose(turn[i - 1], base).position - hub,
+                    b = TcpPose(turn[i], base).position - hub;
     a -= a.dot(axis) * axis;
     b -= b.dot(axis) * axis;
     turned += std::atan2(a.cross(b).dot(axis), a.dot(b));
   }
   EXPECT_NEAR(turned, 2 * M_PI, 0.02);
-  EXPECT_LT((TipAt(turn.back(), base).position - TipAt(turn.front(), base).position).norm(), 1e-3);
+  EXPECT_LT((TcpPose(turn.back(), base).position - TcpPose(turn.front(), base).position).norm(),
+            1e-3);
   EXPECT_EQ(r.segments[2].controller, "workspace_force");
 }
 
