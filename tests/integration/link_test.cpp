@@ -342,7 +342,7 @@ TEST(LinkDdsTest, DISABLED_FixtureEditsAndPlansCrossADrcBadLink) {
   const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
   auto robot = [&](std::vector<std::string> args, const std::string& log) {
     return Process(link.Command(Side::kRobot, args), dir + "/" + log,
-                   link.Environment(Side::kRobot));
+                   jig::core::SubprocessOptions{link.Environment(Side::kRobot)});
   };
   const std::string domain = "7";
   Process world =
@@ -359,7 +359,7 @@ TEST(LinkDdsTest, DISABLED_FixtureEditsAndPlansCrossADrcBadLink) {
     jig::testing::WriteFile(dir + "/" + name + ".jig", script);
     return Process(link.Command(side, {Bin("jig"), "--operator", name, "--domain", domain, "--json",
                                        "--script", dir + "/" + name + ".jig"}),
-                   dir + "/" + name + ".log", link.Environment(side));
+                   dir + "/" + name + ".log", jig::core::SubprocessOptions{link.Environment(side)});
   };
   // ben's mark reaching ana says that both sides have found each other.
   Process ben = client(Side::kRobot, "ben",
