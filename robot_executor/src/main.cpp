@@ -2,7 +2,7 @@
 // queue of tagged segments, its validation, the controllers and the simulated
 // robot) to its DDS side, the ExecutorServer.
 #include <jig/core/cli.h>
-#include <jig/dds/link_profile.h>
+#include <jig/link/profile.h>
 #include <jig/dds/participant.h>
 #include <jig/execution/pacer.h>
 #include <jig/robot_executor/executor_server.h>
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
          "in the object's frame); repeatable")
       ->type_name("O=P");
   app.add_option_function<std::string>(
-         "--link", [&](const std::string& t) { link = jig::dds::FindLinkProfile(t).name; },
+         "--link", [&](const std::string& t) { link = jig::link::FindLinkProfile(t).name; },
          "the link to the operators, which sets the robot state rate so it takes about 12% of\n"
          "the link: " +
              rx::LinkRatesText() + "; default local")
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
               << "Run 'jig-executor --help' for the options.\n";
     return 2;
   }
-  if (state_rate == 0) state_rate = jig::dds::FindLinkProfile(link).robot_state_hz;
+  if (state_rate == 0) state_rate = jig::link::FindLinkProfile(link).robot_state_hz;
 
   // A bad robot, scene or model error is the operator's mistake: said before any DDS.
   std::optional<jig::robot::RobotModel> model;

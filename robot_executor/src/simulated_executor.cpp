@@ -1,6 +1,6 @@
 #include <fmt/format.h>
 #include <jig/core/text.h>
-#include <jig/dds/link_profile.h>
+#include <jig/link/profile.h>
 #include <jig/robot_executor/simulated_executor.h>
 
 #include <cmath>
@@ -42,7 +42,7 @@ double ParseRate(const std::string& option, const std::string& text) {
 
 std::string LinkRatesText() {
   std::string links;
-  for (const auto& p : dds::LinkProfiles()) {
+  for (const auto& p : link::LinkProfiles()) {
     links += fmt::format("{}{} ({} Hz)", links.empty() ? "" : ", ", p.name, p.robot_state_hz);
   }
   return links;

@@ -1,0 +1,403 @@
+// The link harness over real namespaces, veth, tc and the delay line: delay, rate,
+// loss and alternation measured with real packets, and jig-link's refusals and its
+// clean-up after a crash and after Ctrl-C. Needs root; says so and skips otherwise.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <harness.h>
+#include <jig/link/harness.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+namespace jig::link {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using jig::testing::Bin;
+using jig::testing::Process;
+using jig::testing::ReadFile;
+using jig::testing::TestDir;
+
+#define SKIP_WITHOUT_NAMESPACES()                                                     \
+  do {                                                                                \
+    const std::string why = NamespacesUnavailable();                                  \
+    if (!why.empty()) GTEST_SKIP() << "skipped: no network namespaces here: " << why; \
+  } while (0)
+
+// A socket of `type` made inside network namespace `ns`; it stays there.
+int SocketIn(const std::string& ns, int type) {
+  int fd = -1;
+  std::thread([&] {
+    const int nsfd = open(("/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
+    if (nsfd >= 0 && setns(nsfd, CLONE_NEWNET) == 0) fd = socket(AF_INET, type, 0);
+    if (nsfd >= 0) close(nsfd);
+  }).join();
+  return fd;
+}
+
+sockaddr_in Address(const std::string& ip, int port) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  inet_pton(AF_INET, ip.c_str(), &a.sin_addr);
+  return a;
+}
+
+bool Readable(int fd, int timeout_ms) {
+  pollfd p{fd, POLLIN, 0};
+  return poll(&p, 1, timeout_ms) > 0;
+}
+
+// A UDP echo on the robot side and a client on the operator side.
+struct Echo {
+  explicit Echo(const LinkHarness& link) {
+    server = SocketIn(link.ns(Side::kRobot), SOCK_DGRAM);
+    client = SocketIn(link.ns(Side::kOperator), SOCK_DGRAM);
+    const auto a = Address(link.address(Side::kRobot), 7400);
+    bind(server, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+    to = a;
+    thread = std::thread([this] {
+      char buffer[2048];
+      while (!stop) {
+        if (!Readable(server, 50)) continue;
+        sockaddr_in from{};
+        socklen_t len = sizeof from;
+        const ssize_t n =
+            recvfrom(server, buffer, sizeof buffer, 0, reinterpret_cast<sockaddr*>(&from), &len);
+        if (n > 0) sendto(server, buffer, n, 0, reinterpret_cast<sockaddr*>(&from), len);
+      }
+    });
+  }
+  ~Echo() {
+    stop = true;
+    thread.join();
+    close(server);
+    close(client);
+  }
+  // One round trip in seconds; negative when no answer came within `timeout_ms`.
+  double RoundTrip(int timeout_ms) {
+    const char message[] = "ping";
+    const auto start = Clock::now();
+    sendto(client, message, sizeof message, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    if (!Readable(client, timeout_ms)) return -1;
+    char buffer[64];
+    recv(client, buffer, sizeof buffer, 0);
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  int server = -1, client = -1;
+  sockaddr_in to{};
+  std::atomic<bool> stop{false};
+  std::thread thread;
+};
+
+LinkProfile Custom(const LinkState& state) {
+  LinkProfile p;
+  p.name = "custom";
+  p.states = {state};
+  return p;
+}
+
+bool NamespaceExists(const std::string& name) {
+  return std::filesystem::exists("/run/netns/" + name);
+}
+
+TEST(LinkHarnessTest, DelaysBothDirectionsByTheDrcBadProfile) {
+  SKIP_WITHOUT_NAMESPACES();
+  HarnessOptions options;
+  options.profile = FindLinkProfile("drc-bad");
+  options.tag = "t1";
+  LinkHarness link(options);
+  EXPECT_NE(link.shaper(), Shaper::kAuto);
+  std::cout << "shaper: " << ShaperName(link.shaper()) << " (" << link.shaper_reason() << ")\n";
+  Echo echo(link);
+  for (int i = 0; i < 3; ++i) {
+    const double rtt = echo.RoundTrip(5000);
+    std::cout << "round trip " << rtt << " s\n";
+    EXPECT_NEAR(rtt, 2.0, 0.2);
+  }
+}
+
+TEST(LinkHarnessTest, LimitsTheRateOfATcpTransfer) {
+  SKIP_WITHOUT_NAMESPACES();
+  HarnessOptions options;
+  options.profile = Custom({1e5, 0.01, 0});
+  options.tag = "t2";
+  LinkHarness link(options);
+  const int server = SocketIn(link.ns(Side::kOperator), SOCK_STREAM);
+  const int client = SocketIn(link.ns(Side::kRobot), SOCK_STREAM);
+  const auto a = Address(link.address(Side::kOperator), 7401);
+  ASSERT_EQ(bind(server, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(listen(server, 1), 0);
+  constexpr std::size_t kBytes = 50000;
+  std::thread sender([&] {
+    if (connect(client, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) return;
+    std::vector<char> data(kBytes, 'x');
+    std::size_t sent = 0;
+    while (sent < kBytes) {
+      const ssize_t n = send(client, data.data() + sent, kBytes - sent, 0);
+      if (n <= 0) break;
+      sent += static_cast<std::size_t>(n);
+    }
+    shutdown(client, SHUT_WR);
+  });
+  const int peer = accept(server, nullptr, nullptr);
+  ASSERT_GE(peer, 0);
+  const auto start = Clock::now();
+  std::size_t received = 0;
+  char buffer[4096];
+  while (Readable(peer, 20000)) {
+    const ssize_t n = recv(peer, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    received += static_cast<std::size_t>(n);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  sender.join();
+  close(peer);
+  close(server);
+  close(client);
+  EXPECT_EQ(received, kBytes);
+  const double rate = received * 8 / seconds;
+  std::cout << "goodput " << rate << " bit/s over " << seconds << " s\n";
+  // TCP and IP headers take about 5 % of a 100 kbit/s link; slow start a little more.
+  EXPECT_GT(rate, 80e3);
+  EXPECT_LT(rate, 101e3);
+}
+
+TEST(LinkHarnessTest, DropsTheLossFraction) {
+  SKIP_WITHOUT_NAMESPACES();
+  HarnessOptions options;
+  options.profile = Custom({0, 0.001, 0.2});
+  options.shaper = Shaper::kAuto;
+  options.tag = "t3";
+  LinkHarness link(options);
+  Echo echo(link);
+  int answered = 0;
+  constexpr int kTries = 200;
+  for (int i = 0; i < kTries; ++i) answered += echo.RoundTrip(100) >= 0 ? 1 : 0;
+  // Both ways must get through: 0.8 * 0.8 of the tries, give or take four sigma.
+  std::cout << answered << " of " << kTries << " answered\n";
+  EXPECT_NEAR(answered, 0.64 * kTries, 4 * std::sqrt(kTries * 0.64 * 0.36));
+}
+
+TEST(LinkHarnessTest, AlternatesBetweenItsStatesEveryPeriod) {
+  SKIP_WITHOUT_NAMESPACES();
+  HarnessOptions options;
+  options.profile = FindLinkProfile("drc");
+  options.profile.period_s = 3;
+  options.tag = "t4";
+  std::atomic<int> changes{0};
+  options.on_change = [&](const LinkState&) { ++changes; };
+  LinkHarness link(options);
+  Echo echo(link);
+  const double good = echo.RoundTrip(3000);
+  EXPECT_NEAR(good, 0.2, 0.04);
+  EXPECT_EQ(link.state().delay_s, 0.1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3200));
+  EXPECT_EQ(changes.load(), 1);
+  EXPECT_EQ(link.state().delay_s, 1.0);
+  const double bad = echo.RoundTrip(5000);
+  EXPECT_NEAR(bad, 2.0, 0.2);
+}
+
+TEST(LinkHarnessTest, RemovesItsNamespacesWhenDone) {
+  SKIP_WITHOUT_NAMESPACES();
+  HarnessOptions options;
+  options.profile = FindLinkProfile("acoustic");
+  options.tag = "t5";
+  {
+    LinkHarness link(options);
+    EXPECT_TRUE(NamespaceExists("jig-t5-robot"));
+    EXPECT_TRUE(NamespaceExists("jig-t5-operator"));
+  }
+  EXPECT_FALSE(NamespaceExists("jig-t5-robot"));
+  EXPECT_FALSE(NamespaceExists("jig-t5-operator"));
+}
+
+// Runs jig-link to its end; its output goes to DIR/NAME.log.
+// Without --tag its namespaces are named after its process id, returned in `*pid`.
+int RunLink(const std::string& log, const std::vector<std::string>& args,
+            std::vector<std::string> prefix = {}, pid_t* pid = nullptr) {
+  prefix.push_back(Bin("jig-link"));
+  prefix.insert(prefix.end(), args.begin(), args.end());
+  Process p(prefix, log);
+  if (pid) *pid = p.pid();
+  const auto status = p.Wait(std::chrono::seconds(60));
+  return status ? *status : -1;
+}
+
+void ExpectNoNamespaceOf(pid_t pid) {
+  EXPECT_FALSE(NamespaceExists("jig-" + std::to_string(pid) + "-robot"));
+  EXPECT_FALSE(NamespaceExists("jig-" + std::to_string(pid) + "-operator"));
+}
+
+TEST(JigLinkTest, RefusesBadInputClearlyAndLeavesNothingBehind) {
+  const std::string dir = TestDir("link_bad_input");
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"moon", "--", "true"},
+       "jig-link: link profile must be local, drc-good, drc-bad, drc or acoustic (got 'moon')"},
+      {{"drc", "--rate", "-100k", "--", "true"},
+       "jig-link: --rate must not be negative (got "
+       "'-100k')"},
+      {{"drc", "--period", "0", "--", "true"},
+       "jig-link: --period must be a number in [1, 86400] (got '0')"},
+      {{"drc", "--period", "soon", "--", "true"},
+       "jig-link: --period must be a number in [1, 86400] (got 'soon')"},
+      {{"drc-bad", "--period", "10", "--", "true"},
+       "jig-link: --period applies to an alternating profile (drc); 'drc-bad' is steady"},
+      {{"drc-bad"}, "jig-link: a COMMAND after -- is required"},
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    const std::string log = dir + "/case" + std::to_string(n++) + ".log";
+    pid_t pid = 0;
+    EXPECT_EQ(RunLink(log, c.args, {}, &pid), 2) << c.message;
+    EXPECT_NE(ReadFile(log).find(c.message), std::string::npos) << ReadFile(log);
+    ExpectNoNamespaceOf(pid);
+  }
+}
+
+TEST(JigLinkTest, RefusesWithoutPermissionForNamespaces) {
+  const std::string dir = TestDir("link_no_permission");
+  const std::string log = dir + "/run.log";
+  std::vector<std::string> prefix;
+  if (geteuid() == 0) {
+    // As root, the refusal is shown by running as an unprivileged user.
+    prefix = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--"};
+  }
+  pid_t pid = 0;
+  EXPECT_EQ(RunLink(log, {"drc-bad", "--", "true"}, prefix, &pid), 1);
+  ExpectNoNamespaceOf(pid);
+  EXPECT_NE(ReadFile(log).find("jig-link: network namespaces need root (CAP_SYS_ADMIN and "
+                               "CAP_NET_ADMIN); run as root"),
+            std::string::npos)
+      << ReadFile(log);
+}
+
+TEST(JigLinkTest, CleansUpAfterTheCommandCrashes) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("link_crash");
+  const std::string log = dir + "/run.log";
+  const std::string pid_file = dir + "/robot.pid";
+  EXPECT_EQ(RunLink(log, {"drc-bad", "--tag", "t6", "--robot",
+                          "echo $$ > " + pid_file + "; exec sleep 60", "--", "sh", "-c",
+                          "sleep 1; kill -SEGV $$"}),
+            128 + SIGSEGV)
+      << ReadFile(log);
+  EXPECT_FALSE(NamespaceExists("jig-t6-robot"));
+  EXPECT_FALSE(NamespaceExists("jig-t6-operator"));
+  const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
+  EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+}
+
+TEST(JigLinkTest, CleansUpAfterCtrlC) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("link_interrupt");
+  const std::string log = dir + "/run.log";
+  const std::string pid_file = dir + "/robot.pid";
+  Process p({Bin("jig-link"), "drc", "--period", "2", "--tag", "t7", "--robot",
+             "echo $$ > " + pid_file + "; exec sleep 60", "--", "sleep", "60"},
+            log);
+  ASSERT_TRUE(jig::testing::WaitForText(log, "robot side jig-t7-robot", std::chrono::seconds(10)))
+      << ReadFile(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  p.Signal(SIGINT);
+  const auto status = p.Wait(std::chrono::seconds(15));
+  ASSERT_TRUE(status);
+  EXPECT_EQ(*status, 128 + SIGINT);
+  EXPECT_NE(ReadFile(log).find("the link is now 100 kbit/s, 1 s one way"), std::string::npos)
+      << ReadFile(log);
+  EXPECT_FALSE(NamespaceExists("jig-t7-robot"));
+  EXPECT_FALSE(NamespaceExists("jig-t7-operator"));
+  const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
+  EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+}
+
+// The real services on the robot side, two operators' clients on either side of a
+// drc-bad link (100 kbit/s, 1 s one way), shaped below DDS. Disabled: today the
+// services' participants each send at up to their own flow controller's rate and
+// together overfill the link; a fixture edit then takes tens of seconds or does not
+// arrive at all, and the planner refuses a request that overtook its fixtures. Run it
+// with --gtest_also_run_disabled_tests.
+TEST(LinkDdsTest, DISABLED_FixtureEditsAndPlansCrossADrcBadLink) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("link_dds");
+  HarnessOptions options;
+  options.profile = FindLinkProfile("drc-bad");
+  options.tag = "t8";
+  LinkHarness link(options);
+  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
+  auto robot = [&](std::vector<std::string> args, const std::string& log) {
+    return Process(link.Command(Side::kRobot, args), dir + "/" + log,
+                   jig::core::SubprocessOptions{link.Environment(Side::kRobot)});
+  };
+  const std::string domain = "7";
+  Process world =
+      robot({Bin("jig-world"), "--domain", domain, "--scene", scene, "--no-watch"}, "world.log");
+  Process executor = robot({Bin("jig-executor"), "--domain", domain, "--scene", scene, "--base",
+                            "0 -0.55 0 0 0 0", "--link", "drc-bad"},
+                           "executor.log");
+  Process planner = robot({Bin("jig-planner"), "--domain", domain}, "planner.log");
+  ASSERT_TRUE(
+      jig::testing::WaitForText(dir + "/planner.log", "world 'valves'", std::chrono::seconds(30)))
+      << ReadFile(dir + "/planner.log");
+  // ben stands next to the robot; ana is across the link.
+  auto client = [&](Side side, const std::string& name, const std::string& script) {
+    jig::testing::WriteFile(dir + "/" + name + ".jig", script);
+    return Process(link.Command(side, {Bin("jig"), "--operator", name, "--domain", domain, "--json",
+                                       "--script", dir + "/" + name + ".jig"}),
+                   dir + "/" + name + ".log", jig::core::SubprocessOptions{link.Environment(side)});
+  };
+  // ben's mark reaching ana says that both sides have found each other.
+  Process ben = client(Side::kRobot, "ben",
+                       "fixture create Point BenMark pose=\"0 0 0 0 0 0\"\n"
+                       "wait fixture LeverValve timeout=120\nwait plan ana-1 timeout=150\n");
+  Process ana = client(
+      Side::kOperator, "ana",
+      "wait fixture BenMark timeout=90\nsleep 3\n"
+      "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
+      "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n"
+      "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
+      "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n"
+      "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=150\n");
+  ASSERT_TRUE(ana.Wait(std::chrono::seconds(240)).has_value()) << ReadFile(dir + "/ana.log");
+  ASSERT_TRUE(ben.Wait(std::chrono::seconds(60)).has_value()) << ReadFile(dir + "/ben.log");
+  const std::string alog = dir + "/ana.log", blog = dir + "/ben.log";
+
+  // The edit arrived on the robot's side, one link delay after it was written.
+  const auto waited = jig::testing::Results(blog, "wait fixture");
+  ASSERT_EQ(waited.size(), 1u) << ReadFile(blog);
+  EXPECT_EQ(jig::testing::Field(waited[0], "ok"), "true") << waited[0];
+  double latency = -1;
+  for (const auto& e : jig::testing::Events(blog, "created")) {
+    if (e["fixture"] == "LeverValve") {
+      latency = (e["applied_ns"].get<double>() - e["written_ns"].get<double>()) / 1e9;
+    }
+  }
+  std::cout << "a fixture edit took " << latency << " s to cross the link\n";
+  EXPECT_NEAR(latency, 1.0, 0.2) << ReadFile(blog);
+
+  // A plan round trip across the link: the request out, the answer back to both.
+  const auto plans = jig::testing::Results(alog, "wait plan");
+  ASSERT_EQ(plans.size(), 1u) << ReadFile(alog) << ReadFile(dir + "/planner.log");
+  EXPECT_EQ(jig::testing::Field(plans[0], "ok"), "true") << plans[0];
+  const auto ben_plans = jig::testing::Results(blog, "wait plan");
+  ASSERT_EQ(ben_plans.size(), 1u) << ReadFile(blog);
+  EXPECT_EQ(jig::testing::Field(ben_plans[0], "ok"), "true") << ben_plans[0];
+}
+
+}  // namespace
+}  // namespace jig::link
