@@ -1,5 +1,5 @@
 # The domain stack (core, plan, robot, world, collision, planning, execution,
-# mission) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
+# mission, guidance) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
 # check at the end of this file fails the configure step if any of its targets
 # links DDS, directly or through another target. jig::dds is the edge.
 
@@ -42,8 +42,12 @@ jig_component(execution PUBLIC jig::plan jig::robot jig::world jig::core)
 # the accounting of a run's time and its report.
 jig_component(mission PUBLIC jig::plan jig::world jig::core)
 
+# jig::guidance: synthetic fixtures that guide the operator's hand (clue forces,
+# activation, snapping, command fixtures, the camera view, the hand and its devices).
+jig_component(guidance PUBLIC jig::core)
+
 # Every domain component is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission)
+set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission guidance)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)

@@ -1,8 +1,10 @@
 // The synthetic fixtures of Sayers & Paul's teleprogramming master station
-// (seeds/000_*). Only their geometry (as constraints) lives here; their force
-// fields W(d) = 1/(1 + k1 d^k2) are computed elsewhere from these parameters.
+// (seeds/000_*). Only their geometry (as constraints) and the parameters of their
+// fields live here; the fields themselves (W(d) = 1/(1 + k1 d^k2), activation,
+// snapping) are jig::guidance's.
 
 #include <jig/core/text.h>
+#include <jig/core/tools.h>
 
 #include <cmath>
 #include <set>
@@ -32,8 +34,34 @@ std::vector<ParamSpec> WithFieldSpecs(std::vector<ParamSpec> geometry) {
   geometry.push_back(NumberSpec("k2", 2, "weighting W(d) = 1/(1 + k1 d^k2): exponent (> 0)"));
   geometry.push_back(
       TextSpec("action", "", "command mode: the command fired when pressed through (required)"));
+  geometry.push_back(
+      NumberSpec("k", 200, "clue stiffness k in F = W(d) k (p_feature - p_tool) (N/m, > 0)"));
+  geometry.push_back(NumberSpec("snap_distance", 0.005,
+                                "a hand resting this near the feature commands exactly the "
+                                "feature (m, >= 0, below activation_distance; 0: no snapping)"));
+  geometry.push_back(NumberSpec("travel", 0.01,
+                                "command mode: the button's travel below its surface before the "
+                                "repulsive detent (m, > 0)"));
+  geometry.push_back(TextSpec("tool", "",
+                              "activation: the tool that must be in the hand (one of " +
+                                  Join(ToolNames()) + "; empty: any tool)"));
+  geometry.push_back(TextSpec("context", "",
+                              "activation: the world-model fact that must hold (e.g. "
+                              "hole_has_bolt; !fact: must not hold; empty: always)"));
   geometry.push_back(SubjectSpec());
   return geometry;
+}
+
+bool IsFactName(const std::string& text) {
+  const std::size_t start = !text.empty() && text[0] == '!' ? 1 : 0;
+  if (text.size() <= start) return false;
+  for (std::size_t i = start; i < text.size(); ++i) {
+    const char c = text[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
 }
 
 void ValidateField(const Fixture& f) {
@@ -46,6 +74,33 @@ void ValidateField(const Fixture& f) {
   RequirePositive(f, "activation_distance");
   RequirePositive(f, "k1");
   RequirePositive(f, "k2");
+  // W(d) must be computable at every distance where the fixture acts.
+  const double reach =
+      Number(f, "k1") * std::pow(Number(f, "activation_distance"), Number(f, "k2"));
+  if (!std::isfinite(reach)) {
+    Fail(f,
+         "k1 d^k2 overflows within activation_distance, W(d) = 1/(1 + k1 d^k2) is undefined "
+         "(got k1 " +
+             N(Number(f, "k1")) + ", k2 " + N(Number(f, "k2")) + ")");
+  }
+  RequirePositive(f, "k");
+  RequireNonNegative(f, "snap_distance");
+  if (!(Number(f, "snap_distance") < Number(f, "activation_distance"))) {
+    Fail(f, "snap_distance must be below activation_distance " +
+                N(Number(f, "activation_distance")) + " (got " + N(Number(f, "snap_distance")) +
+                ")");
+  }
+  RequirePositive(f, "travel");
+  const std::string& tool = Text(f, "tool");
+  if (!tool.empty() && FindTool(tool) == nullptr) {
+    Fail(f, "tool must be one of " + Join(ToolNames()) + " or empty for any tool (got \"" + tool +
+                "\")");
+  }
+  const std::string& context = Text(f, "context");
+  if (!context.empty() && !IsFactName(context)) {
+    Fail(f, "context must be a fact name (letters, digits, _ . -), optionally after ! (got \"" +
+                context + "\")");
+  }
   if (mode == "command" && Trim(Text(f, "action")).empty()) {
     Fail(f, "action must not be empty when mode is command (got \"" + Text(f, "action") + "\")");
   }
@@ -276,17 +331,26 @@ class Path final : public KindBase {
   }
 };
 
+std::vector<ParamSpec> SurfaceSpecs(bool closest) {
+  std::vector<ParamSpec> specs{NumberSpec("size_x", 0.2, "extent along the fixture x (m, > 0)"),
+                               NumberSpec("size_y", 0.2, "extent along the fixture y (m, > 0)")};
+  if (closest) {
+    specs.push_back(NumberSpec("size_z", 0,
+                               "depth of the box below the surface (fixture -z) whose closest "
+                               "face guides (m, >= 0; 0: the surface alone)"));
+  }
+  return WithFieldSpecs(std::move(specs));
+}
+
 class Surface final : public KindBase {
  public:
-  Surface(std::string name, std::string summary)
-      : KindBase(
-            std::move(name), std::move(summary),
-            WithFieldSpecs({NumberSpec("size_x", 0.2, "extent along the fixture x (m, > 0)"),
-                            NumberSpec("size_y", 0.2, "extent along the fixture y (m, > 0)")})) {}
+  Surface(std::string name, std::string summary, bool closest)
+      : KindBase(std::move(name), std::move(summary), SurfaceSpecs(closest)), closest_(closest) {}
   std::vector<std::string> ConstraintNames(const Fixture&) const override { return {"on"}; }
   void Validate(const Fixture& f) const override {
     RequirePositive(f, "size_x");
     RequirePositive(f, "size_y");
+    if (closest_) RequireNonNegative(f, "size_z");
     ValidateField(f);
   }
   std::vector<Constraint> Constraints(const Fixture& f,
@@ -296,6 +360,9 @@ class Surface final : public KindBase {
                            "and turning on it",
                            SurfaceTsr(f), context, Text(f, "subject"), /*usable_along=*/true)};
   }
+
+ private:
+  bool closest_;
 };
 
 }  // namespace
@@ -307,11 +374,14 @@ void AddSyntheticKinds(KindRegistry* registry) {
   registry->Add(std::make_unique<Surface>(
       "Surface",
       "surface fixture: a plane of finite extent (the fixture's xy, centred, normal = z) for the "
-      "subject's face"));
+      "subject's face",
+      /*closest=*/false));
   registry->Add(std::make_unique<Surface>(
       "ClosestSurface",
       "closest-surface fixture: brings the subject's closest face onto a plane of finite extent "
-      "(fixture xy, normal = z); the subject frame is that face's, z out of it"));
+      "(fixture xy, normal = z), or onto the closest face of a box below it (size_z); the subject "
+      "frame is that face's, z out of it",
+      /*closest=*/true));
 }
 
 }  // namespace jig::core::internal

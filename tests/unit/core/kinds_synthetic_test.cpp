@@ -39,6 +39,13 @@ TEST(SyntheticFixtureTest, EveryKindHasTheFieldParameters) {
     EXPECT_EQ(std::get<double>(f.params.at("k2")), 2);
     EXPECT_EQ(std::get<std::string>(f.params.at("action")), "");
     EXPECT_EQ(std::get<std::string>(f.params.at("subject")), "gripper:right");
+    EXPECT_EQ(std::get<double>(f.params.at("k")), 200);
+    EXPECT_EQ(std::get<double>(f.params.at("snap_distance")), 0.005);
+    EXPECT_EQ(std::get<double>(f.params.at("travel")), 0.01);
+    EXPECT_EQ(std::get<std::string>(f.params.at("tool")), "");
+    EXPECT_EQ(std::get<std::string>(f.params.at("context")), "");
+    EXPECT_NO_THROW(
+        MakeFixture(kind, "F4", {{"tool", "impact_wrench"}, {"context", "!hole.bolt"}}));
     EXPECT_NO_THROW(MakeFixture(kind, "F2", {{"mode", "repulsive"}}));
     EXPECT_NO_THROW(MakeFixture(kind, "F3", {{"mode", "command"}, {"action", "wrench on"}}));
   }
@@ -59,7 +66,38 @@ TEST(SyntheticFixtureTest, RefusesBadFieldParameters) {
                   where + "action must not be empty when mode is command (got \"  \")");
     ExpectRefused(kind, {{"subject", "gripper:"}},
                   where + "subject must be gripper:<name> or fixture:<name> (got \"gripper:\")");
+    ExpectRefused(kind, {{"k1", "1e300"}, {"k2", "300"}, {"activation_distance", "10"}},
+                  where +
+                      "k1 d^k2 overflows within activation_distance, W(d) = 1/(1 + k1 d^k2) is "
+                      "undefined (got k1 1e+300, k2 3e+02)");
+    ExpectRefused(kind, {{"k", "0"}}, where + "k must be > 0 (got 0)");
+    ExpectRefused(kind, {{"snap_distance", "-0.001"}},
+                  where + "snap_distance must be >= 0 (got -0.001)");
+    ExpectRefused(kind, {{"snap_distance", "0.05"}},
+                  where + "snap_distance must be below activation_distance 0.05 (got 0.05)");
+    ExpectRefused(kind, {{"travel", "0"}}, where + "travel must be > 0 (got 0)");
+    ExpectRefused(kind, {{"tool", "hammer"}},
+                  where +
+                      "tool must be one of gripper, impact_wrench, drill, cutter, probe or "
+                      "empty for any tool (got \"hammer\")");
+    ExpectRefused(kind, {{"context", "has bolt"}},
+                  where +
+                      "context must be a fact name (letters, digits, _ . -), optionally after ! "
+                      "(got \"has bolt\")");
+    ExpectRefused(kind, {{"context", "!"}},
+                  where +
+                      "context must be a fact name (letters, digits, _ . -), optionally after ! "
+                      "(got \"!\")");
   }
+}
+
+TEST(SyntheticFixtureTest, OnlyClosestSurfaceHasABoxDepth) {
+  EXPECT_EQ(std::get<double>(MakeFixture("ClosestSurface", "C1").params.at("size_z")), 0);
+  EXPECT_NO_THROW(MakeFixture("ClosestSurface", "C2", {{"size_z", "0.3"}}));
+  ExpectRefused("ClosestSurface", {{"size_z", "-1"}},
+                "ClosestSurface 'F1': size_z must be >= 0 (got -1)");
+  Fixture f = MakeFixture("Surface", "S1");
+  EXPECT_EQ(f.params.count("size_z"), 0u);
 }
 
 TEST(PointFixtureTest, AtIsThePointInAnyOrientation) {
