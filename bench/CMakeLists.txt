@@ -29,3 +29,8 @@ if(TARGET jig-mission)
   target_link_libraries(jig-bench-tasks PRIVATE jig::core)
   add_dependencies(jig-bench-tasks jig-mission)
 endif()
+
+if(TARGET jig::guidance)
+  add_executable(jig-bench-guidance guidance_main.cpp)
+  target_link_libraries(jig-bench-guidance PRIVATE jig_bench_util jig::guidance jig::core)
+endif()

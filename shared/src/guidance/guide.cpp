@@ -374,11 +374,13 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
       }
       case Mode::kRepulsive: {
         // Zero at the activation distance (so it comes in without a jump), growing
-        // towards the feature; a plane without volume fades again behind it.
+        // towards the feature.
+        // A plane without volume is a one-sided wall: it always pushes along its
+        // normal, by the distance to its extent, so that nothing jumps at its rim.
         if (f.feature.shape == Feature::Shape::kBox && f.feature.half.z() > 0) {
           out.force += st.level * f.k * (ta - c.height) * c.normal;
-        } else if (f.feature.shape == Feature::Shape::kRectangle && c.over) {
-          out.force += st.level * f.k * (ta - std::abs(c.height)) * c.normal;
+        } else if (surface) {
+          out.force += st.level * f.k * (ta - c.distance) * f.feature.rotation.col(2);
         } else {
           out.force += st.level * f.k * (ta - c.distance) * c.normal;
         }
