@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "hand_session.h"
+
 namespace jig::client {
 
 const std::vector<Client::Command>& Client::Commands() {
@@ -96,6 +98,29 @@ const std::vector<Client::Command>& Client::Commands() {
        &Client::Teleop, Needs::kExecutor},
       {"drive", "drive DX DY DYAW", "Drives the base by (m, m, rad) in its own frame.",
        &Client::Drive, Needs::kExecutor},
+      {"hand start", "hand start [device=sim|keys|spacenav] [tool=NAME]",
+       "Starts the guided hand at the robot's tool: synthetic fixtures near it give clue forces, "
+       "snap it onto features and fire command fixtures; the commanded pose drives the robot in "
+       "Tel mode. device: sim (a simulated operator, default), keys (keyboard jogging), spacenav "
+       "(a 3D mouse). tool: gripper (default), impact_wrench, drill, cutter, probe.",
+       &Client::HandStart, Needs::kExecutor},
+      {"hand stop", "hand stop", "Stops the guided hand (the robot holds where it is).",
+       &Client::HandStop, Needs::kExecutor},
+      {"hand status", "hand status",
+       "The guided hand: active fixtures and their distances, the clue force, the snapped "
+       "fixture, the commanded pose and the command fixtures fired.",
+       &Client::HandStatus, Needs::kExecutor},
+      {"hand move", "hand move DX DY DZ [DROLL DPITCH DYAW] [speed=V] [timeout=S]",
+       "The hand means to move by (m, rad) in the camera's screen frame (x right, y up, z "
+       "towards you), at V m/s (default 0.05, at most 0.1); waits until it is at rest.",
+       &Client::HandMove, Needs::kExecutor},
+      {"camera", "camera [pose=\"x y z r p y\"] [zoom=Z]",
+       "The view the hand works through: motion on the device follows the screen (x right, y "
+       "up, z out of it), scaled by 1/Z; clue forces scale by Z.",
+       &Client::CameraCommand, Needs::kExecutor},
+      {"fact", "fact NAME true|false",
+       "Sets a world-model fact that fixtures' context conditions read (e.g. hole_has_bolt).",
+       &Client::Fact, Needs::kExecutor},
       {"gripper", "gripper open|close", "Opens or closes the gripper.", &Client::Gripper,
        Needs::kExecutor},
       {"queue", "queue", "The running segment and the queue.", &Client::Queue, Needs::kExecutor},

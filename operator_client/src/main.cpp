@@ -128,7 +128,7 @@ int RunInteractive(jig::client::Client& client, const std::string& prompt) {
            read(g_wake[0], buf, sizeof buf) > 0) {
     }
     PrintPending(false);
-    char* line = readline(prompt.c_str());
+    char* line = readline((client.PromptStatus() + prompt).c_str());
     if (line == nullptr) break;
     std::string text = line;
     std::free(line);

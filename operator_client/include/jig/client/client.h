@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,6 +20,8 @@
 #include <vector>
 
 namespace jig::client {
+
+class HandSession;
 
 /** The fields of a result or an event, in the order they are added. */
 using Json = nlohmann::ordered_json;
@@ -54,6 +57,7 @@ class Printer {
 class Client {
  public:
   Client(dds::FixtureSession& session, Printer& printer);
+  ~Client();
 
   /** Runs one line (empty lines and comments do nothing and succeed).
    * @return false if the command failed (the reason was printed). */
@@ -81,6 +85,10 @@ class Client {
 
   /** Help text: the command list, or one command's usage. */
   static std::string Help(const std::string& command);
+
+  /** What the prompt shows of the guided hand (its active fixtures, the distance
+   * to the nearest), "" while it is off. */
+  std::string PromptStatus() const;
 
  private:
   /** One command line being run: its words, the line, and its key=value options
@@ -163,6 +171,15 @@ class Client {
   void WaitForExecutor();
   std::string ExecutorNote() const;
   bool Sent(const Call& call, const std::string& what, Json fields = Json::object());
+  // The guided hand (hand_commands.cpp).
+  bool HandStart(Call& call);
+  bool HandStop(Call& call);
+  bool HandStatus(Call& call);
+  bool HandMove(Call& call);
+  bool CameraCommand(Call& call);
+  bool Fact(Call& call);
+  HandSession& Hand();
+  void JogWithKeys();
 
   dds::FixtureSession& session_;
   Printer& printer_;
@@ -180,6 +197,7 @@ class Client {
   int plan_counter_ = 0;
   std::string last_plan_id_;
   const std::atomic<bool>* interrupt_ = nullptr;
+  std::unique_ptr<HandSession> hand_;  // made by the first hand command
 };
 
 }  // namespace jig::client

@@ -1,0 +1,238 @@
+// The operator's guided hand: hand start/stop/status/move, camera and fact.
+#include <fmt/format.h>
+#include <jig/client/client.h>
+#include <jig/core/text.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "hand_session.h"
+
+namespace jig::client {
+namespace {
+
+using core::FormatFixed;
+
+// Refuses options other than `allowed` ("unknown option 'x' (usage: ...)").
+void OnlyOptions(const CommandLine& cmd, const std::vector<std::string>& allowed,
+                 const std::string& usage) {
+  for (const auto& key : cmd.option_order) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      throw std::invalid_argument("unknown option '" + key + "' (usage: " + usage + ")");
+    }
+  }
+}
+
+Json PoseJson(const core::Pose& p) { return p.ToString(); }
+
+Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+std::string Newtons(const Eigen::Vector3d& f) {
+  return fmt::format("{} {} {} N", FormatFixed(f.x(), 3), FormatFixed(f.y(), 3),
+                     FormatFixed(f.z(), 3));
+}
+
+}  // namespace
+
+Client::~Client() = default;
+
+HandSession& Client::Hand() {
+  if (!hand_) hand_ = std::make_unique<HandSession>(session_, *executor_);
+  return *hand_;
+}
+
+std::string Client::PromptStatus() const { return hand_ ? hand_->PromptLine() : ""; }
+
+bool Client::HandStart(Call& call) {
+  CommandLine& cmd = call.options();
+  const std::string usage = UsageOf("hand start");
+  if (cmd.positional.size() != 2) throw std::invalid_argument("usage: " + usage);
+  OnlyOptions(cmd, {"device", "tool"}, usage);
+  const std::string device = cmd.options.count("device") ? cmd.options["device"] : "sim";
+  const std::string tool = cmd.options.count("tool") ? cmd.options["tool"] : "gripper";
+  const guidance::DeviceKind kind = guidance::ParseDevice(device);
+  core::GetTool(tool);  // refuses an unknown tool before anything starts
+  WaitForExecutor();
+  HandSession& hand = Hand();
+  hand.Start(kind, tool);
+  hand.OnFired([this](const FiredCommand& f) {
+    if (!printer_.json()) {
+      printer_.Text(
+          fmt::format("* {} pressed: {} (at {} s)", f.fixture, f.action, FormatFixed(f.time_s, 2)));
+    }
+  });
+  std::string human = fmt::format("hand started: device {}, tool {}", device, tool);
+  if (kind != guidance::DeviceKind::kSim) {
+    human += "; no force feedback: clue forces move the hand (admittance) and are printed";
+  }
+  printer_.Result(
+      "hand start", true, human + ExecutorNote(),
+      {{"device", device}, {"tool", tool}, {"executors", executor_->MatchedExecutors()}}, "");
+  if (kind == guidance::DeviceKind::kKeys && isatty(STDIN_FILENO) && !printer_.json()) {
+    JogWithKeys();
+  }
+  return true;
+}
+
+bool Client::HandStop(Call& call) {
+  if (call.words.size() != 2) throw std::invalid_argument("usage: " + UsageOf("hand stop"));
+  const bool was = hand_ && hand_->running();
+  if (hand_) hand_->Stop();
+  printer_.Result("hand stop", true, was ? "hand stopped" : "the hand was not started",
+                  {{"was_running", was}}, "");
+  return true;
+}
+
+bool Client::HandStatus(Call& call) {
+  if (call.words.size() != 2) throw std::invalid_argument("usage: " + UsageOf("hand status"));
+  const client::HandStatus s = hand_ ? hand_->status() : client::HandStatus{};
+  Json active = Json::array(), distances = Json::object(), fired = Json::array();
+  std::string human;
+  if (!s.running) {
+    human = "the hand is not started (see `hand start`)";
+  } else {
+    human = fmt::format("hand on: device {}, tool {}, zoom {}", s.device, s.tool,
+                        core::FormatNumber(s.zoom));
+    human += "\n  commanded " + s.commanded.ToShortString() +
+             (s.snapped.empty() ? "" : " (snapped on " + s.snapped + ")");
+    human += "\n  hand      " + s.hand.ToShortString();
+    human += "\n  clue " + Newtons(s.force);
+    if (s.active.empty()) human += "\n  no fixture is active";
+  }
+  for (const auto& a : s.active) {
+    active.push_back(a.name);
+    distances[a.name] = a.distance_m;
+    human += fmt::format("\n  {} at {} mm", a.name, FormatFixed(a.distance_m * 1000, 1));
+  }
+  for (const auto& f : s.fired) {
+    fired.push_back({{"fixture", f.fixture}, {"action", f.action}, {"time_s", f.time_s}});
+    human += fmt::format("\n  fired {}: {} at {} s", f.fixture, f.action, FormatFixed(f.time_s, 2));
+  }
+  if (!s.facts.empty()) human += "\n  facts: " + core::Join(s.facts);
+  for (const auto& why : s.skipped) human += "\n  not guiding: " + why;
+  printer_.Result("hand status", true, human,
+                  {{"active", active},
+                   {"snapped", s.snapped.empty() ? Json(nullptr) : Json(s.snapped)},
+                   {"commanded", s.running ? PoseJson(s.commanded) : Json(nullptr)},
+                   {"force", Vec(s.force)},
+                   {"fired", fired},
+                   {"running", s.running},
+                   {"device", s.device},
+                   {"tool", s.tool},
+                   {"distances", distances},
+                   {"commanded_tcp", s.running ? PoseJson(s.commanded_tcp) : Json(nullptr)},
+                   {"hand", s.running ? PoseJson(s.hand) : Json(nullptr)},
+                   {"torque", Vec(s.torque)},
+                   {"facts", s.facts},
+                   {"zoom", s.zoom}},
+                  "");
+  return true;
+}
+
+bool Client::HandMove(Call& call) {
+  CommandLine& cmd = call.options();
+  const std::string usage = UsageOf("hand move");
+  OnlyOptions(cmd, {"speed", "timeout"}, usage);
+  const auto& p = cmd.positional;
+  if (p.size() != 5 && p.size() != 8) throw std::invalid_argument("usage: " + usage);
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 2; i < p.size(); ++i) {
+    if (!core::ParseNumberToken(p[i], false, &v[i - 2])) {
+      throw std::invalid_argument("'" + p[i] + "' is not a number (usage: " + usage + ")");
+    }
+  }
+  double speed = 0.05;
+  if (cmd.options.count("speed")) {
+    speed = core::ParseNumberIn(cmd.options["speed"], "speed", 1e-4, 0.1);
+  }
+  double timeout = 0;
+  const auto ms = call.Timeout(30.0, &timeout);
+  if (!hand_ || !hand_->running()) {
+    throw std::runtime_error("the hand is not started (see `hand start`)");
+  }
+  hand_->Move(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]), speed);
+  if (!hand_->WaitSettled(ms, interrupt_)) {
+    throw std::runtime_error("timed out after " + FormatFixed(timeout, 0) +
+                             " s waiting for the hand to come to rest");
+  }
+  const client::HandStatus s = hand_->status();
+  printer_.Result("hand move", true,
+                  "hand at rest, commanded " + s.commanded.ToShortString() +
+                      (s.snapped.empty() ? "" : " (snapped on " + s.snapped + ")"),
+                  {{"commanded", PoseJson(s.commanded)},
+                   {"snapped", s.snapped.empty() ? Json(nullptr) : Json(s.snapped)}},
+                  "");
+  return true;
+}
+
+bool Client::CameraCommand(Call& call) {
+  CommandLine& cmd = call.options();
+  const std::string usage = UsageOf("camera");
+  OnlyOptions(cmd, {"pose", "zoom"}, usage);
+  if (cmd.positional.size() != 1) throw std::invalid_argument("usage: " + usage);
+  HandSession& hand = Hand();
+  const guidance::CameraView now = hand.camera();
+  const core::Pose pose =
+      cmd.options.count("pose") ? core::Pose::Parse(cmd.options["pose"]) : now.pose();
+  double zoom = now.zoom();
+  if (cmd.options.count("zoom")) {
+    const std::string& text = cmd.options["zoom"];
+    if (!core::ParseNumberToken(text, false, &zoom)) {
+      throw std::invalid_argument("zoom must be a number > 0 (got '" + text + "')");
+    }
+  }
+  hand.SetCamera(pose, zoom);
+  printer_.Result(
+      "camera", true,
+      fmt::format("camera at {}, zoom {}", pose.ToShortString(), core::FormatNumber(zoom)),
+      {{"pose", pose.ToString()}, {"zoom", zoom}}, "");
+  return true;
+}
+
+bool Client::Fact(Call& call) {
+  const auto& w = call.words;
+  if (w.size() != 3 || (w[2] != "true" && w[2] != "false")) {
+    throw std::invalid_argument("usage: " + UsageOf("fact"));
+  }
+  Hand().SetFact(w[1], w[2] == "true");
+  printer_.Result("fact", true, w[1] + (w[2] == "true" ? " holds" : " does not hold"),
+                  {{"fact", w[1]}, {"holds", w[2] == "true"}, {"facts", Hand().facts()}}, "");
+  return true;
+}
+
+void Client::JogWithKeys() {
+  KeysDevice* keys = hand_ ? hand_->keys() : nullptr;
+  if (keys == nullptr) return;
+  termios old{};
+  if (tcgetattr(STDIN_FILENO, &old) != 0) return;
+  termios raw = old;
+  raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+  raw.c_cc[VMIN] = 0;
+  raw.c_cc[VTIME] = 0;
+  tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+  std::printf(
+      "jogging: a/d left/right, w/s up/down, r/f towards/away from you, i/k j/l u/o turn, +/- "
+      "speed; q or Esc leaves (the hand stays on until `hand stop`)\n");
+  while (!(interrupt_ && *interrupt_)) {
+    pollfd pfd{STDIN_FILENO, POLLIN, 0};
+    if (poll(&pfd, 1, 50) > 0) {
+      char c = 0;
+      if (read(STDIN_FILENO, &c, 1) == 1) {
+        if (c == 'q' || c == 27 || c == 4) break;
+        keys->Key(c);
+      }
+    }
+    std::printf("\r\033[K%s(speed %s m/s)", hand_->PromptLine().c_str(),
+                FormatFixed(keys->speed(), 4).c_str());
+    std::fflush(stdout);
+  }
+  tcsetattr(STDIN_FILENO, TCSANOW, &old);
+  std::printf("\n");
+}
+
+}  // namespace jig::client
