@@ -1,14 +1,16 @@
 # Integration tests: the real services (jig-world, jig-planner) and clients as
 # separate processes over real DDS, each test on its own domain id.
-add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp execution_test.cpp mission_test.cpp)
-target_link_libraries(jig_integration_tests PRIVATE jig_test_harness GTest::gtest_main)
+add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp execution_test.cpp mission_test.cpp
+  hand_test.cpp)
+target_link_libraries(jig_integration_tests PRIVATE jig_test_harness jig::core GTest::gtest_main)
 add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store jig-executor jig-mission)
 
 set(_integration_tests
   PlanningServiceAnswersEveryOperatorWithTaggedSegments
   ExecutablesRefuseBadInputClearly
   PlannedValveTurnRunsOnTheSimulatedRobot
-  ExecutorRefusesASegmentWhoseFixtureMovedTooFar)
+  ExecutorRefusesASegmentWhoseFixtureMovedTooFar
+  ASimulatedHandSnapsTheToolOntoAPointFixture)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints
