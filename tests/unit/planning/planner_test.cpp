@@ -3,15 +3,13 @@
 #include <jig/plan/lever_valve.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
+#include <support/chimp.h>
 
 namespace jig::planning {
 namespace {
 
-const robot::RobotModel& Chimp() {
-  static const robot::RobotModel model =
-      robot::RobotModel::FromUrdfFile(std::string(JIG_SOURCE_DIR) + "/config/robots/chimp.urdf");
-  return model;
-}
+using test::Chimp;
+using test::Home;
 
 // A horizontal lever handle along world y, 1 m in front of the robot, grasped
 // from the robot's side, and the valve axis (world +x) it turns about.
@@ -26,8 +24,6 @@ plan::PlanRequest ValveRequest(double budget = 5) {
   r.steps = plan::LeverValveSteps();
   return r;
 }
-
-Eigen::VectorXd Home() { return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables())); }
 
 TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
   Planner planner(Chimp());
@@ -45,9 +41,8 @@ TEST(PlannerTest, PlansTheValveTurnWithTaggedSegments) {
     EXPECT_LT((r.segments[i].waypoints.front() - r.segments[i - 1].waypoints.back()).norm(), 1e-9);
   }
   // The turn ends with the handle turned by the goal angle about the axis.
-  const int tip = Chimp().LinkIndex("gripper_tcp");
-  const core::Pose before = Chimp().LinkPose(r.segments[2].waypoints.front(), tip);
-  const core::Pose after = Chimp().LinkPose(r.segments[2].waypoints.back(), tip);
+  const core::Pose before = test::TcpPose(r.segments[2].waypoints.front());
+  const core::Pose after = test::TcpPose(r.segments[2].waypoints.back());
   const Eigen::Vector3d hub(0.95, -0.3, 1.0);
   const Eigen::Vector3d a = (before.position - hub), b = (after.position - hub);
   EXPECT_NEAR(std::acos(a.normalized().dot(b.normalized())), M_PI / 2, 0.02);
