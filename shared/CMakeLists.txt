@@ -1,5 +1,5 @@
 # The domain stack (core, plan, robot, world, collision, planning, execution,
-# mission) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
+# mission, guidance) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
 # check at the end of this file fails the configure step if any of its targets
 # links DDS, directly or through another target. jig::dds is the edge.
 
@@ -47,8 +47,12 @@ jig_component(mission PUBLIC jig::plan jig::world jig::core)
 # Plain C++ like the domain stack; it builds without DDS.
 jig_component(link PUBLIC jig::core Threads::Threads)
 
-# Every component without DDS is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link)
+# jig::guidance: synthetic fixtures that guide the operator's hand (clue forces,
+# activation, snapping, command fixtures, the camera view, the hand and its devices).
+jig_component(guidance PUBLIC jig::core)
+
+# Every domain component is listed here, so the check below covers it.
+set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link guidance)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)

@@ -186,7 +186,7 @@ TEST_F(ExecutorTest, AnAdjustedSegmentIsCheckedAgainstTheWorldMapAndRefusedWhere
   const Eigen::VectorXd mid = 0.5 * (seg.waypoints.front() + seg.waypoints.back());
   const Eigen::VectorXd at =
       seg.waypoints.size() == 2 ? mid : seg.waypoints[seg.waypoints.size() / 2];
-  const Eigen::Vector3d p = Chimp().LinkPose(at, TipIndex()).position;
+  const Eigen::Vector3d p = jig::test::TcpPose(at).position;
   Rig rig = MakeRig({}, fmt::format("box block pose=\"{} {} {} 0 0 0\" size=\"0.05 0.05 0.05\"\n",
                                     p.x(), p.y(), p.z()));
   rig.ex->SetFixtures(ShiftedLever(Eigen::Vector3d(0.01, 0, 0)));
