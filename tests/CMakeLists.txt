@@ -2,7 +2,7 @@
 # domain components' tests build and pass with -DJIG_WITH_DDS=OFF.
 set(_components ${JIG_DOMAIN_COMPONENTS})
 if(JIG_WITH_DDS)
-  list(APPEND _components dds client)
+  list(APPEND _components dds client recorder)
 endif()
 foreach(_component IN LISTS _components)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${_component}/*_test.cpp)

@@ -21,3 +21,11 @@ jig_add_dds_tests(jig_integration_tests IntegrationTest Integration 140 integrat
   ${_integration_tests})
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mission" 360
   ${_mission_tests})
+
+# Recording and replay: jig-recorder and jig-replay with real clients.
+add_executable(jig_recording_tests recording_test.cpp)
+target_link_libraries(jig_recording_tests PRIVATE jig_test_harness jig::recorder GTest::gtest_main)
+add_dependencies(jig_recording_tests jig jig-recorder jig-replay)
+jig_add_dds_tests(jig_recording_tests RecordingTest Recording 185 integration 180
+  ARecordedSessionReplaysOntoAnEmptyDomain
+  BadRecordingsAndOptionsAreRefusedWithTheReason)

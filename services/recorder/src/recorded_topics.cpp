@@ -1,0 +1,60 @@
+#include <jig/dds/topics.h>
+#include <jig/idl/activityPubSubTypes.h>
+#include <jig/idl/chatPubSubTypes.h>
+#include <jig/idl/executorPubSubTypes.h>
+#include <jig/idl/fixturePubSubTypes.h>
+#include <jig/idl/planningPubSubTypes.h>
+#include <jig/idl/worldPubSubTypes.h>
+#include <jig/recorder/recorded_topics.h>
+
+namespace jig::recorder {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+
+// A recorder takes every sample as it arrives; a history of one per instance
+// could replace a sample before the listener took it.
+DataReaderQos KeepEverySample(DataReaderQos qos) {
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples_per_instance = 0;
+  qos.resource_limits().max_samples = 0;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  return qos;
+}
+
+template <typename PubSubType>
+RecordedTopic Topic(const char* name, DataReaderQos reader, DataWriterQos writer,
+                    bool partitioned = false) {
+  return {name, [] { return TypeSupport(new PubSubType()); }, KeepEverySample(std::move(reader)),
+          std::move(writer), partitioned};
+}
+
+}  // namespace
+
+const std::vector<RecordedTopic>& RecordedTopics() {
+  static const std::vector<RecordedTopic> topics = {
+      Topic<idl::FixtureMsgPubSubType>(dds::kFixturesTopic, dds::FixturesReaderQos(),
+                                       dds::FixturesWriterQos(), true),
+      Topic<idl::ActivityMsgPubSubType>(dds::kActivityTopic, dds::ActivityReaderQos(),
+                                        dds::ActivityWriterQos()),
+      Topic<idl::WorldMapMsgPubSubType>(dds::kWorldMapTopic, dds::WorldMapReaderQos(),
+                                        dds::WorldMapWriterQos()),
+      Topic<idl::PlanRequestMsgPubSubType>(dds::kPlanRequestsTopic, dds::PlanRequestsReaderQos(),
+                                           dds::PlanRequestsWriterQos()),
+      Topic<idl::PlanResultMsgPubSubType>(dds::kPlanResultsTopic, dds::PlanResultsReaderQos(),
+                                          dds::PlanResultsWriterQos()),
+      Topic<idl::RobotStateMsgPubSubType>(dds::kRobotStateTopic, dds::RobotStateReaderQos(),
+                                          dds::RobotStateWriterQos()),
+      Topic<idl::ExecutorCommandMsgPubSubType>(dds::kExecutorCommandsTopic,
+                                               dds::ExecutorCommandsReaderQos(),
+                                               dds::ExecutorCommandsWriterQos()),
+      Topic<idl::ExecutorStatusMsgPubSubType>(dds::kExecutorStatusTopic,
+                                              dds::ExecutorStatusReaderQos(),
+                                              dds::ExecutorStatusWriterQos()),
+      Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
+  };
+  return topics;
+}
+
+}  // namespace jig::recorder
