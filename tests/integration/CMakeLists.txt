@@ -31,3 +31,11 @@ add_executable(jig_link_harness_tests link_test.cpp)
 target_link_libraries(jig_link_harness_tests PRIVATE jig_test_harness jig::link GTest::gtest_main)
 add_dependencies(jig_link_harness_tests jig-link jig jig-world jig-planner jig-executor)
 gtest_discover_tests(jig_link_harness_tests PROPERTIES LABELS link TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+# Recording and replay: jig-recorder and jig-replay with real clients.
+add_executable(jig_recording_tests recording_test.cpp)
+target_link_libraries(jig_recording_tests PRIVATE jig_test_harness jig::recorder GTest::gtest_main)
+add_dependencies(jig_recording_tests jig jig-recorder jig-replay)
+jig_add_dds_tests(jig_recording_tests RecordingTest Recording 185 integration 180
+  ARecordedSessionReplaysOntoAnEmptyDomain
+  BadRecordingsAndOptionsAreRefusedWithTheReason)
