@@ -74,20 +74,10 @@ class Proc {
   std::string log_;
 };
 
-int SocketIn(const std::string& ns, int type) {
-  int fd = -1;
-  std::thread([&] {
-    const int nsfd = open(("/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
-    if (nsfd >= 0 && setns(nsfd, CLONE_NEWNET) == 0) fd = socket(AF_INET, type, 0);
-    if (nsfd >= 0) close(nsfd);
-  }).join();
-  return fd;
-}
-
 // The link's own round trip (a UDP echo below jig), median of `n`, in ms.
 double LinkRoundTripMs(const jig::link::LinkHarness& link, int n) {
-  const int server = SocketIn(link.ns(Side::kRobot), SOCK_DGRAM);
-  const int client = SocketIn(link.ns(Side::kOperator), SOCK_DGRAM);
+  const int server = jig::link::SocketInNamespace(link.ns(Side::kRobot), SOCK_DGRAM);
+  const int client = jig::link::SocketInNamespace(link.ns(Side::kOperator), SOCK_DGRAM);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(7399);

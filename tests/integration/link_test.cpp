@@ -34,17 +34,6 @@ using jig::testing::TestDir;
     if (!why.empty()) GTEST_SKIP() << "skipped: no network namespaces here: " << why; \
   } while (0)
 
-// A socket of `type` made inside network namespace `ns`; it stays there.
-int SocketIn(const std::string& ns, int type) {
-  int fd = -1;
-  std::thread([&] {
-    const int nsfd = open(("/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
-    if (nsfd >= 0 && setns(nsfd, CLONE_NEWNET) == 0) fd = socket(AF_INET, type, 0);
-    if (nsfd >= 0) close(nsfd);
-  }).join();
-  return fd;
-}
-
 sockaddr_in Address(const std::string& ip, int port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -61,8 +50,8 @@ bool Readable(int fd, int timeout_ms) {
 // A UDP echo on the robot side and a client on the operator side.
 struct Echo {
   explicit Echo(const LinkHarness& link) {
-    server = SocketIn(link.ns(Side::kRobot), SOCK_DGRAM);
-    client = SocketIn(link.ns(Side::kOperator), SOCK_DGRAM);
+    server = SocketInNamespace(link.ns(Side::kRobot), SOCK_DGRAM);
+    client = SocketInNamespace(link.ns(Side::kOperator), SOCK_DGRAM);
     const auto a = Address(link.address(Side::kRobot), 7400);
     bind(server, reinterpret_cast<const sockaddr*>(&a), sizeof a);
     to = a;
@@ -133,8 +122,8 @@ TEST(LinkHarnessTest, LimitsTheRateOfATcpTransfer) {
   options.profile = Custom({1e5, 0.01, 0});
   options.tag = "t2";
   LinkHarness link(options);
-  const int server = SocketIn(link.ns(Side::kOperator), SOCK_STREAM);
-  const int client = SocketIn(link.ns(Side::kRobot), SOCK_STREAM);
+  const int server = SocketInNamespace(link.ns(Side::kOperator), SOCK_STREAM);
+  const int client = SocketInNamespace(link.ns(Side::kRobot), SOCK_STREAM);
   const auto a = Address(link.address(Side::kOperator), 7401);
   ASSERT_EQ(bind(server, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
   ASSERT_EQ(listen(server, 1), 0);

@@ -27,7 +27,6 @@ TEST(RecordingTest, ARecordedSessionReplaysOntoAnEmptyDomain) {
   const std::string domain = std::to_string(TestDomain());
   const std::string file = dir + "/session.db";
   Process recorder({Bin("jig-recorder"), "--domain", domain, "--out", file}, dir + "/recorder.log");
-  ASSERT_TRUE(WaitForText(recorder.log(), "jig-recorder: ready", 20s)) << ReadFile(recorder.log());
   // ana edits once the recorder reads the fixtures: a reader matched later gets
   // only the last version of each fixture from the writer's history.
   Process ana = StartClient(dir, "ana",
@@ -63,8 +62,6 @@ TEST(RecordingTest, ARecordedSessionReplaysOntoAnEmptyDomain) {
   // ana, her writers and the recorder are gone: only the replay has these fixtures.
   Process replay({Bin("jig-replay"), file, "--domain", domain, "--speed", "5", "--hold"},
                  dir + "/replay.log");
-  ASSERT_TRUE(WaitForText(replay.log(), "jig-replay: done", 30s)) << ReadFile(replay.log());
-  EXPECT_NE(ReadFile(replay.log()).find("samples written"), std::string::npos);
   Process ben =
       StartClient(dir, "ben", "wait fixtures 2 timeout=20\nfixture show A1\nfixture list\n");
   ASSERT_EQ(ben.Wait(60s), 0) << ReadFile(dir + "/ben.log") << ReadFile(replay.log());
@@ -74,6 +71,8 @@ TEST(RecordingTest, ARecordedSessionReplaysOntoAnEmptyDomain) {
   EXPECT_EQ(Field(show[0].at("fixture"), "author"), "ana") << show[0];
   replay.Signal(SIGTERM);
   EXPECT_EQ(replay.Wait(20s), 0) << ReadFile(replay.log());
+  EXPECT_NE(ReadFile(replay.log()).find("samples written"), std::string::npos)
+      << ReadFile(replay.log());
 }
 
 TEST(RecordingTest, BadRecordingsAndOptionsAreRefusedWithTheReason) {

@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 #include <jig/core/text.h>
 #include <jig/link/harness.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
 namespace jig::link {
 
@@ -412,6 +415,18 @@ pid_t Spawn(const std::vector<std::string>& args, const std::map<std::string, st
 
 DelayLineCounters LinkHarness::Delivered(Side side) const {
   return delay_line_ ? delay_line_->counters(Index(side)) : DelayLineCounters{};
+}
+
+int SocketInNamespace(const std::string& ns, int type) {
+  int fd = -1;
+  // setns changes only the calling thread's namespace: a short-lived thread keeps
+  // the caller where it is, and the socket keeps the namespace it was made in.
+  std::thread([&] {
+    const int nsfd = open(("/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
+    if (nsfd >= 0 && setns(nsfd, CLONE_NEWNET) == 0) fd = socket(AF_INET, type, 0);
+    if (nsfd >= 0) close(nsfd);
+  }).join();
+  return fd;
 }
 
 }  // namespace jig::link

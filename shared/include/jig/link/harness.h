@@ -108,6 +108,10 @@ int RunTool(const std::vector<std::string>& args, std::string* output = nullptr)
 pid_t Spawn(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
             bool own_group);
 
+/** A socket of `type` (SOCK_DGRAM, SOCK_STREAM) made inside network namespace `ns`; it
+ * stays there when the calling thread does not. -1 (errno set) when it cannot be made. */
+int SocketInNamespace(const std::string& ns, int type);
+
 /** Removes the namespaces (jig-TAG-robot, jig-TAG-operator) of harnesses whose process
  * (TAG a process id) is gone; returns their names. */
 std::vector<std::string> RemoveStaleNamespaces();
