@@ -2,9 +2,10 @@
 # separate processes over real DDS, each test on its own domain id.
 add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp execution_test.cpp mission_test.cpp
   hand_test.cpp)
-target_link_libraries(jig_integration_tests PRIVATE jig_test_harness jig::core GTest::gtest_main)
+target_link_libraries(jig_integration_tests PRIVATE jig_test_harness jig::core jig::recorder
+  GTest::gtest_main)
 add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store jig-executor jig-mission
-  jig-test-inject)
+  jig-recorder jig-test-inject)
 
 set(_integration_tests
   PlanningServiceAnswersEveryOperatorWithTaggedSegments

@@ -5,6 +5,8 @@
 #include <jig/link/profile.h>
 #include <jig/mission/setup.h>
 
+#include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <random>
@@ -29,8 +31,34 @@ constexpr const char* kDescription =
 
 constexpr const char* kFooter =
     "Exit status: 0 full points, 1 fewer points or a stop, 2 bad input, 130 / 143\n"
-    "interrupted by SIGINT / SIGTERM. The task time is wall-clock time: with --fast\n"
+    "interrupted by SIGINT / SIGTERM. Every run is recorded (see --record) unless\n"
+    "--no-record is given. The task time is wall-clock time: with --fast\n"
     "the robot's motion takes a twentieth of it, planning does not.";
+
+namespace fs = std::filesystem;
+
+// `given`, refused when it exists; else a new file under recordings/ named by the
+// scenario and the time.
+std::string RecordingPath(const std::string& given, const std::string& scenario) {
+  if (!given.empty()) {
+    if (fs::exists(given)) {
+      throw std::invalid_argument("--record " + given +
+                                  " exists (a recording is never overwritten)");
+    }
+    return fs::absolute(given).string();
+  }
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &utc);
+  const fs::path dir = fs::absolute("recordings");
+  fs::create_directories(dir);
+  const std::string base = scenario + "-" + stamp;
+  fs::path path = dir / (base + ".db");
+  for (int n = 2; fs::exists(path); ++n) path = dir / (base + "-" + std::to_string(n) + ".db");
+  return path.string();
+}
 
 }  // namespace
 
@@ -74,8 +102,7 @@ int main(int argc, char** argv) {
   jig::core::AddDomainOption(app, &options.domain, /*required=*/false)
       ->description("DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)");
   app.add_option_function<std::string>(
-         "--link",
-         [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
+         "--link", [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
          "the link to the robot, which sets the rate of its state messages:\n" +
              jig::link::DescribeLinkProfiles())
       ->type_name("PROFILE");
@@ -100,6 +127,14 @@ int main(int argc, char** argv) {
                  "keep every process' log in DIR (default: a temporary directory, removed at the "
                  "end unless the task stopped or lost points)")
       ->type_name("DIR");
+  std::string record;
+  bool no_record = false;
+  auto* record_option =
+      app.add_option("--record", record,
+                     "record the run into FILE (default: recordings/SCENARIO-UTCTIME.db in the "
+                     "current directory); it is never overwritten")
+          ->type_name("FILE");
+  app.add_flag("--no-record", no_record, "do not record the run")->excludes(record_option);
   if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
 
   std::optional<jig::mission::MissionSetup> setup;
@@ -109,6 +144,14 @@ int main(int argc, char** argv) {
     std::cerr << "jig-mission: " << e.what() << "\n"
               << "Run 'jig-mission --help' for the options.\n";
     return 2;
+  }
+  if (!no_record) {
+    try {
+      options.recording = RecordingPath(record, setup->scenario.name);
+    } catch (const std::exception& e) {
+      std::cerr << "jig-mission: " << e.what() << "\n";
+      return 2;
+    }
   }
   if (options.domain < 0) options.domain = 200 + static_cast<int>(std::random_device{}() % 30);
   jig::mission::CatchStopSignals();

@@ -111,6 +111,7 @@ class Runner {
     Say("== jig mission '" + scenario.name + "': " + scenario.description + " ==");
     Say(fmt::format("   {} operators, simulation at {}x real time, DDS domain {}, logs in {}",
                     options_.operators, SpeedText(options_.speed), options_.domain, work_.path()));
+    if (!options_.recording.empty()) Say("   recording the run to " + options_.recording);
     int exit_code = 1;
     try {
       exit_code = RunTask();
@@ -119,12 +120,34 @@ class Runner {
       exit_code = 1;
     }
     clients_.clear();
-    for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
-    services_.clear();
+    StopServices();
     return exit_code;
   }
 
  private:
+  // In reverse order: the recorder, started first, hears the others stop.
+  void StopServices() {
+    for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
+    services_.clear();
+  }
+
+  // The recorder first, so that it hears every sample of the run; it is ready
+  // when it reads the volatile topics the mission writes (plan requests,
+  // executor commands). Those readers are counted apart from the planner's and
+  // the executor's, which are waited for afterwards.
+  void StartRecorder(dds::ExecutorClient& executor, dds::PlanClient& plans) {
+    if (options_.recording.empty()) return;
+    recorder_ = Start("recorder", {bin_ + "/jig-recorder", "--domain",
+                                   std::to_string(options_.domain), "--out", options_.recording});
+    const auto recorder_up = [&] {
+      return executor.MatchedExecutors() > 0 && plans.MatchedPlanners() > 0;
+    };
+    if (!WaitUntil(recorder_up, std::chrono::seconds(30), *recorder_)) {
+      throw std::runtime_error("jig-recorder did not start:\n" + ReadText(recorder_->log()));
+    }
+    recorder_readers_ = 1;
+  }
+
   void StartServices() {
     const Scenario& scenario = setup_.scenario;
     const std::string d = std::to_string(options_.domain);
@@ -170,12 +193,13 @@ class Runner {
       throw std::runtime_error("jig-world published no world map:\n" + ReadText(world_->log()));
     }
     const auto executor_up = [&] {
-      return executor.MatchedExecutors() > 0 && executor.status().valid && executor.state().valid;
+      return executor.MatchedExecutors() > recorder_readers_ && executor.status().valid &&
+             executor.state().valid;
     };
     if (!WaitUntil(executor_up, std::chrono::seconds(30), *executor_)) {
       throw std::runtime_error("jig-executor did not start:\n" + ReadText(executor_->log()));
     }
-    const auto planner_up = [&] { return plans.MatchedPlanners() > 0; };
+    const auto planner_up = [&] { return plans.MatchedPlanners() > recorder_readers_; };
     if (!WaitUntil(planner_up, std::chrono::seconds(30), *planner_)) {
       throw std::runtime_error("jig-planner did not start:\n" + ReadText(planner_->log()) +
                                ReadText(world_->log()));
@@ -258,7 +282,6 @@ class Runner {
   }
 
   int RunTask() {
-    StartServices();
     dds::Participant participant(dds::ParticipantOptions::FromEnv(options_.domain, "jig-mission"));
     dds::PlanClient plans(participant, [this](const plan::PlanResult& r) {
       record_.OnPlan(r, core::WallClockNs());
@@ -272,6 +295,8 @@ class Runner {
     std::atomic<bool> world_published{false};
     dds::WorldMapSubscriber world_map(
         participant, [&world_published](world::WorldMap) { world_published = true; });
+    StartRecorder(executor, plans);
+    StartServices();
     WaitForServices(executor, plans, world_published);
     Say("[mission] world, planner and robot are up; the operators start");
     StartOperators();
@@ -299,10 +324,16 @@ class Runner {
     outcome.figures = record_.Figures(end_ns);
     outcome.stopped = !failure.empty();
     outcome.failure = failure;
+    outcome.recording = options_.recording;
     if (outcome.stopped && outcome.figures.stop_reason.empty()) {
       outcome.figures.stop_reason = executor.status().last_stop_reason;
     }
     for (const std::string& line : ReportLines(outcome)) Say(line);
+    StopServices();
+    if (!outcome.recording.empty()) {
+      Say("the run's recording: " + outcome.recording +
+          " (jig-replay plays it back, jig-timeline draws it)");
+    }
     if (options_.json) Say(SummaryJson(outcome).dump());
 
     int exit_code = !outcome.stopped && outcome.sheet.points == outcome.sheet.max_points ? 0 : 1;
@@ -320,6 +351,8 @@ class Runner {
   WorkDir work_;
   std::vector<std::unique_ptr<Process>> services_;
   std::vector<std::unique_ptr<Process>> clients_;
+  Process* recorder_ = nullptr;
+  int recorder_readers_ = 0;  ///< readers of plan requests and commands that are the recorder's
   Process* world_ = nullptr;
   Process* planner_ = nullptr;
   Process* executor_ = nullptr;

@@ -15,12 +15,13 @@ struct RunOptions {
   int domain = 0;
   std::string link = "local";
   double timeout_s = 900;
-  std::string keep;  ///< where the logs go; "" for a temporary directory
+  std::string keep;       ///< where the logs go; "" for a temporary directory
+  std::string recording;  ///< the recording jig-recorder writes; "" for none
 };
 
-/** Starts jig-world, jig-planner, jig-executor (with the scenario's model error)
- * once each is up, then one `jig` client per operator with its share of the
- * playbook; shows who does what; stops every process it started (also on
+/** Starts jig-recorder (when `options.recording` is set), jig-world, jig-planner, jig-executor
+ * (with the scenario's model error) once each is up, then one `jig` client per operator with its
+ * share of the playbook; shows who does what; stops every process it started (also on
  * SIGINT/SIGTERM); then judges against the simulator's truth and reports.
  * @return the exit status: 0 full points, 1 fewer points or a stop, 130 / 143
  *         interrupted by SIGINT / SIGTERM. */

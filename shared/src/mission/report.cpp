@@ -80,6 +80,14 @@ std::vector<std::string> ReportLines(const MissionOutcome& o) {
   return out;
 }
 
+namespace {
+
+nlohmann::ordered_json PathOrNull(const std::string& path) {
+  return path.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(path);
+}
+
+}  // namespace
+
 nlohmann::ordered_json SummaryJson(const MissionOutcome& o) {
   const TaskFigures& f = o.figures;
   nlohmann::ordered_json seconds = nlohmann::ordered_json::object();
@@ -108,7 +116,9 @@ nlohmann::ordered_json SummaryJson(const MissionOutcome& o) {
           {"stop", o.failure},
           {"stop_reason", f.stop_reason},
           {"seconds", seconds},
-          {"subtasks", subtasks}};
+          {"subtasks", subtasks},
+          {"recording", PathOrNull(o.recording)},
+          {"timeline", PathOrNull(o.timeline)}};
 }
 
 }  // namespace jig::mission

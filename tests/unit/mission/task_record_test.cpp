@@ -144,10 +144,12 @@ TEST(ReportTest, SummaryKeepsItsFieldNamesAndReportShowsTheBreakdown) {
   const nlohmann::ordered_json j = SummaryJson(o);
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"scenario", "points", "max_points", "task_s",
-                                            "planning_share", "planning_s", "waiting_share",
-                                            "operators", "speed", "plans", "segments", "stopped",
-                                            "stop", "stop_reason", "seconds", "subtasks"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "scenario", "points", "max_points", "task_s", "planning_share", "planning_s",
+                      "waiting_share", "operators", "speed", "plans", "segments", "stopped", "stop",
+                      "stop_reason", "seconds", "subtasks", "recording", "timeline"}));
+  EXPECT_TRUE(j["recording"].is_null());
+  EXPECT_TRUE(j["timeline"].is_null());
   EXPECT_EQ(j["planning_share"], 0.1);
   EXPECT_EQ(j["seconds"]["traj_exec"], 6);
   EXPECT_EQ(j["subtasks"][0]["detail"], "turned 89.4 deg (needs 85.0)");

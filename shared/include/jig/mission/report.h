@@ -30,7 +30,9 @@ struct MissionOutcome {
   ScoreSheet sheet;
   TaskFigures figures;  ///< stop_reason: the executor's, also when it came from its status
   bool stopped = false;
-  std::string failure;  ///< why it stopped ("" if it did not)
+  std::string failure;    ///< why it stopped ("" if it did not)
+  std::string recording;  ///< the run's recording ("" when not recorded)
+  std::string timeline;   ///< its timeline picture ("" when none was drawn)
 };
 
 /** "10.0" below 10x, "20" from there: how the speed is stated with every figure. */
@@ -42,7 +44,8 @@ std::vector<std::string> ReportLines(const MissionOutcome& outcome);
 
 /** The one-line JSON summary (`jig-mission --json`): scenario, points, max_points,
  * task_s, planning_share, planning_s, waiting_share, operators, speed, plans,
- * segments, stopped, stop, stop_reason, seconds (per activity) and subtasks. */
+ * segments, stopped, stop, stop_reason, seconds (per activity), subtasks, recording and
+ * timeline (paths, null when there is none). */
 nlohmann::ordered_json SummaryJson(const MissionOutcome& outcome);
 
 }  // namespace jig::mission
