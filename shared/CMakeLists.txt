@@ -51,8 +51,13 @@ jig_component(link PUBLIC jig::core Threads::Threads)
 # activation, snapping, command fixtures, the camera view, the hand and its devices).
 jig_component(guidance PUBLIC jig::core)
 
+# jig::pictures: the pictures people look at (a run's timeline, the time breakdown of runs),
+# drawn with Cairo to PNG and SVG from plain models.
+jig_component(pictures PUBLIC jig::mission PRIVATE PkgConfig::CAIRO)
+
 # Every domain component is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link guidance)
+set(JIG_DOMAIN_COMPONENTS
+  core plan robot world collision planning execution mission link guidance pictures)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)

@@ -15,6 +15,8 @@ foreach(_component IN LISTS _components)
   target_compile_definitions(jig_${_component}_tests PRIVATE JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(jig_${_component}_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
+# The pictures' tests read their PNGs back.
+target_link_libraries(jig_pictures_tests PRIVATE PkgConfig::CAIRO)
 # The execution tests run segments that the real planner made.
 target_link_libraries(jig_execution_tests PRIVATE jig::planning)
 
