@@ -17,6 +17,9 @@ foreach(_component IN LISTS _components)
 endforeach()
 # The pictures' tests read their PNGs back.
 target_link_libraries(jig_pictures_tests PRIVATE PkgConfig::CAIRO)
+if(JIG_WITH_DDS)
+  target_link_libraries(jig_recorder_tests PRIVATE PkgConfig::CAIRO)
+endif()
 # The execution tests run segments that the real planner made.
 target_link_libraries(jig_execution_tests PRIVATE jig::planning)
 

@@ -3,3 +3,5 @@
 add_executable(jig-mission src/main.cpp src/mission_runner.cpp src/processes.cpp)
 target_link_libraries(jig-mission PRIVATE jig::mission jig::link jig::dds jig::idl)
 target_compile_definitions(jig-mission PRIVATE JIG_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# It runs jig-recorder and jig-timeline beside the services.
+add_dependencies(jig-mission jig-recorder jig-timeline)

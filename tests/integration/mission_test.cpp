@@ -4,6 +4,7 @@
 // judged against the simulator's truth.
 #include <gtest/gtest.h>
 #include <jig/recorder/recording.h>
+#include <jig/recorder/timeline_analysis.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -59,6 +60,16 @@ void ExpectRecordedRun(const Mission& m) {
     EXPECT_GT(topics.count(topic) ? topics.at(topic) : 0, 0) << topic;
   }
   EXPECT_EQ(recording.summary().domain, TestDomain());
+  // The timeline picture beside it shows what the run did.
+  const std::string png = m.recording.substr(0, m.recording.size() - 3) + ".png";
+  EXPECT_EQ(m.summary["timeline"], png) << m.log;
+  EXPECT_NE(m.log.find("the run's timeline: " + png), std::string::npos) << m.log;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const recorder::RunAnalysis run = recorder::AnalyzeRecording(recording);
+  EXPECT_FALSE(run.timeline.fixtures.empty());
+  EXPECT_EQ(run.plans, m.summary["plans"].get<int>());
+  EXPECT_GE(run.segments, m.summary["segments"].get<int>());
+  EXPECT_EQ(run.undecoded, 0);
   EXPECT_GT(recording.summary().duration_ns,
             static_cast<std::int64_t>(m.summary["task_s"].get<double>() * 1e9));
 }
@@ -109,8 +120,10 @@ TEST(MissionTest, TooLargeModelErrorStopsWithTheExecutorsReason) {
   EXPECT_EQ(m.log.find("ben-2"), std::string::npos) << m.log;
   // --no-record: no recording, and the summary says so.
   EXPECT_TRUE(m.summary["recording"].is_null()) << m.log;
+  EXPECT_TRUE(m.summary["timeline"].is_null()) << m.log;
   EXPECT_FALSE(std::filesystem::exists(m.recording));
-  EXPECT_EQ(m.log.find("recording"), std::string::npos) << m.log;
+  EXPECT_EQ(m.log.find("recording the run"), std::string::npos) << m.log;
+  EXPECT_EQ(m.log.find("the run's recording"), std::string::npos) << m.log;
 }
 
 }  // namespace

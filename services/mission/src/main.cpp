@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
   if (!no_record) {
     try {
       options.recording = RecordingPath(record, setup->scenario.name);
+      options.scenario = scenario;
     } catch (const std::exception& e) {
       std::cerr << "jig-mission: " << e.what() << "\n";
       return 2;

@@ -125,6 +125,27 @@ class Runner {
   }
 
  private:
+  // The run's timeline picture beside its recording; "" (and why, for people) if none came.
+  std::string DrawTimeline(const std::string& recording) {
+    const std::string png = fs::path(recording).replace_extension(".png").string();
+    if (fs::exists(png)) {
+      Say("[mission] no timeline drawn: " + png + " exists");
+      return "";
+    }
+    const std::string log = work_.path() + "/timeline.log";
+    core::Subprocess draw({bin_ + "/jig-timeline", recording, "--out", png, "--scenario",
+                           options_.scenario, "--title",
+                           setup_.scenario.name + ", " + std::to_string(options_.operators) +
+                               " operators at " + SpeedText(options_.speed) + "x"},
+                          log);
+    const auto status = draw.Wait(std::chrono::seconds(120));
+    if (status != 0) {
+      Say("[mission] jig-timeline failed: " + ReadText(log));
+      return "";
+    }
+    return png;
+  }
+
   // In reverse order: the recorder, started first, hears the others stop.
   void StopServices() {
     for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
@@ -331,8 +352,9 @@ class Runner {
     for (const std::string& line : ReportLines(outcome)) Say(line);
     StopServices();
     if (!outcome.recording.empty()) {
-      Say("the run's recording: " + outcome.recording +
-          " (jig-replay plays it back, jig-timeline draws it)");
+      Say("the run's recording: " + outcome.recording + " (jig-replay plays it back)");
+      outcome.timeline = DrawTimeline(outcome.recording);
+      if (!outcome.timeline.empty()) Say("the run's timeline: " + outcome.timeline);
     }
     if (options_.json) Say(SummaryJson(outcome).dump());
 

@@ -17,6 +17,7 @@ struct RunOptions {
   double timeout_s = 900;
   std::string keep;       ///< where the logs go; "" for a temporary directory
   std::string recording;  ///< the recording jig-recorder writes; "" for none
+  std::string scenario;   ///< the scenario as given (a name or a directory), for jig-timeline
 };
 
 /** Starts jig-recorder (when `options.recording` is set), jig-world, jig-planner, jig-executor

@@ -60,10 +60,7 @@ class Recorder::Listener : public DataReaderListener {
 
 Recorder::Recorder(dds::Participant& participant, RecordingWriter& out,
                    std::chrono::milliseconds commit_period)
-    : participant_(participant),
-      out_(out),
-      commit_period_(commit_period),
-      start_(std::chrono::steady_clock::now()) {
+    : participant_(participant), out_(out), commit_period_(commit_period), start_(out.start()) {
   writer_ = std::thread([this] { WriterLoop(); });
   try {
     SubscriberQos every_partition = SUBSCRIBER_QOS_DEFAULT;

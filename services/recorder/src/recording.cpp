@@ -78,9 +78,12 @@ RecordingWriter::RecordingWriter(const std::string& path, int domain) : path_(pa
   try {
     Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", "setting WAL mode");
     Exec(std::string("BEGIN;") + kSchema, "creating the tables");
+    // One instant on both clocks: samples are timed on the steady one, from here.
+    start_ = std::chrono::steady_clock::now();
     const auto start = std::chrono::duration_cast<std::chrono::nanoseconds>(
                            std::chrono::system_clock::now().time_since_epoch())
                            .count();
+    start_unix_ns_ = start;
     Exec(fmt::format("INSERT INTO meta VALUES ('format_version', '{}'), ('created_utc', '{}'), "
                      "('start_unix_ns', '{}'), ('domain', '{}'); COMMIT;",
                      kFormatVersion, UtcNow(), start, domain),
@@ -190,6 +193,11 @@ RecordingReader::RecordingReader(const std::string& path) : path_(path) {
     summary_.domain = std::stoi(meta["domain"]);
   } catch (const std::exception&) {
     summary_.domain = -1;
+  }
+  try {
+    summary_.start_unix_ns = std::stoll(meta["start_unix_ns"]);
+  } catch (const std::exception&) {
+    summary_.start_unix_ns = 0;
   }
   // Every page is read once here, so a damaged file is refused before anything is replayed.
   rc = sqlite3_prepare_v2(db_, "PRAGMA quick_check", -1, &stmt, nullptr);

@@ -111,6 +111,13 @@ void TaskRecord::OnRobotEvent(const RobotEvent& e) {
   }
 }
 
+void TaskRecord::OnFixturing(std::int64_t begin_ns, std::int64_t end_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  timeline_.Add(Activity::kFixturing, begin_ns, end_ns);
+  Touch(begin_ns);
+  Touch(end_ns);
+}
+
 void TaskRecord::OnPlan(const plan::PlanResult& r, std::int64_t now_ns) {
   const auto planning_ns = static_cast<std::int64_t>(r.planning_time_s * 1e9);
   std::lock_guard<std::mutex> lock(mutex_);

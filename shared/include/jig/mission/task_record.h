@@ -66,6 +66,9 @@ class TaskRecord {
   void OnClientResult(const std::string& op, const ClientLine& line, std::int64_t now_ns);
   /** The executor recorded `event`. */
   void OnRobotEvent(const RobotEvent& event);
+  /** An operator edited fixtures over [begin_ns, end_ns) (a recording's activity says so); a
+   * fixture version written at t is OnFixturing(t, t): the task has begun by then. */
+  void OnFixturing(std::int64_t begin_ns, std::int64_t end_ns);
   /** The planner answered with `result`, seen at `now_ns`. */
   void OnPlan(const plan::PlanResult& result, std::int64_t now_ns);
 

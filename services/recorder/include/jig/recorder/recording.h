@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -57,6 +58,10 @@ class RecordingWriter {
 
   std::int64_t count() const { return count_; }
   const std::string& path() const { return path_; }
+  /** The steady-clock instant of `start_unix_ns`: samples' time_ns count from it. */
+  std::chrono::steady_clock::time_point start() const { return start_; }
+  /** When the recording started, ns since the Unix epoch (its `start_unix_ns`). */
+  std::int64_t start_unix_ns() const { return start_unix_ns_; }
 
  private:
   void Exec(const std::string& sql, const std::string& what);
@@ -65,6 +70,8 @@ class RecordingWriter {
   sqlite3_stmt* insert_ = nullptr;
   bool in_transaction_ = false;
   std::int64_t count_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  std::int64_t start_unix_ns_ = 0;
 };
 
 /** What a recording holds. */
@@ -72,6 +79,8 @@ struct RecordingSummary {
   int format_version = 0;
   std::string created_utc;
   int domain = -1;
+  /** When the recording started, ns since the Unix epoch (0 when the file does not say). */
+  std::int64_t start_unix_ns = 0;
   std::int64_t samples = 0;
   /** Time of the last sample, ns since the start. */
   std::int64_t duration_ns = 0;
