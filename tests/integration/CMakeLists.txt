@@ -5,7 +5,7 @@ add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp exec
 target_link_libraries(jig_integration_tests PRIVATE jig_test_harness jig::core jig::recorder
   GTest::gtest_main)
 add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store jig-executor jig-mission
-  jig-recorder jig-test-inject)
+  jig-recorder jig-timeline jig-test-inject)
 
 set(_integration_tests
   PlanningServiceAnswersEveryOperatorWithTaggedSegments
@@ -20,7 +20,8 @@ set(_mission_tests
   DoorScenarioScoresFullPoints
   DebrisScenarioScoresFullPoints
   WallScenarioScoresFullPoints
-  TooLargeModelErrorStopsWithTheExecutorsReason)
+  TooLargeModelErrorStopsWithTheExecutorsReason
+  PeopleJoinWithThePrintedCommandAndCtrlCPrintsTheScore)
 jig_add_dds_tests(jig_integration_tests IntegrationTest Integration 140 integration 180
   ${_integration_tests})
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mission" 360

@@ -126,5 +126,48 @@ TEST(MissionTest, TooLargeModelErrorStopsWithTheExecutorsReason) {
   EXPECT_EQ(m.log.find("the run's recording"), std::string::npos) << m.log;
 }
 
+// People as the operators: the robot side only (with jig-store and the
+// recorder), the exact command to join with, and the score on Ctrl-C.
+TEST(MissionTest, PeopleJoinWithThePrintedCommandAndCtrlCPrintsTheScore) {
+  const std::string dir = TestDir("mission_people_" + std::to_string(TestDomain()));
+  const std::string d = std::to_string(TestDomain());
+  Process mission({Bin("jig-mission"), "valve", "--operators", "0", "--fast", "--json", "--domain",
+                   d, "--keep", dir + "/logs", "--record", dir + "/run.db"},
+                  dir + "/mission.log");
+  const std::string join = Bin("jig") + " --operator ana --domain " + d;
+  ASSERT_TRUE(WaitForText(dir + "/mission.log", "    " + join + "\n", 90s))
+      << ReadFile(dir + "/mission.log");
+  EXPECT_NE(ReadFile(dir + "/mission.log").find(Bin("jig") + " --operator ben --domain " + d),
+            std::string::npos);
+  // A person joins with exactly that command and places a fixture.
+  WriteFile(dir + "/ana.jig",
+            "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 "
+            "pregrasp_offset=0.12 pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 "
+            "0.7071067811865476\"\n");
+  Process ana(
+      {Bin("jig"), "--operator", "ana", "--domain", d, "--json", "--script", dir + "/ana.jig"},
+      dir + "/ana.log");
+  ASSERT_EQ(ana.Wait(60s), 0) << ReadFile(dir + "/ana.log");
+  mission.Signal(SIGINT);
+  EXPECT_EQ(mission.Wait(60s), 130) << ReadFile(dir + "/mission.log");
+  const std::string log = ReadFile(dir + "/mission.log");
+  EXPECT_NE(log.find("== result: valve (stopped) =="), std::string::npos) << log;
+  EXPECT_NE(log.find("the task stopped: interrupted (SIGINT)"), std::string::npos) << log;
+  EXPECT_NE(log.find("0/1  lever valve turned 90 deg: turned 0.0 deg"), std::string::npos) << log;
+  const std::vector<Json> json = JsonLines(dir + "/mission.log");
+  ASSERT_FALSE(json.empty()) << log;
+  EXPECT_EQ(json.back()["points"], 0);
+  EXPECT_EQ(json.back()["operators"], 0);
+  // The task's time runs from when the people were told to join to the Ctrl-C.
+  EXPECT_GT(json.back()["task_s"].get<double>(), 0.0);
+  EXPECT_EQ(json.back()["recording"], dir + "/run.db");
+  // The recorder heard the person's fixture; jig-store kept it.
+  const recorder::RunAnalysis run =
+      recorder::AnalyzeRecording(recorder::RecordingReader(dir + "/run.db"));
+  ASSERT_EQ(run.timeline.fixtures.size(), 1u);
+  EXPECT_EQ(run.timeline.fixtures[0].name, "LeverHandle");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/logs/fixtures.db"));
+}
+
 }  // namespace
 }  // namespace jig::testing

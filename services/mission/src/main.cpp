@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   options.domain = -1;
   std::vector<std::pair<std::string, jig::core::Pose>> model_errors;
   bool speed_given = false;
+  bool timeout_given = false;
   const auto set_speed = [&](double speed) {
     if (speed_given) throw std::invalid_argument("--fast and --speed: give one of them");
     options.speed = speed;
@@ -81,12 +82,14 @@ int main(int argc, char** argv) {
   app.add_option_function<std::string>(
          "--operators",
          [&](const std::string& v) {
-           if (v != "2" && v != "3" && v != "4") {
-             throw std::invalid_argument("--operators must be 2, 3 or 4 (got '" + v + "')");
+           if (v != "0" && v != "2" && v != "3" && v != "4") {
+             throw std::invalid_argument("--operators must be 0, 2, 3 or 4 (got '" + v + "')");
            }
            options.operators = std::stoi(v);
          },
-         "2, 3 (default) or 4 operators")
+         "2, 3 (default) or 4 scripted operators; 0: people are the operators (the robot\n"
+         "side only: it prints the jig command each person joins with, then waits for the\n"
+         "task to be done or for Ctrl-C, and prints the score)")
       ->type_name("N");
   app.add_flag_callback(
       "--fast", [&] { set_speed(20); },
@@ -120,8 +123,9 @@ int main(int argc, char** argv) {
          "--timeout",
          [&](const std::string& v) {
            options.timeout_s = jig::core::ParseNumberIn(v, "--timeout", 1, 86400);
+           timeout_given = true;
          },
-         "give up after S wall seconds (default 900)")
+         "give up after S wall seconds (default 900; 14400 with --operators 0)")
       ->type_name("S");
   app.add_option("--keep", options.keep,
                  "keep every process' log in DIR (default: a temporary directory, removed at the "
@@ -154,6 +158,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (options.operators == 0 && !timeout_given) options.timeout_s = 14400;
   if (options.domain < 0) options.domain = 200 + static_cast<int>(std::random_device{}() % 30);
   jig::mission::CatchStopSignals();
   return jig::mission::RunMission(*setup, options);

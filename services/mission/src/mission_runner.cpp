@@ -5,6 +5,7 @@
 #include <jig/core/clock.h>
 #include <jig/core/text.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/dds/world_map_channel.h>
@@ -109,8 +110,10 @@ class Runner {
   int Run() {
     const Scenario& scenario = setup_.scenario;
     Say("== jig mission '" + scenario.name + "': " + scenario.description + " ==");
-    Say(fmt::format("   {} operators, simulation at {}x real time, DDS domain {}, logs in {}",
-                    options_.operators, SpeedText(options_.speed), options_.domain, work_.path()));
+    Say(fmt::format("   {}, simulation at {}x real time, DDS domain {}, logs in {}",
+                    people() ? std::string("people are the operators")
+                             : std::to_string(options_.operators) + " operators",
+                    SpeedText(options_.speed), options_.domain, work_.path()));
     if (!options_.recording.empty()) Say("   recording the run to " + options_.recording);
     int exit_code = 1;
     try {
@@ -191,6 +194,10 @@ class Runner {
           FormatFixed(error.position.norm() * 100, 1) + " cm / " +
           FormatFixed(angle * 180 / M_PI, 1) + " deg");
     }
+    if (people()) {
+      store_ = Start("store", {bin_ + "/jig-store", "--domain", d, "--db",
+                               work_.path() + "/fixtures.db", "--quiet"});
+    }
     world_ = Start("world", {bin_ + "/jig-world", "--domain", d, "--scene", scenario.scene_path,
                              "--no-watch"});
     planner_ = Start("planner", {bin_ + "/jig-planner", "--domain", d});
@@ -224,6 +231,68 @@ class Runner {
     if (!WaitUntil(planner_up, std::chrono::seconds(30), *planner_)) {
       throw std::runtime_error("jig-planner did not start:\n" + ReadText(planner_->log()) +
                                ReadText(world_->log()));
+    }
+  }
+
+  bool people() const { return options_.operators == 0; }
+
+  // jig-store reads the fixtures (beside the recorder) before anyone joins, so
+  // that no fixture is lost when its author leaves.
+  void WaitForStore(dds::Participant& participant) {
+    if (!people()) return;
+    dds::FixtureSession session(participant, {"mission", dds::NewSessionId()},
+                                [](const dds::SessionEvent&) {});
+    const auto store_up = [&] { return session.MatchedReaders() > recorder_readers_; };
+    if (!WaitUntil(store_up, std::chrono::seconds(30), *store_)) {
+      throw std::runtime_error("jig-store did not start:\n" + ReadText(store_->log()));
+    }
+  }
+
+  void TellPeopleHowToJoin() {
+    const std::string d = std::to_string(options_.domain);
+    Say("[mission] the robot side is up: world, planner, robot (" + setup_.scenario.name +
+        "), store" + (options_.recording.empty() ? "" : ", recorder") + ".");
+    Say("[mission] each person joins in a terminal of their own, with a name of their own:");
+    for (const char* name : {"ana", "ben"}) {
+      Say(std::string("    ") + bin_ + "/jig --operator " + name + " --domain " + d);
+    }
+    Say("[mission] type 'help' there for the commands. The run ends when the task has full "
+        "points, or with Ctrl-C here; then the score is printed.");
+  }
+
+  // Until the truth earns full points, the time is up, a service exits or the
+  // user stops it; "" when the task was done.
+  std::string FollowPeople(dds::ExecutorClient& executor) {
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
+    auto next_score = Clock::now();
+    int points = 0;
+    while (true) {
+      if (const int sig = StopSignal()) {
+        return std::string("interrupted (") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ")";
+      }
+      if (Clock::now() > deadline)
+        return "timed out after " + FormatFixed(options_.timeout_s, 0) + " s";
+      for (auto& s : services_) {
+        if (auto st = s->Poll()) {
+          return "jig-" + s->name() + " exited (status " + std::to_string(*st) +
+                 "): " + ReadText(s->log());
+        }
+      }
+      const auto state = executor.state();
+      if (state.valid) {
+        judge_.Observe(Truth(state));
+        if (Clock::now() >= next_score) {
+          next_score = Clock::now() + std::chrono::milliseconds(500);
+          const ScoreSheet sheet = judge_.Score(Truth(state));
+          if (sheet.points > points) {
+            points = sheet.points;
+            Say(fmt::format("[mission] {} of {} points", points, sheet.max_points));
+          }
+          if (sheet.max_points > 0 && sheet.points == sheet.max_points) return "";
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
 
@@ -319,9 +388,17 @@ class Runner {
     StartRecorder(executor, plans);
     StartServices();
     WaitForServices(executor, plans, world_published);
-    Say("[mission] world, planner and robot are up; the operators start");
-    StartOperators();
-    const std::string failure = Follow(executor);
+    WaitForStore(participant);
+    std::string failure;
+    if (people()) {
+      TellPeopleHowToJoin();
+      record_.OnTaskStart(core::WallClockNs());
+      failure = FollowPeople(executor);
+    } else {
+      Say("[mission] world, planner and robot are up; the operators start");
+      StartOperators();
+      failure = Follow(executor);
+    }
 
     // Stop every operator at once (one still running would go on moving the
     // robot), and a robot left mid-segment by a stop.
@@ -329,7 +406,8 @@ class Runner {
     if (!failure.empty()) executor.Send("abort");
     for (auto& c : clients_) c->Stop(1000);
 
-    const std::int64_t end_ns = record_.last_ns();
+    // People's work shows only in part to the mission: their task ends now.
+    const std::int64_t end_ns = people() ? core::WallClockNs() : record_.last_ns();
     const dds::RobotStateView final_state = FinalState(executor);
     if (final_state.valid) {
       judge_.Observe(Truth(final_state));
@@ -375,6 +453,7 @@ class Runner {
   std::vector<std::unique_ptr<Process>> clients_;
   Process* recorder_ = nullptr;
   int recorder_readers_ = 0;  ///< readers of plan requests and commands that are the recorder's
+  Process* store_ = nullptr;
   Process* world_ = nullptr;
   Process* planner_ = nullptr;
   Process* executor_ = nullptr;

@@ -9,7 +9,7 @@
 namespace jig::mission {
 
 struct RunOptions {
-  int operators = 3;
+  int operators = 3;  ///< scripted operators; 0: people are the operators
   double speed = 1;  ///< simulated seconds per wall second
   bool json = false;
   int domain = 0;
@@ -24,6 +24,8 @@ struct RunOptions {
  * (with the scenario's model error) once each is up, then one `jig` client per operator with its
  * share of the playbook; shows who does what; stops every process it started (also on
  * SIGINT/SIGTERM); then judges against the simulator's truth and reports.
+ * With no scripted operators it also starts jig-store, prints the `jig` command each person
+ * joins with, and follows until the truth earns full points, the time is up or a stop signal.
  * @return the exit status: 0 full points, 1 fewer points or a stop, 130 / 143
  *         interrupted by SIGINT / SIGTERM. */
 int RunMission(const MissionSetup& setup, const RunOptions& options);

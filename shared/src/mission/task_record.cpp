@@ -111,6 +111,11 @@ void TaskRecord::OnRobotEvent(const RobotEvent& e) {
   }
 }
 
+void TaskRecord::OnTaskStart(std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Touch(now_ns);
+}
+
 void TaskRecord::OnFixturing(std::int64_t begin_ns, std::int64_t end_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   timeline_.Add(Activity::kFixturing, begin_ns, end_ns);

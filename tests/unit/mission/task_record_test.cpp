@@ -87,6 +87,19 @@ TEST(TaskRecordTest, AccountsFixturingLinkPlanningAndMotion) {
   EXPECT_EQ(f.first_failure, "");
 }
 
+// A recording's editing activity is fixturing; the task starts when people are told to join.
+TEST(TaskRecordTest, CountsRecordedFixturingFromTheTasksStart) {
+  TaskRecord record;
+  const std::int64_t s = 1000000000;
+  record.OnTaskStart(10 * s);
+  record.OnFixturing(12 * s, 15 * s);
+  record.OnFixturing(20 * s, 20 * s);  // a version written at 20 s: the task went on until then
+  const TaskFigures f = record.Figures(record.last_ns());
+  EXPECT_DOUBLE_EQ(f.breakdown.task_s, 10);
+  EXPECT_DOUBLE_EQ(f.breakdown.seconds[static_cast<int>(Activity::kFixturing)], 3);
+  EXPECT_DOUBLE_EQ(f.breakdown.seconds[static_cast<int>(Activity::kOther)], 7);
+}
+
 TEST(TaskRecordTest, KeepsTheFirstFailureAndTheExecutorsFirstStop) {
   TaskRecord record;
   record.OnRobotEvent({1 * kS, 0, "segment_started", "ana-1/1", "", 0});

@@ -66,6 +66,8 @@ class TaskRecord {
   void OnClientResult(const std::string& op, const ClientLine& line, std::int64_t now_ns);
   /** The executor recorded `event`. */
   void OnRobotEvent(const RobotEvent& event);
+  /** The task has begun by `now_ns` (people were told to join). */
+  void OnTaskStart(std::int64_t now_ns);
   /** An operator edited fixtures over [begin_ns, end_ns) (a recording's activity says so); a
    * fixture version written at t is OnFixturing(t, t): the task has begun by then. */
   void OnFixturing(std::int64_t begin_ns, std::int64_t end_ns);
