@@ -3,9 +3,13 @@
 // scenario's model error) and three operator clients, all separate processes,
 // judged against the simulator's truth.
 #include <gtest/gtest.h>
+#include <jig/recorder/recording.h>
+#include <jig/recorder/timeline_analysis.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -20,6 +24,7 @@ struct Mission {
   std::optional<int> status;
   std::string log;
   Json summary;  // the last JSON line
+  std::string recording;
 };
 
 Mission RunMission(const std::string& name, const std::vector<std::string>& extra = {}) {
@@ -29,13 +34,44 @@ Mission RunMission(const std::string& name, const std::vector<std::string>& extr
       Bin("jig-mission"),           name,     "--fast",      "--json",    "--domain",
       std::to_string(TestDomain()), "--keep", dir + "/logs", "--timeout", "300"};
   args.insert(args.end(), extra.begin(), extra.end());
+  if (std::find(extra.begin(), extra.end(), "--no-record") == extra.end()) {
+    args.insert(args.end(), {"--record", dir + "/run.db"});
+  }
   Process p(args, dir + "/mission.log");
   Mission m;
+  m.recording = dir + "/run.db";
   m.status = p.Wait(330s);
   m.log = ReadFile(dir + "/mission.log");
   const std::vector<Json> json = JsonLines(dir + "/mission.log");
   if (!json.empty()) m.summary = json.back();
   return m;
+}
+
+// The run is recorded by default: the summary names the file, which holds the
+// run's fixtures, plans, commands and the robot's status from start to end.
+void ExpectRecordedRun(const Mission& m) {
+  ASSERT_EQ(m.summary["recording"], m.recording) << m.log;
+  EXPECT_NE(m.log.find("the run's recording: " + m.recording), std::string::npos) << m.log;
+  const recorder::RecordingReader recording(m.recording);
+  const auto& topics = recording.summary().topics;
+  for (const char* topic :
+       {"jig/fixtures", "jig/plan_requests", "jig/plan_results", "jig/executor_commands",
+        "jig/executor_status", "jig/robot_state", "jig/world_map"}) {
+    EXPECT_GT(topics.count(topic) ? topics.at(topic) : 0, 0) << topic;
+  }
+  EXPECT_EQ(recording.summary().domain, TestDomain());
+  // The timeline picture beside it shows what the run did.
+  const std::string png = m.recording.substr(0, m.recording.size() - 3) + ".png";
+  EXPECT_EQ(m.summary["timeline"], png) << m.log;
+  EXPECT_NE(m.log.find("the run's timeline: " + png), std::string::npos) << m.log;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const recorder::RunAnalysis run = recorder::AnalyzeRecording(recording);
+  EXPECT_FALSE(run.timeline.fixtures.empty());
+  EXPECT_EQ(run.plans, m.summary["plans"].get<int>());
+  EXPECT_GE(run.segments, m.summary["segments"].get<int>());
+  EXPECT_EQ(run.undecoded, 0);
+  EXPECT_GT(recording.summary().duration_ns,
+            static_cast<std::int64_t>(m.summary["task_s"].get<double>() * 1e9));
 }
 
 void ExpectFullPoints(const std::string& scenario, const std::vector<std::string>& extra = {}) {
@@ -49,6 +85,7 @@ void ExpectFullPoints(const std::string& scenario, const std::vector<std::string
   EXPECT_GT(m.summary["task_s"].get<double>(), 0.0);
   EXPECT_GT(m.summary["planning_share"].get<double>(), 0.0);
   EXPECT_EQ(*m.status, 0) << m.log;
+  ExpectRecordedRun(m);
 }
 
 // Four operators: dan annotates the small wheel while ana did the others.
@@ -63,8 +100,8 @@ TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
 // grasp and the force controller absorb. The executor refuses the turn, and
 // the run stops with its reason instead of scoring.
 TEST(MissionTest, TooLargeModelErrorStopsWithTheExecutorsReason) {
-  const Mission m =
-      RunMission("valve", {"--model-error", "lever_valve=0 0.05 0 0 0 0", "--operators", "2"});
+  const Mission m = RunMission(
+      "valve", {"--model-error", "lever_valve=0 0.05 0 0 0 0", "--operators", "2", "--no-record"});
   ASSERT_TRUE(m.status.has_value()) << m.log;
   EXPECT_EQ(*m.status, 1) << m.log;
   ASSERT_TRUE(m.summary.is_object()) << m.log;
@@ -81,6 +118,55 @@ TEST(MissionTest, TooLargeModelErrorStopsWithTheExecutorsReason) {
   EXPECT_NE(m.log.find("0/1  lever valve turned 90 deg: turned 0.0 deg"), std::string::npos)
       << m.log;
   EXPECT_EQ(m.log.find("ben-2"), std::string::npos) << m.log;
+  // --no-record: no recording, and the summary says so.
+  EXPECT_TRUE(m.summary["recording"].is_null()) << m.log;
+  EXPECT_TRUE(m.summary["timeline"].is_null()) << m.log;
+  EXPECT_FALSE(std::filesystem::exists(m.recording));
+  EXPECT_EQ(m.log.find("recording the run"), std::string::npos) << m.log;
+  EXPECT_EQ(m.log.find("the run's recording"), std::string::npos) << m.log;
+}
+
+// People as the operators: the robot side only (with jig-store and the
+// recorder), the exact command to join with, and the score on Ctrl-C.
+TEST(MissionTest, PeopleJoinWithThePrintedCommandAndCtrlCPrintsTheScore) {
+  const std::string dir = TestDir("mission_people_" + std::to_string(TestDomain()));
+  const std::string d = std::to_string(TestDomain());
+  Process mission({Bin("jig-mission"), "valve", "--operators", "0", "--fast", "--json", "--domain",
+                   d, "--keep", dir + "/logs", "--record", dir + "/run.db"},
+                  dir + "/mission.log");
+  const std::string join = Bin("jig") + " --operator ana --domain " + d;
+  ASSERT_TRUE(WaitForText(dir + "/mission.log", "    " + join + "\n", 90s))
+      << ReadFile(dir + "/mission.log");
+  EXPECT_NE(ReadFile(dir + "/mission.log").find(Bin("jig") + " --operator ben --domain " + d),
+            std::string::npos);
+  // A person joins with exactly that command and places a fixture.
+  WriteFile(dir + "/ana.jig",
+            "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 "
+            "pregrasp_offset=0.12 pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 "
+            "0.7071067811865476\"\n");
+  Process ana(
+      {Bin("jig"), "--operator", "ana", "--domain", d, "--json", "--script", dir + "/ana.jig"},
+      dir + "/ana.log");
+  ASSERT_EQ(ana.Wait(60s), 0) << ReadFile(dir + "/ana.log");
+  mission.Signal(SIGINT);
+  EXPECT_EQ(mission.Wait(60s), 130) << ReadFile(dir + "/mission.log");
+  const std::string log = ReadFile(dir + "/mission.log");
+  EXPECT_NE(log.find("== result: valve (stopped) =="), std::string::npos) << log;
+  EXPECT_NE(log.find("the task stopped: interrupted (SIGINT)"), std::string::npos) << log;
+  EXPECT_NE(log.find("0/1  lever valve turned 90 deg: turned 0.0 deg"), std::string::npos) << log;
+  const std::vector<Json> json = JsonLines(dir + "/mission.log");
+  ASSERT_FALSE(json.empty()) << log;
+  EXPECT_EQ(json.back()["points"], 0);
+  EXPECT_EQ(json.back()["operators"], 0);
+  // The task's time runs from when the people were told to join to the Ctrl-C.
+  EXPECT_GT(json.back()["task_s"].get<double>(), 0.0);
+  EXPECT_EQ(json.back()["recording"], dir + "/run.db");
+  // The recorder heard the person's fixture; jig-store kept it.
+  const recorder::RunAnalysis run =
+      recorder::AnalyzeRecording(recorder::RecordingReader(dir + "/run.db"));
+  ASSERT_EQ(run.timeline.fixtures.size(), 1u);
+  EXPECT_EQ(run.timeline.fixtures[0].name, "LeverHandle");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/logs/fixtures.db"));
 }
 
 }  // namespace
