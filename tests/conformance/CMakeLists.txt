@@ -26,6 +26,7 @@ set(_conformance_tests
   InvalidEditsAreRefusedAndChangeNoPeer
   ClientKilledMidEditLeavesTheOthersConsistent
   SimultaneousAutoNamedCreatesNeverCollide
-  VoiceLoopReachesLateJoiners)
+  VoiceLoopReachesLateJoiners
+  ALongVoiceLoopKeepsTheLatestLinesForLateJoiners)
 jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 100 conformance 180
   ${_conformance_tests})

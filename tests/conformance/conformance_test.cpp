@@ -199,6 +199,30 @@ TEST(ConformanceTest, VoiceLoopReachesLateJoiners) {
   EXPECT_FALSE(Events(dir + "/ana.log", "said").empty());
 }
 
+// A long session: an operator may say more lines than the transcript keeps, and one who joins
+// later hears the latest kChatTranscriptLines of them.
+TEST(ConformanceTest, ALongVoiceLoopKeepsTheLatestLinesForLateJoiners) {
+  const std::string dir = TestDir("voice_long");
+  constexpr int kLines = 450;
+  std::ostringstream said;
+  for (int k = 0; k < kLines; ++k) said << "say line " << k << "\n";
+  said << "wait said ben here timeout=30\n";
+  const std::string last = "line " + std::to_string(kLines - 1);
+  // cal hears every line live; ben joins only after the last one was said.
+  Process cal = StartClient(dir, "cal", "wait said " + last + " timeout=60\n");
+  Process ana = StartClient(dir, "ana", said.str());
+  ASSERT_EQ(cal.Wait(kExit), 0) << ReadFile(dir + "/cal.log");
+  Process ben = StartClient(
+      dir, "ben",
+      "wait said " + last + " timeout=30\nsay ben here\nwait said line 0 timeout=0.5\n");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(ben.Wait(kExit), 1) << ReadFile(dir + "/ben.log");  // line 0 is no longer kept
+  auto heard = Results(dir + "/ben.log", "wait said");
+  ASSERT_EQ(heard.size(), 2u) << ReadFile(dir + "/ben.log");
+  EXPECT_EQ(Field(heard[0], "ok"), "true");
+  EXPECT_EQ(Field(heard[1], "ok"), "false");
+}
+
 TEST(ConformanceTest, ConcurrentEditsOfOneFixtureConvergeAndTheLoserIsTold) {
   const std::string dir = TestDir("concurrent");
   std::vector<std::string> ops = {"ana", "ben"};

@@ -99,7 +99,14 @@ DataReaderQos ExecutorStatusReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
-DataWriterQos ChatWriterQos() { return Transcript(DATAWRITER_QOS_DEFAULT); }
+DataWriterQos ChatWriterQos() {
+  // Keeping all would fill the writer's history after Fast DDS' default 400 samples of the one
+  // instance, and every line after that would be refused.
+  DataWriterQos qos = Transcript(DATAWRITER_QOS_DEFAULT);
+  qos.history().kind = KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = kChatTranscriptLines;
+  return qos;
+}
 
 DataReaderQos ChatReaderQos() { return Transcript(DATAREADER_QOS_DEFAULT); }
 

@@ -54,6 +54,10 @@ eprosima::fastdds::dds::DataReaderQos ExecutorStatusReaderQos();
 
 /** Voice loop: reliable, transient-local, every line kept (a late joiner hears
  * what was said). */
+/** How many of the latest chat lines a session keeps for operators who join later. */
+inline constexpr int kChatTranscriptLines = 256;
+/** Reliable, transient local, the latest kChatTranscriptLines lines (a session may say any
+ * number of lines; a late joiner hears the latest ones). */
 eprosima::fastdds::dds::DataWriterQos ChatWriterQos();
 eprosima::fastdds::dds::DataReaderQos ChatReaderQos();
 
