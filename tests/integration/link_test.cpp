@@ -316,12 +316,11 @@ TEST(JigLinkTest, CleansUpAfterCtrlC) {
 }
 
 // The real services on the robot side, two operators' clients on either side of a
-// drc-bad link (100 kbit/s, 1 s one way), shaped below DDS. Disabled: today the
-// services' participants each send at up to their own flow controller's rate and
-// together overfill the link; a fixture edit then takes tens of seconds or does not
-// arrive at all, and the planner refuses a request that overtook its fixtures. Run it
-// with --gtest_also_run_disabled_tests.
-TEST(LinkDdsTest, DISABLED_FixtureEditsAndPlansCrossADrcBadLink) {
+// drc-bad link (100 kbit/s, 1 s one way), shaped below DDS: a fixture edit arrives one
+// link delay after it was written, and a plan round trip works. Every participant is
+// sized to its share of its side of the link (link::SizeForLink), and the link filter
+// keeps discovery's repeated acknowledgements and heartbeats off it.
+TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("link_dds");
   HarnessOptions options;

@@ -1,6 +1,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <jig/dds/link_transport.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/topics.h>
 
@@ -60,25 +61,17 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   if (const char* l = std::getenv("JIG_LINK_PROFILE"); l && *l) {
     options.link = link::FindLinkProfile(l).name;
   }
+  if (const char* side = std::getenv("JIG_LINK_SIDE"); side && *side) {
+    options.side = link::ParseSide(side);
+  }
   return options;
 }
 
 namespace {
 
 constexpr const char* kLinkFlowController = "jig.link";
-// Under a 1500-byte path MTU with IP and UDP headers: nothing is IP-fragmented.
-constexpr std::uint32_t kLinkMaxMessage = 1400;
 
-// The link's round trip in seconds (its longest state).
-double RoundTrip(const link::LinkProfile& profile) { return 2 * profile.max_delay_s(); }
-
-// A writer's place in the link's queue: lower goes first.
-int LinkPriority(const std::string& topic) {
-  if (topic == kExecutorCommandsTopic) return -10;
-  if (topic == kRobotStateTopic || topic == kExecutorStatusTopic) return 10;
-  if (topic == kWorldMapTopic) return 5;
-  return 0;
-}
+eprosima::fastrtps::Duration_t Seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
 
 // Fast DDS 2.9 delivers a writer's samples to readers of the same process
 // inside write(), before any datagram leaves: every jig session's own reader
@@ -125,32 +118,29 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     const link::LinkProfile& profile = link::FindLinkProfile(options.link);
     if (profile.shaped()) link_ = &profile;
   }
+  sizing_ = link_ ? link::SizeForLink(*link_, options.side, link::RoleOf(options.name))
+                  : link::DdsSizing{};
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
   auto& builtin = qos.wire_protocol().builtin;
-  int lease_s = options.lease_duration_s;
+  double lease_s = options.lease_duration_s;
   double announce_s = options.lease_duration_s > 2 ? 1.5 : 0.5;
   std::uint32_t max_message = options.max_message_size;
   if (link_) {
-    // A peer is gone only after several round trips without a word; announcements
-    // are rarer, since each crosses the link to every peer.
-    lease_s = std::max(lease_s, static_cast<int>(std::ceil(4 + 5 * RoundTrip(*link_))));
-    announce_s = std::max(announce_s, lease_s / 4.0);
-    if (max_message == 0) max_message = kLinkMaxMessage;
-    auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
-    controller->name = kLinkFlowController;
-    controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::HIGH_PRIORITY;
-    // 3/4 of the slowest rate, in periods that hold at least one full datagram; the
-    // rest is left to discovery, heartbeats and acknowledgements.
-    const double bytes_per_s = 0.75 * link_->min_rate_bps() / 8;
-    const double period_ms = std::max(100.0, std::ceil(kLinkMaxMessage / bytes_per_s * 1000));
-    controller->period_ms = static_cast<std::uint64_t>(period_ms);
-    controller->max_bytes_per_period = static_cast<int32_t>(bytes_per_s * period_ms / 1000);
-    if (link_->min_rate_bps() > 0) qos.flow_controllers().push_back(controller);
+    lease_s = std::max(lease_s, sizing_.lease_s);
+    announce_s = std::max(announce_s, sizing_.announce_s);
+    if (max_message == 0) max_message = sizing_.max_message_size;
+    if (sizing_.flow_period_ms > 0) {
+      auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+      controller->name = kLinkFlowController;
+      controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::HIGH_PRIORITY;
+      controller->period_ms = sizing_.flow_period_ms;
+      controller->max_bytes_per_period = sizing_.flow_bytes_per_period;
+      qos.flow_controllers().push_back(controller);
+    }
   }
-  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(lease_s, 0);
-  builtin.discovery_config.leaseDuration_announcementperiod =
-      eprosima::fastrtps::Duration_t(announce_s);
+  builtin.discovery_config.leaseDuration = Seconds(lease_s);
+  builtin.discovery_config.leaseDuration_announcementperiod = Seconds(announce_s);
   if (options.transport != Transport::kBuiltin) {
     qos.transport().use_builtin_transports = false;
     if (options.transport == Transport::kUdp) {
@@ -160,7 +150,14 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
         udp->maxMessageSize = max_message;
         udp->sendBufferSize = 0;
       }
-      qos.transport().user_transports.push_back(udp);
+      if (link_) {
+        // Shaped: what each datagram carries is trimmed, and counted for the link's figures.
+        link_counters_ = std::make_shared<LinkCounters>();
+        qos.transport().user_transports.push_back(
+            MakeLinkTransport(udp, sizing_.initial_acknack_s, link_counters_));
+      } else {
+        qos.transport().user_transports.push_back(udp);
+      }
     } else {
       auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
       qos.transport().user_transports.push_back(shm);
@@ -221,18 +218,18 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
   if (!link_)
     return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
   DataWriterQos sized = qos;
-  const double rtt = RoundTrip(*link_);
-  if (link_->min_rate_bps() > 0) {
+  if (sizing_.flow_period_ms > 0) {
     sized.publish_mode().kind = ASYNCHRONOUS_PUBLISH_MODE;
     sized.publish_mode().flow_controller_name = kLinkFlowController;
-    sized.properties().properties().emplace_back("fastdds.sfc.priority",
-                                                 std::to_string(LinkPriority(topic->get_name())));
+    int priority = 0;
+    for (const auto& p : sizing_.priorities) {
+      if (p.topic == topic->get_name()) priority = p.priority;
+    }
+    sized.properties().properties().emplace_back("fastdds.sfc.priority", std::to_string(priority));
   }
-  // A heartbeat per round trip and a half, and one repair per NACK within a round
-  // trip: faster ones only resend what is still on its way.
   auto& times = sized.reliable_writer_qos().times;
-  times.heartbeatPeriod = eprosima::fastrtps::Duration_t(std::max(3.0, 1.5 * rtt));
-  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(rtt);
+  times.heartbeatPeriod = Seconds(sizing_.heartbeat_s);
+  times.nackSupressionDuration = Seconds(sizing_.nack_suppression_s);
   return (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask);
 }
 
@@ -283,7 +280,13 @@ DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
                                       DataReaderListener* listener, const StatusMask& mask,
                                       DataReader** out, Subscriber* subscriber) {
   Subscriber* sub = subscriber ? subscriber : subscriber_;
-  *out = sub->create_datareader(topic, qos, nullptr, StatusMask::none());
+  DataReaderQos sized = qos;
+  if (link_) {
+    auto& times = sized.reliable_reader_qos().times;
+    times.initialAcknackDelay = Seconds(sizing_.initial_acknack_s);
+    times.heartbeatResponseDelay = Seconds(sizing_.heartbeat_response_s);
+  }
+  *out = sub->create_datareader(topic, sized, nullptr, StatusMask::none());
   if (!*out) return nullptr;
   if (listener) {
     // Owned here: a reader's owner detaches it (set_listener(nullptr)) before

@@ -2,6 +2,7 @@
 
 #include <jig/core/cli.h>
 #include <jig/link/profile.h>
+#include <jig/link/sizing.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -13,6 +14,8 @@
 #include <vector>
 
 namespace jig::dds {
+
+struct LinkCounters;
 
 // Domain ids are parsed in core (every executable's --domain goes through CLI11 there).
 using core::DomainFromEnv;
@@ -44,16 +47,19 @@ struct ParticipantOptions {
   /** Seconds without announcements after which a peer is considered gone. */
   int lease_duration_s = 4;
   /** The link to the other side (`JIG_LINK_PROFILE`, set by jig-link); "local" or empty:
-   * none. A shaped link sizes the participant to it: datagrams under the path MTU, one
-   * flow controller at 3/4 of the slowest rate with executor commands first, fixtures
-   * and plans next and robot state and executor status last, leases longer than the
-   * link's round trip, heartbeats and NACK suppression that suit it. */
+   * none. A shaped link sizes the participant to it (link::SizeForLink): datagrams under
+   * the path MTU, a flow controller at its share of its side's budget with executor
+   * commands first, fixtures and plans next and robot state and executor status last,
+   * leases longer than the link's round trip, heartbeats, NACK suppression and
+   * acknowledgements that suit it. */
   std::string link;
+  /** The participant's side of the link (`JIG_LINK_SIDE`: robot or operator). */
+  link::Side side = link::Side::kOperator;
 
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
-   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE` and `JIG_LINK_PROFILE`.
-   * @throws std::invalid_argument for an unknown link profile. */
+   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE` and `JIG_LINK_SIDE`.
+   * @throws std::invalid_argument for an unknown link profile or side. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
 
@@ -85,6 +91,11 @@ class Participant {
   int domain() const { return domain_; }
   /** The shaped link this participant is sized for; nullptr when there is none. */
   const link::LinkProfile* link() const { return link_; }
+  /** What the participant was sized to (not shaped without a link). */
+  const link::DdsSizing& sizing() const { return sizing_; }
+  /** Bytes this participant sent and received over its shaped link; nullptr when it is
+   * not on one (or not on UDP). */
+  const LinkCounters* link_counters() const { return link_counters_.get(); }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -120,6 +131,8 @@ class Participant {
   class SerializedListener;
   int domain_;
   const link::LinkProfile* link_ = nullptr;
+  link::DdsSizing sizing_;
+  std::shared_ptr<LinkCounters> link_counters_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -24,9 +24,6 @@ enum class Shaper { kAuto, kNetem, kDelayLine };
 Shaper ParseShaper(const std::string& text);
 std::string ShaperName(Shaper shaper);
 
-/** The two ends of the link. */
-enum class Side { kRobot, kOperator };
-
 struct HarnessOptions {
   LinkProfile profile;
   Shaper shaper = Shaper::kAuto;

@@ -5,6 +5,9 @@
 
 namespace jig::link {
 
+/** The two ends of the link. */
+enum class Side { kRobot, kOperator };
+
 /** What a link does to every packet in one direction (both directions alike). */
 struct LinkState {
   double rate_bps = 0;  ///< bits per second; 0: not limited

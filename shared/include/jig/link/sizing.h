@@ -1,0 +1,73 @@
+#pragma once
+
+#include <jig/link/profile.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace jig::link {
+
+/** What a participant does, which sets its share of its side's link budget. */
+enum class Role { kExecutor, kPlanner, kWorld, kStore, kClient, kOther };
+
+/** The role of a participant by its name: `jig-executor`, `jig-planner`, `jig-world`,
+ * `jig-store`, `jig:OPERATOR` (a client); anything else is kOther. */
+Role RoleOf(const std::string& participant_name);
+std::string RoleName(Role role);
+
+/** `robot` or `operator`. @throws std::invalid_argument for anything else. */
+Side ParseSide(const std::string& text);
+std::string SideName(Side side);
+
+/** One writer's place in its participant's flow controller: lower goes first
+ * (Fast DDS' priority flow controller takes -10..10). */
+struct TopicPriority {
+  std::string topic;
+  int priority = 0;
+};
+
+/** How a DDS participant is configured for a link: the one place where jig's Fast DDS
+ * settings are derived from a profile (jig::dds applies them; config/ ships them as XML
+ * profiles generated from here). Durations in seconds, sizes in bytes. */
+struct DdsSizing {
+  bool shaped = false;  ///< false: Fast DDS' defaults and jig's loopback settings
+  /** Largest datagram; 0: Fast DDS' default (64 kB, IP-fragmented). */
+  std::uint32_t max_message_size = 0;
+  /** The participant's flow controller; 0 bytes: none (synchronous writes). */
+  std::uint64_t flow_period_ms = 0;
+  std::int32_t flow_bytes_per_period = 0;
+  double lease_s = 4;             ///< a peer silent this long is gone
+  double announce_s = 1.5;        ///< participant announcements this often
+  double heartbeat_s = 3;         ///< reliable writers: a heartbeat this often while unacknowledged
+  double nack_suppression_s = 0;  ///< a repair is not resent within this time
+  /** Reliable readers: a preemptive acknowledgement this often until the writer's first
+   * heartbeat arrives (Fast DDS' default of 70 ms would repeat it 30 times per round trip). */
+  double initial_acknack_s = 0.07;
+  double heartbeat_response_s = 0.005;  ///< reliable readers: delay before answering
+  /** The flow controller's order of writers (topics not listed: 0). */
+  std::vector<TopicPriority> priorities;
+
+  /** Bytes per second the participant's flow controller lets through (0: unlimited). */
+  double flow_bytes_per_s() const;
+};
+
+/** This participant's share of its side's data budget over `profile` (0..1). */
+double LinkShare(Side side, Role role);
+
+/** Fraction of the slowest rate that writers' data may take on one side; the rest is
+ * left for discovery, heartbeats and acknowledgements. */
+constexpr double kDataFraction = 0.6;
+
+/** Datagrams stay below this size on a shaped link (a 1500-byte path MTU less IP and UDP
+ * headers and room for a tunnel). Secure participants need larger datagrams for their
+ * handshake: `secure` raises the limit to the UDP default below the IP fragment limit. */
+constexpr std::uint32_t kLinkMaxMessage = 1400;
+constexpr std::uint32_t kSecureLinkMaxMessage = 8192;
+
+/** The sizing of one participant: `profile` (unshaped: loopback defaults), its side of
+ * the link and its role. Every figure here is what jig's participants use.
+ * @throws std::invalid_argument for a profile with a negative rate or delay. */
+DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool secure = false);
+
+}  // namespace jig::link

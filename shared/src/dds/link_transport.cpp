@@ -1,0 +1,155 @@
+#include <fastdds/rtps/transport/ChainingTransport.h>
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
+#include <jig/dds/link_transport.h>
+
+#include <cstring>
+#include <vector>
+
+namespace jig::dds {
+
+namespace {
+
+using eprosima::fastrtps::rtps::octet;
+
+constexpr std::uint32_t kHeaderSize = 20;  // "RTPS", version, vendor, GUID prefix
+constexpr std::uint8_t kAckNack = 0x06;
+constexpr std::uint8_t kHeartbeat = 0x07;
+constexpr std::uint8_t kInfoDst = 0x0e;
+constexpr std::uint8_t kStatistics = 0x80;  // eProsima's vendor-specific submessage
+constexpr std::uint8_t kEprosima[2] = {0x01, 0x0f};
+
+std::uint32_t Read32(const std::uint8_t* p, bool little) {
+  return little ? (std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+                   std::uint32_t(p[3]) << 24)
+                : (std::uint32_t(p[3]) | std::uint32_t(p[2]) << 8 | std::uint32_t(p[1]) << 16 |
+                   std::uint32_t(p[0]) << 24);
+}
+
+class LinkTransportDescriptor;
+
+class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
+ public:
+  LinkTransport(const LinkTransportDescriptor& descriptor);
+  eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override;
+
+  bool send(eprosima::fastrtps::rtps::SenderResource* low, const octet* data, uint32_t size,
+            eprosima::fastrtps::rtps::LocatorsIterator* begin,
+            eprosima::fastrtps::rtps::LocatorsIterator* end,
+            const std::chrono::steady_clock::time_point& timeout) override {
+    std::vector<std::uint8_t> out(size);
+    const std::uint32_t n = filter_.Filter(data, size, out.data(), LinkFilter::Clock::now());
+    if (n == 0) {
+      ++counters_->dropped_repeats;
+      return true;
+    }
+    counters_->stripped_bytes += size - n;
+    ++counters_->tx_datagrams;
+    counters_->tx_bytes += n;
+    return low->send(out.data(), n, begin, end, timeout);
+  }
+
+  void receive(eprosima::fastdds::rtps::TransportReceiverInterface* next, const octet* data,
+               uint32_t size, const eprosima::fastrtps::rtps::Locator_t& local,
+               const eprosima::fastrtps::rtps::Locator_t& remote) override {
+    ++counters_->rx_datagrams;
+    counters_->rx_bytes += size;
+    next->OnDataReceived(data, size, local, remote);
+  }
+
+ private:
+  std::unique_ptr<LinkTransportDescriptor> descriptor_;
+  LinkFilter filter_;
+  std::shared_ptr<LinkCounters> counters_;
+};
+
+class LinkTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
+ public:
+  LinkTransportDescriptor(std::shared_ptr<TransportDescriptorInterface> low, double interval_s,
+                          std::shared_ptr<LinkCounters> counters)
+      : ChainingTransportDescriptor(std::move(low)),
+        interval_s(interval_s),
+        counters(std::move(counters)) {}
+  eprosima::fastdds::rtps::TransportInterface* create_transport() const override {
+    return new LinkTransport(*this);
+  }
+  double interval_s;
+  std::shared_ptr<LinkCounters> counters;
+};
+
+LinkTransport::LinkTransport(const LinkTransportDescriptor& descriptor)
+    : ChainingTransport(descriptor),
+      descriptor_(std::make_unique<LinkTransportDescriptor>(descriptor)),
+      filter_(descriptor.interval_s),
+      counters_(descriptor.counters) {}
+
+eprosima::fastdds::rtps::TransportDescriptorInterface* LinkTransport::get_configuration() {
+  return descriptor_.get();
+}
+
+}  // namespace
+
+LinkFilter::LinkFilter(double interval_s)
+    : interval_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s))) {}
+
+std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, std::uint8_t* out,
+                                 Clock::time_point now) {
+  std::memcpy(out, data, size);
+  if (size < kHeaderSize || std::memcmp(data, "RTPS", 4) != 0) return size;
+  const bool eprosima = data[6] == kEprosima[0] && data[7] == kEprosima[1];
+  std::uint32_t length = size;
+  std::string dst(12, '\0');
+  // Each acknowledgement or heartbeat: its endpoints, and what it says but its count.
+  std::vector<std::pair<std::string, std::string>> control;
+  bool other = false;
+  for (std::uint32_t at = kHeaderSize; at + 4 <= size;) {
+    const std::uint8_t id = data[at];
+    const bool little = (data[at + 1] & 1) != 0;
+    const std::uint32_t len =
+        little ? (data[at + 2] | data[at + 3] << 8) : (data[at + 3] | data[at + 2] << 8);
+    const std::uint32_t body = at + 4;
+    if (body + len > size) return size;  // not ours to judge: passed on as it came
+    if (id == kStatistics && eprosima && body + len == size) {
+      length = at;
+      break;
+    }
+    if (id == kInfoDst && len >= 12) {
+      dst.assign(reinterpret_cast<const char*>(data + body), 12);
+    } else if ((id == kAckNack || id == kHeartbeat) && len >= 12) {
+      const auto* p = reinterpret_cast<const char*>(data + body);
+      control.emplace_back(
+          std::string(1, static_cast<char>(id)) + dst + std::string(p, 8),
+          std::string(1, static_cast<char>(data[at + 1])) + std::string(p + 8, len - 12));
+    } else {
+      other = true;
+    }
+    if (len == 0) break;  // the last submessage runs to the end of the datagram
+    at = body + len;
+  }
+  if (!other && !control.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    bool repeated = true;
+    for (const auto& [key, content] : control) {
+      auto it = last_.find(key);
+      if (it == last_.end() || it->second.first != content ||
+          now - it->second.second >= interval_) {
+        repeated = false;
+      }
+    }
+    if (repeated) return 0;
+    for (const auto& [key, content] : control) last_[key] = {content, now};
+  }
+  return length;
+}
+
+std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> MakeLinkTransport(
+    std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> low,
+    double acknack_interval_s, std::shared_ptr<LinkCounters> counters) {
+  auto descriptor =
+      std::make_shared<LinkTransportDescriptor>(low, acknack_interval_s, std::move(counters));
+  descriptor->maxMessageSize = low->maxMessageSize;
+  descriptor->maxInitialPeersRange = low->maxInitialPeersRange;
+  return descriptor;
+}
+
+}  // namespace jig::dds

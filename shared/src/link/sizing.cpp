@@ -1,0 +1,124 @@
+#include <fmt/format.h>
+#include <jig/link/sizing.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace jig::link {
+
+Role RoleOf(const std::string& name) {
+  if (name == "jig-executor") return Role::kExecutor;
+  if (name == "jig-planner") return Role::kPlanner;
+  if (name == "jig-world") return Role::kWorld;
+  if (name == "jig-store") return Role::kStore;
+  if (name.rfind("jig:", 0) == 0) return Role::kClient;
+  return Role::kOther;
+}
+
+std::string RoleName(Role role) {
+  switch (role) {
+    case Role::kExecutor:
+      return "executor";
+    case Role::kPlanner:
+      return "planner";
+    case Role::kWorld:
+      return "world";
+    case Role::kStore:
+      return "store";
+    case Role::kClient:
+      return "client";
+    case Role::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+Side ParseSide(const std::string& text) {
+  if (text == "robot") return Side::kRobot;
+  if (text == "operator") return Side::kOperator;
+  throw std::invalid_argument("link side must be robot or operator (got '" + text + "')");
+}
+
+std::string SideName(Side side) { return side == Side::kRobot ? "robot" : "operator"; }
+
+double DdsSizing::flow_bytes_per_s() const {
+  return flow_period_ms == 0 ? 0 : flow_bytes_per_period * 1000.0 / flow_period_ms;
+}
+
+double LinkShare(Side side, Role role) {
+  // The robot side's data is the robot's state and status, plan results and the world
+  // map; the operators' side sends fixtures, plan requests and commands. A typical side
+  // (the robot's four services and a client; three clients and a store) adds up to 1.
+  if (side == Side::kRobot) {
+    switch (role) {
+      case Role::kExecutor:
+        return 0.35;
+      case Role::kPlanner:
+        return 0.25;
+      case Role::kWorld:
+        return 0.15;
+      case Role::kStore:
+        return 0.1;
+      case Role::kClient:
+      case Role::kOther:
+        return 0.15;
+    }
+  }
+  switch (role) {
+    case Role::kClient:
+      return 0.25;
+    case Role::kStore:
+      return 0.15;
+    default:
+      return 0.1;
+  }
+}
+
+DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool secure) {
+  for (const auto& s : profile.states) {
+    if (!(s.rate_bps >= 0) || !(s.delay_s >= 0)) {
+      throw std::invalid_argument(
+          fmt::format("link profile '{}' has a negative rate or delay (got {} bit/s, {} s)",
+                      profile.name, s.rate_bps, s.delay_s));
+    }
+  }
+  DdsSizing sizing;
+  if (!profile.shaped()) return sizing;
+  sizing.shaped = true;
+  const double rtt = 2 * profile.max_delay_s();
+  sizing.max_message_size = secure ? kSecureLinkMaxMessage : kLinkMaxMessage;
+  // A peer is gone only after several round trips without a word; announcements are
+  // rarer, since each one crosses the link to every peer.
+  sizing.lease_s = std::ceil(4 + 5 * rtt);
+  sizing.announce_s = sizing.lease_s / 4;
+  // A heartbeat per round trip and a half, one repair per NACK within a round trip:
+  // faster ones only resend what is still on its way.
+  sizing.heartbeat_s = std::max(3.0, 1.5 * rtt);
+  sizing.nack_suppression_s = rtt;
+  // One preemptive acknowledgement per round trip, not one every 70 ms: repeated ones
+  // and the writers' answers to each filled the link while participants met.
+  sizing.initial_acknack_s = std::max(0.07, 1.25 * rtt);
+  sizing.heartbeat_response_s = std::min(0.1, std::max(0.005, rtt / 20));
+  const double rate = profile.min_rate_bps();
+  if (rate > 0) {
+    const double bytes_per_s = kDataFraction * LinkShare(side, role) * rate / 8;
+    // Periods that hold one full datagram at least: the flow controller also caps a
+    // datagram's size at its bytes per period.
+    const double period_ms =
+        std::max(100.0, std::ceil(sizing.max_message_size / bytes_per_s * 1000));
+    sizing.flow_period_ms = static_cast<std::uint64_t>(period_ms);
+    sizing.flow_bytes_per_period = static_cast<std::int32_t>(
+        std::max<double>(sizing.max_message_size, std::floor(bytes_per_s * period_ms / 1000)));
+  }
+  // An e-stop and the executor's commands first, fixtures and plans next, the world map,
+  // then the robot's state and status, which the next sample supersedes.
+  sizing.priorities = {
+      {"jig/executor_commands", -10}, {"jig/fixtures", 0},        {"jig/plan_requests", 0},
+      {"jig/plan_results", 0},        {"jig/activity", 2},        {"jig/chat", 3},
+      {"jig/world_map", 5},           {"jig/executor_status", 8}, {"jig/robot_state", 10},
+  };
+  return sizing;
+}
+
+}  // namespace jig::link

@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+#include <jig/link/sizing.h>
+#include <support/expect_throw_message.h>
+
+namespace jig::link {
+namespace {
+
+double SideTotal(Side side, const std::vector<Role>& roles) {
+  double total = 0;
+  for (Role r : roles) total += LinkShare(side, r);
+  return total;
+}
+
+TEST(LinkSizingTest, UnshapedKeepsTheLoopbackDefaults) {
+  const DdsSizing s = SizeForLink(FindLinkProfile("local"), Side::kRobot, Role::kExecutor);
+  EXPECT_FALSE(s.shaped);
+  EXPECT_EQ(s.max_message_size, 0u);
+  EXPECT_EQ(s.flow_period_ms, 0u);
+  EXPECT_EQ(s.flow_bytes_per_s(), 0);
+  EXPECT_EQ(s.lease_s, 4);
+  EXPECT_EQ(s.initial_acknack_s, 0.07);
+}
+
+TEST(LinkSizingTest, ASideTogetherStaysWithinItsShareOfTheLink) {
+  const auto& bad = FindLinkProfile("drc-bad");
+  const std::vector<Role> robot = {Role::kExecutor, Role::kPlanner, Role::kWorld, Role::kStore,
+                                   Role::kClient};
+  const std::vector<Role> ops = {Role::kClient, Role::kClient, Role::kClient, Role::kStore};
+  EXPECT_NEAR(SideTotal(Side::kRobot, robot), 1.0, 1e-9);
+  EXPECT_NEAR(SideTotal(Side::kOperator, ops), 0.9, 1e-9);
+  double robot_bytes = 0;
+  for (Role r : robot) robot_bytes += SizeForLink(bad, Side::kRobot, r).flow_bytes_per_s();
+  // 60 % of 100 kbit/s; each controller rounds down to whole bytes per period.
+  EXPECT_LE(robot_bytes, kDataFraction * 1e5 / 8 + 1);
+  EXPECT_GT(robot_bytes, 0.95 * kDataFraction * 1e5 / 8);
+}
+
+TEST(LinkSizingTest, DrcBadIsSizedForItsTwoSecondRoundTrip) {
+  const DdsSizing s = SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient);
+  EXPECT_TRUE(s.shaped);
+  EXPECT_EQ(s.max_message_size, kLinkMaxMessage);
+  EXPECT_EQ(s.lease_s, 14);
+  EXPECT_EQ(s.announce_s, 3.5);
+  EXPECT_EQ(s.heartbeat_s, 3);
+  EXPECT_EQ(s.nack_suppression_s, 2);
+  EXPECT_EQ(s.initial_acknack_s, 2.5);
+  // A client's share: 0.25 of 60 % of 12.5 kB/s, in periods of one full datagram.
+  EXPECT_EQ(s.flow_period_ms, 747u);
+  EXPECT_EQ(s.flow_bytes_per_period, 1400);
+  EXPECT_NEAR(s.flow_bytes_per_s(), 1875, 2);
+  EXPECT_EQ(SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient, true)
+                .max_message_size,
+            kSecureLinkMaxMessage);
+}
+
+TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
+  const DdsSizing s = SizeForLink(FindLinkProfile("acoustic"), Side::kRobot, Role::kExecutor);
+  EXPECT_EQ(s.lease_s, 54);
+  EXPECT_EQ(s.heartbeat_s, 15);
+  EXPECT_EQ(s.nack_suppression_s, 10);
+  EXPECT_EQ(s.initial_acknack_s, 12.5);
+  EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.35 * 1250, 1);
+}
+
+TEST(LinkSizingTest, EstopAndCommandsGoFirstRobotStateLast) {
+  const DdsSizing s = SizeForLink(FindLinkProfile("drc"), Side::kOperator, Role::kClient);
+  auto priority = [&](const std::string& topic) {
+    for (const auto& p : s.priorities) {
+      if (p.topic == topic) return p.priority;
+    }
+    return 0;
+  };
+  EXPECT_LT(priority("jig/executor_commands"), priority("jig/fixtures"));
+  EXPECT_LT(priority("jig/fixtures"), priority("jig/world_map"));
+  EXPECT_LT(priority("jig/plan_results"), priority("jig/executor_status"));
+  EXPECT_LT(priority("jig/executor_status"), priority("jig/robot_state"));
+  for (const auto& p : s.priorities) {
+    EXPECT_GE(p.priority, -10);
+    EXPECT_LE(p.priority, 10);
+  }
+}
+
+TEST(LinkSizingTest, RolesAndSidesByName) {
+  EXPECT_EQ(RoleOf("jig-executor"), Role::kExecutor);
+  EXPECT_EQ(RoleOf("jig-planner"), Role::kPlanner);
+  EXPECT_EQ(RoleOf("jig-world"), Role::kWorld);
+  EXPECT_EQ(RoleOf("jig-store"), Role::kStore);
+  EXPECT_EQ(RoleOf("jig:ana"), Role::kClient);
+  EXPECT_EQ(RoleOf("jig-mission"), Role::kOther);
+  EXPECT_EQ(ParseSide("robot"), Side::kRobot);
+  EXPECT_EQ(ParseSide("operator"), Side::kOperator);
+  EXPECT_THROW_MESSAGE(ParseSide("moon"), "link side must be robot or operator (got 'moon')");
+}
+
+TEST(LinkSizingTest, RefusesANegativeRate) {
+  LinkProfile p;
+  p.name = "custom";
+  p.states = {LinkState{-5, 1, 0}};
+  EXPECT_THROW_MESSAGE(SizeForLink(p, Side::kRobot, Role::kClient),
+                       "link profile 'custom' has a negative rate or delay (got -5 bit/s, 1 s)");
+}
+
+}  // namespace
+}  // namespace jig::link
