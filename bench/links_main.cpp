@@ -2,8 +2,9 @@
 // line), every process real. Per profile: the link's own round trip, what crosses
 // the link with every service and three clients idle, fixture edits made across
 // the link (time to reach the robot side, bytes on the wire for each, repairs and
-// acknowledgements included). Bytes are counted per packet (IP headers included)
-// where the link delivers them; the last line is the summary.
+// acknowledgements included), an e-stop over drc-bad, and the valve mission unshaped
+// and over drc. Bytes are counted per packet (IP headers included) where the link
+// delivers them; the last line is the summary.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -44,7 +45,11 @@ constexpr const char* kDescription =
     "(idle_bytes_per_s; goal <= 125), bytes on the wire for one fixture edit delivered to\n"
     "the robot side, acknowledgements included (bytes_per_edit; goal <= 300), and the time\n"
     "an edit takes to reach the robot side (edit_s; over acoustic the summary's\n"
-    "acoustic_edit_s, median of 5; goal <= 6 s).";
+    "acoustic_edit_s, median of 5; goal <= 6 s). Over drc-bad, an e-stop right behind a\n"
+    "burst of edits: the time from the client to the executor (estop_ms_drc_bad; floor\n"
+    "1000, goal <= 1200). Then the valve mission (jig-mission --link) unshaped and over\n"
+    "drc: task_s, points, bytes each way, and drc_valve_ratio (drc / local, goal <= 1.2\n"
+    "with full points).";
 
 // A process in one of the link's namespaces; SIGTERM, then SIGKILL, when destroyed.
 class Proc {
@@ -116,9 +121,27 @@ std::size_t Count(const std::string& log, const std::string& needle) {
   return n;
 }
 
+// The delay of ana's e-stop as the executor noted it ("estop from ana, 1002.31 ms after
+// it was sent"), from a client's JSON log; negative while there is none.
+double EstopMs(const std::string& log) {
+  std::istringstream lines(jig::bench::ReadFile(log));
+  const std::string mark = "estop from ana, ";
+  for (std::string text; std::getline(lines, text);) {
+    const Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object() || j.value("event", "") != "executor") continue;
+    const std::string detail = j.value("detail", "");
+    if (detail.rfind(mark, 0) != 0) continue;
+    double ms = -1;
+    jig::core::ParseNumberToken(
+        detail.substr(mark.size(), detail.find(' ', mark.size()) - mark.size()), false, &ms);
+    return ms;
+  }
+  return -1;
+}
+
 Json RunProfile(const std::string& profile_name, const std::string& dir, int edits, double idle_s,
-                double settle_s, std::vector<double>* edit_s, std::vector<double>* edit_bytes,
-                double* idle_rate) {
+                double settle_s, bool estop, std::vector<double>* edit_s,
+                std::vector<double>* edit_bytes, double* idle_rate, double* estop_ms) {
   jig::link::HarnessOptions options;
   options.profile = jig::link::FindLinkProfile(profile_name);
   jig::link::LinkHarness link(options);
@@ -154,6 +177,13 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
     ben += fmt::format("wait fixture Probe revision>={} timeout=900\n", i + 2);
     ana += fmt::format("fixture set Probe pose=\"1 0 {} 0 0 0\"\nsleep {}\n", 1 + 0.01 * (i + 1),
                        window_s);
+  }
+  if (estop) {
+    // The e-stop right behind a burst of edits, so that it has to overtake them.
+    for (int i = 0; i < 4; ++i) {
+      ana += fmt::format("fixture set Probe pose=\"1 0 {} 0 0 0\"\n", 2 + 0.01 * i);
+    }
+    ana += "estop\nsleep 5\nestop release\n";
   }
   ben += "sleep 3600\n";
   ana += "sleep 3600\n";
@@ -197,6 +227,19 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
     throw std::runtime_error(fmt::format("{}: {} of {} edits arrived (logs in {})", profile_name,
                                          arrived.size(), edits, dir));
   }
+  *estop_ms = -1;
+  const auto estop_deadline = Clock::now() + std::chrono::seconds(120);
+  while (estop && *estop_ms < 0 && Clock::now() < estop_deadline) {
+    if (jig::bench::Interrupted()) throw std::runtime_error("interrupted");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    *estop_ms = EstopMs(blog);
+  }
+  if (estop && *estop_ms < 0) {
+    throw std::runtime_error(
+        fmt::format("{}: the e-stop did not reach the executor within 120 s "
+                    "(logs in {})",
+                    profile_name, dir));
+  }
   auto bytes_at = [&](Clock::time_point t) {
     std::uint64_t b = samples.front().second;
     for (const auto& [when, value] : samples) {
@@ -234,8 +277,29 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
                {"edit_s", jig::bench::RoundTo(jig::bench::Quantile(*edit_s, 0.5), 3)},
                {"bytes_per_edit", jig::bench::RoundTo(jig::bench::Quantile(*edit_bytes, 0.5), 0)},
                {"edits", edits},
+               {"estop_ms", estop ? Json(jig::bench::RoundTo(*estop_ms, 1)) : Json(nullptr)},
                {"shaper", jig::link::ShaperName(link.shaper())}};
   return line;
+}
+
+// jig-mission SCENARIO across `profile` (period_s > 0: its alternation), to the end; the
+// summary it printed, or a null value.
+Json RunMission(const std::string& scenario, const std::string& profile, double period_s,
+                const std::string& dir) {
+  std::string command = fmt::format("'{}/jig-mission' '{}' --json --link '{}' --keep '{}'",
+                                    jig::core::ExecutableDir(), scenario, profile, dir);
+  if (period_s > 0) command += fmt::format(" --link-period {}", period_s);
+  if (profile == "local") command += " --domain 231";
+  command += fmt::format(" > '{}/mission.out' 2>&1", dir);
+  std::filesystem::create_directories(dir);
+  std::system(command.c_str());
+  Json summary;
+  std::istringstream lines(jig::bench::ReadFile(dir + "/mission.out"));
+  for (std::string text; std::getline(lines, text);) {
+    Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("points")) summary = std::move(j);
+  }
+  return summary;
 }
 
 }  // namespace
@@ -244,7 +308,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> profiles = {"drc-bad", "acoustic"};
   long edits = 5;
   double idle_s = 60, settle_s = 30;
-  bool keep = false;
+  bool keep = false, full = false, missions = true;
+  double drc_period_s = 10;
   CLI::App app(kDescription, "jig-bench-links");
   app.add_option_function<std::string>(
          "--profiles",
@@ -272,6 +337,11 @@ int main(int argc, char** argv) {
          "seconds after everyone is up before idle traffic is measured (default 30)")
       ->type_name("S");
   app.add_flag("--keep", keep, "keep the processes' logs (their folder is printed)");
+  app.add_flag(
+      "--full", full,
+      "the valve mission under drc with its 60 s period (default: 10 s, so that a task of\n"
+      "about a minute sees both states)");
+  app.add_flag("!--no-missions", missions, "skip the valve missions (local and drc)");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
     std::cerr << "jig-bench-links: " << why << "\n";
@@ -285,14 +355,16 @@ int main(int argc, char** argv) {
       std::cerr << "links: logs in " << dir.path() << "\n";
     }
     Json summary = {{"type", "summary"}};
-    double idle = -1, acoustic_edit = -1, edit_bytes = -1;
+    double idle = -1, acoustic_edit = -1, edit_bytes = -1, estop_ms = -1;
     for (const auto& p : profiles) {
       std::vector<double> edit_s, bytes;
-      double idle_rate = 0;
+      double idle_rate = 0, estop = -1;
       const std::string sub = dir.path() + "/" + p;
       std::filesystem::create_directories(sub);
-      Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, &edit_s, &bytes,
-                             &idle_rate);
+      std::cerr << "links: " << p << ": idle traffic and fixture edits\n";
+      Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, p == "drc-bad",
+                             &edit_s, &bytes, &idle_rate, &estop);
+      if (p == "drc-bad") estop_ms = estop;
       std::cout << line.dump() << std::endl;
       if (p == "acoustic") {
         acoustic_edit = jig::bench::Quantile(edit_s, 0.5);
@@ -306,13 +378,44 @@ int main(int argc, char** argv) {
     auto figure = [](double v, int digits) -> Json {
       return v < 0 ? Json(nullptr) : Json(jig::bench::RoundTo(v, digits));
     };
-    summary["drc_valve_ratio"] = nullptr;
-    summary["drc_valve_points_full"] = nullptr;
+    Json ratio = nullptr, points_full = nullptr;
+    if (missions) {
+      const double period = full ? 60 : drc_period_s;
+      Json runs[2];
+      const char* names[2] = {"local", "drc"};
+      for (int i = 0; i < 2; ++i) {
+        std::cerr << "links: the valve mission over " << names[i] << "\n";
+        runs[i] =
+            RunMission("valve", names[i], i == 1 ? period : 0, dir.path() + "/mission-" + names[i]);
+        if (!runs[i].is_object()) {
+          throw std::runtime_error(std::string("jig-mission valve --link ") + names[i] +
+                                   " printed no summary (logs in " + dir.path() + ")");
+        }
+        const auto& profile = jig::link::FindLinkProfile(names[i]);
+        Json line = {{"profile", names[i]},
+                     {"scenario", "valve"},
+                     {"task_s", runs[i].value("task_s", 0.0)},
+                     {"points", runs[i].value("points", 0)},
+                     {"max_points", runs[i].value("max_points", 0)},
+                     {"rx_bytes", runs[i].contains("rx_bytes") ? runs[i]["rx_bytes"] : Json(0)},
+                     {"tx_bytes", runs[i].contains("tx_bytes") ? runs[i]["tx_bytes"] : Json(0)},
+                     // The profile's round trip (its slowest state); the edits lines measure it.
+                     {"rtt_ms", 2e3 * profile.max_delay_s()},
+                     {"period_s", i == 1 ? Json(period) : Json(nullptr)}};
+        std::cout << line.dump() << std::endl;
+      }
+      const double local_s = runs[0].value("task_s", 0.0);
+      if (local_s > 0) ratio = jig::bench::RoundTo(runs[1].value("task_s", 0.0) / local_s, 3);
+      points_full = runs[1].value("points", 0) == runs[1].value("max_points", -1) &&
+                    !runs[1].value("stopped", true);
+      summary["drc_period_s"] = period;
+    }
+    summary["drc_valve_ratio"] = ratio;
+    summary["drc_valve_points_full"] = points_full;
     summary["bytes_per_edit"] = figure(edit_bytes, 0);
     summary["idle_bytes_per_s"] = figure(idle, 1);
     summary["acoustic_edit_s"] = figure(acoustic_edit, 3);
-    summary["estop_ms_drc_bad"] = nullptr;
-    summary["not_measured"] = "drc_valve_ratio, drc_valve_points_full, estop_ms_drc_bad";
+    summary["estop_ms_drc_bad"] = figure(estop_ms, 1);
     std::cout << summary.dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "jig-bench-links: " << e.what() << "\n";

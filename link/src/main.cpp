@@ -6,12 +6,14 @@
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
 #include <jig/link/harness.h>
+#include <jig/link/sizing.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -103,6 +105,7 @@ int main(int argc, char** argv) {
   std::string tag;
   bool clean = false;
   bool quiet = false;
+  std::string profiles_dir;
   app.add_option("PROFILE", profile_name, "local, drc-good, drc-bad, drc or acoustic");
   app.add_option_function<std::string>(
          "--period",
@@ -137,6 +140,10 @@ int main(int argc, char** argv) {
   app.add_flag("--clean", clean,
                "remove namespaces left by jig-link processes that are gone, then exit");
   app.add_flag("--quiet", quiet, "say nothing about the link (errors still go to stderr)");
+  app.add_option("--dds-profiles", profiles_dir,
+                 "write the Fast DDS XML profiles jig's participants use on each shaped link to\n"
+                 "DIR/PROFILE.xml (as shipped in config/dds), then exit")
+      ->type_name("DIR");
   if (auto status = jig::core::ParseCommandLine(app, own_argc, argv)) return *status;
 
   if (clean) {
@@ -145,6 +152,20 @@ int main(int argc, char** argv) {
       return 1;
     }
     for (const auto& ns : jig::link::RemoveStaleNamespaces()) std::cout << "removed " << ns << "\n";
+    return 0;
+  }
+  if (!profiles_dir.empty()) {
+    for (const auto& p : jig::link::LinkProfiles()) {
+      if (!p.shaped()) continue;
+      const std::string path = profiles_dir + "/" + p.name + ".xml";
+      std::ofstream out(path);
+      out << jig::link::DdsProfilesXml(p);
+      if (!out.flush()) {
+        std::cerr << "jig-link: cannot write " << path << "\n";
+        return 1;
+      }
+      std::cout << "wrote " << path << "\n";
+    }
     return 0;
   }
   jig::link::HarnessOptions options;

@@ -29,7 +29,8 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mis
 # each test skips, saying why, where namespaces cannot be made).
 add_executable(jig_link_harness_tests link_test.cpp)
 target_link_libraries(jig_link_harness_tests PRIVATE jig_test_harness jig::link GTest::gtest_main)
-add_dependencies(jig_link_harness_tests jig-link jig jig-world jig-planner jig-executor)
+add_dependencies(jig_link_harness_tests jig-link jig jig-world jig-planner jig-executor
+  jig-mission)
 gtest_discover_tests(jig_link_harness_tests PROPERTIES LABELS link TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 # Recording and replay: jig-recorder and jig-replay with real clients.

@@ -315,6 +315,49 @@ TEST(JigLinkTest, CleansUpAfterCtrlC) {
   EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
 }
 
+TEST(JigMissionLinkTest, RefusesAShapedLinkWithoutPermissionAndBadPeriods) {
+  const std::string dir = TestDir("mission_link_refusals");
+  std::vector<std::string> nobody;
+  if (geteuid() == 0) {
+    nobody = {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", "--"};
+  }
+  auto run = [&](std::vector<std::string> prefix, const std::vector<std::string>& args,
+                 const std::string& log, pid_t* pid) {
+    prefix.push_back(Bin("jig-mission"));
+    prefix.insert(prefix.end(), args.begin(), args.end());
+    Process p(prefix, dir + "/" + log);
+    *pid = p.pid();
+    const auto status = p.Wait(std::chrono::seconds(60));
+    return status ? *status : -1;
+  };
+  pid_t pid = 0;
+  EXPECT_EQ(run(nobody, {"valve", "--link", "drc-bad"}, "nobody.log", &pid), 1);
+  EXPECT_NE(ReadFile(dir + "/nobody.log")
+                .find("jig-mission: --link drc-bad runs the task across a shaped link between "
+                      "network namespaces, and network namespaces need root (CAP_SYS_ADMIN and "
+                      "CAP_NET_ADMIN); run as root (or use --link local to run it unshaped)"),
+            std::string::npos)
+      << ReadFile(dir + "/nobody.log");
+  ExpectNoNamespaceOf(pid);
+  EXPECT_EQ(run({}, {"valve", "--link", "drc-bad", "--link-period", "10"}, "steady.log", &pid), 2);
+  EXPECT_NE(ReadFile(dir + "/steady.log")
+                .find("jig-mission: --link-period applies to an alternating link (drc); "
+                      "'drc-bad' is steady"),
+            std::string::npos)
+      << ReadFile(dir + "/steady.log");
+  EXPECT_EQ(run({}, {"valve", "--link", "drc", "--link-period", "0.5"}, "short.log", &pid), 2);
+  EXPECT_NE(ReadFile(dir + "/short.log").find("--link-period must be a number in [1, 86400]"),
+            std::string::npos)
+      << ReadFile(dir + "/short.log");
+  EXPECT_EQ(run({}, {"valve", "--link", "moon"}, "moon.log", &pid), 2);
+  EXPECT_NE(ReadFile(dir + "/moon.log")
+                .find("link profile must be local, drc-good, drc-bad, drc or acoustic (got "
+                      "'moon')"),
+            std::string::npos)
+      << ReadFile(dir + "/moon.log");
+  ExpectNoNamespaceOf(pid);
+}
+
 // The real services on the robot side, two operators' clients on either side of a
 // drc-bad link (100 kbit/s, 1 s one way), shaped below DDS: a fixture edit arrives one
 // link delay after it was written, and a plan round trip works. Every participant is

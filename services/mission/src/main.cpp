@@ -2,6 +2,7 @@
 // hands them to the mission's run (mission_runner.h).
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
+#include <jig/link/harness.h>
 #include <jig/link/profile.h>
 #include <jig/mission/setup.h>
 
@@ -74,11 +75,19 @@ int main(int argc, char** argv) {
   jig::core::AddDomainOption(app, &options.domain, /*required=*/false)
       ->description("DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)");
   app.add_option_function<std::string>(
-         "--link",
-         [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
-         "the link to the robot, which sets the rate of its state messages:\n" +
+         "--link", [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
+         "the link between the operators and the robot; a shaped one runs the robot's\n"
+         "services and the operators in two network namespaces joined by a link shaped\n"
+         "below every process (as jig-link does; needs root), never unshaped:\n" +
              jig::link::DescribeLinkProfiles())
       ->type_name("PROFILE");
+  app.add_option_function<std::string>(
+         "--link-period",
+         [&](const std::string& v) {
+           options.link_period_s = jig::core::ParseNumberIn(v, "--link-period", 1, 86400);
+         },
+         "seconds each state of an alternating link (drc) lasts (default: the profile's, 60)")
+      ->type_name("S");
   app.add_option_function<std::vector<std::string>>(
          "--model-error",
          [&](const std::vector<std::string>& values) {
@@ -109,6 +118,19 @@ int main(int argc, char** argv) {
     std::cerr << "jig-mission: " << e.what() << "\n"
               << "Run 'jig-mission --help' for the options.\n";
     return 2;
+  }
+  if (options.link_period_s > 0 && !jig::link::FindLinkProfile(options.link).alternating()) {
+    std::cerr << "jig-mission: --link-period applies to an alternating link (drc); '"
+              << options.link << "' is steady\nRun 'jig-mission --help' for the options.\n";
+    return 2;
+  }
+  if (jig::link::FindLinkProfile(options.link).shaped()) {
+    if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
+      std::cerr << "jig-mission: --link " << options.link << " runs the task across a shaped link "
+                << "between network namespaces, and " << why
+                << " (or use --link local to run it unshaped)\n";
+      return 1;
+    }
   }
   if (options.domain < 0) options.domain = 200 + static_cast<int>(std::random_device{}() % 30);
   jig::mission::CatchStopSignals();

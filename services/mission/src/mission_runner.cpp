@@ -1,5 +1,6 @@
 #include "mission_runner.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/clock.h>
@@ -8,10 +9,13 @@
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/dds/world_map_channel.h>
+#include <jig/link/harness.h>
 #include <jig/mission/judge.h>
 #include <jig/mission/report.h>
 #include <jig/mission/task_record.h>
+#include <sched.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -112,7 +116,9 @@ class Runner {
     Say(fmt::format("   {} operators, simulation at {}x real time, DDS domain {}, logs in {}",
                     options_.operators, SpeedText(options_.speed), options_.domain, work_.path()));
     int exit_code = 1;
+    int home_ns = -1;
     try {
+      if (link::FindLinkProfile(options_.link).shaped()) home_ns = JoinRobotSide();
       exit_code = RunTask();
     } catch (const std::exception& e) {
       std::cerr << "jig-mission: " << e.what() << "\n";
@@ -121,6 +127,12 @@ class Runner {
     clients_.clear();
     for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
     services_.clear();
+    if (home_ns >= 0) {
+      // Back home before the link goes, so that its namespaces go with it.
+      if (setns(home_ns, CLONE_NEWNET) != 0) std::cerr << "jig-mission: cannot leave the link\n";
+      close(home_ns);
+    }
+    link_.reset();
     return exit_code;
   }
 
@@ -153,8 +165,50 @@ class Runner {
     executor_ = Start("executor", executor_args);
   }
 
+  // A shaped link: the robot's services and the mission (which judges the simulator's
+  // truth) in the robot's namespace, the operators in theirs, every packet between them
+  // shaped. Returns this thread's own namespace, to come back to.
+  int JoinRobotSide() {
+    link::HarnessOptions options;
+    options.profile = link::FindLinkProfile(options_.link);
+    if (options_.link_period_s > 0) options.profile.period_s = options_.link_period_s;
+    options.on_change = [](const link::LinkState& s) {
+      Say("[link] the link is now " + link::DescribeState(s));
+    };
+    link_ = std::make_unique<link::LinkHarness>(options);
+    Say(fmt::format("   link {}: {} ({}), robot side {}, operators {}", options_.link,
+                    link::DescribeState(link_->state()), link::ShaperName(link_->shaper()),
+                    link_->ns(link::Side::kRobot), link_->ns(link::Side::kOperator)));
+    // The mission's participant is made by this thread, and Fast DDS' threads inherit
+    // its namespace; the environment sizes it as the robot side's.
+    for (const auto& [key, value] : link_->Environment(link::Side::kRobot)) {
+      setenv(key.c_str(), value.c_str(), 1);
+    }
+    const int home = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
+    const int robot =
+        open(("/run/netns/" + link_->ns(link::Side::kRobot)).c_str(), O_RDONLY | O_CLOEXEC);
+    const bool joined = home >= 0 && robot >= 0 && setns(robot, CLONE_NEWNET) == 0;
+    if (robot >= 0) close(robot);
+    if (!joined) {
+      if (home >= 0) close(home);
+      throw std::runtime_error("cannot enter the robot side's namespace " +
+                               link_->ns(link::Side::kRobot));
+    }
+    return home;
+  }
+
+  // argv run on `side` of the link (as it is without one), with that side's environment.
+  std::unique_ptr<Process> Launch(link::Side side, const std::string& name,
+                                  const std::vector<std::string>& argv,
+                                  std::function<void(const std::string&)> on_line = {}) {
+    const std::string log = work_.path() + "/" + name + ".log";
+    if (!link_) return std::make_unique<Process>(name, argv, log, std::move(on_line));
+    return std::make_unique<Process>(name, link_->Command(side, argv), log, std::move(on_line),
+                                     link_->Environment(side));
+  }
+
   Process* Start(const std::string& name, const std::vector<std::string>& argv) {
-    services_.push_back(std::make_unique<Process>(name, argv, work_.path() + "/" + name + ".log"));
+    services_.push_back(Launch(link::Side::kRobot, name, argv));
     return services_.back().get();
   }
 
@@ -189,15 +243,15 @@ class Runner {
       std::ofstream(script) << setup_.playbook.ScriptFor(roles);
       Say("   " + name + " plays " + core::Join(roles, "+"));
       const std::string op = name;
-      clients_.push_back(std::make_unique<Process>(
-          name,
-          std::vector<std::string>{bin_ + "/jig", "--operator", name, "--domain", d, "--json",
-                                   "--stop-on-error", "--script", script},
-          work_.path() + "/" + name + ".log", [this, op](const std::string& text) {
-            const ClientLine line = ClientLine::Parse(text);
-            record_.OnClientResult(op, line, core::WallClockNs());
-            SayIfAny(DescribeClientLine(op, line));
-          }));
+      clients_.push_back(
+          Launch(link::Side::kOperator, name,
+                 std::vector<std::string>{bin_ + "/jig", "--operator", name, "--domain", d,
+                                          "--json", "--stop-on-error", "--script", script},
+                 [this, op](const std::string& text) {
+                   const ClientLine line = ClientLine::Parse(text);
+                   record_.OnClientResult(op, line, core::WallClockNs());
+                   SayIfAny(DescribeClientLine(op, line));
+                 }));
     }
   }
 
@@ -303,7 +357,21 @@ class Runner {
       outcome.figures.stop_reason = executor.status().last_stop_reason;
     }
     for (const std::string& line : ReportLines(outcome)) Say(line);
-    if (options_.json) Say(SummaryJson(outcome).dump());
+    auto summary = SummaryJson(outcome);
+    summary["link"] = options_.link;
+    if (link_) {
+      // Bytes the link delivered (IP packets, headers included), as the robot's side sees
+      // them: received from the operators, sent to them.
+      const auto rx = link_->Delivered(link::Side::kRobot);
+      const auto tx = link_->Delivered(link::Side::kOperator);
+      summary["shaper"] = link::ShaperName(link_->shaper());
+      summary["rx_bytes"] = rx.bytes;
+      summary["tx_bytes"] = tx.bytes;
+      summary["link_dropped_packets"] = rx.dropped + tx.dropped;
+      Say(fmt::format("   link {}: {} B from the operators, {} B to them ({} packets dropped)",
+                      options_.link, rx.bytes, tx.bytes, rx.dropped + tx.dropped));
+    }
+    if (options_.json) Say(summary.dump());
 
     int exit_code = !outcome.stopped && outcome.sheet.points == outcome.sheet.max_points ? 0 : 1;
     if (const int sig = StopSignal()) exit_code = sig == SIGTERM ? 143 : 130;
@@ -318,6 +386,7 @@ class Runner {
   TaskRecord record_;
   const std::string bin_;
   WorkDir work_;
+  std::unique_ptr<link::LinkHarness> link_;  // before the processes: they go first
   std::vector<std::unique_ptr<Process>> services_;
   std::vector<std::unique_ptr<Process>> clients_;
   Process* world_ = nullptr;

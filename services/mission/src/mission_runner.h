@@ -14,6 +14,7 @@ struct RunOptions {
   bool json = false;
   int domain = 0;
   std::string link = "local";
+  double link_period_s = 0;  ///< seconds per state of an alternating link; 0: the profile's
   double timeout_s = 900;
   std::string keep;  ///< where the logs go; "" for a temporary directory
 };

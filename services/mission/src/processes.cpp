@@ -27,9 +27,11 @@ void CatchStopSignals() {
 int StopSignal() { return g_stop_signal; }
 
 Process::Process(std::string name, const std::vector<std::string>& argv, const std::string& log,
-                 std::function<void(const std::string&)> on_line)
+                 std::function<void(const std::string&)> on_line,
+                 std::map<std::string, std::string> env)
     : name_(std::move(name)),
-      process_(argv, log, {{}, /*own_group=*/true, /*parent_death_signal=*/SIGTERM, on_line}) {}
+      process_(argv, log,
+               {std::move(env), /*own_group=*/true, /*parent_death_signal=*/SIGTERM, on_line}) {}
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +23,8 @@ class Process {
    * and handed to `on_line` (from a reader thread).
    * @throws std::runtime_error if it cannot be started. */
   Process(std::string name, const std::vector<std::string>& argv, const std::string& log,
-          std::function<void(const std::string&)> on_line = {});
+          std::function<void(const std::string&)> on_line = {},
+          std::map<std::string, std::string> env = {});
   ~Process() { Stop(); }
 
   const std::string& name() const { return name_; }

@@ -121,4 +121,87 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool sec
   return sizing;
 }
 
+const std::vector<Role>& AllRoles() {
+  static const std::vector<Role> kRoles = {Role::kExecutor, Role::kPlanner, Role::kWorld,
+                                           Role::kStore,    Role::kClient,  Role::kOther};
+  return kRoles;
+}
+
+namespace {
+
+std::string Duration(const std::string& tag, double seconds, int indent) {
+  const auto sec = static_cast<long long>(std::floor(seconds));
+  const auto nanosec = static_cast<long long>(std::llround((seconds - sec) * 1e9));
+  return fmt::format("{0:{1}}<{2}><sec>{3}</sec><nanosec>{4}</nanosec></{2}>\n", "", indent, tag,
+                     sec, nanosec);
+}
+
+}  // namespace
+
+std::string DdsProfilesXml(const LinkProfile& profile) {
+  if (!profile.shaped()) {
+    throw std::invalid_argument("link profile '" + profile.name +
+                                "' is not shaped: Fast DDS' defaults apply");
+  }
+  std::string x;
+  x += "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n";
+  x += fmt::format(
+      "<!-- jig's Fast DDS settings for the {} link, generated from link::SizeForLink\n"
+      "     (jig-link --dds-profiles DIR writes them; a test keeps this file identical). -->\n",
+      profile.name);
+  x += "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n  <profiles>\n";
+  const DdsSizing any = SizeForLink(profile, Side::kRobot, Role::kOther);
+  x += "    <transport_descriptors>\n      <transport_descriptor>\n";
+  x += fmt::format("        <transport_id>jig.{}.udp</transport_id>\n", profile.name);
+  x += "        <type>UDPv4</type>\n";
+  x += fmt::format("        <maxMessageSize>{}</maxMessageSize>\n", any.max_message_size);
+  x += "      </transport_descriptor>\n    </transport_descriptors>\n";
+  for (Side side : {Side::kRobot, Side::kOperator}) {
+    for (Role role : AllRoles()) {
+      const DdsSizing s = SizeForLink(profile, side, role);
+      x += fmt::format("    <participant profile_name=\"jig.{}.{}.{}\">\n      <rtps>\n",
+                       profile.name, SideName(side), RoleName(role));
+      x += "        <useBuiltinTransports>false</useBuiltinTransports>\n";
+      x += fmt::format(
+          "        <userTransports><transport_id>jig.{}.udp</transport_id></userTransports>\n",
+          profile.name);
+      x += "        <builtin>\n          <discovery_config>\n";
+      x += Duration("leaseDuration", s.lease_s, 12);
+      x += Duration("leaseAnnouncement", s.announce_s, 12);
+      x += "          </discovery_config>\n        </builtin>\n";
+      x += "      </rtps>\n";
+      if (s.flow_period_ms > 0) {
+        // Fast DDS 2.9's XML has no flow controllers: jig's participants make this one.
+        x += fmt::format(
+            "      <!-- flow controller jig.link: HIGH_PRIORITY, {} bytes every {} ms -->\n",
+            s.flow_bytes_per_period, s.flow_period_ms);
+      }
+      x += "    </participant>\n";
+    }
+  }
+  for (const auto& p : any.priorities) {
+    x +=
+        fmt::format("    <data_writer profile_name=\"jig.{}.writer.{}\">\n", profile.name, p.topic);
+    x += "      <qos>\n        <publishMode>\n          <kind>ASYNCHRONOUS</kind>\n";
+    x += "        </publishMode>\n      </qos>\n";
+    x += "      <!-- through the flow controller jig.link -->\n";
+    x += "      <times>\n";
+    x += Duration("heartbeatPeriod", any.heartbeat_s, 8);
+    x += Duration("nackSupressionDuration", any.nack_suppression_s, 8);
+    x += "      </times>\n";
+    x += "      <propertiesPolicy>\n        <properties>\n          <property>\n";
+    x += "            <name>fastdds.sfc.priority</name>\n";
+    x += fmt::format("            <value>{}</value>\n", p.priority);
+    x += "          </property>\n        </properties>\n      </propertiesPolicy>\n";
+    x += "    </data_writer>\n";
+  }
+  x += fmt::format("    <data_reader profile_name=\"jig.{}.reader\">\n      <times>\n",
+                   profile.name);
+  x += Duration("initialAcknackDelay", any.initial_acknack_s, 8);
+  x += Duration("heartbeatResponseDelay", any.heartbeat_response_s, 8);
+  x += "      </times>\n    </data_reader>\n";
+  x += "  </profiles>\n</dds>\n";
+  return x;
+}
+
 }  // namespace jig::link

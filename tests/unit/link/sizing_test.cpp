@@ -2,6 +2,9 @@
 #include <jig/link/sizing.h>
 #include <support/expect_throw_message.h>
 
+#include <fstream>
+#include <sstream>
+
 namespace jig::link {
 namespace {
 
@@ -98,6 +101,33 @@ TEST(LinkSizingTest, RefusesANegativeRate) {
   p.states = {LinkState{-5, 1, 0}};
   EXPECT_THROW_MESSAGE(SizeForLink(p, Side::kRobot, Role::kClient),
                        "link profile 'custom' has a negative rate or delay (got -5 bit/s, 1 s)");
+}
+
+// config/dds/PROFILE.xml is what SizeForLink says: edited by hand, it would mislead.
+TEST(LinkSizingTest, TheShippedXmlProfilesAreTheTable) {
+  for (const auto& p : LinkProfiles()) {
+    if (!p.shaped()) continue;
+    const std::string path = std::string(JIG_SOURCE_DIR) + "/config/dds/" + p.name + ".xml";
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << "missing " << path << " (jig-link --dds-profiles config/dds writes it)";
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str(), DdsProfilesXml(p))
+        << path << " differs from the table: jig-link --dds-profiles config/dds rewrites it";
+  }
+  EXPECT_THROW_MESSAGE(DdsProfilesXml(FindLinkProfile("local")),
+                       "link profile 'local' is not shaped: Fast DDS' defaults apply");
+}
+
+TEST(LinkSizingTest, XmlProfilesCarryTheSizing) {
+  const std::string xml = DdsProfilesXml(FindLinkProfile("drc-bad"));
+  EXPECT_NE(xml.find("<participant profile_name=\"jig.drc-bad.operator.client\">"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 747 ms -->"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<maxMessageSize>1400</maxMessageSize>"), std::string::npos);
+  EXPECT_NE(xml.find("<initialAcknackDelay><sec>2</sec><nanosec>500000000</nanosec>"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -70,4 +70,15 @@ constexpr std::uint32_t kSecureLinkMaxMessage = 8192;
  * @throws std::invalid_argument for a profile with a negative rate or delay. */
 DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool secure = false);
 
+/** The Fast DDS XML profiles of one shaped `profile`, generated from SizeForLink: a
+ * participant profile `jig.PROFILE.SIDE.ROLE` per side and role, a data_writer profile
+ * `jig.PROFILE.writer.TOPIC` per topic and a data_reader profile `jig.PROFILE.reader`.
+ * config/dds/PROFILE.xml is this text (a test keeps them identical); users who run their
+ * own Fast DDS participants across a jig link load it.
+ * @throws std::invalid_argument for an unshaped profile. */
+std::string DdsProfilesXml(const LinkProfile& profile);
+
+/** Every role a side's participants have, in the order DdsProfilesXml writes them. */
+const std::vector<Role>& AllRoles();
+
 }  // namespace jig::link

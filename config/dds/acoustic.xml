@@ -1,0 +1,356 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- jig's Fast DDS settings for the acoustic link, generated from link::SizeForLink
+     (jig-link --dds-profiles DIR writes them; a test keeps this file identical). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>jig.acoustic.udp</transport_id>
+        <type>UDPv4</type>
+        <maxMessageSize>1400</maxMessageSize>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="jig.acoustic.robot.executor">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 5334 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.robot.planner">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 7467 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.robot.world">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.robot.store">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.robot.client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.robot.other">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.executor">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.planner">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.world">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.store">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 7467 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.other">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <data_writer profile_name="jig.acoustic.writer.jig/executor_commands">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-10</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/fixtures">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/plan_requests">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/plan_results">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/activity">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>2</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/chat">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>3</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/world_map">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>5</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/executor_status">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>8</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.acoustic.writer.jig/robot_state">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>15</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>10</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>10</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_reader profile_name="jig.acoustic.reader">
+      <times>
+        <initialAcknackDelay><sec>12</sec><nanosec>500000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>100000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+  </profiles>
+</dds>

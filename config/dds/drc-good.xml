@@ -1,0 +1,356 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- jig's Fast DDS settings for the drc-good link, generated from link::SizeForLink
+     (jig-link --dds-profiles DIR writes them; a test keeps this file identical). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>jig.drc-good.udp</transport_id>
+        <type>UDPv4</type>
+        <maxMessageSize>1400</maxMessageSize>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="jig.drc-good.robot.executor">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 2625 bytes every 100 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.robot.planner">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1875 bytes every 100 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.robot.world">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.robot.store">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.robot.client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.robot.other">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.executor">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.planner">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.world">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.store">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1875 bytes every 100 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.other">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <data_writer profile_name="jig.drc-good.writer.jig/executor_commands">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-10</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/fixtures">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/plan_requests">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/plan_results">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/activity">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>2</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/chat">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>3</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/world_map">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>5</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/executor_status">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>8</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/robot_state">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>10</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_reader profile_name="jig.drc-good.reader">
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>250000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>10000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+  </profiles>
+</dds>
