@@ -21,7 +21,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 5334 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 3734 ms -->
     </participant>
     <participant profile_name="jig.acoustic.robot.planner">
       <rtps>
@@ -34,7 +34,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 7467 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 9334 ms -->
     </participant>
     <participant profile_name="jig.acoustic.robot.world">
       <rtps>
@@ -47,7 +47,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
     </participant>
     <participant profile_name="jig.acoustic.robot.store">
       <rtps>
@@ -60,7 +60,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 37334 ms -->
     </participant>
     <participant profile_name="jig.acoustic.robot.client">
       <rtps>

@@ -21,7 +21,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 2625 bytes every 100 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 3750 bytes every 100 ms -->
     </participant>
     <participant profile_name="jig.drc-good.robot.planner">
       <rtps>
@@ -34,7 +34,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1875 bytes every 100 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1500 bytes every 100 ms -->
     </participant>
     <participant profile_name="jig.drc-good.robot.world">
       <rtps>
@@ -47,7 +47,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
     </participant>
     <participant profile_name="jig.drc-good.robot.store">
       <rtps>
@@ -60,7 +60,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 374 ms -->
     </participant>
     <participant profile_name="jig.drc-good.robot.client">
       <rtps>

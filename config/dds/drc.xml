@@ -21,7 +21,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1401 bytes every 534 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 374 ms -->
     </participant>
     <participant profile_name="jig.drc.robot.planner">
       <rtps>
@@ -34,7 +34,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 747 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1401 bytes every 934 ms -->
     </participant>
     <participant profile_name="jig.drc.robot.world">
       <rtps>
@@ -47,7 +47,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1245 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
     </participant>
     <participant profile_name="jig.drc.robot.store">
       <rtps>
@@ -60,7 +60,7 @@
           </discovery_config>
         </builtin>
       </rtps>
-      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 3734 ms -->
     </participant>
     <participant profile_name="jig.drc.robot.client">
       <rtps>

@@ -2,13 +2,14 @@
 // queue of tagged segments, its validation, the controllers and the simulated
 // robot) to its DDS side, the ExecutorServer.
 #include <jig/core/cli.h>
-#include <jig/link/profile.h>
 #include <jig/dds/participant.h>
 #include <jig/execution/pacer.h>
+#include <jig/link/profile.h>
 #include <jig/robot_executor/executor_server.h>
 #include <jig/robot_executor/simulated_executor.h>
 #include <jig/world/scene.h>
 
+#include <algorithm>
 #include <atomic>
 #include <iostream>
 #include <optional>
@@ -84,8 +85,14 @@ int main(int argc, char** argv) {
   try {
     jig::dds::Participant participant(
         jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
+    rx::ExecutorServerOptions server_options{state_rate, speed};
+    // Across a shaped link a status (its recent events: a few kB) at most once per round
+    // trip unless something happens: more would only queue behind each other.
+    if (const auto* shaped = participant.link()) {
+      server_options.status_period_s = std::max(0.5, 2 * shaped->max_delay_s());
+    }
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
-                              {state_rate, speed});
+                              server_options);
     // Real time needs a real-time thread where the system grants one.
     const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed

@@ -70,6 +70,8 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
 namespace {
 
 constexpr const char* kLinkFlowController = "jig.link";
+// Statuses the executor's writer holds on a shaped link.
+constexpr int kLinkDepth = 4;
 
 eprosima::fastrtps::Duration_t Seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
 
@@ -226,6 +228,16 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
       if (p.topic == topic->get_name()) priority = p.priority;
     }
     sized.properties().properties().emplace_back("fastdds.sfc.priority", std::to_string(priority));
+  }
+  // A status (a few kB) goes out in fragments, paced by the flow controller: with a
+  // history of one, the next status replaced it before its last fragment left, and a
+  // status published faster than the link carries it never arrived at all.
+  if (topic->get_name() == kExecutorStatusTopic && sized.history().kind == KEEP_LAST_HISTORY_QOS &&
+      sized.history().depth < kLinkDepth) {
+    sized.history().depth = kLinkDepth;
+    if (sized.resource_limits().max_samples_per_instance > 0) {
+      sized.resource_limits().max_samples_per_instance = kLinkDepth;
+    }
   }
   auto& times = sized.reliable_writer_qos().times;
   times.heartbeatPeriod = Seconds(sizing_.heartbeat_s);

@@ -53,13 +53,13 @@ double LinkShare(Side side, Role role) {
   if (side == Side::kRobot) {
     switch (role) {
       case Role::kExecutor:
-        return 0.35;
+        return 0.5;
       case Role::kPlanner:
-        return 0.25;
+        return 0.2;
       case Role::kWorld:
-        return 0.15;
-      case Role::kStore:
         return 0.1;
+      case Role::kStore:
+        return 0.05;
       case Role::kClient:
       case Role::kOther:
         return 0.15;

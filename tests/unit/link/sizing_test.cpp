@@ -62,7 +62,7 @@ TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
   EXPECT_EQ(s.heartbeat_s, 15);
   EXPECT_EQ(s.nack_suppression_s, 10);
   EXPECT_EQ(s.initial_acknack_s, 12.5);
-  EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.35 * 1250, 1);
+  EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.5 * 1250, 1);
 }
 
 TEST(LinkSizingTest, EstopAndCommandsGoFirstRobotStateLast) {
