@@ -6,6 +6,7 @@
 #include <jig/core/clock.h>
 #include <jig/core/text.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/dds/world_map_channel.h>
@@ -113,8 +114,11 @@ class Runner {
   int Run() {
     const Scenario& scenario = setup_.scenario;
     Say("== jig mission '" + scenario.name + "': " + scenario.description + " ==");
-    Say(fmt::format("   {} operators, simulation at {}x real time, DDS domain {}, logs in {}",
-                    options_.operators, SpeedText(options_.speed), options_.domain, work_.path()));
+    Say(fmt::format("   {}, simulation at {}x real time, DDS domain {}, logs in {}",
+                    people() ? std::string("people are the operators")
+                             : std::to_string(options_.operators) + " operators",
+                    SpeedText(options_.speed), options_.domain, work_.path()));
+    if (!options_.recording.empty()) Say("   recording the run to " + options_.recording);
     int exit_code = 1;
     int home_ns = -1;
     try {
@@ -125,8 +129,7 @@ class Runner {
       exit_code = 1;
     }
     clients_.clear();
-    for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
-    services_.clear();
+    StopServices();
     if (home_ns >= 0) {
       // Back home before the link goes, so that its namespaces go with it.
       if (setns(home_ns, CLONE_NEWNET) != 0) std::cerr << "jig-mission: cannot leave the link\n";
@@ -137,6 +140,50 @@ class Runner {
   }
 
  private:
+  // The run's timeline picture beside its recording; "" (and why, for people) if none came.
+  std::string DrawTimeline(const std::string& recording) {
+    const std::string png = fs::path(recording).replace_extension(".png").string();
+    if (fs::exists(png)) {
+      Say("[mission] no timeline drawn: " + png + " exists");
+      return "";
+    }
+    const std::string log = work_.path() + "/timeline.log";
+    core::Subprocess draw({bin_ + "/jig-timeline", recording, "--out", png, "--scenario",
+                           options_.scenario, "--title",
+                           setup_.scenario.name + ", " + std::to_string(options_.operators) +
+                               " operators at " + SpeedText(options_.speed) + "x"},
+                          log);
+    const auto status = draw.Wait(std::chrono::seconds(120));
+    if (status != 0) {
+      Say("[mission] jig-timeline failed: " + ReadText(log));
+      return "";
+    }
+    return png;
+  }
+
+  // In reverse order: the recorder, started first, hears the others stop.
+  void StopServices() {
+    for (auto it = services_.rbegin(); it != services_.rend(); ++it) (*it)->Stop();
+    services_.clear();
+  }
+
+  // The recorder first, so that it hears every sample of the run; it is ready
+  // when it reads the volatile topics the mission writes (plan requests,
+  // executor commands). Those readers are counted apart from the planner's and
+  // the executor's, which are waited for afterwards.
+  void StartRecorder(dds::ExecutorClient& executor, dds::PlanClient& plans) {
+    if (options_.recording.empty()) return;
+    recorder_ = Start("recorder", {bin_ + "/jig-recorder", "--domain",
+                                   std::to_string(options_.domain), "--out", options_.recording});
+    const auto recorder_up = [&] {
+      return executor.MatchedExecutors() > 0 && plans.MatchedPlanners() > 0;
+    };
+    if (!WaitUntil(recorder_up, std::chrono::seconds(30), *recorder_)) {
+      throw std::runtime_error("jig-recorder did not start:\n" + ReadText(recorder_->log()));
+    }
+    recorder_readers_ = 1;
+  }
+
   void StartServices() {
     const Scenario& scenario = setup_.scenario;
     const std::string d = std::to_string(options_.domain);
@@ -158,6 +205,10 @@ class Runner {
       Say("   model error: the true " + object + " is off by " +
           FormatFixed(error.position.norm() * 100, 1) + " cm / " +
           FormatFixed(angle * 180 / M_PI, 1) + " deg");
+    }
+    if (people()) {
+      store_ = Start("store", {bin_ + "/jig-store", "--domain", d, "--db",
+                               work_.path() + "/fixtures.db", "--quiet"});
     }
     world_ = Start("world", {bin_ + "/jig-world", "--domain", d, "--scene", scenario.scene_path,
                              "--no-watch"});
@@ -224,15 +275,78 @@ class Runner {
       throw std::runtime_error("jig-world published no world map:\n" + ReadText(world_->log()));
     }
     const auto executor_up = [&] {
-      return executor.MatchedExecutors() > 0 && executor.status().valid && executor.state().valid;
+      return executor.MatchedExecutors() > recorder_readers_ && executor.status().valid &&
+             executor.state().valid;
     };
     if (!WaitUntil(executor_up, std::chrono::seconds(30), *executor_)) {
       throw std::runtime_error("jig-executor did not start:\n" + ReadText(executor_->log()));
     }
-    const auto planner_up = [&] { return plans.MatchedPlanners() > 0; };
+    const auto planner_up = [&] { return plans.MatchedPlanners() > recorder_readers_; };
     if (!WaitUntil(planner_up, std::chrono::seconds(30), *planner_)) {
       throw std::runtime_error("jig-planner did not start:\n" + ReadText(planner_->log()) +
                                ReadText(world_->log()));
+    }
+  }
+
+  bool people() const { return options_.operators == 0; }
+
+  // jig-store reads the fixtures (beside the recorder) before anyone joins, so
+  // that no fixture is lost when its author leaves.
+  void WaitForStore(dds::Participant& participant) {
+    if (!people()) return;
+    dds::FixtureSession session(participant, {"mission", dds::NewSessionId()},
+                                [](const dds::SessionEvent&) {});
+    const auto store_up = [&] { return session.MatchedReaders() > recorder_readers_; };
+    if (!WaitUntil(store_up, std::chrono::seconds(30), *store_)) {
+      throw std::runtime_error("jig-store did not start:\n" + ReadText(store_->log()));
+    }
+  }
+
+  void TellPeopleHowToJoin() {
+    const std::string d = std::to_string(options_.domain);
+    Say("[mission] the robot side is up: world, planner, robot (" + setup_.scenario.name +
+        "), store" + (options_.recording.empty() ? "" : ", recorder") + ".");
+    Say("[mission] each person joins in a terminal of their own, with a name of their own:");
+    for (const char* name : {"ana", "ben"}) {
+      Say(std::string("    ") + bin_ + "/jig --operator " + name + " --domain " + d);
+    }
+    Say("[mission] type 'help' there for the commands. The run ends when the task has full "
+        "points, or with Ctrl-C here; then the score is printed.");
+  }
+
+  // Until the truth earns full points, the time is up, a service exits or the
+  // user stops it; "" when the task was done.
+  std::string FollowPeople(dds::ExecutorClient& executor) {
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
+    auto next_score = Clock::now();
+    int points = 0;
+    while (true) {
+      if (const int sig = StopSignal()) {
+        return std::string("interrupted (") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ")";
+      }
+      if (Clock::now() > deadline)
+        return "timed out after " + FormatFixed(options_.timeout_s, 0) + " s";
+      for (auto& s : services_) {
+        if (auto st = s->Poll()) {
+          return "jig-" + s->name() + " exited (status " + std::to_string(*st) +
+                 "): " + ReadText(s->log());
+        }
+      }
+      const auto state = executor.state();
+      if (state.valid) {
+        judge_.Observe(Truth(state));
+        if (Clock::now() >= next_score) {
+          next_score = Clock::now() + std::chrono::milliseconds(500);
+          const ScoreSheet sheet = judge_.Score(Truth(state));
+          if (sheet.points > points) {
+            points = sheet.points;
+            Say(fmt::format("[mission] {} of {} points", points, sheet.max_points));
+          }
+          if (sheet.max_points > 0 && sheet.points == sheet.max_points) return "";
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
 
@@ -312,7 +426,6 @@ class Runner {
   }
 
   int RunTask() {
-    StartServices();
     dds::Participant participant(dds::ParticipantOptions::FromEnv(options_.domain, "jig-mission"));
     dds::PlanClient plans(participant, [this](const plan::PlanResult& r) {
       record_.OnPlan(r, core::WallClockNs());
@@ -326,10 +439,20 @@ class Runner {
     std::atomic<bool> world_published{false};
     dds::WorldMapSubscriber world_map(
         participant, [&world_published](world::WorldMap) { world_published = true; });
+    StartRecorder(executor, plans);
+    StartServices();
     WaitForServices(executor, plans, world_published);
-    Say("[mission] world, planner and robot are up; the operators start");
-    StartOperators();
-    const std::string failure = Follow(executor);
+    WaitForStore(participant);
+    std::string failure;
+    if (people()) {
+      TellPeopleHowToJoin();
+      record_.OnTaskStart(core::WallClockNs());
+      failure = FollowPeople(executor);
+    } else {
+      Say("[mission] world, planner and robot are up; the operators start");
+      StartOperators();
+      failure = Follow(executor);
+    }
 
     // Stop every operator at once (one still running would go on moving the
     // robot), and a robot left mid-segment by a stop.
@@ -337,7 +460,8 @@ class Runner {
     if (!failure.empty()) executor.Send("abort");
     for (auto& c : clients_) c->Stop(1000);
 
-    const std::int64_t end_ns = record_.last_ns();
+    // People's work shows only in part to the mission: their task ends now.
+    const std::int64_t end_ns = people() ? core::WallClockNs() : record_.last_ns();
     const dds::RobotStateView final_state = FinalState(executor);
     if (final_state.valid) {
       judge_.Observe(Truth(final_state));
@@ -353,10 +477,17 @@ class Runner {
     outcome.figures = record_.Figures(end_ns);
     outcome.stopped = !failure.empty();
     outcome.failure = failure;
+    outcome.recording = options_.recording;
     if (outcome.stopped && outcome.figures.stop_reason.empty()) {
       outcome.figures.stop_reason = executor.status().last_stop_reason;
     }
     for (const std::string& line : ReportLines(outcome)) Say(line);
+    StopServices();
+    if (!outcome.recording.empty()) {
+      Say("the run's recording: " + outcome.recording + " (jig-replay plays it back)");
+      outcome.timeline = DrawTimeline(outcome.recording);
+      if (!outcome.timeline.empty()) Say("the run's timeline: " + outcome.timeline);
+    }
     auto summary = SummaryJson(outcome);
     summary["link"] = options_.link;
     if (link_) {
@@ -389,6 +520,9 @@ class Runner {
   std::unique_ptr<link::LinkHarness> link_;  // before the processes: they go first
   std::vector<std::unique_ptr<Process>> services_;
   std::vector<std::unique_ptr<Process>> clients_;
+  Process* recorder_ = nullptr;
+  int recorder_readers_ = 0;  ///< readers of plan requests and commands that are the recorder's
+  Process* store_ = nullptr;
   Process* world_ = nullptr;
   Process* planner_ = nullptr;
   Process* executor_ = nullptr;

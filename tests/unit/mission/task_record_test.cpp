@@ -87,6 +87,19 @@ TEST(TaskRecordTest, AccountsFixturingLinkPlanningAndMotion) {
   EXPECT_EQ(f.first_failure, "");
 }
 
+// A recording's editing activity is fixturing; the task starts when people are told to join.
+TEST(TaskRecordTest, CountsRecordedFixturingFromTheTasksStart) {
+  TaskRecord record;
+  const std::int64_t s = 1000000000;
+  record.OnTaskStart(10 * s);
+  record.OnFixturing(12 * s, 15 * s);
+  record.OnFixturing(20 * s, 20 * s);  // a version written at 20 s: the task went on until then
+  const TaskFigures f = record.Figures(record.last_ns());
+  EXPECT_DOUBLE_EQ(f.breakdown.task_s, 10);
+  EXPECT_DOUBLE_EQ(f.breakdown.seconds[static_cast<int>(Activity::kFixturing)], 3);
+  EXPECT_DOUBLE_EQ(f.breakdown.seconds[static_cast<int>(Activity::kOther)], 7);
+}
+
 TEST(TaskRecordTest, KeepsTheFirstFailureAndTheExecutorsFirstStop) {
   TaskRecord record;
   record.OnRobotEvent({1 * kS, 0, "segment_started", "ana-1/1", "", 0});
@@ -144,10 +157,12 @@ TEST(ReportTest, SummaryKeepsItsFieldNamesAndReportShowsTheBreakdown) {
   const nlohmann::ordered_json j = SummaryJson(o);
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"scenario", "points", "max_points", "task_s",
-                                            "planning_share", "planning_s", "waiting_share",
-                                            "operators", "speed", "plans", "segments", "stopped",
-                                            "stop", "stop_reason", "seconds", "subtasks"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "scenario", "points", "max_points", "task_s", "planning_share", "planning_s",
+                      "waiting_share", "operators", "speed", "plans", "segments", "stopped", "stop",
+                      "stop_reason", "seconds", "subtasks", "recording", "timeline"}));
+  EXPECT_TRUE(j["recording"].is_null());
+  EXPECT_TRUE(j["timeline"].is_null());
   EXPECT_EQ(j["planning_share"], 0.1);
   EXPECT_EQ(j["seconds"]["traj_exec"], 6);
   EXPECT_EQ(j["subtasks"][0]["detail"], "turned 89.4 deg (needs 85.0)");
