@@ -9,6 +9,11 @@ jig_idl_library(jig_bench_idl ${CMAKE_CURRENT_SOURCE_DIR}/bench.idl)
 add_executable(jig-bench-propagation propagation_main.cpp)
 target_link_libraries(jig-bench-propagation PRIVATE jig_bench_util jig_bench_idl jig::dds jig::idl jig::core)
 
+add_executable(jig-bench-security security_main.cpp)
+target_link_libraries(jig-bench-security PRIVATE jig_bench_util jig::dds jig::core)
+target_compile_definitions(jig-bench-security PRIVATE JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(jig-bench-security jig-bench-propagation)
+
 add_executable(jig-bench-load load_main.cpp)
 target_link_libraries(jig-bench-load PRIVATE jig_bench_util jig::dds jig::idl jig::core)
 

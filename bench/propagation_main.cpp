@@ -98,14 +98,15 @@ void AddOptions(CLI::App& app, Options& o) {
   app.add_flag("--keep", o.keep, "keep the temporary folder with the children's logs");
   // The child roles' options, set by the parent.
   app.add_option("--role", o.role)->check(CLI::IsMember({"writer", "reader"}))->group("");
-  app.add_option_function<std::string>("--phases",
-                                       [&o](const std::string& v) {
-                                         o.phases = v == "bare,jig"
-                                                        ? std::vector<std::string>{"bare", "jig"}
-                                                        : std::vector<std::string>{v};
-                                       })
+  app.add_option_function<std::string>(
+         "--phases",
+         [&o](const std::string& v) {
+           o.phases = v == "bare,jig" ? std::vector<std::string>{"bare", "jig"}
+                                      : std::vector<std::string>{v};
+         },
+         "the phases to run: bare, jig or bare,jig (default); with one, its ratios are 0")
       ->check(CLI::IsMember({"bare", "jig", "bare,jig"}))
-      ->group("");
+      ->type_name("PHASES");
   app.add_option("--name", o.name)->group("");
   app.add_option("--out", o.out)->group("");
   app.add_option("--payload", o.payload)->check(CLI::Range(0L, 100000000L))->group("");
@@ -433,7 +434,9 @@ class Parent {
     // Sequential: (bare), (jig) per round, each in fresh processes; else both at once.
     std::vector<std::vector<std::string>> runs;
     for (long round = 1; round <= o_.rounds; ++round) {
-      if (o_.sequential) {
+      if (o_.phases.size() == 1) {
+        runs.push_back(o_.phases);
+      } else if (o_.sequential) {
         runs.push_back({"bare"});
         runs.push_back({"jig"});
       } else {

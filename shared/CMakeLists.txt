@@ -56,8 +56,10 @@ set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mis
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)
-  # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels).
-  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::idl fastrtps Threads::Threads)
+  # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels, and
+  # DDS Security: identities checked with OpenSSL before Fast DDS sees them).
+  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::idl fastrtps Threads::Threads
+                PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
 endif()
 
 # The boundary: no domain target may reach DDS through any of its dependencies.

@@ -76,10 +76,11 @@ dds::ExecutorEventView ToView(const ExecutorEvent& e) {
 
 class ExecutorServer::CommandListener : public DataReaderListener {
  public:
-  explicit CommandListener(ExecutorServer* server) : server_(server) {}
+  CommandListener(ExecutorServer* server, bool estop_topic)
+      : server_(server), estop_topic_(estop_topic) {}
   void on_data_available(DataReader*) override {
     try {
-      server_->OnCommands();
+      server_->OnCommands(estop_topic_);
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: error while reading commands: " << e.what() << '\n';
     }
@@ -87,6 +88,7 @@ class ExecutorServer::CommandListener : public DataReaderListener {
 
  private:
   ExecutorServer* server_;
+  bool estop_topic_;
 };
 
 ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor,
@@ -120,12 +122,18 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
                                         TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
   state_writer_.Open(participant_, state, dds::RobotStateWriterQos(), "robot state");
   status_writer_.Open(participant_, status, dds::ExecutorStatusWriterQos(), "executor status");
-  command_listener_ = std::make_unique<CommandListener>(this);
+  Topic* estop =
+      participant_.GetTopic(dds::kEStopTopic, TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
+  command_listener_ = std::make_unique<CommandListener>(this, false);
+  estop_listener_ = std::make_unique<CommandListener>(this, true);
   command_reader_.Open(participant_, commands, dds::ExecutorCommandsReaderQos(),
                        command_listener_.get(), StatusMask::data_available(), "executor command");
+  estop_reader_.Open(participant_, estop, dds::ExecutorCommandsReaderQos(), estop_listener_.get(),
+                     StatusMask::data_available(), "emergency stop");
 }
 
 ExecutorServer::~ExecutorServer() {
+  estop_reader_.Close();
   command_reader_.Close();
   executor_.SetEventCallback(nullptr);
 }
@@ -166,11 +174,19 @@ std::vector<std::string> ExecutorServer::CommandNames() {
   return names;
 }
 
-void ExecutorServer::OnCommands() {
+void ExecutorServer::OnCommands(bool estop_topic) {
   idl::ExecutorCommandMsg msg;
   SampleInfo info;
-  while (command_reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+  dds::Reader& reader = estop_topic ? estop_reader_ : command_reader_;
+  while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    // Every role may write the stop topic; anything else on it would bypass the
+    // permissions of the executor commands (a release among them).
+    if (estop_topic && msg.command() != "estop") {
+      std::cerr << "jig-executor: ignored '" << msg.command() << "' from " << msg.operator_name()
+                << " on the emergency-stop topic\n";
+      continue;
+    }
     std::lock_guard<std::mutex> lock(command_mutex_);
     arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now()});
   }

@@ -24,7 +24,7 @@
 using namespace eprosima::fastdds::dds;
 
 int main(int argc, char** argv) {
-  std::string name, kind = "GraspCylinder", author = "mallory", parent = "world";
+  std::string name, kind = "GraspCylinder", author = "mallory", parent = "world", identity;
   std::map<std::string, std::string> params;
   std::map<std::string, double> overrides;
   int domain = 0, readers = 1;
@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--base", base, "the revision it claims to be made from (default 0)");
   app.add_option("--readers", readers, "fixture readers to wait for before writing (default 1)");
   app.add_flag("--deleted", deleted, "send it as a tombstone");
+  app.add_option("--identity", identity,
+                 "with --security: the identity to load (default jig-test-inject)");
   const auto key_value = [](const std::string& option, const std::string& kv) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos)
@@ -84,8 +86,10 @@ int main(int argc, char** argv) {
     for (auto& p : msg.params()) {
       if (overrides.count(p.name())) p.numbers() = {overrides[p.name()]};
     }
-    jig::dds::Participant participant(
-        jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject"));
+    jig::dds::ParticipantOptions options =
+        jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject");
+    options.identity = identity;
+    jig::dds::Participant participant(options);
     Topic* topic = participant.GetTopic(jig::dds::kFixturesTopic,
                                         TypeSupport(new jig::idl::FixtureMsgPubSubType()));
     PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;

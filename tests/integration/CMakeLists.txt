@@ -39,3 +39,14 @@ add_dependencies(jig_recording_tests jig jig-recorder jig-replay)
 jig_add_dds_tests(jig_recording_tests RecordingTest Recording 185 integration 180
   ARecordedSessionReplaysOntoAnEmptyDomain
   BadRecordingsAndOptionsAreRefusedWithTheReason)
+
+# DDS Security: a PKI from scripts/pki, the store, the executor and clients of every
+# role, a participant of another CA and a capture of the loopback.
+add_executable(jig_security_tests security_test.cpp)
+target_link_libraries(jig_security_tests PRIVATE jig_test_harness GTest::gtest_main)
+add_dependencies(jig_security_tests jig jig-store jig-executor jig-test-inject)
+jig_add_dds_tests(jig_security_tests SecurityTest Security 205 "integration;security" 180
+  EachRoleWritesOnlyWhatItMayAndARefusalIsClear
+  AParticipantOfAnotherCaSeesNoFixtureAndCannotInjectOne
+  NoFixtureNameCrossesTheWireInClear
+  RefusedCertificatesAreNamedBeforeAnythingStarts)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -107,6 +108,37 @@ CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required) {
       "DDS domain id 0.." + std::to_string(kMaxDomainId) + " (default: $JIG_DOMAIN)");
   option->envname("JIG_DOMAIN")->type_name("N");
   if (required) option->required();
+  AddSecurityOption(app);
+  return option;
+}
+
+std::string CheckSecurityDir(const std::string& dir) {
+  std::error_code error;
+  const std::filesystem::path path = std::filesystem::absolute(dir, error);
+  if (dir.empty() || error || !std::filesystem::is_regular_file(path / "ca" / "identity_ca.pem")) {
+    throw std::invalid_argument("--security: '" + dir + "' is not a jig PKI (no " +
+                                (std::filesystem::path(dir) / "ca" / "identity_ca.pem").string() +
+                                "; make one with scripts/pki)");
+  }
+  std::filesystem::path normal = path.lexically_normal();
+  if (!normal.has_filename()) normal = normal.parent_path();  // "dir/" is "dir"
+  return normal.string();
+}
+
+CLI::Option* AddSecurityOption(CLI::App& app) {
+  auto* option = app.add_option_function<std::string>(
+      "--security",
+      [](const std::string& dir) {
+        // An empty value (as a parent may pass on) means no security.
+        if (dir.empty()) {
+          unsetenv("JIG_SECURITY");
+        } else {
+          setenv("JIG_SECURITY", CheckSecurityDir(dir).c_str(), 1);
+        }
+      },
+      "DDS Security: authenticate with this process' identity in DIR (made by scripts/pki), "
+      "encrypt and write only what its permissions allow (default: $JIG_SECURITY)");
+  option->envname("JIG_SECURITY")->type_name("DIR");
   return option;
 }
 

@@ -42,6 +42,11 @@ void Writer::Open(Participant& participant, Topic* topic, const DataWriterQos& q
                   const std::string& what, DataWriterListener* listener, const StatusMask& mask,
                   Publisher* publisher) {
   if (writer_) throw std::runtime_error("the " + what + " writer is already open");
+  if (const SecurityIdentity* id = participant.security(); id && !id->MayWrite(topic->get_name())) {
+    refusal_ = id->WriteRefusal(topic->get_name());
+    return;
+  }
+  refusal_.clear();
   publisher_ = publisher ? publisher : participant.publisher();
   writer_ = participant.CreateWriter(topic, qos, listener, mask, publisher_);
   if (!writer_) throw std::runtime_error("Fast DDS refused to create the " + what + " writer");
@@ -61,7 +66,12 @@ void Writer::Close() {
   writer_ = nullptr;
 }
 
+void Writer::CheckMayWrite() const {
+  if (!refusal_.empty()) throw std::runtime_error(refusal_);
+}
+
 void Writer::Write(void* sample, const std::string& what) {
+  CheckMayWrite();
   if (!writer_ || !writer_->write(sample)) {
     throw std::runtime_error("Fast DDS refused to write " + what);
   }

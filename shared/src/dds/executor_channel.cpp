@@ -6,6 +6,7 @@
 #include <jig/dds/topics.h>
 #include <jig/idl/executorPubSubTypes.h>
 
+#include <algorithm>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -46,7 +47,10 @@ ExecutorClient::ExecutorClient(Participant& participant, std::string operator_na
       participant_.GetTopic(kRobotStateTopic, TypeSupport(new idl::RobotStateMsgPubSubType()));
   Topic* status = participant_.GetTopic(kExecutorStatusTopic,
                                         TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
+  Topic* estop =
+      participant_.GetTopic(kEStopTopic, TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
   command_writer_.Open(participant_, commands, ExecutorCommandsWriterQos(), "executor command");
+  estop_writer_.Open(participant_, estop, ExecutorCommandsWriterQos(), "emergency stop");
   state_reader_.Open(participant_, state, RobotStateReaderQos(), state_listener_.get(),
                      StatusMask::data_available(), "robot state");
   status_reader_.Open(participant_, status, ExecutorStatusReaderQos(), status_listener_.get(),
@@ -66,10 +70,13 @@ void ExecutorClient::Send(const std::string& command, const std::string& plan_id
   c.values = values;
   c.stamp_ns = core::WallClockNs();
   idl::ExecutorCommandMsg msg = ToMsg(c);
-  command_writer_.Write(&msg, "the command " + command);
+  (command == "estop" ? estop_writer_ : command_writer_).Write(&msg, "the command " + command);
 }
 
-int ExecutorClient::MatchedExecutors() const { return command_writer_.MatchedReaders(); }
+// An observer has no command writer, yet its stops reach the executor.
+int ExecutorClient::MatchedExecutors() const {
+  return std::max(command_writer_.MatchedReaders(), estop_writer_.MatchedReaders());
+}
 
 void ExecutorClient::OnState() {
   idl::RobotStateMsg msg;

@@ -268,6 +268,8 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
 
 core::Fixture FixtureSession::PrepareAndCommit(
     const std::function<core::Fixture(const core::FixtureStore&)>& prepare) {
+  // A refused writer says so before the edit is even looked at.
+  writer_.CheckMayWrite();
   std::lock_guard<std::mutex> commit(publish_mutex_);
   core::Fixture version;
   {
@@ -455,6 +457,8 @@ void FixtureSession::RelayMissing() {
 }
 
 void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {
+  // Activity tells others about fixture edits: one who may not edit is refused as such.
+  writer_.CheckMayWrite();
   Activity activity{author_.name, fixture, action, core::WallClockNs()};
   idl::ActivityMsg msg = ToMsg(activity);
   activity_writer_.Write(&msg, "activity");

@@ -60,6 +60,7 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   if (const char* l = std::getenv("JIG_LINK_PROFILE"); l && *l) {
     options.link = link::FindLinkProfile(l).name;
   }
+  if (const char* s = std::getenv("JIG_SECURITY"); s && *s) options.security_dir = s;
   return options;
 }
 
@@ -68,6 +69,28 @@ namespace {
 constexpr const char* kLinkFlowController = "jig.link";
 // Under a 1500-byte path MTU with IP and UDP headers: nothing is IP-fragmented.
 constexpr std::uint32_t kLinkMaxMessage = 1400;
+
+// The smallest datagram that carries the DDS Security handshake (its messages hold
+// the identity certificate and the signed permissions and are never fragmented):
+// measured with the identities of scripts/pki, 1400 bytes fails.
+constexpr std::uint32_t kSecureLinkMaxMessage = 4096;
+
+// Every plugin of DDS Security, loaded from `id`'s files.
+void AddSecurity(const SecurityIdentity& id, DomainParticipantQos* qos) {
+  auto& p = qos->properties().properties();
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(id.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(id.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(id.key));
+  if (!id.crl.empty()) p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", file(id.crl));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                 file(id.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(id.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(id.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 
 // The link's round trip in seconds (its longest state).
 double RoundTrip(const link::LinkProfile& profile) { return 2 * profile.max_delay_s(); }
@@ -127,6 +150,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   }
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
+  if (!options.security_dir.empty()) {
+    security_ = std::make_unique<const SecurityIdentity>(LoadSecurityIdentity(
+        options.security_dir,
+        options.identity.empty() ? IdentityOf(options.name) : options.identity));
+    AddSecurity(*security_, &qos);
+  }
   auto& builtin = qos.wire_protocol().builtin;
   int lease_s = options.lease_duration_s;
   double announce_s = options.lease_duration_s > 2 ? 1.5 : 0.5;
@@ -136,14 +165,14 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     // are rarer, since each crosses the link to every peer.
     lease_s = std::max(lease_s, static_cast<int>(std::ceil(4 + 5 * RoundTrip(*link_))));
     announce_s = std::max(announce_s, lease_s / 4.0);
-    if (max_message == 0) max_message = kLinkMaxMessage;
+    if (max_message == 0) max_message = security_ ? kSecureLinkMaxMessage : kLinkMaxMessage;
     auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
     controller->name = kLinkFlowController;
     controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::HIGH_PRIORITY;
     // 3/4 of the slowest rate, in periods that hold at least one full datagram; the
     // rest is left to discovery, heartbeats and acknowledgements.
     const double bytes_per_s = 0.75 * link_->min_rate_bps() / 8;
-    const double period_ms = std::max(100.0, std::ceil(kLinkMaxMessage / bytes_per_s * 1000));
+    const double period_ms = std::max(100.0, std::ceil(max_message / bytes_per_s * 1000));
     controller->period_ms = static_cast<std::uint64_t>(period_ms);
     controller->max_bytes_per_period = static_cast<int32_t>(bytes_per_s * period_ms / 1000);
     if (link_->min_rate_bps() > 0) qos.flow_controllers().push_back(controller);
@@ -176,8 +205,10 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   }
   participant_ = DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
   if (participant_ == nullptr) {
-    throw std::runtime_error("Fast DDS refused to create a participant on domain " +
-                             std::to_string(options.domain));
+    // Fast DDS gives no reason: the files were checked above, so say what it was given.
+    throw std::runtime_error(
+        "Fast DDS refused to create a participant on domain " + std::to_string(options.domain) +
+        (security_ ? " with the identity '" + security_->name + "' of " + security_->dir : ""));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);

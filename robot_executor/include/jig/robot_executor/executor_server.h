@@ -66,7 +66,8 @@ class ExecutorServer {
   static const std::map<std::string, Handler>& Handlers();
 
   class CommandListener;
-  void OnCommands();
+  /** Takes the commands that arrived; from the emergency-stop topic only stops. */
+  void OnCommands(bool estop_topic);
   void OnEvent(const execution::ExecutorEvent& event);
   bool Ready(const Pending& pending) const;
   void Handle(const Pending& pending);
@@ -112,8 +113,8 @@ class ExecutorServer {
   dds::WorldMapSubscriber world_reader_;
 
   dds::Writer state_writer_, status_writer_;
-  std::unique_ptr<CommandListener> command_listener_;
-  dds::Reader command_reader_;  // last: closed first
+  std::unique_ptr<CommandListener> command_listener_, estop_listener_;
+  dds::Reader command_reader_, estop_reader_;  // last: closed first
 };
 
 }  // namespace jig::robot_executor

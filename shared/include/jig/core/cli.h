@@ -39,8 +39,20 @@ int DomainFromEnv(int fallback = 0);
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
 
 /** Adds `--domain N` to `app`: validated with ParseDomain, taken from `JIG_DOMAIN`
- * when not given; required when `required`, else `*domain` keeps its value. */
+ * when not given; required when `required`, else `*domain` keeps its value. Adds
+ * `--security DIR` too (AddSecurityOption): every executable that joins a domain can
+ * join a secure one. */
 CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required = true);
+
+/** Checks that `dir` is a directory made by `scripts/pki` and returns its absolute path.
+ * @throws std::invalid_argument "--security: 'DIR' is not a jig PKI (no DIR/ca/identity_ca.pem;
+ *         make one with scripts/pki)". */
+std::string CheckSecurityDir(const std::string& dir);
+
+/** Adds `--security DIR` (default `$JIG_SECURITY`): checked with CheckSecurityDir and
+ * put into `JIG_SECURITY` as an absolute path, where every participant of this process
+ * and the processes it starts finds it. */
+CLI::Option* AddSecurityOption(CLI::App& app);
 
 /** `NAME=POSE` (as `--model-error lever_valve="0 0.01 0 0 0 2deg"` takes it).
  * @throws std::invalid_argument "OPTION needs NAME=\"x y z roll pitch yaw\" (got '...')",

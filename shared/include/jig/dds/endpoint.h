@@ -51,7 +51,9 @@ class Reader {
 };
 
 /** Owns one DataWriter, created through Participant::CreateWriter; every write is
- * checked. */
+ * checked. Under DDS Security a writer the permissions do not allow is not created
+ * (Fast DDS would refuse it without a reason): the writer stays closed and every
+ * write throws the refusal, e.g. "operator 'X' (observer) may not write fixtures". */
 class Writer {
  public:
   Writer() = default;
@@ -59,7 +61,8 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /** Creates the writer of `topic` in `publisher` (default: the participant's).
+  /** Creates the writer of `topic` in `publisher` (default: the participant's), unless
+   * the participant's permissions refuse it (see refusal()).
    * @throws std::runtime_error naming `what` when Fast DDS refuses, or when open. */
   void Open(
       Participant& participant, eprosima::fastdds::dds::Topic* topic,
@@ -70,8 +73,13 @@ class Writer {
   void Close();
 
   /** Writes `sample` (an IDL message).
-   * @throws std::runtime_error "Fast DDS refused to write WHAT" when the write fails. */
+   * @throws std::runtime_error with refusal() when the permissions refuse this writer,
+   *         "Fast DDS refused to write WHAT" when the write fails. */
   void Write(void* sample, const std::string& what);
+  /** @throws std::runtime_error with refusal() when there is one. */
+  void CheckMayWrite() const;
+  /** Why the permissions refuse this writer; empty when they do not. */
+  const std::string& refusal() const { return refusal_; }
   /** Readers currently matched. */
   int MatchedReaders() const;
 
@@ -82,6 +90,7 @@ class Writer {
  private:
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  std::string refusal_;
 };
 
 }  // namespace jig::dds

@@ -27,7 +27,8 @@ class ExecutorClient {
   ExecutorClient& operator=(const ExecutorClient&) = delete;
 
   /** Sends a command (execute, step, pause, resume, abort, clear, estop, release,
-   * teleop, drive, gripper). @throws std::runtime_error if the write is refused. */
+   * teleop, drive, gripper); `estop` goes on the emergency-stop topic, which every role
+   * may write. @throws std::runtime_error if the write is refused. */
   void Send(const std::string& command, const std::string& plan_id = "", int step = -1,
             const std::vector<double>& values = {});
   int MatchedExecutors() const;
@@ -53,7 +54,7 @@ class ExecutorClient {
   ExecutorStatusView status_;
   std::vector<ExecutorEventView> events_;
   std::unique_ptr<Listener> state_listener_, status_listener_;
-  Writer command_writer_;
+  Writer command_writer_, estop_writer_;
   Reader state_reader_, status_reader_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <jig/core/cli.h>
+#include <jig/dds/security.h>
 #include <jig/link/profile.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -49,10 +50,16 @@ struct ParticipantOptions {
    * and plans next and robot state and executor status last, leases longer than the
    * link's round trip, heartbeats and NACK suppression that suit it. */
   std::string link;
+  /** A directory made by `scripts/pki` (`JIG_SECURITY`, set by `--security`); empty:
+   * no DDS Security. With it the participant authenticates as `identity`, encrypts
+   * what the governance says and may write only what its permissions allow. */
+  std::string security_dir;
+  /** The identity loaded from `security_dir`; empty: IdentityOf(name). */
+  std::string identity;
 
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
-   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE` and `JIG_LINK_PROFILE`.
+   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE` and `JIG_SECURITY`.
    * @throws std::invalid_argument for an unknown link profile. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
@@ -73,7 +80,8 @@ using SubscriberPtr = std::unique_ptr<eprosima::fastdds::dds::Subscriber, Subscr
  * every entity it contains on destruction. */
 class Participant {
  public:
-  /** @throws std::runtime_error when Fast DDS refuses to create the participant. */
+  /** @throws std::runtime_error when Fast DDS refuses to create the participant, or
+   * when the security identity is missing or refused (LoadSecurityIdentity's reason). */
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -85,6 +93,8 @@ class Participant {
   int domain() const { return domain_; }
   /** The shaped link this participant is sized for; nullptr when there is none. */
   const link::LinkProfile* link() const { return link_; }
+  /** The DDS Security identity this participant authenticated with; nullptr without. */
+  const SecurityIdentity* security() const { return security_.get(); }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -120,6 +130,7 @@ class Participant {
   class SerializedListener;
   int domain_;
   const link::LinkProfile* link_ = nullptr;
+  std::unique_ptr<const SecurityIdentity> security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -13,6 +13,10 @@ inline constexpr const char* kPlanRequestsTopic = "jig/plan_requests";
 inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
 inline constexpr const char* kRobotStateTopic = "jig/robot_state";
 inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
+/** Emergency stops (ExecutorCommandMsg, QoS of the executor commands): every role may
+ * write it, and the executor takes nothing but a stop from it; the release is an
+ * executor command. */
+inline constexpr const char* kEStopTopic = "jig/estop";
 inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
 inline constexpr const char* kChatTopic = "jig/chat";
 
