@@ -70,11 +70,6 @@ constexpr const char* kLinkFlowController = "jig.link";
 // Under a 1500-byte path MTU with IP and UDP headers: nothing is IP-fragmented.
 constexpr std::uint32_t kLinkMaxMessage = 1400;
 
-// The smallest datagram that carries the DDS Security handshake (its messages hold
-// the identity certificate and the signed permissions and are never fragmented):
-// measured with the identities of scripts/pki, 1400 bytes fails.
-constexpr std::uint32_t kSecureLinkMaxMessage = 4096;
-
 // Every plugin of DDS Security, loaded from `id`'s files.
 void AddSecurity(const SecurityIdentity& id, DomainParticipantQos* qos) {
   auto& p = qos->properties().properties();
@@ -155,6 +150,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
         options.security_dir,
         options.identity.empty() ? IdentityOf(options.name) : options.identity));
     AddSecurity(*security_, &qos);
+    if (options.max_message_size > 0 && options.max_message_size < security_->handshake_bytes) {
+      throw std::invalid_argument(
+          "a largest datagram of " + std::to_string(options.max_message_size) +
+          " bytes is too small for the DDS Security handshake of " + security_->dir + " (needs " +
+          std::to_string(security_->handshake_bytes) + ")");
+    }
   }
   auto& builtin = qos.wire_protocol().builtin;
   int lease_s = options.lease_duration_s;
@@ -165,7 +166,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     // are rarer, since each crosses the link to every peer.
     lease_s = std::max(lease_s, static_cast<int>(std::ceil(4 + 5 * RoundTrip(*link_))));
     announce_s = std::max(announce_s, lease_s / 4.0);
-    if (max_message == 0) max_message = security_ ? kSecureLinkMaxMessage : kLinkMaxMessage;
+    // Under security the handshake sets the floor: its datagrams are never fragmented
+    // by Fast DDS, so they are IP-fragmented on the link instead.
+    if (max_message == 0) {
+      max_message =
+          security_ ? std::max(kLinkMaxMessage, security_->handshake_bytes) : kLinkMaxMessage;
+    }
     auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
     controller->name = kLinkFlowController;
     controller->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::HIGH_PRIORITY;

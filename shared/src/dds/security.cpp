@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -82,6 +83,21 @@ std::string SignedXml(const std::string& file) {
   }
   return all.substr(begin, end + 6 - begin);
 }
+
+// The largest file of `dir` with extension `ext`, in bytes (0 without one).
+std::uintmax_t LargestFile(const std::string& dir, const std::string& ext) {
+  std::uintmax_t largest = 0;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    if (entry.path().extension() == ext) largest = std::max(largest, entry.file_size(error));
+  }
+  return largest;
+}
+
+// A handshake message beyond its certificate and permissions (measured: 5300-byte
+// datagrams fail and 5400 pass between a fixturer and a supervisor of scripts/pki,
+// whose certificate and permissions are 3599 bytes together), with some room.
+constexpr std::uintmax_t kHandshakeOverhead = 2048;
 
 }  // namespace
 
@@ -162,6 +178,10 @@ SecurityIdentity LoadSecurityIdentity(const std::string& dir, const std::string&
   RequireFile(id.key, "private key");
   if (!std::ifstream(id.crl)) id.crl.clear();
   CheckCertificate(id.certificate, id.identity_ca, id.crl);
+
+  const std::uintmax_t needed = LargestFile(dir + "/permissions", ".p7s") +
+                                LargestFile(dir + "/identities", ".pem") + kHandshakeOverhead;
+  id.handshake_bytes = static_cast<std::uint32_t>((needed + 1023) / 1024 * 1024);
 
   tinyxml2::XMLDocument doc;
   const std::string xml = SignedXml(id.permissions);

@@ -56,6 +56,11 @@ TEST_F(SecurityTest, AnOperatorLoadsItsRoleAndTheTopicsItMayWrite) {
   EXPECT_FALSE(alice.MayWrite("jig/fixtures"));
   EXPECT_EQ(alice.WriteRefusal("jig/fixtures"),
             "operator 'alice' (observer) may not write fixtures");
+  // Room for the largest handshake of the deployment (5400 bytes passed between a
+  // fixturer and a supervisor, 5300 failed), in whole KiB.
+  EXPECT_GE(alice.handshake_bytes, 5400u);
+  EXPECT_EQ(alice.handshake_bytes % 1024, 0u);
+  EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-replay").handshake_bytes, alice.handshake_bytes);
 
   const SecurityIdentity bob = LoadSecurityIdentity(Dir(), "bob");
   EXPECT_EQ(bob.role, "fixturer");

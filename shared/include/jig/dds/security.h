@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@ struct SecurityIdentity {
   std::string name;  ///< the certificate's common name: an operator's name or a service's
   std::string role;  ///< observer, fixturer, supervisor or service (from the permissions)
   std::string identity_ca, crl, permissions_ca, governance, certificate, key, permissions;
+  /** The largest datagram a handshake with any participant of `dir` may need (bytes):
+   * its messages carry a certificate and signed permissions and are never fragmented;
+   * Fast DDS fails (and aborts) with a smaller transport maxMessageSize. */
+  std::uint32_t handshake_bytes = 0;
   /** The topics (patterns as in the permissions) this identity may write. */
   std::vector<std::string> writable_topics;
 
