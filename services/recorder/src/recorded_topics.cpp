@@ -49,6 +49,8 @@ const std::vector<RecordedTopic>& RecordedTopics() {
       Topic<idl::ExecutorCommandMsgPubSubType>(dds::kExecutorCommandsTopic,
                                                dds::ExecutorCommandsReaderQos(),
                                                dds::ExecutorCommandsWriterQos()),
+      Topic<idl::ExecutorCommandMsgPubSubType>(dds::kEStopTopic, dds::ExecutorCommandsReaderQos(),
+                                               dds::ExecutorCommandsWriterQos()),
       Topic<idl::ExecutorStatusMsgPubSubType>(dds::kExecutorStatusTopic,
                                               dds::ExecutorStatusReaderQos(),
                                               dds::ExecutorStatusWriterQos()),

@@ -442,6 +442,8 @@ void FixtureSession::RenameLater(const core::Fixture& mine, const std::string& t
 }
 
 void FixtureSession::RelayMissing() {
+  // A session that may not write fixtures has nothing to relay.
+  if (!writer_.refusal().empty()) return;
   std::lock_guard<std::mutex> commit(publish_mutex_);
   std::vector<core::Fixture> missing;
   {

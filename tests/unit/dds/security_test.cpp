@@ -87,6 +87,9 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-world").writable_topics,
             (std::vector<std::string>{"jig/world_map"}));
   EXPECT_TRUE(LoadSecurityIdentity(Dir(), "jig-recorder").writable_topics.empty());
+  // jig-mission aborts the robot's work when a run fails.
+  EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-mission").writable_topics,
+            (std::vector<std::string>{"jig/executor_commands"}));
   const SecurityIdentity world = LoadSecurityIdentity(Dir(), "jig-world");
   EXPECT_EQ(world.role, "service");
   EXPECT_EQ(world.WriteRefusal("jig/fixtures"), "service 'jig-world' may not write fixtures");
