@@ -14,6 +14,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(JIG_BUILD_TESTS "Build the test suite" ON)
 option(JIG_BUILD_BENCH "Build the benchmarks" ON)
+option(JIG_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 option(JIG_WITH_DDS "Build the DDS edge, the services, the client and the executor; OFF builds the
 domain stack (core, plan, robot, world, collision, planning, execution, mission) and its unit tests" ON)
 
@@ -54,6 +55,9 @@ if(JIG_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(JIG_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(JIG_BUILD_BENCH AND JIG_WITH_DDS)
   add_subdirectory(bench)
