@@ -104,7 +104,15 @@ void PlanClient::Send(const plan::PlanRequest& request) {
   writer_.Write(&msg, "plan request " + request.id);
 }
 
-int PlanClient::MatchedPlanners() const { return writer_.MatchedReaders(); }
+int PlanClient::MatchedPlanners() const {
+  if (writer_.refusal().empty()) return writer_.MatchedReaders();
+  // One that may not request plans (a watcher) still sees the planners answer.
+  SubscriptionMatchedStatus status;
+  if (!reader_ || reader_->get_subscription_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+    return 0;
+  }
+  return status.current_count;
+}
 
 void PlanClient::OnResults() {
   idl::PlanResultMsg msg;

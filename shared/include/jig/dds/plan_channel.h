@@ -32,7 +32,8 @@ class PlanClient {
 
   /** @throws std::runtime_error when the middleware refuses the write. */
   void Send(const plan::PlanRequest& request);
-  /** Planners currently matched (readers of plan requests). */
+  /** Planners currently matched: readers of plan requests, or for one whose permissions
+   * refuse requests, writers of plan results. */
   int MatchedPlanners() const;
   std::optional<plan::PlanResult> Get(const std::string& id) const;
   std::vector<plan::PlanResult> All() const;
