@@ -166,6 +166,26 @@
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
     </participant>
+    <data_writer profile_name="jig.drc-bad.writer.jig/estop">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-10</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
     <data_writer profile_name="jig.drc-bad.writer.jig/executor_commands">
       <qos>
         <publishMode>

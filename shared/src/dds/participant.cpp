@@ -64,6 +64,7 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   if (const char* side = std::getenv("JIG_LINK_SIDE"); side && *side) {
     options.side = link::ParseSide(side);
   }
+  if (const char* s = std::getenv("JIG_SECURITY"); s && *s) options.security_dir = s;
   return options;
 }
 
@@ -74,6 +75,23 @@ constexpr const char* kLinkFlowController = "jig.link";
 constexpr int kLinkDepth = 4;
 
 eprosima::fastrtps::Duration_t Seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
+
+// Every plugin of DDS Security, loaded from `id`'s files.
+void AddSecurity(const SecurityIdentity& id, DomainParticipantQos* qos) {
+  auto& p = qos->properties().properties();
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(id.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(id.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(id.key));
+  if (!id.crl.empty()) p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", file(id.crl));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                 file(id.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(id.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(id.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 
 // Fast DDS 2.9 delivers a writer's samples to readers of the same process
 // inside write(), before any datagram leaves: every jig session's own reader
@@ -120,10 +138,23 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     const link::LinkProfile& profile = link::FindLinkProfile(options.link);
     if (profile.shaped()) link_ = &profile;
   }
-  sizing_ = link_ ? link::SizeForLink(*link_, options.side, link::RoleOf(options.name))
-                  : link::DdsSizing{};
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
+  if (!options.security_dir.empty()) {
+    security_ = std::make_unique<const SecurityIdentity>(LoadSecurityIdentity(
+        options.security_dir,
+        options.identity.empty() ? IdentityOf(options.name) : options.identity));
+    AddSecurity(*security_, &qos);
+    if (options.max_message_size > 0 && options.max_message_size < security_->handshake_bytes) {
+      throw std::invalid_argument(
+          "a largest datagram of " + std::to_string(options.max_message_size) +
+          " bytes is too small for the DDS Security handshake of " + security_->dir + " (needs " +
+          std::to_string(security_->handshake_bytes) + ")");
+    }
+  }
+  sizing_ = link_ ? link::SizeForLink(*link_, options.side, link::RoleOf(options.name),
+                                      security_ != nullptr)
+                  : link::DdsSizing{};
   auto& builtin = qos.wire_protocol().builtin;
   double lease_s = options.lease_duration_s;
   double announce_s = options.lease_duration_s > 2 ? 1.5 : 0.5;
@@ -132,6 +163,11 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     lease_s = std::max(lease_s, sizing_.lease_s);
     announce_s = std::max(announce_s, sizing_.announce_s);
     if (max_message == 0) max_message = sizing_.max_message_size;
+    // Under security the handshake sets the floor: its datagrams are never fragmented by
+    // Fast DDS, so they would be IP-fragmented on the link instead.
+    if (security_ && options.max_message_size == 0) {
+      max_message = std::max(max_message, security_->handshake_bytes);
+    }
     if (sizing_.flow_period_ms > 0) {
       auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
       controller->name = kLinkFlowController;
@@ -175,8 +211,10 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   }
   participant_ = DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
   if (participant_ == nullptr) {
-    throw std::runtime_error("Fast DDS refused to create a participant on domain " +
-                             std::to_string(options.domain));
+    // Fast DDS gives no reason: the files were checked above, so say what it was given.
+    throw std::runtime_error(
+        "Fast DDS refused to create a participant on domain " + std::to_string(options.domain) +
+        (security_ ? " with the identity '" + security_->name + "' of " + security_->dir : ""));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <jig/core/cli.h>
+#include <jig/dds/security.h>
 #include <jig/link/profile.h>
 #include <jig/link/sizing.h>
 
@@ -56,9 +57,17 @@ struct ParticipantOptions {
   /** The participant's side of the link (`JIG_LINK_SIDE`: robot or operator). */
   link::Side side = link::Side::kOperator;
 
+  /** A directory made by `scripts/pki` (`JIG_SECURITY`, set by `--security`); empty:
+   * no DDS Security. With it the participant authenticates as `identity`, encrypts
+   * what the governance says and may write only what its permissions allow. */
+  std::string security_dir;
+  /** The identity loaded from `security_dir`; empty: IdentityOf(name). */
+  std::string identity;
+
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
-   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE` and `JIG_LINK_SIDE`.
+   * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE`, `JIG_LINK_SIDE` and
+   * `JIG_SECURITY`.
    * @throws std::invalid_argument for an unknown link profile or side. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
@@ -79,7 +88,8 @@ using SubscriberPtr = std::unique_ptr<eprosima::fastdds::dds::Subscriber, Subscr
  * every entity it contains on destruction. */
 class Participant {
  public:
-  /** @throws std::runtime_error when Fast DDS refuses to create the participant. */
+  /** @throws std::runtime_error when Fast DDS refuses to create the participant, or
+   * when the security identity is missing or refused (LoadSecurityIdentity's reason). */
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -96,6 +106,8 @@ class Participant {
   /** Bytes this participant sent and received over its shaped link; nullptr when it is
    * not on one (or not on UDP). */
   const LinkCounters* link_counters() const { return link_counters_.get(); }
+  /** The DDS Security identity this participant authenticated with; nullptr without. */
+  const SecurityIdentity* security() const { return security_.get(); }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -133,6 +145,7 @@ class Participant {
   const link::LinkProfile* link_ = nullptr;
   link::DdsSizing sizing_;
   std::shared_ptr<LinkCounters> link_counters_;
+  std::unique_ptr<const SecurityIdentity> security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
