@@ -1,5 +1,5 @@
 # The domain stack (core, plan, robot, world, collision, planning, execution,
-# mission, guidance) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
+# mission, guidance, teleprog) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
 # check at the end of this file fails the configure step if any of its targets
 # links DDS, directly or through another target. jig::dds is the edge.
 
@@ -51,8 +51,15 @@ jig_component(link PUBLIC jig::core Threads::Threads)
 # activation, snapping, command fixtures, the camera view, the hand and its devices).
 jig_component(guidance PUBLIC jig::core)
 
+# jig::teleprog: teleprogramming (Sayers and Paul): the symbolic command language with its
+# expectations and compact encoding, labels, segmentation of the guided hand into commands,
+# expectation checking, the cause table, the master station's history and recovery, and
+# the remote site's executor on a simulated bolting site.
+jig_component(teleprog PUBLIC jig::core)
+
 # Every domain component is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link guidance)
+set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link guidance
+    teleprog)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)

@@ -1,0 +1,257 @@
+#include <gtest/gtest.h>
+#include <jig/teleprog/station.h>
+
+#include "support/expect_throw_message.h"
+
+namespace jig::teleprog {
+namespace {
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+  f.translation() = Eigen::Vector3d(x, y, z);
+  return f;
+}
+
+// A station fed by a hand that works on Hole1: down onto its bolt, the wrench, up.
+class StationTest : public ::testing::Test {
+ protected:
+  StationTest() : station_(MakeLabels(), MakeOptions()) {
+    s_.position = {0.85, -0.15, 0.35};
+    s_.facts = {"Hole1_has_bolt"};
+    station_.Start(s_);
+  }
+  static LabelTable MakeLabels() {
+    LabelTable labels;
+    labels.SetFixture("Hole1", At(0.85, -0.15, 0.3));
+    return labels;
+  }
+  static StationOptions MakeOptions() { return {}; }
+  void Move(const Eigen::Vector3d& to, bool contact_at_end) {
+    const Eigen::Vector3d from = s_.position;
+    for (int i = 1; i <= 40; ++i) {
+      s_.position = from + (to - from) * (i / 40.0);
+      s_.contact = contact_at_end && i == 40;
+      Feed();
+    }
+  }
+  void Hold(int samples) {
+    for (int i = 0; i < samples; ++i) Feed();
+  }
+  void Feed() {
+    s_.t_s += 0.01;
+    for (const Command& c : station_.Record(s_)) sent_.push_back(c);
+  }
+  void Unscrew() {
+    Move({0.85, -0.15, 0.3}, true);
+    s_.tool_on = true;
+    Hold(170);
+    s_.tool_on = false;
+    s_.facts = {"socket_has_bolt"};
+    Feed();
+    s_.contact = false;
+    Move({0.85, -0.15, 0.4}, false);
+    Hold(5);
+  }
+  Ack Executed(std::uint32_t id) {
+    Ack a;
+    a.id = id;
+    a.status = Ack::Status::kExecuted;
+    return a;
+  }
+
+  Station station_;
+  HandSample s_;
+  std::vector<Command> sent_;
+};
+
+TEST_F(StationTest, HistoryRecordsSentAckedExecutedAndPositions) {
+  Unscrew();
+  ASSERT_GE(sent_.size(), 3u);
+  EXPECT_EQ(sent_[0].type, CommandType::kGuardedMove);
+  EXPECT_EQ(sent_[1].type, CommandType::kToolOn);
+  for (std::size_t i = 0; i < sent_.size(); ++i) EXPECT_EQ(sent_[i].seq, i + 1);
+  station_.MarkSent(1, 1.0);
+  Ack received;
+  received.id = 1;
+  received.status = Ack::Status::kReceived;
+  station_.OnAck(received, 6.0);
+  Ack done = Executed(1);
+  done.actual = {0.85, -0.15, 0.301};
+  station_.OnAck(done, 7.0);
+  const HistoryEntry& e = station_.Find(1);
+  EXPECT_EQ(e.status, HistoryEntry::Status::kExecuted);
+  EXPECT_DOUBLE_EQ(e.sent_s, 1.0);
+  EXPECT_DOUBLE_EQ(e.received_s, 6.0);
+  EXPECT_DOUBLE_EQ(e.done_s, 7.0);
+  EXPECT_NEAR((e.commanded - Eigen::Vector3d(0.85, -0.15, 0.3)).norm(), 0, 1e-9);
+  ASSERT_TRUE(e.actual.has_value());
+  EXPECT_NEAR(e.actual->z(), 0.301, 1e-12);
+  EXPECT_EQ(station_.in_flight(), 0u);
+}
+
+TEST_F(StationTest, FailureWindsBackTheModelAndWithdrawsWhatFollowed) {
+  Unscrew();
+  const std::size_t made = sent_.size();
+  for (const Command& c : sent_) station_.MarkSent(c.id, 1.0);
+  station_.OnAck(Executed(1), 6.0);
+  // The wrench (command 2) fails at the remote site: the socket slipped off.
+  Ack fail;
+  fail.id = 2;
+  fail.status = Ack::Status::kFailed;
+  fail.detection.kind = ErrorKind::kLostContact;
+  fail.state = BehaviourState::kUnscrewing;
+  fail.after = {0.85, -0.15, 0.31};
+  EXPECT_TRUE(station_.OnAck(fail, 9.0));
+  EXPECT_TRUE(station_.recovering());
+  EXPECT_EQ(*station_.failed(), 2u);
+  EXPECT_EQ(station_.Find(2).status, HistoryEntry::Status::kFailed);
+  for (std::size_t id = 3; id <= made; ++id) {
+    EXPECT_EQ(station_.Find(static_cast<std::uint32_t>(id)).status,
+              HistoryEntry::Status::kWithdrawn);
+  }
+  // The model is back to just before the wrench: the bolt in its hole, the socket empty.
+  EXPECT_TRUE(station_.model().Holds("Hole1_has_bolt"));
+  EXPECT_FALSE(station_.model().Holds(kSocketHasBolt));
+  EXPECT_NEAR((station_.model().tool - Eigen::Vector3d(0.85, -0.15, 0.3)).norm(), 0, 1e-9);
+  EXPECT_EQ(station_.cursor(), 1u);
+  // The hand moves the model while recovering, but makes no commands.
+  Move({0.85, -0.15, 0.45}, false);
+  EXPECT_EQ(sent_.size(), made);
+  // Stepping shows commanded against actual, clamped at the ends.
+  EXPECT_EQ(station_.Step(-1).command.id, 1u);
+  EXPECT_EQ(station_.Step(-5).command.id, 1u);
+  EXPECT_EQ(station_.Step(1).command.id, 2u);
+  ASSERT_TRUE(station_.Step(0).actual.has_value());
+  EXPECT_NEAR(station_.Step(0).actual->z(), 0.31, 1e-12);
+  // Resuming: the remote site accepts from the next sequence number on.
+  EXPECT_EQ(station_.Resume(20.0), made + 1);
+  EXPECT_FALSE(station_.recovering());
+  Move({0.85, -0.15, 0.35}, false);
+  Hold(5);
+  ASSERT_GT(sent_.size(), made);
+  EXPECT_EQ(sent_[made].seq, made + 1);
+}
+
+TEST_F(StationTest, RewindIsRefusedPastCommandsThatRan) {
+  Unscrew();
+  station_.OnAck(Executed(1), 6.0);
+  station_.OnAck(Executed(2), 8.0);
+  EXPECT_THROW_MESSAGE(station_.Rewind(1),
+                       "cannot wind back to command 1: command 2 after it already ran on the "
+                       "robot");
+  EXPECT_FALSE(station_.recovering());
+  EXPECT_THROW_MESSAGE(station_.Rewind(99), "no command 99 in the history (commands 1 to 3)");
+}
+
+TEST_F(StationTest, OverrideUpdatesTheFactsThatActivateFixtures) {
+  Unscrew();
+  station_.OnAck(Executed(1), 6.0);
+  station_.OnAck(Executed(2), 8.0);
+  EXPECT_TRUE(station_.model().Holds(kSocketHasBolt));
+  EXPECT_FALSE(station_.model().Holds("Hole1_has_bolt"));
+  // "The bolt did not come out."
+  station_.Override(2, false);
+  EXPECT_TRUE(station_.model().Holds("Hole1_has_bolt"));
+  EXPECT_FALSE(station_.model().Holds(kSocketHasBolt));
+  EXPECT_EQ(station_.Find(2).status, HistoryEntry::Status::kFailed);
+  EXPECT_TRUE(station_.Find(2).overridden);
+  station_.Override(2, true);
+  EXPECT_TRUE(station_.model().Holds(kSocketHasBolt));
+  EXPECT_FALSE(station_.model().Holds("Hole1_has_bolt"));
+  EXPECT_EQ(station_.Find(2).status, HistoryEntry::Status::kExecuted);
+}
+
+TEST_F(StationTest, OverrideOfAnUnknownCommandIsRefusedAndChangesNothing) {
+  Unscrew();
+  const ModelState before = station_.model();
+  EXPECT_THROW_MESSAGE(station_.Override(42, true),
+                       "no command 42 in the history (commands 1 to 3)");
+  EXPECT_EQ(station_.model().facts, before.facts);
+}
+
+TEST_F(StationTest, CommandRelativeToAMissingLabelIsRefusedAndChangesNothing) {
+  Command c;
+  c.type = CommandType::kMoveTo;
+  c.frame = LabelRef::Contact(17);
+  EXPECT_THROW_MESSAGE(station_.Add(c, 1.0),
+                       "command 1: no label 'contact:17' (known: world, fixture:Hole1)");
+  c.frame = LabelRef::Fixture("Hole9");
+  EXPECT_THROW_MESSAGE(station_.Add(c, 1.0),
+                       "command 1: no label 'fixture:Hole9' (known: world, fixture:Hole1)");
+  c.frame = LabelRef::Fixture("Hole1");
+  c.expect.force[0] = {10, -10};
+  EXPECT_THROW_MESSAGE(station_.Add(c, 1.0), "command 1: force x bounds [10, -10] has min > max");
+  EXPECT_TRUE(station_.history().empty());
+  c.expect.force[0] = {-10, 10};
+  const Command added = station_.Add(c, 1.0);
+  EXPECT_EQ(added.id, 1u);
+  EXPECT_EQ(added.seq, 1u);
+  EXPECT_EQ(station_.history().size(), 1u);
+}
+
+TEST(StationConservativenessTest, TapsAreInsertedByLevel) {
+  for (int level = 0; level <= 2; ++level) {
+    LabelTable labels;
+    labels.SetFixture("Hole1", At(0.85, -0.15, 0.3));
+    StationOptions options;
+    options.conservativeness = level;
+    Station station(labels, options);
+    HandSample s;
+    s.position = {0.85, -0.15, 0.35};
+    s.facts = {"Hole1_has_bolt"};
+    station.Start(s);
+    std::vector<Command> sent;
+    auto feed = [&] {
+      s.t_s += 0.01;
+      for (const Command& c : station.Record(s)) sent.push_back(c);
+    };
+    auto move = [&](double z, bool contact) {
+      const double from = s.position.z();
+      for (int i = 1; i <= 40; ++i) {
+        s.position.z() = from + (z - from) * i / 40.0;
+        s.contact = contact && i == 40;
+        feed();
+      }
+      for (int i = 0; i < 5; ++i) feed();
+    };
+    auto wrench = [&](std::vector<std::string> facts_after) {
+      s.tool_on = true;
+      for (int i = 0; i < 150; ++i) feed();
+      s.tool_on = false;
+      s.facts = std::move(facts_after);
+      feed();
+      s.contact = false;
+    };
+    move(0.3, true);
+    wrench({"socket_has_bolt"});  // unscrew
+    move(0.4, false);
+    move(0.32, true);
+    wrench({"Hole1_has_bolt"});  // screw back in
+    move(0.4, false);
+    int taps = 0;
+    for (std::size_t i = 0; i < sent.size(); ++i) {
+      if (sent[i].type != CommandType::kTap) continue;
+      ++taps;
+      EXPECT_TRUE(sent[i].verification);
+      EXPECT_EQ(sent[i].frame, LabelRef::Fixture("Hole1"));
+      // Right after the lift off the hole.
+      ASSERT_GT(i, 0u);
+      EXPECT_EQ(sent[i - 1].type, CommandType::kMoveTo);
+      EXPECT_EQ(sent[i].expect.contact, Expectations::Contact::kMake);
+    }
+    EXPECT_EQ(taps, level) << "level " << level;
+    if (level >= 1) {
+      // After the unscrew a bolt is in the socket: it touches 4 cm sooner.
+      const auto first = std::find_if(sent.begin(), sent.end(),
+                                      [](const Command& c) { return c.type == CommandType::kTap; });
+      EXPECT_NEAR(first->contact.min, 0.06 - 0.03 - 0.008, 1e-12);
+    }
+  }
+  Station station(LabelTable{});
+  EXPECT_THROW_MESSAGE(station.SetConservativeness(3),
+                       "conservativeness must be 0, 1 or 2 (got 3)");
+  EXPECT_EQ(station.conservativeness(), 0);
+}
+
+}  // namespace
+}  // namespace jig::teleprog
