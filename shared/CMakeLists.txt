@@ -64,7 +64,8 @@ set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)
   # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels).
-  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::idl fastrtps Threads::Threads)
+  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::teleprog jig::idl fastrtps
+                 Threads::Threads)
 endif()
 
 # The boundary: no domain target may reach DDS through any of its dependencies.

@@ -31,7 +31,7 @@ TEST(CommandTest, OtherBadCommandsAreRefusedWithTheValue) {
   c.direction = {0, 0, -1};
   c.frame = LabelRef::Fixture("a_very_long_fixture_name");
   EXPECT_THROW_MESSAGE(Validate(c),
-                       "command 3: label name 'a_very_long_fixture_name' is longer than 15 "
+                       "command 3: label name 'a_very_long_fixture_name' is longer than 11 "
                        "characters");
   c.frame = LabelRef::World();
   c.expect.duration_s = -1;

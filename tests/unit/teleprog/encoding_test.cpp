@@ -58,7 +58,7 @@ TEST(EncodingTest, SizesOfEveryKindStayWithinTheirBounds) {
   EXPECT_EQ(EncodeCommand(bare).size(), kMinCommandBytes);
 
   Command widest = Guarded();
-  widest.frame = LabelRef::Fixture("fifteen_chars__");
+  widest.frame = LabelRef::Fixture("eleven_char");
   widest.expect.gripper = {0.03, 0.04};
   widest.verification = true;
   EXPECT_EQ(EncodeCommand(widest).size(), kMaxCommandBytes);
@@ -66,7 +66,7 @@ TEST(EncodingTest, SizesOfEveryKindStayWithinTheirBounds) {
   EXPECT_TRUE(back.verification);
   EXPECT_NEAR(back.expect.gripper.min, 0.03, 1e-5);
   EXPECT_NEAR(back.expect.gripper.max, 0.04, 1e-5);
-  EXPECT_EQ(back.frame.name, "fifteen_chars__");
+  EXPECT_EQ(back.frame.name, "eleven_char");
 }
 
 TEST(EncodingTest, HalfBoundedForceKeepsItsOpenSide) {

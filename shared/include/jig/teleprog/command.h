@@ -53,8 +53,9 @@ struct LabelRef {
   }
 };
 
-/** Fixture names longer than this cannot be labels (the wire has room for 15). */
-constexpr std::size_t kMaxLabelName = 15;
+/** Fixture names longer than this cannot be labels: with the longest, a command and its
+ * RTPS headers stay within 128 bytes. */
+constexpr std::size_t kMaxLabelName = 11;
 
 /** A closed interval; unbounded sides are +-infinity. */
 struct Range {
@@ -107,7 +108,7 @@ struct Command {
  *   "command 7: contact distance [0.03, 0.01] has min > max",
  *   "command 7: gripper width [0.04, 0.03] has min > max",
  *   "command 7: direction (0 0 0) is not a unit vector",
- *   "command 7: label name 'a_very_long_fixture_name' is longer than 15 characters",
+ *   "command 7: label name 'a_very_long_fixture_name' is longer than 11 characters",
  *   "command 7: duration -1 s must be positive". */
 void Validate(const Command& command);
 

@@ -26,12 +26,13 @@ namespace jig::teleprog {
  * Ack: 4 id, 1 status, 1 flags, 12 actual (3 float32), 2 remote time (uint16,
  * 0.1 s, wraps), then 12 contact when there is one; a failure adds 1 kind, 1
  * axis and sign, 4 value (float32), 4 expected (float32), 1 state, 1 cause and
- * 24 before and after. kAckBytes without a contact, kFailureAckBytes at most.
+ * 24 before and after. kAckBytes without a contact, kFailureAckBytes at most (with its RTPS headers
+ * 124).
  *
  * Actual sample: 4 command, 4 time (uint32, ms), 12 position (3 float32), 6
  * force (3 int16, 0.1 N), 1 flags: kSampleBytes. */
 constexpr std::size_t kMinCommandBytes = 22;
-constexpr std::size_t kMaxCommandBytes = 22 + 16 + 6 + 4 + 13 + 4;
+constexpr std::size_t kMaxCommandBytes = 22 + 12 + 6 + 4 + 13 + 4;
 constexpr std::size_t kAckBytes = 20;
 constexpr std::size_t kFailureAckBytes = 20 + 12 + 36;
 constexpr std::size_t kSampleBytes = 27;

@@ -18,7 +18,7 @@ namespace jig::teleprog {
 class LabelTable {
  public:
   /** Adds or moves fixture feature `name` (world frame of the feature).
-   * @throws std::invalid_argument "label name 'NAME' is longer than 15 characters"
+   * @throws std::invalid_argument "label name 'NAME' is longer than 11 characters"
    *         or "label name must not be empty". */
   void SetFixture(const std::string& name, const Eigen::Isometry3d& frame);
   /** Adds or moves the contact of command `id` (m, world). */

@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+#include <jig/dds/teleprog_ack_conversion.h>
+#include <jig/dds/teleprog_command_conversion.h>
+#include <jig/dds/teleprog_sample_conversion.h>
+#include <jig/teleprog/encoding.h>
+
+#include "support/expect_throw_message.h"
+
+namespace jig::dds {
+namespace {
+
+teleprog::Command Guarded() {
+  teleprog::Command c;
+  c.id = 16;
+  c.seq = 16;
+  c.type = teleprog::CommandType::kGuardedMove;
+  c.frame = teleprog::LabelRef::Fixture("Hole3");
+  c.target = {0, 0, 0.06};
+  c.direction = {0, 0, -1};
+  c.contact = {0.034, 0.046};
+  c.expect.contact = teleprog::Expectations::Contact::kMake;
+  for (auto& r : c.expect.force) r = {-80, 80};
+  return c;
+}
+
+TEST(TeleprogConversionTest, CommandRoundTripsAndItsPayloadIsSmall) {
+  const teleprog::Command c = Guarded();
+  const idl::TeleCommandMsg msg = ToMsg(c);
+  EXPECT_EQ(msg.bytes(), teleprog::EncodeCommand(c));
+  const teleprog::Command back = FromMsg(msg);
+  EXPECT_EQ(back.id, c.id);
+  EXPECT_EQ(back.frame, c.frame);
+  EXPECT_EQ(back.type, c.type);
+  EXPECT_NEAR(back.contact.max, 0.046, 1e-4);
+  // 4 encapsulation + 4 sequence length + the encoding (51 bytes). On the wire the RTPS
+  // header (20), INFO_TS (12) and the DATA submessage header (24) come on top: 115 bytes.
+  EXPECT_EQ(SerializedSize(msg), 4u + 4 + 51);
+  teleprog::Command widest = c;
+  widest.frame = teleprog::LabelRef::Fixture("eleven_char");
+  widest.expect.gripper = {0.03, 0.04};
+  widest.verification = true;
+  EXPECT_EQ(SerializedSize(ToMsg(widest)), 4u + 4 + teleprog::kMaxCommandBytes);
+  EXPECT_LE(20 + 12 + 24 + SerializedSize(ToMsg(widest)), 128u);
+}
+
+TEST(TeleprogConversionTest, AckAndSampleRoundTrip) {
+  teleprog::Ack a;
+  a.id = 16;
+  a.status = teleprog::Ack::Status::kFailed;
+  a.detection.kind = teleprog::ErrorKind::kEarlyContact;
+  a.state = teleprog::BehaviourState::kInserting;
+  a.cause = 1;
+  a.after = {0.95, 0, 0.34};
+  const idl::TeleAckMsg msg = ToMsg(a);
+  const teleprog::Ack back = FromMsg(msg);
+  EXPECT_EQ(back.status, teleprog::Ack::Status::kFailed);
+  EXPECT_EQ(back.detection.kind, teleprog::ErrorKind::kEarlyContact);
+  EXPECT_EQ(back.cause, 1);
+  EXPECT_TRUE(back.after.isApprox(a.after, 1e-6));
+  EXPECT_EQ(SerializedSize(msg), 4u + 4 + teleprog::kAckBytes + 36);
+
+  teleprog::ActualSample s;
+  s.command = 16;
+  s.time_s = 12.5;
+  s.position = {0.95, 0, 0.34};
+  const teleprog::ActualSample sb = FromMsg(ToMsg(s));
+  EXPECT_EQ(sb.command, 16u);
+  EXPECT_DOUBLE_EQ(sb.time_s, 12.5);
+  EXPECT_LE(SerializedSize(ToMsg(s)), 4u + 4 + 28);
+}
+
+TEST(TeleprogConversionTest, MalformedSamplesAreRefusedWithTheReason) {
+  idl::TeleCommandMsg msg;
+  msg.bytes({1, 0, 0, 0});
+  EXPECT_THROW_MESSAGE(FromMsg(msg), "command bytes: truncated at offset 4 (of 4)");
+}
+
+}  // namespace
+}  // namespace jig::dds
