@@ -40,3 +40,8 @@ if(TARGET jig::guidance)
   add_executable(jig-bench-guidance guidance_main.cpp)
   target_link_libraries(jig-bench-guidance PRIVATE jig_bench_util jig::guidance jig::core)
 endif()
+if(TARGET jig::teleprog)
+  add_executable(jig-bench-teleprogramming teleprogramming_main.cpp)
+  target_link_libraries(jig-bench-teleprogramming PRIVATE jig_bench_util jig::teleprog jig::link
+                        jig::core nlohmann_json::nlohmann_json)
+endif()
