@@ -12,7 +12,7 @@ namespace jig::teleprog {
 /** The compact wire encoding of commands, acknowledgements and actual samples
  * (little-endian, fixed point where a float would waste bytes). It is what the
  * DDS topics carry as their payload, so the bytes on the wire are these plus the
- * transport's headers (see docs/teleprogramming.md for the measured totals).
+ * transport's headers (docs/teleprogramming.md has the totals).
  *
  * Command: 4 id, 2 seq, 1 type, 1 flags (contact expectation, label kind,
  * which optional blocks follow), then the label (1 length + the name for a
