@@ -291,7 +291,7 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
       command_bytes += bytes + o.rtps_bytes;
       r.max_command_bytes = std::max(r.max_command_bytes, static_cast<int>(bytes + o.rtps_bytes));
       phase_of[c.id] = hand.phase();
-      Message m{Message::Kind::kCommand, c, {}, {}, 0, "", {}};
+      Message m{Message::Kind::kCommand, c, {}, {}, 0, ""};
       send_up(t, m, bytes);
       station.MarkSent(c.id, t);
     }
@@ -308,7 +308,7 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
       to_remote.pop();
       if (m.kind == Message::Kind::kCommand) {
         Ack ack = remote.Submit(m.command);
-        send_down(t, Message{Message::Kind::kAck, {}, ack, {}, 0, "", {}}, EncodeAck(ack).size());
+        send_down(t, Message{Message::Kind::kAck, {}, ack, {}, 0, ""}, EncodeAck(ack).size());
       } else if (m.kind == Message::Kind::kResume) {
         remote.Resume(m.seq);
       } else if (m.kind == Message::Kind::kFixture) {
@@ -362,7 +362,7 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
       }
       hand.Reset(station.model(), phase);
       const std::uint16_t seq = station.Resume(t);
-      send_up(t, Message{Message::Kind::kResume, {}, {}, {}, seq, "", {}}, 4);
+      send_up(t, Message{Message::Kind::kResume, {}, {}, {}, seq, ""}, 4);
       station.Start(hand.Tick(t, dt));
       continue;
     }
@@ -379,12 +379,11 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
     remote.Step();
     for (const Ack& a : remote.TakeAcks()) {
       if (a.status == Ack::Status::kExecuted) finished_index[a.id] = finished++;
-      send_down(t, Message{Message::Kind::kAck, {}, a, {}, 0, "", {}}, EncodeAck(a).size());
+      send_down(t, Message{Message::Kind::kAck, {}, a, {}, 0, ""}, EncodeAck(a).size());
     }
     if (t >= next_sample) {
       next_sample += o.sample_period_s;
-      send_down(t, Message{Message::Kind::kSample, {}, {}, remote.Sample(), 0, "", {}},
-                kSampleBytes);
+      send_down(t, Message{Message::Kind::kSample, {}, {}, remote.Sample(), 0, ""}, kSampleBytes);
     }
     if (hand.done() && !station.recovering() && act_at < 0) {
       send_commands(t, station.Flush(t));
