@@ -271,8 +271,6 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
   std::priority_queue<Arrival, std::vector<Arrival>, std::greater<Arrival>> to_remote, to_station;
   std::size_t order = 0;
   std::map<std::uint32_t, int> phase_of;
-  std::map<std::uint32_t, std::size_t> finished_index;  // id -> how many had finished before it
-  std::size_t finished = 0;
   std::size_t command_bytes = 0;
   bool corrected = false;
   double act_at = -1;  // when the operator acts on a failure
@@ -378,7 +376,6 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
     }
     remote.Step();
     for (const Ack& a : remote.TakeAcks()) {
-      if (a.status == Ack::Status::kExecuted) finished_index[a.id] = finished++;
       send_down(t, Message{Message::Kind::kAck, {}, a, {}, 0, ""}, EncodeAck(a).size());
     }
     if (t >= next_sample) {
@@ -428,7 +425,6 @@ BoltsRunResult RunBolts(const BoltsRunOptions& o) {
       r.score.push_back(h.name + (h.has_bolt ? ": bolt still in" : ": still empty"));
     }
   }
-  (void)finished_index;
   for (const auto& e : station.history()) {
     r.log.push_back(fmt::format("{} [{}] commanded ({}) actual ({})", Describe(e.command),
                                 StatusName(e.status), core::FormatVector(e.commanded),
