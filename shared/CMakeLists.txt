@@ -57,9 +57,13 @@ jig_component(guidance PUBLIC jig::core)
 # the remote site's executor on a simulated bolting site.
 jig_component(teleprog PUBLIC jig::core)
 
+# jig::pictures: the pictures people look at (a run's timeline, the time breakdown of runs),
+# drawn with Cairo to PNG and SVG from plain models.
+jig_component(pictures PUBLIC jig::mission PRIVATE PkgConfig::CAIRO)
+
 # Every domain component is listed here, so the check below covers it.
-set(JIG_DOMAIN_COMPONENTS core plan robot world collision planning execution mission link guidance
-    teleprog)
+set(JIG_DOMAIN_COMPONENTS
+  core plan robot world collision planning execution mission link guidance pictures teleprog)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)

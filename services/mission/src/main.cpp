@@ -5,6 +5,8 @@
 #include <jig/link/profile.h>
 #include <jig/mission/setup.h>
 
+#include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <random>
@@ -29,8 +31,34 @@ constexpr const char* kDescription =
 
 constexpr const char* kFooter =
     "Exit status: 0 full points, 1 fewer points or a stop, 2 bad input, 130 / 143\n"
-    "interrupted by SIGINT / SIGTERM. The task time is wall-clock time: with --fast\n"
+    "interrupted by SIGINT / SIGTERM. Every run is recorded (see --record) unless\n"
+    "--no-record is given. The task time is wall-clock time: with --fast\n"
     "the robot's motion takes a twentieth of it, planning does not.";
+
+namespace fs = std::filesystem;
+
+// `given`, refused when it exists; else a new file under recordings/ named by the
+// scenario and the time.
+std::string RecordingPath(const std::string& given, const std::string& scenario) {
+  if (!given.empty()) {
+    if (fs::exists(given)) {
+      throw std::invalid_argument("--record " + given +
+                                  " exists (a recording is never overwritten)");
+    }
+    return fs::absolute(given).string();
+  }
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &utc);
+  const fs::path dir = fs::absolute("recordings");
+  fs::create_directories(dir);
+  const std::string base = scenario + "-" + stamp;
+  fs::path path = dir / (base + ".db");
+  for (int n = 2; fs::exists(path); ++n) path = dir / (base + "-" + std::to_string(n) + ".db");
+  return path.string();
+}
 
 }  // namespace
 
@@ -40,6 +68,7 @@ int main(int argc, char** argv) {
   options.domain = -1;
   std::vector<std::pair<std::string, jig::core::Pose>> model_errors;
   bool speed_given = false;
+  bool timeout_given = false;
   const auto set_speed = [&](double speed) {
     if (speed_given) throw std::invalid_argument("--fast and --speed: give one of them");
     options.speed = speed;
@@ -53,12 +82,14 @@ int main(int argc, char** argv) {
   app.add_option_function<std::string>(
          "--operators",
          [&](const std::string& v) {
-           if (v != "2" && v != "3" && v != "4") {
-             throw std::invalid_argument("--operators must be 2, 3 or 4 (got '" + v + "')");
+           if (v != "0" && v != "2" && v != "3" && v != "4") {
+             throw std::invalid_argument("--operators must be 0, 2, 3 or 4 (got '" + v + "')");
            }
            options.operators = std::stoi(v);
          },
-         "2, 3 (default) or 4 operators")
+         "2, 3 (default) or 4 scripted operators; 0: people are the operators (the robot\n"
+         "side only: it prints the jig command each person joins with, then waits for the\n"
+         "task to be done or for Ctrl-C, and prints the score)")
       ->type_name("N");
   app.add_flag_callback(
       "--fast", [&] { set_speed(20); },
@@ -74,8 +105,7 @@ int main(int argc, char** argv) {
   jig::core::AddDomainOption(app, &options.domain, /*required=*/false)
       ->description("DDS domain id (default: $JIG_DOMAIN, else a random one in 200..229)");
   app.add_option_function<std::string>(
-         "--link",
-         [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
+         "--link", [&](const std::string& v) { options.link = jig::link::FindLinkProfile(v).name; },
          "the link to the robot, which sets the rate of its state messages:\n" +
              jig::link::DescribeLinkProfiles())
       ->type_name("PROFILE");
@@ -93,13 +123,22 @@ int main(int argc, char** argv) {
          "--timeout",
          [&](const std::string& v) {
            options.timeout_s = jig::core::ParseNumberIn(v, "--timeout", 1, 86400);
+           timeout_given = true;
          },
-         "give up after S wall seconds (default 900)")
+         "give up after S wall seconds (default 900; 14400 with --operators 0)")
       ->type_name("S");
   app.add_option("--keep", options.keep,
                  "keep every process' log in DIR (default: a temporary directory, removed at the "
                  "end unless the task stopped or lost points)")
       ->type_name("DIR");
+  std::string record;
+  bool no_record = false;
+  auto* record_option =
+      app.add_option("--record", record,
+                     "record the run into FILE (default: recordings/SCENARIO-UTCTIME.db in the "
+                     "current directory); it is never overwritten")
+          ->type_name("FILE");
+  app.add_flag("--no-record", no_record, "do not record the run")->excludes(record_option);
   if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
 
   std::optional<jig::mission::MissionSetup> setup;
@@ -110,6 +149,16 @@ int main(int argc, char** argv) {
               << "Run 'jig-mission --help' for the options.\n";
     return 2;
   }
+  if (!no_record) {
+    try {
+      options.recording = RecordingPath(record, setup->scenario.name);
+      options.scenario = scenario;
+    } catch (const std::exception& e) {
+      std::cerr << "jig-mission: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  if (options.operators == 0 && !timeout_given) options.timeout_s = 14400;
   if (options.domain < 0) options.domain = 200 + static_cast<int>(std::random_device{}() % 30);
   jig::mission::CatchStopSignals();
   return jig::mission::RunMission(*setup, options);
