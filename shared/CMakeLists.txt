@@ -1,5 +1,5 @@
 # The domain stack (core, plan, robot, world, collision, planning, execution,
-# mission, guidance) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
+# mission, guidance, teleprog) is plain C++: it builds and is tested with -DJIG_WITH_DDS=OFF, and the
 # check at the end of this file fails the configure step if any of its targets
 # links DDS, directly or through another target. jig::dds is the edge.
 
@@ -51,20 +51,26 @@ jig_component(link PUBLIC jig::core Threads::Threads)
 # activation, snapping, command fixtures, the camera view, the hand and its devices).
 jig_component(guidance PUBLIC jig::core)
 
+# jig::teleprog: teleprogramming (Sayers and Paul): the symbolic command language with its
+# expectations and compact encoding, labels, segmentation of the guided hand into commands,
+# expectation checking, the cause table, the master station's history and recovery, and
+# the remote site's executor on a simulated bolting site.
+jig_component(teleprog PUBLIC jig::core)
+
 # jig::pictures: the pictures people look at (a run's timeline, the time breakdown of runs),
 # drawn with Cairo to PNG and SVG from plain models.
 jig_component(pictures PUBLIC jig::mission PRIVATE PkgConfig::CAIRO)
 
 # Every domain component is listed here, so the check below covers it.
 set(JIG_DOMAIN_COMPONENTS
-  core plan robot world collision planning execution mission link guidance pictures)
+  core plan robot world collision planning execution mission link guidance pictures teleprog)
 set(JIG_DOMAIN_COMPONENTS ${JIG_DOMAIN_COMPONENTS} PARENT_SCOPE)
 
 if(JIG_WITH_DDS)
   # jig::dds: the DDS edge (participants, QoS, topics, conversions, channels, and
   # DDS Security: identities checked with OpenSSL before Fast DDS sees them).
-  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::idl fastrtps Threads::Threads
-                PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
+  jig_component(dds PUBLIC jig::core jig::plan jig::link jig::teleprog jig::idl fastrtps
+                Threads::Threads PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
 endif()
 
 # The boundary: no domain target may reach DDS through any of its dependencies.
