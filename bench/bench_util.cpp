@@ -203,4 +203,13 @@ int RunBenchmark(CLI::App& app, int argc, char** argv, const std::function<std::
   }
 }
 
+int RunMain(const char* name, int (*main)(int, char**), int argc, char** argv) {
+  try {
+    return main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  }
+}
+
 }  // namespace jig::bench

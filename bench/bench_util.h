@@ -107,6 +107,10 @@ void DieWithParent();
 int RunBenchmark(CLI::App& app, int argc, char** argv, const std::function<std::string()>& role,
                  const std::function<int()>& parent, const std::function<int()>& child);
 
+/** Runs `main(argc, argv)`; an exception ends it with status 2 and "NAME: what" on
+ * stderr (a benchmark's options and inputs are what throws). */
+int RunMain(const char* name, int (*main)(int, char**), int argc, char** argv);
+
 /** RunBenchmark for a benchmark whose options are an `Options`, declared on the
  * app `name` by `add_options`; `role`, `parent` and `child` read the parsed options. */
 template <typename Options>

@@ -330,10 +330,5 @@ int Main(int argc, char** argv) {
 }  // namespace jig::bench
 
 int main(int argc, char** argv) {
-  try {
-    return jig::bench::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "jig-bench-guidance: " << e.what() << "\n";
-    return 2;
-  }
+  return jig::bench::RunMain("jig-bench-guidance", jig::bench::Main, argc, argv);
 }

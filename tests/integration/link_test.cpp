@@ -28,6 +28,13 @@ using jig::testing::Process;
 using jig::testing::ReadFile;
 using jig::testing::TestDir;
 
+// Options for a child that runs with `env` on one side of the link.
+jig::core::SubprocessOptions WithEnv(std::map<std::string, std::string> env) {
+  jig::core::SubprocessOptions options;
+  options.env = std::move(env);
+  return options;
+}
+
 #define SKIP_WITHOUT_NAMESPACES()                                                     \
   do {                                                                                \
     const std::string why = NamespacesUnavailable();                                  \
@@ -157,9 +164,11 @@ TEST(LinkHarnessTest, LimitsTheRateOfATcpTransfer) {
   EXPECT_EQ(received, kBytes);
   const double rate = received * 8 / seconds;
   std::cout << "goodput " << rate << " bit/s over " << seconds << " s\n";
-  // TCP and IP headers take about 5 % of a 100 kbit/s link; slow start a little more.
+  // TCP and IP headers take about 5 % of a 100 kbit/s link; slow start a little more. The
+  // filled token bucket's burst leaves at once, so a short transfer may come out a little
+  // above the rate (101.7 kbit/s was seen on a loaded machine).
   EXPECT_GT(rate, 80e3);
-  EXPECT_LT(rate, 101e3);
+  EXPECT_LT(rate, 105e3);
 }
 
 TEST(LinkHarnessTest, DropsTheLossFraction) {
@@ -373,7 +382,7 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
   const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
   auto robot = [&](std::vector<std::string> args, const std::string& log) {
     return Process(link.Command(Side::kRobot, args), dir + "/" + log,
-                   jig::core::SubprocessOptions{link.Environment(Side::kRobot)});
+                   WithEnv(link.Environment(Side::kRobot)));
   };
   const std::string domain = "7";
   Process world =
@@ -390,7 +399,7 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
     jig::testing::WriteFile(dir + "/" + name + ".jig", script);
     return Process(link.Command(side, {Bin("jig"), "--operator", name, "--domain", domain, "--json",
                                        "--script", dir + "/" + name + ".jig"}),
-                   dir + "/" + name + ".log", jig::core::SubprocessOptions{link.Environment(side)});
+                   dir + "/" + name + ".log", WithEnv(link.Environment(side)));
   };
   // ben's mark reaching ana says that both sides have found each other.
   Process ben = client(Side::kRobot, "ben",
