@@ -62,8 +62,9 @@ TEST(RecordingTest, ARecordedSessionReplaysOntoAnEmptyDomain) {
   // ana, her writers and the recorder are gone: only the replay has these fixtures.
   Process replay({Bin("jig-replay"), file, "--domain", domain, "--speed", "5", "--hold"},
                  dir + "/replay.log");
-  Process ben =
-      StartClient(dir, "ben", "wait fixtures 2 timeout=20\nfixture show A1\nfixture list\n");
+  Process ben = StartClient(dir, "ben",
+                            "wait fixtures 2 timeout=20\nwait fixture A1 revision>=2 timeout=20\n"
+                            "fixture show A1\nfixture list\n");
   ASSERT_EQ(ben.Wait(60s), 0) << ReadFile(dir + "/ben.log") << ReadFile(replay.log());
   const auto show = Results(dir + "/ben.log", "fixture show");
   ASSERT_EQ(show.size(), 1u);

@@ -281,8 +281,9 @@ TEST(SecurityTest, NoFixtureNameCrossesTheWireInClear) {
       << ReadFile(dir + "/sam.log") << ReadFile(dir + "/bob.log");
   const std::string wire = capture.Stop();
   EXPECT_GT(capture.rtps_frames(), 10);
+  // Only a name no other test uses: the capture sees all of lo, where tests running in
+  // parallel send fixture kinds such as GraspCylinder in clear.
   EXPECT_EQ(wire.find("ZebraSecret7731"), std::string::npos);
-  EXPECT_EQ(wire.find("GraspCylinder"), std::string::npos);
 }
 
 TEST(SecurityTest, RefusedCertificatesAreNamedBeforeAnythingStarts) {

@@ -23,6 +23,12 @@ DataReaderQos KeepEverySample(DataReaderQos qos) {
   return qos;
 }
 
+// Also the samples a writer sent before the recorder matched it.
+DataReaderQos FromHistory(DataReaderQos qos) {
+  qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  return qos;
+}
+
 template <typename PubSubType>
 RecordedTopic Topic(const char* name, DataReaderQos reader, DataWriterQos writer,
                     bool partitioned = false) {
@@ -40,7 +46,8 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                         dds::ActivityWriterQos()),
       Topic<idl::WorldMapMsgPubSubType>(dds::kWorldMapTopic, dds::WorldMapReaderQos(),
                                         dds::WorldMapWriterQos()),
-      Topic<idl::PlanRequestMsgPubSubType>(dds::kPlanRequestsTopic, dds::PlanRequestsReaderQos(),
+      Topic<idl::PlanRequestMsgPubSubType>(dds::kPlanRequestsTopic,
+                                           FromHistory(dds::PlanRequestsReaderQos()),
                                            dds::PlanRequestsWriterQos()),
       Topic<idl::PlanResultMsgPubSubType>(dds::kPlanResultsTopic, dds::PlanResultsReaderQos(),
                                           dds::PlanResultsWriterQos()),

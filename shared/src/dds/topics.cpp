@@ -73,7 +73,11 @@ DataReaderQos ActivityReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
 
-DataWriterQos PlanRequestsWriterQos() { return ActivityWriterQos(); }
+DataWriterQos PlanRequestsWriterQos() {
+  // Kept for late joiners: a recorder that matches a client after the planner did still gets
+  // the request. The planner's reader is volatile, so it never sees a request twice.
+  return Keyed(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
+}
 DataReaderQos PlanRequestsReaderQos() { return ActivityReaderQos(); }
 DataWriterQos PlanResultsWriterQos() { return FixturesWriterQos(); }
 DataReaderQos PlanResultsReaderQos() { return FixturesReaderQos(); }
