@@ -9,7 +9,6 @@
 #include <jig/robot_executor/simulated_executor.h>
 #include <jig/world/scene.h>
 
-#include <algorithm>
 #include <atomic>
 #include <iostream>
 #include <optional>
@@ -86,11 +85,7 @@ int main(int argc, char** argv) {
     jig::dds::Participant participant(
         jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
     rx::ExecutorServerOptions server_options{state_rate, speed};
-    // Across a shaped link a status (its recent events: a few kB) at most once per round
-    // trip unless something happens: more would only queue behind each other.
-    if (const auto* shaped = participant.link()) {
-      server_options.status_period_s = std::max(0.5, 2 * shaped->max_delay_s());
-    }
+    server_options.status_period_s = participant.sizing().status_period_s;
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
                               server_options);
     // Real time needs a real-time thread where the system grants one.

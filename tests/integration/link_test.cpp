@@ -285,6 +285,15 @@ TEST(JigLinkTest, RefusesWithoutPermissionForNamespaces) {
       << ReadFile(log);
 }
 
+// jig-link removed both namespaces of `tag` and stopped the robot-side command whose
+// process id it wrote to `pid_file`.
+void ExpectNothingLeft(const std::string& tag, const std::string& pid_file) {
+  EXPECT_FALSE(NamespaceExists("jig-" + tag + "-robot"));
+  EXPECT_FALSE(NamespaceExists("jig-" + tag + "-operator"));
+  const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
+  EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+}
+
 TEST(JigLinkTest, CleansUpAfterTheCommandCrashes) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("link_crash");
@@ -295,10 +304,7 @@ TEST(JigLinkTest, CleansUpAfterTheCommandCrashes) {
                           "sleep 1; kill -SEGV $$"}),
             128 + SIGSEGV)
       << ReadFile(log);
-  EXPECT_FALSE(NamespaceExists("jig-t6-robot"));
-  EXPECT_FALSE(NamespaceExists("jig-t6-operator"));
-  const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
-  EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+  ExpectNothingLeft("t6", pid_file);
 }
 
 TEST(JigLinkTest, CleansUpAfterCtrlC) {
@@ -318,10 +324,7 @@ TEST(JigLinkTest, CleansUpAfterCtrlC) {
   EXPECT_EQ(*status, 128 + SIGINT);
   EXPECT_NE(ReadFile(log).find("the link is now 100 kbit/s, 1 s one way"), std::string::npos)
       << ReadFile(log);
-  EXPECT_FALSE(NamespaceExists("jig-t7-robot"));
-  EXPECT_FALSE(NamespaceExists("jig-t7-operator"));
-  const pid_t robot = static_cast<pid_t>(std::stol(ReadFile(pid_file)));
-  EXPECT_TRUE(kill(robot, 0) != 0 && errno == ESRCH) << "robot command still running";
+  ExpectNothingLeft("t7", pid_file);
 }
 
 TEST(JigMissionLinkTest, RefusesAShapedLinkWithoutPermissionAndBadPeriods) {

@@ -152,8 +152,10 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
           std::to_string(security_->handshake_bytes) + ")");
     }
   }
+  // Under security the handshake sets the floor: its datagrams are never fragmented by
+  // Fast DDS, so they would be IP-fragmented on the link instead.
   sizing_ = link_ ? link::SizeForLink(*link_, options.side, link::RoleOf(options.name),
-                                      security_ != nullptr)
+                                      security_ ? security_->handshake_bytes : 0)
                   : link::DdsSizing{};
   auto& builtin = qos.wire_protocol().builtin;
   double lease_s = options.lease_duration_s;
@@ -163,11 +165,6 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     lease_s = std::max(lease_s, sizing_.lease_s);
     announce_s = std::max(announce_s, sizing_.announce_s);
     if (max_message == 0) max_message = sizing_.max_message_size;
-    // Under security the handshake sets the floor: its datagrams are never fragmented by
-    // Fast DDS, so they would be IP-fragmented on the link instead.
-    if (security_ && options.max_message_size == 0) {
-      max_message = std::max(max_message, security_->handshake_bytes);
-    }
     if (sizing_.flow_period_ms > 0) {
       auto controller = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
       controller->name = kLinkFlowController;

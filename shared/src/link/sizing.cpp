@@ -75,7 +75,8 @@ double LinkShare(Side side, Role role) {
   }
 }
 
-DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool secure) {
+DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
+                      std::uint32_t min_datagram) {
   for (const auto& s : profile.states) {
     if (!(s.rate_bps >= 0) || !(s.delay_s >= 0)) {
       throw std::invalid_argument(
@@ -87,7 +88,8 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool sec
   if (!profile.shaped()) return sizing;
   sizing.shaped = true;
   const double rtt = 2 * profile.max_delay_s();
-  sizing.max_message_size = secure ? kSecureLinkMaxMessage : kLinkMaxMessage;
+  sizing.max_message_size = std::max(kLinkMaxMessage, min_datagram);
+  sizing.status_period_s = std::max(sizing.status_period_s, rtt);
   // A peer is gone only after several round trips without a word; announcements are
   // rarer, since each one crosses the link to every peer.
   sizing.lease_s = std::ceil(4 + 5 * rtt);

@@ -19,9 +19,7 @@ double Smooth(double s) {
 }
 
 Eigen::Isometry3d HoleFrame(const Eigen::Vector3d& p) {
-  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
-  frame.translation() = p;
-  return frame;
+  return Eigen::Isometry3d(Eigen::Translation3d(p));
 }
 
 const Eigen::Vector3d kDown(0, 0, -1);

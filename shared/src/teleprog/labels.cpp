@@ -45,9 +45,7 @@ Eigen::Isometry3d LabelTable::Frame(const LabelRef& label) const {
     case LabelRef::Kind::kContact: {
       auto it = contacts_.find(label.contact);
       if (it != contacts_.end()) {
-        Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
-        frame.translation() = it->second;
-        return frame;
+        return Eigen::Isometry3d(Eigen::Translation3d(it->second));
       }
       break;
     }

@@ -47,13 +47,16 @@ TEST(LinkSizingTest, DrcBadIsSizedForItsTwoSecondRoundTrip) {
   EXPECT_EQ(s.heartbeat_s, 3);
   EXPECT_EQ(s.nack_suppression_s, 2);
   EXPECT_EQ(s.initial_acknack_s, 2.5);
+  EXPECT_EQ(s.status_period_s, 2);  // one executor status per round trip
   // A client's share: 0.25 of 60 % of 12.5 kB/s, in periods of one full datagram.
   EXPECT_EQ(s.flow_period_ms, 747u);
   EXPECT_EQ(s.flow_bytes_per_period, 1400);
   EXPECT_NEAR(s.flow_bytes_per_s(), 1875, 2);
-  EXPECT_EQ(SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient, true)
-                .max_message_size,
-            kSecureLinkMaxMessage);
+  // A secure participant's datagrams hold its handshake, and its periods one of them.
+  const DdsSizing secure =
+      SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient, 6144);
+  EXPECT_EQ(secure.max_message_size, 6144u);
+  EXPECT_GE(secure.flow_bytes_per_period, 6144);
 }
 
 TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {

@@ -6,17 +6,12 @@
 namespace jig::teleprog {
 namespace {
 
-Eigen::Isometry3d At(const Eigen::Vector3d& p) {
-  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
-  f.translation() = p;
-  return f;
-}
-
 class RemoteTest : public ::testing::Test {
  protected:
   RemoteTest() : site_(layout_.TrueHoles(), layout_.site), remote_(&site_) {
     site_.Place({0.85, -0.15, 0.40}, false);
-    for (const auto& h : layout_.holes) remote_.SetFeature(h.name, At(h.position));
+    for (const auto& h : layout_.holes)
+      remote_.SetFeature(h.name, Eigen::Isometry3d(Eigen::Translation3d(h.position)));
   }
   Command Guarded(std::uint32_t id, const std::string& hole, double from, double expect) {
     Command c;
@@ -130,7 +125,8 @@ TEST_F(RemoteTest, MissedHoleIsDetectedPausesAndReportsWithTheCause) {
   EXPECT_EQ(remote_.Submit(Move(3, LabelRef::Fixture("Hole3"), {0, 0, 0.1})).status,
             Ack::Status::kWithdrawn);  // a late copy of a withdrawn id
   // With the fixture moved to the truth, the insertion goes in.
-  remote_.SetFeature("Hole3", At(layout_.TrueHoles()[2].position));
+  remote_.SetFeature("Hole3",
+                     Eigen::Isometry3d(Eigen::Translation3d(layout_.TrueHoles()[2].position)));
   remote_.Submit(Move(5, LabelRef::Fixture("Hole3"), {0, 0, 0.06}));
   remote_.Submit(Guarded(6, "Hole3", 0.06, 0.04));
   remote_.Submit(Wrench(7, 6));

@@ -6,16 +6,12 @@
 namespace jig::teleprog {
 namespace {
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
-  f.translation() = Eigen::Vector3d(x, y, z);
-  return f;
-}
-
 // A recorded hand: samples every 10 ms along straight pieces.
 class Recording {
  public:
-  Recording() { labels.SetFixture("Hole1", At(0.85, -0.15, 0.3)); }
+  Recording() {
+    labels.SetFixture("Hole1", Eigen::Isometry3d(Eigen::Translation3d(0.85, -0.15, 0.3)));
+  }
   std::vector<Segment> MoveTo(const Eigen::Vector3d& to, double speed, bool contact = false) {
     std::vector<Segment> out;
     const Eigen::Vector3d from = s.position;

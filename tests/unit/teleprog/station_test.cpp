@@ -6,12 +6,6 @@
 namespace jig::teleprog {
 namespace {
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
-  f.translation() = Eigen::Vector3d(x, y, z);
-  return f;
-}
-
 // A station fed by a hand that works on Hole1: down onto its bolt, the wrench, up.
 class StationTest : public ::testing::Test {
  protected:
@@ -22,7 +16,7 @@ class StationTest : public ::testing::Test {
   }
   static LabelTable MakeLabels() {
     LabelTable labels;
-    labels.SetFixture("Hole1", At(0.85, -0.15, 0.3));
+    labels.SetFixture("Hole1", Eigen::Isometry3d(Eigen::Translation3d(0.85, -0.15, 0.3)));
     return labels;
   }
   static StationOptions MakeOptions() { return {}; }
@@ -192,7 +186,7 @@ TEST_F(StationTest, CommandRelativeToAMissingLabelIsRefusedAndChangesNothing) {
 TEST(StationConservativenessTest, TapsAreInsertedByLevel) {
   for (int level = 0; level <= 2; ++level) {
     LabelTable labels;
-    labels.SetFixture("Hole1", At(0.85, -0.15, 0.3));
+    labels.SetFixture("Hole1", Eigen::Isometry3d(Eigen::Translation3d(0.85, -0.15, 0.3)));
     StationOptions options;
     options.conservativeness = level;
     Station station(labels, options);

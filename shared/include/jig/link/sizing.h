@@ -45,6 +45,9 @@ struct DdsSizing {
    * heartbeat arrives (Fast DDS' default of 70 ms would repeat it 30 times per round trip). */
   double initial_acknack_s = 0.07;
   double heartbeat_response_s = 0.005;  ///< reliable readers: delay before answering
+  /** The executor's status (its recent events: a few kB) at least this often, and on every
+   * event; more often would only queue statuses behind each other on a shaped link. */
+  double status_period_s = 0.5;
   /** The flow controller's order of writers (topics not listed: 0). */
   std::vector<TopicPriority> priorities;
 
@@ -60,15 +63,17 @@ double LinkShare(Side side, Role role);
 constexpr double kDataFraction = 0.6;
 
 /** Datagrams stay below this size on a shaped link (a 1500-byte path MTU less IP and UDP
- * headers and room for a tunnel). Secure participants need larger datagrams for their
- * handshake: `secure` raises the limit to the UDP default below the IP fragment limit. */
+ * headers and room for a tunnel). */
 constexpr std::uint32_t kLinkMaxMessage = 1400;
-constexpr std::uint32_t kSecureLinkMaxMessage = 8192;
 
 /** The sizing of one participant: `profile` (unshaped: loopback defaults), its side of
  * the link and its role. Every figure here is what jig's participants use.
+ * @param min_datagram bytes the participant's DDS Security handshake needs in one
+ *   datagram (Fast DDS does not fragment it); 0 without security. The datagram limit is
+ *   the larger of this and kLinkMaxMessage, and the flow controller is paced for it.
  * @throws std::invalid_argument for a profile with a negative rate or delay. */
-DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role, bool secure = false);
+DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
+                      std::uint32_t min_datagram = 0);
 
 /** The Fast DDS XML profiles of one shaped `profile`, generated from SizeForLink: a
  * participant profile `jig.PROFILE.SIDE.ROLE` per side and role, a data_writer profile
