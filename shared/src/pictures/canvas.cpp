@@ -2,6 +2,9 @@
 
 #include <cairo-svg.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace jig::pictures::internal {
@@ -20,17 +23,22 @@ void Check(cairo_status_t status, const std::string& path) {
 }  // namespace
 
 Canvas::Canvas(const std::string& path, int width, int height) : path_(path) {
-  if (EndsWith(path, ".png")) {
-    png_ = true;
-    surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  } else if (EndsWith(path, ".svg")) {
-    surface_ = cairo_svg_surface_create(path.c_str(), width, height);
-  } else {
+  png_ = EndsWith(path, ".png");
+  if (!png_ && !EndsWith(path, ".svg")) {
     throw std::invalid_argument(path + ": the picture must be .png or .svg");
   }
+  // Cairo says only "error while writing to output stream"; the system's reason is clearer.
+  if (std::FILE* probe = std::fopen(path.c_str(), "wb")) {
+    std::fclose(probe);
+  } else {
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
+  surface_ = png_ ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
+                  : cairo_svg_surface_create(path.c_str(), width, height);
   if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) {
     const std::string reason = cairo_status_to_string(cairo_surface_status(surface_));
     cairo_surface_destroy(surface_);
+    surface_ = nullptr;
     throw std::runtime_error("cannot write " + path + ": " + reason);
   }
   cr_ = cairo_create(surface_);
