@@ -37,6 +37,9 @@ const std::vector<Client::Command>& Client::Commands() {
       {"fixture show", "fixture show NAME",
        "Shows a fixture: parameters, world pose and constraints.", &Client::FixtureShow,
        Needs::kSession, C::kFixture},
+      {"fixture render", "fixture render NAME PATH.png|svg",
+       "Draws a fixture in its surroundings: top and side views of the voxels near it.",
+       &Client::FixtureRender, Needs::kSession, C::kFixture},
       {"fixture edit", "fixture edit NAME",
        "Tells the other operators you are editing NAME (until `fixture done`).",
        &Client::FixtureEdit, Needs::kSession, C::kFixture},
@@ -72,6 +75,10 @@ const std::vector<Client::Command>& Client::Commands() {
        "Shows a plan: steps, status, segments, durations, tags, where it failed and why, the "
        "end-effector path and final poses per step, and with `joints` the joint trajectory.",
        &Client::PlanShow, Needs::kPlanning, C::kPlan},
+      {"plan render", "plan render ID PATH.png|svg",
+       "Draws a scene picture of a plan: top and side views of the voxel world, the fixtures, "
+       "the robot at the start and end of each segment and the gripper path.",
+       &Client::PlanRender, Needs::kPlanning, C::kPlan},
       {"plans", "plans", "Lists every plan result seen (from every operator).", &Client::Plans,
        Needs::kPlanning},
       {"wait plan", "wait plan [ID] [timeout=S]",
@@ -519,7 +526,7 @@ bool Client::Execute(const std::string& line) {
       if (words[0] == "fixture") {
         throw std::invalid_argument(
             words.size() == 1
-                ? "usage: fixture create|set|attach|delete|list|show|edit|done|digest ..."
+                ? "usage: fixture create|set|attach|delete|list|show|render|edit|done|digest ..."
                 : "unknown command 'fixture " + words[1] + "' (try `help fixture`)");
       }
       if (words[0] == "wait") {

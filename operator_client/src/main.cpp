@@ -4,6 +4,7 @@
 #include <jig/client/terminal.h>
 #include <jig/core/cli.h>
 #include <jig/dds/participant.h>
+#include <jig/dds/world_map_channel.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <string>
@@ -87,6 +89,17 @@ int main(int argc, char** argv) {
     jig::dds::ChatChannel chat(participant, operator_name, author.session,
                                [events](const jig::dds::ChatLine& l) { events->ChatEvent(l); });
     client.SetChat(&chat);
+    // The latest world map, for the scene pictures.
+    std::mutex world_mutex;
+    std::optional<jig::world::WorldMap> world;
+    jig::dds::WorldMapSubscriber world_maps(participant, [&](jig::world::WorldMap map) {
+      const std::lock_guard<std::mutex> lock(world_mutex);
+      world = std::move(map);
+    });
+    client.SetWorldMap([&]() {
+      const std::lock_guard<std::mutex> lock(world_mutex);
+      return world;
+    });
     client.SetInterrupt(&terminal.stop());
     int status = 0;
     if (interactive) {

@@ -1,12 +1,14 @@
 #pragma once
 
 #include <jig/client/command_line.h>
+#include <jig/core/frames.h>
 #include <jig/dds/chat_channel.h>
 #include <jig/dds/executor_channel.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/plan/plan_request.h>
 #include <jig/robot/robot_model.h>
+#include <jig/world/world_map.h>
 
 #include <atomic>
 #include <chrono>
@@ -73,6 +75,12 @@ class Client {
 
   /** Enables the robot commands (execute, step, teleop, robot, status, ...). */
   void SetExecutor(dds::ExecutorClient* executor) { executor_ = executor; }
+
+  /** The latest world map (nullopt until one came), for `plan render` and `fixture render`;
+   * `latest` is called on the client's thread. */
+  void SetWorldMap(std::function<std::optional<world::WorldMap>()> latest) {
+    world_map_ = std::move(latest);
+  }
 
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
@@ -181,6 +189,10 @@ class Client {
   bool Fact(Call& call);
   HandSession& Hand();
   void JogWithKeys();
+  // Pictures (picture_commands.cpp).
+  bool PlanRender(Call& call);
+  bool FixtureRender(Call& call);
+  core::LinkPoseProvider PictureLinks() const;
 
   dds::FixtureSession& session_;
   Printer& printer_;
@@ -199,6 +211,7 @@ class Client {
   std::string last_plan_id_;
   const std::atomic<bool>* interrupt_ = nullptr;
   std::unique_ptr<HandSession> hand_;  // made by the first hand command
+  std::function<std::optional<world::WorldMap>()> world_map_;
 };
 
 }  // namespace jig::client
