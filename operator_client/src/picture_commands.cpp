@@ -22,6 +22,7 @@ using pictures::GlyphShape;
 
 constexpr const char* kTip = "gripper_tcp";  // the link whose path a plan picture draws
 constexpr double kSurroundings = 0.5;        // m: the least half-size of a fixture's picture
+constexpr int kPathSteps = 10;  // gripper positions drawn from one waypoint to the next
 
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -238,9 +239,17 @@ bool Client::PlanRender(Call& call) {
     }
     scene.robots.push_back(Bones(*model_, final, robot.base, pictures::RobotPhase::kSegmentEnd));
     last = final;
-    for (const Eigen::VectorXd& w : seg.waypoints) {
-      scene.gripper_path.push_back(
-          model_->LinkPose(Configuration(*plan, w, *model_), tip_link, robot.base).translation());
+    // The robot moves between waypoints in joint space: the gripper's path between two is a
+    // curve, drawn through kPathSteps configurations on the way.
+    Eigen::VectorXd previous = first;
+    scene.gripper_path.push_back(model_->LinkPose(first, tip_link, robot.base).translation());
+    for (std::size_t i = 1; i < seg.waypoints.size(); ++i) {
+      const Eigen::VectorXd next = Configuration(*plan, seg.waypoints[i], *model_);
+      for (int k = 1; k <= kPathSteps; ++k) {
+        const Eigen::VectorXd q = previous + (next - previous) * (double(k) / kPathSteps);
+        scene.gripper_path.push_back(model_->LinkPose(q, tip_link, robot.base).translation());
+      }
+      previous = next;
     }
   }
   const pictures::SceneCounts counts = pictures::DrawScene(scene, path);

@@ -207,9 +207,11 @@ void DrawLegend(cairo_t* cr, const SceneLayout& l, const SceneCounts& counts) {
     x += 20 + e.x_advance + 24;
   };
   swatch(Rgb{0.62, 0.62, 0.62}, fmt::format("voxels ({})", counts.voxels));
-  swatch(RobotColour(RobotPhase::kSegmentStart), "robot at a segment's start");
-  swatch(RobotColour(RobotPhase::kSegmentEnd), "robot at a segment's end");
-  swatch(GripperPathColour(), "gripper path (o start, * end)");
+  if (counts.robots > 0) {
+    swatch(RobotColour(RobotPhase::kSegmentStart), "robot at a segment's start");
+    swatch(RobotColour(RobotPhase::kSegmentEnd), "robot at a segment's end");
+  }
+  if (counts.path_points > 0) swatch(GripperPathColour(), "gripper path (o start, * end)");
 }
 
 }  // namespace
@@ -341,8 +343,13 @@ SceneCounts DrawScene(const SceneModel& model, const std::string& path) {
         Text(cr, c.x() + 8, c.y() - 8, g.name, 10);
       }
     }
-    // A scale bar of a round length, about a fifth of the panel.
-    const double metres = std::pow(10, std::floor(std::log10(SceneLayout::kPanel / 5 / l.scale())));
+    // A scale bar of a round length (1, 2 or 5 times a power of ten), at most a fifth of the
+    // panel.
+    const double most = SceneLayout::kPanel / 5 / l.scale();
+    const double decade = std::pow(10, std::floor(std::log10(most)));
+    const double metres = most >= 5 * decade   ? 5 * decade
+                          : most >= 2 * decade ? 2 * decade
+                                               : decade;
     const double bar = metres * l.scale();
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_rectangle(cr, left + 10, top + SceneLayout::kPanel - 14, bar, 3);
