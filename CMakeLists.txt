@@ -49,6 +49,7 @@ if(JIG_WITH_DDS)
   if(TARGET jig_execution)
     add_subdirectory(robot_executor)
   endif()
+  add_subdirectory(interop)
 endif()
 
 if(JIG_BUILD_TESTS)

@@ -53,3 +53,23 @@ jig_add_dds_tests(jig_security_tests SecurityTest Security 205 "integration;secu
   AParticipantOfAnotherCaSeesNoFixtureAndCannotInjectOne
   NoFixtureNameCrossesTheWireInClear
   RefusedCertificatesAreNamedBeforeAnythingStarts)
+
+# Scene pictures: a plan of the real planner drawn by a client, checked by its pixels.
+add_executable(jig_picture_tests picture_test.cpp)
+target_link_libraries(jig_picture_tests PRIVATE jig_test_harness jig::pictures PkgConfig::CAIRO
+  GTest::gtest_main)
+add_dependencies(jig_picture_tests jig jig-world jig-planner jig-executor)
+jig_add_dds_tests(jig_picture_tests IntegrationTest Pictures 215 integration 180
+  PlanRenderDrawsTheWorldFixturesRobotAndGripperPath)
+
+# Interoperability: a Cyclone DDS program built from the same IDL and jig clients, both ways.
+if(JIG_HAVE_CYCLONE)
+  add_executable(jig_cyclone_tests cyclone_test.cpp)
+  target_link_libraries(jig_cyclone_tests PRIVATE jig_test_harness GTest::gtest_main)
+  add_dependencies(jig_cyclone_tests jig jig-cyclone-fixtures)
+  jig_add_dds_tests(jig_cyclone_tests CycloneTest Cyclone 217 integration 120
+    ACycloneReaderDecodesAFixtureAJigClientCreates
+    ACycloneWritersFixtureReachesAJigClient)
+else()
+  message(STATUS "Cyclone DDS not found: the Cyclone interoperability tests are not built")
+endif()

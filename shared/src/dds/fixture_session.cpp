@@ -62,6 +62,9 @@ std::vector<std::string> FixturesReaderPartitions(std::uint64_t session) {
   for (std::size_t i = 0; i < own.size(); ++i) {
     patterns.push_back("jig." + std::string(i, '?') + "[!" + own[i] + "]*");
   }
+  // Other DDS implementations (Cyclone DDS) match partitions with `*` and `?` only, so a
+  // bracket pattern never matches their writers: they write in jig.foreign.<anything>.
+  patterns.push_back("jig.foreign.*");
   return patterns;
 }
 

@@ -49,7 +49,9 @@ std::uint64_t NewSessionId();
 
 /** The DDS partition a fixtures writer of session `session` publishes in, and the
  * partition patterns its reader subscribes to: every writer's partition but its
- * own, so a session's writer does not also send each edit to its own reader. */
+ * own, so a session's writer does not also send each edit to its own reader; and
+ * `jig.foreign.*`, where writers of DDS implementations whose partition patterns know only
+ * `*` and `?` (Cyclone DDS) write. */
 std::string FixturesWriterPartition(std::uint64_t session);
 std::vector<std::string> FixturesReaderPartitions(std::uint64_t session);
 
