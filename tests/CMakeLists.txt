@@ -20,6 +20,8 @@ target_link_libraries(jig_pictures_tests PRIVATE PkgConfig::CAIRO)
 if(JIG_WITH_DDS)
   target_link_libraries(jig_recorder_tests PRIVATE PkgConfig::CAIRO)
 endif()
+# Fixtures riding on a robot link are placed by the robot model's forward kinematics.
+target_link_libraries(jig_guidance_tests PRIVATE jig::robot)
 # The execution tests run segments that the real planner made.
 target_link_libraries(jig_execution_tests PRIVATE jig::planning)
 

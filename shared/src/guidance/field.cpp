@@ -114,6 +114,22 @@ Closest OnBox(const Feature& f, const Eigen::Vector3d& p) {
 
 }  // namespace
 
+Feature Transformed(const Feature& feature, const Eigen::Isometry3d& x) {
+  Feature out = feature;
+  const Eigen::Matrix3d r = x.linear();
+  out.a = x * feature.a;
+  out.b = x * feature.b;
+  out.rotation = r * feature.rotation;
+  for (PathPiece& piece : out.pieces) {
+    piece.a = x * piece.a;
+    piece.b = x * piece.b;
+    piece.center = x * piece.center;
+    piece.x = r * piece.x;
+    piece.y = r * piece.y;
+  }
+  return out;
+}
+
 Closest ClosestOn(const Feature& f, const Eigen::Vector3d& p) {
   switch (f.shape) {
     case Feature::Shape::kPoint:
@@ -123,15 +139,20 @@ Closest ClosestOn(const Feature& f, const Eigen::Vector3d& p) {
     case Feature::Shape::kPath: {
       Eigen::Vector3d best = f.a;
       double best_d2 = std::numeric_limits<double>::infinity();
-      for (const PathPiece& piece : f.pieces) {
+      int best_piece = -1;
+      for (std::size_t i = 0; i < f.pieces.size(); ++i) {
+        const PathPiece& piece = f.pieces[i];
         const Eigen::Vector3d q = piece.arc ? OnArc(piece, p) : OnSegment(piece.a, piece.b, p);
         const double d2 = (p - q).squaredNorm();
         if (d2 < best_d2) {
           best_d2 = d2;
           best = q;
+          best_piece = static_cast<int>(i);
         }
       }
-      return FromPoint(best, p);
+      Closest c = FromPoint(best, p);
+      c.piece = best_piece;
+      return c;
     }
     case Feature::Shape::kRectangle:
       return OnRectangle(f, p);
@@ -149,6 +170,23 @@ Eigen::Vector3d FaceAlignmentTorque(const Eigen::Matrix3d& tool, const Eigen::Ve
     tau += c * c * c * a.cross(normal);
   }
   return tau;
+}
+
+Eigen::Matrix3d ArcFrame(const PathPiece& arc, const Eigen::Vector3d& on) {
+  const Eigen::Vector3d normal = arc.x.cross(arc.y);
+  Eigen::Vector3d radial = on - arc.center;
+  radial -= radial.dot(normal) * normal;
+  radial = radial.norm() > 1e-12 ? Eigen::Vector3d(radial.normalized()) : arc.x;
+  Eigen::Matrix3d r;
+  r.col(0) = radial;
+  r.col(1) = normal.cross(radial);
+  r.col(2) = normal;
+  return r;
+}
+
+Eigen::Vector3d OrientationTorque(const Eigen::Matrix3d& tool, const Eigen::Matrix3d& target) {
+  const Eigen::AngleAxisd turn(target * tool.transpose());
+  return turn.angle() * turn.axis();
 }
 
 Eigen::Matrix3d AlignNearestAxis(const Eigen::Matrix3d& tool, const Eigen::Vector3d& normal) {

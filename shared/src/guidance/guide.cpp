@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -124,19 +125,27 @@ std::shared_ptr<const FieldSet> FieldSet::Compile(const core::FixtureMap& fixtur
   for (const auto& [name, f] : fixtures) {
     if (f.deleted || !Guides(f.kind)) continue;
     core::KindRegistry::Builtin().Validate(f);
+    const core::ParentChain chain = core::WalkParents(name, fixtures);
     core::Pose world;
+    std::optional<core::Pose> link_pose;
     try {
-      world = core::ResolveInWorld(name, fixtures, links ? links : no_links);
+      world = core::ResolveInWorld(chain, links ? links : no_links);
+      if (chain.end == core::ParentChain::End::kLink) link_pose = links(chain.end_name);
     } catch (const std::invalid_argument& e) {
       if (skipped) skipped->push_back(name + ": " + e.what());
       continue;
     }
     GuideFixture g;
+    if (link_pose) {
+      // Kept in the link's frame, so that the feature follows the link as it moves.
+      g.link = chain.end_name;
+      g.local = FeatureOf(f, chain.InEndFrame());
+    }
     g.name = name;
     g.kind = f.kind;
     g.mode = ModeOf(Text(f, "mode"));
     g.pairing = PairingOf(f.kind, g.mode);
-    g.feature = FeatureOf(f, world);
+    g.feature = link_pose ? Transformed(g.local, link_pose->ToIsometry()) : FeatureOf(f, world);
     g.activation_distance = Num(f, "activation_distance");
     g.k1 = Num(f, "k1");
     g.k2 = Num(f, "k2");
@@ -167,6 +176,18 @@ std::shared_ptr<const FieldSet> FieldSet::FromFixtures(std::vector<GuideFixture>
   const auto& f = set->fixtures_;
   std::sort(set->by_name_.begin(), set->by_name_.end(),
             [&](int a, int b) { return f[a].name < f[b].name; });
+  set->moves_ =
+      std::any_of(f.begin(), f.end(), [](const GuideFixture& g) { return !g.link.empty(); });
+  return set;
+}
+
+std::shared_ptr<const FieldSet> FieldSet::Moved(const core::LinkPoseProvider& links) const {
+  auto set = std::make_shared<FieldSet>(*this);
+  if (!moves_ || !links) return set;
+  for (GuideFixture& g : set->fixtures_) {
+    if (g.link.empty()) continue;
+    if (const auto pose = links(g.link)) g.feature = Transformed(g.local, pose->ToIsometry());
+  }
   return set;
 }
 
@@ -190,11 +211,15 @@ bool Conditions::Holds(const std::string& fact) const {
   return std::binary_search(facts.begin(), facts.end(), fact);
 }
 
-void Conditions::SetFact(const std::string& name, bool holds) {
+void CheckFactName(const std::string& name) {
   if (!IsFactName(name)) {
     throw std::invalid_argument("a fact name has letters, digits, _ . - only (got \"" + name +
                                 "\")");
   }
+}
+
+void Conditions::SetFact(const std::string& name, bool holds) {
+  CheckFactName(name);
   const auto it = std::lower_bound(facts.begin(), facts.end(), name);
   const bool present = it != facts.end() && *it == name;
   if (holds && !present) facts.insert(it, name);
@@ -339,6 +364,9 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
     const bool context_ok = f.context.empty() || cond.Holds(f.context) != f.context_negated;
     st.level =
         tool_ok && context_ok ? std::min(1.0, st.level + ramp) : std::max(0.0, st.level - ramp);
+    // The clue follows a C1 smoothstep of the ramp: its rate of change starts and ends
+    // at zero, so that a condition changing never kinks the force either.
+    const double level = st.level * st.level * (3 - 2 * st.level);
     const Closest c = ClosestOn(f.feature, p);
     slot.distance[i] = c.distance;
     const double ta = f.activation_distance;
@@ -356,14 +384,20 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
     }
     const double w = Weight(c.distance, f.k1, f.k2);
     const double blend = BlendOut(c.distance, (1 - options_.blend_fraction) * ta, ta);
-    const Eigen::Vector3d pull = st.level * blend * w * f.k * (c.point - p);
+    const Eigen::Vector3d pull = level * blend * w * f.k * (c.point - p);
     switch (f.mode) {
       case Mode::kAttractive: {
         out.force += pull;
         if (f.pairing == Pairing::kSurfaceSurface || f.pairing == Pairing::kClosestSurfaceSurface) {
           const Eigen::Vector3d n =
               f.feature.shape == Feature::Shape::kRectangle ? f.feature.rotation.col(2) : c.normal;
-          out.torque += st.level * blend * w * f.k * lever2 * FaceAlignmentTorque(tool, n);
+          out.torque += level * blend * w * f.k * lever2 * FaceAlignmentTorque(tool, n);
+        } else if (f.pairing == Pairing::kPointPath && c.piece >= 0 &&
+                   f.feature.pieces[static_cast<std::size_t>(c.piece)].arc) {
+          // On an arc the Path kind constrains the whole frame, not only the point.
+          const Eigen::Matrix3d target =
+              ArcFrame(f.feature.pieces[static_cast<std::size_t>(c.piece)], c.point);
+          out.torque += level * blend * w * f.k * lever2 * OrientationTorque(tool, target);
         }
         if (f.snap_distance > 0 && st.level >= 1 && c.distance < f.snap_distance &&
             (snap_candidate < 0 || c.distance < snap_candidate_d)) {
@@ -378,11 +412,11 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
         // A plane without volume is a one-sided wall: it always pushes along its
         // normal, by the distance to its extent, so that nothing jumps at its rim.
         if (f.feature.shape == Feature::Shape::kBox && f.feature.half.z() > 0) {
-          out.force += st.level * f.k * (ta - c.height) * c.normal;
+          out.force += level * f.k * (ta - c.height) * c.normal;
         } else if (surface) {
-          out.force += st.level * f.k * (ta - c.distance) * f.feature.rotation.col(2);
+          out.force += level * f.k * (ta - c.distance) * f.feature.rotation.col(2);
         } else {
-          out.force += st.level * f.k * (ta - c.distance) * c.normal;
+          out.force += level * f.k * (ta - c.distance) * c.normal;
         }
         break;
       }
@@ -395,7 +429,7 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
                                         : c.normal;
           double push = f.k * depth;
           if (depth > f.travel) push += 10 * f.k * (depth - f.travel);
-          out.force += st.level * push * n;
+          out.force += level * push * n;
           if (st.armed && st.level >= 1) {
             st.armed = false;
             slot.fired[out.fired_count++] = CommandFired{static_cast<int>(i), t_s};
@@ -435,6 +469,11 @@ const GuideOutput& Guide::Tick(const core::Pose& hand, double hand_speed, double
       if (n.squaredNorm() > 0) {
         out.commanded.orientation = Eigen::Quaterniond(AlignNearestAxis(tool, n)).normalized();
       }
+    } else if (f.pairing == Pairing::kPointPath && c.piece >= 0 &&
+               f.feature.pieces[static_cast<std::size_t>(c.piece)].arc) {
+      out.commanded.orientation =
+          Eigen::Quaterniond(ArcFrame(f.feature.pieces[static_cast<std::size_t>(c.piece)], c.point))
+              .normalized();
     }
   }
   return out;

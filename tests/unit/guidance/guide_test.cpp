@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <random>
 
 // Counts the allocations of the thread that asks (to check Tick makes none).
 namespace {
@@ -141,28 +142,34 @@ TEST(GuideTest, AToolOrContextConditionRampsTheClueInAndOut) {
   Conditions c = Conditions::ForTool("impact_wrench");
   c.SetFact("hole_has_bolt", true);
   guide.SetConditions(c);
-  // Ramped in over blend_time_s (0.2 s): no tick changes it by more than 1 ms / 0.2 s.
+  // Ramped in over blend_time_s (0.3 s) by a smoothstep: no tick changes it by more than
+  // 1.5 ms / 0.3 s of its full value, and the first and last ticks of the ramp by far less.
   const double full = 200 * Weight(0.01, 1e4, 2) * 0.01;
-  double last = 0, max_step = 0;
-  for (int i = 0; i < 400; ++i) {
+  const double t_blend = guide.options().blend_time_s;
+  EXPECT_EQ(t_blend, 0.3);
+  double last = 0, max_step = 0, first_step = -1;
+  for (int i = 0; i < 600; ++i) {
     t += 1e-3;
     const double f = guide.Tick(hand, 0, t).force.norm();
+    if (i == 0) first_step = f;
     max_step = std::max(max_step, std::abs(f - last));
     last = f;
   }
   EXPECT_NEAR(last, full, 1e-9);
-  EXPECT_LE(max_step, full * 1e-3 / 0.2 + 1e-9);
+  EXPECT_LE(max_step, full * 1.5e-3 / t_blend + 1e-9);
+  EXPECT_GT(max_step, full * 1.4e-3 / t_blend);
+  EXPECT_LT(first_step, 0.05 * max_step) << "a smoothstep starts flat";
   // The wrong tool: out again, as smoothly.
   guide.SetConditions(Conditions::ForTool("drill"));
   max_step = 0;
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 0; i < 600; ++i) {
     t += 1e-3;
     const double f = guide.Tick(hand, 0, t).force.norm();
     max_step = std::max(max_step, std::abs(f - last));
     last = f;
   }
   EXPECT_EQ(last, 0);
-  EXPECT_LE(max_step, full * 1e-3 / 0.2 + 1e-9);
+  EXPECT_LE(max_step, full * 1.5e-3 / t_blend + 1e-9);
 }
 
 TEST(GuideTest, ANegatedContextActsWhileTheFactDoesNotHold) {
@@ -313,6 +320,77 @@ TEST(GuideTest, TickNeitherAllocatesNorFreesAlsoAcrossASwap) {
   g_counting = false;
   EXPECT_EQ(g_allocations, 0);
   EXPECT_EQ(guide.set()->size(), 49u);
+}
+
+TEST(GuideTest, OnAnArcTheToolIsTurnedOntoThePathKindsFrame) {
+  // A line, then a half circle, in a tilted fixture frame.
+  const Pose pose = Pose::FromXyzRpy(0.05, 0.02, 0.1, 0.3, -0.2, 0.4);
+  const core::Fixture f = MakeFixture(
+      "Path", "P", {{"points", "0 0 0; 0.1 0 0; 0.2 0.1 0; 0.1 0.2 0"}, {"arcs", "2"}}, pose);
+  // The reference: the kind's own constraint on the arc, brute-forced over its angle.
+  const auto constraints = core::test::ConstraintsOf(f, pose);
+  const core::Tsr* arc = nullptr;
+  for (const auto& c : constraints) {
+    if (c.name == "on_segment1") arc = &c.tsr;
+  }
+  ASSERT_NE(arc, nullptr);
+  const auto set = SetOf({f});
+  const Feature& feature = set->fixtures()[0].feature;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.03, 0.03);
+  int on_arc = 0;
+  for (int i = 0; i < 200; ++i) {
+    // Queries around the arc, some beyond its ends.
+    const double angle = -0.5 + (M_PI + 1.0) * i / 200.0;
+    const Eigen::Vector3d p =
+        pose.ToIsometry() * Eigen::Vector3d(0.1 + 0.1 * std::sin(angle) + u(rng),
+                                            0.1 - 0.1 * std::cos(angle) + u(rng), u(rng));
+    const Closest c = ClosestOn(feature, p);
+    ASSERT_GE(c.piece, 0);
+    if (!feature.pieces[static_cast<std::size_t>(c.piece)].arc) continue;
+    core::Pose best;
+    double best_d = 1e9;
+    for (int k = 0; k <= 20000; ++k) {
+      Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+      w[5] = arc->bounds(5, 1) * k / 20000.0;
+      const core::Pose on = arc->PoseAt(w);
+      if ((on.position - p).norm() < best_d) {
+        best_d = (on.position - p).norm();
+        best = on;
+      }
+    }
+    EXPECT_NEAR(best_d, c.distance, 1e-4) << p.transpose();
+    ++on_arc;
+    const Eigen::Matrix3d frame =
+        ArcFrame(feature.pieces[static_cast<std::size_t>(c.piece)], c.point);
+    EXPECT_LT((frame - best.orientation.toRotationMatrix()).norm(), 1e-3) << p.transpose();
+    EXPECT_TRUE(arc->Contains(core::Pose{c.point, Eigen::Quaterniond(frame)}, 1e-9));
+  }
+  EXPECT_GT(on_arc, 100);
+
+  // In the guide: a torque that turns the tool onto the frame, zero on it, and a
+  // snap that commands the frame as well as the point.
+  Guide guide;
+  guide.Publish(set);
+  const Eigen::Vector3d on =
+      ClosestOn(feature, pose.ToIsometry() * Eigen::Vector3d(0.2, 0.1, 0.0)).point;
+  const Eigen::Matrix3d target = ArcFrame(feature.pieces[1], on);
+  const Eigen::Matrix3d tilted =
+      target * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const auto hand = [&](const Eigen::Matrix3d& r, double offset) {
+    return core::Pose{on + offset * target.col(0), Eigen::Quaterniond(r)};
+  };
+  guide.Tick(hand(tilted, 0.01), 1, 0);
+  const GuideOutput& turned = guide.Tick(hand(tilted, 0.01), 1, 1.0);
+  ASSERT_EQ(turned.active_count, 1u);
+  // About the tool's x, back by 0.1 rad: along -target.col(0).
+  EXPECT_GT(turned.torque.normalized().dot(-target.col(0)), 1 - 1e-9) << turned.torque;
+  EXPECT_GT(turned.torque.norm(), 0);
+  EXPECT_LT(guide.Tick(hand(target, 0.01), 1, 1.001).torque.norm(), 1e-12);
+  const GuideOutput& snapped = guide.Tick(hand(tilted, 0.002), 0, 1.002);
+  EXPECT_EQ(snapped.snapped, 0);
+  EXPECT_LT((snapped.commanded.position - on).norm(), 1e-12);
+  EXPECT_LT((snapped.commanded.orientation.toRotationMatrix() - target).norm(), 1e-12);
 }
 
 TEST(GuideTest, RefusesBadInputNamingTheValue) {

@@ -56,6 +56,9 @@ struct Feature {
   std::vector<PathPiece> pieces;  ///< path
 };
 
+/** `feature` moved by `x`: its points and frame expressed where `x` is. */
+Feature Transformed(const Feature& feature, const Eigen::Isometry3d& x);
+
 /** The nearest point of a feature to a point. */
 struct Closest {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< on the feature (m, world)
@@ -67,6 +70,7 @@ struct Closest {
    * negative below the surface or inside the box) and whether it is over the surface. */
   double height = 0;
   bool over = false;
+  int piece = -1;  ///< path: the index of the nearest piece
 };
 
 /** The closest point of `feature` to `p` (world, m). Allocation-free. */
@@ -78,6 +82,15 @@ Closest ClosestOn(const Feature& feature, const Eigen::Vector3d& p);
  * orientation: where two faces are equally near the clue fades to zero instead of
  * jumping from one to the other. */
 Eigen::Vector3d FaceAlignmentTorque(const Eigen::Matrix3d& tool, const Eigen::Vector3d& normal);
+
+/** The frame the Path kind's arc constraint asks of the tool at point `on` of `arc`:
+ * x radially outwards from the centre, z along the arc's normal, y along the arc. */
+Eigen::Matrix3d ArcFrame(const PathPiece& arc, const Eigen::Vector3d& on);
+
+/** The orientation clue towards a fully constrained frame: the rotation vector (rad,
+ * world) that turns `tool` onto `target`, i.e. the torque per unit rotational stiffness.
+ * Continuous wherever the two differ by less than half a turn. */
+Eigen::Vector3d OrientationTorque(const Eigen::Matrix3d& tool, const Eigen::Matrix3d& target);
 
 /** The smallest rotation of `tool` that puts its axis nearest to +-`normal` exactly along it. */
 Eigen::Matrix3d AlignNearestAxis(const Eigen::Matrix3d& tool, const Eigen::Vector3d& normal);

@@ -31,6 +31,10 @@ struct GuideFixture {
   int tool = -1;                 ///< index into core::KnownTools(), -1: any tool
   std::string context;           ///< fact name, empty: always
   bool context_negated = false;  ///< context "!fact": the fact must not hold
+  /** The robot link the fixture rides on (its parent chain ends there), empty: the
+   * world. Its `feature` is then `local` placed at the link's latest pose. */
+  std::string link;
+  Feature local;  ///< the feature in the link's frame (link fixtures only)
 };
 
 /** An immutable set of guiding fixtures, compiled from fixtures once, shared with
@@ -40,13 +44,23 @@ class FieldSet {
   /** The fixtures of `fixtures` that can guide (Point, Line, Path, Surface,
    * ClosestSurface), resolved in the world; others are left out. A live guiding
    * fixture whose world pose cannot be resolved (a missing parent, an unknown
-   * link) is left out too, with the reason in `skipped` ("NAME: why").
+   * link) is left out too, with the reason in `skipped` ("NAME: why"). A fixture
+   * whose chain ends at a robot link is placed at that link's pose from `links`
+   * and remembers the link, so that Moved() can follow it.
    * @throws std::invalid_argument if a guiding fixture does not validate. */
   static std::shared_ptr<const FieldSet> Compile(const core::FixtureMap& fixtures,
                                                  const core::LinkPoseProvider& links = nullptr,
                                                  std::vector<std::string>* skipped = nullptr);
   /** A set from fixtures compiled elsewhere (tests, benchmarks). */
   static std::shared_ptr<const FieldSet> FromFixtures(std::vector<GuideFixture> fixtures);
+
+  /** This set with every fixture that rides on a robot link placed at the link's
+   * pose from `links` (one that `links` does not know stays where it was); the
+   * others are unchanged. Allocates: call it from outside Guide::Tick, e.g. as each
+   * robot state arrives, and Publish() the result. */
+  std::shared_ptr<const FieldSet> Moved(const core::LinkPoseProvider& links) const;
+  /** Whether any fixture rides on a robot link. */
+  bool moves() const { return moves_; }
 
   /** Whether fixtures of `kind` can guide the hand. */
   static bool Guides(const std::string& kind);
@@ -59,7 +73,12 @@ class FieldSet {
  private:
   std::vector<GuideFixture> fixtures_;
   std::vector<int> by_name_;  // indices sorted by name
+  bool moves_ = false;
 };
+
+/** @throws std::invalid_argument "a fact name has letters, digits, _ . - only (got \"X\")"
+ * unless `name` is a fact name. */
+void CheckFactName(const std::string& name);
 
 /** What activation knows besides the tool's position: the tool in the hand and
  * the world-model facts operators set ("hole_has_bolt"). */
@@ -76,11 +95,12 @@ struct Conditions {
 
 struct GuideOptions {
   /** Attractive clues fade in over the outer part of the activation distance, from
-   * (1 - blend_fraction) T_a to T_a. */
+   * (1 - blend_fraction) T_a to T_a, by a C1 smoothstep (BlendOut). */
   double blend_fraction = 0.2;
   /** s for a fixture to come fully in or go out when its tool or context condition
-   * changes (the clue is ramped, never switched). */
-  double blend_time_s = 0.2;
+   * changes: the clue is ramped by a C1 smoothstep over this time, never switched, so
+   * that no 1 ms tick changes it by more than 1.5 ms / blend_time_s of its full value. */
+  double blend_time_s = 0.3;
   /** m/s: the hand "rests" below this speed (snapping engages only then). */
   double rest_speed = 0.03;
   /** A snap releases once the hand is this many snap distances from the feature. */
