@@ -2,6 +2,7 @@
 #include <jig/idl/activityPubSubTypes.h>
 #include <jig/idl/chatPubSubTypes.h>
 #include <jig/idl/executorPubSubTypes.h>
+#include <jig/idl/factPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
 #include <jig/idl/worldPubSubTypes.h>
@@ -62,6 +63,8 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                               dds::ExecutorStatusReaderQos(),
                                               dds::ExecutorStatusWriterQos()),
       Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
+      Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(),
+                                    dds::FactsWriterQos()),
   };
   return topics;
 }

@@ -114,4 +114,9 @@ DataWriterQos ChatWriterQos() {
 
 DataReaderQos ChatReaderQos() { return Transcript(DATAREADER_QOS_DEFAULT); }
 
+// Several operators set one fact, as several write one fixture: the same QoS and the same
+// reason for keeping every sample on the reader's side.
+DataWriterQos FactsWriterQos() { return FixturesWriterQos(); }
+DataReaderQos FactsReaderQos() { return FixturesReaderQos(); }
+
 }  // namespace jig::dds

@@ -117,7 +117,8 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // then the robot's state and status, which the next sample supersedes.
   sizing.priorities = {
       {"jig/estop", -10},       {"jig/executor_commands", -10}, {"jig/fixtures", 0},
-      {"jig/plan_requests", 0}, {"jig/plan_results", 0},        {"jig/activity", 2},
+      {"jig/plan_requests", 0}, {"jig/plan_results", 0},        {"jig/facts", 0},
+      {"jig/activity", 2},
       {"jig/chat", 3},          {"jig/world_map", 5},           {"jig/executor_status", 8},
       {"jig/robot_state", 10},
   };

@@ -135,7 +135,7 @@ TEST(LinkFilterTest, PrioritiesNameJigsTopics) {
   const std::vector<std::string> topics = {
       kFixturesTopic,    kActivityTopic,   kWorldMapTopic,         kPlanRequestsTopic,
       kPlanResultsTopic, kRobotStateTopic, kExecutorCommandsTopic, kExecutorStatusTopic,
-      kChatTopic,        kEStopTopic};
+      kChatTopic,        kEStopTopic,      kFactsTopic};
   ASSERT_EQ(s.priorities.size(), topics.size());
   for (const auto& p : s.priorities) {
     EXPECT_NE(std::find(topics.begin(), topics.end(), p.topic), topics.end()) << p.topic;

@@ -54,6 +54,7 @@ TEST_F(SecurityTest, AnOperatorLoadsItsRoleAndTheTopicsItMayWrite) {
   EXPECT_EQ(alice.writable_topics, (std::vector<std::string>{"jig/chat", "jig/estop"}));
   EXPECT_TRUE(alice.MayWrite("jig/chat"));
   EXPECT_FALSE(alice.MayWrite("jig/fixtures"));
+  EXPECT_EQ(alice.WriteRefusal("jig/facts"), "operator 'alice' (observer) may not write facts");
   EXPECT_EQ(alice.WriteRefusal("jig/fixtures"),
             "operator 'alice' (observer) may not write fixtures");
   // Room for the largest handshake of the deployment (5400 bytes passed between a
@@ -66,6 +67,7 @@ TEST_F(SecurityTest, AnOperatorLoadsItsRoleAndTheTopicsItMayWrite) {
   EXPECT_EQ(bob.role, "fixturer");
   EXPECT_TRUE(bob.MayWrite("jig/fixtures"));
   EXPECT_TRUE(bob.MayWrite("jig/activity"));
+  EXPECT_TRUE(bob.MayWrite("jig/facts"));
   EXPECT_TRUE(bob.MayWrite("jig/estop"));
   EXPECT_FALSE(bob.MayWrite("jig/executor_commands"));
   EXPECT_EQ(bob.WriteRefusal("jig/executor_commands"),

@@ -19,6 +19,8 @@ inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
 inline constexpr const char* kEStopTopic = "jig/estop";
 inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
 inline constexpr const char* kChatTopic = "jig/chat";
+/** World-model facts operators set (FactMsg, one instance per fact name). */
+inline constexpr const char* kFactsTopic = "jig/facts";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -64,5 +66,11 @@ inline constexpr int kChatTranscriptLines = 256;
  * number of lines; a late joiner hears the latest ones). */
 eprosima::fastdds::dds::DataWriterQos ChatWriterQos();
 eprosima::fastdds::dds::DataReaderQos ChatReaderQos();
+
+/** Facts: reliable, transient-local (a late joiner gets every fact), the latest setting
+ * per fact kept by each writer; readers keep every sample until the latest-wins rule has
+ * seen it (several operators set one fact). */
+eprosima::fastdds::dds::DataWriterQos FactsWriterQos();
+eprosima::fastdds::dds::DataReaderQos FactsReaderQos();
 
 }  // namespace jig::dds
