@@ -122,9 +122,13 @@ const std::vector<Client::Command>& Client::Commands() {
        "The view the hand works through: motion on the device follows the screen (x right, y "
        "up, z out of it), scaled by 1/Z; clue forces scale by Z.",
        &Client::CameraCommand, Needs::kExecutor},
-      {"fact", "fact NAME true|false",
-       "Sets a world-model fact that fixtures' context conditions read (e.g. hole_has_bolt).",
-       &Client::Fact, Needs::kExecutor},
+      {"fact", "fact [NAME true|false | NAME=true|false]",
+       "Sets a world-model fact for every operator (fixtures' context conditions read it, e.g. "
+       "context=hole1.has_bolt); without a NAME, lists the facts and who set them.",
+       &Client::Fact, Needs::kSession},
+      {"wait fact", "wait fact NAME true|false [timeout=S]",
+       "Waits until fact NAME is set to that value (by any operator). Default timeout 10 s.",
+       &Client::WaitFact, Needs::kSession},
       {"gripper", "gripper open|close", "Opens or closes the gripper.", &Client::Gripper,
        Needs::kExecutor},
       {"queue", "queue", "The running segment and the queue.", &Client::Queue, Needs::kExecutor},
@@ -389,6 +393,30 @@ void Printer::ChatEvent(const dds::ChatLine& line) {
     return;
   }
   Emit("> " + line.operator_name + ": " + line.text);
+}
+
+void Printer::FactEvent(const dds::FactSetting& fact) {
+  if (json_) {
+    EmitJson({{"type", "event"},
+              {"event", "fact"},
+              {"operator", fact.operator_name},
+              {"fact", fact.name},
+              {"holds", fact.holds}});
+    return;
+  }
+  Emit("* " + fact.operator_name + ": " + fact.name + (fact.holds ? " holds" : " does not hold"));
+}
+
+void Printer::Fired(const std::string& fixture, const std::string& action, double time_s) {
+  if (json_) {
+    EmitJson({{"type", "event"},
+              {"event", "fired"},
+              {"fixture", fixture},
+              {"action", action},
+              {"time_s", time_s}});
+    return;
+  }
+  Emit(fmt::format("* {} pressed: {} (at {} s)", fixture, action, core::FormatFixed(time_s, 2)));
 }
 
 void Printer::Event(const dds::SessionEvent& e) {

@@ -42,7 +42,7 @@ std::string Newtons(const Eigen::Vector3d& f) {
 Client::~Client() = default;
 
 HandSession& Client::Hand() {
-  if (!hand_) hand_ = std::make_unique<HandSession>(session_, *executor_);
+  if (!hand_) hand_ = std::make_unique<HandSession>(session_, *executor_, facts_, model_);
   return *hand_;
 }
 
@@ -60,12 +60,7 @@ bool Client::HandStart(Call& call) {
   WaitForExecutor();
   HandSession& hand = Hand();
   hand.Start(kind, tool);
-  hand.OnFired([this](const FiredCommand& f) {
-    if (!printer_.json()) {
-      printer_.Text(
-          fmt::format("* {} pressed: {} (at {} s)", f.fixture, f.action, FormatFixed(f.time_s, 2)));
-    }
-  });
+  hand.OnFired([this](const FiredCommand& f) { printer_.Fired(f.fixture, f.action, f.time_s); });
   std::string human = fmt::format("hand started: device {}, tool {}", device, tool);
   if (kind != guidance::DeviceKind::kSim) {
     human += "; no force feedback: clue forces move the hand (admittance) and are printed";
@@ -194,14 +189,96 @@ bool Client::CameraCommand(Call& call) {
   return true;
 }
 
+namespace {
+
+// NAME true|false or NAME=true|false, from the words after the command's.
+std::pair<std::string, bool> FactWords(const std::vector<std::string>& w, std::size_t first,
+                                       const std::string& usage) {
+  std::string name, value;
+  if (w.size() == first + 1 && w[first].find('=') != std::string::npos) {
+    name = w[first].substr(0, w[first].find('='));
+    value = w[first].substr(w[first].find('=') + 1);
+  } else if (w.size() == first + 2) {
+    name = w[first];
+    value = w[first + 1];
+  } else {
+    throw std::invalid_argument("usage: " + usage);
+  }
+  guidance::CheckFactName(name);
+  if (value != "true" && value != "false") {
+    throw std::invalid_argument("a fact is true or false (got '" + value + "' for " + name +
+                                "; usage: " + usage + ")");
+  }
+  return {name, value == "true"};
+}
+
+}  // namespace
+
 bool Client::Fact(Call& call) {
   const auto& w = call.words;
-  if (w.size() != 3 || (w[2] != "true" && w[2] != "false")) {
-    throw std::invalid_argument("usage: " + UsageOf("fact"));
+  if (w.size() == 1) {
+    Json list = Json::array();
+    std::string human;
+    if (facts_) {
+      for (const auto& [name, f] : facts_->settings()) {
+        list.push_back({{"fact", name}, {"holds", f.holds}, {"operator", f.operator_name}});
+        human += fmt::format("{}{} {} (set by {})", human.empty() ? "" : "\n", name,
+                             f.holds ? "holds" : "does not hold", f.operator_name);
+      }
+    } else if (hand_) {
+      for (const auto& name : hand_->facts()) {
+        list.push_back({{"fact", name}, {"holds", true}, {"operator", ""}});
+        human += (human.empty() ? "" : "\n") + name + " holds";
+      }
+    }
+    printer_.Result("fact", true, human.empty() ? "no fact is set" : human, {{"facts", list}}, "");
+    return true;
   }
-  Hand().SetFact(w[1], w[2] == "true");
-  printer_.Result("fact", true, w[1] + (w[2] == "true" ? " holds" : " does not hold"),
-                  {{"fact", w[1]}, {"holds", w[2] == "true"}, {"facts", Hand().facts()}}, "");
+  const auto [name, holds] = FactWords(w, 1, UsageOf("fact"));
+  std::vector<std::string> holding;
+  if (facts_) {
+    facts_->Set(name, holds);
+    if (hand_) hand_->SyncFacts();
+    holding = facts_->holding();
+  } else {
+    Hand().SetFact(name, holds);
+    holding = Hand().facts();
+  }
+  printer_.Result("fact", true, name + (holds ? " holds" : " does not hold"),
+                  {{"fact", name}, {"holds", holds}, {"facts", holding}}, "");
+  return true;
+}
+
+bool Client::WaitFact(Call& call) {
+  double timeout = 10;
+  std::vector<std::string> w = call.words;
+  if (w.size() > 3 && w.back().rfind("timeout=", 0) == 0) {
+    if (!core::ParseNumberToken(w.back().substr(8), false, &timeout) || timeout < 0) {
+      throw std::invalid_argument("timeout must be a number of seconds >= 0 (got '" +
+                                  w.back().substr(8) + "')");
+    }
+    w.pop_back();
+  }
+  const auto [name, holds] = FactWords(w, 2, UsageOf("wait fact"));
+  if (!facts_) throw std::runtime_error("facts are not shared in this client");
+  std::string who;
+  const bool ok = facts_->WaitUntil(
+      [&, name = name, holds = holds](const std::map<std::string, dds::FactSetting>& facts) {
+        const auto it = facts.find(name);
+        if (it == facts.end() ? holds : it->second.holds != holds) return false;
+        who = it == facts.end() ? "" : it->second.operator_name;
+        return true;
+      },
+      std::chrono::milliseconds(static_cast<long long>(timeout * 1000)));
+  if (!ok) {
+    throw std::runtime_error(fmt::format("timed out after {} s waiting for {} to be {}",
+                                         core::FormatNumber(timeout), name, holds));
+  }
+  if (hand_) hand_->SyncFacts();
+  printer_.Result(
+      "wait fact", true,
+      name + (holds ? " holds" : " does not hold") + (who.empty() ? "" : " (set by " + who + ")"),
+      {{"fact", name}, {"holds", holds}, {"operator", who}}, "");
   return true;
 }
 

@@ -21,6 +21,7 @@ constexpr auto kTick = std::chrono::milliseconds(1);
 constexpr int kSendEveryTicks = 40;      // the executor gets the commanded pose at 25 Hz
 constexpr int kRefreshEveryTicks = 200;  // fixture edits reach the hand within 0.2 s
 constexpr int kSnapshotEveryTicks = 20;
+constexpr int kPlaceEveryTicks = 10;  // fixtures on robot links follow the state at 100 Hz
 
 Eigen::Vector3d RotationVector(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa(q.normalized());
@@ -149,8 +150,23 @@ std::unique_ptr<guidance::HandDevice> OpenSpacenav() {
 
 // ---------------------------------------------------------------------------
 
-HandSession::HandSession(dds::FixtureSession& fixtures, dds::ExecutorClient& executor)
-    : fixtures_(fixtures), executor_(executor) {}
+HandSession::HandSession(dds::FixtureSession& fixtures, dds::ExecutorClient& executor,
+                         dds::FactChannel* facts, const robot::RobotModel* model)
+    : fixtures_(fixtures), executor_(executor), shared_facts_(facts), model_(model) {}
+
+core::LinkPoseProvider HandSession::Links() const {
+  if (model_ == nullptr) return nullptr;
+  const dds::RobotStateView state = executor_.state();
+  if (!state.valid || state.q.size() != model_->num_variables()) return nullptr;
+  const robot::RobotModel* model = model_;
+  const Eigen::VectorXd q = state.q;
+  const Eigen::Isometry3d base = state.base().ToIsometry();
+  return [model, q, base](const std::string& link) -> std::optional<core::Pose> {
+    const int index = model->LinkIndex(link);
+    if (index < 0) return std::nullopt;
+    return core::Pose::FromIsometry(model->LinkPose(q, index, base));
+  };
+}
 
 HandSession::~HandSession() { Stop(); }
 
@@ -207,6 +223,7 @@ void HandSession::Start(guidance::DeviceKind kind, const std::string& tool) {
     unsent_ = false;
     fired_.clear();
     compiled_from_.clear();
+    compiled_.reset();
     snapshot_ = HandStatus{};
     snapshot_.device = device_name_;
     snapshot_.tool = spec.name;
@@ -246,6 +263,24 @@ void HandSession::SetFact(const std::string& name, bool holds) {
   std::lock_guard<std::mutex> lock(mutex_);
   guidance::Conditions next = conditions_;
   next.SetFact(name, holds);
+  conditions_ = next;
+  guide_.SetConditions(next);
+}
+
+void HandSession::SyncFacts() {
+  if (shared_facts_ == nullptr) return;
+  const std::vector<std::string> holding = shared_facts_->holding();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (holding == conditions_.facts) return;
+  guidance::Conditions next = conditions_;
+  next.facts.clear();
+  for (const std::string& name : holding) {
+    try {
+      next.SetFact(name, true);
+    } catch (const std::invalid_argument&) {
+      // Another implementation's writer may send any name; no fixture can name it.
+    }
+  }
   conditions_ = next;
   guide_.SetConditions(next);
 }
@@ -290,6 +325,7 @@ bool HandSession::WaitSettled(std::chrono::milliseconds timeout,
 }
 
 void HandSession::Refresh() {
+  SyncFacts();
   core::FixtureMap fixtures;
   fixtures_.Read([&](const core::FixtureStore& store) { fixtures = store.all(); });
   {
@@ -299,7 +335,7 @@ void HandSession::Refresh() {
   std::vector<std::string> skipped;
   std::shared_ptr<const guidance::FieldSet> set;
   try {
-    set = guidance::FieldSet::Compile(fixtures, nullptr, &skipped);
+    set = guidance::FieldSet::Compile(fixtures, Links(), &skipped);
   } catch (const std::invalid_argument& e) {
     // Kept out until it is fixed; the hand goes on with the set it has.
     std::lock_guard<std::mutex> lock(mutex_);
@@ -308,8 +344,20 @@ void HandSession::Refresh() {
   }
   guide_.Publish(set);
   std::lock_guard<std::mutex> lock(mutex_);
+  compiled_ = set;
   compiled_from_ = std::move(fixtures);
   skipped_ = std::move(skipped);
+}
+
+void HandSession::Place() {
+  std::shared_ptr<const guidance::FieldSet> compiled;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    compiled = compiled_;
+  }
+  if (!compiled || !compiled->moves()) return;
+  const core::LinkPoseProvider links = Links();
+  if (links) guide_.Publish(compiled->Moved(links));
 }
 
 void HandSession::Send(bool force) {
@@ -402,6 +450,7 @@ void HandSession::Loop() {
     }
     if (tick % kSendEveryTicks == 0) Send(false);
     if (tick % kRefreshEveryTicks == 0) Refresh();
+    if (tick % kPlaceEveryTicks == 0) Place();
   }
 }
 

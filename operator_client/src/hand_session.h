@@ -5,8 +5,10 @@
 
 #include <jig/core/tools.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/fact_channel.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/guidance/hand.h>
+#include <jig/robot/robot_model.h>
 
 #include <atomic>
 #include <chrono>
@@ -92,7 +94,11 @@ struct HandStatus {
 
 class HandSession {
  public:
-  HandSession(dds::FixtureSession& fixtures, dds::ExecutorClient& executor);
+  /** `facts` (optional): the facts every operator shares, which activation reads.
+   * `model` (optional): the robot, whose links fixtures may ride on; they are placed
+   * from the latest robot state, so that they move with the robot. */
+  HandSession(dds::FixtureSession& fixtures, dds::ExecutorClient& executor,
+              dds::FactChannel* facts = nullptr, const robot::RobotModel* model = nullptr);
   ~HandSession();
   HandSession(const HandSession&) = delete;
   HandSession& operator=(const HandSession&) = delete;
@@ -107,8 +113,11 @@ class HandSession {
   /** @throws std::invalid_argument for a zoom that is not > 0. */
   void SetCamera(const core::Pose& pose, double zoom);
   guidance::CameraView camera() const;
-  /** @throws std::invalid_argument for a bad fact name. */
+  /** Sets a fact of this hand only (a client without shared facts).
+   * @throws std::invalid_argument for a bad fact name; nothing changes then. */
   void SetFact(const std::string& name, bool holds);
+  /** Takes the shared facts that hold now (also done every refresh). */
+  void SyncFacts();
   std::vector<std::string> facts() const;
 
   /** The hand intends a motion (device frame: m, rad) at `speed` (m/s in the world). */
@@ -130,9 +139,16 @@ class HandSession {
   void Loop();
   void Refresh();
   void Send(bool force);
+  /** Publishes the compiled set again with its link fixtures where the links are now. */
+  void Place();
+  /** The robot's links at its latest state (nothing known without a model or a state). */
+  core::LinkPoseProvider Links() const;
 
   dds::FixtureSession& fixtures_;
   dds::ExecutorClient& executor_;
+  dds::FactChannel* shared_facts_ = nullptr;
+  const robot::RobotModel* model_ = nullptr;
+  std::shared_ptr<const guidance::FieldSet> compiled_;  // as compiled, before Moved()
   guidance::Guide guide_;
   mutable std::mutex mutex_;
   guidance::CameraView camera_;

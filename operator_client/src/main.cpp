@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
     jig::dds::ChatChannel chat(participant, operator_name, author.session,
                                [events](const jig::dds::ChatLine& l) { events->ChatEvent(l); });
     client.SetChat(&chat);
+    jig::dds::FactChannel facts(participant, operator_name, author.session,
+                                [events](const jig::dds::FactSetting& f) { events->FactEvent(f); });
+    client.SetFacts(&facts);
     client.SetInterrupt(&terminal.stop());
     int status = 0;
     if (interactive) {
@@ -96,6 +99,7 @@ int main(int argc, char** argv) {
           terminal.RunScript(client, script_file.is_open() ? script_file : std::cin, stop_on_error);
     }
     terminal.Linger(started, session, chat);
+    facts.Flush(std::chrono::milliseconds(3000));
     return status;
   } catch (const std::exception& e) {
     std::cerr << "jig: " << e.what() << "\n";

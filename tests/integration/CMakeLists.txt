@@ -14,7 +14,10 @@ set(_integration_tests
   PlannedValveTurnRunsOnTheSimulatedRobot
   ExecutorRefusesASegmentWhoseFixtureMovedTooFar
   PlannerWithoutAWorldServiceRefusesUntilTheMapArrives
-  ASimulatedHandSnapsTheToolOntoAPointFixture)
+  ASimulatedHandSnapsTheToolOntoAPointFixture
+  AFactOneOperatorSetsActivatesAnotherOperatorsFixture
+  PressingThroughACommandSurfaceFiresItOnce
+  AFixtureOnTheGripperMovesWithTheRobot)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints

@@ -3,6 +3,7 @@
 #include <jig/client/command_line.h>
 #include <jig/dds/chat_channel.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/fact_channel.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/plan/plan_request.h>
@@ -44,6 +45,9 @@ class Printer {
   void PlanEvent(const plan::PlanResult& result);
   void ExecutorEvent(const dds::ExecutorEventView& event);
   void ChatEvent(const dds::ChatLine& line);
+  void FactEvent(const dds::FactSetting& fact);
+  /** A command fixture of the guided hand fired (`time_s` since the hand started). */
+  void Fired(const std::string& fixture, const std::string& action, double time_s);
 
  private:
   void Emit(const std::string& line);
@@ -76,6 +80,9 @@ class Client {
 
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
+
+  /** Shares `fact` with every operator (without it, facts stay in this client). */
+  void SetFacts(dds::FactChannel* facts) { facts_ = facts; }
 
   /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
   void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
@@ -179,6 +186,7 @@ class Client {
   bool HandMove(Call& call);
   bool CameraCommand(Call& call);
   bool Fact(Call& call);
+  bool WaitFact(Call& call);
   HandSession& Hand();
   void JogWithKeys();
 
@@ -189,6 +197,7 @@ class Client {
   dds::PlanClient* plans_ = nullptr;
   dds::ExecutorClient* executor_ = nullptr;
   dds::ChatChannel* chat_ = nullptr;
+  dds::FactChannel* facts_ = nullptr;
   std::int64_t last_motion_sent_ns_ = 0;  // wall clock of the last teleop/drive command
   const robot::RobotModel* model_ = nullptr;
   bool in_plan_block_ = false;  // between `plan {` and `}`
