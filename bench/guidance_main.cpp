@@ -28,6 +28,8 @@ constexpr const char* kFooter =
     "evaluation of all of them), per_fixture_ns (tick_p50_us / fixtures), max_force_step_n\n"
     "(largest change of the clue between 1 ms ticks along a path where fixtures activate\n"
     "and deactivate), steady_force_step_n (the same, away from any switching),\n"
+    "switching_force_step_n (the same, on ticks where a fixture blends in or out: over\n"
+    "the outer fifth of its activation distance and over 0.3 s by C1 smoothsteps),\n"
     "switched_force_step_n (the same path with clues switched, not blended),\n"
     "aided_error_mm, unaided_error_mm (mean final commanded error of the simulated hand\n"
     "placing the tool on a point, with fixtures and without), aided_time_ratio (mean\n"
@@ -104,6 +106,7 @@ Timing TimeTicks(int fixtures, int ticks, std::mt19937_64& rng) {
 struct Steps {
   double max_n = 0;         // over every tick
   double steady_n = 0;      // over ticks away from any switching
+  double switching_n = 0;   // over ticks where a fixture switches
   double peak_force_n = 0;  // largest clue on the way
   int switching_ticks = 0;
 };
@@ -142,18 +145,30 @@ Steps ForceSteps(const guidance::GuideOptions& options) {
     }
     const GuideOutput& out =
         guide.Tick(Pose::FromXyzRpy(-0.1 + speed * t, 0, 0, 0, 0, 0), speed, t);
+    // A tick is switching when a fixture that acts is in its distance blend, or is
+    // ramping for the change of tool. A fixture whose tool is no longer in the hand
+    // acts no more once ramped out: its distance says nothing then (counting it
+    // put the steepest steady tick, a repulsive point passed at 1 cm, among the
+    // switching ones).
     bool switching = out.active_count != last_active;
+    const bool ramp_window =
+        toggled_at >= 0 && (i - toggled_at) * 1e-3 <= options.blend_time_s + 2e-3;
     for (std::size_t k = 0; k < out.set->size() && !switching; ++k) {
-      const double ta = out.set->fixtures()[k].activation_distance;
+      const guidance::GuideFixture& g = out.set->fixtures()[k];
+      const bool conditioned = g.tool >= 0;  // the drill's: out after the change
+      if (toggled_at >= 0 && conditioned && !ramp_window) continue;
+      const double ta = g.activation_distance;
       const double d = out.distance[k];
-      switching = d >= (1 - options.blend_fraction) * ta - 1e-3 && d <= ta + 1e-3;
+      if (d > ta + 1e-3) continue;
+      switching = (toggled_at >= 0 && conditioned && ramp_window) ||
+                  d >= (1 - options.blend_fraction) * ta - 1e-3;
     }
-    if (toggled_at >= 0 && (i - toggled_at) * 1e-3 <= options.blend_time_s + 2e-3) switching = true;
     const double step = (out.force - last).norm();
     if (i > 0) {
       steps.max_n = std::max(steps.max_n, step);
       if (switching) {
         ++steps.switching_ticks;
+        steps.switching_n = std::max(steps.switching_n, step);
       } else {
         steps.steady_n = std::max(steps.steady_n, step);
       }
@@ -271,7 +286,10 @@ int Main(int argc, char** argv) {
   std::cout << nlohmann::ordered_json{{"phase", "force_steps"},
                                       {"max_force_step_n", RoundTo(steps.max_n, 4)},
                                       {"steady_force_step_n", RoundTo(steps.steady_n, 4)},
+                                      {"switching_force_step_n", RoundTo(steps.switching_n, 4)},
                                       {"switching_ticks", steps.switching_ticks},
+                                      {"blend_fraction", blended.blend_fraction},
+                                      {"blend_time_s", blended.blend_time_s},
                                       {"peak_force_n", RoundTo(steps.peak_force_n, 3)},
                                       {"switched_force_step_n", RoundTo(raw.max_n, 4)}}
                    .dump()
@@ -317,6 +335,7 @@ int Main(int argc, char** argv) {
                                       {"per_fixture_ns", RoundTo(per_fixture_ns, 1)},
                                       {"max_force_step_n", RoundTo(steps.max_n, 4)},
                                       {"steady_force_step_n", RoundTo(steps.steady_n, 4)},
+                                      {"switching_force_step_n", RoundTo(steps.switching_n, 4)},
                                       {"switched_force_step_n", RoundTo(raw.max_n, 4)},
                                       {"aided_error_mm", RoundTo(aided_error, 3)},
                                       {"unaided_error_mm", RoundTo(unaided_error, 3)},
