@@ -114,9 +114,11 @@ const std::vector<Client::Command>& Client::Commands() {
        "The guided hand: active fixtures and their distances, the clue force, the snapped "
        "fixture, the commanded pose and the command fixtures fired.",
        &Client::HandStatus, Needs::kExecutor},
-      {"hand move", "hand move DX DY DZ [DROLL DPITCH DYAW] [speed=V] [timeout=S]",
+      {"hand move",
+       "hand move DX DY DZ [DROLL DPITCH DYAW] [speed=V] [timeout=S] [wait=true|false]",
        "The hand means to move by (m, rad) in the camera's screen frame (x right, y up, z "
-       "towards you), at V m/s (default 0.05, at most 0.1); waits until it is at rest.",
+       "towards you), at V m/s (default 0.05, at most 0.1); waits until it is at rest (for "
+       "at most S s, default 30) unless wait=false.",
        &Client::HandMove, Needs::kExecutor},
       {"camera", "camera [pose=\"x y z r p y\"] [zoom=Z]",
        "The view the hand works through: motion on the device follows the screen (x right, y "

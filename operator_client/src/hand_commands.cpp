@@ -1,6 +1,7 @@
 // The operator's guided hand: hand start/stop/status/move, camera and fact.
 #include <fmt/format.h>
 #include <jig/client/client.h>
+#include <jig/core/clock.h>
 #include <jig/core/text.h>
 #include <poll.h>
 #include <termios.h>
@@ -30,6 +31,45 @@ void OnlyOptions(const CommandLine& cmd, const std::vector<std::string>& allowed
 
 Json PoseJson(const core::Pose& p) { return p.ToString(); }
 
+// The byte read within `ms` on standard input, -1 if none came.
+int ReadByteWithin(int ms) {
+  pollfd pfd{STDIN_FILENO, POLLIN, 0};
+  unsigned char c = 0;
+  if (poll(&pfd, 1, ms) > 0 && read(STDIN_FILENO, &c, 1) == 1) return c;
+  return -1;
+}
+
+// After an Esc: the jogging key an arrow or page key stands for, 0 for a lone Esc
+// (leave), -1 for another sequence (ignored). Arrows move left/right/up/down on the
+// screen, Page Up/Down towards and away from you.
+int EscapeKey() {
+  const int first = ReadByteWithin(30);
+  if (first < 0) return 0;
+  if (first != '[' && first != 'O') return -1;
+  const int code = ReadByteWithin(30);
+  switch (code) {
+    case 'A':
+      return 'w';
+    case 'B':
+      return 's';
+    case 'C':
+      return 'd';
+    case 'D':
+      return 'a';
+    case '5':
+    case '6':
+      ReadByteWithin(30);  // the closing '~'
+      return code == '5' ? 'r' : 'f';
+    default:
+      // The rest of a longer sequence (function keys, modifiers), up to its end.
+      while (code >= 0 && code < 0x40) {
+        const int next = ReadByteWithin(30);
+        if (next < 0 || next >= 0x40) break;
+      }
+      return -1;
+  }
+}
+
 Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 std::string Newtons(const Eigen::Vector3d& f) {
@@ -46,7 +86,23 @@ HandSession& Client::Hand() {
   return *hand_;
 }
 
-std::string Client::PromptStatus() const { return hand_ ? hand_->PromptLine() : ""; }
+std::string Client::PromptStatus() const {
+  std::string line;
+  if (executor_ != nullptr && executor_->MatchedExecutors() > 0) {
+    const dds::ExecutorStatusView s = executor_->status();
+    if (s.valid) {
+      line = fmt::format("[{} {}, {} queued", s.mode, s.state, s.queue.size());
+      // The age of the newest robot state: what the link and the state rate delay it by.
+      const dds::RobotStateView state = executor_->state();
+      if (state.valid) {
+        const double age_s = static_cast<double>(core::WallClockNs() - state.stamp_ns) * 1e-9;
+        if (age_s >= 0.1) line += ", robot seen " + FormatFixed(age_s, 1) + " s ago";
+      }
+      line += "] ";
+    }
+  }
+  return line + (hand_ ? hand_->PromptLine() : "");
+}
 
 bool Client::HandStart(Call& call) {
   CommandLine& cmd = call.options();
@@ -132,7 +188,7 @@ bool Client::HandStatus(Call& call) {
 bool Client::HandMove(Call& call) {
   CommandLine& cmd = call.options();
   const std::string usage = UsageOf("hand move");
-  OnlyOptions(cmd, {"speed", "timeout"}, usage);
+  OnlyOptions(cmd, {"speed", "timeout", "wait"}, usage);
   const auto& p = cmd.positional;
   if (p.size() != 5 && p.size() != 8) throw std::invalid_argument("usage: " + usage);
   double v[6] = {0, 0, 0, 0, 0, 0};
@@ -145,12 +201,25 @@ bool Client::HandMove(Call& call) {
   if (cmd.options.count("speed")) {
     speed = core::ParseNumberIn(cmd.options["speed"], "speed", 1e-4, 0.1);
   }
+  bool wait = true;
+  if (cmd.options.count("wait")) {
+    const std::string& w = cmd.options["wait"];
+    if (w != "true" && w != "false") {
+      throw std::invalid_argument("wait is true or false (got '" + w + "'; usage: " + usage + ")");
+    }
+    wait = w == "true";
+  }
   double timeout = 0;
   const auto ms = call.Timeout(30.0, &timeout);
   if (!hand_ || !hand_->running()) {
     throw std::runtime_error("the hand is not started (see `hand start`)");
   }
   hand_->Move(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]), speed);
+  if (!wait) {
+    printer_.Result("hand move", true, "hand moving (`hand status` shows where it is)",
+                    {{"waited", false}}, "");
+    return true;
+  }
   if (!hand_->WaitSettled(ms, interrupt_)) {
     throw std::runtime_error("timed out after " + FormatFixed(timeout, 0) +
                              " s waiting for the hand to come to rest");
@@ -293,16 +362,18 @@ void Client::JogWithKeys() {
   raw.c_cc[VTIME] = 0;
   tcsetattr(STDIN_FILENO, TCSANOW, &raw);
   std::printf(
-      "jogging: a/d left/right, w/s up/down, r/f towards/away from you, i/k j/l u/o turn, +/- "
-      "speed; q or Esc leaves (the hand stays on until `hand stop`)\n");
+      "jogging: a/d or arrows left/right, w/s or arrows up/down, r/f or Page Up/Down towards/"
+      "away from you, i/k j/l u/o turn, +/- speed; q or Esc leaves (the hand stays on until "
+      "`hand stop`)\n");
   while (!(interrupt_ && *interrupt_)) {
-    pollfd pfd{STDIN_FILENO, POLLIN, 0};
-    if (poll(&pfd, 1, 50) > 0) {
-      char c = 0;
-      if (read(STDIN_FILENO, &c, 1) == 1) {
-        if (c == 'q' || c == 27 || c == 4) break;
-        keys->Key(c);
-      }
+    const int c = ReadByteWithin(50);
+    if (c == 'q' || c == 4) break;
+    if (c == 27) {
+      const int key = EscapeKey();
+      if (key == 0) break;
+      if (key > 0) keys->Key(static_cast<char>(key));
+    } else if (c > 0) {
+      keys->Key(static_cast<char>(c));
     }
     std::printf("\r\033[K%s(speed %s m/s)", hand_->PromptLine().c_str(),
                 FormatFixed(keys->speed(), 4).c_str());

@@ -173,14 +173,6 @@ HandSession::~HandSession() { Stop(); }
 void HandSession::Start(guidance::DeviceKind kind, const std::string& tool) {
   const core::ToolSpec& spec = core::GetTool(tool);
   guidance::Conditions conditions = guidance::Conditions::ForTool(tool);
-  const dds::RobotStateView state = executor_.state();
-  if (!state.valid) {
-    throw std::runtime_error("no robot state yet: the hand starts where the robot's tool is (" +
-                             std::string(executor_.MatchedExecutors() == 0
-                                             ? "no executor is running"
-                                             : "the executor has not published its state") +
-                             ")");
-  }
   std::unique_ptr<guidance::HandDevice> inner;
   guidance::SimHand* sim = nullptr;
   KeysDevice* keys = nullptr;
@@ -200,6 +192,15 @@ void HandSession::Start(guidance::DeviceKind kind, const std::string& tool) {
     case guidance::DeviceKind::kSpacenav:
       inner = OpenSpacenav();
       break;
+  }
+  // The device first: a missing 3D mouse is said whether or not a robot is there.
+  const dds::RobotStateView state = executor_.state();
+  if (!state.valid) {
+    throw std::runtime_error("no robot state yet: the hand starts where the robot's tool is (" +
+                             std::string(executor_.MatchedExecutors() == 0
+                                             ? "no executor is running"
+                                             : "the executor has not published its state") +
+                             ")");
   }
   Stop();
   {

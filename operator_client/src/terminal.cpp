@@ -25,6 +25,12 @@ std::mutex g_pending_mutex;
 std::deque<std::string> g_pending;
 Client* g_client = nullptr;
 std::vector<std::string> g_matches;
+std::string g_prompt;  // the prompt after the status line
+std::string g_shown;   // the whole prompt the line editor shows now
+
+// How often the status line at the start of the prompt is looked at again while the
+// operator types or waits (the hand moves, the executor changes mode).
+constexpr int kStatusRefreshMs = 200;
 
 void Wake(char c) {
   if (g_wake[1] < 0) return;
@@ -49,13 +55,31 @@ void PrintPending(bool redraw) {
   if (redraw) rl_forced_update_display();
 }
 
+// Redraws the prompt, with the line being typed and the cursor where they are, when
+// its status line changed.
+void RefreshStatus() {
+  if (g_client == nullptr) return;
+  const std::string next = g_client->PromptStatus() + g_prompt;
+  if (next == g_shown) return;
+  g_shown = next;
+  rl_set_prompt(g_shown.c_str());
+  std::fputs("\r\033[K", stdout);
+  rl_forced_update_display();
+}
+
 // Reads one key for the line editor, printing queued events while it waits so
-// they appear above the line being typed, which is then redrawn intact.
+// they appear above the line being typed, which is then redrawn intact; the
+// status line in the prompt is kept up to date meanwhile.
 int GetKey(FILE*) {
   for (;;) {
     pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {g_wake[0], POLLIN, 0}};
-    if (poll(fds, 2, -1) < 0) {
+    const int ready = poll(fds, 2, kStatusRefreshMs);
+    if (ready < 0) {
       if (*g_stop) return EOF;
+      continue;
+    }
+    if (ready == 0) {
+      RefreshStatus();
       continue;
     }
     if (fds[1].revents & POLLIN) {
@@ -63,6 +87,7 @@ int GetKey(FILE*) {
       [[maybe_unused]] auto n = read(g_wake[0], buf, sizeof buf);
       if (*g_stop) return EOF;
       PrintPending(true);
+      RefreshStatus();
     }
     if (fds[0].revents & (POLLIN | POLLHUP)) {
       unsigned char c;
@@ -144,7 +169,9 @@ int Terminal::RunInteractive(Client& client, const std::string& prompt) {
            read(g_wake[0], buf, sizeof buf) > 0) {
     }
     PrintPending(false);
-    char* line = readline((client.PromptStatus() + prompt).c_str());
+    g_prompt = prompt;
+    g_shown = client.PromptStatus() + prompt;
+    char* line = readline(g_shown.c_str());
     if (line == nullptr) break;
     std::string text = line;
     std::free(line);

@@ -189,13 +189,19 @@ TEST(IntegrationTest, AFixtureOnTheGripperMovesWithTheRobot) {
   const std::string weak = " k=1 activation_distance=0.1 snap_distance=0";
   Process ana = StartClient(
       dir, "ana",
-      "fixture create Point Riding parent=link:gripper_tcp pose=\"0 0.05 0 0 0 0\"" + weak +
+      "hand start device=spacenav\nfixture create Point Riding parent=link:gripper_tcp pose=\"0 0.05 0 0 0 0\"" + weak +
           "\nfixture create Point Fixed " +
           PoseText(robot.tcp.ToIsometry() * Eigen::Vector3d(0, 0.05, 0)) + weak +
           "\nsleep 0.5\nhand start device=sim\nsleep 0.5\nhand status\nhand move 0.03 0 0\n"
           "sleep 1.5\nhand status\nhand stop\n");
   const std::string log = dir + "/ana.log";
-  EXPECT_EQ(ana.Wait(90s), 0) << ReadFile(log);
+  // No 3D mouse here: said, with what to use instead.
+  EXPECT_EQ(ana.Wait(90s), 1) << ReadFile(log);
+  const auto spacenav = Results(log, "hand");
+  ASSERT_EQ(spacenav.size(), 1u) << ReadFile(log);
+  EXPECT_EQ(Field(spacenav[0], "error").rfind("device=spacenav: ", 0), 0u) << spacenav[0];
+  EXPECT_NE(Field(spacenav[0], "error").find("use device=keys or device=sim"), std::string::npos)
+      << spacenav[0];
   const auto status = Results(log, "hand status");
   ASSERT_EQ(status.size(), 2u) << ReadFile(log);
   const Eigen::Vector3d fixed = robot.tcp.ToIsometry() * Eigen::Vector3d(0, 0.05, 0);

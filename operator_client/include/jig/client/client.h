@@ -93,8 +93,9 @@ class Client {
   /** Help text: the command list, or one command's usage. */
   static std::string Help(const std::string& command);
 
-  /** What the prompt shows of the guided hand (its active fixtures, the distance
-   * to the nearest), "" while it is off. */
+  /** The status line the prompt starts with: the executor's mode, state and queue
+   * (and how old the robot's latest state is, from 0.1 s on), then the guided hand's
+   * active fixtures and the distance to the nearest; "" when there is neither. */
   std::string PromptStatus() const;
 
  private:
