@@ -189,8 +189,9 @@ TEST(IntegrationTest, AFixtureOnTheGripperMovesWithTheRobot) {
   const std::string weak = " k=1 activation_distance=0.1 snap_distance=0";
   Process ana = StartClient(
       dir, "ana",
-      "hand start device=spacenav\nfixture create Point Riding parent=link:gripper_tcp pose=\"0 0.05 0 0 0 0\"" + weak +
-          "\nfixture create Point Fixed " +
+      "hand start device=spacenav\n"
+      "fixture create Point Riding parent=link:gripper_tcp pose=\"0 0.05 0 0 0 0\"" +
+          weak + "\nfixture create Point Fixed " +
           PoseText(robot.tcp.ToIsometry() * Eigen::Vector3d(0, 0.05, 0)) + weak +
           "\nsleep 0.5\nhand start device=sim\nsleep 0.5\nhand status\nhand move 0.03 0 0\n"
           "sleep 1.5\nhand status\nhand stop\n");
