@@ -4,6 +4,7 @@
 #include <jig/core/frames.h>
 #include <jig/dds/chat_channel.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/fact_channel.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/plan/plan_request.h>
@@ -46,6 +47,9 @@ class Printer {
   void PlanEvent(const plan::PlanResult& result);
   void ExecutorEvent(const dds::ExecutorEventView& event);
   void ChatEvent(const dds::ChatLine& line);
+  void FactEvent(const dds::FactSetting& fact);
+  /** A command fixture of the guided hand fired (`time_s` since the hand started). */
+  void Fired(const std::string& fixture, const std::string& action, double time_s);
 
  private:
   void Emit(const std::string& line);
@@ -85,6 +89,9 @@ class Client {
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
 
+  /** Shares `fact` with every operator (without it, facts stay in this client). */
+  void SetFacts(dds::FactChannel* facts) { facts_ = facts; }
+
   /** A flag that, once true, cuts `sleep` short (set from a signal handler). */
   void SetInterrupt(const std::atomic<bool>* interrupt) { interrupt_ = interrupt; }
 
@@ -94,8 +101,9 @@ class Client {
   /** Help text: the command list, or one command's usage. */
   static std::string Help(const std::string& command);
 
-  /** What the prompt shows of the guided hand (its active fixtures, the distance
-   * to the nearest), "" while it is off. */
+  /** The status line the prompt starts with: the executor's mode, state and queue
+   * (and how old the robot's latest state is, from 0.1 s on), then the guided hand's
+   * active fixtures and the distance to the nearest; "" when there is neither. */
   std::string PromptStatus() const;
 
  private:
@@ -187,6 +195,7 @@ class Client {
   bool HandMove(Call& call);
   bool CameraCommand(Call& call);
   bool Fact(Call& call);
+  bool WaitFact(Call& call);
   HandSession& Hand();
   void JogWithKeys();
   // Pictures (picture_commands.cpp).
@@ -201,6 +210,7 @@ class Client {
   dds::PlanClient* plans_ = nullptr;
   dds::ExecutorClient* executor_ = nullptr;
   dds::ChatChannel* chat_ = nullptr;
+  dds::FactChannel* facts_ = nullptr;
   std::int64_t last_motion_sent_ns_ = 0;  // wall clock of the last teleop/drive command
   const robot::RobotModel* model_ = nullptr;
   bool in_plan_block_ = false;  // between `plan {` and `}`
