@@ -50,3 +50,9 @@ if(TARGET jig::teleprog)
   target_link_libraries(jig-bench-teleprogramming PRIVATE jig_bench_util jig::teleprog jig::link
                         jig::core nlohmann_json::nlohmann_json)
 endif()
+if(TARGET jig-executor AND TARGET jig)
+  add_executable(jig-bench-teleprog-link teleprog_link_main.cpp)
+  target_link_libraries(jig-bench-teleprog-link PRIVATE jig_bench_util jig::link jig::core
+                        nlohmann_json::nlohmann_json)
+  add_dependencies(jig-bench-teleprog-link jig jig-executor)
+endif()

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "hand_session.h"
+#include "teleprog_session.h"
 
 namespace jig::client {
 
@@ -90,7 +91,10 @@ const std::vector<Client::Command>& Client::Commands() {
       {"step", "step", "Runs the next queued segment, then waits.", &Client::Supervise,
        Needs::kExecutor},
       {"pause", "pause", "Pauses the running segment.", &Client::Supervise, Needs::kExecutor},
-      {"resume", "resume", "Resumes after pause or step.", &Client::Supervise, Needs::kExecutor},
+      {"resume", "resume",
+       "Resumes after pause or step; while teleprogramming recovers from a failure, resumes "
+       "teleprogramming (the remote site accepts commands again, the hand redoes the phase).",
+       &Client::ResumeCommand, Needs::kSession},
       {"abort", "abort", "Stops the running segment where it is and stops the queue.",
        &Client::Supervise, Needs::kExecutor},
       {"clear", "clear", "Empties the queue.", &Client::Supervise, Needs::kExecutor},
@@ -125,6 +129,47 @@ const std::vector<Client::Command>& Client::Commands() {
       {"fact", "fact NAME true|false",
        "Sets a world-model fact that fixtures' context conditions read (e.g. hole_has_bolt).",
        &Client::Fact, Needs::kExecutor},
+      {"teleprogram start", "teleprogram start [conservativeness=0|1|2] [timeout=S]",
+       "Teleprogramming of the subsea bolting task: waits for the remote site (jig-executor "
+       "--teleprog; default 60 s), then the simulated hand works the playbook in the station's "
+       "model and the station sends symbolic commands on line, running ahead of the robot.",
+       &Client::TeleprogramStart, Needs::kTeleprog},
+      {"teleprogram connect", "teleprogram connect [timeout=S]",
+       "Waits until the remote site of teleprogramming matches (default 60 s); says how long "
+       "it took.",
+       &Client::TeleprogramConnect, Needs::kTeleprog},
+      {"teleprogram stop", "teleprogram stop", "Stops the hand and the station (the history stays).",
+       &Client::TeleprogramStop, Needs::kTeleprog},
+      {"teleprogram status", "teleprogram status",
+       "Commands sent, their bytes, errors reported, whether recovering or done.",
+       &Client::TeleprogramStatus, Needs::kTeleprog},
+      {"teleprogram move", "teleprogram move FIXTURE DX DY DZ",
+       "Moves a fixture feature (a hole) by (m, world) in the station's model and at the remote "
+       "site: an edit of the world model.",
+       &Client::TeleprogramMove, Needs::kTeleprog},
+      {"teleprogram wait", "teleprogram wait done|failure [timeout=S]",
+       "Waits until the task is done (every command answered) or a failure is reported. Default "
+       "timeout 120 s.",
+       &Client::TeleprogramWait, Needs::kTeleprog},
+      {"history", "history", "Every teleprogramming command: status, times, commanded and actual.",
+       &Client::History, Needs::kTeleprog},
+      {"rewind", "rewind [ID]",
+       "Winds the station's model back to command ID (default: the failed one); later commands "
+       "are withdrawn.",
+       &Client::Rewind, Needs::kTeleprog},
+      {"step back", "step back", "Moves the history's cursor to the previous command and shows it.",
+       &Client::StepThrough, Needs::kTeleprog},
+      {"step forward", "step forward", "Moves the history's cursor to the next command and shows it.",
+       &Client::StepThrough, Needs::kTeleprog},
+      {"show", "show ID", "One teleprogramming command: what, when, commanded and actual positions.",
+       &Client::ShowCommand, Needs::kTeleprog},
+      {"override", "override ID success|failure",
+       "Overrides what the station recorded of a command (\"the bolt did not come out\"); the "
+       "world facts follow.",
+       &Client::Override, Needs::kTeleprog},
+      {"conservativeness", "conservativeness 0|1|2",
+       "1: a verification tap after every unscrew; 2: also after every bolt screwed in.",
+       &Client::Conservativeness, Needs::kTeleprog},
       {"gripper", "gripper open|close", "Opens or closes the gripper.", &Client::Gripper,
        Needs::kExecutor},
       {"queue", "queue", "The running segment and the queue.", &Client::Queue, Needs::kExecutor},
@@ -313,6 +358,16 @@ void Printer::EmitJson(const Json& object) {
 }
 
 void Printer::Text(const std::string& line) { Emit(line); }
+
+void Printer::JsonEvent(const Json& fields, const std::string& human) {
+  if (!json_) {
+    Emit(human);
+    return;
+  }
+  Json o = {{"type", "event"}};
+  for (const auto& [key, value] : fields.items()) o[key] = value;
+  EmitJson(o);
+}
 
 void Printer::Result(const std::string& command, bool ok, const std::string& human,
                      const Json& fields, const std::string& error) {
@@ -545,6 +600,11 @@ bool Client::Execute(const std::string& line) {
         break;
       case Needs::kChat:
         if (!chat_) throw std::runtime_error("the voice loop is not available in this client");
+        break;
+      case Needs::kTeleprog:
+        if (!participant_) {
+          throw std::runtime_error("teleprogramming is not available in this client");
+        }
         break;
     }
     return (this->*command->run)(call);

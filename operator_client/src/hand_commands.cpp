@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "hand_session.h"
+#include "teleprog_session.h"
 
 namespace jig::client {
 namespace {

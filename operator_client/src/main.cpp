@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     jig::dds::ChatChannel chat(participant, operator_name, author.session,
                                [events](const jig::dds::ChatLine& l) { events->ChatEvent(l); });
     client.SetChat(&chat);
+    client.SetTeleprog(&participant);
     client.SetInterrupt(&terminal.stop());
     int status = 0;
     if (interactive) {

@@ -7,6 +7,7 @@
 #include <jig/link/profile.h>
 #include <jig/robot_executor/executor_server.h>
 #include <jig/robot_executor/simulated_executor.h>
+#include <jig/robot_executor/teleprog_server.h>
 #include <jig/world/scene.h>
 
 #include <atomic>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   std::string scene_path, robot_path = JIG_DEFAULT_ROBOT, link = "local";
   double speed = 1.0, state_rate = 0;
+  bool teleprog = false;
   jig::core::Pose base;
   std::vector<rx::ModelError> model_errors;
   CLI::App app(
@@ -60,7 +62,44 @@ int main(int argc, char** argv) {
          [&](const std::string& t) { state_rate = rx::ParseRate("--state-rate", t); },
          "robot state publications per simulated second (overrides --link)")
       ->type_name("HZ");
+  app.add_flag("--teleprog", teleprog,
+               "be the remote site of teleprogramming instead: the station's symbolic commands\n"
+               "run on the simulated subsea bolting box (config/scenarios/bolts; one hole 8 mm\n"
+               "from where the model has it), with only the teleprogramming topics; no --scene");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
+  static std::atomic<bool> stop{false};
+  if (teleprog) {
+    if (domain < 0) {
+      std::cerr << "jig-executor: --domain N is required\n"
+                << "Run 'jig-executor --help' for the options.\n";
+      return 2;
+    }
+    jig::core::StopOnSignals(&stop);
+    try {
+      jig::dds::Participant participant(
+          jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
+      rx::TeleprogServerOptions options;
+      options.speed = speed;
+      options.sample_period_s = rx::TeleprogSamplePeriod(participant.sizing());
+      options.log = &std::cout;
+      rx::TeleprogServer server(participant, jig::teleprog::DefaultBoltsLayout(), options);
+      std::cout << "jig-executor: teleprogramming site (subsea bolting box), speed x" << speed
+                << ", domain " << domain << ", actual positions every "
+                << options.sample_period_s << " s (" << link << "), "
+                << jig::dds::DiscoveryName(participant.discovery()) << " discovery" << std::endl;
+      std::cout << "jig-executor: ready" << std::endl;
+      const long ticks = server.Run(stop);
+      std::cout << "jig-executor: " << server.delivered() << " commands delivered, "
+                << server.duplicates() << " of them again, " << server.executor().started()
+                << " run" << std::endl;
+      std::cout << "jig-executor: truth: " << server.TruthText() << std::endl;
+      std::cout << "jig-executor: stopped after " << ticks << " ticks" << std::endl;
+    } catch (const std::exception& e) {
+      std::cerr << "jig-executor: " << e.what() << "\n";
+      return 3;
+    }
+    return 0;
+  }
   if (domain < 0 || scene_path.empty()) {
     std::cerr << "jig-executor: " << (domain < 0 ? "--domain N" : "--scene FILE")
               << " is required\n"
@@ -79,7 +118,6 @@ int main(int argc, char** argv) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 2;
   }
-  static std::atomic<bool> stop{false};
   jig::core::StopOnSignals(&stop);
   try {
     jig::dds::Participant participant(

@@ -53,3 +53,14 @@ jig_add_dds_tests(jig_security_tests SecurityTest Security 205 "integration;secu
   AParticipantOfAnotherCaSeesNoFixtureAndCannotInjectOne
   NoFixtureNameCrossesTheWireInClear
   RefusedCertificatesAreNamedBeforeAnythingStarts)
+
+# Teleprogramming: jig-executor --teleprog and a station, on loopback and across the
+# acoustic link (label "link"; skips, saying why, without namespaces).
+add_executable(jig_teleprog_dds_tests teleprog_test.cpp)
+target_link_libraries(jig_teleprog_dds_tests PRIVATE jig_test_harness jig::dds jig::link
+  GTest::gtest_main)
+add_dependencies(jig_teleprog_dds_tests jig jig-executor)
+jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 229 integration 60
+  ADuplicateCommandDeliveryNeverMovesTheRobotTwice)
+jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest TeleprogLink 230 "integration;link" 240
+  TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError)

@@ -3,6 +3,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <jig/dds/link_transport.h>
 #include <jig/dds/participant.h>
+#include <jig/dds/teleprog_channel.h>
 #include <jig/dds/topics.h>
 
 #include <algorithm>
@@ -29,6 +30,25 @@ Transport ParseTransport(const std::string& text) {
   if (text == "shm") return Transport::kShm;
   if (text == "builtin") return Transport::kBuiltin;
   throw std::invalid_argument("transport must be udp, shm or builtin (got '" + text + "')");
+}
+
+Discovery ParseDiscovery(const std::string& text) {
+  if (text == "simple") return Discovery::kSimple;
+  if (text == "lean") return Discovery::kLean;
+  if (text == "static") return Discovery::kStatic;
+  throw std::invalid_argument("discovery must be simple, lean or static (got '" + text + "')");
+}
+
+std::string DiscoveryName(Discovery discovery) {
+  switch (discovery) {
+    case Discovery::kSimple:
+      return "simple";
+    case Discovery::kLean:
+      return "lean";
+    case Discovery::kStatic:
+      return "static";
+  }
+  return "simple";
 }
 
 ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
@@ -65,6 +85,20 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
     options.side = link::ParseSide(side);
   }
   if (const char* s = std::getenv("JIG_SECURITY"); s && *s) options.security_dir = s;
+  if (const char* d = std::getenv("JIG_DDS_DISCOVERY"); d && *d) {
+    options.discovery = ParseDiscovery(d);
+  }
+  if (options.discovery == Discovery::kStatic) {
+    std::vector<std::string> operators;
+    if (const char* o = std::getenv("JIG_TELEPROG_OPERATORS"); o && *o) {
+      std::stringstream in(o);
+      std::string name;
+      while (std::getline(in, name, ',')) {
+        if (!name.empty()) operators.push_back(name);
+      }
+    }
+    options.static_endpoints_xml = TeleprogStaticXml(operators);
+  }
   return options;
 }
 
@@ -174,6 +208,21 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
       qos.flow_controllers().push_back(controller);
     }
   }
+  discovery_ = options.discovery;
+  if (discovery_ != Discovery::kSimple) {
+    // Five announcements in the first half second each cross the link to every peer
+    // port: over 10 kbit/s that burst alone takes seconds. The lease's period follows.
+    builtin.discovery_config.initial_announcements.count = 1;
+  }
+  if (discovery_ == Discovery::kStatic) {
+    if (options.static_endpoints_xml.empty()) {
+      throw std::invalid_argument("static discovery needs the endpoints' XML (none given)");
+    }
+    builtin.discovery_config.use_SIMPLE_EndpointDiscoveryProtocol = false;
+    builtin.discovery_config.use_STATIC_EndpointDiscoveryProtocol = true;
+    builtin.discovery_config.static_edp_xml_config(
+        ("data://" + options.static_endpoints_xml).c_str());
+  }
   builtin.discovery_config.leaseDuration = Seconds(lease_s);
   builtin.discovery_config.leaseDuration_announcementperiod = Seconds(announce_s);
   if (options.transport != Transport::kBuiltin) {
@@ -181,6 +230,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     if (options.transport == Transport::kUdp) {
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       for (const auto& address : options.interfaces) udp->interfaceWhiteList.push_back(address);
+      // Announcements go to this many ports (participant ids) of each peer address.
+      if (discovery_ != Discovery::kSimple) udp->maxInitialPeersRange = 1;
       if (max_message > 0) {
         udp->maxMessageSize = max_message;
         udp->sendBufferSize = 0;
@@ -252,9 +303,12 @@ SubscriberPtr Participant::CreateSubscriber(const SubscriberQos& qos) {
 DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
                                       DataWriterListener* listener, const StatusMask& mask,
                                       Publisher* publisher) {
-  if (!link_)
-    return (publisher ? publisher : publisher_)->create_datawriter(topic, qos, listener, mask);
   DataWriterQos sized = qos;
+  if (discovery_ == Discovery::kStatic && sized.endpoint().user_defined_id <= 0) {
+    sized.endpoint().user_defined_id = next_user_id_++;
+  }
+  if (!link_)
+    return (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask);
   if (sizing_.flow_period_ms > 0) {
     sized.publish_mode().kind = ASYNCHRONOUS_PUBLISH_MODE;
     sized.publish_mode().flow_controller_name = kLinkFlowController;
@@ -328,6 +382,9 @@ DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
                                       DataReader** out, Subscriber* subscriber) {
   Subscriber* sub = subscriber ? subscriber : subscriber_;
   DataReaderQos sized = qos;
+  if (discovery_ == Discovery::kStatic && sized.endpoint().user_defined_id <= 0) {
+    sized.endpoint().user_defined_id = next_user_id_++;
+  }
   if (link_) {
     auto& times = sized.reliable_reader_qos().times;
     times.initialAcknackDelay = Seconds(sizing_.initial_acknack_s);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <jig/dds/teleprog_ack_conversion.h>
+#include <jig/dds/teleprog_channel.h>
 #include <jig/dds/teleprog_command_conversion.h>
+#include <jig/dds/teleprog_control_conversion.h>
 #include <jig/dds/teleprog_sample_conversion.h>
 #include <jig/teleprog/encoding.h>
 
@@ -73,6 +75,42 @@ TEST(TeleprogConversionTest, MalformedSamplesAreRefusedWithTheReason) {
   idl::TeleCommandMsg msg;
   msg.bytes({1, 0, 0, 0});
   EXPECT_THROW_MESSAGE(FromMsg(msg), "command bytes: truncated at offset 4 (of 4)");
+}
+
+TEST(TeleprogConversionTest, ControlRoundTripsAndRefusesBadValues) {
+  TeleprogControl c;
+  c.id = 3;
+  c.kind = TeleprogControl::Kind::kFeature;
+  c.feature = "Hole3";
+  c.position = {0.958, 0, 0.3};
+  const idl::TeleControlMsg msg = ToMsg(c);
+  const TeleprogControl back = FromMsg(msg);
+  EXPECT_EQ(back.id, 3u);
+  EXPECT_EQ(back.kind, TeleprogControl::Kind::kFeature);
+  EXPECT_EQ(back.feature, "Hole3");
+  EXPECT_TRUE(back.position.isApprox(c.position, 1e-6));
+  // Encapsulation 4, id 4, kind 1 and seq 2 (aligned), the name's length and text, 3 floats.
+  EXPECT_EQ(SerializedSize(msg), 4u + 4 + 1 + 1 + 2 + 4 + 6 + 2 + 12);
+
+  c.feature = "a_long_fixture";
+  EXPECT_THROW_MESSAGE(ToMsg(c), "feature name 'a_long_fixture' is longer than 11 characters");
+  idl::TeleControlMsg bad;
+  bad.kind(7);
+  EXPECT_THROW_MESSAGE(FromMsg(bad), "control kind 7 is not resume (1) or feature (2)");
+}
+
+TEST(TeleprogConversionTest, StaticDiscoveryDescribesTheSiteAndEachStation) {
+  const std::string xml = TeleprogStaticXml({"ana"});
+  EXPECT_NE(xml.find("<name>jig-executor</name>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<name>jig:ana</name>"), std::string::npos) << xml;
+  // Four endpoints each: commands and control one way, acknowledgements and samples back.
+  std::size_t endpoints = 0;
+  for (std::size_t at = xml.find("<userId>"); at != std::string::npos;
+       at = xml.find("<userId>", at + 1)) {
+    ++endpoints;
+  }
+  EXPECT_EQ(endpoints, 8u);
+  EXPECT_NE(xml.find("<topicName>jig/teleprog_actual</topicName>"), std::string::npos);
 }
 
 }  // namespace

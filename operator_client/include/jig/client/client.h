@@ -22,6 +22,7 @@
 namespace jig::client {
 
 class HandSession;
+class TeleprogSession;
 
 /** The fields of a result or an event, in the order they are added. */
 using Json = nlohmann::ordered_json;
@@ -44,6 +45,8 @@ class Printer {
   void PlanEvent(const plan::PlanResult& result);
   void ExecutorEvent(const dds::ExecutorEventView& event);
   void ChatEvent(const dds::ChatLine& line);
+  /** An event of the client's own: `fields` (with "event") as JSON, else `human`. */
+  void JsonEvent(const Json& fields, const std::string& human);
 
  private:
   void Emit(const std::string& line);
@@ -73,6 +76,9 @@ class Client {
 
   /** Enables the robot commands (execute, step, teleop, robot, status, ...). */
   void SetExecutor(dds::ExecutorClient* executor) { executor_ = executor; }
+
+  /** Enables teleprogramming (`teleprogram`, `history`, `rewind`, ...) on `participant`. */
+  void SetTeleprog(dds::Participant* participant) { participant_ = participant; }
 
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
@@ -106,7 +112,7 @@ class Client {
   };
   using Handler = bool (Client::*)(Call&);
   /** What a command needs of the client before it runs. */
-  enum class Needs { kSession, kPlanning, kExecutor, kChat };
+  enum class Needs { kSession, kPlanning, kExecutor, kChat, kTeleprog };
   /** What the first word after a command's name completes to. */
   enum class Completes { kNothing, kKind, kFixture, kPlan, kCommand };
   /** One command of the language: dispatch, `help` and Tab completion read it. */
@@ -181,6 +187,22 @@ class Client {
   bool Fact(Call& call);
   HandSession& Hand();
   void JogWithKeys();
+  // Teleprogramming (teleprog_commands.cpp).
+  bool TeleprogramStart(Call& call);
+  bool TeleprogramConnect(Call& call);
+  bool TeleprogramStop(Call& call);
+  bool TeleprogramStatus(Call& call);
+  bool TeleprogramMove(Call& call);
+  bool TeleprogramWait(Call& call);
+  bool History(Call& call);
+  bool Rewind(Call& call);
+  bool StepThrough(Call& call);
+  bool ShowCommand(Call& call);
+  bool Override(Call& call);
+  bool Conservativeness(Call& call);
+  /** `resume`: teleprogramming's after a failure, else the executor's. */
+  bool ResumeCommand(Call& call);
+  TeleprogSession& Teleprog();
 
   dds::FixtureSession& session_;
   Printer& printer_;
@@ -199,6 +221,8 @@ class Client {
   std::string last_plan_id_;
   const std::atomic<bool>* interrupt_ = nullptr;
   std::unique_ptr<HandSession> hand_;  // made by the first hand command
+  dds::Participant* participant_ = nullptr;
+  std::unique_ptr<TeleprogSession> teleprog_;  // made by the first teleprogramming command
 };
 
 }  // namespace jig::client

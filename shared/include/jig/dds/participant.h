@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,22 @@ enum class Transport {
 
 /** `udp`, `shm`, `builtin`. @throws std::invalid_argument for anything else. */
 Transport ParseTransport(const std::string& text);
+
+/** How participants find each other and each other's endpoints. */
+enum class Discovery {
+  kSimple,  ///< Fast DDS' SIMPLE discovery (participants and endpoints announced)
+  /** SIMPLE, announced once at start instead of five times and to one port per peer
+   * address (the first participant there) instead of four: one participant per side. */
+  kLean,
+  /** kLean for participants; endpoints are not announced at all but read from
+   * `static_endpoints_xml` (Fast DDS' static EDP): only the endpoints it lists match
+   * across participants. */
+  kStatic,
+};
+
+/** `simple`, `lean`, `static`. @throws std::invalid_argument for anything else. */
+Discovery ParseDiscovery(const std::string& text);
+std::string DiscoveryName(Discovery discovery);
 
 struct ParticipantOptions {
   int domain = 0;
@@ -56,6 +73,12 @@ struct ParticipantOptions {
   std::string link;
   /** The participant's side of the link (`JIG_LINK_SIDE`: robot or operator). */
   link::Side side = link::Side::kOperator;
+  /** `JIG_DDS_DISCOVERY`; default kSimple. */
+  Discovery discovery = Discovery::kSimple;
+  /** kStatic: Fast DDS' static EDP XML describing the remote participants' endpoints
+   * (FromEnv: the teleprogramming endpoints, TeleprogStaticXml, of the site and of the
+   * operators in `JIG_TELEPROG_OPERATORS`). */
+  std::string static_endpoints_xml;
 
   /** A directory made by `scripts/pki` (`JIG_SECURITY`, set by `--security`); empty:
    * no DDS Security. With it the participant authenticates as `identity`, encrypts
@@ -67,8 +90,8 @@ struct ParticipantOptions {
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
    * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE`, `JIG_LINK_SIDE` and
-   * `JIG_SECURITY`.
-   * @throws std::invalid_argument for an unknown link profile or side. */
+   * `JIG_SECURITY`, `JIG_DDS_DISCOVERY` and `JIG_TELEPROG_OPERATORS` (comma separated).
+   * @throws std::invalid_argument for an unknown link profile, side or discovery. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
 
@@ -88,6 +111,10 @@ using SubscriberPtr = std::unique_ptr<eprosima::fastdds::dds::Subscriber, Subscr
  * every entity it contains on destruction. */
 class Participant {
  public:
+  /** Under static discovery every endpoint needs a user id: those a channel does not
+   * fix (TeleprogStaticXml's) are numbered from here and match nothing remote. */
+  static constexpr std::int16_t kFirstAutomaticUserId = 1000;
+
   /** @throws std::runtime_error when Fast DDS refuses to create the participant, or
    * when the security identity is missing or refused (LoadSecurityIdentity's reason). */
   explicit Participant(const ParticipantOptions& options);
@@ -108,6 +135,7 @@ class Participant {
   const LinkCounters* link_counters() const { return link_counters_.get(); }
   /** The DDS Security identity this participant authenticated with; nullptr without. */
   const SecurityIdentity* security() const { return security_.get(); }
+  Discovery discovery() const { return discovery_; }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -142,6 +170,8 @@ class Participant {
  private:
   class SerializedListener;
   int domain_;
+  Discovery discovery_ = Discovery::kSimple;
+  std::atomic<std::int16_t> next_user_id_{kFirstAutomaticUserId};
   const link::LinkProfile* link_ = nullptr;
   link::DdsSizing sizing_;
   std::shared_ptr<LinkCounters> link_counters_;

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/teleprog_control_conversion.h>
+#include <jig/teleprog/command.h>
+#include <jig/teleprog/report.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace jig::dds {
+
+/** The user ids of the teleprogramming endpoints (Fast DDS static EDP keys an endpoint
+ * by its participant's name and this id). */
+namespace teleprog_ids {
+constexpr std::int16_t kStationCommands = 1;  ///< station's writer of commands
+constexpr std::int16_t kStationControl = 2;   ///< station's writer of resumes and edits
+constexpr std::int16_t kStationAcks = 3;      ///< station's reader of acknowledgements
+constexpr std::int16_t kStationActual = 4;    ///< station's reader of actual samples
+constexpr std::int16_t kSiteCommands = 11;
+constexpr std::int16_t kSiteControl = 12;
+constexpr std::int16_t kSiteAcks = 13;
+constexpr std::int16_t kSiteActual = 14;
+}  // namespace teleprog_ids
+
+/** The participant name of the remote site (the executor). */
+inline constexpr const char* kTeleprogSiteName = "jig-executor";
+
+/** Fast DDS static EDP XML describing the teleprogramming endpoints of the remote site
+ * (participant `jig-executor`) and of each operator's station (participant `jig:NAME`
+ * for NAME in `operators`): the only endpoints that match under Discovery::kStatic. */
+std::string TeleprogStaticXml(const std::vector<std::string>& operators);
+
+/** The master station's end of teleprogramming: commands and control out, the remote
+ * site's acknowledgements and actual samples in. The callbacks run on a middleware
+ * thread, one at a time per topic; what they throw is logged, never passed to Fast DDS. */
+class TeleprogStationChannel {
+ public:
+  /** @throws std::runtime_error if Fast DDS refuses a reader or writer. */
+  TeleprogStationChannel(Participant& participant, std::function<void(const teleprog::Ack&)> on_ack,
+                         std::function<void(const teleprog::ActualSample&)> on_sample);
+  ~TeleprogStationChannel();
+  TeleprogStationChannel(const TeleprogStationChannel&) = delete;
+  TeleprogStationChannel& operator=(const TeleprogStationChannel&) = delete;
+
+  /** Sends `command`; returns the bytes of its serialized payload.
+   * @pre teleprog::Validate(command) passes. @throws std::runtime_error if the write fails. */
+  std::size_t Send(const teleprog::Command& command);
+  /** Sends `control` with the next control id. @throws as ToMsg, or if the write fails. */
+  void Control(TeleprogControl control);
+  /** Whether a remote site reads the commands and writes acknowledgements. */
+  bool SiteMatched() const;
+  /** Waits until SiteMatched(), at most `timeout`; returns whether it is. */
+  bool WaitForSite(std::chrono::milliseconds timeout) const;
+
+ private:
+  class Listener;
+  Participant& participant_;
+  std::function<void(const teleprog::Ack&)> on_ack_;
+  std::function<void(const teleprog::ActualSample&)> on_sample_;
+  std::uint32_t next_control_ = 1;
+  std::unique_ptr<Listener> ack_listener_, sample_listener_;
+  Writer command_writer_, control_writer_;
+  Reader ack_reader_, sample_reader_;  // last: closed first
+};
+
+/** The remote site's end: commands and control in, acknowledgements and actual
+ * samples out. Control messages are passed on once per id. Callbacks as above. */
+class TeleprogSiteChannel {
+ public:
+  /** @throws std::runtime_error if Fast DDS refuses a reader or writer. */
+  TeleprogSiteChannel(Participant& participant,
+                      std::function<void(const teleprog::Command&)> on_command,
+                      std::function<void(const TeleprogControl&)> on_control);
+  ~TeleprogSiteChannel();
+  TeleprogSiteChannel(const TeleprogSiteChannel&) = delete;
+  TeleprogSiteChannel& operator=(const TeleprogSiteChannel&) = delete;
+
+  /** @throws std::runtime_error if the write fails. */
+  void Send(const teleprog::Ack& ack);
+  void Send(const teleprog::ActualSample& sample);
+  /** Stations whose commands this site reads. */
+  int Stations() const;
+
+ private:
+  class Listener;
+  Participant& participant_;
+  std::function<void(const teleprog::Command&)> on_command_;
+  std::function<void(const TeleprogControl&)> on_control_;
+  std::set<std::pair<std::string, std::uint32_t>> controls_seen_;  // writer, id
+  std::unique_ptr<Listener> command_listener_, control_listener_;
+  Writer ack_writer_, sample_writer_;
+  Reader command_reader_, control_reader_;  // last: closed first
+};
+
+}  // namespace jig::dds
