@@ -138,8 +138,9 @@ const std::vector<Client::Command>& Client::Commands() {
        "Waits until the remote site of teleprogramming matches (default 60 s); says how long "
        "it took.",
        &Client::TeleprogramConnect, Needs::kTeleprog},
-      {"teleprogram stop", "teleprogram stop", "Stops the hand and the station (the history stays).",
-       &Client::TeleprogramStop, Needs::kTeleprog},
+      {"teleprogram stop", "teleprogram stop",
+       "Stops the hand and the station (the history stays).", &Client::TeleprogramStop,
+       Needs::kTeleprog},
       {"teleprogram status", "teleprogram status",
        "Commands sent, their bytes, errors reported, whether recovering or done.",
        &Client::TeleprogramStatus, Needs::kTeleprog},
@@ -159,9 +160,11 @@ const std::vector<Client::Command>& Client::Commands() {
        &Client::Rewind, Needs::kTeleprog},
       {"step back", "step back", "Moves the history's cursor to the previous command and shows it.",
        &Client::StepThrough, Needs::kTeleprog},
-      {"step forward", "step forward", "Moves the history's cursor to the next command and shows it.",
-       &Client::StepThrough, Needs::kTeleprog},
-      {"show", "show ID", "One teleprogramming command: what, when, commanded and actual positions.",
+      {"step forward", "step forward",
+       "Moves the history's cursor to the next command and shows it.", &Client::StepThrough,
+       Needs::kTeleprog},
+      {"show", "show ID",
+       "One teleprogramming command: what, when, commanded and actual positions.",
        &Client::ShowCommand, Needs::kTeleprog},
       {"override", "override ID success|failure",
        "Overrides what the station recorded of a command (\"the bolt did not come out\"); the "
@@ -610,7 +613,8 @@ bool Client::Execute(const std::string& line) {
     return (this->*command->run)(call);
   } catch (const std::exception& e) {
     std::string command = words[0];
-    if (words.size() > 1 && (words[0] == "fixture" || words[0] == "wait"))
+    if (words.size() > 1 &&
+        (words[0] == "fixture" || words[0] == "wait" || words[0] == "teleprogram"))
       command += " " + words[1];
     printer_.Result(command, false, "", {}, e.what());
     return false;

@@ -20,6 +20,14 @@ Eigen::Isometry3d At(const Eigen::Vector3d& p) {
   return Eigen::Isometry3d(Eigen::Translation3d(p));
 }
 
+// The true site with the tool where the station's model starts it (teleprog::ModelHand):
+// placed before the executor takes the tool's position as its first reference.
+teleprog::BoltsSite PlacedSite(const teleprog::BoltsLayout& layout) {
+  teleprog::BoltsSite site(layout.TrueHoles(), layout.site);
+  site.Place(layout.site.box_center + Eigen::Vector3d(-0.2, 0, 0.2), false);
+  return site;
+}
+
 }  // namespace
 
 double TeleprogSamplePeriod(const link::DdsSizing& sizing) {
@@ -30,7 +38,7 @@ double TeleprogSamplePeriod(const link::DdsSizing& sizing) {
 
 TeleprogServer::TeleprogServer(dds::Participant& participant, const teleprog::BoltsLayout& layout,
                                TeleprogServerOptions options)
-    : site_(layout.TrueHoles(), layout.site),
+    : site_(PlacedSite(layout)),
       remote_(&site_),
       options_(options),
       channel_(
@@ -43,8 +51,6 @@ TeleprogServer::TeleprogServer(dds::Participant& participant, const teleprog::Bo
             std::lock_guard<std::mutex> lock(mutex_);
             controls_.push_back(c);
           }) {
-  // The tool starts where the station's model has it (teleprog::ModelHand).
-  site_.Place(layout.site.box_center + Eigen::Vector3d(-0.2, 0, 0.2), false);
   for (const auto& h : layout.holes) remote_.SetFeature(h.name, At(h.position));
 }
 

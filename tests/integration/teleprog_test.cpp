@@ -96,7 +96,9 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
     ASSERT_FALSE(samples.empty());
     // Moved by 4 cm once, not 8 cm.
     EXPECT_NEAR(samples.back().position.y(), 0.04, 0.003);
+    EXPECT_NEAR(samples.back().position.x(), 0.7, 0.003);
     EXPECT_NEAR(acks[1].actual.y(), 0.04, 0.003);
+    EXPECT_NEAR(acks[1].actual.z(), 0.5, 0.003);
   }
   site.Signal(SIGINT);
   ASSERT_TRUE(site.Wait(10s).has_value());
