@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
       options.log = &std::cout;
       rx::TeleprogServer server(participant, jig::teleprog::DefaultBoltsLayout(), options);
       std::cout << "jig-executor: teleprogramming site (subsea bolting box), speed x" << speed
-                << ", domain " << domain << ", actual positions every "
-                << options.sample_period_s << " s (" << link << "), "
+                << ", domain " << domain << ", actual positions every " << options.sample_period_s
+                << " s (" << (participant.link() ? participant.link()->name : link) << "), "
                 << jig::dds::DiscoveryName(participant.discovery()) << " discovery" << std::endl;
       std::cout << "jig-executor: ready" << std::endl;
       const long ticks = server.Run(stop);

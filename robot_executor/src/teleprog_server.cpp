@@ -93,6 +93,8 @@ void TeleprogServer::Tick() {
                       teleprog::BehaviourStateName(ack.state), teleprog::CauseText(ack.cause)));
     } else if (ack.status == teleprog::Ack::Status::kWithdrawn) {
       Log(fmt::format("command {} withdrawn", ack.id));
+    } else if (ack.status == teleprog::Ack::Status::kExecuted) {
+      Log(fmt::format("command {} executed", ack.id));
     }
     channel_.Send(ack);
   }

@@ -28,6 +28,9 @@ Qos Reliable(Qos qos, std::int16_t id) {
   qos.durability().kind = VOLATILE_DURABILITY_QOS;
   qos.history().kind = KEEP_ALL_HISTORY_QOS;
   qos.endpoint().user_defined_id = id;
+  // Across the link, never through shared memory on the same host: static discovery
+  // describes no data-sharing, and a shaped link must carry every sample.
+  qos.data_sharing().off();
   return qos;
 }
 
@@ -39,6 +42,7 @@ Qos Latest(Qos qos, std::int16_t id) {
   qos.history().kind = KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   qos.endpoint().user_defined_id = id;
+  qos.data_sharing().off();
   return qos;
 }
 
