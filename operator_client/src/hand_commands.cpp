@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "hand_session.h"
+#include "teleprog_session.h"
 
 namespace jig::client {
 namespace {

@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     jig::dds::FactChannel facts(participant, operator_name, author.session,
                                 [events](const jig::dds::FactSetting& f) { events->FactEvent(f); });
     client.SetFacts(&facts);
+    client.SetTeleprog(&participant);
     client.SetInterrupt(&terminal.stop());
     int status = 0;
     if (interactive) {

@@ -25,6 +25,7 @@
 namespace jig::client {
 
 class HandSession;
+class TeleprogSession;
 
 /** The fields of a result or an event, in the order they are added. */
 using Json = nlohmann::ordered_json;
@@ -50,6 +51,8 @@ class Printer {
   void FactEvent(const dds::FactSetting& fact);
   /** A command fixture of the guided hand fired (`time_s` since the hand started). */
   void Fired(const std::string& fixture, const std::string& action, double time_s);
+  /** An event of the client's own: `fields` (with "event") as JSON, else `human`. */
+  void JsonEvent(const Json& fields, const std::string& human);
 
  private:
   void Emit(const std::string& line);
@@ -85,6 +88,8 @@ class Client {
   void SetWorldMap(std::function<std::optional<world::WorldMap>()> latest) {
     world_map_ = std::move(latest);
   }
+  /** Enables teleprogramming (`teleprogram`, `history`, `rewind`, ...) on `participant`. */
+  void SetTeleprog(dds::Participant* participant) { participant_ = participant; }
 
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
@@ -122,7 +127,7 @@ class Client {
   };
   using Handler = bool (Client::*)(Call&);
   /** What a command needs of the client before it runs. */
-  enum class Needs { kSession, kPlanning, kExecutor, kChat };
+  enum class Needs { kSession, kPlanning, kExecutor, kChat, kTeleprog };
   /** What the first word after a command's name completes to. */
   enum class Completes { kNothing, kKind, kFixture, kPlan, kCommand };
   /** One command of the language: dispatch, `help` and Tab completion read it. */
@@ -202,6 +207,22 @@ class Client {
   bool PlanRender(Call& call);
   bool FixtureRender(Call& call);
   core::LinkPoseProvider PictureLinks() const;
+  // Teleprogramming (teleprog_commands.cpp).
+  bool TeleprogramStart(Call& call);
+  bool TeleprogramConnect(Call& call);
+  bool TeleprogramStop(Call& call);
+  bool TeleprogramStatus(Call& call);
+  bool TeleprogramMove(Call& call);
+  bool TeleprogramWait(Call& call);
+  bool History(Call& call);
+  bool Rewind(Call& call);
+  bool StepThrough(Call& call);
+  bool ShowCommand(Call& call);
+  bool Override(Call& call);
+  bool Conservativeness(Call& call);
+  /** `resume`: teleprogramming's after a failure, else the executor's. */
+  bool ResumeCommand(Call& call);
+  TeleprogSession& Teleprog();
 
   dds::FixtureSession& session_;
   Printer& printer_;
@@ -222,6 +243,8 @@ class Client {
   const std::atomic<bool>* interrupt_ = nullptr;
   std::unique_ptr<HandSession> hand_;  // made by the first hand command
   std::function<std::optional<world::WorldMap>()> world_map_;
+  dds::Participant* participant_ = nullptr;
+  std::unique_ptr<TeleprogSession> teleprog_;  // made by the first teleprogramming command
 };
 
 }  // namespace jig::client
