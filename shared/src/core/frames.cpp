@@ -126,4 +126,46 @@ void CheckParent(const std::string& name, const FrameRef& parent, const FixtureM
                               "' would make a cycle: " + Chain(names));
 }
 
+std::string ParentCycle::Text() const {
+  std::vector<std::string> names = members;
+  if (!names.empty()) names.push_back(names.front());
+  return Chain(names);
+}
+
+bool LaterInCycle(const Fixture& a, const Fixture& b) {
+  if (a.stamp.revision != b.stamp.revision) return a.stamp.revision > b.stamp.revision;
+  if (const int c = a.stamp.author.compare(b.stamp.author)) return c > 0;
+  if (a.stamp.session != b.stamp.session) return a.stamp.session > b.stamp.session;
+  return a.name > b.name;
+}
+
+std::optional<ParentCycle> FindParentCycle(const std::string& name, const FixtureMap& fixtures) {
+  const ParentChain chain = WalkParents(name, fixtures);
+  // A member's own walk comes back to it; a fixture that only hangs below a cycle ends
+  // at a member that is not itself.
+  if (chain.end != ParentChain::End::kCycle || chain.end_name != name) return std::nullopt;
+  const Fixture* undone = chain.fixtures.front();
+  for (const Fixture* f : chain.fixtures) {
+    if (LaterInCycle(*f, *undone)) undone = f;
+  }
+  ParentCycle cycle;
+  cycle.undone = undone->name;
+  cycle.undone_author = undone->stamp.author;
+  cycle.undone_session = undone->stamp.session;
+  cycle.undone_revision = undone->stamp.revision;
+  // The same members, starting at the undone one (as its own walk lists them).
+  cycle.members = WalkParents(undone->name, fixtures).Names();
+  return cycle;
+}
+
+std::vector<ParentCycle> FindParentCycles(const FixtureMap& fixtures) {
+  std::vector<ParentCycle> cycles;
+  for (const auto& [name, fixture] : fixtures) {
+    std::optional<ParentCycle> cycle = FindParentCycle(name, fixtures);
+    // Each cycle once: as seen from the member it undoes.
+    if (cycle && cycle->undone == name) cycles.push_back(std::move(*cycle));
+  }
+  return cycles;
+}
+
 }  // namespace jig::core

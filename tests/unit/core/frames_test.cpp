@@ -149,5 +149,61 @@ TEST(FramesTest, CheckParentRefusesSelfMissingAndCycles) {
   EXPECT_EQ(map.at("A").parent, FrameRef::World());
 }
 
+Fixture Written(Fixture f, std::uint64_t revision, const std::string& author,
+                std::uint64_t session) {
+  f.stamp.revision = revision;
+  f.stamp.author = author;
+  f.stamp.session = session;
+  return f;
+}
+
+// ana put A under B while ben put B under A: the later write (revision, then author,
+// session, name) is the one undone, whatever order a replica heard them in.
+TEST(FramesTest, AConcurrentCycleIsUndoneAtTheLatestWrite) {
+  FixtureMap map;
+  Put(&map, Written(Make("A", FrameRef::OfFixture("B"), Pose::Identity()), 2, "ana", 7));
+  Put(&map, Written(Make("B", FrameRef::OfFixture("A"), Pose::Identity()), 2, "ben", 3));
+  Put(&map, Written(Make("C", FrameRef::OfFixture("A"), Pose::Identity()), 9, "zoe", 1));
+  Put(&map, Written(Make("W", FrameRef::World(), Pose::Identity()), 5, "zoe", 1));
+  const auto cycle = FindParentCycle("A", map);
+  ASSERT_TRUE(cycle.has_value());
+  EXPECT_EQ(cycle->undone, "B");  // revision 2 each: "ben" > "ana"
+  EXPECT_EQ(cycle->undone_author, "ben");
+  EXPECT_EQ(cycle->undone_session, 3u);
+  EXPECT_EQ(cycle->undone_revision, 2u);
+  EXPECT_EQ(cycle->members, (std::vector<std::string>{"B", "A"}));
+  EXPECT_EQ(cycle->Text(), "B -> A -> B");
+  // The same cycle seen from its other member.
+  EXPECT_EQ(FindParentCycle("B", map)->undone, "B");
+  // C hangs below the cycle but is no member of it; W is fine.
+  EXPECT_FALSE(FindParentCycle("C", map).has_value());
+  EXPECT_FALSE(FindParentCycle("W", map).has_value());
+  EXPECT_FALSE(FindParentCycle("Nope", map).has_value());
+  const auto all = FindParentCycles(map);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].undone, "B");
+}
+
+TEST(FramesTest, TheCycleRuleOrdersByRevisionThenAuthorSessionAndName) {
+  const Fixture a = Written(Make("A", FrameRef::World(), Pose::Identity()), 3, "ana", 1);
+  EXPECT_TRUE(
+      LaterInCycle(a, Written(Make("B", FrameRef::World(), Pose::Identity()), 2, "zoe", 9)));
+  EXPECT_TRUE(LaterInCycle(Written(a, 3, "ben", 1), a));
+  EXPECT_TRUE(LaterInCycle(Written(a, 3, "ana", 2), a));
+  Fixture z = a;
+  z.name = "Z";
+  EXPECT_TRUE(LaterInCycle(z, a));
+  EXPECT_FALSE(LaterInCycle(a, a));
+  // Three members: the latest of the three is undone.
+  FixtureMap map;
+  Put(&map, Written(Make("A", FrameRef::OfFixture("B"), Pose::Identity()), 4, "ana", 1));
+  Put(&map, Written(Make("B", FrameRef::OfFixture("C"), Pose::Identity()), 6, "ana", 1));
+  Put(&map, Written(Make("C", FrameRef::OfFixture("A"), Pose::Identity()), 5, "ben", 2));
+  const auto cycles = FindParentCycles(map);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_EQ(cycles[0].undone, "B");
+  EXPECT_EQ(cycles[0].Text(), "B -> C -> A -> B");
+}
+
 }  // namespace
 }  // namespace jig::core

@@ -2,6 +2,7 @@
 
 #include <jig/core/fixture.h>
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -55,5 +56,36 @@ Pose ResolveInWorld(const ParentChain& chain, const LinkPoseProvider& links);
  *         "parent fixture 'B' of 'A' does not exist", "parent fixture:B of 'A'
  *         would make a cycle: A -> B -> C -> A". */
 void CheckParent(const std::string& name, const FrameRef& parent, const FixtureMap& fixtures);
+
+/** A parent cycle among live fixtures. Each edit is checked by CheckParent against what
+ * its author knew, so only concurrent attaches by different authors make one (A under B
+ * by one, B under A by another).
+ *
+ * The rule, the same at every replica because it reads only the winning versions: of the
+ * cycle's members, the one whose winning write is the latest by (revision, author,
+ * session), then by name, is `undone`: its author's session detaches it back to the parent
+ * it had before that edit (FixtureSession does, at reception). */
+struct ParentCycle {
+  /** From `undone` along its parents, each member once: undone -> parent -> ... */
+  std::vector<std::string> members;
+  std::string undone;
+  std::string undone_author;  ///< the author of undone's winning write
+  std::uint64_t undone_session = 0;
+  std::uint64_t undone_revision = 0;
+
+  /** "A -> B -> A". */
+  std::string Text() const;
+};
+
+/** True when `a`'s write is later than `b`'s under the cycle rule: (revision, author,
+ * session, name), compared in that order. */
+bool LaterInCycle(const Fixture& a, const Fixture& b);
+
+/** The parent cycle that live fixture `name` is a member of; nullopt if none (also when
+ * its chain only runs into a cycle it is not part of). */
+std::optional<ParentCycle> FindParentCycle(const std::string& name, const FixtureMap& fixtures);
+
+/** Every parent cycle among the live fixtures, each once, sorted by `undone`. */
+std::vector<ParentCycle> FindParentCycles(const FixtureMap& fixtures);
 
 }  // namespace jig::core
