@@ -428,6 +428,9 @@ void Printer::Event(const dds::SessionEvent& e) {
       Emit(fmt::format("! dropped an invalid sample of {} from {}: {}", e.fixture, e.author,
                        e.detail));
       break;
+    case T::kParentCycle:
+      Emit(fmt::format("! parent cycle: {}", e.detail));
+      break;
     case T::kActivity:
       if (e.fixture.empty()) {
         Emit(fmt::format("* {} is {}", e.author, e.detail.empty() ? "idle" : e.detail));

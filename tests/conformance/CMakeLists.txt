@@ -27,6 +27,7 @@ set(_conformance_tests
   ClientKilledMidEditLeavesTheOthersConsistent
   SimultaneousAutoNamedCreatesNeverCollide
   VoiceLoopReachesLateJoiners
-  ALongVoiceLoopKeepsTheLatestLinesForLateJoiners)
+  ALongVoiceLoopKeepsTheLatestLinesForLateJoiners
+  ConcurrentAttachesThatMakeACycleAreUndoneTheSameEverywhere)
 jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 100 conformance 180
   ${_conformance_tests})

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -463,6 +464,124 @@ TEST(ConformanceTest, SimultaneousAutoNamedCreatesNeverCollide) {
       Names(Results(dir + "/ana.log", "fixture list").at(0), "fixtures");
   for (int k = 1; k <= 15; ++k)
     EXPECT_EQ(Count(names, "GraspCylinder" + std::to_string(k)), 1) << k;
+}
+
+// ana puts A_k under B_k while ben puts B_k under A_k, both at the moment Go_k arrives:
+// each attach was fine where it was made, together they make a parent cycle. Each replica
+// that holds it tells its operator, the later edit by (revision, operator, session) is
+// undone by its author, and every replica ends with the same tree, without a cycle.
+TEST(ConformanceTest, ConcurrentAttachesThatMakeACycleAreUndoneTheSameEverywhere) {
+  const std::string dir = TestDir("parent_cycle");
+  constexpr int kRounds = 8;
+  const std::vector<std::string> ops = {"ana", "ben", "zed"};
+  std::map<std::string, std::ostringstream> scripts;
+  for (int k = 1; k <= kRounds; ++k) {
+    scripts["ana"] << Cylinder("A" + std::to_string(k)) << "fixture create GraspCylinder B" << k
+                   << " radius=0.05 length=0.3 pose=\"1 0 0 0 0 0\"\n";
+  }
+  scripts["ana"] << "fixture create Point Made\n";
+  for (const auto& op : ops) {
+    scripts[op] << "wait fixture Made timeout=30\nfixture create Point Ready_" << op << "\n";
+    for (const auto& o : ops) scripts[op] << "wait fixture Ready_" << o << " timeout=30\n";
+  }
+  for (int k = 1; k <= kRounds; ++k) {
+    const std::string a = "A" + std::to_string(k), b = "B" + std::to_string(k);
+    const std::string go = "Go" + std::to_string(k);
+    scripts["zed"] << "fixture create Point " << go << "\nsleep 0.3\n";
+    scripts["ana"] << "wait fixture " << go << " timeout=30\nfixture attach " << a
+                   << " parent=fixture:" << b << "\n";
+    scripts["ben"] << "wait fixture " << go << " timeout=30\nfixture attach " << b
+                   << " parent=fixture:" << a << "\n";
+  }
+  for (const auto& op : ops) {
+    scripts[op] << "fixture create Point Done_" << op << "\n";
+    for (const auto& o : ops) scripts[op] << "wait fixture Done_" << o << " timeout=30\n";
+    scripts[op] << "sleep 1.5\nfixture digest\nfixture list\n";
+  }
+  std::vector<Process> clients;
+  for (const auto& op : ops) clients.push_back(StartClient(dir, op, scripts[op].str()));
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    // An attach refused because the other one arrived first ends the script with 1.
+    ASSERT_TRUE(clients[i].Wait(kExit).has_value()) << ops[i];
+  }
+  std::set<std::string> digests;
+  for (const auto& op : ops) digests.insert(DigestOf(dir + "/" + op + ".log"));
+  EXPECT_EQ(digests.size(), 1u) << "replicas differ";
+
+  // The final tree (the same everywhere): no fixture's parents come back to it.
+  std::map<std::string, std::string> parents;
+  const std::vector<Json> lists = Results(dir + "/zed.log", "fixture list");
+  ASSERT_EQ(lists.size(), 1u) << ReadFile(dir + "/zed.log");
+  for (const auto& f : lists[0]["fixtures"]) {
+    parents[Field(f, "name")] = Field(f, "parent");
+  }
+  // A, B and Go of each round; Made, and Ready and Done of each operator.
+  ASSERT_EQ(parents.size(), 3u * kRounds + 7);
+  for (const auto& [name, parent] : parents) {
+    std::string at = parent;
+    for (int hops = 0; at.rfind("fixture:", 0) == 0; ++hops) {
+      ASSERT_LT(hops, 4) << name << " is in a parent cycle";
+      at = parents[at.substr(8)];
+    }
+  }
+  int cycles = 0;
+  for (int k = 1; k <= kRounds; ++k) {
+    const std::string a = "A" + std::to_string(k), b = "B" + std::to_string(k);
+    // Both attaches went through only when neither had seen the other's.
+    int refused = 0;
+    for (const std::string op : {"ana", "ben"}) {
+      for (const auto& r : Results(dir + "/" + op + ".log", "fixture attach")) {
+        const std::string error = Field(r, "error");
+        if (error.find("of '" + a + "'") != std::string::npos ||
+            error.find("of '" + b + "'") != std::string::npos) {
+          ++refused;
+        }
+      }
+    }
+    // Each replica that held the cycle tells its operator.
+    std::map<std::string, std::vector<Json>> told_by;
+    std::vector<Json> told;
+    for (const auto& op : ops) {
+      for (const auto& e : Events(dir + "/" + op + ".log", "parent_cycle")) {
+        if (Field(e, "fixture") == a || Field(e, "fixture") == b) {
+          told_by[op].push_back(e);
+          told.push_back(e);
+        }
+      }
+    }
+    if (told.empty()) {
+      EXPECT_EQ(refused, 1) << "round " << k << ": no cycle, so one attach saw the other";
+      continue;
+    }
+    ++cycles;
+    EXPECT_EQ(refused, 0) << "round " << k;
+    // The author of the undone edit always holds the cycle, so is always told; the others
+    // are told when their replica held it (one that heard the fix before the second attach
+    // never did), at most once, and every replica told says the same.
+    ASSERT_EQ(told_by["ben"].size(), 1u) << "round " << k;
+    EXPECT_LE(told_by["ana"].size(), 1u) << "round " << k;
+    EXPECT_LE(told_by["zed"].size(), 1u) << "round " << k;
+    const std::string undone = Field(told[0], "fixture");
+    const std::string kept = undone == a ? b : a;
+    for (const auto& e : told) {
+      EXPECT_EQ(Field(e, "fixture"), undone);
+      EXPECT_EQ(Field(e, "detail"), Field(told[0], "detail"));
+    }
+    const std::string detail = Field(told[0], "detail");
+    EXPECT_NE(detail.find(a + " by ana"), std::string::npos) << detail;
+    EXPECT_NE(detail.find(b + " by ben"), std::string::npos) << detail;
+    EXPECT_NE(detail.find("the latest edit by (revision, operator, session) is undone"),
+              std::string::npos)
+        << detail;
+    // Equal revisions (2 each): "ben" is later than "ana", so ben's attach is undone and
+    // his fixture is back in the world; ana's stays under it.
+    EXPECT_EQ(undone, b) << detail;
+    EXPECT_EQ(Field(told[0], "author"), "ben");
+    EXPECT_EQ(parents[undone], "world");
+    EXPECT_EQ(parents[kept], "fixture:" + undone);
+  }
+  std::cout << cycles << " of " << kRounds << " rounds made a parent cycle\n";
+  EXPECT_GT(cycles, 0) << "no round made the attaches at once";
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 #include <jig/core/clock.h>
+#include <jig/core/text.h>
 #include <jig/dds/fixture_conversion.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/topics.h>
@@ -81,6 +82,8 @@ const char* EventTypeName(SessionEvent::Type type) {
       return "dropped";
     case SessionEvent::Type::kActivity:
       return "activity";
+    case SessionEvent::Type::kParentCycle:
+      return "parent_cycle";
   }
   return "unknown";
 }
@@ -250,6 +253,12 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
   }
   changed_.notify_all();
   if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  // A peer's attach that arrived between preparing this edit and applying it can close
+  // a cycle with it.
+  if (result.status == core::ApplyResult::Status::kApplied && !version.deleted &&
+      version.parent.kind == core::FrameRef::Kind::kFixture) {
+    CheckCycle(version.name);
+  }
   if (result.status == core::ApplyResult::Status::kStale) {
     // A concurrent write arrived between preparing and applying this edit.
     std::optional<core::Fixture> winner = Get(version.name);
@@ -297,9 +306,22 @@ core::Fixture FixtureSession::Set(const std::string& name,
 
 core::Fixture FixtureSession::Attach(const std::string& name, const core::FrameRef& parent,
                                      const std::optional<core::Pose>& pose) {
-  return PrepareAndCommit([&](const core::FixtureStore& store) {
-    return store.PrepareAttach(author_, name, parent, pose);
+  BeforeAttach before;
+  core::Fixture version = PrepareAndCommit([&](const core::FixtureStore& store) {
+    core::Fixture next = store.PrepareAttach(author_, name, parent, pose);
+    before.previous = *store.FindLive(name);
+    try {
+      before.world = core::ResolveInWorld(
+          name, store.all(), [](const std::string&) { return std::optional<core::Pose>(); });
+    } catch (const std::invalid_argument&) {
+      // On a robot link: no world pose without the robot's state.
+    }
+    return next;
   });
+  before.revision = version.stamp.revision;
+  std::lock_guard<std::mutex> lock(mutex_);
+  before_attach_[name] = std::move(before);
+  return version;
 }
 
 core::Fixture FixtureSession::Delete(const std::string& name) {
@@ -331,6 +353,10 @@ bool FixtureSession::Inject(const core::Fixture& fixture) {
   }
   changed_.notify_all();
   if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  if (result.status == core::ApplyResult::Status::kApplied && !version.deleted &&
+      version.parent.kind == core::FrameRef::Kind::kFixture) {
+    CheckCycle(version.name);
+  }
   return true;
 }
 
@@ -403,7 +429,74 @@ void FixtureSession::OnSamples() {
     }
     Emit(events);
     if (rename) RenameLater(*result.previous, f.name);
+    // Checked here, as it arrives: not first when someone resolves a pose.
+    if (!f.deleted && f.parent.kind == core::FrameRef::Kind::kFixture) CheckCycle(f.name);
   }
+}
+
+void FixtureSession::CheckCycle(const std::string& name) {
+  std::optional<core::ParentCycle> cycle;
+  std::vector<std::string> made_by;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    cycle = core::FindParentCycle(name, store_.all());
+    if (!cycle) return;
+    for (const std::string& member : cycle->members) {
+      const core::Fixture* f = store_.FindLive(member);
+      made_by.push_back(member + " by " + (f ? f->stamp.author : std::string("?")));
+    }
+  }
+  SessionEvent event;
+  event.type = SessionEvent::Type::kParentCycle;
+  event.fixture = cycle->undone;
+  event.author = cycle->undone_author;
+  event.revision = cycle->undone_revision;
+  event.applied_ns = core::WallClockNs();
+  event.detail = "concurrent attaches (" + core::Join(made_by, ", ") + ") made the parent cycle " +
+                 cycle->Text() + "; the latest edit by (revision, operator, session) is undone: " +
+                 cycle->undone_author + "'s attach of " + cycle->undone + " (r" +
+                 std::to_string(cycle->undone_revision) +
+                 "), which goes back to the parent it had before";
+  Emit({event});
+  if (cycle->undone_author == author_.name && cycle->undone_session == author_.session) {
+    UndoLater(*cycle);
+  }
+}
+
+void FixtureSession::UndoLater(const core::ParentCycle& cycle) {
+  Post([this, cycle] {
+    try {
+      std::lock_guard<std::mutex> commit(publish_mutex_);
+      core::Fixture version;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const core::Fixture* held = store_.FindLive(cycle.undone);
+        // Already fixed, or written over since: nothing of ours to undo.
+        if (!held || held->stamp.author != author_.name || held->stamp.session != author_.session ||
+            held->stamp.revision != cycle.undone_revision) {
+          return;
+        }
+        core::FrameRef parent = core::FrameRef::World();
+        core::Pose pose = held->pose;
+        const auto before = before_attach_.find(cycle.undone);
+        if (before != before_attach_.end() && before->second.revision == held->stamp.revision) {
+          parent = before->second.previous.parent;
+          pose = before->second.previous.pose;
+          try {
+            core::CheckParent(cycle.undone, parent, store_.all());
+          } catch (const std::invalid_argument&) {
+            // The old parent would close a cycle now: the world, where it was then.
+            parent = core::FrameRef::World();
+            if (before->second.world) pose = *before->second.world;
+          }
+        }
+        version = store_.PrepareAttach(author_, cycle.undone, parent, pose);
+      }
+      Commit(version);
+    } catch (const std::exception& e) {
+      std::cerr << "jig: could not undo the attach of " << cycle.undone << ": " << e.what() << '\n';
+    }
+  });
 }
 
 bool FixtureSession::IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner) {

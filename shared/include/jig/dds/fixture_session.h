@@ -1,6 +1,7 @@
 #pragma once
 
 #include <jig/core/fixture_store.h>
+#include <jig/core/frames.h>
 #include <jig/dds/activity_conversion.h>
 #include <jig/dds/endpoint.h>
 #include <jig/dds/fixture_conversion.h>
@@ -31,6 +32,9 @@ struct SessionEvent {
     kRenamed,       ///< a local auto-named create collided and was re-created as `detail`
     kDropped,       ///< an invalid sample was dropped (detail = reason)
     kActivity,      ///< an operator started or stopped editing (author, fixture, detail = action)
+    /** Received edits made a parent cycle (core::ParentCycle): fixture = the one undone,
+     * author and revision = its undone write, detail = the cycle, who made it and the rule. */
+    kParentCycle,
   };
   Type type = Type::kUpdated;
   std::string fixture;
@@ -59,7 +63,13 @@ std::vector<std::string> FixturesReaderPartitions(std::uint64_t session);
  * validated (invalid ones are dropped with a kDropped event) and merged by
  * core::CompareWrites. When a new reader matches, this session re-publishes the
  * versions its writer does not hold yet, so a late joiner gets every fixture
- * from whoever is still running. Thread-safe. */
+ * from whoever is still running.
+ *
+ * Every received version that wins is checked for a parent cycle (concurrent attaches
+ * by different operators); each replica tells its operator (kParentCycle), and the
+ * session whose edit the rule of core::ParentCycle undoes writes the fix: the fixture
+ * back under the parent and at the pose it had before that edit (to the world, at its
+ * world pose then, if that parent would close a cycle again). Thread-safe. */
 class FixtureSession {
  public:
   using EventHandler = std::function<void(const SessionEvent&)>;
@@ -132,6 +142,9 @@ class FixtureSession {
       const std::function<core::Fixture(const core::FixtureStore&)>& prepare);
   static bool IsCreateCollision(const core::Fixture& lost, const core::Fixture& winner);
   void RenameLater(const core::Fixture& mine, const std::string& taken);
+  // The parent cycle `name` (just applied) is in, told; undone later if the edit is ours.
+  void CheckCycle(const std::string& name);
+  void UndoLater(const core::ParentCycle& cycle);
   void Publish(const core::Fixture& version);
   void Publish(const core::Fixture& version, idl::FixtureMsg msg);
   void OnSamples();
@@ -154,6 +167,15 @@ class FixtureSession {
   // so a relay writes only what its history lacks.
   std::map<std::string, std::tuple<std::uint32_t, std::uint64_t, std::string, std::uint64_t, bool>>
       written_;
+
+  // Before each of this session's attaches: the version it replaced and its world pose
+  // then (when it resolved without a robot), by name, with the revision the attach wrote.
+  struct BeforeAttach {
+    std::uint64_t revision = 0;
+    core::Fixture previous;
+    std::optional<core::Pose> world;
+  };
+  std::map<std::string, BeforeAttach> before_attach_;
 
   std::mutex publish_mutex_;  // serialises writes so history order matches commit order
 
