@@ -178,28 +178,13 @@ bool Client::Robot(Call&) {
       FormatFixed(r.wrench.head<3>().norm(), 1), FormatFixed(r.wrench.tail<3>().norm(), 2));
   const std::string q = Numbers(r.q, 3);
   human += "\n  joints " + q;
-  Json objects = Json::array();
-  for (const auto& o : r.objects) {
-    std::vector<std::string> degrees;
-    for (double a : o.angles) degrees.push_back(FormatFixed(a * 180 / M_PI, 1));
-    const std::string angles = core::Join(degrees, " ");
-    human += fmt::format("\n  {} {} at {}{}", o.kind, o.name, o.pose.ToShortString(),
-                         angles.empty() ? "" : ", angles " + angles + " deg");
-    if (o.kind == "wall") human += fmt::format("\n    cut trace: {} points", o.trace.size());
-    objects.push_back({{"name", o.name},
-                       {"kind", o.kind},
-                       {"pose", o.pose.ToShortString()},
-                       {"angles_deg", angles},
-                       {"trace_points", static_cast<int>(o.trace.size())}});
-  }
   printer_.Result("robot", true, human,
                   {{"mode", r.mode},
                    {"sim_time_s", r.sim_time_s},
                    {"tcp", r.tcp.ToShortString()},
                    {"wrist_force_n", r.wrench.head<3>().norm()},
                    {"joints", q},
-                   {"holding", !r.grasped.empty()},
-                   {"objects", objects}},
+                   {"holding", !r.grasped.empty()}},
                   "");
   return true;
 }

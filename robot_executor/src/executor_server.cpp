@@ -4,6 +4,7 @@
 #include <jig/dds/executor_status_conversion.h>
 #include <jig/dds/robot_state_conversion.h>
 #include <jig/dds/topics.h>
+#include <jig/dds/truth_conversion.h>
 #include <jig/execution/pacer.h>
 #include <jig/idl/executorPubSubTypes.h>
 #include <jig/robot_executor/executor_server.h>
@@ -99,6 +100,7 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
       simulator_(simulator),
       model_(model),
       options_(options),
+      truth_writer_(participant),
       fixtures_(participant, {"jig-executor", dds::NewSessionId()},
                 [](const dds::SessionEvent&) {}),
       plans_(participant, nullptr),
@@ -318,10 +320,19 @@ void ExecutorServer::PublishState() {
   v.gripper_opening = s.gripper_closed ? 0.0 : 0.1;
   v.grasped = s.holding ? "object" : "";
   v.mode = execution::ModeName(executor_.mode());
+  idl::RobotStateMsg msg = dds::ToMsg(v);
+  state_writer_.Write(&msg, "the robot state");
+}
+
+void ExecutorServer::PublishTruth() {
+  dds::TaskTruthView truth;
+  truth.robot = model_.name();
+  truth.stamp_ns = core::WallClockNs();
+  truth.sim_time_s = executor_.robot_state().time;
   const auto now = std::chrono::steady_clock::now();
   for (const auto& o : simulator_.objects()) {
     using T = execution::TaskObject::Type;
-    dds::RobotStateView::Object obj;
+    dds::TaskTruthView::Object obj;
     obj.name = o.name;
     obj.kind = ObjectKindName(o.type);
     obj.pose = core::Pose::FromIsometry(
@@ -330,17 +341,15 @@ void ExecutorServer::PublishState() {
       obj.angles.push_back(simulator_.ObjectAngle(o.name, static_cast<int>(j)));
     }
     obj.trace_count = o.trace.size();
-    // The trace is the judge's, not the operators': keep it off most state
-    // samples so a slow link is not filled with it.
+    // A trace can be 100 kB: it goes out only when it grew, at most once a second.
     auto& sent = trace_sent_[o.name];
     if (o.trace.size() != sent.first && now - sent.second >= std::chrono::seconds(1)) {
       for (const Eigen::Vector3d& point : o.trace) obj.trace.push_back(point);
       sent = {o.trace.size(), now};
     }
-    v.objects.push_back(std::move(obj));
+    truth.objects.push_back(std::move(obj));
   }
-  idl::RobotStateMsg msg = dds::ToMsg(v);
-  state_writer_.Write(&msg, "the robot state");
+  truth_writer_.Publish(truth);
 }
 
 void ExecutorServer::PublishStatus() {
@@ -391,6 +400,14 @@ void ExecutorServer::Tick() {
     next_state_ = t + 1.0 / options_.state_rate_hz;
     try {
       PublishState();
+    } catch (const std::exception& e) {
+      std::cerr << "jig-executor: " << e.what() << '\n';
+    }
+  }
+  if (t >= next_truth_) {
+    next_truth_ = t + 1.0 / options_.truth_rate_hz;
+    try {
+      PublishTruth();
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: " << e.what() << '\n';
     }

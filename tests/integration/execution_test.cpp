@@ -1,11 +1,14 @@
 // Planning and execution over real processes: jig-world, jig-planner,
 // jig-executor (the simulated robot, faster than real time) and a client.
 #include <gtest/gtest.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/truth_channel.h>
 #include <signal.h>
 
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "harness.h"
 #include "readiness.h"
@@ -60,6 +63,9 @@ struct Services {
 
 TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   Services s("execution");
+  // The test is the judge: it alone reads the simulator's truth.
+  dds::Participant judge(dds::ParticipantOptions::FromEnv(TestDomain(), "jig-test-judge"));
+  dds::TruthSubscriber truth(judge);
   Process ana = s.StartAna(
       "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
       "preview ana-1 step=1\nsleep 1\n"
@@ -81,17 +87,21 @@ TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   EXPECT_EQ(Field(status[0], "state"), "idle");
   // The preview ran on a copy and said how it would end.
   EXPECT_NE(elog.find("preview ana-1/0: ok in"), std::string::npos) << elog;
-  // The simulator's true lever valve turned by the planned 90 degrees (its stops
-  // are at 0 and 90).
+  // The operator sees what the robot senses, never the simulator's objects.
   auto robot = Results(alog, "robot");
   ASSERT_EQ(robot.size(), 1u);
-  const Json* lever = nullptr;
-  for (const auto& o : robot[0]["objects"]) {
-    if (o["name"] == "lever_valve") lever = &o;
+  EXPECT_FALSE(robot[0].contains("objects")) << robot[0];
+  EXPECT_NE(robot[0]["joints"].get<std::string>(), "") << robot[0];
+  // The simulator's true lever valve turned by the planned 90 degrees (its stops
+  // are at 0 and 90), as the judge's channel says.
+  double angle = -1;
+  for (int i = 0; i < 100 && angle < 0; ++i) {
+    for (const auto& o : truth.truth().objects) {
+      if (o.name == "lever_valve" && !o.angles.empty()) angle = o.angles[0] * 180 / M_PI;
+    }
+    if (angle < 0) std::this_thread::sleep_for(50ms);
   }
-  ASSERT_NE(lever, nullptr) << robot[0];
-  const double angle = std::stod(Field(*lever, "angles_deg"));
-  EXPECT_GT(angle, 80.0) << robot[0];
+  EXPECT_GT(angle, 80.0);
   s.executor.Signal(SIGTERM);
   s.planner.Signal(SIGTERM);
   s.world.Signal(SIGTERM);

@@ -4,6 +4,7 @@
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <jig/dds/executor_channel.h>
+#include <jig/dds/truth_channel.h>
 #include <linux/if_ether.h>
 #include <linux/if_packet.h>
 #include <net/if.h>
@@ -92,6 +93,20 @@ TEST(SecurityTest, EachRoleWritesOnlyWhatItMayAndARefusalIsClear) {
       dds::ParticipantOptions::FromEnv(TestDomain(), "jig-test-readiness"));
   dds::ExecutorClient watch(participant, "test", [](const dds::ExecutorEventView&) {});
   ASSERT_TRUE(watch.WaitUntil([](const auto& s, const auto&) { return s.valid; }, 20s));
+
+  // The simulator's truth is the judge's: a supervisor may not even read it; jig-mission
+  // reads it.
+  EXPECT_THROW(dds::TruthSubscriber refused(participant), std::runtime_error);
+  {
+    dds::Participant judge(dds::ParticipantOptions::FromEnv(TestDomain(), "jig-mission"));
+    dds::TruthSubscriber truth(judge);
+    bool heard = false;
+    for (int i = 0; i < 400 && !heard; ++i) {
+      heard = truth.truth().valid;
+      if (!heard) std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_TRUE(heard) << "jig-mission heard no truth from the executor";
+  }
 
   // An observer: no fixture, no release; the stop is everyone's.
   Process alice = SecureClient(dir, pki, "alice",

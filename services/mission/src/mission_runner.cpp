@@ -9,6 +9,7 @@
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
+#include <jig/dds/truth_channel.h>
 #include <jig/dds/world_map_channel.h>
 #include <jig/link/harness.h>
 #include <jig/mission/judge.h>
@@ -59,7 +60,7 @@ RobotEvent ToRobotEvent(const dds::ExecutorEventView& e) {
   return {e.stamp_ns, e.sim_time_s, e.type, e.segment, e.detail, e.delay_ms};
 }
 
-std::vector<ObjectTruth> Truth(const dds::RobotStateView& s) {
+std::vector<ObjectTruth> Truth(const dds::TaskTruthView& s) {
   std::vector<ObjectTruth> out;
   for (const auto& o : s.objects) out.push_back({o.name, o.kind, o.pose, o.angles, o.trace});
   return out;
@@ -268,6 +269,7 @@ class Runner {
   // requests. The planner gets the world map and the robot's state from the
   // same (durable) topics; it waits for the first state before its first plan.
   void WaitForServices(dds::ExecutorClient& executor, dds::PlanClient& plans,
+                       const dds::TruthSubscriber& truth,
                        const std::atomic<bool>& world_published) {
     // The world map is durable: the planner and the mission both get it once
     // jig-world has published it.
@@ -276,7 +278,7 @@ class Runner {
     }
     const auto executor_up = [&] {
       return executor.MatchedExecutors() > recorder_readers_ && executor.status().valid &&
-             executor.state().valid;
+             executor.state().valid && truth.truth().valid;
     };
     if (!WaitUntil(executor_up, std::chrono::seconds(30), *executor_)) {
       throw std::runtime_error("jig-executor did not start:\n" + ReadText(executor_->log()));
@@ -316,7 +318,7 @@ class Runner {
 
   // Until the truth earns full points, the time is up, a service exits or the
   // user stops it; "" when the task was done.
-  std::string FollowPeople(dds::ExecutorClient& executor) {
+  std::string FollowPeople(const dds::TruthSubscriber& truth) {
     const auto deadline =
         Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
     auto next_score = Clock::now();
@@ -333,12 +335,12 @@ class Runner {
                  "): " + ReadText(s->log());
         }
       }
-      const auto state = executor.state();
-      if (state.valid) {
-        judge_.Observe(Truth(state));
+      const auto now = truth.truth();
+      if (now.valid) {
+        judge_.Observe(Truth(now));
         if (Clock::now() >= next_score) {
           next_score = Clock::now() + std::chrono::milliseconds(500);
-          const ScoreSheet sheet = judge_.Score(Truth(state));
+          const ScoreSheet sheet = judge_.Score(Truth(now));
           if (sheet.points > points) {
             points = sheet.points;
             Say(fmt::format("[mission] {} of {} points", points, sheet.max_points));
@@ -371,7 +373,7 @@ class Runner {
 
   // Until every operator is done, one fails, a service exits, the time is up or
   // the user stops it; "" when all finished well.
-  std::string Follow(dds::ExecutorClient& executor) {
+  std::string Follow(const dds::TruthSubscriber& truth) {
     const auto deadline =
         Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
     std::set<std::string> finished;
@@ -401,25 +403,21 @@ class Runner {
         }
       }
       // The at=max rules need the truth as it goes.
-      const auto state = executor.state();
-      if (state.valid) judge_.Observe(Truth(state));
+      const auto now = truth.truth();
+      if (now.valid) judge_.Observe(Truth(now));
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return failure;
   }
 
-  // A robot state published after the last activity, with every cut trace whole.
-  dds::RobotStateView FinalState(const dds::ExecutorClient& executor) {
-    dds::RobotStateView state;
+  // The truth published after the last activity, with every cut trace whole.
+  dds::TaskTruthView FinalTruth(const dds::TruthSubscriber& truth) {
+    dds::TaskTruthView state;
     const auto wait_until = Clock::now() + std::chrono::seconds(5);
-    const double sim_now = executor.state().sim_time_s;
+    const double sim_now = truth.truth().sim_time_s;
     while (Clock::now() < wait_until) {
-      state = executor.state();
-      bool traces_complete = true;
-      for (const auto& o : state.objects) {
-        traces_complete = traces_complete && o.trace.size() == o.trace_count;
-      }
-      if (state.valid && state.sim_time_s > sim_now && traces_complete) break;
+      state = truth.truth();
+      if (state.valid && state.sim_time_s > sim_now && state.TracesComplete()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return state;
@@ -436,22 +434,24 @@ class Runner {
       record_.OnRobotEvent(event);
       SayIfAny(DescribeRobotEvent(event));
     });
+    // The judge's own channel: the operators' processes have no truth.
+    dds::TruthSubscriber truth(participant);
     std::atomic<bool> world_published{false};
     dds::WorldMapSubscriber world_map(
         participant, [&world_published](world::WorldMap) { world_published = true; });
     StartRecorder(executor, plans);
     StartServices();
-    WaitForServices(executor, plans, world_published);
+    WaitForServices(executor, plans, truth, world_published);
     WaitForStore(participant);
     std::string failure;
     if (people()) {
       TellPeopleHowToJoin();
       record_.OnTaskStart(core::WallClockNs());
-      failure = FollowPeople(executor);
+      failure = FollowPeople(truth);
     } else {
       Say("[mission] world, planner and robot are up; the operators start");
       StartOperators();
-      failure = Follow(executor);
+      failure = Follow(truth);
     }
 
     // Stop every operator at once (one still running would go on moving the
@@ -462,11 +462,11 @@ class Runner {
 
     // People's work shows only in part to the mission: their task ends now.
     const std::int64_t end_ns = people() ? core::WallClockNs() : record_.last_ns();
-    const dds::RobotStateView final_state = FinalState(executor);
+    const dds::TaskTruthView final_state = FinalTruth(truth);
     if (final_state.valid) {
       judge_.Observe(Truth(final_state));
     } else {
-      Say("[mission] no robot state came from the simulator: nothing to judge against");
+      Say("[mission] no truth came from the simulator: nothing to judge against");
     }
     MissionOutcome outcome;
     outcome.scenario = setup_.scenario.name;

@@ -4,6 +4,7 @@
 #include <jig/idl/executorPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
+#include <jig/idl/truthPubSubTypes.h>
 #include <jig/idl/worldPubSubTypes.h>
 #include <jig/recorder/recorded_topics.h>
 
@@ -31,9 +32,13 @@ DataReaderQos FromHistory(DataReaderQos qos) {
 
 template <typename PubSubType>
 RecordedTopic Topic(const char* name, DataReaderQos reader, DataWriterQos writer,
-                    bool partitioned = false) {
-  return {name, [] { return TypeSupport(new PubSubType()); }, KeepEverySample(std::move(reader)),
-          std::move(writer), partitioned};
+                    bool partitioned = false, std::string partition = "") {
+  return {name,
+          [] { return TypeSupport(new PubSubType()); },
+          KeepEverySample(std::move(reader)),
+          std::move(writer),
+          partitioned,
+          std::move(partition)};
 }
 
 }  // namespace
@@ -62,6 +67,8 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                               dds::ExecutorStatusReaderQos(),
                                               dds::ExecutorStatusWriterQos()),
       Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
+      Topic<idl::TaskTruthMsgPubSubType>(dds::kTruthTopic, dds::TruthReaderQos(),
+                                         dds::TruthWriterQos(), false, dds::kTruthPartition),
   };
   return topics;
 }

@@ -70,9 +70,10 @@ Recorder::Recorder(dds::Participant& participant, RecordingWriter& out,
       listeners_.push_back(std::make_unique<Listener>(this, topic));
       Topic* t = participant_.GetTopic(topic.name, listeners_.back()->type());
       readers_.push_back(std::make_unique<dds::Reader>());
-      readers_.back()->Open(participant_, t, topic.reader_qos, listeners_.back().get(),
-                            StatusMask::data_available(), topic.name,
-                            topic.partitioned ? partitioned_subscriber_.get() : nullptr);
+      readers_.back()->Open(
+          participant_, t, topic.reader_qos, listeners_.back().get(), StatusMask::data_available(),
+          topic.name,
+          topic.partitioned || !topic.partition.empty() ? partitioned_subscriber_.get() : nullptr);
     }
   } catch (...) {
     readers_.clear();

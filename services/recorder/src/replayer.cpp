@@ -32,7 +32,8 @@ struct Replayer::Channel {
   std::string type_name;
   TypeSupport type;
   bool durable = false;
-  dds::Writer writer;
+  dds::PublisherPtr publisher;  ///< its own, for a topic in a partition of its own
+  dds::Writer writer;           // after the publisher: deleted first
 };
 
 Replayer::Replayer(dds::Participant& participant, const RecordingReader& recording)
@@ -48,8 +49,15 @@ Replayer::Replayer(dds::Participant& participant, const RecordingReader& recordi
     channel->type_name = channel->type.get_type_name();
     channel->durable = topic.writer_qos.durability().kind != VOLATILE_DURABILITY_QOS;
     Topic* t = participant_.GetTopic(topic.name, channel->type);
+    Publisher* publisher = topic.partitioned ? partitioned_publisher_.get() : nullptr;
+    if (!topic.partition.empty()) {
+      PublisherQos qos = PUBLISHER_QOS_DEFAULT;
+      qos.partition().push_back(topic.partition.c_str());
+      channel->publisher = participant_.CreatePublisher(qos);
+      publisher = channel->publisher.get();
+    }
     channel->writer.Open(participant_, t, topic.writer_qos, topic.name, nullptr, StatusMask::none(),
-                         topic.partitioned ? partitioned_publisher_.get() : nullptr);
+                         publisher);
     channels_[topic.name] = std::move(channel);
   }
 }

@@ -4,10 +4,12 @@
 #include <jig/dds/plan_result_conversion.h>
 #include <jig/dds/robot_state_conversion.h>
 #include <jig/dds/topics.h>
+#include <jig/dds/truth_conversion.h>
 #include <jig/idl/activityPubSubTypes.h>
 #include <jig/idl/executorPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
+#include <jig/idl/truthPubSubTypes.h>
 #include <jig/mission/task_record.h>
 #include <jig/recorder/timeline_analysis.h>
 
@@ -103,6 +105,10 @@ class Analysis {
       idl::RobotStateMsg m;
       if (!Decode<idl::RobotStateMsgPubSubType>(s, &m)) return false;
       OnState(dds::FromMsg(m), t, wall);
+    } else if (s.topic == dds::kTruthTopic) {
+      idl::TaskTruthMsg m;
+      if (!Decode<idl::TaskTruthMsgPubSubType>(s, &m)) return false;
+      if (judge_) Judge(dds::FromMsg(m), t);
     }
     return true;
   }
@@ -200,11 +206,10 @@ class Analysis {
       mode_ = state.mode;
       mode_since_ = t;
     }
-    if (judge_) Judge(state, t);
   }
 
   // A cut trace comes whole only when it grew: the last whole one stands for it in between.
-  void Judge(const dds::RobotStateView& state, double t) {
+  void Judge(const dds::TaskTruthView& state, double t) {
     std::vector<mission::ObjectTruth> truth;
     for (const auto& o : state.objects) {
       auto& trace = traces_[o.name];

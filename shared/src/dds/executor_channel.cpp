@@ -86,13 +86,6 @@ void ExecutorClient::OnState() {
     RobotStateView v = FromMsg(msg);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      for (auto& obj : v.objects) {
-        if (!obj.trace.empty() || obj.trace_count == 0) continue;
-        // Not sent this time: the last one received stands.
-        for (const auto& old : state_.objects) {
-          if (old.name == obj.name) obj.trace = old.trace;
-        }
-      }
       state_ = std::move(v);
     }
     changed_.notify_all();

@@ -23,17 +23,6 @@ idl::RobotStateMsg ToMsg(const RobotStateView& s) {
   msg.gripper_opening(s.gripper_opening);
   msg.grasped(s.grasped);
   msg.mode(s.mode);
-  for (const auto& o : s.objects) {
-    idl::ObjectStateMsg om;
-    om.name(o.name);
-    om.kind(o.kind);
-    om.pose(ToMsg(o.pose));
-    om.angles(o.angles);
-    for (const Eigen::Vector3d& p : o.trace)
-      om.trace().insert(om.trace().end(), {p.x(), p.y(), p.z()});
-    om.trace_count(static_cast<std::uint32_t>(o.trace_count));
-    msg.objects().push_back(std::move(om));
-  }
   return msg;
 }
 
@@ -58,14 +47,6 @@ RobotStateView FromMsg(const idl::RobotStateMsg& msg) {
   v.gripper_opening = msg.gripper_opening();
   v.grasped = msg.grasped();
   v.mode = msg.mode();
-  for (const auto& o : msg.objects()) {
-    RobotStateView::Object obj{o.name(),   o.kind(), FromMsg(o.pose()),
-                               o.angles(), {},       o.trace_count()};
-    for (std::size_t i = 0; i + 2 < o.trace().size(); i += 3) {
-      obj.trace.emplace_back(o.trace()[i], o.trace()[i + 1], o.trace()[i + 2]);
-    }
-    v.objects.push_back(std::move(obj));
-  }
   return v;
 }
 

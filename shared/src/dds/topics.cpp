@@ -103,6 +103,9 @@ DataReaderQos ExecutorStatusReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
+DataWriterQos TruthWriterQos() { return WorldMapWriterQos(); }
+DataReaderQos TruthReaderQos() { return WorldMapReaderQos(); }
+
 DataWriterQos ChatWriterQos() {
   // Keeping all would fill the writer's history after Fast DDS' default 400 samples of the one
   // instance, and every line after that would be refused.

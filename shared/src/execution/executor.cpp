@@ -113,6 +113,7 @@ Executor::Executor(const robot::RobotModel& model, std::unique_ptr<RobotInterfac
 
 void Executor::SetWorld(std::shared_ptr<const octomap::OcTree> world) {
   has_world_ = world != nullptr;
+  world_ = world;
   checker_->SetWorld(std::move(world));
 }
 
@@ -499,13 +500,16 @@ void Executor::Tick() {
 
 PreviewResult Executor::Preview(const plan::Segment& segment, double timeout_s) const {
   PreviewResult r;
-  std::unique_ptr<RobotInterface> copy = robot_->Clone();
+  // The operators' model, not the simulator's truth: the robot alone, the fixtures and
+  // the world map.
+  std::unique_ptr<RobotInterface> copy = robot_->CloneRobotOnly();
   if (!copy) {
-    r.reason = "this robot cannot be previewed (no simulation)";
+    r.reason = "this robot cannot be previewed (no model of it)";
     return r;
   }
   Executor sim(model_, std::move(copy), options_);
   sim.fixtures_ = fixtures_;
+  sim.SetWorld(world_);
   sim.Enqueue("preview", segment);
   sim.Step();
   const double start = sim.state_.time;

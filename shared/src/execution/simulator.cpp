@@ -273,6 +273,15 @@ void SimulatedRobot::SetBrakes(bool engaged) {
   }
 }
 
+std::unique_ptr<RobotInterface> SimulatedRobot::CloneRobotOnly() const {
+  auto copy = std::make_unique<SimulatedRobot>(*this);
+  copy->objects_.clear();
+  copy->grasped_ = -1;
+  copy->grasp_offset_ = Eigen::Isometry3d::Identity();
+  copy->state_.holding = false;
+  return copy;
+}
+
 std::string SimulatedRobot::grasped() const {
   return grasped_ >= 0 ? objects_[grasped_].name : std::string();
 }

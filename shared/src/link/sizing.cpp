@@ -114,12 +114,20 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
         std::max<double>(sizing.max_message_size, std::floor(bytes_per_s * period_ms / 1000)));
   }
   // An e-stop and the executor's commands first, fixtures and plans next, the world map,
-  // then the robot's state and status, which the next sample supersedes.
+  // then the robot's state and status, which the next sample supersedes; last the judge's
+  // truth, which no operator reads (it stays on the robot's side).
   sizing.priorities = {
-      {"jig/estop", -10},       {"jig/executor_commands", -10}, {"jig/fixtures", 0},
-      {"jig/plan_requests", 0}, {"jig/plan_results", 0},        {"jig/activity", 2},
-      {"jig/chat", 3},          {"jig/world_map", 5},           {"jig/executor_status", 8},
-      {"jig/robot_state", 10},
+      {"jig/estop", -10},
+      {"jig/executor_commands", -10},
+      {"jig/fixtures", 0},
+      {"jig/plan_requests", 0},
+      {"jig/plan_results", 0},
+      {"jig/activity", 2},
+      {"jig/chat", 3},
+      {"jig/world_map", 5},
+      {"jig/executor_status", 8},
+      {"jig/robot_state", 9},
+      {"jig/truth", 10},
   };
   return sizing;
 }

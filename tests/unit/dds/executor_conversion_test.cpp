@@ -25,8 +25,6 @@ RobotStateView SampleState() {
   s.gripper_opening = 0.1;
   s.grasped = "object";
   s.mode = "Tel";
-  s.objects.push_back({"lever", "valve", core::Pose::FromXyzRpy(1, 0, 1, 0, 0, 1), {0.7}, {}, 0});
-  s.objects.push_back({"wall", "wall", core::Pose{}, {}, {{1, 2, 3}, {4, 5, 6}}, 2});
   return s;
 }
 
@@ -59,23 +57,6 @@ TEST(RobotStateConversionTest, RoundTripsEveryField) {
   EXPECT_EQ(back.gripper_opening, s.gripper_opening);
   EXPECT_EQ(back.grasped, s.grasped);
   EXPECT_EQ(back.mode, s.mode);
-  ASSERT_EQ(back.objects.size(), 2u);
-  EXPECT_EQ(back.objects[0].name, "lever");
-  EXPECT_EQ(back.objects[0].kind, "valve");
-  EXPECT_TRUE(back.objects[0].pose.IsApprox(s.objects[0].pose, 1e-15));
-  EXPECT_EQ(back.objects[0].angles, s.objects[0].angles);
-  EXPECT_TRUE(back.objects[0].trace.empty());
-  EXPECT_EQ(back.objects[1].trace, s.objects[1].trace);
-  EXPECT_EQ(back.objects[1].trace_count, 2u);
-}
-
-TEST(RobotStateConversionTest, ATraceNotSentKeepsItsCount) {
-  RobotStateView s = SampleState();
-  s.objects[1].trace.clear();
-  s.objects[1].trace_count = 40;
-  const RobotStateView back = FromMsg(ToMsg(s));
-  EXPECT_TRUE(back.objects[1].trace.empty());
-  EXPECT_EQ(back.objects[1].trace_count, 40u);
 }
 
 TEST(RobotStateConversionTest, AWrenchOfTheWrongSizeReadsAsZero) {

@@ -132,10 +132,17 @@ TEST(LinkFilterTest, PassesWhatItDoesNotKnowUnchanged) {
 TEST(LinkFilterTest, PrioritiesNameJigsTopics) {
   const auto s = link::SizeForLink(link::FindLinkProfile("drc-bad"), link::Side::kRobot,
                                    link::Role::kExecutor);
-  const std::vector<std::string> topics = {
-      kFixturesTopic,    kActivityTopic,   kWorldMapTopic,         kPlanRequestsTopic,
-      kPlanResultsTopic, kRobotStateTopic, kExecutorCommandsTopic, kExecutorStatusTopic,
-      kChatTopic,        kEStopTopic};
+  const std::vector<std::string> topics = {kFixturesTopic,
+                                           kActivityTopic,
+                                           kWorldMapTopic,
+                                           kPlanRequestsTopic,
+                                           kPlanResultsTopic,
+                                           kRobotStateTopic,
+                                           kExecutorCommandsTopic,
+                                           kExecutorStatusTopic,
+                                           kChatTopic,
+                                           kEStopTopic,
+                                           kTruthTopic};
   ASSERT_EQ(s.priorities.size(), topics.size());
   for (const auto& p : s.priorities) {
     EXPECT_NE(std::find(topics.begin(), topics.end(), p.topic), topics.end()) << p.topic;

@@ -6,6 +6,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace jig::dds {
@@ -81,7 +83,7 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-planner").writable_topics,
             (std::vector<std::string>{"jig/plan_results"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-executor").writable_topics,
-            (std::vector<std::string>{"jig/robot_state", "jig/executor_status"}));
+            (std::vector<std::string>{"jig/robot_state", "jig/executor_status", "jig/truth"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-store").writable_topics,
             (std::vector<std::string>{"jig/fixtures"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-world").writable_topics,
@@ -90,6 +92,19 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
   // jig-mission aborts the robot's work when a run fails.
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-mission").writable_topics,
             (std::vector<std::string>{"jig/executor_commands"}));
+  // The simulator's truth is the judge's: only jig-mission and jig-recorder may read it.
+  const auto denies_truth = [](const std::string& name) {
+    std::ifstream in(Dir() + "/permissions/" + name + ".xml");
+    std::stringstream xml;
+    xml << in.rdbuf();
+    const std::string text = xml.str();
+    const auto deny = text.find("<deny_rule>");
+    return deny != std::string::npos && deny < text.find("<allow_rule>") &&
+           text.find("<topic>jig/truth</topic>", deny) < text.find("</deny_rule>");
+  };
+  for (const char* name : {"alice", "bob", "sam", "jig-executor", "jig-planner", "jig-store"})
+    EXPECT_TRUE(denies_truth(name)) << name;
+  for (const char* name : {"jig-mission", "jig-recorder"}) EXPECT_FALSE(denies_truth(name)) << name;
   const SecurityIdentity world = LoadSecurityIdentity(Dir(), "jig-world");
   EXPECT_EQ(world.role, "service");
   EXPECT_EQ(world.WriteRefusal("jig/fixtures"), "service 'jig-world' may not write fixtures");

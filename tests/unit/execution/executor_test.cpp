@@ -329,6 +329,48 @@ TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
   EXPECT_EQ(OfKind(*rig.ex, Kind::kSegmentEnded).size(), 2u);
 }
 
+// The preview has what operators have: the robot's own state, the fixtures and the world
+// map. The true lever (1 cm off its fixture) would stop this turn by the wrench limit; the
+// preview knows nothing of it, and says so by running the turn in free space.
+TEST_F(ExecutorTest, PreviewRunsOnTheOperatorsModelNotOnTheTruth) {
+  ExecutorOptions options;
+  options.limits.max_force = 80;
+  Rig rig = MakeRig(options,
+                    "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever "
+                    "handle_length=0.25 stops=\"-10deg 110deg\"\n");
+  core::Pose error;
+  error.position = Eigen::Vector3d(0, 0.01, 0);
+  rig.sim->SetModelError("lever", error.ToIsometry());
+  rig.ex->SetGripper(false);
+  for (int i = 0; i < 600; ++i) rig.ex->Tick();
+  rig.ex->Enqueue("p1", Seg(0));
+  rig.ex->Enqueue("p1", Seg(1));
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  rig.ex->SetGripper(true);
+  for (int i = 0; i < 700; ++i) rig.ex->Tick();
+  ASSERT_EQ(rig.sim->grasped(), "lever");
+  plan::Segment turn = Seg(2);
+  turn.controller = "joint";
+  const std::size_t events = rig.ex->events().size();
+  const PreviewResult p = rig.ex->Preview(turn);
+  EXPECT_TRUE(p.ok) << p.reason;
+  EXPECT_LT(p.peak.force.norm(), 80);
+  // The real robot still holds the true lever, which the preview did not touch.
+  EXPECT_EQ(rig.sim->grasped(), "lever");
+  EXPECT_EQ(rig.ex->events().size(), events);
+  // The robot-only model has no task objects to grasp.
+  const auto robot_only = rig.sim->CloneRobotOnly();
+  ASSERT_NE(robot_only, nullptr);
+  EXPECT_FALSE(robot_only->ReadState().holding);
+  EXPECT_TRUE(dynamic_cast<const SimulatedRobot&>(*robot_only).objects().empty());
+  // On the robot itself the same turn meets the true lever.
+  rig.ex->Enqueue("p1", turn);
+  rig.ex->Run();
+  TickUntilIdle(*rig.ex);
+  ASSERT_EQ(OfKind(*rig.ex, Kind::kStopped).size(), 1u);
+}
+
 TEST_F(ExecutorTest, DrivesTheBaseAtABoundedSpeed) {
   Rig rig = MakeRig();
   rig.ex->Drive(Eigen::Vector3d(0.3, 0, 0));

@@ -68,7 +68,7 @@ TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
   EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.5 * 1250, 1);
 }
 
-TEST(LinkSizingTest, EstopAndCommandsGoFirstRobotStateLast) {
+TEST(LinkSizingTest, EstopAndCommandsGoFirstTheTruthLast) {
   const DdsSizing s = SizeForLink(FindLinkProfile("drc"), Side::kOperator, Role::kClient);
   auto priority = [&](const std::string& topic) {
     for (const auto& p : s.priorities) {
@@ -80,7 +80,9 @@ TEST(LinkSizingTest, EstopAndCommandsGoFirstRobotStateLast) {
   EXPECT_LT(priority("jig/fixtures"), priority("jig/world_map"));
   EXPECT_LT(priority("jig/plan_results"), priority("jig/executor_status"));
   EXPECT_LT(priority("jig/executor_status"), priority("jig/robot_state"));
+  EXPECT_LT(priority("jig/robot_state"), priority("jig/truth"));
   for (const auto& p : s.priorities) {
+    EXPECT_LE(p.priority, priority("jig/truth")) << p.topic;
     EXPECT_GE(p.priority, -10);
     EXPECT_LE(p.priority, 10);
   }

@@ -5,6 +5,7 @@
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
+#include <jig/dds/truth_channel.h>
 #include <jig/dds/world_map_channel.h>
 #include <jig/execution/executor.h>
 #include <jig/execution/simulator.h>
@@ -25,7 +26,9 @@ namespace jig::robot_executor {
 
 struct ExecutorServerOptions {
   double state_rate_hz = 100;  ///< robot state publications per simulated second
-  double speed = 1.0;          ///< simulated seconds per wall second
+  /** Truth publications (the judge's, jig/truth) per simulated second. */
+  double truth_rate_hz = 10;
+  double speed = 1.0;  ///< simulated seconds per wall second
   /** How long a command waits for the plan it names, and the fixtures the plan's
    * segments are tagged with (they may arrive after the command). */
   std::chrono::milliseconds plan_wait{3000};
@@ -36,7 +39,8 @@ struct ExecutorServerOptions {
 /** The executor's DDS side: takes the operators' commands (in order, each waiting
  * for the plan and fixtures it needs), dispatches them to the executor, keeps the
  * executor's fixtures and world map current, and publishes the robot state and the executor
- * status with its recent events. Runs on one thread (Run or Tick). */
+ * status with its recent events, and for the judge alone the simulator's truth about the
+ * task objects (jig/truth). Runs on one thread (Run or Tick). */
 class ExecutorServer {
  public:
   /** `executor`, `simulator` (the executor's robot) and `model` must outlive this.
@@ -73,6 +77,7 @@ class ExecutorServer {
   void Handle(const Pending& pending);
   void Refuse(execution::ExecutorEvent::Kind kind, const std::string& text);
   void PublishState();
+  void PublishTruth();
   void PublishStatus();
 
   bool Execute(const dds::ExecutorCommand& c);
@@ -86,6 +91,7 @@ class ExecutorServer {
   const execution::SimulatedRobot& simulator_;
   const robot::RobotModel& model_;
   ExecutorServerOptions options_;
+  dds::TruthPublisher truth_writer_;
 
   std::atomic<std::uint64_t> fixture_changes_{1};
   std::uint64_t fixtures_seen_ = 0;
@@ -100,7 +106,7 @@ class ExecutorServer {
   std::uint64_t event_count_ = 0;
   std::string last_stop_;
   bool status_dirty_ = true;
-  double next_state_ = 0, next_status_ = 0;
+  double next_state_ = 0, next_status_ = 0, next_truth_ = 0;
   // The trace sent last per object, and when: it goes out only when it grew, at
   // most once a second.
   std::map<std::string, std::pair<std::size_t, std::chrono::steady_clock::time_point>> trace_sent_;

@@ -9,7 +9,8 @@
 
 namespace jig::dds {
 
-/** The robot's state as the executor publishes it (topic jig/robot_state). */
+/** The robot's state as the executor publishes it (topic jig/robot_state): what the
+ * robot senses (joints, wrench, gripper, base odometry), nothing of the objects around it. */
 struct RobotStateView {
   bool valid = false;  ///< false until a state arrived
   std::string robot;
@@ -23,17 +24,6 @@ struct RobotStateView {
   double gripper_opening = 0;
   std::string grasped;
   std::string mode;
-  /** The simulator's task objects: true pose and joint angles (rad) by name;
-   * a wall's cut trace (world points of the bit tip inside it, in cut order). */
-  struct Object {
-    std::string name, kind;
-    core::Pose pose;
-    std::vector<double> angles;
-    std::vector<Eigen::Vector3d> trace;
-    std::size_t trace_count =
-        0;  ///< points of the whole trace (trace may lag behind by up to a second)
-  };
-  std::vector<Object> objects;
   core::Pose base() const;
 };
 

@@ -19,6 +19,12 @@ inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
 inline constexpr const char* kEStopTopic = "jig/estop";
 inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
 inline constexpr const char* kChatTopic = "jig/chat";
+/** The simulator's truth about its task objects (TaskTruthMsg), for the judge only: not
+ * for operators, who have what the robot senses (robot state) and their fixtures. */
+inline constexpr const char* kTruthTopic = "jig/truth";
+/** The truth's own partition: a reader in the default partition (an operator's) never
+ * matches it; access control (scripts/pki) lets only the judge read it. */
+inline constexpr const char* kTruthPartition = "jig.truth";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -55,6 +61,10 @@ eprosima::fastdds::dds::DataReaderQos ExecutorCommandsReaderQos();
 /** Executor status: reliable, transient-local, the latest per robot. */
 eprosima::fastdds::dds::DataWriterQos ExecutorStatusWriterQos();
 eprosima::fastdds::dds::DataReaderQos ExecutorStatusReaderQos();
+
+/** Truth: reliable, transient local, the latest sample per robot (a few Hz). */
+eprosima::fastdds::dds::DataWriterQos TruthWriterQos();
+eprosima::fastdds::dds::DataReaderQos TruthReaderQos();
 
 /** Voice loop: reliable, transient-local, every line kept (a late joiner hears
  * what was said). */

@@ -76,7 +76,7 @@ struct ExecutorOptions {
   double max_sweep = 0.01;
 };
 
-/** The outcome of a segment run on a copy of the simulation. */
+/** The outcome of a segment run on the operators' model (Executor::Preview). */
 struct PreviewResult {
   bool ok = false;      ///< ran to its end
   std::string reason;   ///< why not
@@ -141,9 +141,10 @@ class Executor {
   /** One control cycle. */
   void Tick();
 
-  /** Runs `segment` on a copy of the robot (fixtures as now, from the robot's
-   * current state) until it ends, is refused or stopped, or `timeout_s` of robot
-   * time. The robot does not move. */
+  /** Runs `segment` on the operators' model (RobotInterface::CloneRobotOnly: the robot
+   * alone from its current state; the fixtures and the world map as now) until it ends, is
+   * refused or stopped, or `timeout_s` of robot time. It knows nothing of the objects'
+   * true poses or their dynamics. The robot does not move. */
   PreviewResult Preview(const plan::Segment& segment, double timeout_s = 60) const;
   /** Records an event that happened outside the queue (a preview's outcome, a
    * command the service could not act on). */
@@ -193,6 +194,7 @@ class Executor {
   SegmentValidator validator_;
   std::unique_ptr<collision::CollisionChecker> checker_;  // for adjusted segments
   bool has_world_ = false;
+  std::shared_ptr<const octomap::OcTree> world_;  // handed to previews
   int tip_;
   std::vector<int> arm_;
   core::FixtureMap fixtures_;

@@ -42,8 +42,13 @@ class RobotInterface {
   virtual void SetBrakes(bool engaged) = 0;
   /** Ends the cycle: a simulator integrates one step; a driver waits for the next. */
   virtual void Step() = 0;
-  /** A copy for previews; nullptr if this robot cannot be copied (a real one). */
+  /** A full copy (a simulator's, with its world); nullptr if this robot cannot be copied
+   * (a real one). */
   virtual std::unique_ptr<RobotInterface> Clone() const { return nullptr; }
+  /** A model of the robot alone, at its sensed state (joints, base, gripper), with nothing
+   * of the world's objects: what previews run on, as operators know no more than that,
+   * their fixtures and the world map. nullptr if there is none. */
+  virtual std::unique_ptr<RobotInterface> CloneRobotOnly() const { return nullptr; }
 };
 
 }  // namespace jig::execution

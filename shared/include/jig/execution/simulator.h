@@ -115,8 +115,8 @@ struct TaskObject {
 };
 
 /** The simulated CHIMP arm, its gripper and the scene's task objects with their
- * TRUE poses. Copyable (Executor::Preview runs on a copy). Faster than real
- * time: call Step() in a loop.
+ * TRUE poses. Copyable; Executor::Preview runs on a copy without the task objects
+ * (CloneRobotOnly). Faster than real time: call Step() in a loop.
  *
  * Gripper: SetGripper(true) closes the fingers at `finger_speed`; when they
  * touch (the nearest graspable object within `grasp_distance` of the tcp: its
@@ -170,6 +170,8 @@ class SimulatedRobot final : public RobotInterface {
   std::unique_ptr<RobotInterface> Clone() const override {
     return std::make_unique<SimulatedRobot>(*this);
   }
+  /** A copy without the task objects: nothing grasped, no contact, no truth. */
+  std::unique_ptr<RobotInterface> CloneRobotOnly() const override;
 
   const robot::RobotModel& model() const { return *model_; }
   const SimulatorOptions& options() const { return options_; }

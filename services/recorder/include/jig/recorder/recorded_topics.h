@@ -20,6 +20,9 @@ struct RecordedTopic {
   /** Its writers publish in per-session partitions (the fixtures): read in every partition,
    * written in a partition of the replayer's own. */
   bool partitioned = false;
+  /** Non-empty: its writer publishes in this one partition (the truth's), which the
+   * recorder reads among every jig.* one and the replayer writes in again. */
+  std::string partition;
 };
 
 /** Every jig topic (shared/include/jig/dds/topics.h), in a fixed order. */
