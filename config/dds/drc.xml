@@ -266,6 +266,26 @@
         </properties>
       </propertiesPolicy>
     </data_writer>
+    <data_writer profile_name="jig.drc.writer.jig/robot_description">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
     <data_writer profile_name="jig.drc.writer.jig/activity">
       <qos>
         <publishMode>

@@ -271,6 +271,12 @@ std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session,
                                  ", but no robot state is known (is jig-executor running?); or "
                                  "give pose=\"...\" relative to the new parent");
       }
+      if (r.joint_names.empty() && r.q.size() > 0) {
+        throw std::runtime_error(keep + "which needs the pose of link:" + link +
+                                 ", but the robot's joint names have not arrived yet (the "
+                                 "robot description); try again in a moment, or give "
+                                 "pose=\"...\" relative to the new parent");
+      }
       Eigen::VectorXd q = model->Clamp(Eigen::VectorXd::Zero(model->num_variables()));
       for (std::size_t i = 0; i < r.joint_names.size() && static_cast<Eigen::Index>(i) < r.q.size();
            ++i) {

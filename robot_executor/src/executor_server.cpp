@@ -2,6 +2,7 @@
 #include <jig/core/clock.h>
 #include <jig/dds/executor_command_conversion.h>
 #include <jig/dds/executor_status_conversion.h>
+#include <jig/dds/robot_description_conversion.h>
 #include <jig/dds/robot_state_conversion.h>
 #include <jig/dds/topics.h>
 #include <jig/dds/truth_conversion.h>
@@ -123,6 +124,17 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
   Topic* status = participant_.GetTopic(dds::kExecutorStatusTopic,
                                         TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
   state_writer_.Open(participant_, state, dds::RobotStateWriterQos(), "robot state");
+  // The joint names once, for every state sample that follows (and late joiners).
+  Topic* description = participant_.GetTopic(dds::kRobotDescriptionTopic,
+                                             TypeSupport(new idl::RobotDescriptionMsgPubSubType()));
+  description_writer_.Open(participant_, description, dds::RobotDescriptionWriterQos(),
+                           "robot description");
+  dds::RobotDescriptionView d;
+  d.robot = model_.name();
+  d.joint_names = model_.VariableNames();
+  d.joint_names_id = joint_names_id_ = dds::JointNamesId(d.joint_names);
+  idl::RobotDescriptionMsg description_msg = dds::ToMsg(d);
+  description_writer_.Write(&description_msg, "the robot description");
   status_writer_.Open(participant_, status, dds::ExecutorStatusWriterQos(), "executor status");
   Topic* estop =
       participant_.GetTopic(dds::kEStopTopic, TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
@@ -309,7 +321,7 @@ void ExecutorServer::PublishState() {
   v.robot = model_.name();
   v.stamp_ns = core::WallClockNs();
   v.sim_time_s = s.time;
-  v.joint_names = model_.VariableNames();
+  v.joint_names_id = joint_names_id_;
   v.q = s.q;
   v.qd = s.qd;
   v.base_x = s.base.position.x();

@@ -2,6 +2,7 @@
 #include <jig/dds/executor_channel.h>
 #include <jig/dds/executor_command_conversion.h>
 #include <jig/dds/executor_status_conversion.h>
+#include <jig/dds/robot_description_conversion.h>
 #include <jig/dds/robot_state_conversion.h>
 #include <jig/dds/topics.h>
 #include <jig/idl/executorPubSubTypes.h>
@@ -41,6 +42,7 @@ ExecutorClient::ExecutorClient(Participant& participant, std::string operator_na
       on_event_(std::move(on_event)) {
   state_listener_ = std::make_unique<Listener>([this] { OnState(); });
   status_listener_ = std::make_unique<Listener>([this] { OnStatus(); });
+  description_listener_ = std::make_unique<Listener>([this] { OnDescription(); });
   Topic* commands = participant_.GetTopic(kExecutorCommandsTopic,
                                           TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
   Topic* state =
@@ -49,12 +51,17 @@ ExecutorClient::ExecutorClient(Participant& participant, std::string operator_na
                                         TypeSupport(new idl::ExecutorStatusMsgPubSubType()));
   Topic* estop =
       participant_.GetTopic(kEStopTopic, TypeSupport(new idl::ExecutorCommandMsgPubSubType()));
+  Topic* description = participant_.GetTopic(kRobotDescriptionTopic,
+                                             TypeSupport(new idl::RobotDescriptionMsgPubSubType()));
   command_writer_.Open(participant_, commands, ExecutorCommandsWriterQos(), "executor command");
   estop_writer_.Open(participant_, estop, ExecutorCommandsWriterQos(), "emergency stop");
   state_reader_.Open(participant_, state, RobotStateReaderQos(), state_listener_.get(),
                      StatusMask::data_available(), "robot state");
   status_reader_.Open(participant_, status, ExecutorStatusReaderQos(), status_listener_.get(),
                       StatusMask::data_available(), "executor status");
+  description_reader_.Open(participant_, description, RobotDescriptionReaderQos(),
+                           description_listener_.get(), StatusMask::data_available(),
+                           "robot description");
 }
 
 ExecutorClient::~ExecutorClient() = default;
@@ -92,6 +99,20 @@ void ExecutorClient::OnState() {
   }
 }
 
+void ExecutorClient::OnDescription() {
+  idl::RobotDescriptionMsg msg;
+  SampleInfo info;
+  while (description_reader_->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    RobotDescriptionView d = FromMsg(msg);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      description_ = std::move(d);
+    }
+    changed_.notify_all();
+  }
+}
+
 void ExecutorClient::OnStatus() {
   idl::ExecutorStatusMsg msg;
   SampleInfo info;
@@ -117,7 +138,17 @@ void ExecutorClient::OnStatus() {
 
 RobotStateView ExecutorClient::state() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return state_;
+  RobotStateView s = state_;
+  if (s.valid && description_.valid && description_.robot == s.robot &&
+      description_.joint_names_id == s.joint_names_id) {
+    s.joint_names = description_.joint_names;
+  }
+  return s;
+}
+
+RobotDescriptionView ExecutorClient::description() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return description_;
 }
 
 ExecutorStatusView ExecutorClient::status() const {

@@ -96,6 +96,8 @@ DataWriterQos RobotStateWriterQos() {
 DataReaderQos RobotStateReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
+DataWriterQos RobotDescriptionWriterQos() { return WorldMapWriterQos(); }
+DataReaderQos RobotDescriptionReaderQos() { return WorldMapReaderQos(); }
 DataWriterQos ExecutorCommandsWriterQos() { return ActivityWriterQos(); }
 DataReaderQos ExecutorCommandsReaderQos() { return KeepAll(ActivityReaderQos()); }
 DataWriterQos ExecutorStatusWriterQos() { return FixturesWriterQos(); }

@@ -117,17 +117,12 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // then the robot's state and status, which the next sample supersedes; last the judge's
   // truth, which no operator reads (it stays on the robot's side).
   sizing.priorities = {
-      {"jig/estop", -10},
-      {"jig/executor_commands", -10},
-      {"jig/fixtures", 0},
-      {"jig/plan_requests", 0},
-      {"jig/plan_results", 0},
-      {"jig/activity", 2},
-      {"jig/chat", 3},
-      {"jig/world_map", 5},
-      {"jig/executor_status", 8},
-      {"jig/robot_state", 9},
-      {"jig/truth", 10},
+      {"jig/estop", -10},      {"jig/executor_commands", -10},
+      {"jig/fixtures", 0},     {"jig/plan_requests", 0},
+      {"jig/plan_results", 0}, {"jig/robot_description", 0},
+      {"jig/activity", 2},     {"jig/chat", 3},
+      {"jig/world_map", 5},    {"jig/executor_status", 8},
+      {"jig/robot_state", 9},  {"jig/truth", 10},
   };
   return sizing;
 }

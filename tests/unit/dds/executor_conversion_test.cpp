@@ -14,7 +14,7 @@ RobotStateView SampleState() {
   s.robot = "chimp";
   s.stamp_ns = 123456789;
   s.sim_time_s = 4.5;
-  s.joint_names = {"a", "b"};
+  s.joint_names_id = 0xc0ffee;
   s.q = Eigen::Vector2d(0.1, -0.2);
   s.qd = Eigen::Vector2d(1.5, 2.5);
   s.base_x = 1;
@@ -46,7 +46,8 @@ TEST(RobotStateConversionTest, RoundTripsEveryField) {
   EXPECT_EQ(back.robot, s.robot);
   EXPECT_EQ(back.stamp_ns, s.stamp_ns);
   EXPECT_EQ(back.sim_time_s, s.sim_time_s);
-  EXPECT_EQ(back.joint_names, s.joint_names);
+  EXPECT_EQ(back.joint_names_id, s.joint_names_id);
+  EXPECT_TRUE(back.joint_names.empty());  // the names come once, in the robot description
   EXPECT_EQ(back.q, s.q);
   EXPECT_EQ(back.qd, s.qd);
   EXPECT_EQ(back.base_x, s.base_x);

@@ -142,7 +142,8 @@ TEST(LinkFilterTest, PrioritiesNameJigsTopics) {
                                            kExecutorStatusTopic,
                                            kChatTopic,
                                            kEStopTopic,
-                                           kTruthTopic};
+                                           kTruthTopic,
+                                           kRobotDescriptionTopic};
   ASSERT_EQ(s.priorities.size(), topics.size());
   for (const auto& p : s.priorities) {
     EXPECT_NE(std::find(topics.begin(), topics.end(), p.topic), topics.end()) << p.topic;

@@ -83,7 +83,8 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-planner").writable_topics,
             (std::vector<std::string>{"jig/plan_results"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-executor").writable_topics,
-            (std::vector<std::string>{"jig/robot_state", "jig/executor_status", "jig/truth"}));
+            (std::vector<std::string>{"jig/robot_state", "jig/robot_description",
+                                      "jig/executor_status", "jig/truth"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-store").writable_topics,
             (std::vector<std::string>{"jig/fixtures"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-world").writable_topics,

@@ -118,7 +118,8 @@ class ExecutorServer {
   bool world_changed_ = false;
   dds::WorldMapSubscriber world_reader_;
 
-  dds::Writer state_writer_, status_writer_;
+  std::uint32_t joint_names_id_ = 0;  // of the model's variables, as the description says
+  dds::Writer state_writer_, status_writer_, description_writer_;
   std::unique_ptr<CommandListener> command_listener_, estop_listener_;
   dds::Reader command_reader_, estop_reader_;  // last: closed first
 };

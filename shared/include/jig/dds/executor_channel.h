@@ -32,7 +32,11 @@ class ExecutorClient {
   void Send(const std::string& command, const std::string& plan_id = "", int step = -1,
             const std::vector<double>& values = {});
   int MatchedExecutors() const;
+  /** The latest robot state, its joint_names filled in from the robot description when
+   * one with its joint_names_id arrived (empty otherwise). */
   RobotStateView state() const;
+  /** The robot's joint names (valid false until they arrived). */
+  RobotDescriptionView description() const;
   ExecutorStatusView status() const;
   std::vector<ExecutorEventView> events() const;  ///< every event seen
   /** Waits until `done(status, events)` holds; true if it did within `timeout`. */
@@ -44,6 +48,7 @@ class ExecutorClient {
   class Listener;
   void OnState();
   void OnStatus();
+  void OnDescription();
   Participant& participant_;
   std::string operator_;
   std::function<void(const ExecutorEventView&)> on_event_;
@@ -51,11 +56,12 @@ class ExecutorClient {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   RobotStateView state_;
+  RobotDescriptionView description_;
   ExecutorStatusView status_;
   std::vector<ExecutorEventView> events_;
-  std::unique_ptr<Listener> state_listener_, status_listener_;
+  std::unique_ptr<Listener> state_listener_, status_listener_, description_listener_;
   Writer command_writer_, estop_writer_;
-  Reader state_reader_, status_reader_;
+  Reader state_reader_, status_reader_, description_reader_;
 };
 
 }  // namespace jig::dds

@@ -16,6 +16,10 @@ struct RobotStateView {
   std::string robot;
   std::int64_t stamp_ns = 0;  ///< wall clock when published
   double sim_time_s = 0;
+  /** JointNamesId of the joint order of q and qd (the wire carries this, not the names). */
+  std::uint32_t joint_names_id = 0;
+  /** The names of q's entries, from the robot description (ExecutorClient fills them in);
+   * empty until a description with this joint_names_id arrived. */
   std::vector<std::string> joint_names;
   Eigen::VectorXd q, qd;
   double base_x = 0, base_y = 0, base_yaw = 0;
@@ -25,6 +29,15 @@ struct RobotStateView {
   std::string grasped;
   std::string mode;
   core::Pose base() const;
+};
+
+/** The robot's joints, published once (topic jig/robot_description): the names of the
+ * robot state's positions and velocities, in order. */
+struct RobotDescriptionView {
+  bool valid = false;  ///< false until one arrived
+  std::string robot;
+  std::uint32_t joint_names_id = 0;  ///< JointNamesId(joint_names)
+  std::vector<std::string> joint_names;
 };
 
 /** One executor event (mode change, segment start/end, stop with its reason). */

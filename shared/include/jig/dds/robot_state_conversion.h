@@ -5,10 +5,15 @@
 
 namespace jig::dds {
 
-/** Robot state to its wire form (topic jig/robot_state). */
+/** An id of a joint order (FNV-1a, 32 bits, over the names and their ends): a robot state
+ * sample carries it instead of the names, which go once in the robot description. */
+std::uint32_t JointNamesId(const std::vector<std::string>& names);
+
+/** Robot state to its wire form (topic jig/robot_state): joint_names_id, not the names. */
 idl::RobotStateMsg ToMsg(const RobotStateView& state);
 
-/** Wire form to a robot state (valid); a wrench not of 6 numbers reads as zero.
+/** Wire form to a robot state (valid, joint_names empty: see RobotDescriptionView); a
+ * wrench not of 6 numbers reads as zero.
  * @throws std::invalid_argument when a pose is malformed. */
 RobotStateView FromMsg(const idl::RobotStateMsg& msg);
 

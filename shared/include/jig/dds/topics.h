@@ -12,6 +12,8 @@ inline constexpr const char* kWorldMapTopic = "jig/world_map";
 inline constexpr const char* kPlanRequestsTopic = "jig/plan_requests";
 inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
 inline constexpr const char* kRobotStateTopic = "jig/robot_state";
+/** The robot's joint names, once (RobotDescriptionMsg): not repeated in every state. */
+inline constexpr const char* kRobotDescriptionTopic = "jig/robot_description";
 inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
 /** Emergency stops (ExecutorCommandMsg, QoS of the executor commands): every role may
  * write it, and the executor takes nothing but a stop from it; the release is an
@@ -53,6 +55,11 @@ eprosima::fastdds::dds::DataReaderQos WorldMapReaderQos();
 /** Robot state: best effort, last sample (a newer one supersedes a lost one). */
 eprosima::fastdds::dds::DataWriterQos RobotStateWriterQos();
 eprosima::fastdds::dds::DataReaderQos RobotStateReaderQos();
+
+/** Robot description: reliable, transient local (a late joiner gets it), the latest per
+ * robot. */
+eprosima::fastdds::dds::DataWriterQos RobotDescriptionWriterQos();
+eprosima::fastdds::dds::DataReaderQos RobotDescriptionReaderQos();
 
 /** Executor commands: reliable, volatile, every command kept until taken. */
 eprosima::fastdds::dds::DataWriterQos ExecutorCommandsWriterQos();
