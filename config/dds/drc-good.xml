@@ -266,7 +266,7 @@
         </properties>
       </propertiesPolicy>
     </data_writer>
-    <data_writer profile_name="jig.drc-good.writer.jig/facts">
+    <data_writer profile_name="jig.drc-good.writer.jig/robot_description">
       <qos>
         <publishMode>
           <kind>ASYNCHRONOUS</kind>
@@ -367,6 +367,26 @@
       </propertiesPolicy>
     </data_writer>
     <data_writer profile_name="jig.drc-good.writer.jig/robot_state">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>200000000</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>9</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-good.writer.jig/truth">
       <qos>
         <publishMode>
           <kind>ASYNCHRONOUS</kind>

@@ -332,6 +332,12 @@ std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session,
                                  ", but no robot state is known (is jig-executor running?); or "
                                  "give pose=\"...\" relative to the new parent");
       }
+      if (r.joint_names.empty() && r.q.size() > 0) {
+        throw std::runtime_error(keep + "which needs the pose of link:" + link +
+                                 ", but the robot's joint names have not arrived yet (the "
+                                 "robot description); try again in a moment, or give "
+                                 "pose=\"...\" relative to the new parent");
+      }
       Eigen::VectorXd q = model->Clamp(Eigen::VectorXd::Zero(model->num_variables()));
       for (std::size_t i = 0; i < r.joint_names.size() && static_cast<Eigen::Index>(i) < r.q.size();
            ++i) {
@@ -522,6 +528,9 @@ void Printer::Event(const dds::SessionEvent& e) {
     case T::kDropped:
       Emit(fmt::format("! dropped an invalid sample of {} from {}: {}", e.fixture, e.author,
                        e.detail));
+      break;
+    case T::kParentCycle:
+      Emit(fmt::format("! parent cycle: {}", e.detail));
       break;
     case T::kActivity:
       if (e.fixture.empty()) {

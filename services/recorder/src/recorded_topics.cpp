@@ -5,6 +5,7 @@
 #include <jig/idl/factPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
+#include <jig/idl/truthPubSubTypes.h>
 #include <jig/idl/worldPubSubTypes.h>
 #include <jig/recorder/recorded_topics.h>
 
@@ -32,9 +33,13 @@ DataReaderQos FromHistory(DataReaderQos qos) {
 
 template <typename PubSubType>
 RecordedTopic Topic(const char* name, DataReaderQos reader, DataWriterQos writer,
-                    bool partitioned = false) {
-  return {name, [] { return TypeSupport(new PubSubType()); }, KeepEverySample(std::move(reader)),
-          std::move(writer), partitioned};
+                    bool partitioned = false, std::string partition = "") {
+  return {name,
+          [] { return TypeSupport(new PubSubType()); },
+          KeepEverySample(std::move(reader)),
+          std::move(writer),
+          partitioned,
+          std::move(partition)};
 }
 
 }  // namespace
@@ -54,6 +59,9 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                           dds::PlanResultsWriterQos()),
       Topic<idl::RobotStateMsgPubSubType>(dds::kRobotStateTopic, dds::RobotStateReaderQos(),
                                           dds::RobotStateWriterQos()),
+      Topic<idl::RobotDescriptionMsgPubSubType>(dds::kRobotDescriptionTopic,
+                                                dds::RobotDescriptionReaderQos(),
+                                                dds::RobotDescriptionWriterQos()),
       Topic<idl::ExecutorCommandMsgPubSubType>(dds::kExecutorCommandsTopic,
                                                dds::ExecutorCommandsReaderQos(),
                                                dds::ExecutorCommandsWriterQos()),
@@ -65,6 +73,8 @@ const std::vector<RecordedTopic>& RecordedTopics() {
       Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
       Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(),
                                     dds::FactsWriterQos()),
+      Topic<idl::TaskTruthMsgPubSubType>(dds::kTruthTopic, dds::TruthReaderQos(),
+                                         dds::TruthWriterQos(), false, dds::kTruthPartition),
   };
   return topics;
 }

@@ -7,12 +7,25 @@ core::Pose RobotStateView::base() const {
   return core::Pose::FromXyzRpy(base_x, base_y, 0, 0, 0, base_yaw);
 }
 
+std::uint32_t JointNamesId(const std::vector<std::string>& names) {
+  std::uint32_t h = 2166136261u;
+  const auto mix = [&h](unsigned char c) {
+    h ^= c;
+    h *= 16777619u;
+  };
+  for (const std::string& name : names) {
+    for (const char c : name) mix(static_cast<unsigned char>(c));
+    mix(0);  // "ab","c" and "a","bc" differ
+  }
+  return h;
+}
+
 idl::RobotStateMsg ToMsg(const RobotStateView& s) {
   idl::RobotStateMsg msg;
   msg.robot(s.robot);
   msg.stamp_ns(s.stamp_ns);
   msg.sim_time_s(s.sim_time_s);
-  msg.joint_names(s.joint_names);
+  msg.joint_names_id(s.joint_names_id);
   msg.positions(std::vector<double>(s.q.data(), s.q.data() + s.q.size()));
   msg.velocities(std::vector<double>(s.qd.data(), s.qd.data() + s.qd.size()));
   msg.base_x(s.base_x);
@@ -23,17 +36,6 @@ idl::RobotStateMsg ToMsg(const RobotStateView& s) {
   msg.gripper_opening(s.gripper_opening);
   msg.grasped(s.grasped);
   msg.mode(s.mode);
-  for (const auto& o : s.objects) {
-    idl::ObjectStateMsg om;
-    om.name(o.name);
-    om.kind(o.kind);
-    om.pose(ToMsg(o.pose));
-    om.angles(o.angles);
-    for (const Eigen::Vector3d& p : o.trace)
-      om.trace().insert(om.trace().end(), {p.x(), p.y(), p.z()});
-    om.trace_count(static_cast<std::uint32_t>(o.trace_count));
-    msg.objects().push_back(std::move(om));
-  }
   return msg;
 }
 
@@ -43,7 +45,7 @@ RobotStateView FromMsg(const idl::RobotStateMsg& msg) {
   v.robot = msg.robot();
   v.stamp_ns = msg.stamp_ns();
   v.sim_time_s = msg.sim_time_s();
-  v.joint_names = msg.joint_names();
+  v.joint_names_id = msg.joint_names_id();
   v.q = Eigen::Map<const Eigen::VectorXd>(msg.positions().data(),
                                           static_cast<Eigen::Index>(msg.positions().size()));
   v.qd = Eigen::Map<const Eigen::VectorXd>(msg.velocities().data(),
@@ -58,14 +60,6 @@ RobotStateView FromMsg(const idl::RobotStateMsg& msg) {
   v.gripper_opening = msg.gripper_opening();
   v.grasped = msg.grasped();
   v.mode = msg.mode();
-  for (const auto& o : msg.objects()) {
-    RobotStateView::Object obj{o.name(),   o.kind(), FromMsg(o.pose()),
-                               o.angles(), {},       o.trace_count()};
-    for (std::size_t i = 0; i + 2 < o.trace().size(); i += 3) {
-      obj.trace.emplace_back(o.trace()[i], o.trace()[i + 1], o.trace()[i + 2]);
-    }
-    v.objects.push_back(std::move(obj));
-  }
   return v;
 }
 

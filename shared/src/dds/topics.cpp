@@ -96,12 +96,17 @@ DataWriterQos RobotStateWriterQos() {
 DataReaderQos RobotStateReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS);
 }
+DataWriterQos RobotDescriptionWriterQos() { return WorldMapWriterQos(); }
+DataReaderQos RobotDescriptionReaderQos() { return WorldMapReaderQos(); }
 DataWriterQos ExecutorCommandsWriterQos() { return ActivityWriterQos(); }
 DataReaderQos ExecutorCommandsReaderQos() { return KeepAll(ActivityReaderQos()); }
 DataWriterQos ExecutorStatusWriterQos() { return FixturesWriterQos(); }
 DataReaderQos ExecutorStatusReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
+
+DataWriterQos TruthWriterQos() { return WorldMapWriterQos(); }
+DataReaderQos TruthReaderQos() { return WorldMapReaderQos(); }
 
 DataWriterQos ChatWriterQos() {
   // Keeping all would fill the writer's history after Fast DDS' default 400 samples of the one

@@ -14,7 +14,7 @@ RobotStateView SampleState() {
   s.robot = "chimp";
   s.stamp_ns = 123456789;
   s.sim_time_s = 4.5;
-  s.joint_names = {"a", "b"};
+  s.joint_names_id = 0xc0ffee;
   s.q = Eigen::Vector2d(0.1, -0.2);
   s.qd = Eigen::Vector2d(1.5, 2.5);
   s.base_x = 1;
@@ -25,8 +25,6 @@ RobotStateView SampleState() {
   s.gripper_opening = 0.1;
   s.grasped = "object";
   s.mode = "Tel";
-  s.objects.push_back({"lever", "valve", core::Pose::FromXyzRpy(1, 0, 1, 0, 0, 1), {0.7}, {}, 0});
-  s.objects.push_back({"wall", "wall", core::Pose{}, {}, {{1, 2, 3}, {4, 5, 6}}, 2});
   return s;
 }
 
@@ -48,7 +46,8 @@ TEST(RobotStateConversionTest, RoundTripsEveryField) {
   EXPECT_EQ(back.robot, s.robot);
   EXPECT_EQ(back.stamp_ns, s.stamp_ns);
   EXPECT_EQ(back.sim_time_s, s.sim_time_s);
-  EXPECT_EQ(back.joint_names, s.joint_names);
+  EXPECT_EQ(back.joint_names_id, s.joint_names_id);
+  EXPECT_TRUE(back.joint_names.empty());  // the names come once, in the robot description
   EXPECT_EQ(back.q, s.q);
   EXPECT_EQ(back.qd, s.qd);
   EXPECT_EQ(back.base_x, s.base_x);
@@ -59,23 +58,6 @@ TEST(RobotStateConversionTest, RoundTripsEveryField) {
   EXPECT_EQ(back.gripper_opening, s.gripper_opening);
   EXPECT_EQ(back.grasped, s.grasped);
   EXPECT_EQ(back.mode, s.mode);
-  ASSERT_EQ(back.objects.size(), 2u);
-  EXPECT_EQ(back.objects[0].name, "lever");
-  EXPECT_EQ(back.objects[0].kind, "valve");
-  EXPECT_TRUE(back.objects[0].pose.IsApprox(s.objects[0].pose, 1e-15));
-  EXPECT_EQ(back.objects[0].angles, s.objects[0].angles);
-  EXPECT_TRUE(back.objects[0].trace.empty());
-  EXPECT_EQ(back.objects[1].trace, s.objects[1].trace);
-  EXPECT_EQ(back.objects[1].trace_count, 2u);
-}
-
-TEST(RobotStateConversionTest, ATraceNotSentKeepsItsCount) {
-  RobotStateView s = SampleState();
-  s.objects[1].trace.clear();
-  s.objects[1].trace_count = 40;
-  const RobotStateView back = FromMsg(ToMsg(s));
-  EXPECT_TRUE(back.objects[1].trace.empty());
-  EXPECT_EQ(back.objects[1].trace_count, 40u);
 }
 
 TEST(RobotStateConversionTest, AWrenchOfTheWrongSizeReadsAsZero) {

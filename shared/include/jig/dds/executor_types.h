@@ -9,12 +9,17 @@
 
 namespace jig::dds {
 
-/** The robot's state as the executor publishes it (topic jig/robot_state). */
+/** The robot's state as the executor publishes it (topic jig/robot_state): what the
+ * robot senses (joints, wrench, gripper, base odometry), nothing of the objects around it. */
 struct RobotStateView {
   bool valid = false;  ///< false until a state arrived
   std::string robot;
   std::int64_t stamp_ns = 0;  ///< wall clock when published
   double sim_time_s = 0;
+  /** JointNamesId of the joint order of q and qd (the wire carries this, not the names). */
+  std::uint32_t joint_names_id = 0;
+  /** The names of q's entries, from the robot description (ExecutorClient fills them in);
+   * empty until a description with this joint_names_id arrived. */
   std::vector<std::string> joint_names;
   Eigen::VectorXd q, qd;
   double base_x = 0, base_y = 0, base_yaw = 0;
@@ -23,18 +28,16 @@ struct RobotStateView {
   double gripper_opening = 0;
   std::string grasped;
   std::string mode;
-  /** The simulator's task objects: true pose and joint angles (rad) by name;
-   * a wall's cut trace (world points of the bit tip inside it, in cut order). */
-  struct Object {
-    std::string name, kind;
-    core::Pose pose;
-    std::vector<double> angles;
-    std::vector<Eigen::Vector3d> trace;
-    std::size_t trace_count =
-        0;  ///< points of the whole trace (trace may lag behind by up to a second)
-  };
-  std::vector<Object> objects;
   core::Pose base() const;
+};
+
+/** The robot's joints, published once (topic jig/robot_description): the names of the
+ * robot state's positions and velocities, in order. */
+struct RobotDescriptionView {
+  bool valid = false;  ///< false until one arrived
+  std::string robot;
+  std::uint32_t joint_names_id = 0;  ///< JointNamesId(joint_names)
+  std::vector<std::string> joint_names;
 };
 
 /** One executor event (mode change, segment start/end, stop with its reason). */

@@ -12,6 +12,8 @@ inline constexpr const char* kWorldMapTopic = "jig/world_map";
 inline constexpr const char* kPlanRequestsTopic = "jig/plan_requests";
 inline constexpr const char* kPlanResultsTopic = "jig/plan_results";
 inline constexpr const char* kRobotStateTopic = "jig/robot_state";
+/** The robot's joint names, once (RobotDescriptionMsg): not repeated in every state. */
+inline constexpr const char* kRobotDescriptionTopic = "jig/robot_description";
 inline constexpr const char* kExecutorCommandsTopic = "jig/executor_commands";
 /** Emergency stops (ExecutorCommandMsg, QoS of the executor commands): every role may
  * write it, and the executor takes nothing but a stop from it; the release is an
@@ -21,6 +23,12 @@ inline constexpr const char* kExecutorStatusTopic = "jig/executor_status";
 inline constexpr const char* kChatTopic = "jig/chat";
 /** World-model facts operators set (FactMsg, one instance per fact name). */
 inline constexpr const char* kFactsTopic = "jig/facts";
+/** The simulator's truth about its task objects (TaskTruthMsg), for the judge only: not
+ * for operators, who have what the robot senses (robot state) and their fixtures. */
+inline constexpr const char* kTruthTopic = "jig/truth";
+/** The truth's own partition: a reader in the default partition (an operator's) never
+ * matches it; access control (scripts/pki) lets only the judge read it. */
+inline constexpr const char* kTruthPartition = "jig.truth";
 
 /** Fixtures: reliable, transient-local (late joiners get the state), one sample
  * kept per instance, no limit on the number of fixtures. */
@@ -50,6 +58,11 @@ eprosima::fastdds::dds::DataReaderQos WorldMapReaderQos();
 eprosima::fastdds::dds::DataWriterQos RobotStateWriterQos();
 eprosima::fastdds::dds::DataReaderQos RobotStateReaderQos();
 
+/** Robot description: reliable, transient local (a late joiner gets it), the latest per
+ * robot. */
+eprosima::fastdds::dds::DataWriterQos RobotDescriptionWriterQos();
+eprosima::fastdds::dds::DataReaderQos RobotDescriptionReaderQos();
+
 /** Executor commands: reliable, volatile, every command kept until taken. */
 eprosima::fastdds::dds::DataWriterQos ExecutorCommandsWriterQos();
 eprosima::fastdds::dds::DataReaderQos ExecutorCommandsReaderQos();
@@ -57,6 +70,10 @@ eprosima::fastdds::dds::DataReaderQos ExecutorCommandsReaderQos();
 /** Executor status: reliable, transient-local, the latest per robot. */
 eprosima::fastdds::dds::DataWriterQos ExecutorStatusWriterQos();
 eprosima::fastdds::dds::DataReaderQos ExecutorStatusReaderQos();
+
+/** Truth: reliable, transient local, the latest sample per robot (a few Hz). */
+eprosima::fastdds::dds::DataWriterQos TruthWriterQos();
+eprosima::fastdds::dds::DataReaderQos TruthReaderQos();
 
 /** Voice loop: reliable, transient-local, every line kept (a late joiner hears
  * what was said). */
