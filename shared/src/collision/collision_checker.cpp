@@ -8,6 +8,15 @@
 // the arm) reuse their world result: the world cannot have changed in between
 // (SetWorld / SetWorldExclusions clear that cache).
 //
+// Motions: the states a motion is checked at are fixed by the sweep bound, but
+// most of them need not be checked shape by shape. Over a range of states, each
+// shape stays within its box at the middle state grown by how far its own chain
+// lets it move (its sweep); a self pair whose grown boxes are apart, or a shape
+// whose grown box touches no occupied voxel (one box-vs-OcTree query), cannot
+// collide anywhere in the range. Ranges are halved until what is left is checked
+// exactly: the first colliding state and its contact are those a check of every
+// state would find, at a fraction of the cost where the robot is clear.
+//
 // Exclusions: a filtered copy of the OcTree in which the voxels whose centre
 // lies in an exclusion box are free is built once when the world or the exclusions
 // change (cost proportional to the excluded volume, ~ms), so checks themselves
@@ -122,6 +131,8 @@ struct CollisionChecker::Impl {
   // Per variable: the farthest any shape beyond its joint can be from the joint's
   // origin (m), over every configuration.
   std::vector<double> reach;
+  // Per shape: the same for that shape alone, for each variable it moves with.
+  std::vector<std::vector<std::pair<int, double>>> shape_reach;
   std::vector<std::pair<int, int>> self_pairs;  // indices into shapes
   std::set<std::pair<int, int>> allowed;        // link pairs, (min, max)
   std::set<std::pair<int, int>> adjacent;       // link pairs joined by a joint, (min, max)
@@ -211,12 +222,19 @@ struct CollisionChecker::Impl {
     const auto& links = model.links();
     const auto& joints = model.joints();
     reach.assign(model.num_variables(), 0.0);
-    for (const Shape& s : shapes) {
+    shape_reach.assign(shapes.size(), {});
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      const Shape& s = shapes[i];
       double acc = ShapeReach(s);
       int link = s.link;
       while (links[link].parent_joint >= 0) {
         const robot::Joint& j = joints[links[link].parent_joint];
-        if (j.variable >= 0) reach[j.variable] = std::max(reach[j.variable], acc);
+        if (j.variable >= 0) {
+          reach[j.variable] = std::max(reach[j.variable], acc);
+          // A prismatic joint moves everything beyond it by its travel.
+          shape_reach[i].push_back(
+              {j.variable, j.type == robot::Joint::Type::kPrismatic ? 1.0 : acc});
+        }
         acc += j.origin.position.norm();
         if (j.type == robot::Joint::Type::kPrismatic) {
           acc += std::max(std::abs(j.lower), std::abs(j.upper));
@@ -248,6 +266,116 @@ struct CollisionChecker::Impl {
         self_pairs.push_back({static_cast<int>(i), static_cast<int>(j)});
       }
     }
+  }
+
+  // How far (m) any point of shape `i` moves on the straight joint motion a -> b.
+  double ShapeSweep(std::size_t i, const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    double sweep = 0;
+    for (const auto& [v, r] : shape_reach[i]) sweep += r * std::abs(b[v] - a[v]);
+    return sweep;
+  }
+
+  // Shapes' transforms and AABBs at q.
+  void Place(const Eigen::VectorXd& q, const Eigen::Isometry3d& base) {
+    const std::vector<Eigen::Isometry3d> link_tf = model.LinkPoses(q, base);
+    for (Shape& s : shapes) {
+      s.object->setTransform(link_tf[s.link] * s.in_link);
+      s.object->computeAABB();
+    }
+  }
+
+  static fcl::AABBd Grown(const fcl::AABBd& box, double by) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Constant(by);
+    return fcl::AABBd(box.min_ - d, box.max_ + d);
+  }
+
+  // True if a box (axis-aligned, world frame) touches an occupied voxel.
+  bool WorldTouches(const fcl::AABBd& box) const {
+    if (!box.overlap(world_bounds)) return false;
+    const Eigen::Vector3d side = box.max_ - box.min_;
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = box.center();
+    fcl::CollisionObjectd object(std::make_shared<fcl::Boxd>(side.x(), side.y(), side.z()), tf);
+    fcl::CollisionRequestd request(1, false);
+    fcl::CollisionResultd result;
+    return fcl::collide(&object, world_object.get(), request, result) > 0;
+  }
+
+  // The motion's checked states l..r (state i is a + d i / n) for the self pairs
+  // and world shapes given (indices): the first that collides, or -1. At the
+  // middle state each shape is grown by how far it can move within the range;
+  // pairs and shapes whose grown boxes are apart (or off the voxels) cannot
+  // collide at any state of the range and are dropped from its halves. What is
+  // left is checked exactly at the middle state, then the halves in order, so
+  // the state and contact found are those a check of every state would find.
+  int FirstHit(const Eigen::VectorXd& a, const Eigen::VectorXd& d, int n, int l, int r,
+               const Eigen::Isometry3d& base, const std::vector<double>& sweep,
+               const std::vector<int>& pairs, const std::vector<int>& world_shapes,
+               Contact* contact) {
+    const int mid = (l + r) / 2;
+    Place(a + d * (static_cast<double>(mid) / n), base);
+    const double reach = static_cast<double>(std::max(mid - l, r - mid)) / n;
+    std::vector<int> near_pairs, near_world;
+    for (int k : pairs) {
+      const auto& [i, j] = self_pairs[k];
+      if (Grown(shapes[i].object->getAABB(), sweep[i] * reach)
+              .overlap(Grown(shapes[j].object->getAABB(), sweep[j] * reach))) {
+        near_pairs.push_back(k);
+      }
+    }
+    for (int i : world_shapes) {
+      const fcl::AABBd& box = shapes[i].object->getAABB();
+      const bool near = reach > 0 && sweep[i] > 0 ? WorldTouches(Grown(box, sweep[i] * reach))
+                                                  : box.overlap(world_bounds);
+      if (near) near_world.push_back(i);
+    }
+    if (near_pairs.empty() && near_world.empty()) return -1;
+    // The middle state, exactly.
+    fcl::CollisionRequestd request(1, false);
+    fcl::CollisionResultd result;
+    bool hit = false;
+    Contact here;
+    for (int k : near_pairs) {
+      const Shape& sa = shapes[self_pairs[k].first];
+      const Shape& sb = shapes[self_pairs[k].second];
+      if (!sa.object->getAABB().overlap(sb.object->getAABB())) continue;
+      result.clear();
+      if (fcl::collide(sa.object.get(), sb.object.get(), request, result) > 0) {
+        hit = true;
+        here = Contact{sa.name, sb.name};
+        break;
+      }
+    }
+    for (std::size_t x = 0; !hit && x < near_world.size(); ++x) {
+      const Shape& sh = shapes[near_world[x]];
+      if (!sh.object->getAABB().overlap(world_bounds)) continue;
+      result.clear();
+      if (fcl::collide(sh.object.get(), world_object.get(), request, result) > 0) {
+        hit = true;
+        here = Contact{sh.name, "world"};
+      }
+    }
+    if (!hit) {
+      // What does not move and was free here is free at every state of the range.
+      auto still = [&sweep](int i) { return sweep[i] == 0; };
+      near_pairs.erase(
+          std::remove_if(
+              near_pairs.begin(), near_pairs.end(),
+              [&](int k) { return still(self_pairs[k].first) && still(self_pairs[k].second); }),
+          near_pairs.end());
+      near_world.erase(std::remove_if(near_world.begin(), near_world.end(), still),
+                       near_world.end());
+    }
+    if (l < mid) {
+      const int left = FirstHit(a, d, n, l, mid - 1, base, sweep, near_pairs, near_world, contact);
+      if (left >= 0) return left;
+    }
+    if (hit) {
+      if (contact != nullptr) *contact = here;
+      return mid;
+    }
+    if (mid < r) return FirstHit(a, d, n, mid + 1, r, base, sweep, near_pairs, near_world, contact);
+    return -1;
   }
 
   void InvalidateWorldCache() {
@@ -395,14 +523,22 @@ bool CollisionChecker::MotionInCollision(const Eigen::VectorXd& a, const Eigen::
     throw std::invalid_argument(fmt::format("the step bound must be > 0 m (got {})", max_step));
   }
   const int n = std::max(1, static_cast<int>(std::ceil(SweepBound(a, b) / max_step)));
-  for (int i = 1; i <= n; ++i) {
-    const double s = static_cast<double>(i) / n;
-    if (InCollision(a + (b - a) * s, base, contact)) {
-      if (fraction != nullptr) *fraction = s;
-      return true;
-    }
+  Impl& m = *impl_;
+  // The states i / n are the ones checked; which of them are checked exactly for
+  // which shapes is decided by FirstHit's bounds on the shapes' sweeps.
+  std::vector<double> sweep(m.shapes.size());
+  std::vector<int> world_shapes;
+  for (std::size_t i = 0; i < m.shapes.size(); ++i) {
+    sweep[i] = m.ShapeSweep(i, a, b);
+    if (!m.world_empty) world_shapes.push_back(static_cast<int>(i));
   }
-  return false;
+  std::vector<int> pairs(m.self_pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = static_cast<int>(k);
+  const int hit =
+      m.FirstHit(a, b - a, n, 1, n, base.ToIsometry(), sweep, pairs, world_shapes, contact);
+  if (hit < 0) return false;
+  if (fraction != nullptr) *fraction = static_cast<double>(hit) / n;
+  return true;
 }
 
 bool CollisionChecker::has_world() const { return impl_->world != nullptr; }

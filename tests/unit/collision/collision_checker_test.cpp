@@ -2,9 +2,9 @@
 #include <jig/collision/collision_checker.h>
 #include <jig/world/scene.h>
 #include <octomap/octomap.h>
-#include <support/urdf_text.h>
 #include <support/expect_throw_message.h>
 #include <support/toy_arm.h>
+#include <support/urdf_text.h>
 
 #include <chrono>
 #include <cmath>
@@ -84,6 +84,56 @@ TEST(CollisionCheckerTest, MotionThroughAThinPlateBetweenTwoFreeWaypointsCollide
   EXPECT_FALSE(checker.MotionInCollision(a, Q(-0.6, 0), core::Pose::Identity(), 0.01));
   EXPECT_THROW_MESSAGE(checker.MotionInCollision(a, b, core::Pose::Identity(), 0),
                        "the step bound must be > 0 m (got 0)");
+}
+
+// The motion check skips states and shapes that provably cannot collide: on
+// random motions among the valves (some free, some through the wall or the arm
+// itself) it finds the same first colliding state and contact as checking every
+// state at the step bound does.
+TEST(CollisionCheckerTest, MotionCheckFindsWhatCheckingEveryStateFinds) {
+  const std::string root = JIG_SOURCE_DIR;
+  const auto model = robot::RobotModel::FromUrdfFile(root + "/config/robots/chimp.urdf");
+  CollisionChecker checker(model);
+  checker.SetWorld(
+      world::BuildOctree(world::Scene::FromFile(root + "/config/scenes/valves.scene")));
+  const core::Pose base = core::Pose::FromXyzRpy(0.1, 0, 0, 0, 0, 0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const double step = 0.01;
+  int free = 0, colliding = 0;
+  for (int k = 0; k < 300; ++k) {
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(model.num_variables());
+    Eigen::VectorXd b = a;
+    for (int v = 0; v < a.size(); ++v) {
+      a[v] = 1.5 * unit(rng);
+      b[v] = a[v] + 0.4 * unit(rng);
+    }
+    a = model.Clamp(a);
+    b = model.Clamp(b);
+    const int n = std::max(1, static_cast<int>(std::ceil(checker.SweepBound(a, b) / step)));
+    int first = -1;
+    Contact expected;
+    for (int i = 1; i <= n && first < 0; ++i) {
+      if (checker.InCollision(a + (b - a) * (static_cast<double>(i) / n), base, &expected)) {
+        first = i;
+      }
+    }
+    Contact contact;
+    double fraction = -1;
+    const bool hit = checker.MotionInCollision(a, b, base, step, &contact, &fraction);
+    ASSERT_EQ(hit, first >= 0) << "motion " << k;
+    if (!hit) {
+      ++free;
+      continue;
+    }
+    ++colliding;
+    EXPECT_DOUBLE_EQ(fraction, static_cast<double>(first) / n) << "motion " << k;
+    EXPECT_EQ(contact.first, expected.first) << "motion " << k;
+    EXPECT_EQ(contact.second, expected.second) << "motion " << k;
+  }
+  // Both kinds were tried.
+  EXPECT_GT(free, 10);
+  EXPECT_GT(colliding, 10);
 }
 
 TEST(CollisionCheckerTest, SelfCollisionSkipsAllowedPairs) {
