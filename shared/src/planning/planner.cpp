@@ -79,6 +79,9 @@ constexpr double kMaxBaselinePiece = M_PI / 2;  // rad
 // How far (rad) beyond the span of its start and goal each joint of a baseline's
 // ambient space reaches.
 constexpr double kBaselineMargin = 0.5;
+// The same for a detour around an obstacle, which may take the elbow or the
+// wrist further from the continuation's way.
+constexpr double kDetourMargin = 1.6;
 
 // w[i] within the bounds of coordinate i of `tsr`; angles the short way round
 // from the middle of their interval.
@@ -228,6 +231,10 @@ struct Planner::Search {
   std::vector<plan::Segment> segments;
   Failure deepest;
   const core::FixtureMap* request_fixtures = nullptr;
+  // Whether a colliding continuation may go around on the manifold, and whether
+  // one collided in this search.
+  bool detours = false;
+  bool continuation_collided = false;
 
   core::FixtureMap& fixtures() { return state.fixtures; }
 
@@ -573,9 +580,15 @@ struct Planner::Search {
     return p.model_.Clamp(out);
   }
 
-  // Moves along a constraint manifold by continuation of its free coordinates.
+  // Moves along a constraint manifold by continuation of its free coordinates;
+  // without `check_collisions`, where the continuation would go if nothing were
+  // in the way. `collision` (optional) is the reason when it stopped at a
+  // collision, empty otherwise.
   std::optional<std::vector<Eigen::VectorXd>> Continue(const Eigen::VectorXd& q0,
-                                                       const ResolvedStep& rs, int step) {
+                                                       const ResolvedStep& rs, int step,
+                                                       bool check_collisions = true,
+                                                       std::string* collision = nullptr) {
+    if (collision != nullptr) collision->clear();
     const core::Tsr& A = rs.along;
     const auto ends = AlongEnds(q0, rs, step);
     if (!ends) return std::nullopt;
@@ -619,10 +632,13 @@ struct Planner::Search {
         return std::nullopt;
       }
       collision::Contact contact;
-      if (p.checker_->MotionInCollision(q, r.q, p.base_, p.options_.max_sweep, &contact)) {
-        Fail(Status::kUnreachable, step,
-             StepName(step) + ": moving along " + along + " collides at " + Fmt(100 * fraction, 0) +
-                 "% of the way (" + contact.first + " with " + contact.second + ")");
+      if (check_collisions &&
+          p.checker_->MotionInCollision(q, r.q, p.base_, p.options_.max_sweep, &contact)) {
+        const std::string why = StepName(step) + ": moving along " + along + " collides at " +
+                                Fmt(100 * fraction, 0) + "% of the way (" + contact.first +
+                                " with " + contact.second + ")";
+        if (collision != nullptr) *collision = why;
+        Fail(Status::kUnreachable, step, why);
         return std::nullopt;
       }
       q = r.q;
@@ -631,39 +647,168 @@ struct Planner::Search {
     return path;
   }
 
+  // How many pieces an along= step from w0 to wg is planned in on a constrained
+  // space: a wrapped angle cannot tell a full turn from none.
+  static int Pieces(const Vec6& w0, const Vec6& wg) {
+    double widest = 0;
+    for (int i = 3; i < 6; ++i) widest = std::max(widest, std::abs(wg[i] - w0[i]));
+    return std::max(1, static_cast<int>(std::ceil(widest / kMaxBaselinePiece - 1e-9)));
+  }
+
+  // The part of an along= step from fraction `from` to `to` of the way from w0 to
+  // wg: its along region narrowed to that span of the coordinates the step moves
+  // (the others keep their freedom, such as a bit's spin) and, but for the last
+  // part, a goal at its end.
+  static ResolvedStep Piece(const ResolvedStep& rs, const Vec6& w0, const Vec6& wg, double from,
+                            double to, bool last) {
+    ResolvedStep piece = rs;
+    if (from <= 0 && to >= 1) return piece;
+    const Vec6 a = w0 + (wg - w0) * from;
+    const Vec6 b = w0 + (wg - w0) * to;
+    std::vector<int> moving;
+    for (int i = 0; i < 6; ++i) {
+      if (std::abs(wg[i] - w0[i]) < 1e-9) continue;
+      moving.push_back(i);
+      piece.along.bounds(i, 0) = std::min(a[i], b[i]);
+      piece.along.bounds(i, 1) = std::max(a[i], b[i]);
+    }
+    if (!last) {
+      piece.to = piece.along;
+      for (int i : moving) piece.to.bounds.row(i) << b[i], b[i];
+    }
+    return piece;
+  }
+
+  bool CollisionFree(const std::vector<Eigen::VectorXd>& path) const {
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      if (!p.ValidMotion(path[i - 1], path[i])) return false;
+    }
+    return true;
+  }
+
+  // An along= step whose continuation collided (`collision` says where), planned
+  // on its constraint manifold as CBiRRT does: RRTConnect on an AtlasStateSpace
+  // whose states satisfy the step's fixed coordinates, free to use the arm's
+  // redundancy to go around the obstacle. The continuation with nothing in the
+  // way guides it: the step is cut into pieces (turns in quarters) at the
+  // guide's waypoints, a piece whose guide is free is kept, and a piece that
+  // collides is planned on the manifold to where the guide ends it (its IK
+  // branch, with the joint range it keeps in hand), or to an IK solution near
+  // there when that end collides.
+  std::optional<std::vector<Eigen::VectorXd>> Detour(const Eigen::VectorXd& q0,
+                                                     const ResolvedStep& rs, int step,
+                                                     const std::string& collision) {
+    const Failure before = deepest;
+    const auto started = Clock::now();
+    const Clock::time_point until = std::min(
+        deadline, started + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(p.options_.detour_budget_s)));
+    const std::string along = request.steps[step].along.ToString();
+    auto fail = [&](const std::string& why) {
+      std::fprintf(stderr, "DBG detour fail step %d: %s\n", step, why.c_str());
+      deepest = before;
+      Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
+           collision + ", and no way around on the manifold was found (" + why + ")");
+      return std::nullopt;
+    };
+    const auto ends = AlongEnds(q0, rs, step);
+    if (!ends) return fail("the step's ends are off the manifold");
+    const auto& [w0, wg] = *ends;
+    const int pieces = Pieces(w0, wg);
+    const auto guide = Continue(q0, rs, step, /*check_collisions=*/false);
+    // Where the continuation cannot reach the end even with nothing in the way
+    // (joint limits), going around an obstacle will not help.
+    if (!guide) return fail("the arm could not follow it to its end even without the obstacle");
+    const std::size_t n = guide->size() - 1;
+    std::vector<Eigen::VectorXd> out{q0};
+    Eigen::VectorXd q = q0;
+    std::size_t from = 0;
+    for (int k = 1; k <= pieces; ++k) {
+      // The piece's ends at guide waypoints, so that the guide's end is on the piece's goal.
+      const std::size_t to = guide ? n * k / pieces : 0;
+      const double f0 = guide ? static_cast<double>(from) / n : static_cast<double>(k - 1) / pieces;
+      const double f1 = guide ? static_cast<double>(to) / n : static_cast<double>(k) / pieces;
+      if (guide && to == from) continue;
+      const ResolvedStep piece = Piece(rs, w0, wg, f0, f1, k == pieces);
+      std::optional<Eigen::VectorXd> goal;
+      if (guide) {
+        const std::vector<Eigen::VectorXd> part(guide->begin() + from, guide->begin() + to + 1);
+        from = to;
+        if ((part.front() - q).norm() < 1e-12 && CollisionFree(part)) {
+          out.insert(out.end(), part.begin() + 1, part.end());
+          q = out.back();
+          continue;
+        }
+        if (p.Valid(part.back())) {
+          goal = part.back();
+        } else {
+          robot::IkOptions ik;
+          ik.variables = p.arm_;
+          ik.restarts = 10;
+          const robot::IkResult r =
+              robot::SolveIk(p.model_, piece.to, p.tip_, part.back(), p.base_.ToIsometry(), p.rng_,
+                             ik, [this](const Eigen::VectorXd& c) { return p.Valid(c); });
+          if (r.status != robot::IkResult::Status::kSolved) {
+            return fail("the end of piece " + std::to_string(k) + " of " + std::to_string(pieces) +
+                        " collides and " + r.reason);
+          }
+          goal = r.q;
+        }
+      }
+      auto path = OmplPiece(q, piece, step, AlongMethod::kAtlas, goal ? &*goal : nullptr, until,
+                            kDetourMargin);
+      if (!path) {
+        const double spent = std::chrono::duration<double>(Clock::now() - started).count();
+        return fail("OMPL RRTConnect on an AtlasStateSpace found no path for piece " +
+                    std::to_string(k) + " of " + std::to_string(pieces) + " in " + Fmt(spent, 2) +
+                    " s");
+      }
+      out.insert(out.end(), path->begin() + 1, path->end());
+      q = out.back();
+    }
+    // What the step promises at every waypoint, whichever way it was found.
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!rs.along.Contains(Tip(out[i]), kManifoldTolerance)) {
+        return fail("waypoint " + std::to_string(i + 1) + " is off " + along + " by more than " +
+                    Fmt(kManifoldTolerance, 4));
+      }
+    }
+    deepest = before;
+    std::fprintf(stderr, "DBG detour ok step %d: %zu waypoints in %.1f ms\n", step, out.size(),
+                 1e3 * std::chrono::duration<double>(Clock::now() - started).count());
+    return out;
+  }
+
+  // An along= step: by continuation, around obstacles on the manifold, or by a
+  // baseline.
+  std::optional<std::vector<Eigen::VectorXd>> Along(const Eigen::VectorXd& q,
+                                                    const ResolvedStep& rs, int step) {
+    if (p.options_.along_method != AlongMethod::kContinuation) return ConstrainedOmpl(q, rs, step);
+    std::string collision;
+    auto path = Continue(q, rs, step, /*check_collisions=*/true, &collision);
+    if (path || collision.empty()) return path;
+    continuation_collided = true;
+    if (!detours) return path;
+    return Detour(q, rs, step, collision);
+  }
+
   // The baselines: OMPL RRTConnect on OMPL's constrained state spaces with default
   // settings, given the first IK solution of the goal (commit early). A turn of
   // more than kMaxBaselinePiece is planned in equal pieces, each to the first IK
   // solution of its end: on a wrapped angle a full turn's goal is its start.
   std::optional<std::vector<Eigen::VectorXd>> ConstrainedOmpl(const Eigen::VectorXd& q0,
                                                               const ResolvedStep& rs, int step) {
-    const core::Tsr& A = rs.along;
     const auto ends = AlongEnds(q0, rs, step);
     if (!ends) return std::nullopt;
     const auto& [w0, wg] = *ends;
-    double widest = 0;
-    for (int i = 3; i < 6; ++i) widest = std::max(widest, std::abs(wg[i] - w0[i]));
-    const int pieces = std::max(1, static_cast<int>(std::ceil(widest / kMaxBaselinePiece - 1e-9)));
+    const int pieces = Pieces(w0, wg);
     std::vector<Eigen::VectorXd> out{q0};
     Eigen::VectorXd q = q0;
     for (int k = 1; k <= pieces; ++k) {
-      ResolvedStep piece = rs;
-      if (pieces > 1) {
-        const Vec6 a = w0 + (wg - w0) * (static_cast<double>(k - 1) / pieces);
-        const Vec6 b = w0 + (wg - w0) * (static_cast<double>(k) / pieces);
-        for (int i = 0; i < 6; ++i) {
-          if (A.bounds(i, 1) - A.bounds(i, 0) < 1e-9) continue;
-          piece.along.bounds(i, 0) = std::min(a[i], b[i]);
-          piece.along.bounds(i, 1) = std::max(a[i], b[i]);
-        }
-        if (k < pieces) {
-          piece.to = piece.along;
-          for (int i = 0; i < 6; ++i) {
-            if (A.bounds(i, 1) - A.bounds(i, 0) >= 1e-9) piece.to.bounds.row(i) << b[i], b[i];
-          }
-        }
-      }
-      auto path = OmplPiece(q, piece, step);
+      const ResolvedStep piece = Piece(rs, w0, wg, static_cast<double>(k - 1) / pieces,
+                                       static_cast<double>(k) / pieces, k == pieces);
+      auto path =
+          OmplPiece(q, piece, step, p.options_.along_method, nullptr, deadline, kBaselineMargin);
       if (!path) return std::nullopt;
       out.insert(out.end(), path->begin() + 1, path->end());
       q = out.back();
@@ -671,23 +816,33 @@ struct Planner::Search {
     return out;
   }
 
+  // One piece of an along= step by RRTConnect on one of OMPL's constrained
+  // spaces, to `given_goal` or else to the first IK solution of the piece's goal
+  // region seeded at its start (commit early), until `until`.
   std::optional<std::vector<Eigen::VectorXd>> OmplPiece(const Eigen::VectorXd& q0,
-                                                        const ResolvedStep& rs, int step) {
+                                                        const ResolvedStep& rs, int step,
+                                                        AlongMethod method,
+                                                        const Eigen::VectorXd* given_goal,
+                                                        Clock::time_point until, double margin) {
     const core::Tsr& A = rs.along;
     std::vector<int> fixed, free;
     for (int i = 0; i < 6; ++i) {
       (A.bounds(i, 1) - A.bounds(i, 0) < 1e-9 ? fixed : free).push_back(i);
     }
-    // The first IK solution of the goal region, seeded at the start (commit early).
-    robot::IkOptions ik;
-    ik.variables = p.arm_;
-    ik.restarts = 10;
-    const robot::IkResult goal_ik =
-        robot::SolveIk(p.model_, rs.to, p.tip_, q0, p.base_.ToIsometry(), p.rng_, ik,
-                       [this](const Eigen::VectorXd& q) { return p.Valid(q); });
-    if (goal_ik.status != robot::IkResult::Status::kSolved) {
-      Fail(Status::kUnreachable, step, StepName(step) + ": " + goal_ik.reason);
-      return std::nullopt;
+    robot::IkResult goal_ik;
+    if (given_goal != nullptr) {
+      goal_ik.status = robot::IkResult::Status::kSolved;
+      goal_ik.q = *given_goal;
+    } else {
+      robot::IkOptions ik;
+      ik.variables = p.arm_;
+      ik.restarts = 10;
+      goal_ik = robot::SolveIk(p.model_, rs.to, p.tip_, q0, p.base_.ToIsometry(), p.rng_, ik,
+                               [this](const Eigen::VectorXd& q) { return p.Valid(q); });
+      if (goal_ik.status != robot::IkResult::Status::kSolved) {
+        Fail(Status::kUnreachable, step, StepName(step) + ": " + goal_ik.reason);
+        return std::nullopt;
+      }
     }
     const int n = static_cast<int>(p.arm_.size());
     auto rvss = ArmSpace();
@@ -700,8 +855,8 @@ struct Planner::Search {
       ob::RealVectorBounds bounds = rvss->getBounds();
       for (int i = 0; i < n; ++i) {
         const double a = q0[p.arm_[i]], b = goal_ik.q[p.arm_[i]];
-        bounds.setLow(i, std::max(bounds.low[i], std::min(a, b) - kBaselineMargin));
-        bounds.setHigh(i, std::min(bounds.high[i], std::max(a, b) + kBaselineMargin));
+        bounds.setLow(i, std::max(bounds.low[i], std::min(a, b) - margin));
+        bounds.setHigh(i, std::min(bounds.high[i], std::max(a, b) + margin));
       }
       rvss->setBounds(bounds);
     }
@@ -709,7 +864,7 @@ struct Planner::Search {
         std::make_shared<TsrConstraint>(p.model_, p.arm_, p.tip_, A, q0, p.base_, fixed);
     std::shared_ptr<ob::ConstrainedStateSpace> css;
     ob::SpaceInformationPtr si;
-    switch (p.options_.along_method) {
+    switch (method) {
       case AlongMethod::kAtlas:
         css = std::make_shared<ob::AtlasStateSpace>(rvss, constraint);
         si = std::make_shared<ob::ConstrainedSpaceInformation>(css);
@@ -769,7 +924,7 @@ struct Planner::Search {
                     ompl::magic::ATLAS_STATE_SPACE_RHO_MULTIPLIER);
       atlas->setAlpha(ompl::magic::ATLAS_STATE_SPACE_ALPHA);
       atlas->setMaxChartsPerExtension(ompl::magic::ATLAS_STATE_SPACE_MAX_CHARTS_PER_EXTENSION);
-      if (p.options_.along_method == AlongMethod::kAtlas) atlas->setSeparated(true);
+      if (method == AlongMethod::kAtlas) atlas->setSeparated(true);
       atlas->setup();
       rrt->setRange(atlas->getRho_s());
     }
@@ -779,7 +934,8 @@ struct Planner::Search {
     }
     setup.setStartAndGoalStates(start, goal);
     setup.setPlanner(rrt);
-    const double budget = std::chrono::duration<double>(deadline - Clock::now()).count();
+    const double budget =
+        std::chrono::duration<double>(std::min(until, deadline) - Clock::now()).count();
     if (budget <= 0 || setup.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) {
       Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
            StepName(step) + ": OMPL found no path along " + request.steps[step].along.ToString());
@@ -840,9 +996,7 @@ struct Planner::Search {
     }
     SetExclusions(rs->exclusions);
     if (rs->has_along) {
-      auto path = p.options_.along_method == AlongMethod::kContinuation
-                      ? Continue(q, *rs, step)
-                      : ConstrainedOmpl(q, *rs, step);
+      auto path = Along(q, *rs, step);
       if (!path) {
         restore();
         return false;
@@ -1021,8 +1175,26 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
                 {},
                 {},
                 &fixtures};
-  if (search.Run(0, start)) {
-    result.segments = std::move(search.segments);
+  bool solved = search.Run(0, start);
+  Search* answer = &search;
+  std::unique_ptr<Search> around;
+  if (!solved && options_.manifold_detours && search.continuation_collided && !search.TimedOut()) {
+    // No plan by continuation alone, and a continuation collided: again with
+    // detours on the manifold. Where continuation suffices (most requests), it
+    // costs nothing and gives the plans it gave before.
+    around.reset(new Search{*this,
+                            request,
+                            SearchState{fixtures, {}, {}},
+                            search.deadline,
+                            {},
+                            {},
+                            &fixtures,
+                            /*detours=*/true});
+    solved = around->Run(0, start);
+    if (solved || around->deepest.step >= search.deepest.step) answer = around.get();
+  }
+  if (solved) {
+    result.segments = std::move(answer->segments);
     // Each tag carries its fixture's world pose as planned, so the executor can
     // tell how far a fixture moved since (the stored fixtures, not the ones the
     // search moved along with the gripper).
@@ -1044,7 +1216,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
     }
     return finish(Status::kSuccess, -1, "");
   }
-  return finish(search.deepest.status, search.deepest.step, search.deepest.reason);
+  return finish(answer->deepest.status, answer->deepest.step, answer->deepest.reason);
 }
 
 }  // namespace jig::planning

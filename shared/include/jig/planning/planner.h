@@ -18,9 +18,14 @@ class OcTree;
 
 namespace jig::planning {
 
+/** m and rad: how far from its along region (per TSR coordinate) any waypoint of
+ * an `along=` step that went around an obstacle on the manifold may be. */
+inline constexpr double kManifoldTolerance = 1e-3;
+
 /** How `along=` steps are planned. */
 enum class AlongMethod {
-  kContinuation,   ///< ours: continuation along the manifold's free coordinate with DLS IK
+  kContinuation,   ///< ours: continuation along the manifold's free coordinate with DLS IK,
+                   ///< around obstacles on the manifold (PlannerOptions::manifold_detours)
   kProjected,      ///< OMPL RRTConnect on a ProjectedStateSpace (baseline)
   kAtlas,          ///< OMPL RRTConnect on an AtlasStateSpace (baseline)
   kTangentBundle,  ///< OMPL RRTConnect on a TangentBundleStateSpace (baseline)
@@ -51,6 +56,21 @@ struct PlannerOptions {
    * (CollisionChecker::MotionInCollision). An obstacle at least this thick
    * cannot slip between them. */
   double max_sweep = 0.01;
+  /** When the continuation of an `along=` step collides, plan that step on its
+   * constraint manifold instead: OMPL RRTConnect (a bidirectional tree, as CBiRRT)
+   * on an AtlasStateSpace, which uses the arm's redundant joints to go around the
+   * obstacle. Only the pieces of the step (turns in quarters) whose continuation
+   * collides are replanned, towards where the continuation would have ended them.
+   * Every waypoint of such a detour is on the along region within
+   * kManifoldTolerance and every motion between waypoints passes the max_sweep
+   * check. Detours are tried only where continuation alone finds no plan and a
+   * continuation collided: the search then runs again with them, so a request
+   * that continuation solves gets the same plan as without them. Off: a
+   * colliding continuation fails the step (the ablation). */
+  bool manifold_detours = true;
+  /** s: the most one step's detour on the manifold may take (within the request's
+   * budget). */
+  double detour_budget_s = 1.0;
   double velocity_scale = 0.5;  ///< fraction of the URDF velocity limits used
   std::uint32_t seed = 1;
 };
