@@ -31,9 +31,12 @@ namespace {
 constexpr const char* kDescription =
     "The DRC Trials manipulation scenarios (lever valve, large and small wheel valves\n"
     "turned 360 deg, door handle, debris pick and liftoff, drill grasp and triangular\n"
-    "wall cut) and a sanity scenario (a straight 15 cm line along a Vector), each\n"
-    "planned from N random starts by jig's planner, by the same planner committing to\n"
-    "the first IK solution of every goal (the commit_early ablation), and by baselines\n"
+    "wall cut), a sanity scenario (a straight 15 cm line along a Vector) and one with\n"
+    "an obstacle that the continuation of an along= step runs into (valve_pipe: a pipe\n"
+    "beside the elbow's path in the lever turn), each planned from N random starts by\n"
+    "jig's planner, by the same planner committing to the first IK solution of every\n"
+    "goal (the commit_early ablation), on the obstacle scenario by the planner without\n"
+    "detours on the manifold (the continuation_only ablation), and by baselines\n"
     "that differ from it only in how along= steps are planned: OMPL RRTConnect on a\n"
     "ProjectedStateSpace, an AtlasStateSpace and a TangentBundleStateSpace, configured\n"
     "as OMPL's constrained-planning demos configure them. One JSON line per scenario,\n"
@@ -79,7 +82,7 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("S");
   app.add_option("--scenario", o.scenario,
                  "only this scenario (sanity_line, lever_valve, large_wheel, small_wheel, "
-                 "door_handle, debris, wall_cut)")
+                 "door_handle, debris, wall_cut, valve_pipe)")
       ->type_name("NAME");
   app.add_option("--goal-samples", o.goal_samples,
                  "goal samples per free-space step (default: the planner's)")
@@ -146,6 +149,10 @@ struct Scenario {
   std::string description;
   bool valve_composite = false;  // the 4-step valve composite: the timing goal applies
   std::vector<Phase> phases;
+  // An obstacle that the continuation of an along= step runs into: the
+  // continuation-only ablation runs, and the obstacle goals apply.
+  bool obstacle = false;
+  bool obstacle_time_goal = false;  // p90 < 100 ms (the valve)
 };
 
 // A phase whose fixtures do not depend on how the previous phase ended.
@@ -159,6 +166,10 @@ Phase FixedPhase(std::string steps, const Pose& base, std::shared_ptr<const octo
 const char* kValveComposite =
     "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
     "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
+
+// The obstacle of the scenario that needs a detour on the manifold (scene-file lines).
+const char* kValvePipe =
+    "cylinder pipe pose=\"0.30 -0.85 1.10 0 90deg 0\" radius=0.03 length=0.6\n";
 
 std::shared_ptr<const octomap::OcTree> World(const world::Scene& scene) {
   return world::BuildOctree(scene);
@@ -378,6 +389,25 @@ Scenario WallCut(const world::Scene& scene) {
   return s;
 }
 
+// The scene with `extra` (scene-file lines) added: an obstacle for a scenario.
+world::Scene With(world::Scene scene, const std::string& extra) {
+  const world::Scene more = world::Scene::FromString(extra, "obstacle");
+  scene.objects.insert(scene.objects.end(), more.objects.begin(), more.objects.end());
+  return scene;
+}
+
+// The lever valve with a pipe running up the wall beside it, where the elbow
+// goes in the natural way of the turn: the turn must go around it on the manifold.
+Scenario ValvePipe(const world::Scene& scene) {
+  Scenario s = LeverValve(With(scene, kValvePipe));
+  s.name = "valve_pipe";
+  s.description = "90 deg lever valve with a pipe beside the elbow's natural path during the turn";
+  s.valve_composite = false;
+  s.obstacle = true;
+  s.obstacle_time_goal = true;
+  return s;
+}
+
 // ---------------------------------------------------------------------------
 // Runs
 
@@ -407,7 +437,7 @@ Eigen::VectorXd RandomStart(const robot::RobotModel& model, planning::Planner& p
   throw std::runtime_error("no collision-free start near the ready posture");
 }
 
-enum class Method { kOurs, kCommitEarly, kProjected, kAtlas, kTangentBundle };
+enum class Method { kOurs, kCommitEarly, kContinuationOnly, kProjected, kAtlas, kTangentBundle };
 
 const char* MethodName(Method m) {
   switch (m) {
@@ -415,6 +445,8 @@ const char* MethodName(Method m) {
       return "ours";
     case Method::kCommitEarly:
       return "commit_early";
+    case Method::kContinuationOnly:
+      return "continuation_only";
     case Method::kProjected:
       return "projected";
     case Method::kAtlas:
@@ -466,7 +498,10 @@ class Runner {
     // The ablation: only the first IK solution of each goal. The baselines differ
     // from ours in how they plan along= steps and nothing else.
     options.commit_early = method == Method::kCommitEarly;
-    if (method != Method::kOurs && method != Method::kCommitEarly) {
+    // The ablation of planning on the manifold: a colliding continuation fails.
+    options.manifold_detours = method != Method::kContinuationOnly;
+    if (method != Method::kOurs && method != Method::kCommitEarly &&
+        method != Method::kContinuationOnly) {
       options.along_method = method == Method::kProjected ? planning::AlongMethod::kProjected
                              : method == Method::kAtlas   ? planning::AlongMethod::kAtlas
                                                           : planning::AlongMethod::kTangentBundle;
@@ -545,6 +580,7 @@ int Main(const Options& options) {
   scenarios.push_back(DoorHandle(door));
   scenarios.push_back(Debris(debris));
   scenarios.push_back(WallCut(wall));
+  scenarios.push_back(ValvePipe(valves));
   if (!options.scenario.empty()) {
     scenarios.erase(std::remove_if(scenarios.begin(), scenarios.end(),
                                    [&](const Scenario& s) { return s.name != options.scenario; }),
@@ -565,9 +601,14 @@ int Main(const Options& options) {
       "atlas: ok%  med   p90 | tangent: ok%  med   p90 | speedup p90  med/proj\n";
   for (const Scenario& scenario : scenarios) {
     std::map<Method, Stats> stats;
-    for (Method m : {Method::kOurs, Method::kCommitEarly, Method::kAtlas, Method::kTangentBundle,
-                     Method::kProjected}) {
-      const bool ours_kind = m == Method::kOurs || m == Method::kCommitEarly;
+    std::vector<Method> methods{Method::kOurs, Method::kCommitEarly};
+    if (scenario.obstacle) methods.push_back(Method::kContinuationOnly);
+    for (Method m : {Method::kAtlas, Method::kTangentBundle, Method::kProjected}) {
+      methods.push_back(m);
+    }
+    for (Method m : methods) {
+      const bool ours_kind =
+          m == Method::kOurs || m == Method::kCommitEarly || m == Method::kContinuationOnly;
       const long n = ours_kind ? options.seeds : options.baseline_seeds;
       const double budget = ours_kind ? options.budget : options.baseline_budget;
       Runner runner(model, scenario, m, budget, options.goal_samples, options.limit_avoidance);
@@ -592,6 +633,7 @@ int Main(const Options& options) {
     const Stats& tangent = stats[Method::kTangentBundle];
     const Stats& projected = stats[Method::kProjected];
     const Stats& early = stats[Method::kCommitEarly];
+    const Stats& continuation_only = stats[Method::kContinuationOnly];
     // The better of (b): higher success, then lower p90.
     const bool atlas_better =
         atlas.success_rate() > tangent.success_rate() ||
@@ -616,41 +658,56 @@ int Main(const Options& options) {
         }
       }
     }
-    const bool pass = pass_success && pass_time && pass_projected;
+    // Around obstacles on the manifold: every run, and the valve within 100 ms at p90.
+    const bool pass_obstacle = !scenario.obstacle || ours.success_rate() >= 0.99;
+    const bool pass_obstacle_time = !scenario.obstacle_time_goal || ours.p90_ms < 100;
+    const bool pass =
+        pass_success && pass_time && pass_projected && pass_obstacle && pass_obstacle_time;
     all_pass = all_pass && pass;
 
-    const nlohmann::ordered_json goals = {
-        {"success_ge_99pct", pass_success},         {"time_goal_applies", scenario.valve_composite},
-        {"median_lt_30ms_p90_lt_100ms", pass_time}, {"projected_check_applies", projected_check},
-        {"projected_ge_90pct", pass_projected},     {"pass", pass}};
-    const nlohmann::ordered_json line = {
-        {"scenario", scenario.name},
-        {"description", scenario.description},
-        {"success_rate", ours.success_rate()},
-        {"median_ms", ours.median_ms},
-        {"p90_ms", ours.p90_ms},
-        {"baseline_method", atlas_better ? "atlas" : "tangent_bundle"},
-        {"baseline_success_rate", b.success_rate()},
-        {"baseline_median_ms", b.median_ms},
-        {"baseline_p90_ms", b.p90_ms},
-        {"projected_success_rate", projected.success_rate()},
-        {"projected_median_ms", projected.median_ms},
-        {"projected_p90_ms", projected.p90_ms},
-        {"projected_note", projected_note},
-        {"commit_early_success_rate", early.success_rate()},
-        {"commit_early_median_ms", early.median_ms},
-        {"commit_early_p90_ms", early.p90_ms},
-        {"speedup", speedup},
-        {"median_speedup_vs_projected", vs_projected},
-        {"seeds", options.seeds},
-        {"baseline_seeds", options.baseline_seeds},
-        {"baseline_budget_s", options.baseline_budget},
-        {"ours", StatsJson(ours)},
-        {"commit_early", StatsJson(early)},
-        {"atlas", StatsJson(atlas)},
-        {"tangent_bundle", StatsJson(tangent)},
-        {"projected", StatsJson(projected)},
-        {"goals", goals}};
+    const nlohmann::ordered_json goals = {{"success_ge_99pct", pass_success},
+                                          {"time_goal_applies", scenario.valve_composite},
+                                          {"median_lt_30ms_p90_lt_100ms", pass_time},
+                                          {"projected_check_applies", projected_check},
+                                          {"projected_ge_90pct", pass_projected},
+                                          {"obstacle_goal_applies", scenario.obstacle},
+                                          {"obstacle_success_ge_99pct", pass_obstacle},
+                                          {"obstacle_p90_lt_100ms", pass_obstacle_time},
+                                          {"pass", pass}};
+    nlohmann::ordered_json line = {{"scenario", scenario.name},
+                                   {"description", scenario.description},
+                                   {"success_rate", ours.success_rate()},
+                                   {"median_ms", ours.median_ms},
+                                   {"p90_ms", ours.p90_ms},
+                                   {"baseline_method", atlas_better ? "atlas" : "tangent_bundle"},
+                                   {"baseline_success_rate", b.success_rate()},
+                                   {"baseline_median_ms", b.median_ms},
+                                   {"baseline_p90_ms", b.p90_ms},
+                                   {"projected_success_rate", projected.success_rate()},
+                                   {"projected_median_ms", projected.median_ms},
+                                   {"projected_p90_ms", projected.p90_ms},
+                                   {"projected_note", projected_note},
+                                   {"commit_early_success_rate", early.success_rate()},
+                                   {"commit_early_median_ms", early.median_ms},
+                                   {"commit_early_p90_ms", early.p90_ms},
+                                   {"speedup", speedup},
+                                   {"median_speedup_vs_projected", vs_projected},
+                                   {"seeds", options.seeds},
+                                   {"baseline_seeds", options.baseline_seeds},
+                                   {"baseline_budget_s", options.baseline_budget},
+                                   {"ours", StatsJson(ours)},
+                                   {"commit_early", StatsJson(early)},
+                                   {"atlas", StatsJson(atlas)},
+                                   {"tangent_bundle", StatsJson(tangent)},
+                                   {"projected", StatsJson(projected)},
+                                   {"goals", goals}};
+    if (scenario.obstacle) {
+      // Ours around the obstacle, and what the continuation alone does there.
+      line["obstacle_success_rate"] = ours.success_rate();
+      line["continuation_only_success_rate"] = continuation_only.success_rate();
+      line["continuation_only_median_ms"] = continuation_only.median_ms;
+      line["continuation_only"] = StatsJson(continuation_only);
+    }
     std::cout << line.dump() << std::endl;
     verdicts.push_back({{"scenario", scenario.name}, {"pass", pass}});
     per_scenario[scenario.name] = {{"success_rate", ours.success_rate()},
@@ -662,6 +719,12 @@ int Main(const Options& options) {
                                    {"commit_early_success_rate", early.success_rate()},
                                    {"commit_early_median_ms", early.median_ms}};
     if (!projected_note.empty()) per_scenario[scenario.name]["projected_note"] = projected_note;
+    if (scenario.obstacle) {
+      per_scenario[scenario.name]["obstacle_success_rate"] = ours.success_rate();
+      per_scenario[scenario.name]["obstacle_p90_ms"] = ours.p90_ms;
+      per_scenario[scenario.name]["continuation_only_success_rate"] =
+          continuation_only.success_rate();
+    }
     commit_early_sum += early.success_rate();
     table += fmt::format(
         "{:<13} {:5.1f} {:8.2f} {:8.2f} | {:10.1f} {:6.1f} | {:14.1f} {:7.1f} | {:9.1f} {:5.0f} "
