@@ -286,6 +286,106 @@
         </properties>
       </propertiesPolicy>
     </data_writer>
+    <data_writer profile_name="jig.drc-bad.writer.jig/facts">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>0</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-bad.writer.jig/teleprog_commands">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-5</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-bad.writer.jig/teleprog_control">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-5</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-bad.writer.jig/teleprog_acks">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-5</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
+    <data_writer profile_name="jig.drc-bad.writer.jig/teleprog_actual">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>9</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
     <data_writer profile_name="jig.drc-bad.writer.jig/activity">
       <qos>
         <publishMode>

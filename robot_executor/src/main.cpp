@@ -122,7 +122,9 @@ int main(int argc, char** argv) {
   try {
     jig::dds::Participant participant(
         jig::dds::ParticipantOptions::FromEnv(domain, "jig-executor"));
-    rx::ExecutorServerOptions server_options{state_rate, speed};
+    rx::ExecutorServerOptions server_options;
+    server_options.state_rate_hz = state_rate;
+    server_options.speed = speed;
     server_options.status_period_s = participant.sizing().status_period_s;
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
                               server_options);

@@ -113,14 +113,17 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
     sizing.flow_bytes_per_period = static_cast<std::int32_t>(
         std::max<double>(sizing.max_message_size, std::floor(bytes_per_s * period_ms / 1000)));
   }
-  // An e-stop and the executor's commands first, fixtures and plans next, the world map,
-  // then the robot's state and status, which the next sample supersedes; last the judge's
-  // truth, which no operator reads (it stays on the robot's side).
+  // An e-stop and the executor's commands first, teleprogramming's commands and their
+  // answers next (a station runs ahead of them), fixtures and plans, the world map, then
+  // the robot's state and status and the actual positions, which the next sample
+  // supersedes; last the judge's truth, which no operator reads (it stays on the robot's side).
   sizing.priorities = {
       {"jig/estop", -10},      {"jig/executor_commands", -10},
       {"jig/fixtures", 0},     {"jig/plan_requests", 0},
       {"jig/plan_results", 0}, {"jig/robot_description", 0},
-      {"jig/facts", 0},
+      {"jig/facts", 0},        {"jig/teleprog_commands", -5},
+      {"jig/teleprog_control", -5}, {"jig/teleprog_acks", -5},
+      {"jig/teleprog_actual", 9},
       {"jig/activity", 2},     {"jig/chat", 3},
       {"jig/world_map", 5},    {"jig/executor_status", 8},
       {"jig/robot_state", 9},  {"jig/truth", 10},

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 #include <jig/dds/link_transport.h>
+#include <jig/dds/teleprog_ack_conversion.h>
+#include <jig/dds/teleprog_command_conversion.h>
+#include <jig/dds/teleprog_control_conversion.h>
+#include <jig/dds/teleprog_sample_conversion.h>
 #include <jig/dds/topics.h>
 #include <jig/link/sizing.h>
 
@@ -144,7 +148,11 @@ TEST(LinkFilterTest, PrioritiesNameJigsTopics) {
                                            kEStopTopic,
                                            kTruthTopic,
                                            kRobotDescriptionTopic,
-                                           kFactsTopic};
+                                           kFactsTopic,
+                                           kTeleprogCommandsTopic,
+                                           kTeleprogControlTopic,
+                                           kTeleprogAcksTopic,
+                                           kTeleprogActualTopic};
   ASSERT_EQ(s.priorities.size(), topics.size());
   for (const auto& p : s.priorities) {
     EXPECT_NE(std::find(topics.begin(), topics.end(), p.topic), topics.end()) << p.topic;

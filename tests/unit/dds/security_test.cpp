@@ -79,6 +79,9 @@ TEST_F(SecurityTest, AnOperatorLoadsItsRoleAndTheTopicsItMayWrite) {
   EXPECT_TRUE(sam.MayWrite("jig/executor_commands"));
   EXPECT_TRUE(sam.MayWrite("jig/plan_requests"));
   EXPECT_FALSE(sam.MayWrite("jig/plan_results"));
+  // Teleprogramming drives the robot: a supervisor's station, not a fixturer's.
+  EXPECT_TRUE(sam.MayWrite("jig/teleprog_commands"));
+  EXPECT_FALSE(bob.MayWrite("jig/teleprog_commands"));
 }
 
 TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
@@ -86,7 +89,8 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
             (std::vector<std::string>{"jig/plan_results"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-executor").writable_topics,
             (std::vector<std::string>{"jig/robot_state", "jig/robot_description",
-                                      "jig/executor_status", "jig/truth"}));
+                                      "jig/executor_status", "jig/truth", "jig/teleprog_acks",
+                                      "jig/teleprog_actual"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-store").writable_topics,
             (std::vector<std::string>{"jig/fixtures"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-world").writable_topics,
