@@ -450,6 +450,9 @@ void Printer::ExecutorEvent(const dds::ExecutorEventView& e) {
     return;
   }
   if (e.type == "command") return;  // every operator's commands: too chatty for a terminal
+  // A guided hand or keyboard jogging sends a teleop step many times a second, each
+  // acknowledged by a motion start and end; the status line shows the mode instead.
+  if ((e.type == "motion_started" || e.type == "motion_ended") && e.detail == "teleop") return;
   const bool bad = e.type == "segment_refused" || e.type == "stopped" || e.type == "estop" ||
                    e.type == "aborted";
   Emit(fmt::format("{} robot t={} {}{}{}", bad ? "!" : "*", core::FormatFixed(e.sim_time_s, 2),

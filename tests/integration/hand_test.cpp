@@ -10,29 +10,19 @@
 #include <string>
 
 #include "harness.h"
+#include "robot_side.h"
 
 namespace jig::testing {
 namespace {
 
 using namespace std::chrono_literals;
 
-core::Pose PoseOf(const Json& result, const std::string& key) {
-  return core::Pose::Parse(Field(result, key));
-}
-
 TEST(IntegrationTest, ASimulatedHandSnapsTheToolOntoAPointFixture) {
-  const std::string dir = TestDir("hand");
-  const std::string domain = std::to_string(TestDomain());
-  Process executor({Bin("jig-executor"), "--domain", domain, "--scene",
-                    std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene"},
-                   dir + "/executor.log");
-  ASSERT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s)) << ReadFile(dir + "/executor.log");
-  // Out of the stretched start pose, where the arm cannot move sideways.
-  Process pre = StartClient(dir, "pre", "teleop 0.3 0 -0.5\nwait motion\nsleep 1.5\nrobot\n");
-  ASSERT_EQ(pre.Wait(60s), 0) << ReadFile(dir + "/pre.log");
-  const auto robot0 = Results(dir + "/pre.log", "robot");
-  ASSERT_EQ(robot0.size(), 1u) << ReadFile(dir + "/pre.log");
-  const core::Pose start = PoseOf(robot0[0], "tcp");
+  RobotSide side = StartRobot("hand");
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  const std::string& dir = side.dir;
+  Process& executor = side.executor;
+  const core::Pose start = side.tcp;
   // The hand aims 5 cm along x (the default view looks down on the world); the
   // feature is 3 mm beside that aim.
   const Eigen::Vector3d aim = start.position + Eigen::Vector3d(0.05, 0, 0);
@@ -59,30 +49,6 @@ TEST(IntegrationTest, ASimulatedHandSnapsTheToolOntoAPointFixture) {
                            << " mm from the feature: " << robot[0];
   executor.Signal(SIGTERM);
   EXPECT_EQ(executor.Wait(10s), 0);
-}
-
-// The executor and the robot's tool out of its stretched start pose (where the arm
-// cannot move sideways), with the tcp where it rests.
-struct RobotSide {
-  std::string dir;
-  Process executor;
-  core::Pose tcp;
-};
-
-RobotSide StartRobot(const std::string& name) {
-  const std::string dir = TestDir(name);
-  RobotSide side{dir,
-                 Process({Bin("jig-executor"), "--domain", std::to_string(TestDomain()), "--scene",
-                          std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene"},
-                         dir + "/executor.log"),
-                 {}};
-  EXPECT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s)) << ReadFile(dir + "/executor.log");
-  Process pre = StartClient(dir, "pre", "teleop 0.3 0 -0.5\nwait motion\nsleep 1.5\nrobot\n");
-  EXPECT_EQ(pre.Wait(60s), 0) << ReadFile(dir + "/pre.log");
-  const auto robot = Results(dir + "/pre.log", "robot");
-  EXPECT_EQ(robot.size(), 1u) << ReadFile(dir + "/pre.log");
-  if (!robot.empty()) side.tcp = PoseOf(robot[0], "tcp");
-  return side;
 }
 
 std::string PoseText(const Eigen::Vector3d& p) {

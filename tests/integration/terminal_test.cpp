@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "harness.h"
+#include "robot_side.h"
 
 namespace jig::testing {
 namespace {
@@ -96,17 +97,12 @@ class PtyClient {
 };
 
 TEST(IntegrationTest, TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine) {
-  const std::string dir = TestDir("hand_prompt");
+  RobotSide side = StartRobot("hand_prompt");
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  const std::string& dir = side.dir;
   const std::string domain = std::to_string(TestDomain());
-  Process executor({Bin("jig-executor"), "--domain", domain, "--scene",
-                    std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene"},
-                   dir + "/executor.log");
-  ASSERT_TRUE(WaitForText(dir + "/executor.log", "ready", 20s)) << ReadFile(dir + "/executor.log");
-  Process pre = StartClient(dir, "pre", "teleop 0.3 0 -0.5\nwait motion\nsleep 1.5\nrobot\n");
-  ASSERT_EQ(pre.Wait(60s), 0) << ReadFile(dir + "/pre.log");
-  const auto robot = Results(dir + "/pre.log", "robot");
-  ASSERT_EQ(robot.size(), 1u);
-  const core::Pose tcp = core::Pose::Parse(Field(robot[0], "tcp"));
+  Process& executor = side.executor;
+  const core::Pose tcp = side.tcp;
   const Eigen::Vector3d target = tcp.position + Eigen::Vector3d(0.06, 0, 0);
 
   PtyClient pty(dir, "pat");
@@ -144,6 +140,8 @@ TEST(IntegrationTest, TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine) {
   EXPECT_TRUE(pty.ReadUntil("Point", 10s)) << pty.output().substr(typed_at);
   pty.Type("hand stop\r");
   EXPECT_TRUE(pty.ReadUntil("hand stopped", 10s)) << pty.output();
+  // The hand's teleop steps are not echoed, one line each, into the terminal.
+  EXPECT_EQ(pty.output().find("motion_started"), std::string::npos) << pty.output();
   pty.Type("quit\r");
   EXPECT_EQ(pty.Wait(20s), 0) << pty.output();
   executor.Signal(SIGTERM);

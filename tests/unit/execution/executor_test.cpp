@@ -297,13 +297,8 @@ TEST_F(ExecutorTest, PreviewRunsOnACopy) {
   EXPECT_TRUE(rig.ex->Enqueue("p1", Seg(0)));
 }
 
-TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
-  ExecutorOptions options;
-  options.limits.max_force = 80;
-  Rig rig = MakeRig(options, testing::LeverScene().objects.empty()
-                                 ? ""
-                                 : "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever "
-                                   "handle_length=0.25 stops=\"-10deg 110deg\"\n");
+// The true lever 1 cm off its fixture, reached by segments 0 and 1 and grasped.
+void GraspTheLeverThatIsOffItsFixture(Rig& rig) {
   core::Pose error;
   error.position = Eigen::Vector3d(0, 0.01, 0);
   rig.sim->SetModelError("lever", error.ToIsometry());
@@ -316,6 +311,16 @@ TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
   rig.ex->SetGripper(true);
   for (int i = 0; i < 700; ++i) rig.ex->Tick();
   ASSERT_EQ(rig.sim->grasped(), "lever");
+}
+
+TEST_F(ExecutorTest, WrenchLimitStopsTheRobotWithTheMeasuredWrench) {
+  ExecutorOptions options;
+  options.limits.max_force = 80;
+  Rig rig = MakeRig(options, testing::LeverScene().objects.empty()
+                                 ? ""
+                                 : "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever "
+                                   "handle_length=0.25 stops=\"-10deg 110deg\"\n");
+  ASSERT_NO_FATAL_FAILURE(GraspTheLeverThatIsOffItsFixture(rig));
   plan::Segment turn = Seg(2);
   turn.controller = "joint";  // the wrong controller for a closed chain
   rig.ex->Enqueue("p1", turn);
@@ -338,18 +343,7 @@ TEST_F(ExecutorTest, PreviewRunsOnTheOperatorsModelNotOnTheTruth) {
   Rig rig = MakeRig(options,
                     "valve lever pose=\"0.95 -0.3 1.0 -90deg 0 -90deg\" kind=lever "
                     "handle_length=0.25 stops=\"-10deg 110deg\"\n");
-  core::Pose error;
-  error.position = Eigen::Vector3d(0, 0.01, 0);
-  rig.sim->SetModelError("lever", error.ToIsometry());
-  rig.ex->SetGripper(false);
-  for (int i = 0; i < 600; ++i) rig.ex->Tick();
-  rig.ex->Enqueue("p1", Seg(0));
-  rig.ex->Enqueue("p1", Seg(1));
-  rig.ex->Run();
-  TickUntilIdle(*rig.ex);
-  rig.ex->SetGripper(true);
-  for (int i = 0; i < 700; ++i) rig.ex->Tick();
-  ASSERT_EQ(rig.sim->grasped(), "lever");
+  ASSERT_NO_FATAL_FAILURE(GraspTheLeverThatIsOffItsFixture(rig));
   plan::Segment turn = Seg(2);
   turn.controller = "joint";
   const std::size_t events = rig.ex->events().size();
