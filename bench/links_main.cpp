@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "link_process.h"
 
 namespace {
 
@@ -50,34 +51,6 @@ constexpr const char* kDescription =
     "1000, goal <= 1200). Then the valve mission (jig-mission --link) unshaped and over\n"
     "drc: task_s, points, bytes each way, and drc_valve_ratio (drc / local, goal <= 1.2\n"
     "with full points).";
-
-// A process in one of the link's namespaces; SIGTERM, then SIGKILL, when destroyed.
-class Proc {
- public:
-  Proc(const jig::link::LinkHarness& link, Side side, const std::vector<std::string>& args,
-       const std::string& log)
-      : log_(log) {
-    std::vector<std::string> command = {"sh", "-c", "exec \"$@\" >>'" + log + "' 2>&1", "sh"};
-    command.insert(command.end(), args.begin(), args.end());
-    pid_ = jig::link::Spawn(link.Command(side, command), link.Environment(side), true);
-  }
-  ~Proc() {
-    kill(-pid_, SIGTERM);
-    bool reaped = false;
-    for (int i = 0; i < 50; ++i) {
-      reaped = reaped || waitpid(pid_, nullptr, WNOHANG) == pid_;
-      if (reaped && kill(-pid_, 0) != 0) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    kill(-pid_, SIGKILL);
-    if (!reaped) waitpid(pid_, nullptr, 0);
-  }
-  const std::string& log() const { return log_; }
-
- private:
-  pid_t pid_;
-  std::string log_;
-};
 
 // The link's own round trip (a UDP echo below jig), median of `n`, in ms.
 double LinkRoundTripMs(const jig::link::LinkHarness& link, int n) {
@@ -153,9 +126,10 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
   const std::string bin = jig::core::ExecutableDir();
   const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
   const std::string d = "7";
-  std::vector<std::unique_ptr<Proc>> procs;
+  std::vector<std::unique_ptr<jig::bench::LinkProcess>> procs;
   auto start = [&](Side side, std::vector<std::string> args, const std::string& name) {
-    procs.push_back(std::make_unique<Proc>(link, side, args, dir + "/" + name + ".log"));
+    procs.push_back(std::make_unique<jig::bench::LinkProcess>(
+        link, side, args, link.Environment(side), dir + "/" + name + ".log", SIGTERM));
   };
   start(Side::kRobot, {bin + "/jig-world", "--domain", d, "--scene", scene, "--no-watch"}, "world");
   start(Side::kRobot, {bin + "/jig-planner", "--domain", d}, "planner");

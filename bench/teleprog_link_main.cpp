@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "link_process.h"
 
 namespace {
 
@@ -41,42 +42,6 @@ constexpr const char* kDescription =
     "directions, after settling). Then the bolting task with the cheapest: task_s,\n"
     "errors_detected, commands, bytes_per_command (the command datagrams captured by the\n"
     "link, over the commands sent) and link_use (the busier direction over its capacity).";
-
-// A process in one of the link's namespaces, in its own group; SIGINT, then SIGKILL.
-class Proc {
- public:
-  Proc(const jig::link::LinkHarness& link, Side side, const std::vector<std::string>& args,
-       std::map<std::string, std::string> env, const std::string& log)
-      : log_(log) {
-    std::vector<std::string> command = {"sh", "-c", "exec \"$@\" >>'" + log + "' 2>&1", "sh"};
-    command.insert(command.end(), args.begin(), args.end());
-    pid_ = jig::link::Spawn(link.Command(side, command), env, true);
-  }
-  ~Proc() { Stop(); }
-  void Stop() {
-    if (pid_ <= 0) return;
-    kill(-pid_, SIGINT);
-    for (int i = 0; i < 100; ++i) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    kill(-pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-  bool Exited() {
-    if (pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == pid_) pid_ = -1;
-    return pid_ <= 0;
-  }
-  const std::string& log() const { return log_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string log_;
-};
 
 std::vector<Json> JsonLines(const std::string& log) {
   std::vector<Json> out;
@@ -102,7 +67,7 @@ std::uint64_t Bytes(const jig::link::LinkHarness& link, Side towards) {
 
 struct Run {
   std::unique_ptr<jig::link::LinkHarness> link;
-  std::unique_ptr<Proc> site, station;
+  std::unique_ptr<jig::bench::LinkProcess> site, station;
 };
 
 // The link and the site, ready.
@@ -115,10 +80,10 @@ Run StartSite(const std::string& discovery, const std::string& dir, const std::s
   auto env = run.link->Environment(Side::kRobot);
   env["JIG_DDS_DISCOVERY"] = discovery;
   env["JIG_TELEPROG_OPERATORS"] = "ana";
-  run.site = std::make_unique<Proc>(
+  run.site = std::make_unique<jig::bench::LinkProcess>(
       *run.link, Side::kRobot,
       std::vector<std::string>{bin + "/jig-executor", "--domain", domain, "--teleprog"}, env,
-      dir + "/executor.log");
+      dir + "/executor.log", SIGINT);
   jig::bench::WaitFor(
       [&] {
         return jig::bench::ReadFile(dir + "/executor.log").find("jig-executor: ready") !=
@@ -134,11 +99,11 @@ void StartStation(Run& run, const std::string& discovery, const std::string& dir
   auto env = run.link->Environment(Side::kOperator);
   env["JIG_DDS_DISCOVERY"] = discovery;
   env["JIG_TELEPROG_OPERATORS"] = "ana";
-  run.station = std::make_unique<Proc>(
+  run.station = std::make_unique<jig::bench::LinkProcess>(
       *run.link, Side::kOperator,
       std::vector<std::string>{bin + "/jig", "--operator", "ana", "--domain", domain, "--json",
                                "--script", dir + "/ana.jig"},
-      env, dir + "/ana.log");
+      env, dir + "/ana.log", SIGINT);
 }
 
 Json Discovery(const std::string& discovery, const std::string& dir, const std::string& bin,
