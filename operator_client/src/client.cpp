@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "hand_session.h"
+#include "robot_configuration.h"
 #include "teleprog_session.h"
 
 namespace jig::client {
@@ -338,13 +339,7 @@ std::optional<core::Pose> KeepWorldPose(const dds::FixtureSession& session,
                                  "robot description); try again in a moment, or give "
                                  "pose=\"...\" relative to the new parent");
       }
-      Eigen::VectorXd q = model->Clamp(Eigen::VectorXd::Zero(model->num_variables()));
-      for (std::size_t i = 0; i < r.joint_names.size() && static_cast<Eigen::Index>(i) < r.q.size();
-           ++i) {
-        const int v = model->VariableIndex(r.joint_names[i]);
-        if (v >= 0) q[v] = r.q[static_cast<Eigen::Index>(i)];
-      }
-      robot.emplace(q, r.base());
+      robot.emplace(*ConfigurationOf(r, *model), r.base());
     }
     return core::Pose::FromIsometry(
         model->LinkPose(robot->first, index, robot->second.ToIsometry()));

@@ -4,8 +4,12 @@
 #include <jig/core/text.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
+
+#include "robot_configuration.h"
 
 #ifdef JIG_HAVE_SPNAV
 #include <spnav.h>
@@ -157,9 +161,10 @@ HandSession::HandSession(dds::FixtureSession& fixtures, dds::ExecutorClient& exe
 core::LinkPoseProvider HandSession::Links() const {
   if (model_ == nullptr) return nullptr;
   const dds::RobotStateView state = executor_.state();
-  if (!state.valid || state.q.size() != model_->num_variables()) return nullptr;
+  const std::optional<Eigen::VectorXd> configuration = ConfigurationOf(state, *model_);
+  if (!configuration) return nullptr;
   const robot::RobotModel* model = model_;
-  const Eigen::VectorXd q = state.q;
+  const Eigen::VectorXd q = *configuration;
   const Eigen::Isometry3d base = state.base().ToIsometry();
   return [model, q, base](const std::string& link) -> std::optional<core::Pose> {
     const int index = model->LinkIndex(link);
@@ -194,7 +199,13 @@ void HandSession::Start(guidance::DeviceKind kind, const std::string& tool) {
       break;
   }
   // The device first: a missing 3D mouse is said whether or not a robot is there.
-  const dds::RobotStateView state = executor_.state();
+  // A client started a moment ago may have matched the executor before its first state
+  // sample arrived (best effort, 100 times a second): give it that moment.
+  dds::RobotStateView state = executor_.state();
+  for (int i = 0; i < 100 && !state.valid && executor_.MatchedExecutors() > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    state = executor_.state();
+  }
   if (!state.valid) {
     throw std::runtime_error("no robot state yet: the hand starts where the robot's tool is (" +
                              std::string(executor_.MatchedExecutors() == 0

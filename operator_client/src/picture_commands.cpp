@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "robot_configuration.h"
+
 namespace jig::client {
 namespace {
 
@@ -57,12 +59,9 @@ RobotAt CurrentRobot(const dds::ExecutorClient* executor, const robot::RobotMode
   RobotAt at;
   at.q = model.Clamp(Eigen::VectorXd::Zero(model.num_variables()));
   const dds::RobotStateView r = executor ? executor->state() : dds::RobotStateView{};
-  if (!r.valid) return at;
-  for (std::size_t i = 0; i < r.joint_names.size() && static_cast<Eigen::Index>(i) < r.q.size();
-       ++i) {
-    const int v = model.VariableIndex(r.joint_names[i]);
-    if (v >= 0) at.q[v] = r.q[static_cast<Eigen::Index>(i)];
-  }
+  const std::optional<Eigen::VectorXd> q = ConfigurationOf(r, model);
+  if (!q) return at;
+  at.q = *q;
   at.base = r.base().ToIsometry();
   at.known = true;
   return at;
