@@ -14,7 +14,10 @@ using eprosima::fastrtps::rtps::octet;
 constexpr std::uint32_t kHeaderSize = 20;  // "RTPS", version, vendor, GUID prefix
 constexpr std::uint8_t kAckNack = 0x06;
 constexpr std::uint8_t kHeartbeat = 0x07;
+constexpr std::uint8_t kInfoSrc = 0x0c;
 constexpr std::uint8_t kInfoDst = 0x0e;
+constexpr std::uint8_t kData = 0x15;
+constexpr std::uint8_t kDataFrag = 0x16;
 constexpr std::uint8_t kStatistics = 0x80;  // eProsima's vendor-specific submessage
 constexpr std::uint8_t kEprosima[2] = {0x01, 0x0f};
 
@@ -36,6 +39,12 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
             eprosima::fastrtps::rtps::LocatorsIterator* begin,
             eprosima::fastrtps::rtps::LocatorsIterator* end,
             const std::chrono::steady_clock::time_point& timeout) override {
+    if (!filtering_) {
+      ++counters_->tx_datagrams;
+      counters_->tx_bytes += size;
+      counters_->Count(data, size, true);
+      return low->send(data, size, begin, end, timeout);
+    }
     std::vector<std::uint8_t> out(size);
     const std::uint32_t n = filter_.Filter(data, size, out.data(), LinkFilter::Clock::now());
     if (n == 0) {
@@ -45,6 +54,7 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
     counters_->stripped_bytes += size - n;
     ++counters_->tx_datagrams;
     counters_->tx_bytes += n;
+    counters_->Count(out.data(), n, true);
     return low->send(out.data(), n, begin, end, timeout);
   }
 
@@ -53,26 +63,30 @@ class LinkTransport : public eprosima::fastdds::rtps::ChainingTransport {
                const eprosima::fastrtps::rtps::Locator_t& remote) override {
     ++counters_->rx_datagrams;
     counters_->rx_bytes += size;
+    counters_->Count(data, size, false);
     next->OnDataReceived(data, size, local, remote);
   }
 
  private:
   std::unique_ptr<LinkTransportDescriptor> descriptor_;
   LinkFilter filter_;
+  bool filtering_;
   std::shared_ptr<LinkCounters> counters_;
 };
 
 class LinkTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
  public:
   LinkTransportDescriptor(std::shared_ptr<TransportDescriptorInterface> low, double interval_s,
-                          std::shared_ptr<LinkCounters> counters)
+                          std::shared_ptr<LinkCounters> counters, bool filter)
       : ChainingTransportDescriptor(std::move(low)),
         interval_s(interval_s),
+        filter(filter),
         counters(std::move(counters)) {}
   eprosima::fastdds::rtps::TransportInterface* create_transport() const override {
     return new LinkTransport(*this);
   }
   double interval_s;
+  bool filter;
   std::shared_ptr<LinkCounters> counters;
 };
 
@@ -80,6 +94,7 @@ LinkTransport::LinkTransport(const LinkTransportDescriptor& descriptor)
     : ChainingTransport(descriptor),
       descriptor_(std::make_unique<LinkTransportDescriptor>(descriptor)),
       filter_(descriptor.interval_s),
+      filtering_(descriptor.filter),
       counters_(descriptor.counters) {}
 
 eprosima::fastdds::rtps::TransportDescriptorInterface* LinkTransport::get_configuration() {
@@ -87,6 +102,58 @@ eprosima::fastdds::rtps::TransportDescriptorInterface* LinkTransport::get_config
 }
 
 }  // namespace
+
+void LinkCounters::AddWriter(const WireGuid& guid, const std::string& topic) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  writers_[guid] = topic;
+}
+
+void LinkCounters::Count(const std::uint8_t* data, std::uint32_t size, bool sent) {
+  // Each DATA or DATA_FRAG submessage is its writer's topic's; the header and everything
+  // else (heartbeats, ACKNACKs, timestamps, gaps) is control. Sums equal the totals.
+  std::vector<std::pair<const std::string*, std::uint32_t>> parts;
+  static const std::string discovery = kDiscoveryBytes, unknown = kUnknownBytes;
+  std::uint32_t attributed = 0;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (size >= kHeaderSize && std::memcmp(data, "RTPS", 4) == 0) {
+    WireGuid guid{};
+    std::memcpy(guid.data(), data + 8, 12);
+    for (std::uint32_t at = kHeaderSize; at + 4 <= size;) {
+      const std::uint8_t id = data[at];
+      const bool little = (data[at + 1] & 1) != 0;
+      std::uint32_t len =
+          little ? (data[at + 2] | data[at + 3] << 8) : (data[at + 3] | data[at + 2] << 8);
+      const std::uint32_t body = at + 4;
+      if (len == 0) len = size - body;  // the last submessage runs to the end
+      if (body + len > size) break;
+      if (id == kInfoSrc && len >= 20) {
+        std::memcpy(guid.data(), data + body + 8, 12);
+      } else if ((id == kData || id == kDataFrag) && len >= 12) {
+        std::memcpy(guid.data() + 12, data + body + 8, 4);
+        const std::string* topic = &unknown;
+        if ((guid[15] & 0xc0) == 0xc0) {
+          topic = &discovery;  // a builtin writer: participants, endpoints, liveliness
+        } else if (const auto it = writers_.find(guid); it != writers_.end()) {
+          topic = &it->second;
+        }
+        parts.emplace_back(topic, len + 4);
+        attributed += len + 4;
+      }
+      at = body + len;
+    }
+  }
+  for (const auto& [topic, bytes] : parts) {
+    TopicBytes& t = topics_[*topic];
+    (sent ? t.tx : t.rx) += bytes;
+  }
+  TopicBytes& control = topics_[kControlBytes];
+  (sent ? control.tx : control.rx) += size - attributed;
+}
+
+std::map<std::string, TopicBytes> LinkCounters::PerTopic() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return topics_;
+}
 
 LinkFilter::LinkFilter(double interval_s)
     : interval_(
@@ -144,9 +211,9 @@ std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, s
 
 std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> MakeLinkTransport(
     std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> low,
-    double acknack_interval_s, std::shared_ptr<LinkCounters> counters) {
-  auto descriptor =
-      std::make_shared<LinkTransportDescriptor>(low, acknack_interval_s, std::move(counters));
+    double acknack_interval_s, std::shared_ptr<LinkCounters> counters, bool filter) {
+  auto descriptor = std::make_shared<LinkTransportDescriptor>(low, acknack_interval_s,
+                                                              std::move(counters), filter);
   descriptor->maxMessageSize = low->maxMessageSize;
   descriptor->maxInitialPeersRange = low->maxInitialPeersRange;
   return descriptor;

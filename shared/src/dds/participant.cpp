@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -161,7 +162,8 @@ void DeleteParticipant(DomainParticipant* participant) {
 
 }  // namespace
 
-Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
+Participant::Participant(const ParticipantOptions& options)
+    : domain_(options.domain), side_(options.side) {
   ConfigureLibraryOnce();
   if (options.domain < 0 || options.domain > kMaxDomainId) {
     throw std::invalid_argument("domain id must be an integer in 0.." +
@@ -236,14 +238,11 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
         udp->maxMessageSize = max_message;
         udp->sendBufferSize = 0;
       }
-      if (link_) {
-        // Shaped: what each datagram carries is trimmed, and counted for the link's figures.
-        link_counters_ = std::make_shared<LinkCounters>();
-        qos.transport().user_transports.push_back(
-            MakeLinkTransport(udp, sizing_.initial_acknack_s, link_counters_));
-      } else {
-        qos.transport().user_transports.push_back(udp);
-      }
+      // Every datagram is counted for the link's figures (jig/link_stats); shaped, what
+      // each one carries is also trimmed.
+      link_counters_ = std::make_shared<LinkCounters>();
+      qos.transport().user_transports.push_back(MakeLinkTransport(
+          udp, sizing_.initial_acknack_s, link_counters_, /*filter=*/link_ != nullptr));
     } else {
       auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
       qos.transport().user_transports.push_back(shm);
@@ -257,7 +256,11 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     locator.kind = LOCATOR_KIND_UDPv4;
     builtin.initialPeersList.push_back(locator);
   }
-  participant_ = DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+  if (link_counters_) discovery_listener_ = std::make_unique<DiscoveryListener>(link_counters_);
+  // The listener only hears of remote writers (discovery is not a masked status), for the
+  // bytes per topic.
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(
+      options.domain, qos, discovery_listener_.get(), StatusMask::none());
   if (participant_ == nullptr) {
     // Fast DDS gives no reason: the files were checked above, so say what it was given.
     throw std::runtime_error(
@@ -274,6 +277,31 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
 
 Participant::~Participant() {
   if (participant_ != nullptr) DeleteParticipant(participant_);
+}
+
+static WireGuid ToWireGuid(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WireGuid wire{};
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), wire.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), wire.begin() + 12);
+  return wire;
+}
+
+void Participant::DiscoveryListener::on_publisher_discovery(
+    DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  try {
+    if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) {
+      counters_->AddWriter(ToWireGuid(info.info.guid()), info.info.topicName().to_string());
+    }
+  } catch (...) {
+    // Nothing escapes a listener: the writer's bytes count as unknown.
+  }
+}
+
+DataWriter* Participant::CountWriter(DataWriter* writer, Topic* topic) {
+  if (writer != nullptr && link_counters_) {
+    link_counters_->AddWriter(ToWireGuid(writer->guid()), topic->get_name());
+  }
+  return writer;
 }
 
 void PublisherDeleter::operator()(Publisher* publisher) const {
@@ -307,8 +335,11 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
   if (discovery_ == Discovery::kStatic && sized.endpoint().user_defined_id <= 0) {
     sized.endpoint().user_defined_id = next_user_id_++;
   }
-  if (!link_)
-    return (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask);
+  if (!link_) {
+    return CountWriter(
+        (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask),
+        topic);
+  }
   if (sizing_.flow_period_ms > 0) {
     sized.publish_mode().kind = ASYNCHRONOUS_PUBLISH_MODE;
     sized.publish_mode().flow_controller_name = kLinkFlowController;
@@ -331,7 +362,8 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
   auto& times = sized.reliable_writer_qos().times;
   times.heartbeatPeriod = Seconds(sizing_.heartbeat_s);
   times.nackSupressionDuration = Seconds(sizing_.nack_suppression_s);
-  return (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask);
+  return CountWriter(
+      (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask), topic);
 }
 
 // Hands a reader's callbacks to its owner's listener one at a time: the drain

@@ -8,6 +8,7 @@
 #include <jig/link/sizing.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <vector>
 
@@ -152,11 +153,75 @@ TEST(LinkFilterTest, PrioritiesNameJigsTopics) {
                                            kTeleprogCommandsTopic,
                                            kTeleprogControlTopic,
                                            kTeleprogAcksTopic,
-                                           kTeleprogActualTopic};
+                                           kTeleprogActualTopic,
+                                           kLinkStatsTopic};
   ASSERT_EQ(s.priorities.size(), topics.size());
   for (const auto& p : s.priorities) {
     EXPECT_NE(std::find(topics.begin(), topics.end(), p.topic), topics.end()) << p.topic;
   }
+}
+
+}  // namespace
+}  // namespace jig::dds
+
+namespace jig::dds {
+namespace {
+
+// A DATA submessage of `payload` bytes from writer `entity` (its 4 octets as on the wire).
+void Data(Bytes* b, std::array<std::uint8_t, 4> entity, std::uint16_t payload) {
+  const std::uint16_t len = 20 + payload;  // flags, inline QoS offset, reader, writer, seq
+  b->insert(b->end(), {0x15, 0x05, static_cast<std::uint8_t>(len & 0xff),
+                       static_cast<std::uint8_t>(len >> 8)});
+  b->insert(b->end(), {0, 0, 16, 0});
+  b->insert(b->end(), 4, 0);  // reader: unknown
+  b->insert(b->end(), entity.begin(), entity.end());
+  b->insert(b->end(), 8, 0);  // sequence number
+  b->insert(b->end(), payload, 0x11);
+}
+
+TEST(LinkCountersTest, EachDataSubmessageIsItsWritersTopicsAndTheRestIsControl) {
+  LinkCounters counters;
+  const Bytes header = Header();
+  WireGuid fixtures{};
+  std::copy(header.begin() + 8, header.begin() + 20, fixtures.begin());
+  fixtures[14] = 1;
+  fixtures[15] = 0x02;
+  counters.AddWriter(fixtures, kFixturesTopic);
+  Bytes m = Header();
+  InfoDst(&m, 1);
+  Data(&m, {0, 0, 1, 0x02}, 100);  // the fixtures writer
+  Data(&m, {0, 0, 2, 0x03}, 50);   // a writer nobody named
+  Data(&m, {0, 1, 0, 0xc2}, 30);   // the participant announcer (builtin)
+  AckNack(&m, 1);
+  counters.Count(m.data(), static_cast<std::uint32_t>(m.size()), true);
+  auto per = counters.PerTopic();
+  EXPECT_EQ(per[kFixturesTopic].tx, 124u);
+  EXPECT_EQ(per[kUnknownBytes].tx, 74u);
+  EXPECT_EQ(per[kDiscoveryBytes].tx, 54u);
+  EXPECT_EQ(per[kControlBytes].tx, 20u + 16u + 28u);
+  std::uint64_t sum = 0;
+  for (const auto& [topic, bytes] : per) sum += bytes.tx + bytes.rx;
+  EXPECT_EQ(sum, m.size());
+
+  // Another participant's writer with the same entity id is not ours: its prefix differs.
+  Bytes other = Header();
+  other[8] = 0x01;
+  Data(&other, {0, 0, 1, 0x02}, 10);
+  counters.Count(other.data(), static_cast<std::uint32_t>(other.size()), false);
+  per = counters.PerTopic();
+  EXPECT_EQ(per[kFixturesTopic].rx, 0u);
+  EXPECT_EQ(per[kUnknownBytes].rx, 34u);
+  // Once discovery names it, its bytes are its topic's.
+  WireGuid remote = fixtures;
+  remote[0] = 0x01;
+  counters.AddWriter(remote, kPlanResultsTopic);
+  counters.Count(other.data(), static_cast<std::uint32_t>(other.size()), false);
+  EXPECT_EQ(counters.PerTopic()[kPlanResultsTopic].rx, 34u);
+
+  // What is not RTPS is control, all of it.
+  const Bytes junk(40, 0x55);
+  counters.Count(junk.data(), static_cast<std::uint32_t>(junk.size()), false);
+  EXPECT_EQ(counters.PerTopic()[kControlBytes].rx, 20u + 20u + 40u);
 }
 
 }  // namespace

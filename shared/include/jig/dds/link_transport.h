@@ -3,6 +3,7 @@
 #include <fastdds/rtps/transport/TransportDescriptorInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -13,8 +14,23 @@
 
 namespace jig::dds {
 
-/** Bytes and datagrams one participant sent and received on a shaped link (UDP
- * payloads, RTPS headers included), and what its filter saved. */
+/** A writer's GUID as it travels: the 12-byte prefix, then the 4-byte entity id. */
+using WireGuid = std::array<std::uint8_t, 16>;
+
+/** Per topic, bytes sent and received. */
+struct TopicBytes {
+  std::uint64_t tx = 0;
+  std::uint64_t rx = 0;
+};
+
+/** What the per-topic figures call bytes that belong to no user topic. */
+inline constexpr const char* kDiscoveryBytes = "(discovery)";  ///< Fast DDS' builtin writers
+inline constexpr const char* kControlBytes = "(control)";      ///< headers, heartbeats, ACKNACKs
+inline constexpr const char* kUnknownBytes = "(unknown)";      ///< a writer not (yet) discovered
+
+/** Bytes and datagrams one participant sent and received (UDP payloads, RTPS headers
+ * included), what its link filter saved, and the bytes per topic: the DATA and DATA_FRAG
+ * submessages of each writer that AddWriter named, the rest as kControlBytes. */
 struct LinkCounters {
   std::atomic<std::uint64_t> tx_bytes{0};
   std::atomic<std::uint64_t> tx_datagrams{0};
@@ -22,6 +38,18 @@ struct LinkCounters {
   std::atomic<std::uint64_t> rx_datagrams{0};
   std::atomic<std::uint64_t> dropped_repeats{0};  ///< repeated ACKNACKs and heartbeats not sent
   std::atomic<std::uint64_t> stripped_bytes{0};   ///< statistics submessages not sent
+
+  /** `guid` writes `topic` (a local writer, or a remote one discovery reported). */
+  void AddWriter(const WireGuid& guid, const std::string& topic);
+  /** Counts one datagram that was sent (`sent`) or received. Thread-safe. */
+  void Count(const std::uint8_t* data, std::uint32_t size, bool sent);
+  /** The bytes per topic so far. */
+  std::map<std::string, TopicBytes> PerTopic() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<WireGuid, std::string> writers_;
+  std::map<std::string, TopicBytes> topics_;
 };
 
 /** What goes out of a participant on a shaped link, datagram by datagram:
@@ -52,10 +80,11 @@ class LinkFilter {
   std::map<std::string, std::pair<std::string, Clock::time_point>> last_;
 };
 
-/** A UDPv4 transport for a shaped link: `low` with every outgoing datagram passed through
- * a LinkFilter, and bytes counted into `counters` (which must outlive the participant). */
+/** A UDPv4 transport that counts every datagram into `counters` (which must outlive the
+ * participant): `low`, and on a shaped link (`filter`) every outgoing datagram passed
+ * through a LinkFilter; unshaped, datagrams pass unchanged. */
 std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> MakeLinkTransport(
     std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> low,
-    double acknack_interval_s, std::shared_ptr<LinkCounters> counters);
+    double acknack_interval_s, std::shared_ptr<LinkCounters> counters, bool filter = true);
 
 }  // namespace jig::dds

@@ -5,12 +5,13 @@
 #include <jig/link/profile.h>
 #include <jig/link/sizing.h>
 
+#include <atomic>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -130,12 +131,14 @@ class Participant {
   const link::LinkProfile* link() const { return link_; }
   /** What the participant was sized to (not shaped without a link). */
   const link::DdsSizing& sizing() const { return sizing_; }
-  /** Bytes this participant sent and received over its shaped link; nullptr when it is
-   * not on one (or not on UDP). */
+  /** Bytes this participant sent and received (per topic too); nullptr when it is not on
+   * UDP. */
   const LinkCounters* link_counters() const { return link_counters_.get(); }
   /** The DDS Security identity this participant authenticated with; nullptr without. */
   const SecurityIdentity* security() const { return security_.get(); }
   Discovery discovery() const { return discovery_; }
+  /** Its side of the link (ParticipantOptions::side). */
+  link::Side side() const { return side_; }
 
   /** Registers `type` (once) and returns the topic `name` of it (created once).
    * @throws std::runtime_error if Fast DDS refuses. */
@@ -169,12 +172,28 @@ class Participant {
 
  private:
   class SerializedListener;
+  /** Names the topic of every remote writer in the link counters. */
+  class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
+   public:
+    explicit DiscoveryListener(std::shared_ptr<LinkCounters> counters)
+        : counters_(std::move(counters)) {}
+    void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+
+   private:
+    std::shared_ptr<LinkCounters> counters_;
+  };
+  eprosima::fastdds::dds::DataWriter* CountWriter(eprosima::fastdds::dds::DataWriter* writer,
+                                                  eprosima::fastdds::dds::Topic* topic);
   int domain_;
+  link::Side side_;
   Discovery discovery_ = Discovery::kSimple;
   std::atomic<std::int16_t> next_user_id_{kFirstAutomaticUserId};
   const link::LinkProfile* link_ = nullptr;
   link::DdsSizing sizing_;
   std::shared_ptr<LinkCounters> link_counters_;
+  // Outlives the DomainParticipant, which calls it (declared before participant_).
+  std::unique_ptr<DiscoveryListener> discovery_listener_;
   std::unique_ptr<const SecurityIdentity> security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
