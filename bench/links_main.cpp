@@ -373,8 +373,12 @@ int main(int argc, char** argv) {
                      {"max_points", runs[i].value("max_points", 0)},
                      {"rx_bytes", runs[i].contains("rx_bytes") ? runs[i]["rx_bytes"] : Json(0)},
                      {"tx_bytes", runs[i].contains("tx_bytes") ? runs[i]["tx_bytes"] : Json(0)},
-                     // The profile's round trip (its slowest state); the edits lines measure it.
-                     {"rtt_ms", 2e3 * profile.max_delay_s()},
+                     // The round trip the operators' link statistics measured in the run
+                     // (jig/link_stats), else the profile's (its slowest state).
+                     {"rtt_ms", runs[i].contains("rtt_ms") && runs[i]["rtt_ms"].is_number()
+                                    ? Json(jig::bench::RoundTo(runs[i]["rtt_ms"].get<double>(), 1))
+                                    : Json(2e3 * profile.max_delay_s())},
+                     {"rtt_measured", runs[i].contains("rtt_ms") && runs[i]["rtt_ms"].is_number()},
                      {"period_s", i == 1 ? Json(period) : Json(nullptr)}};
         std::cout << line.dump() << std::endl;
       }

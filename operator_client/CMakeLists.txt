@@ -1,6 +1,7 @@
 add_library(jig_client src/client.cpp src/command_line.cpp src/plan_commands.cpp
   src/robot_commands.cpp src/terminal.cpp src/hand_commands.cpp src/hand_session.cpp
-  src/picture_commands.cpp src/teleprog_commands.cpp src/teleprog_session.cpp)
+  src/picture_commands.cpp src/teleprog_commands.cpp src/teleprog_session.cpp
+  src/link_commands.cpp)
 add_library(jig::client ALIAS jig_client)
 target_include_directories(jig_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(jig_client PUBLIC jig::dds jig::robot jig::guidance jig::world jig::teleprog

@@ -206,6 +206,26 @@
         </properties>
       </propertiesPolicy>
     </data_writer>
+    <data_writer profile_name="jig.drc.writer.jig/link_stats">
+      <qos>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <!-- through the flow controller jig.link -->
+      <times>
+        <heartbeatPeriod><sec>3</sec><nanosec>0</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>2</sec><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+      <propertiesPolicy>
+        <properties>
+          <property>
+            <name>fastdds.sfc.priority</name>
+            <value>-9</value>
+          </property>
+        </properties>
+      </propertiesPolicy>
+    </data_writer>
     <data_writer profile_name="jig.drc.writer.jig/fixtures">
       <qos>
         <publishMode>

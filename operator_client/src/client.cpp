@@ -211,6 +211,13 @@ const std::vector<Client::Command>& Client::Commands() {
       {"wait said", "wait said TEXT [timeout=S]",
        "Waits until an operator (this one included) said TEXT. Default timeout 60 s.",
        &Client::WaitSaid, Needs::kChat},
+      {"link", "link",
+       "The link to the robot as both ends measure it: round trip, bytes per second received "
+       "and sent (Rx, Tx) per direction and per topic, when it last changed state.",
+       &Client::LinkCommand, Needs::kSession},
+      {"wait link", "wait link [timeout=S]",
+       "Waits until the round trip to the robot is measured. Default timeout 10 s.",
+       &Client::WaitLink, Needs::kSession},
       {"sleep", "sleep S", "Pauses for S seconds.", &Client::Sleep, Needs::kSession},
       {"help", "help [COMMAND]", "Lists the commands, or shows one.", &Client::HelpCommand,
        Needs::kSession, C::kCommand},
@@ -627,7 +634,7 @@ bool Client::Execute(const std::string& line) {
       if (words[0] == "wait") {
         throw std::invalid_argument(
             "usage: wait fixture NAME [revision>=N] [timeout=S] | wait fixtures N [timeout=S] | "
-            "wait gone NAME");
+            "wait gone NAME | wait link [timeout=S]");
       }
       const auto& positional = call.options().positional;
       throw std::invalid_argument("unknown command '" +
@@ -654,6 +661,7 @@ bool Client::Execute(const std::string& line) {
         }
         break;
     }
+    WarnIfSlow(call.name);
     return (this->*command->run)(call);
   } catch (const std::exception& e) {
     std::string command = words[0];

@@ -102,7 +102,7 @@ std::string Client::PromptStatus() const {
       line += "] ";
     }
   }
-  return line + (hand_ ? hand_->PromptLine() : "");
+  return line + LinkPrompt() + (hand_ ? hand_->PromptLine() : "");
 }
 
 bool Client::HandStart(Call& call) {

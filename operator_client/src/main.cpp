@@ -3,6 +3,7 @@
 #include <jig/client/client.h>
 #include <jig/client/terminal.h>
 #include <jig/core/cli.h>
+#include <jig/dds/link_stats_channel.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/world_map_channel.h>
 #include <unistd.h>
@@ -73,6 +74,8 @@ int main(int argc, char** argv) {
                                                 static_cast<std::uint64_t>(getpid())};
     jig::dds::Participant participant(
         jig::dds::ParticipantOptions::FromEnv(domain, "jig:" + operator_name));
+    // Measures the link all the time, and publishes it for the other end and the mission.
+    jig::dds::LinkStatsChannel link(participant, "jig:" + operator_name);
     jig::client::Printer printer(json, interactive ? terminal.QueueingSink() : nullptr);
     jig::client::Printer* events = &printer;
     jig::dds::FixtureSession session(
@@ -103,6 +106,7 @@ int main(int argc, char** argv) {
     jig::dds::FactChannel facts(participant, operator_name, author.session,
                                 [events](const jig::dds::FactSetting& f) { events->FactEvent(f); });
     client.SetFacts(&facts);
+    client.SetLinkStats(&link);
     client.SetTeleprog(&participant);
     client.SetInterrupt(&terminal.stop());
     int status = 0;

@@ -2,6 +2,7 @@
 // queue of tagged segments, its validation, the controllers and the simulated
 // robot) to its DDS side, the ExecutorServer.
 #include <jig/core/cli.h>
+#include <jig/dds/link_stats_channel.h>
 #include <jig/dds/participant.h>
 #include <jig/execution/pacer.h>
 #include <jig/link/profile.h>
@@ -126,6 +127,8 @@ int main(int argc, char** argv) {
     server_options.state_rate_hz = state_rate;
     server_options.speed = speed;
     server_options.status_period_s = participant.sizing().status_period_s;
+    // The robot's end of the link statistics: it measures and publishes the link too.
+    jig::dds::LinkStatsChannel link_stats(participant, "jig-executor");
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
                               server_options);
     // Real time needs a real-time thread where the system grants one.
@@ -134,7 +137,11 @@ int main(int argc, char** argv) {
               << ", domain " << domain << ", state at " << state_rate << " Hz (" << link << ")"
               << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
-    std::cout << "jig-executor: stopped after " << server.Run(stop) << " ticks" << std::endl;
+    const long ticks = server.Run(stop);
+    const jig::link::LinkFigures f = link_stats.figures();
+    std::cout << "jig-executor: link: round trip " << jig::link::DurationText(f.rtt_s) << ", "
+              << f.rx_bytes << " B received, " << f.tx_bytes << " B sent" << std::endl;
+    std::cout << "jig-executor: stopped after " << ticks << " ticks" << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 3;

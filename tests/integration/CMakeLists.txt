@@ -1,7 +1,7 @@
 # Integration tests: the real services (jig-world, jig-planner) and clients as
 # separate processes over real DDS, each test on its own domain id.
 add_executable(jig_integration_tests planning_service_test.cpp cli_test.cpp execution_test.cpp mission_test.cpp
-  hand_test.cpp terminal_test.cpp)
+  hand_test.cpp terminal_test.cpp link_stats_test.cpp)
 target_link_libraries(jig_integration_tests PRIVATE jig_test_harness jig::core jig::recorder
   GTest::gtest_main util)
 add_dependencies(jig_integration_tests jig jig-world jig-planner jig-store jig-executor jig-mission
@@ -18,7 +18,8 @@ set(_integration_tests
   AFactOneOperatorSetsActivatesAnotherOperatorsFixture
   PressingThroughACommandSurfaceFiresItOnce
   AFixtureOnTheGripperMovesWithTheRobot
-  TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine)
+  TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine
+  BothEndsMeasureTheLinkAndCountItsBytesPerTopic)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints

@@ -415,7 +415,8 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
       "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n"
       "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
       "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n"
-      "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=150\n");
+      "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=150\n"
+      "wait link timeout=60\nlink\n");
   ASSERT_TRUE(ana.Wait(std::chrono::seconds(240)).has_value()) << ReadFile(dir + "/ana.log");
   ASSERT_TRUE(ben.Wait(std::chrono::seconds(60)).has_value()) << ReadFile(dir + "/ben.log");
   const std::string alog = dir + "/ana.log", blog = dir + "/ben.log";
@@ -440,6 +441,30 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
   const auto ben_plans = jig::testing::Results(blog, "wait plan");
   ASSERT_EQ(ben_plans.size(), 1u) << ReadFile(blog);
   EXPECT_EQ(jig::testing::Field(ben_plans[0], "ok"), "true") << ben_plans[0];
+
+  // The link as both ends measured it (jig/link_stats): ana's round trip to the executor
+  // and the executor's own (to its slowest operator, ana) are the profile's, 2 s, within
+  // 20 %; both ends count bytes, per topic too.
+  const auto links = jig::testing::Results(alog, "link");
+  ASSERT_EQ(links.size(), 1u) << ReadFile(alog);
+  const jig::testing::Json& l = links[0];
+  std::cout << "ana's link: " << l.dump() << "\n";
+  // A figure by its JSON pointer ("/topics/jig~1fixtures/tx_bytes"), -1 when absent.
+  const auto figure = [&l](const std::string& pointer) {
+    const jig::testing::Json::json_pointer at(pointer);
+    return l.contains(at) && l[at].is_number() ? l[at].get<double>() : -1.0;
+  };
+  ASSERT_EQ(l.value("ok", false), true) << l.dump();
+  EXPECT_EQ(l.value("peer", ""), "jig-executor") << l.dump();
+  EXPECT_NEAR(figure("/rtt_ms"), 2000, 400) << l.dump();
+  EXPECT_GT(figure("/rx_bytes"), 0) << l.dump();
+  EXPECT_GT(figure("/tx_bytes"), 0) << l.dump();
+  EXPECT_GT(figure("/topics/jig~1fixtures/tx_bytes"), 0) << l.dump();
+  EXPECT_GT(figure("/topics/jig~1plan_results/rx_bytes"), 0) << l.dump();
+  EXPECT_NEAR(figure("/peers/jig-executor/own_rtt_ms"), 2000, 400) << l.dump();
+  EXPECT_GT(figure("/peers/jig-executor/tx_bytes"), 0) << l.dump();
+  EXPECT_EQ(l.value(jig::testing::Json::json_pointer("/peers/jig-executor/side"), ""), "robot")
+      << l.dump();
 }
 
 }  // namespace

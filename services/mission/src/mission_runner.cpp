@@ -7,6 +7,7 @@
 #include <jig/core/text.h>
 #include <jig/dds/executor_channel.h>
 #include <jig/dds/fixture_session.h>
+#include <jig/dds/link_stats_channel.h>
 #include <jig/dds/participant.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/dds/truth_channel.h>
@@ -423,6 +424,26 @@ class Runner {
     return state;
   }
 
+  // The executor's figures (bytes it received and sent, its round trip to the operators),
+  // the operators' round trip when the executor has none yet.
+  static LinkSummary LinkFigures(const dds::LinkStatsChannel& channel) {
+    LinkSummary summary;
+    double operators_rtt_s = -1;
+    for (const auto& [node, s] : channel.peers()) {
+      if (node == "jig-executor") {
+        summary.measured = true;
+        summary.source = node;
+        summary.rx_bytes = s.rx_bytes;
+        summary.tx_bytes = s.tx_bytes;
+        if (s.rtt_s >= 0) summary.rtt_ms = s.rtt_s * 1000;
+      } else if (node.rfind("jig:", 0) == 0) {
+        operators_rtt_s = std::max(operators_rtt_s, s.rtt_s);
+      }
+    }
+    if (summary.rtt_ms < 0 && operators_rtt_s >= 0) summary.rtt_ms = operators_rtt_s * 1000;
+    return summary;
+  }
+
   int RunTask() {
     dds::Participant participant(dds::ParticipantOptions::FromEnv(options_.domain, "jig-mission"));
     dds::PlanClient plans(participant, [this](const plan::PlanResult& r) {
@@ -434,6 +455,8 @@ class Runner {
       record_.OnRobotEvent(event);
       SayIfAny(DescribeRobotEvent(event));
     });
+    // The link as its ends measure it, for the summary: only listening.
+    dds::LinkStatsChannel link_stats(participant, "jig-mission", {0, /*publish=*/false});
     // The judge's own channel: the operators' processes have no truth.
     dds::TruthSubscriber truth(participant);
     std::atomic<bool> world_published{false};
@@ -481,6 +504,7 @@ class Runner {
     if (outcome.stopped && outcome.figures.stop_reason.empty()) {
       outcome.figures.stop_reason = executor.status().last_stop_reason;
     }
+    outcome.link = LinkFigures(link_stats);
     for (const std::string& line : ReportLines(outcome)) Say(line);
     StopServices();
     if (!outcome.recording.empty()) {

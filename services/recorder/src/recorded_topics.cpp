@@ -4,6 +4,7 @@
 #include <jig/idl/executorPubSubTypes.h>
 #include <jig/idl/factPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
+#include <jig/idl/linkPubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
 #include <jig/idl/truthPubSubTypes.h>
 #include <jig/idl/worldPubSubTypes.h>
@@ -71,8 +72,9 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                               dds::ExecutorStatusReaderQos(),
                                               dds::ExecutorStatusWriterQos()),
       Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
-      Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(),
-                                    dds::FactsWriterQos()),
+      Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(), dds::FactsWriterQos()),
+      Topic<idl::LinkStatsMsgPubSubType>(dds::kLinkStatsTopic, dds::LinkStatsReaderQos(),
+                                         dds::LinkStatsWriterQos()),
       Topic<idl::TaskTruthMsgPubSubType>(dds::kTruthTopic, dds::TruthReaderQos(),
                                          dds::TruthWriterQos(), false, dds::kTruthPartition),
   };

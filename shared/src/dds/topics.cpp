@@ -105,6 +105,9 @@ DataReaderQos ExecutorStatusReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
+DataWriterQos LinkStatsWriterQos() { return RobotStateWriterQos(); }
+DataReaderQos LinkStatsReaderQos() { return RobotStateReaderQos(); }
+
 DataWriterQos TruthWriterQos() { return WorldMapWriterQos(); }
 DataReaderQos TruthReaderQos() { return WorldMapReaderQos(); }
 

@@ -90,6 +90,7 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   const double rtt = 2 * profile.max_delay_s();
   sizing.max_message_size = std::max(kLinkMaxMessage, min_datagram);
   sizing.status_period_s = std::max(sizing.status_period_s, rtt);
+  sizing.stats_period_s = std::max(2.0, 2 * rtt);
   // A peer is gone only after several round trips without a word; announcements are
   // rarer, since each one crosses the link to every peer.
   sizing.lease_s = std::ceil(4 + 5 * rtt);
@@ -117,8 +118,11 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // answers next (a station runs ahead of them), fixtures and plans, the world map, then
   // the robot's state and status and the actual positions, which the next sample
   // supersedes; last the judge's truth, which no operator reads (it stays on the robot's side).
+  // The link's statistics right after the commands: their round trip is the one a command
+  // sees, not one queued behind plans.
   sizing.priorities = {
       {"jig/estop", -10},      {"jig/executor_commands", -10},
+      {"jig/link_stats", -9},
       {"jig/fixtures", 0},     {"jig/plan_requests", 0},
       {"jig/plan_results", 0}, {"jig/robot_description", 0},
       {"jig/facts", 0},        {"jig/teleprog_commands", -5},

@@ -72,6 +72,11 @@ std::vector<std::string> ReportLines(const MissionOutcome& o) {
   out.push_back("planning took " + FormatFixed(f.planning_s * 1000, 0) +
                 " ms in all: " + FormatFixed(100 * f.planning_share(), 2) +
                 "% of the task (CHIMP at the DRC Trials: 7.5% to 23.7%)");
+  if (o.link.measured) {
+    out.push_back(fmt::format("link: round trip {} ms; {} B received and {} B sent by {}",
+                              o.link.rtt_ms < 0 ? std::string("?") : FormatFixed(o.link.rtt_ms, 0),
+                              o.link.rx_bytes, o.link.tx_bytes, o.link.source));
+  }
   if (o.speed > 1.5) {
     out.push_back("(at " + FormatFixed(o.speed, 0) +
                   "x the robot's motion shrinks and planning does not: compare shares at real "
@@ -118,7 +123,11 @@ nlohmann::ordered_json SummaryJson(const MissionOutcome& o) {
           {"seconds", seconds},
           {"subtasks", subtasks},
           {"recording", PathOrNull(o.recording)},
-          {"timeline", PathOrNull(o.timeline)}};
+          {"timeline", PathOrNull(o.timeline)},
+          {"rtt_ms",
+           o.link.rtt_ms < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(o.link.rtt_ms)},
+          {"rx_bytes", o.link.measured ? nlohmann::ordered_json(o.link.rx_bytes) : nullptr},
+          {"tx_bytes", o.link.measured ? nlohmann::ordered_json(o.link.tx_bytes) : nullptr}};
 }
 
 }  // namespace jig::mission

@@ -53,7 +53,8 @@ TEST_F(SecurityTest, AnOperatorLoadsItsRoleAndTheTopicsItMayWrite) {
   EXPECT_EQ(alice.role, "observer");
   EXPECT_EQ(alice.certificate, Dir() + "/identities/alice.pem");
   EXPECT_EQ(alice.crl, Dir() + "/ca/identity_crl.pem");
-  EXPECT_EQ(alice.writable_topics, (std::vector<std::string>{"jig/chat", "jig/estop"}));
+  EXPECT_EQ(alice.writable_topics,
+            (std::vector<std::string>{"jig/chat", "jig/estop", "jig/link_stats"}));
   EXPECT_TRUE(alice.MayWrite("jig/chat"));
   EXPECT_FALSE(alice.MayWrite("jig/fixtures"));
   EXPECT_EQ(alice.WriteRefusal("jig/facts"), "operator 'alice' (observer) may not write facts");
@@ -90,7 +91,7 @@ TEST_F(SecurityTest, ServicesWriteExactlyTheTopicsTheyOwn) {
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-executor").writable_topics,
             (std::vector<std::string>{"jig/robot_state", "jig/robot_description",
                                       "jig/executor_status", "jig/truth", "jig/teleprog_acks",
-                                      "jig/teleprog_actual"}));
+                                      "jig/teleprog_actual", "jig/link_stats"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-store").writable_topics,
             (std::vector<std::string>{"jig/fixtures"}));
   EXPECT_EQ(LoadSecurityIdentity(Dir(), "jig-world").writable_topics,

@@ -66,6 +66,26 @@ TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
   EXPECT_EQ(s.nack_suppression_s, 10);
   EXPECT_EQ(s.initial_acknack_s, 12.5);
   EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.5 * 1250, 1);
+  EXPECT_EQ(s.stats_period_s, 20) << "link statistics every two round trips";
+}
+
+TEST(LinkSizingTest, LinkStatisticsGoRightAfterTheCommandsEverySecondOrTwoRoundTrips) {
+  EXPECT_EQ(SizeForLink(FindLinkProfile("local"), Side::kRobot, Role::kExecutor).stats_period_s, 1);
+  EXPECT_EQ(SizeForLink(FindLinkProfile("drc-good"), Side::kRobot, Role::kExecutor).stats_period_s,
+            2);
+  const DdsSizing s = SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient);
+  EXPECT_EQ(s.stats_period_s, 4);
+  int commands = 0, stats = 0;
+  for (const auto& p : s.priorities) {
+    if (p.topic == "jig/executor_commands") commands = p.priority;
+    if (p.topic == "jig/link_stats") stats = p.priority;
+  }
+  EXPECT_EQ(stats, commands + 1);
+  for (const auto& p : s.priorities) {
+    if (p.topic != "jig/estop" && p.topic != "jig/executor_commands") {
+      EXPECT_GE(p.priority, stats) << p.topic;
+    }
+  }
 }
 
 TEST(LinkSizingTest, EstopAndCommandsGoFirstTheTruthLast) {

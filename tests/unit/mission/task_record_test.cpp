@@ -4,6 +4,7 @@
 #include <jig/mission/task_record.h>
 #include <support/expect_throw_message.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -158,10 +159,14 @@ TEST(ReportTest, SummaryKeepsItsFieldNamesAndReportShowsTheBreakdown) {
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
   EXPECT_EQ(keys, (std::vector<std::string>{
-                      "scenario", "points", "max_points", "task_s", "planning_share", "planning_s",
-                      "waiting_share", "operators", "speed", "plans", "segments", "stopped", "stop",
-                      "stop_reason", "seconds", "subtasks", "recording", "timeline"}));
+                      "scenario",   "points",        "max_points", "task_s",      "planning_share",
+                      "planning_s", "waiting_share", "operators",  "speed",       "plans",
+                      "segments",   "stopped",       "stop",       "stop_reason", "seconds",
+                      "subtasks",   "recording",     "timeline",   "rtt_ms",      "rx_bytes",
+                      "tx_bytes"}));
   EXPECT_TRUE(j["recording"].is_null());
+  EXPECT_TRUE(j["rtt_ms"].is_null()) << "no link figures measured";
+  EXPECT_TRUE(j["rx_bytes"].is_null());
   EXPECT_TRUE(j["timeline"].is_null());
   EXPECT_EQ(j["planning_share"], 0.1);
   EXPECT_EQ(j["seconds"]["traj_exec"], 6);
@@ -180,6 +185,18 @@ TEST(ReportTest, SummaryKeepsItsFieldNamesAndReportShowsTheBreakdown) {
             "planning took 1000 ms in all: 10.00% of the task (CHIMP at the DRC Trials: "
             "7.5% to 23.7%)");
   EXPECT_EQ(SpeedText(1), "1.0");
+  for (const auto& line : lines) EXPECT_EQ(line.rfind("link:", 0), std::string::npos) << line;
+
+  o.link = {true, 2012.4, 12345, 67890, "jig-executor"};
+  const nlohmann::ordered_json measured = SummaryJson(o);
+  EXPECT_EQ(measured["rtt_ms"], 2012.4);
+  EXPECT_EQ(measured["rx_bytes"], 12345);
+  EXPECT_EQ(measured["tx_bytes"], 67890);
+  const std::vector<std::string> with_link = ReportLines(o);
+  EXPECT_NE(std::find(with_link.begin(), with_link.end(),
+                      "link: round trip 2012 ms; 12345 B received and 67890 B sent by "
+                      "jig-executor"),
+            with_link.end());
 }
 
 TEST(MissionSetupTest, LoadsAScenarioWithItsModelErrorsAndRefusesUnknownOnes) {

@@ -6,6 +6,7 @@
 #include <jig/dds/executor_channel.h>
 #include <jig/dds/fact_channel.h>
 #include <jig/dds/fixture_session.h>
+#include <jig/dds/link_stats_channel.h>
 #include <jig/dds/plan_channel.h>
 #include <jig/plan/plan_request.h>
 #include <jig/robot/robot_model.h>
@@ -93,6 +94,10 @@ class Client {
 
   /** Enables `say` and `wait said`. */
   void SetChat(dds::ChatChannel* chat) { chat_ = chat; }
+
+  /** Enables `link` and `wait link`, the link figure in the status line and the warning
+   * before a command that will take longer than link::kSlowCommandS to reach the robot. */
+  void SetLinkStats(const dds::LinkStatsChannel* link) { link_ = link; }
 
   /** Shares `fact` with every operator (without it, facts stay in this client). */
   void SetFacts(dds::FactChannel* facts) { facts_ = facts; }
@@ -203,6 +208,13 @@ class Client {
   bool WaitFact(Call& call);
   HandSession& Hand();
   void JogWithKeys();
+  // The link (link_commands.cpp).
+  bool LinkCommand(Call& call);
+  bool WaitLink(Call& call);
+  /** "[rtt 2.0 s, Rx 1.2 kB/s, Tx 310 B/s] " for the status line; "" without link stats. */
+  std::string LinkPrompt() const;
+  /** Warns when `command` will take longer than link::kSlowCommandS to reach the robot. */
+  void WarnIfSlow(const std::string& command);
   // Pictures (picture_commands.cpp).
   bool PlanRender(Call& call);
   bool FixtureRender(Call& call);
@@ -232,6 +244,7 @@ class Client {
   dds::ExecutorClient* executor_ = nullptr;
   dds::ChatChannel* chat_ = nullptr;
   dds::FactChannel* facts_ = nullptr;
+  const dds::LinkStatsChannel* link_ = nullptr;
   std::int64_t last_motion_sent_ns_ = 0;  // wall clock of the last teleop/drive command
   const robot::RobotModel* model_ = nullptr;
   bool in_plan_block_ = false;  // between `plan {` and `}`

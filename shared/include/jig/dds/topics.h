@@ -26,6 +26,9 @@ inline constexpr const char* kFactsTopic = "jig/facts";
 /** The simulator's truth about its task objects (TaskTruthMsg), for the judge only: not
  * for operators, who have what the robot senses (robot state) and their fixtures. */
 inline constexpr const char* kTruthTopic = "jig/truth";
+/** The link as each end measures it (LinkStatsMsg, one instance per participant): round
+ * trip, bytes per second each way and per topic, when it last changed state. */
+inline constexpr const char* kLinkStatsTopic = "jig/link_stats";
 /** The truth's own partition: a reader in the default partition (an operator's) never
  * matches it; access control (scripts/pki) lets only the judge read it. */
 inline constexpr const char* kTruthPartition = "jig.truth";
@@ -89,5 +92,10 @@ eprosima::fastdds::dds::DataReaderQos ChatReaderQos();
  * seen it (several operators set one fact). */
 eprosima::fastdds::dds::DataWriterQos FactsWriterQos();
 eprosima::fastdds::dds::DataReaderQos FactsReaderQos();
+
+/** Link statistics: best effort, volatile, the latest sample per participant (the next
+ * one supersedes a lost one; a late joiner waits one period). */
+eprosima::fastdds::dds::DataWriterQos LinkStatsWriterQos();
+eprosima::fastdds::dds::DataReaderQos LinkStatsReaderQos();
 
 }  // namespace jig::dds

@@ -48,6 +48,9 @@ struct DdsSizing {
   /** The executor's status (its recent events: a few kB) at least this often, and on every
    * event; more often would only queue statuses behind each other on a shaped link. */
   double status_period_s = 0.5;
+  /** Each end's link statistics (jig/link_stats) this often: a probe and its echoes per
+   * round trip or two, no more (each crosses the link to every peer). */
+  double stats_period_s = 1;
   /** The flow controller's order of writers (topics not listed: 0). */
   std::vector<TopicPriority> priorities;
 

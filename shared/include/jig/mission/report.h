@@ -4,6 +4,7 @@
 #include <jig/mission/task_record.h>
 #include <jig/plan/plan_result.h>
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,6 +23,16 @@ std::string DescribeRobotEvent(const RobotEvent& event);
 /** "[planner] ana-1: success, 4 segments, 9.8 s of motion, planned in 120.5 ms". */
 std::string DescribePlan(const plan::PlanResult& result);
 
+/** The link as its ends measured it (jig/link_stats): the operators' round trip to the
+ * robot and the bytes the executor received and sent. */
+struct LinkSummary {
+  bool measured = false;  ///< false: no end published figures
+  double rtt_ms = -1;     ///< -1: no round trip measured
+  std::uint64_t rx_bytes = 0;
+  std::uint64_t tx_bytes = 0;
+  std::string source;  ///< whose figures ("jig-executor")
+};
+
 /** How a task ended, for its report. */
 struct MissionOutcome {
   std::string scenario;
@@ -33,6 +44,7 @@ struct MissionOutcome {
   std::string failure;    ///< why it stopped ("" if it did not)
   std::string recording;  ///< the run's recording ("" when not recorded)
   std::string timeline;   ///< its timeline picture ("" when none was drawn)
+  LinkSummary link;
 };
 
 /** "10.0" below 10x, "20" from there: how the speed is stated with every figure. */
@@ -45,7 +57,8 @@ std::vector<std::string> ReportLines(const MissionOutcome& outcome);
 /** The one-line JSON summary (`jig-mission --json`): scenario, points, max_points,
  * task_s, planning_share, planning_s, waiting_share, operators, speed, plans,
  * segments, stopped, stop, stop_reason, seconds (per activity), subtasks, recording and
- * timeline (paths, null when there is none). */
+ * timeline (paths, null when there is none), and the link's rtt_ms, rx_bytes and tx_bytes
+ * (null when not measured). */
 nlohmann::ordered_json SummaryJson(const MissionOutcome& outcome);
 
 }  // namespace jig::mission
