@@ -416,7 +416,7 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
       "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
       "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n"
       "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=150\n"
-      "wait link timeout=60\nlink\n");
+      "wait link timeout=60\nsleep 12\nlink\n");
   ASSERT_TRUE(ana.Wait(std::chrono::seconds(240)).has_value()) << ReadFile(dir + "/ana.log");
   ASSERT_TRUE(ben.Wait(std::chrono::seconds(60)).has_value()) << ReadFile(dir + "/ben.log");
   const std::string alog = dir + "/ana.log", blog = dir + "/ben.log";
@@ -444,7 +444,8 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
 
   // The link as both ends measured it (jig/link_stats): ana's round trip to the executor
   // and the executor's own (to its slowest operator, ana) are the profile's, 2 s, within
-  // 20 %; both ends count bytes, per topic too.
+  // 20 %; both ends count bytes, per topic too. Samples go every 4 s here: ana waits for a
+  // few (one measurement alone may have queued behind the services' start-up traffic).
   const auto links = jig::testing::Results(alog, "link");
   ASSERT_EQ(links.size(), 1u) << ReadFile(alog);
   const jig::testing::Json& l = links[0];

@@ -156,6 +156,7 @@ std::string BytesText(double bytes) {
 
 std::string DurationText(double seconds) {
   if (seconds < 0) return "?";
+  if (seconds < 0.01) return fmt::format("{:.1f} ms", seconds * 1e3);
   if (seconds < 1) return fmt::format("{:.0f} ms", seconds * 1e3);
   return fmt::format("{:.1f} s", seconds);
 }

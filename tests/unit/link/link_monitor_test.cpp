@@ -151,6 +151,7 @@ TEST(LinkTextTest, BytesAndDurations) {
   EXPECT_EQ(BytesText(1234), "1.2 kB");
   EXPECT_EQ(BytesText(3.4e6), "3.4 MB");
   EXPECT_EQ(DurationText(0.85), "850 ms");
+  EXPECT_EQ(DurationText(0.0004), "0.4 ms");
   EXPECT_EQ(DurationText(2.04), "2.0 s");
   EXPECT_EQ(DurationText(-1), "?");
 }

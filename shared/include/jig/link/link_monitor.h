@@ -144,7 +144,7 @@ constexpr double kSlowCommandS = 2.0;
 std::string ShortLinkText(const LinkFigures& figures);
 /** "12 B", "1.2 kB", "3.4 MB". */
 std::string BytesText(double bytes);
-/** "850 ms" below 1 s, else "2.0 s"; "?" when negative. */
+/** "0.4 ms" below 10 ms, "850 ms" below 1 s, else "2.0 s"; "?" when negative. */
 std::string DurationText(double seconds);
 
 }  // namespace jig::link
