@@ -164,12 +164,28 @@ Executor::State Executor::state() const {
 bool Executor::Enqueue(const std::string& plan_id, const plan::Segment& segment) {
   const std::string id = SegmentId(plan_id, segment.step);
   if (!seen_.insert(id).second) {
-    Record(ExecutorEvent::Kind::kDuplicate, id, "segment already received: ignored");
+    Record(ExecutorEvent::Kind::kDuplicate, id,
+           restored_.count(id) ? "segment ran before the executor restarted: ignored"
+                               : "segment already received: ignored");
     return false;
   }
   queue_.push_back(Queued{id, segment});
   Record(ExecutorEvent::Kind::kQueued, id, segment.controller);
   return true;
+}
+
+void Executor::RestoreStarted(const std::vector<std::string>& ids,
+                              const std::string& interrupted) {
+  for (const std::string& id : ids) {
+    if (!restored_.insert(id).second) continue;
+    seen_.insert(id);
+    started_.push_back(id);
+  }
+  if (!interrupted.empty()) {
+    Record(ExecutorEvent::Kind::kStopped, interrupted,
+           "cut short: the executor restarted while it ran (the robot stopped where it was, "
+           "the segment does not run again; plan from here)");
+  }
 }
 
 void Executor::HoldHere() {
@@ -387,6 +403,7 @@ void Executor::StartNext() {
   t_ = 0;
   paused_ = false;
   peak_ = Wrench{};
+  started_.push_back(item.id);
   Record(ExecutorEvent::Kind::kSegmentStarted, item.id, active_->name());
 }
 

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace jig::execution {
@@ -44,6 +45,33 @@ double LowestPoint(const TaskObject& o) {
     low = std::min({low, (o.body_pose * h.first).z(), (o.body_pose * h.second).z()});
   }
   return low;
+}
+
+using Json = nlohmann::json;
+
+// Isometries and vectors as plain arrays: doubles round-trip exactly through the JSON text.
+Json ToJson(const Eigen::Isometry3d& p) {
+  Json a = Json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) a.push_back(p.matrix()(r, c));
+  }
+  return a;
+}
+
+Eigen::Isometry3d IsometryFrom(const Json& a) {
+  if (!a.is_array() || a.size() != 12) throw std::invalid_argument("a pose needs 12 numbers");
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) p.matrix()(r, c) = a.at(r * 4 + c).get<double>();
+  }
+  return p;
+}
+
+Json ToJson(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+Eigen::Vector3d VectorFrom(const Json& a) {
+  if (!a.is_array() || a.size() != 3) throw std::invalid_argument("a point needs 3 numbers");
+  return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
 }
 
 }  // namespace
@@ -229,6 +257,105 @@ void SimulatedRobot::SetConfiguration(const Eigen::VectorXd& q) {
   state_.q = model_->Clamp(q);
   state_.qd.setZero();
   UpdateKinematics();
+}
+
+std::string SimulatedRobot::SaveState() const {
+  Json j;
+  j["time"] = state_.time;
+  j["q"] = std::vector<double>(state_.q.data(), state_.q.data() + state_.q.size());
+  j["base"] = ToJson(state_.base.ToIsometry());
+  j["gripper_closed"] = gripper_closed_;
+  j["finger_stop"] = finger_stop_;
+  j["grasped"] = grasped();
+  j["grasp_offset"] = ToJson(grasp_offset_);
+  Json objects = Json::array();
+  for (const TaskObject& o : objects_) {
+    Json obj;
+    obj["name"] = o.name;
+    Json angles = Json::array();
+    for (const ObjectJoint& joint : o.joints) angles.push_back(joint.angle);
+    obj["angles"] = angles;
+    obj["latched"] = o.latched;
+    obj["error"] = ToJson(o.error);
+    obj["body_pose"] = ToJson(o.body_pose);
+    obj["supported"] = o.supported;
+    Json trace = Json::array();
+    for (const Eigen::Vector3d& point : o.trace) trace.push_back(ToJson(point));
+    obj["trace"] = trace;
+    objects.push_back(obj);
+  }
+  j["objects"] = objects;
+  return j.dump();
+}
+
+void SimulatedRobot::RestoreState(const std::string& text) {
+  // Into a copy first, so that a state that does not fit changes nothing.
+  SimulatedRobot restored(*this);
+  try {
+    const Json j = Json::parse(text);
+    const auto q = j.at("q").get<std::vector<double>>();
+    if (static_cast<int>(q.size()) != model_->num_variables()) {
+      throw std::invalid_argument(std::to_string(q.size()) + " joint values for a robot of " +
+                                  std::to_string(model_->num_variables()));
+    }
+    restored.state_.time = j.at("time").get<double>();
+    restored.state_.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+    restored.state_.qd.setZero();
+    restored.state_.base = core::Pose::FromIsometry(IsometryFrom(j.at("base")));
+    restored.gripper_closed_ = j.at("gripper_closed").get<bool>();
+    restored.state_.gripper_closed = restored.gripper_closed_;
+    restored.finger_stop_ = j.at("finger_stop").get<double>();
+    restored.grasp_offset_ = IsometryFrom(j.at("grasp_offset"));
+    const Json& objects = j.at("objects");
+    if (!objects.is_array() || objects.size() != restored.objects_.size()) {
+      throw std::invalid_argument(std::to_string(objects.size()) + " task objects for a scene of " +
+                                  std::to_string(restored.objects_.size()));
+    }
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const Json& obj = objects[i];
+      TaskObject& o = restored.objects_[i];
+      const std::string name = obj.at("name").get<std::string>();
+      if (name != o.name) {
+        throw std::invalid_argument("task object '" + name + "' where the scene has '" + o.name +
+                                    "'");
+      }
+      const auto angles = obj.at("angles").get<std::vector<double>>();
+      if (angles.size() != o.joints.size()) {
+        throw std::invalid_argument(std::to_string(angles.size()) + " joint angles for '" + name +
+                                    "', which has " + std::to_string(o.joints.size()));
+      }
+      for (std::size_t k = 0; k < angles.size(); ++k) {
+        o.joints[k].angle = angles[k];
+        o.joints[k].velocity = 0;
+      }
+      o.latched = obj.at("latched").get<bool>();
+      o.error = IsometryFrom(obj.at("error"));
+      o.body_pose = IsometryFrom(obj.at("body_pose"));
+      o.supported = obj.at("supported").get<bool>();
+      o.fall_speed = 0;
+      o.trace.clear();
+      for (const Json& point : obj.at("trace")) o.trace.push_back(VectorFrom(point));
+    }
+    const std::string grasped = j.at("grasped").get<std::string>();
+    restored.grasped_ = -1;
+    for (std::size_t i = 0; i < restored.objects_.size() && !grasped.empty(); ++i) {
+      if (restored.objects_[i].name == grasped) restored.grasped_ = static_cast<int>(i);
+    }
+    if (!grasped.empty() && restored.grasped_ < 0) {
+      throw std::invalid_argument("it holds '" + grasped + "', which the scene does not have");
+    }
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(std::string("simulator state: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("simulator state: ") + e.what());
+  }
+  restored.state_.holding = restored.grasped_ >= 0;
+  restored.tau_cmd_.setZero();
+  restored.base_velocity_.setZero();
+  restored.brakes_ = false;
+  restored.state_.brakes = false;
+  restored.UpdateKinematics();
+  *this = std::move(restored);
 }
 
 void SimulatedRobot::SetBase(const core::Pose& base) {

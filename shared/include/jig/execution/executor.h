@@ -106,6 +106,14 @@ class Executor {
    * or refused) is ignored: false, and a kDuplicate event. */
   bool Enqueue(const std::string& plan_id, const plan::Segment& segment);
   std::size_t queue_size() const { return queue_.size(); }
+  /** The ids of the segments that started (ran, in full or in part), in order, including
+   * those restored by RestoreStarted. */
+  const std::vector<std::string>& started() const { return started_; }
+  /** After a restart: the segments that started before it never run again (Enqueue
+   * ignores them, saying so), and `interrupted`, the one running when the previous
+   * executor died, is reported stopped (a kStopped event) so that whoever waits for it
+   * hears. Call before the first Tick. */
+  void RestoreStarted(const std::vector<std::string>& ids, const std::string& interrupted);
   /** The fixtures segments are validated against (the latest the service knows). */
   void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
   /** The world map that segments adjusted for moved fixtures are checked against
@@ -200,6 +208,8 @@ class Executor {
   core::FixtureMap fixtures_;
   std::deque<Queued> queue_;
   std::set<std::string> seen_;
+  std::vector<std::string> started_;
+  std::set<std::string> restored_;  // started before a restart
 
   Mode mode_ = Mode::kTrj;
   bool auto_run_ = false;

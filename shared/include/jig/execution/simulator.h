@@ -160,6 +160,19 @@ class SimulatedRobot final : public RobotInterface {
   /** Places the robot at rest at `q` (clamped into the limits). */
   void SetConfiguration(const Eigen::VectorXd& q);
 
+  /** Everything that changes as the simulation runs, as one JSON object: the time, the
+   * robot (joints, base, gripper, what it holds and how) and each task object (joint
+   * angles, latch, a free body's pose and support, a wall's cut trace). Velocities and
+   * commanded torques are left out: a restored robot is at rest. */
+  std::string SaveState() const;
+  /** Puts back a SaveState() of a simulator of the same robot and scene, at rest (joint,
+   * object and base velocities zero, no torque commanded): where a robot whose controller
+   * died stands, held by its brakes. Nothing changes when it throws.
+   * @throws std::invalid_argument "simulator state: REASON" for text that is not such a
+   *         state (not JSON, a missing field, another robot's joint count, an object the
+   *         scene does not have). */
+  void RestoreState(const std::string& text);
+
   // RobotInterface
   RobotState ReadState() const override { return state_; }
   void SendTorques(const Eigen::VectorXd& tau) override;
