@@ -211,6 +211,10 @@ void ExecutorServer::OnEvent(const ExecutorEvent& e) {
   if (recent_.size() > options_.recent_events) recent_.pop_front();
   ++event_count_;
   status_dirty_ = true;
+  // A segment that starts is on file before the robot moves for it, so a restart never
+  // runs it again; other events are saved after this cycle, before the status says them.
+  save_now_ = true;
+  if (e.kind == Kind::kSegmentStarted) SaveState();
   if (e.kind == Kind::kSegmentRefused || e.kind == Kind::kStopped || e.kind == Kind::kEStop ||
       e.kind == Kind::kAborted) {
     last_stop_ = e.text;
@@ -406,6 +410,10 @@ void ExecutorServer::Tick() {
     Handle(p);
   }
   executor_.Tick();
+  if (!options_.state_file.empty() &&
+      (save_now_ || std::chrono::steady_clock::now() >= next_save_)) {
+    SaveState();
+  }
   const double t = executor_.robot_state().time;
   // A refused write is said and the robot goes on: the next sample supersedes it.
   if (t >= next_state_) {
@@ -431,6 +439,29 @@ void ExecutorServer::Tick() {
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: " << e.what() << '\n';
     }
+  }
+}
+
+void ExecutorServer::Restore(const SavedExecutorState& saved) {
+  event_count_ = saved.event_count;
+  executor_.RestoreStarted(saved.started, saved.active);
+  SaveState();
+}
+
+void ExecutorServer::SaveState() {
+  if (options_.state_file.empty()) return;
+  save_now_ = false;
+  next_save_ = std::chrono::steady_clock::now() + options_.state_save_period;
+  SavedExecutorState s;
+  s.event_count = event_count_;
+  s.started = executor_.started();
+  s.active = executor_.active_id();
+  s.simulator = simulator_.SaveState();
+  try {
+    SaveExecutorState(options_.state_file, s);
+  } catch (const std::exception& e) {
+    // The robot goes on; the next save may succeed.
+    std::cerr << "jig-executor: " << e.what() << '\n';
   }
 }
 

@@ -6,6 +6,7 @@
 #include <jig/execution/pacer.h>
 #include <jig/link/profile.h>
 #include <jig/robot_executor/executor_server.h>
+#include <jig/robot_executor/executor_state.h>
 #include <jig/robot_executor/simulated_executor.h>
 #include <jig/robot_executor/teleprog_server.h>
 #include <jig/world/scene.h>
@@ -19,7 +20,7 @@
 int main(int argc, char** argv) {
   namespace rx = jig::robot_executor;
   int domain = -1;
-  std::string scene_path, robot_path = JIG_DEFAULT_ROBOT, link = "local";
+  std::string scene_path, robot_path = JIG_DEFAULT_ROBOT, link = "local", state_path;
   double speed = 1.0, state_rate = 0;
   bool teleprog = false;
   jig::core::Pose base;
@@ -62,6 +63,11 @@ int main(int argc, char** argv) {
          [&](const std::string& t) { state_rate = rx::ParseRate("--state-rate", t); },
          "robot state publications per simulated second (overrides --link)")
       ->type_name("HZ");
+  app.add_option("--state", state_path,
+                 "keep the executor's state in FILE (the segments that ran, the simulated robot\n"
+                 "and task objects), and start from it when it exists: after a crash the robot\n"
+                 "stands at rest where it stopped and no segment that ran runs again")
+      ->type_name("FILE");
   app.add_flag("--teleprog", teleprog,
                "be the remote site of teleprogramming instead: the station's symbolic commands\n"
                "run on the simulated subsea bolting box (config/scenarios/bolts; one hole 8 mm\n"
@@ -111,9 +117,17 @@ int main(int argc, char** argv) {
   // A bad robot, scene or model error is the operator's mistake: said before any DDS.
   std::optional<jig::robot::RobotModel> model;
   std::optional<rx::SimulatedExecutor> robot;
+  std::optional<rx::SavedExecutorState> saved;
   try {
     model = jig::robot::RobotModel::FromUrdfFile(robot_path);
-    robot.emplace(*model, jig::world::Scene::FromFile(scene_path), base, model_errors);
+    if (!state_path.empty()) saved = rx::LoadExecutorState(state_path);
+    try {
+      robot.emplace(*model, jig::world::Scene::FromFile(scene_path), base, model_errors,
+                    saved ? saved->simulator : "");
+    } catch (const std::invalid_argument& e) {
+      if (!saved) throw;
+      throw std::invalid_argument(state_path + ": " + e.what());
+    }
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 2;
@@ -126,8 +140,17 @@ int main(int argc, char** argv) {
     server_options.state_rate_hz = state_rate;
     server_options.speed = speed;
     server_options.status_period_s = participant.sizing().status_period_s;
+    server_options.state_file = state_path;
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
                               server_options);
+    if (saved) {
+      server.Restore(*saved);
+      std::cout << "jig-executor: restored from " << state_path << ": t="
+                << robot->executor().robot_state().time << " s, " << saved->started.size()
+                << " segments ran before"
+                << (saved->active.empty() ? "" : " (" + saved->active + " cut short)")
+                << "; the robot is at rest where it stopped" << std::endl;
+    }
     // Real time needs a real-time thread where the system grants one.
     const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed

@@ -10,7 +10,7 @@ namespace jig::robot_executor {
 
 std::unique_ptr<execution::SimulatedRobot> SimulatedExecutor::MakeSimulator(
     const robot::RobotModel& model, const world::Scene& scene, const core::Pose& base,
-    const std::vector<ModelError>& model_errors) {
+    const std::vector<ModelError>& model_errors, const std::string& saved) {
   auto sim = std::make_unique<execution::SimulatedRobot>(model);
   sim->LoadScene(scene);
   for (const auto& [object, delta] : model_errors) {
@@ -20,13 +20,15 @@ std::unique_ptr<execution::SimulatedRobot> SimulatedExecutor::MakeSimulator(
     sim->SetModelError(object, delta.ToIsometry());
   }
   sim->SetBase(base);
+  if (!saved.empty()) sim->RestoreState(saved);
   return sim;
 }
 
 SimulatedExecutor::SimulatedExecutor(const robot::RobotModel& model, const world::Scene& scene,
                                      const core::Pose& base,
-                                     const std::vector<ModelError>& model_errors)
-    : SimulatedExecutor(model, MakeSimulator(model, scene, base, model_errors)) {}
+                                     const std::vector<ModelError>& model_errors,
+                                     const std::string& saved)
+    : SimulatedExecutor(model, MakeSimulator(model, scene, base, model_errors, saved)) {}
 
 SimulatedExecutor::SimulatedExecutor(const robot::RobotModel& model,
                                      std::unique_ptr<execution::SimulatedRobot> simulator)

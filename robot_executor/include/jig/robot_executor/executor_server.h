@@ -10,6 +10,7 @@
 #include <jig/execution/executor.h>
 #include <jig/execution/simulator.h>
 #include <jig/robot/robot_model.h>
+#include <jig/robot_executor/executor_state.h>
 
 #include <atomic>
 #include <chrono>
@@ -34,6 +35,11 @@ struct ExecutorServerOptions {
   std::chrono::milliseconds plan_wait{3000};
   double status_period_s = 0.5;    ///< status at least this often (simulated s), and on every event
   std::size_t recent_events = 32;  ///< events each status sample repeats
+  /** Where the executor's state is kept for a restart (SaveExecutorState): at once when a
+   * segment starts, after every event, and at least every `state_save_period` (wall
+   * time); "" for nowhere. */
+  std::string state_file;
+  std::chrono::milliseconds state_save_period{20};
 };
 
 /** The executor's DDS side: takes the operators' commands (in order, each waiting
@@ -57,6 +63,11 @@ class ExecutorServer {
   /** Ticks, paced at `speed`, until `stop`; returns the ticks run. */
   long Run(const std::atomic<bool>& stop);
 
+  /** After a restart, before the first Tick: events count on from the saved count, and
+   * the executor is told which segments started before (RestoreStarted). The simulator's
+   * part of `saved` must have been restored before the executor was made. */
+  void Restore(const SavedExecutorState& saved);
+
   /** The commands the server knows, in the table's order. */
   static std::vector<std::string> CommandNames();
 
@@ -79,6 +90,7 @@ class ExecutorServer {
   void PublishState();
   void PublishTruth();
   void PublishStatus();
+  void SaveState();
 
   bool Execute(const dds::ExecutorCommand& c);
   bool Preview(const dds::ExecutorCommand& c);
@@ -106,6 +118,8 @@ class ExecutorServer {
   std::uint64_t event_count_ = 0;
   std::string last_stop_;
   bool status_dirty_ = true;
+  bool save_now_ = false;
+  std::chrono::steady_clock::time_point next_save_{};
   double next_state_ = 0, next_status_ = 0, next_truth_ = 0;
   // The trace sent last per object, and when: it goes out only when it grew, at
   // most once a second.

@@ -19,10 +19,14 @@ using ModelError = std::pair<std::string, core::Pose>;
 /** The executor on the built-in simulated robot, modelling a scene's task objects. */
 class SimulatedExecutor {
  public:
-  /** `model` must outlive this. `base` is the base's start pose.
-   * @throws std::invalid_argument "--model-error: the scene has no task object 'NAME'". */
+  /** `model` must outlive this. `base` is the base's start pose. A `saved` simulator state
+   * (SimulatedRobot::SaveState of an executor that was killed) puts the robot and the task
+   * objects back where they were, at rest; "" for a fresh start.
+   * @throws std::invalid_argument "--model-error: the scene has no task object 'NAME'", or
+   *         "simulator state: REASON". */
   SimulatedExecutor(const robot::RobotModel& model, const world::Scene& scene,
-                    const core::Pose& base, const std::vector<ModelError>& model_errors);
+                    const core::Pose& base, const std::vector<ModelError>& model_errors,
+                    const std::string& saved = "");
 
   execution::Executor& executor() { return executor_; }
   /** The executor's robot (owned by the executor). */
@@ -33,7 +37,7 @@ class SimulatedExecutor {
                     std::unique_ptr<execution::SimulatedRobot> simulator);
   static std::unique_ptr<execution::SimulatedRobot> MakeSimulator(
       const robot::RobotModel& model, const world::Scene& scene, const core::Pose& base,
-      const std::vector<ModelError>& model_errors);
+      const std::vector<ModelError>& model_errors, const std::string& saved);
 
   const execution::SimulatedRobot* simulator_;
   execution::Executor executor_;
