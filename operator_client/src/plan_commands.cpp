@@ -216,8 +216,15 @@ bool Client::WaitPlan(Call& call) {
   double timeout = 0;
   const auto ms = call.Timeout(30.0, &timeout);
   if (!plans_->WaitFor(id, ms)) {
-    throw std::runtime_error("timed out after " + FormatFixed(timeout, 0) + " s waiting for plan " +
-                             id);
+    // Say what to do: a planner that died leaves no answer, and the request goes out
+    // again by itself only when one starts.
+    const int planners = plans_->MatchedPlanners();
+    throw std::runtime_error(
+        "timed out after " + FormatFixed(timeout, 0) + " s waiting for plan " + id +
+        (planners == 0 ? ": no planner is running; the request goes out again when one starts "
+                         "(wait plan " + id + " again, or send the plan again)"
+                       : " (a planner is running and has not answered: wait plan " + id +
+                             " again)"));
   }
   const auto r = *plans_->Get(id);
   const std::string status = plan::StatusName(r.status);
