@@ -58,6 +58,16 @@ jig_add_dds_tests(jig_security_tests SecurityTest Security 205 "integration;secu
   NoFixtureNameCrossesTheWireInClear
   RefusedCertificatesAreNamedBeforeAnythingStarts)
 
+# Crashes mid-task: jig-executor, jig-planner, jig-world, jig-store and a client killed
+# (SIGKILL) at a bad moment and started again while the others go on.
+add_executable(jig_fault_tests fault_test.cpp)
+target_link_libraries(jig_fault_tests PRIVATE jig_test_harness GTest::gtest_main)
+add_dependencies(jig_fault_tests jig jig-store jig-world jig-planner jig-executor)
+jig_add_dds_tests(jig_fault_tests FaultTest Fault 240 "integration;faults" 300
+  ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds
+  PlannerKilledWhilePlanningAnswersOnceAfterItsRestart
+  StoreWorldAndClientKilledLoseNoFixture)
+
 # Scene pictures: a plan of the real planner drawn by a client, checked by its pixels.
 add_executable(jig_picture_tests picture_test.cpp)
 target_link_libraries(jig_picture_tests PRIVATE jig_test_harness jig::pictures PkgConfig::CAIRO
