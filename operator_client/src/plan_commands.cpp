@@ -221,10 +221,11 @@ bool Client::WaitPlan(Call& call) {
     const int planners = plans_->MatchedPlanners();
     throw std::runtime_error(
         "timed out after " + FormatFixed(timeout, 0) + " s waiting for plan " + id +
-        (planners == 0 ? ": no planner is running; the request goes out again when one starts "
-                         "(wait plan " + id + " again, or send the plan again)"
-                       : " (a planner is running and has not answered: wait plan " + id +
-                             " again)"));
+        (planners == 0
+             ? ": no planner is running; the request goes out again when one starts "
+               "(wait plan " +
+                   id + " again, or send the plan again)"
+             : " (a planner is running and has not answered: wait plan " + id + " again)"));
   }
   const auto r = *plans_->Get(id);
   const std::string status = plan::StatusName(r.status);

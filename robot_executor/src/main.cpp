@@ -145,8 +145,8 @@ int main(int argc, char** argv) {
                               server_options);
     if (saved) {
       server.Restore(*saved);
-      std::cout << "jig-executor: restored from " << state_path << ": t="
-                << robot->executor().robot_state().time << " s, " << saved->started.size()
+      std::cout << "jig-executor: restored from " << state_path
+                << ": t=" << robot->executor().robot_state().time << " s, " << saved->started.size()
                 << " segments ran before"
                 << (saved->active.empty() ? "" : " (" + saved->active + " cut short)")
                 << "; the robot is at rest where it stopped" << std::endl;

@@ -86,9 +86,9 @@ TEST(FaultTest, ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds) {
   const std::string dir = TestDir("fault_executor");
   const std::string state = dir + "/executor.state";
   const auto executor_args = [&](const std::string& speed) {
-    return std::vector<std::string>{Bin("jig-executor"), "--domain", Domain(), "--scene", Scene(),
-                                    "--speed", speed, "--base", "0 -0.55 0 0 0 0", "--state",
-                                    state};
+    return std::vector<std::string>{
+        Bin("jig-executor"), "--domain", Domain(), "--scene", Scene(), "--speed", speed, "--base",
+        "0 -0.55 0 0 0 0",   "--state",  state};
   };
   Process world(WorldArgs(), dir + "/world.log");
   Process store({Bin("jig-store"), "--domain", Domain(), "--db", dir + "/fixtures.db"},
@@ -231,9 +231,10 @@ TEST(FaultTest, PlannerKilledWhilePlanningAnswersOnceAfterItsRestart) {
   // No planner at all: the operator is told, and what to do; the request is answered
   // once a planner runs again.
   planner->Kill();
-  Process ben = StartClient(dir, "ben",
-                            "wait fixtures 2 timeout=20\nplan Plan(to=LeverHandle.pregrasp) budget=5\n"
-                            "wait plan timeout=8\nwait plan ben-1 timeout=90\n");
+  Process ben =
+      StartClient(dir, "ben",
+                  "wait fixtures 2 timeout=20\nplan Plan(to=LeverHandle.pregrasp) budget=5\n"
+                  "wait plan timeout=8\nwait plan ben-1 timeout=90\n");
   ASSERT_TRUE(WaitForText(dir + "/ben.log", "no planner is running", 60s))
       << ReadFile(dir + "/ben.log");
   planner = std::make_unique<Process>(planner_args, dir + "/planner3.log");
@@ -274,8 +275,7 @@ TEST(FaultTest, StoreWorldAndClientKilledLoseNoFixture) {
     ASSERT_TRUE(ready.WaitForFixtureReaders(2, 20s)) << ready.missing() << ReadFile(store->log());
   }
   // zed watches throughout and is never killed.
-  Process zed = StartClient(dir, "zed",
-                            "wait fixture Done timeout=150\nsleep 2\nfixture digest\n");
+  Process zed = StartClient(dir, "zed", "wait fixture Done timeout=150\nsleep 2\nfixture digest\n");
   // ana edits one fixture without pause until she is killed.
   std::ostringstream edits;
   edits << kLeverFixtures

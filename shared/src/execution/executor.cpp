@@ -174,8 +174,7 @@ bool Executor::Enqueue(const std::string& plan_id, const plan::Segment& segment)
   return true;
 }
 
-void Executor::RestoreStarted(const std::vector<std::string>& ids,
-                              const std::string& interrupted) {
+void Executor::RestoreStarted(const std::vector<std::string>& ids, const std::string& interrupted) {
   for (const std::string& id : ids) {
     if (!restored_.insert(id).second) continue;
     seen_.insert(id);

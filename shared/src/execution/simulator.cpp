@@ -299,7 +299,8 @@ void SimulatedRobot::RestoreState(const std::string& text) {
                                   std::to_string(model_->num_variables()));
     }
     restored.state_.time = j.at("time").get<double>();
-    restored.state_.q = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+    restored.state_.q =
+        Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
     restored.state_.qd.setZero();
     restored.state_.base = core::Pose::FromIsometry(IsometryFrom(j.at("base")));
     restored.gripper_closed_ = j.at("gripper_closed").get<bool>();
