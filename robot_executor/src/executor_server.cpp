@@ -101,6 +101,7 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
       simulator_(simulator),
       model_(model),
       options_(options),
+      since_ns_(core::WallClockNs()),
       truth_writer_(participant),
       fixtures_(participant, {"jig-executor", dds::NewSessionId()},
                 [](const dds::SessionEvent&) {}),
@@ -211,10 +212,11 @@ void ExecutorServer::OnEvent(const ExecutorEvent& e) {
   if (recent_.size() > options_.recent_events) recent_.pop_front();
   ++event_count_;
   status_dirty_ = true;
-  // A segment that starts is on file before the robot moves for it, so a restart never
-  // runs it again; other events are saved after this cycle, before the status says them.
+  // A segment that starts, and a command that is handled, are on file before the robot
+  // moves for them, so a restart never runs them again; other events are saved after this
+  // cycle, before the status says them.
   save_now_ = true;
-  if (e.kind == Kind::kSegmentStarted) SaveState();
+  if (e.kind == Kind::kSegmentStarted || e.kind == Kind::kCommand) SaveState();
   if (e.kind == Kind::kSegmentRefused || e.kind == Kind::kStopped || e.kind == Kind::kEStop ||
       e.kind == Kind::kAborted) {
     last_stop_ = e.text;
@@ -247,6 +249,8 @@ void ExecutorServer::Refuse(Kind kind, const std::string& text) { executor_.Note
 
 void ExecutorServer::Handle(const Pending& p) {
   const auto& c = p.command;
+  auto& handled = handled_ns_[c.operator_name];
+  handled = std::max(handled, c.stamp_ns);
   // The link delay, on the operators' clocks (the same machine's here).
   executor_.NoteCommand(c.command, c.operator_name, c.plan_id, c.step,
                         std::max<std::int64_t>(0, core::WallClockNs() - c.stamp_ns) * 1e-6);
@@ -386,7 +390,14 @@ void ExecutorServer::PublishStatus() {
 void ExecutorServer::Tick() {
   {
     std::lock_guard<std::mutex> lock(command_mutex_);
-    for (auto& p : arrived_) deferred_.push_back(std::move(p));
+    for (auto& p : arrived_) {
+      const auto handled = handled_ns_.find(p.command.operator_name);
+      if (p.command.stamp_ns < since_ns_ ||
+          (handled != handled_ns_.end() && p.command.stamp_ns <= handled->second)) {
+        continue;
+      }
+      deferred_.push_back(std::move(p));
+    }
     arrived_.clear();
   }
   if (const auto changes = fixture_changes_.load(); changes != fixtures_seen_) {
@@ -444,6 +455,8 @@ void ExecutorServer::Tick() {
 
 void ExecutorServer::Restore(const SavedExecutorState& saved) {
   event_count_ = saved.event_count;
+  since_ns_ = saved.since_ns;
+  handled_ns_ = saved.last_command_ns;
   executor_.RestoreStarted(saved.started, saved.active);
   SaveState();
 }
@@ -457,6 +470,8 @@ void ExecutorServer::SaveState() {
   s.started = executor_.started();
   s.active = executor_.active_id();
   s.simulator = simulator_.SaveState();
+  s.since_ns = since_ns_;
+  s.last_command_ns = handled_ns_;
   try {
     SaveExecutorState(options_.state_file, s);
   } catch (const std::exception& e) {

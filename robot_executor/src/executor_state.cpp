@@ -34,6 +34,8 @@ std::optional<SavedExecutorState> LoadExecutorState(const std::string& path) {
     s.started = j.at("started").get<std::vector<std::string>>();
     s.active = j.at("active").get<std::string>();
     s.simulator = j.at("simulator").dump();
+    s.since_ns = j.at("since_ns").get<std::int64_t>();
+    s.last_command_ns = j.at("last_command_ns").get<std::map<std::string, std::int64_t>>();
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(path + ": not an executor state (" + e.what() + ")");
@@ -49,6 +51,8 @@ void SaveExecutorState(const std::string& path, const SavedExecutorState& state)
   j["started"] = state.started;
   j["active"] = state.active;
   j["simulator"] = nlohmann::json::parse(state.simulator);
+  j["since_ns"] = state.since_ns;
+  j["last_command_ns"] = state.last_command_ns;
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

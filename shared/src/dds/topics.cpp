@@ -98,8 +98,15 @@ DataReaderQos RobotStateReaderQos() {
 }
 DataWriterQos RobotDescriptionWriterQos() { return WorldMapWriterQos(); }
 DataReaderQos RobotDescriptionReaderQos() { return WorldMapReaderQos(); }
-DataWriterQos ExecutorCommandsWriterQos() { return ActivityWriterQos(); }
-DataReaderQos ExecutorCommandsReaderQos() { return KeepAll(ActivityReaderQos()); }
+// Commands are kept for an executor that comes back after a crash: one sent while it was
+// down reaches it when it returns (it runs none it ran before, nor any older than its run).
+DataWriterQos ExecutorCommandsWriterQos() {
+  return Keyed(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);
+}
+DataReaderQos ExecutorCommandsReaderQos() {
+  return KeepAll(
+      Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS));
+}
 DataWriterQos ExecutorStatusWriterQos() { return FixturesWriterQos(); }
 DataReaderQos ExecutorStatusReaderQos() {
   return Keyed(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS);

@@ -110,6 +110,11 @@ class ExecutorServer {
   dds::FixtureSession fixtures_;
   dds::PlanClient plans_;
 
+  // Commands are durable: one stamped before since_ns_, or not after the last one handled
+  // from its operator, came from the writers' history and is not run (again).
+  std::int64_t since_ns_ = 0;
+  std::map<std::string, std::int64_t> handled_ns_;  // the control thread's
+
   std::mutex command_mutex_;
   std::deque<Pending> arrived_;   // filled by the middleware, under command_mutex_
   std::deque<Pending> deferred_;  // the control thread's: commands keep their order
