@@ -6,6 +6,7 @@
 #include <jig/link/profile.h>
 #include <jig/mission/setup.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -141,6 +142,46 @@ int main(int argc, char** argv) {
                  "keep every process' log in DIR (default: a temporary directory, removed at the "
                  "end unless the task stopped or lost points)")
       ->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--faults",
+         [&](const std::string& v) {
+           const auto& kinds = jig::mission::FaultKinds();
+           options.faults.clear();
+           for (const std::string& kind : jig::core::Split(v, ',')) {
+             if (kind == "all") {
+               options.faults = kinds;
+               continue;
+             }
+             if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+               throw std::invalid_argument("--faults: no process kind '" + kind + "' (have " +
+                                           jig::core::Join(kinds, ", ") + ", all)");
+             }
+             if (std::find(options.faults.begin(), options.faults.end(), kind) ==
+                 options.faults.end()) {
+               options.faults.push_back(kind);
+             }
+           }
+         },
+         "kill (SIGKILL) each process kind of KINDS once, at a random moment, and start it\n"
+         "again: executor, planner, world, store, operator (an extra operator editing), or\n"
+         "all; the JSON summary then says what was lost")
+      ->type_name("KINDS");
+  app.add_option_function<std::string>(
+         "--fault-seed",
+         [&](const std::string& v) {
+           options.fault_seed =
+               static_cast<unsigned>(jig::core::ParseNumberIn(v, "--fault-seed", 0, 4294967295.0));
+         },
+         "the seed the crash moments are drawn with (default 1)")
+      ->type_name("N");
+  app.add_option_function<std::string>(
+         "--fault-window",
+         [&](const std::string& v) {
+           options.fault_window_s = jig::core::ParseNumberIn(v, "--fault-window", 3, 86400);
+         },
+         "the crash moments are drawn in [2, S] wall seconds after the operators start\n"
+         "(default 30)")
+      ->type_name("S");
   std::string record;
   bool no_record = false;
   auto* record_option =

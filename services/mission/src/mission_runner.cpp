@@ -28,8 +28,11 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -207,7 +210,12 @@ class Runner {
           FormatFixed(error.position.norm() * 100, 1) + " cm / " +
           FormatFixed(angle * 180 / M_PI, 1) + " deg");
     }
-    if (people()) {
+    if (faults()) {
+      // What a restarted executor starts from.
+      executor_args.push_back("--state");
+      executor_args.push_back(work_.path() + "/executor.state");
+    }
+    if (people() || faults()) {
       store_ = Start("store", {bin_ + "/jig-store", "--domain", d, "--db",
                                work_.path() + "/fixtures.db", "--quiet"});
     }
@@ -260,8 +268,116 @@ class Runner {
   }
 
   Process* Start(const std::string& name, const std::vector<std::string>& argv) {
+    argv_[name] = argv;
     services_.push_back(Launch(link::Side::kRobot, name, argv));
     return services_.back().get();
+  }
+
+  bool faults() const { return !options_.faults.empty(); }
+
+  // The service `name` killed (SIGKILL) and started again with the same arguments, its
+  // output appended to the same log.
+  void Crash(const std::string& name) {
+    for (auto& s : services_) {
+      if (s->name() != name) continue;
+      s->Kill();
+      s = Launch(link::Side::kRobot, name, argv_.at(name));
+      Process* p = s.get();
+      if (name == "world") world_ = p;
+      if (name == "planner") planner_ = p;
+      if (name == "executor") executor_ = p;
+      if (name == "store") store_ = p;
+      return;
+    }
+    throw std::runtime_error("no service '" + name + "' to crash");
+  }
+
+  // eve, an extra operator with a fixture of her own that she edits without pause until
+  // she is killed; started again, she goes on from the version she finds.
+  void StartEve(bool again) {
+    const std::string script = work_.path() + "/eve" + (again ? "-2" : "") + ".jig";
+    std::ofstream out(script);
+    if (!again) out << "fixture create GraspCylinder EveMark radius=0.05 length=0.3\n";
+    if (again) out << "wait fixture EveMark timeout=30\n";
+    for (int k = 0; k < 100000; ++k) {
+      out << "fixture set EveMark radius=0.0" << (k % 9 + 1) << "\nsleep 0.02\n";
+    }
+    out.close();
+    eve_ = Launch(
+        link::Side::kOperator, again ? "eve-2" : "eve",
+        std::vector<std::string>{bin_ + "/jig", "--operator", "eve", "--domain",
+                                 std::to_string(options_.domain), "--json", "--script", script});
+  }
+
+  struct Fault {
+    std::string kind;
+    double at_s = 0;     // drawn
+    double done_s = -1;  // when it happened (an executor crash may wait for a still robot)
+  };
+
+  void DrawFaults() {
+    std::mt19937 random(options_.fault_seed);
+    std::uniform_real_distribution<double> moment(2.0, std::max(2.5, options_.fault_window_s));
+    for (const auto& kind : options_.faults) faults_.push_back({kind, moment(random)});
+    std::sort(faults_.begin(), faults_.end(),
+              [](const Fault& a, const Fault& b) { return a.at_s < b.at_s; });
+    for (const auto& f : faults_) {
+      Say(fmt::format("[fault] jig-{} is to be killed at {:.1f} s",
+                      f.kind == "operator" ? "client eve" : f.kind, f.at_s));
+    }
+  }
+
+  // The faults that are due, each once.
+  void InjectFaults(const dds::ExecutorClient& executor) {
+    const double now = std::chrono::duration<double>(Clock::now() - faults_start_).count();
+    for (auto& f : faults_) {
+      if (f.done_s >= 0 || now < f.at_s) continue;
+      if (f.kind == "executor") {
+        const auto status = executor.status();
+        const bool still = status.valid && status.state == "idle" &&
+                           status.current_segment.empty() && status.queue.empty() && !moving_;
+        if (!still) continue;
+      }
+      if (f.kind == "operator") {
+        if (eve_) eve_->Kill();
+        StartEve(true);
+      } else {
+        Crash(f.kind);
+      }
+      f.done_s = now;
+      Say(fmt::format("[fault] killed {} (SIGKILL) at {:.1f} s and started it again",
+                      f.kind == "operator" ? "the client of eve" : "jig-" + f.kind, now));
+    }
+  }
+
+  // Fixtures the mission saw (live, with their revision) that a participant joining now
+  // does not get the same: what the crashes lost.
+  int LostFixtures(std::unique_ptr<dds::FixtureSession> witness) {
+    std::map<std::string, std::uint64_t> seen;
+    for (const auto& f : witness->Live()) seen[f.name] = f.stamp.revision;
+    // Gone before the check, so that it serves nothing to the late joiner.
+    witness.reset();
+    dds::Participant late(dds::ParticipantOptions::FromEnv(options_.domain, "jig-mission-check"));
+    dds::FixtureSession joined(late, {"mission-check", dds::NewSessionId()},
+                               [](const dds::SessionEvent&) {});
+    std::map<std::string, std::uint64_t> got;
+    const auto until = Clock::now() + std::chrono::seconds(15);
+    while (Clock::now() < until) {
+      got.clear();
+      for (const auto& f : joined.Live()) got[f.name] = f.stamp.revision;
+      if (got == seen) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    int lost = 0;
+    for (const auto& [name, revision] : seen) {
+      const auto it = got.find(name);
+      if (it == got.end() || it->second != revision) {
+        ++lost;
+        Say("[fault] lost: " + name + " r" + std::to_string(revision) +
+            (it == got.end() ? " (missing)" : " (r" + std::to_string(it->second) + ")"));
+      }
+    }
+    return lost;
   }
 
   // Readiness as the topics show it: the executor matched on commands and
@@ -295,7 +411,7 @@ class Runner {
   // jig-store reads the fixtures (beside the recorder) before anyone joins, so
   // that no fixture is lost when its author leaves.
   void WaitForStore(dds::Participant& participant) {
-    if (!people()) return;
+    if (!people() && !faults()) return;
     dds::FixtureSession session(participant, {"mission", dds::NewSessionId()},
                                 [](const dds::SessionEvent&) {});
     const auto store_up = [&] { return session.MatchedReaders() > recorder_readers_; };
@@ -373,12 +489,13 @@ class Runner {
 
   // Until every operator is done, one fails, a service exits, the time is up or
   // the user stops it; "" when all finished well.
-  std::string Follow(const dds::TruthSubscriber& truth) {
+  std::string Follow(const dds::TruthSubscriber& truth, const dds::ExecutorClient& executor) {
     const auto deadline =
         Clock::now() + std::chrono::milliseconds(static_cast<long long>(options_.timeout_s * 1000));
     std::set<std::string> finished;
     std::string failure;
     while (finished.size() < clients_.size() && failure.empty()) {
+      if (faults()) InjectFaults(executor);
       if (const int sig = StopSignal()) {
         return std::string("interrupted (") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ")";
       }
@@ -430,6 +547,15 @@ class Runner {
       Say(DescribePlan(r));
     });
     dds::ExecutorClient executor(participant, "mission", [this](const dds::ExecutorEventView& e) {
+      if (e.type == "motion_started") moving_ = true;
+      if (e.type == "motion_ended" || e.type == "stopped" || e.type == "mode_changed" ||
+          e.type == "estop") {
+        moving_ = false;
+      }
+      if (e.type == "segment_started") {
+        std::lock_guard<std::mutex> lock(starts_mutex_);
+        ++starts_[e.segment];
+      }
       const RobotEvent event = ToRobotEvent(e);
       record_.OnRobotEvent(event);
       SayIfAny(DescribeRobotEvent(event));
@@ -439,6 +565,9 @@ class Runner {
     std::atomic<bool> world_published{false};
     dds::WorldMapSubscriber world_map(
         participant, [&world_published](world::WorldMap) { world_published = true; });
+    // With faults, the mission's own copy of every fixture: what no crash may lose.
+    auto witness = std::make_unique<dds::FixtureSession>(
+        participant, core::Author{"mission", dds::NewSessionId()}, [](const dds::SessionEvent&) {});
     StartRecorder(executor, plans);
     StartServices();
     WaitForServices(executor, plans, truth, world_published);
@@ -450,8 +579,15 @@ class Runner {
       failure = FollowPeople(truth);
     } else {
       Say("[mission] world, planner and robot are up; the operators start");
+      if (faults()) {
+        DrawFaults();
+        if (std::count(options_.faults.begin(), options_.faults.end(), "operator")) {
+          StartEve(false);
+        }
+      }
+      faults_start_ = Clock::now();
       StartOperators();
-      failure = Follow(truth);
+      failure = Follow(truth, executor);
     }
 
     // Stop every operator at once (one still running would go on moving the
@@ -459,6 +595,10 @@ class Runner {
     for (auto& c : clients_) c->Terminate();
     if (!failure.empty()) executor.Send("abort");
     for (auto& c : clients_) c->Stop(1000);
+    if (eve_) eve_->Stop(1000);
+    // Every operator has gone: what a late joiner gets is what the store and the services
+    // kept.
+    const int lost = faults() ? LostFixtures(std::move(witness)) : 0;
 
     // People's work shows only in part to the mission: their task ends now.
     const std::int64_t end_ns = people() ? core::WallClockNs() : record_.last_ns();
@@ -490,6 +630,28 @@ class Runner {
     }
     auto summary = SummaryJson(outcome);
     summary["link"] = options_.link;
+    if (faults()) {
+      std::set<std::string> kinds;
+      nlohmann::json crashes = nlohmann::json::array();
+      for (const auto& f : faults_) {
+        if (f.done_s < 0) continue;
+        kinds.insert(f.kind);
+        crashes.push_back({{"kind", f.kind}, {"drawn_s", f.at_s}, {"at_s", f.done_s}});
+      }
+      int duplicates = 0;
+      {
+        std::lock_guard<std::mutex> lock(starts_mutex_);
+        for (const auto& [id, n] : starts_) duplicates += n > 1 ? 1 : 0;
+      }
+      summary["faults"] = kinds.size();
+      summary["crashes"] = crashes;
+      summary["points_full"] =
+          outcome.sheet.max_points > 0 && outcome.sheet.points == outcome.sheet.max_points;
+      summary["lost_fixtures"] = lost;
+      summary["duplicate_segments"] = duplicates;
+      Say(fmt::format("   faults: {} kinds crashed, {} fixtures lost, {} segments started twice",
+                      kinds.size(), lost, duplicates));
+    }
     if (link_) {
       // Bytes the link delivered (IP packets, headers included), as the robot's side sees
       // them: received from the operators, sent to them.
@@ -526,9 +688,22 @@ class Runner {
   Process* world_ = nullptr;
   Process* planner_ = nullptr;
   Process* executor_ = nullptr;
+  std::map<std::string, std::vector<std::string>> argv_;  // each service's, for a restart
+  std::vector<Fault> faults_;
+  Clock::time_point faults_start_;
+  std::unique_ptr<Process> eve_;
+  std::atomic<bool> moving_{false};  // a teleoperation or driving motion is under way
+  std::mutex starts_mutex_;
+  std::map<std::string, int> starts_;  // segment_started events by segment id
 };
 
 }  // namespace
+
+const std::vector<std::string>& FaultKinds() {
+  static const std::vector<std::string> kKinds = {"executor", "planner", "world", "store",
+                                                  "operator"};
+  return kKinds;
+}
 
 int RunMission(const MissionSetup& setup, const RunOptions& options) {
   return Runner(setup, options).Run();

@@ -31,6 +31,8 @@ class Process {
   const std::string& log() const { return process_.log(); }
   /** The exit status once it ended (128 + signal when killed), else nullopt. */
   std::optional<int> Poll() { return process_.Poll(); }
+  /** SIGKILL to its group (a crash), and reaps it. */
+  void Kill() { process_.Kill(); }
   /** SIGTERM to its group, without waiting. */
   void Terminate() { process_.Signal(SIGTERM); }
   /** SIGTERM to its group, then SIGKILL after `grace_ms`; waits for it. */
