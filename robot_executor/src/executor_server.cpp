@@ -18,6 +18,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
+#include <sstream>
 
 namespace jig::robot_executor {
 
@@ -203,7 +204,9 @@ void ExecutorServer::OnCommands(bool estop_topic) {
       continue;
     }
     std::lock_guard<std::mutex> lock(command_mutex_);
-    arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now()});
+    std::ostringstream writer;
+    writer << info.sample_identity.writer_guid();
+    arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now(), writer.str()});
   }
 }
 
@@ -249,7 +252,7 @@ void ExecutorServer::Refuse(Kind kind, const std::string& text) { executor_.Note
 
 void ExecutorServer::Handle(const Pending& p) {
   const auto& c = p.command;
-  auto& handled = handled_ns_[c.operator_name];
+  auto& handled = handled_ns_[p.writer];
   handled = std::max(handled, c.stamp_ns);
   // The link delay, on the operators' clocks (the same machine's here).
   executor_.NoteCommand(c.command, c.operator_name, c.plan_id, c.step,
@@ -391,7 +394,7 @@ void ExecutorServer::Tick() {
   {
     std::lock_guard<std::mutex> lock(command_mutex_);
     for (auto& p : arrived_) {
-      const auto handled = handled_ns_.find(p.command.operator_name);
+      const auto handled = handled_ns_.find(p.writer);
       if (p.command.stamp_ns < since_ns_ ||
           (handled != handled_ns_.end() && p.command.stamp_ns <= handled->second)) {
         continue;

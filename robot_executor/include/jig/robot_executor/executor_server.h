@@ -75,6 +75,7 @@ class ExecutorServer {
   struct Pending {
     dds::ExecutorCommand command;
     std::chrono::steady_clock::time_point received;
+    std::string writer;  // the GUID of the writer it came from
   };
   // A handler returns false when the command is malformed (wrong values).
   using Handler = std::function<bool(ExecutorServer&, const dds::ExecutorCommand&)>;
@@ -111,9 +112,10 @@ class ExecutorServer {
   dds::PlanClient plans_;
 
   // Commands are durable: one stamped before since_ns_, or not after the last one handled
-  // from its operator, came from the writers' history and is not run (again).
+  // from its writer (each writer's arrive in order), came from the writers' history and is
+  // not run (again).
   std::int64_t since_ns_ = 0;
-  std::map<std::string, std::int64_t> handled_ns_;  // the control thread's
+  std::map<std::string, std::int64_t> handled_ns_;  // by writer; the control thread's
 
   std::mutex command_mutex_;
   std::deque<Pending> arrived_;   // filled by the middleware, under command_mutex_

@@ -19,9 +19,9 @@ struct SavedExecutorState {
   std::string simulator;             ///< SimulatedRobot::SaveState()'s JSON text
   /** Commands are kept by their writers for an executor that joins late (or comes back):
    * those stamped before `since_ns` (when the first executor of the run started) and each
-   * operator's up to the stamp of the last one handled are not run again. */
+   * writer's up to the stamp of the last one handled are not run again. */
   std::int64_t since_ns = 0;
-  std::map<std::string, std::int64_t> last_command_ns;  ///< by operator
+  std::map<std::string, std::int64_t> last_command_ns;  ///< by writer GUID
 };
 
 /** The state saved in `path`; nullopt when there is no such file (a first start).
