@@ -48,7 +48,7 @@ nlohmann::ordered_json RunMission(const std::string& command) {
 int main(int argc, char** argv) {
   long runs = 1, seed = 1;
   int domain = 232;
-  double speed = 20, window = 30;
+  double speed = 20, window = 8;
   std::string scenario = "valve";
   CLI::App app(kDescription, "jig-bench-faults");
   app.add_option("--runs", runs, "runs, each with its own crash moments (default 1)")
@@ -61,8 +61,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 100.0))
       ->type_name("X");
   app.add_option("--window", window,
-                 "crash moments are drawn in [2, S] wall seconds after the operators start "
-                 "(default 30)")
+                 "crash moments are drawn in [2, S] wall seconds after the operators start\n"
+                 "(default 8: a valve run at 20x lasts about 10 s)")
       ->check(CLI::Range(3.0, 3600.0))
       ->type_name("S");
   app.add_option("--scenario", scenario, "the scenario (default valve)")->type_name("NAME");

@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
            options.fault_window_s = jig::core::ParseNumberIn(v, "--fault-window", 3, 86400);
          },
          "the crash moments are drawn in [2, S] wall seconds after the operators start\n"
-         "(default 30)")
+         "(default 8: a valve run at --fast lasts about 10 s)")
       ->type_name("S");
   std::string record;
   bool no_record = false;

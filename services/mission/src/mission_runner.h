@@ -24,7 +24,7 @@ struct RunOptions {
    * in [2 s, fault_window_s] after the operators start, and started again at once. */
   std::vector<std::string> faults;
   unsigned fault_seed = 1;
-  double fault_window_s = 30;
+  double fault_window_s = 8;  ///< a valve run at --fast lasts about 10 s
 };
 
 /** The process kinds --faults can crash: executor, planner, world, store, operator. */
