@@ -102,7 +102,6 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
       simulator_(simulator),
       model_(model),
       options_(options),
-      since_ns_(core::WallClockNs()),
       truth_writer_(participant),
       fixtures_(participant, {"jig-executor", dds::NewSessionId()},
                 [](const dds::SessionEvent&) {}),
@@ -117,6 +116,7 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
           std::cerr << "jig-executor: dropped a world map: " << e.what() << "\n";
         }
       }) {
+  since_ns_ = core::WallClockNs();
   fixtures_.SetOnApplied([this](const core::Fixture&) { ++fixture_changes_; });
   executor_.SetEventCallback([this](const ExecutorEvent& e) { OnEvent(e); });
   Topic* commands = participant_.GetTopic(dds::kExecutorCommandsTopic,

@@ -157,7 +157,8 @@ int main(int argc, char** argv) {
               << ", domain " << domain << ", state at " << state_rate << " Hz (" << link << ")"
               << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
-    std::cout << "jig-executor: stopped after " << server.Run(stop) << " ticks" << std::endl;
+    const long ticks = server.Run(stop);
+    std::cout << "jig-executor: stopped after " << ticks << " ticks" << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "jig-executor: " << e.what() << "\n";
     return 3;

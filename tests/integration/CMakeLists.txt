@@ -63,7 +63,7 @@ jig_add_dds_tests(jig_security_tests SecurityTest Security 205 "integration;secu
 add_executable(jig_fault_tests fault_test.cpp)
 target_link_libraries(jig_fault_tests PRIVATE jig_test_harness GTest::gtest_main)
 add_dependencies(jig_fault_tests jig jig-store jig-world jig-planner jig-executor)
-jig_add_dds_tests(jig_fault_tests FaultTest Fault 240 "integration;faults" 300
+jig_add_dds_tests(jig_fault_tests FaultTest Fault 170 "integration;faults" 300
   ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds
   PlannerKilledWhilePlanningAnswersOnceAfterItsRestart
   StoreWorldAndClientKilledLoseNoFixture)

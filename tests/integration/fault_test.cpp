@@ -41,7 +41,7 @@ std::vector<std::string> WorldArgs() {
 std::vector<std::string> Started(const std::string& log) {
   std::vector<std::string> ids;
   const std::string text = ReadFile(log);
-  static const std::regex kStarted("segment_started (\\S+)");
+  static const std::regex kStarted("segment_started ([^\\s:]+)");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), kStarted);
        it != std::sregex_iterator(); ++it) {
     ids.push_back((*it)[1]);
@@ -145,7 +145,7 @@ TEST(FaultTest, ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds) {
   // stopped, then plans the valve turn from there and finishes the task.
   Process ben = StartClient(
       dir, "ben",
-      "robot\nsleep 1\nrobot\nexecute ana-1 step=1\nsleep 0.5\n"
+      "robot\nsleep 1\nrobot\nwait plan ana-1 timeout=20\nexecute ana-1 step=1\nsleep 0.5\n"
       "wizard valve LeverHandle LeverValve\nplan send budget=10\nwait plan timeout=60\n"
       "execute ben-1 step=1\nwait executed ben-1 step=1 timeout=60\n"
       "execute ben-1 step=2\nwait executed ben-1 step=2 timeout=60\n"
@@ -189,7 +189,8 @@ TEST(FaultTest, ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds) {
 // starts again.
 TEST(FaultTest, PlannerKilledWhilePlanningAnswersOnceAfterItsRestart) {
   const std::string dir = TestDir("fault_planner");
-  const std::vector<std::string> planner_args = {Bin("jig-planner"), "--domain", Domain()};
+  const std::vector<std::string> planner_args = {Bin("jig-planner"), "--domain", Domain(), "--base",
+                                                 "0 -0.55 0 0 0 0"};
   Process world(WorldArgs(), dir + "/world.log");
   // The store keeps ana's fixtures for ben's request after she has gone.
   Process store({Bin("jig-store"), "--domain", Domain(), "--db", dir + "/fixtures.db"},
@@ -235,7 +236,7 @@ TEST(FaultTest, PlannerKilledWhilePlanningAnswersOnceAfterItsRestart) {
       StartClient(dir, "ben",
                   "wait fixtures 2 timeout=20\nplan Plan(to=LeverHandle.pregrasp) budget=5\n"
                   "wait plan timeout=8\nwait plan ben-1 timeout=90\n");
-  ASSERT_TRUE(WaitForText(dir + "/ben.log", "no planner is running", 60s))
+  ASSERT_TRUE(WaitForText(dir + "/ben.log", "waiting for plan ben-1: no planner is running", 60s))
       << ReadFile(dir + "/ben.log");
   planner = std::make_unique<Process>(planner_args, dir + "/planner3.log");
   ASSERT_TRUE(ben.Wait(120s).has_value()) << ReadFile(dir + "/ben.log");
