@@ -189,8 +189,10 @@ TEST(FaultTest, ExecutorKilledMidSegmentRunsNoSegmentTwiceAndTheTaskEnds) {
 // starts again.
 TEST(FaultTest, PlannerKilledWhilePlanningAnswersOnceAfterItsRestart) {
   const std::string dir = TestDir("fault_planner");
-  const std::vector<std::string> planner_args = {Bin("jig-planner"), "--domain", Domain(), "--base",
-                                                 "0 -0.55 0 0 0 0"};
+  // Its answers kept on file: they outlive each planner.
+  const std::vector<std::string> planner_args = {
+      Bin("jig-planner"),    "--domain", Domain(), "--base", "0 -0.55 0 0 0 0", "--state",
+      dir + "/planner.state"};
   Process world(WorldArgs(), dir + "/world.log");
   // The store keeps ana's fixtures for ben's request after she has gone.
   Process store({Bin("jig-store"), "--domain", Domain(), "--db", dir + "/fixtures.db"},
@@ -247,8 +249,16 @@ TEST(FaultTest, PlannerKilledWhilePlanningAnswersOnceAfterItsRestart) {
             "timed out after 8 s waiting for plan ben-1: no planner is running; the request "
             "goes out again when one starts (wait plan ben-1 again, or send the plan again)");
   EXPECT_EQ(Field(ben_waits[1], "status"), "success") << ben_waits[1];
-  EXPECT_EQ(Count(ReadFile(planner->log()), "jig-planner: ben-1: success"), 1)
-      << ReadFile(planner->log());
+  const std::string third_log = ReadFile(planner->log());
+  EXPECT_EQ(Count(third_log, "jig-planner: ben-1: success"), 1) << third_log;
+  // ana-1, answered by a planner that is gone, is published again from the kept answers,
+  // and not planned again: a late joiner (an executor that comes back) still gets it.
+  EXPECT_NE(third_log.find("jig-planner: 1 answers restored from " + dir + "/planner.state"),
+            std::string::npos)
+      << third_log;
+  EXPECT_EQ(Count(third_log, "ana-1: success"), 0) << third_log;
+  Process cat = StartClient(dir, "cat", "wait plan ana-1 timeout=20\n");
+  EXPECT_EQ(cat.Wait(60s), 0) << ReadFile(dir + "/cat.log");
   planner->Signal(SIGTERM);
   EXPECT_EQ(planner->Wait(10s), 0);
 }

@@ -221,7 +221,13 @@ class Runner {
     }
     world_ = Start("world", {bin_ + "/jig-world", "--domain", d, "--scene", scenario.scene_path,
                              "--no-watch"});
-    planner_ = Start("planner", {bin_ + "/jig-planner", "--domain", d});
+    std::vector<std::string> planner_args = {bin_ + "/jig-planner", "--domain", d};
+    if (faults()) {
+      // Plans outlive a planner's crash: an executor that restarts later still finds them.
+      planner_args.push_back("--state");
+      planner_args.push_back(work_.path() + "/planner.state");
+    }
+    planner_ = Start("planner", planner_args);
     executor_ = Start("executor", executor_args);
   }
 

@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
                  "no_world (default: 5)")
       ->check(CLI::Range(0.0, 3600.0))
       ->type_name("S");
+  std::string state_path;
+  app.add_option("--state", state_path,
+                 "keep every answer in FILE and, when it exists, publish its answers again at\n"
+                 "start: plans outlive a crash, and no request is answered twice")
+      ->type_name("FILE");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
 
   std::optional<jig::robot::RobotModel> loaded;
@@ -77,9 +82,14 @@ int main(int argc, char** argv) {
     jig::planning_service::PlanningServerOptions server_options;
     server_options.world_wait =
         std::chrono::milliseconds(static_cast<std::int64_t>(world_wait_s * 1000 + 0.5));
+    server_options.state_file = state_path;
     jig::planning_service::PlanningServer server(participant, planner, home, server_options);
     std::cout << "jig-planner: " << model.name() << " (" << model.num_variables()
               << " joints), domain " << domain << std::endl;
+    if (server.restored() > 0) {
+      std::cout << "jig-planner: " << server.restored() << " answers restored from " << state_path
+                << " and published again" << std::endl;
+    }
     std::cout << "jig-planner: ready" << std::endl;
     server.Run(g_stop);
   } catch (const std::exception& e) {

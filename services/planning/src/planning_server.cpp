@@ -1,9 +1,16 @@
 #include "planning_server.h"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fmt/format.h>
+#include <jig/dds/plan_result_conversion.h>
+#include <jig/idl/planningPubSubTypes.h>
 #include <jig/world/scene.h>
 #include <jig/world/world_map.h>
 
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 #include <vector>
@@ -24,7 +31,67 @@ PlanningServer::PlanningServer(dds::Participant& participant, planning::Planner&
       // Plans start from the robot's current state when the executor publishes it.
       robot_state_(participant, "jig-planner", nullptr),
       server_(participant, [this](plan::PlanRequest r) { OnRequest(std::move(r)); }),
-      world_reader_(participant, [this](world::WorldMap map) { OnWorld(std::move(map)); }) {}
+      world_reader_(participant, [this](world::WorldMap map) { OnWorld(std::move(map)); }) {
+  Restore();
+}
+
+// The state file: one record per answer, its length (4 bytes, little endian) then the
+// PlanResultMsg's CDR bytes. A kill may leave the last record short: it is cut off.
+void PlanningServer::Restore() {
+  if (options_.state_file.empty()) return;
+  std::ifstream in(options_.state_file, std::ios::binary);
+  if (!in) return;
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  in.close();
+  idl::PlanResultMsgPubSubType type;
+  std::size_t at = 0;
+  while (at + 4 <= bytes.size()) {
+    std::uint32_t length = 0;
+    for (int i = 0; i < 4; ++i) {
+      length |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+    }
+    if (at + 4 + length > bytes.size()) break;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(length);
+    std::memcpy(payload.data, bytes.data() + at + 4, length);
+    payload.length = length;
+    idl::PlanResultMsg msg;
+    if (!type.deserialize(&payload, &msg)) break;
+    at += 4 + length;
+    try {
+      const plan::PlanResult result = dds::FromMsg(msg);
+      answered_.insert(result.id);
+      server_.Publish(result);
+      ++restored_;
+    } catch (const std::exception& e) {
+      std::cerr << "jig-planner: " << options_.state_file << ": dropped a kept answer: " << e.what()
+                << "\n";
+    }
+  }
+  if (at < bytes.size()) {
+    std::cerr << "jig-planner: " << options_.state_file << ": " << bytes.size() - at
+              << " bytes of an answer cut short by a crash left out\n";
+    std::filesystem::resize_file(options_.state_file, at);
+  }
+}
+
+void PlanningServer::Keep(const plan::PlanResult& result) {
+  if (options_.state_file.empty()) return;
+  idl::PlanResultMsg msg = dds::ToMsg(result);
+  idl::PlanResultMsgPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
+  if (!type.serialize(&msg, &payload)) {
+    std::cerr << "jig-planner: cannot keep the answer to " << result.id << "\n";
+    return;
+  }
+  std::string record(4, '\0');
+  for (int i = 0; i < 4; ++i) record[i] = static_cast<char>((payload.length >> (8 * i)) & 0xff);
+  record.append(reinterpret_cast<const char*>(payload.data), payload.length);
+  std::ofstream out(options_.state_file, std::ios::binary | std::ios::app);
+  out << record;
+  out.flush();
+  if (!out) std::cerr << "jig-planner: cannot write " << options_.state_file << "\n";
+}
 
 void PlanningServer::OnRequest(plan::PlanRequest request) {
   std::unique_lock<std::mutex> lock(mutex_);
@@ -145,6 +212,7 @@ void PlanningServer::Answer(const plan::PlanRequest& request, const std::atomic<
             << fmt::format(" ({} ms)", static_cast<int>(result.planning_time_s * 1000 + 0.5))
             << std::endl;
   server_.Publish(result);
+  Keep(result);
 }
 
 }  // namespace jig::planning_service

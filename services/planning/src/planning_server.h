@@ -31,6 +31,10 @@ struct PlanningServerOptions {
   /** How long a request waits for the first world map before it is refused as
    * kNoWorld (nothing to check collisions against). */
   std::chrono::milliseconds world_wait{5000};
+  /** Where every answer is kept (its CDR bytes, appended): a restarted planner publishes
+   * them again, so that plans outlive it (an executor that comes back later still finds
+   * them), and it answers none of those requests twice. "" for nowhere. */
+  std::string state_file;
 };
 
 class PlanningServer {
@@ -44,11 +48,15 @@ class PlanningServer {
 
   /** Plans the queued requests, one at a time, until `stop`. */
   void Run(const std::atomic<bool>& stop);
+  /** The answers restored from the state file and published again. */
+  std::size_t restored() const { return restored_; }
 
  private:
   void OnRequest(plan::PlanRequest request);
   void OnWorld(world::WorldMap map);
   void Answer(const plan::PlanRequest& request, const std::atomic<bool>& stop);
+  void Restore();
+  void Keep(const plan::PlanResult& result);
 
   planning::Planner& planner_;
   const Eigen::VectorXd home_;
@@ -61,6 +69,7 @@ class PlanningServer {
   bool world_changed_ = false;
   std::set<std::string> answered_;  // the planning thread's
   bool robot_known_ = false;
+  std::size_t restored_ = 0;
 
   // Last, in this order: readers stop before what their callbacks use.
   dds::FixtureSession fixtures_;
