@@ -18,6 +18,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
+#include <sstream>
 
 namespace jig::robot_executor {
 
@@ -115,6 +116,7 @@ ExecutorServer::ExecutorServer(dds::Participant& participant, Executor& executor
           std::cerr << "jig-executor: dropped a world map: " << e.what() << "\n";
         }
       }) {
+  since_ns_ = core::WallClockNs();
   fixtures_.SetOnApplied([this](const core::Fixture&) { ++fixture_changes_; });
   executor_.SetEventCallback([this](const ExecutorEvent& e) { OnEvent(e); });
   Topic* commands = participant_.GetTopic(dds::kExecutorCommandsTopic,
@@ -202,7 +204,9 @@ void ExecutorServer::OnCommands(bool estop_topic) {
       continue;
     }
     std::lock_guard<std::mutex> lock(command_mutex_);
-    arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now()});
+    std::ostringstream writer;
+    writer << info.sample_identity.writer_guid();
+    arrived_.push_back({dds::FromMsg(msg), std::chrono::steady_clock::now(), writer.str()});
   }
 }
 
@@ -211,6 +215,11 @@ void ExecutorServer::OnEvent(const ExecutorEvent& e) {
   if (recent_.size() > options_.recent_events) recent_.pop_front();
   ++event_count_;
   status_dirty_ = true;
+  // A segment that starts, and a command that is handled, are on file before the robot
+  // moves for them, so a restart never runs them again; other events are saved after this
+  // cycle, before the status says them.
+  save_now_ = true;
+  if (e.kind == Kind::kSegmentStarted || e.kind == Kind::kCommand) SaveState();
   if (e.kind == Kind::kSegmentRefused || e.kind == Kind::kStopped || e.kind == Kind::kEStop ||
       e.kind == Kind::kAborted) {
     last_stop_ = e.text;
@@ -243,6 +252,8 @@ void ExecutorServer::Refuse(Kind kind, const std::string& text) { executor_.Note
 
 void ExecutorServer::Handle(const Pending& p) {
   const auto& c = p.command;
+  auto& handled = handled_ns_[p.writer];
+  handled = std::max(handled, c.stamp_ns);
   // The link delay, on the operators' clocks (the same machine's here).
   executor_.NoteCommand(c.command, c.operator_name, c.plan_id, c.step,
                         std::max<std::int64_t>(0, core::WallClockNs() - c.stamp_ns) * 1e-6);
@@ -382,7 +393,14 @@ void ExecutorServer::PublishStatus() {
 void ExecutorServer::Tick() {
   {
     std::lock_guard<std::mutex> lock(command_mutex_);
-    for (auto& p : arrived_) deferred_.push_back(std::move(p));
+    for (auto& p : arrived_) {
+      const auto handled = handled_ns_.find(p.writer);
+      if (p.command.stamp_ns < since_ns_ ||
+          (handled != handled_ns_.end() && p.command.stamp_ns <= handled->second)) {
+        continue;
+      }
+      deferred_.push_back(std::move(p));
+    }
     arrived_.clear();
   }
   if (const auto changes = fixture_changes_.load(); changes != fixtures_seen_) {
@@ -406,6 +424,10 @@ void ExecutorServer::Tick() {
     Handle(p);
   }
   executor_.Tick();
+  if (!options_.state_file.empty() &&
+      (save_now_ || std::chrono::steady_clock::now() >= next_save_)) {
+    SaveState();
+  }
   const double t = executor_.robot_state().time;
   // A refused write is said and the robot goes on: the next sample supersedes it.
   if (t >= next_state_) {
@@ -431,6 +453,33 @@ void ExecutorServer::Tick() {
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: " << e.what() << '\n';
     }
+  }
+}
+
+void ExecutorServer::Restore(const SavedExecutorState& saved) {
+  event_count_ = saved.event_count;
+  since_ns_ = saved.since_ns;
+  handled_ns_ = saved.last_command_ns;
+  executor_.RestoreStarted(saved.started, saved.active);
+  SaveState();
+}
+
+void ExecutorServer::SaveState() {
+  if (options_.state_file.empty()) return;
+  save_now_ = false;
+  next_save_ = std::chrono::steady_clock::now() + options_.state_save_period;
+  SavedExecutorState s;
+  s.event_count = event_count_;
+  s.started = executor_.started();
+  s.active = executor_.active_id();
+  s.simulator = simulator_.SaveState();
+  s.since_ns = since_ns_;
+  s.last_command_ns = handled_ns_;
+  try {
+    SaveExecutorState(options_.state_file, s);
+  } catch (const std::exception& e) {
+    // The robot goes on; the next save may succeed.
+    std::cerr << "jig-executor: " << e.what() << '\n';
   }
 }
 
