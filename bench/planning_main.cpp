@@ -377,7 +377,7 @@ Scenario WallCut(const world::Scene& scene) {
                {{"size", Num(body.x()) + " " + Num(body.y()) + " " + Num(body.z())}});
          f.Add("RotaryCutTool", "Bit", core::FrameRef::Link("gripper_tcp"),
                tcp.Inverse() * bit_world,
-               {{"radius", "0.004"}, {"length", "0.05"}, {"depth", Num(depth)}, {"axis", "0 0 1"}});
+               {{"length", "0.05"}, {"depth", Num(depth)}, {"axis", "0 0 1"}});
          f.Add("PlanarPath", "Tri", core::FrameRef::World(), path,
                {{"points", "-0.15 -0.1 0; 0.15 -0.1 0; 0 0.16 0"},
                 {"closed", "1"},

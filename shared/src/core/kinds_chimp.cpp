@@ -111,9 +111,21 @@ class GraspCylinder final : public KindBase {
       return tsr;
     };
     // A TSR translates before it rotates, so a radial line exists only at one
-    // angle: the approach is the straight line of the nominal (angle 0) grasp,
-    // free to slide along the axis like the others.
-    Tsr approach = FixedTsr(Pose::Identity(), GripperAt(grasp));
+    // angle: the approach is the straight line at the angle the gripper is at
+    // (where it reached the pregrasp ring), clamped to the roll range, else at
+    // the nominal angle 0; free to slide along the axis like the others.
+    // The angle is read from where the gripper points (at the axis), which holds
+    // at any standoff, on the axis too.
+    double roll = 0;
+    if (context.gripper_in_world && half_roll > 0) {
+      const Eigen::Vector3d z =
+          (context.fixture_in_world.Inverse() * *context.gripper_in_world).orientation *
+          Eigen::Vector3d::UnitZ();
+      if (z.head<2>().norm() > 1e-6) {
+        roll = std::clamp(std::atan2(-z.y(), -z.x()), -half_roll, half_roll);
+      }
+    }
+    Tsr approach = FixedTsr(Pose::FromXyzRpy(0, 0, 0, 0, 0, roll), GripperAt(grasp));
     approach.bounds.row(0) << 0, pregrasp - grasp;
     approach.bounds.row(2) << -half_slide, half_slide;
 
@@ -121,8 +133,8 @@ class GraspCylinder final : public KindBase {
         MakeConstraint("pregrasp", "gripper at the pregrasp standoff, pointing at the axis",
                        ring(pregrasp), context, subject),
         MakeConstraint("approach",
-                       "straight line from pregrasp to grasp standoff (angle 0), pointing at the "
-                       "axis",
+                       "straight line from pregrasp to grasp standoff at the gripper's angle "
+                       "about the axis (0 when unknown), pointing at the axis",
                        approach, context, subject, /*usable_along=*/true),
         MakeConstraint("grasp", "gripper at the grasp standoff, pointing at the axis", ring(grasp),
                        context, subject),
@@ -469,10 +481,13 @@ class RotaryCutTool final : public KindBase {
             "RotaryCutTool",
             "a spinning cutting bit (drill) from the fixture origin along axis; usually "
             "parented to a gripper link",
-            {NumberSpec("radius", 0.005, "bit radius (m, > 0)"),
-             NumberSpec("length", 0.05, "bit length from the fixture origin to the tip (m, > 0)"),
+            // No radius: the path is the bit's centre line and the bit is not
+            // collision checked (it is in the surface while it cuts), so nothing
+            // would read one.
+            {NumberSpec("length", 0.05, "bit length from the fixture origin to the tip (m, > 0)"),
              NumberSpec("depth", 0.01,
-                        "how deep the bit cuts past the surface, for cut planners (m, >= 0)"),
+                        "how deep the bit cuts past the surface: a path it follows is no "
+                        "deeper (m, >= 0)"),
              VectorSpec("axis", Eigen::Vector3d::UnitZ(),
                         "bit axis in the fixture frame (normalised; not zero)")}) {}
 
@@ -480,8 +495,9 @@ class RotaryCutTool final : public KindBase {
 
   Pose SubjectFrame(const Fixture& f) const override { return Tip(f); }
 
+  std::optional<double> CutDepth(const Fixture& f) const override { return Number(f, "depth"); }
+
   void Validate(const Fixture& f) const override {
-    RequirePositive(f, "radius");
     RequirePositive(f, "length");
     RequireNonNegative(f, "depth");
     RequireDirection(f, "axis");

@@ -73,6 +73,8 @@ bool IsAngular(int coordinate) { return coordinate >= 3; }
 // How far past a PlanarPath's surface (along its normal) a tool may be and still
 // follow its segments at that depth (a cut after the approach pushed the bit in).
 constexpr double kMaxPathDepth = 0.1;  // m
+// How far past its depth a cutting tool may be (IK stops within a millimetre).
+constexpr double kCutDepthTolerance = 1e-3;  // m
 // The baselines plan a turn of more than this in pieces: a wrapped angle cannot
 // tell a full turn from none.
 constexpr double kMaxBaselinePiece = M_PI / 2;  // rad
@@ -284,6 +286,8 @@ struct Planner::Search {
       context.fixture_in_world_of = [&all, links](const std::string& name) {
         return core::ResolveInWorld(name, all, links);
       };
+      // A grasp's approach is the line at the roll the gripper reached its pregrasp at.
+      context.gripper_in_world = Tip(q);
       const auto constraints = KindOf(f).Constraints(f, context);
       std::string names;
       for (const auto& c : constraints) {
@@ -420,6 +424,20 @@ struct Planner::Search {
         // A path is followed at the depth the tool is at (past the surface, where
         // the approach pushed it): both regions move along the surface normal.
         const double depth = out.along.Coordinates(Tip(q))[2];
+        // A cutting tool follows a path no deeper past the surface than it cuts.
+        const std::string tool =
+            along->subject.rfind("fixture:", 0) == 0 ? along->subject.substr(8) : "";
+        const auto tool_it = fixtures().find(tool);
+        if (tool_it != fixtures().end() && !tool_it->second.deleted) {
+          const std::optional<double> cut = KindOf(tool_it->second).CutDepth(tool_it->second);
+          if (cut && -depth > *cut + kCutDepthTolerance) {
+            Fail(Status::kUnreachable, step,
+                 StepName(step) + ": " + tool + " is " + Fmt(1e3 * -depth, 1) + " mm past " +
+                     s.along.fixture + "'s surface; it cuts at most " + Fmt(1e3 * *cut, 1) +
+                     " mm (its depth)");
+            return std::nullopt;
+          }
+        }
         if (std::abs(depth) <= kMaxPathDepth) {
           const core::Pose shift = core::Pose::FromXyzRpy(0, 0, depth, 0, 0, 0);
           out.along.origin = out.along.origin * shift;
@@ -705,7 +723,6 @@ struct Planner::Search {
                                 std::chrono::duration<double>(p.options_.detour_budget_s)));
     const std::string along = request.steps[step].along.ToString();
     auto fail = [&](const std::string& why) {
-      std::fprintf(stderr, "DBG detour fail step %d: %s\n", step, why.c_str());
       deepest = before;
       Fail(TimedOut() ? Status::kTimeout : Status::kUnreachable, step,
            collision + ", and no way around on the manifold was found (" + why + ")");
@@ -774,8 +791,6 @@ struct Planner::Search {
       }
     }
     deepest = before;
-    std::fprintf(stderr, "DBG detour ok step %d: %zu waypoints in %.1f ms\n", step, out.size(),
-                 1e3 * std::chrono::duration<double>(Clock::now() - started).count());
     return out;
   }
 

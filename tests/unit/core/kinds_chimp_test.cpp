@@ -140,6 +140,39 @@ TEST(GraspCylinderTest, RollRangeLimitsTheTurnAboutTheAxis) {
   EXPECT_FALSE(grasp.Contains(Gripper(0, 0.01, 0)));
 }
 
+TEST(GraspCylinderTest, ApproachIsTheRadialLineAtTheGrippersRoll) {
+  // roll_range 1 rad: the pregrasp ring from -0.5 to 0.5 rad about the axis.
+  const Fixture f =
+      MakeFixture("GraspCylinder", "G1",
+                  {{"roll_range", "1"}, {"grasp_offset", "0.03"}, {"pregrasp_offset", "0.15"}});
+  const Pose fixture = Pose::FromXyzRpy(1, 2, 0.5, 0.3, 0, 0);
+  auto approach = [&](std::optional<Pose> gripper) {
+    ConstraintContext context = ContextAt(fixture);
+    context.gripper_in_world = gripper;
+    return Find(ConstraintsOf(f, context), "approach").tsr;
+  };
+  // The gripper at the pregrasp ring at 0.4 rad: the approach is the line at 0.4 rad.
+  const Tsr at = approach(fixture * Gripper(0.4, 0, 0.15));
+  for (double d : {0.03, 0.09, 0.15}) EXPECT_TRUE(at.Contains(fixture * Gripper(0.4, 0, d))) << d;
+  EXPECT_FALSE(at.Contains(fixture * Gripper(0, 0, 0.09)));
+  // Beyond the roll range: clamped to its end (0.5 rad).
+  const Tsr clamped = approach(fixture * Gripper(1.2, 0, 0.15));
+  EXPECT_TRUE(clamped.Contains(fixture * Gripper(0.5, 0, 0.09)));
+  EXPECT_FALSE(clamped.Contains(fixture * Gripper(1.2, 0, 0.09)));
+  // Without a gripper pose, and for a cylinder without roll range: angle 0.
+  EXPECT_TRUE(approach(std::nullopt).Contains(fixture * Gripper(0, 0, 0.09)));
+  ConstraintContext context = ContextAt(fixture);
+  context.gripper_in_world = fixture * Gripper(0.4, 0, 0.15);
+  const Tsr nominal =
+      Find(ConstraintsOf(MakeFixture("GraspCylinder", "G2",
+                                     {{"grasp_offset", "0.03"}, {"pregrasp_offset", "0.15"}}),
+                         context),
+           "approach")
+          .tsr;
+  EXPECT_TRUE(nominal.Contains(fixture * Gripper(0, 0, 0.09)));
+  EXPECT_FALSE(nominal.Contains(fixture * Gripper(0.4, 0, 0.09)));
+}
+
 // ---------------------------------------------------------------------------
 // Axis
 
@@ -449,8 +482,10 @@ TEST(BoxTest, InsideIsTheVolumeInAnyOrientation) {
 
 TEST(RotaryCutToolTest, TipIsAtTheEndOfTheBitAnySpin) {
   const Fixture f = MakeFixture("RotaryCutTool", "Drill", {{"length", "0.1"}, {"axis", "1 0 0"}});
-  EXPECT_EQ(std::get<double>(f.params.at("radius")), 0.005);
   EXPECT_EQ(std::get<double>(f.params.at("depth")), 0.01);
+  EXPECT_EQ(Registry().Get("RotaryCutTool").CutDepth(f), 0.01);
+  EXPECT_EQ(Registry().Get("GraspCylinder").CutDepth(MakeFixture("GraspCylinder", "G", {})),
+            std::nullopt);
   const Constraint tip = Find(ConstraintsOf(f, ContextAt(Pose::Identity())), "tip");
   EXPECT_EQ(tip.subject, "fixture:Drill");
   // Tip frame: z along the bit (fixture x).
@@ -459,8 +494,9 @@ TEST(RotaryCutToolTest, TipIsAtTheEndOfTheBitAnySpin) {
   EXPECT_TRUE(tip.tsr.Contains(tip_frame * Pose::FromXyzRpy(0, 0, 0, 0, 0, 2)));
   EXPECT_FALSE(tip.tsr.Contains(tip_frame * Pose::FromXyzRpy(0, 0, 0.01, 0, 0, 0)));
   EXPECT_FALSE(tip.tsr.Contains(tip_frame * Pose::FromXyzRpy(0, 0, 0, 0.1, 0, 0)));
-  ExpectRefused("RotaryCutTool", {}, {{"radius", "0"}},
-                "RotaryCutTool 'F1': radius must be > 0 (got 0)");
+  // No radius: nothing would read it.
+  ExpectRefused("RotaryCutTool", {}, {{"radius", "0.004"}},
+                "RotaryCutTool 'F1': unknown parameter 'radius' (known: axis, depth, length)");
   ExpectRefused("RotaryCutTool", {}, {{"length", "-1"}},
                 "RotaryCutTool 'F1': length must be > 0 (got -1)");
   ExpectRefused("RotaryCutTool", {}, {{"depth", "-0.001"}},

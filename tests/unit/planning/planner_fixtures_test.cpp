@@ -1,4 +1,4 @@
-// The planner's reading of Vector, PlanarPath, RotaryCutTool and Box fixtures,
+// The planner's reading of GraspCylinder, Vector, PlanarPath, RotaryCutTool and Box fixtures,
 // and full turns of wheel valves.
 #include <gtest/gtest.h>
 #include <jig/core/fixture_store.h>
@@ -62,6 +62,46 @@ TEST(PlannerFixturesTest, VectorLiftsTheGripperFromWhereItIs) {
     EXPECT_LT((d - d.dot(up) * up).norm(), 2e-3);  // on the line
   }
   EXPECT_EQ(r.segments[2].tags[0].name, "V");
+}
+
+TEST(PlannerFixturesTest, ApproachesAGraspAtTheRollItsPregraspWasReachedAt) {
+  // A bar 1 m ahead whose angle 0 is on its far side, out of reach: any roll
+  // about it is allowed, so the gripper comes from the robot's side, and the
+  // approach is the radial line at that roll.
+  Store s;
+  const core::Pose bar{
+      Eigen::Vector3d(1.0, -0.2, 1.0),
+      Columns(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitY())};
+  s.Add("GraspCylinder", "G", core::FrameRef::World(), bar,
+        {{"radius", "0.02"},
+         {"length", "0.2"},
+         {"pregrasp_offset", "0.12"},
+         {"roll_range", "360deg"}});
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
+  plan::PlanResult r =
+      planner.Plan(Request("Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
+                           "Plan(along=G.approach, to=G.pregrasp)"),
+                   s.all(), Home());
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
+  ASSERT_EQ(r.segments.size(), 3u);
+  auto in_bar = [&](const Eigen::VectorXd& q) { return bar.Inverse() * TcpPose(q); };
+  const core::Pose pregrasp = in_bar(r.segments[1].waypoints.front());
+  const double roll = std::atan2(pregrasp.position.y(), pregrasp.position.x());
+  EXPECT_GT(std::abs(roll), 1.0);  // not the nominal angle 0
+  const Eigen::Vector3d radial(std::cos(roll), std::sin(roll), 0);
+  for (int k : {1, 2}) {
+    for (const auto& q : r.segments[k].waypoints) {
+      const core::Pose p = in_bar(q);
+      // On the radial line at the pregrasp's roll, pointing at the axis, same orientation.
+      EXPECT_LT((p.position - p.position.dot(radial) * radial).norm(), 2e-3);
+      EXPECT_LT((p.orientation * Eigen::Vector3d::UnitZ() + radial).norm(), 2e-3);
+      EXPECT_LT(p.orientation.angularDistance(pregrasp.orientation), 2e-3);
+    }
+  }
+  // In to the axis (grasp_offset 0) and back out to the pregrasp standoff.
+  EXPECT_LT(in_bar(r.segments[1].waypoints.back()).position.norm(), 1e-3);
+  EXPECT_NEAR(in_bar(r.segments[2].waypoints.back()).position.norm(), 0.12, 1e-3);
 }
 
 TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {
@@ -141,6 +181,20 @@ TEST(PlannerFixturesTest, CutsATriangleWithTheBitOfAHeldDrill) {
         d.path.orientation.inverse() * (TcpPose(q, base).orientation * Eigen::Vector3d::UnitZ());
     EXPECT_LT((axis - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
   }
+}
+
+TEST(PlannerFixturesTest, ABitFollowsAPathNoDeeperThanItCuts) {
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));  // known to be free
+  planner.SetBase(core::Pose::FromXyzRpy(-0.3, 0, 0, 0, 0, 0));
+  Drill d = DrillAndTriangle();
+  // The approach pushes the bit 15 mm in; this bit cuts 10 mm deep.
+  d.fixtures.at("Bit").params.at("depth") = 0.01;
+  const plan::PlanResult r = planner.Plan(Request(kCut), d.fixtures, Home());
+  EXPECT_EQ(r.status, plan::PlanResult::Status::kUnreachable);
+  EXPECT_EQ(r.failed_step, 2);
+  EXPECT_EQ(r.reason,
+            "step 3: Bit is 15.0 mm past Tri's surface; it cuts at most 10.0 mm (its depth)");
 }
 
 TEST(PlannerFixturesTest, ABoxAttachedToTheGripperIsPartOfTheRobot) {

@@ -41,6 +41,9 @@ struct ConstraintContext {
   std::function<Pose(const std::string& fixture)> fixture_in_world_of;
   /** Live fixtures by name (for kinds that read another fixture's parameters). */
   const FixtureMap* fixtures = nullptr;
+  /** Where the gripper is now, when the caller knows (a planner at the start of
+   * a step): a GraspCylinder's `approach` is the radial line at the roll it is at. */
+  std::optional<Pose> gripper_in_world;
 };
 
 /** A kind of fixture: typed parameters, validation and named constraints. */
@@ -85,6 +88,9 @@ class FixtureKind {
   /** A path on a surface, followed at the depth the tool is at (past the surface,
    * where an approach pushed it). */
   virtual bool follows_at_tool_depth() const { return false; }
+  /** m: how deep a cutting tool cuts past a surface (a path it follows past the
+   * surface must be no deeper); nullopt for a fixture that is not a cutting tool. */
+  virtual std::optional<double> CutDepth(const Fixture&) const { return std::nullopt; }
 };
 
 /** The set of known fixture kinds. */
@@ -99,8 +105,10 @@ class KindRegistry {
    *   cylinder axis), y along the cylinder axis (+fixture z), x = y cross z. At
    *   angle 0 the gripper is on the fixture's +x side. `pregrasp`/`grasp` allow
    *   roll_range about the axis and slide_range along it; `approach` is the
-   *   straight line of the angle-0 grasp from pregrasp to grasp standoff (a TSR
-   *   cannot hold a radial line at every angle), free to slide like the others.
+   *   straight line from pregrasp to grasp standoff at the angle the gripper is
+   *   at (ConstraintContext::gripper_in_world, clamped to roll_range; angle 0
+   *   when unknown: a TSR cannot hold a radial line at every angle), free to
+   *   slide like the others.
    * - Axis: the axis is the normal of the plane fitted to `points`
    *   (right-handed along their order, see FitPlane) through `center`
    *   projected on that plane; angles are about it, 0 = the target's current
@@ -113,7 +121,8 @@ class KindRegistry {
    *   Path arcs: the subject turns with the arc (x radial outwards, z along the
    *   arc normal, right-handed along start, midpoint, end).
    * - RotaryCutTool: bit from the origin along `axis`; `tip` is the tip frame
-   *   (z along the bit, any spin), subject fixture:<itself>. */
+   *   (z along the bit, any spin), subject fixture:<itself>; a path it follows
+   *   past a surface is no deeper than its `depth` (CutDepth). */
   static const KindRegistry& Builtin();
 
   void Add(std::unique_ptr<FixtureKind> kind);
