@@ -86,7 +86,9 @@ const std::vector<Client::Command>& Client::Commands() {
       {"wait plan", "wait plan [ID] [timeout=S]",
        "Waits for the result of plan ID (default: the last sent).", &Client::WaitPlan,
        Needs::kPlanning, C::kPlan},
-      {"wizard", "wizard valve|hinge GRASP AXIS | pick GRASP LIFT [DROP] | cut PATH APPROACH",
+      {"wizard",
+       "wizard valve GRASP AXIS | hinge GRASP LATCH HINGE | pick GRASP LIFT [DROP] | cut PATH "
+       "APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it.",
        &Client::Wizard, Needs::kPlanning},
       {"execute", "execute PLAN [step=K]",

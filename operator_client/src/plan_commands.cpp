@@ -185,9 +185,12 @@ bool Client::Wizard(Call& call) {
     }
   };
   try {
-    if (kind == "valve" || kind == "hinge") {
+    if (kind == "valve") {
       need(4, 4, "GRASP AXIS");
       pending_ = plan::TurnSteps(w[2], w[3], fixtures);
+    } else if (kind == "hinge") {
+      need(5, 5, "GRASP LATCH HINGE");
+      pending_ = plan::HingeSteps(w[2], w[3], w[4], fixtures);
     } else if (kind == "pick") {
       need(4, 5, "GRASP LIFT [DROP]");
       pending_ = plan::PickSteps(w[2], w[3], w.size() == 5 ? w[4] : "", fixtures);

@@ -96,6 +96,24 @@ std::vector<PlanStep> TurnSteps(const std::string& grasp, const std::string& axi
   return steps;
 }
 
+std::vector<PlanStep> HingeSteps(const std::string& grasp, const std::string& latch,
+                                 const std::string& hinge, const core::FixtureMap& fixtures) {
+  RequireGraspable(fixtures, grasp);
+  const auto turns = [](const core::FixtureKind& k) { return k.turns_subject(); };
+  RequireTrait(fixtures, "LATCH", latch, turns, "turns nothing", "kinds that turn");
+  RequireTrait(fixtures, "HINGE", hinge, turns, "turns nothing", "kinds that turn");
+  if (latch == hinge) {
+    throw std::invalid_argument("LATCH and HINGE are both '" + latch +
+                                "' (the handle's axis and the door's are two fixtures)");
+  }
+  std::vector<PlanStep> steps = GraspSteps(grasp);
+  steps.push_back(Along(latch, "initial_to_goal", latch, "goal"));
+  // The door swung with the handle held turned.
+  steps.push_back(Along(hinge, "initial_to_goal", hinge, "goal"));
+  steps.push_back(Along(grasp, "approach", grasp, "pregrasp"));
+  return steps;
+}
+
 std::vector<PlanStep> PickSteps(const std::string& grasp, const std::string& lift,
                                 const std::string& drop, const core::FixtureMap& fixtures) {
   RequireGraspable(fixtures, grasp);

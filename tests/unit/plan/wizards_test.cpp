@@ -37,6 +37,24 @@ TEST(WizardsTest, TurnsAValveAsThePaperDoes) {
   EXPECT_EQ(Text(LeverValveSteps()), Text(TurnSteps("Handle", "Valve", {})));
 }
 
+TEST(WizardsTest, OpensADoorByItsHandleThenItsHinge) {
+  core::FixtureMap door = LeverValveStore().all();
+  EXPECT_EQ(Text(HingeSteps("Handle", "Valve", "Hinge", door)),
+            "Plan(to=Handle.pregrasp); Plan(along=Handle.approach, to=Handle.grasp); "
+            "Plan(along=Valve.initial_to_goal, to=Valve.goal); "
+            "Plan(along=Hinge.initial_to_goal, to=Hinge.goal); "
+            "Plan(along=Handle.approach, to=Handle.pregrasp)");
+  EXPECT_THROW_MESSAGE(HingeSteps("Handle", "Valve", "Valve", door),
+                       "LATCH and HINGE are both 'Valve' (the handle's axis and the door's are "
+                       "two fixtures)");
+  EXPECT_THROW_MESSAGE(HingeSteps("Handle", "Valve", "Handle", door),
+                       "HINGE 'Handle' is a GraspCylinder, which turns nothing (kinds that turn: "
+                       "Axis)");
+  EXPECT_THROW_MESSAGE(HingeSteps("Handle", "Handle", "Valve", door),
+                       "LATCH 'Handle' is a GraspCylinder, which turns nothing (kinds that turn: "
+                       "Axis)");
+}
+
 TEST(WizardsTest, LeavesFixturesItHasNotSeenToThePlanner) {
   EXPECT_EQ(TurnSteps("G", "A", {}).size(), 4u);
   EXPECT_EQ(

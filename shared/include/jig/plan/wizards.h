@@ -17,11 +17,22 @@ namespace jig::plan {
  * fixture, e.g. "GRASP 'Lid' is a Box, which a gripper cannot hold (graspable:
  * GraspCylinder)". */
 
-/** Turning a valve or a hinge: to `grasp`'s pregrasp, in along its approach to the
- * grasp, along `axis`'s initial_to_goal to its goal, back out to the pregrasp.
+/** Turning a valve: to `grasp`'s pregrasp, in along its approach to the grasp,
+ * along `axis`'s initial_to_goal to its goal, back out to the pregrasp.
  * @throws std::invalid_argument when `grasp` is not graspable or `axis` turns nothing. */
 std::vector<PlanStep> TurnSteps(const std::string& grasp, const std::string& axis,
                                 const core::FixtureMap& fixtures);
+
+/** Opening a door: to the handle's `grasp` pregrasp, in along its approach, the
+ * handle turned along `latch`'s initial_to_goal to its goal, then, still holding
+ * it turned, the door swung about its hinge along `hinge`'s initial_to_goal to
+ * its goal, and back out along the grasp's approach to its pregrasp. `hinge`
+ * turns the grasp too (its target is `grasp`): the planner carries the handle
+ * where the latch turn left it.
+ * @throws std::invalid_argument when `grasp` is not graspable, `latch` or `hinge`
+ *         turns nothing, or both are the same fixture. */
+std::vector<PlanStep> HingeSteps(const std::string& grasp, const std::string& latch,
+                                 const std::string& hinge, const core::FixtureMap& fixtures);
 
 /** Picking up: to `grasp`'s pregrasp, in to the grasp, along `lift` (a Vector) to its
  * end; with a `drop` (not empty), then into that box.
