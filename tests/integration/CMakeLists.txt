@@ -85,6 +85,7 @@ target_link_libraries(jig_teleprog_dds_tests PRIVATE jig_test_harness jig::dds j
 add_dependencies(jig_teleprog_dds_tests jig jig-executor)
 jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 229 integration 60
   ADuplicateCommandDeliveryNeverMovesTheRobotTwice)
-# TeleprogTest.DISABLED_TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError does not
-# pass yet (no command crosses the acoustic link); run it by hand with
-# --gtest_also_run_disabled_tests.
+# The bolting task across the acoustic link takes one to two minutes of 10 kbit/s and 5 s
+# each way (its script gives up after 210 s).
+jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 230 "integration;link" 400
+  TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError)

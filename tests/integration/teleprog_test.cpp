@@ -111,10 +111,7 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
 // The bolting task across the acoustic link: the insertion into the hole the model has
 // 8 mm wrong fails at the remote site, the report crosses back, the operator winds back,
 // moves the hole's fixture and resumes, and the task ends with the truth as planned.
-// Disabled: it does not pass yet. With static discovery the site matches after 5 s, but
-// none of the station's 53 commands reaches it across the link (the site logs "0 commands
-// delivered"); on loopback the same processes finish the task.
-TEST(TeleprogTest, DISABLED_TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) {
+TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("teleprog_acoustic");
   link::HarnessOptions options;

@@ -17,6 +17,26 @@ constexpr std::uint8_t kHeartbeat = 0x07;
 constexpr std::uint8_t kInfoDst = 0x0e;
 constexpr std::uint8_t kStatistics = 0x80;  // eProsima's vendor-specific submessage
 constexpr std::uint8_t kEprosima[2] = {0x01, 0x0f};
+constexpr std::uint8_t kPad = 0x01;
+// The statistics submessage: its header and the 56 bytes Fast DDS' UDP transport fills in.
+constexpr std::uint32_t kStatisticsSize = 4 + 56;
+constexpr std::uint32_t kPadSize = 4;
+
+// Fast DDS' UDP transport takes a datagram whose byte kStatisticsSize from its end is
+// kStatistics for one that ends in a statistics submessage, and writes the destination,
+// a time stamp and counters over its last 56 bytes. Once the submessage is removed, the
+// byte there belongs to the content (a command's float did it: the site read a garbled
+// command and never got it again). PAD submessages, which every receiver skips, move the
+// end until that byte is something else; one in 256 datagrams carries 4 bytes more.
+std::uint32_t PadPastStatisticsCheck(std::uint8_t* out, std::uint32_t length, std::uint32_t room) {
+  while (length >= kHeaderSize + kStatisticsSize && out[length - kStatisticsSize] == kStatistics &&
+         length + kPadSize <= room) {
+    const std::uint8_t pad[kPadSize] = {kPad, 0x01, 0, 0};
+    std::memcpy(out + length, pad, kPadSize);
+    length += kPadSize;
+  }
+  return length;
+}
 
 std::uint32_t Read32(const std::uint8_t* p, bool little) {
   return little ? (std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
@@ -110,7 +130,7 @@ std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, s
     const std::uint32_t body = at + 4;
     if (body + len > size) return size;  // not ours to judge: passed on as it came
     if (id == kStatistics && eprosima && body + len == size) {
-      length = at;
+      length = PadPastStatisticsCheck(out, at, size);
       break;
     }
     if (id == kInfoDst && len >= 12) {

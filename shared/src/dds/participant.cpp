@@ -105,6 +105,9 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
 namespace {
 
 constexpr const char* kLinkFlowController = "jig.link";
+// Fast DDS' static EDP property naming the format of the endpoint announcements.
+constexpr const char* kStaticEdpFormatProperty = "dds.discovery.static_edp.exchange_format";
+constexpr const char* kStaticEdpFormat = "v1_Reduced";
 // Statuses the executor's writer holds on a shaped link.
 constexpr int kLinkDepth = 4;
 
@@ -222,6 +225,13 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
     builtin.discovery_config.use_STATIC_EndpointDiscoveryProtocol = true;
     builtin.discovery_config.static_edp_xml_config(
         ("data://" + options.static_endpoints_xml).c_str());
+    // Static EDP announces every local endpoint as a property of the participant's
+    // DATA(p). In the long format (56 bytes each) a client's twenty endpoints pushed it
+    // past one datagram of a shaped link, and Fast DDS 2.9 sends a fragmented DATA(p)
+    // only once, never at the periodic announcements: that one copy was lost in the
+    // burst of announcements at start, so the remote site never learnt of the station's
+    // command writer. The reduced format (about 24 bytes each) keeps it in one datagram.
+    qos.properties().properties().emplace_back(kStaticEdpFormatProperty, kStaticEdpFormat);
   }
   builtin.discovery_config.leaseDuration = Seconds(lease_s);
   builtin.discovery_config.leaseDuration_announcementperiod = Seconds(announce_s);

@@ -67,6 +67,40 @@ TEST(LinkFilterTest, RemovesTheStatisticsSubmessage) {
   EXPECT_EQ(out, plain);
 }
 
+// Fast DDS' UDP transport writes its statistics over the last 56 bytes of any datagram
+// whose byte 60 from the end is 0x80: once the submessage is gone, that byte is content.
+TEST(LinkFilterTest, PadsADatagramThatFastDdsWouldTakeForOneEndingInStatistics) {
+  LinkFilter filter(2.5);
+  Bytes m = Header();
+  InfoDst(&m, 1);
+  // A DATA whose payload has 0x80 exactly 60 bytes before the end of the datagram.
+  m.insert(m.end(), {0x15, 0x01, 64, 0});
+  m.insert(m.end(), 64, 0x11);
+  m[m.size() - 60] = 0x80;
+  const Bytes plain = m;
+  Statistics(&m);
+  Bytes out;
+  const auto n = Pass(filter, m, LinkFilter::Clock::now(), &out);
+  ASSERT_EQ(n, plain.size() + 4);
+  EXPECT_TRUE(std::equal(plain.begin(), plain.end(), out.begin()));
+  EXPECT_EQ(Bytes(out.end() - 4, out.end()), (Bytes{0x01, 0x01, 0, 0}));  // PAD, no body
+  EXPECT_NE(out[out.size() - 60], 0x80);
+  // Content that puts 0x80 where the PAD's shift lands too: padded again.
+  Bytes twice = plain;
+  twice[twice.size() - 56] = 0x80;
+  const Bytes plain_twice = twice;
+  Statistics(&twice);
+  EXPECT_EQ(Pass(filter, twice, LinkFilter::Clock::now(), &out), plain_twice.size() + 8);
+  EXPECT_NE(out[out.size() - 60], 0x80);
+  // Without 0x80 there nothing is added.
+  Bytes clean = plain;
+  clean[clean.size() - 60] = 0x11;
+  const Bytes plain_clean = clean;
+  Statistics(&clean);
+  EXPECT_EQ(Pass(filter, clean, LinkFilter::Clock::now(), &out), plain_clean.size());
+  EXPECT_EQ(out, plain_clean);
+}
+
 TEST(LinkFilterTest, SendsARepeatedAckNackOncePerIntervalAndEveryNewOne) {
   LinkFilter filter(2.5);
   Bytes m = Header();

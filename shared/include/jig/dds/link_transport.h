@@ -26,7 +26,10 @@ struct LinkCounters {
 
 /** What goes out of a participant on a shaped link, datagram by datagram:
  *  - Debian's Fast DDS adds a 60-byte statistics submessage to every datagram, which only
- *    Fast DDS' statistics module reads: it is removed.
+ *    Fast DDS' statistics module reads: it is removed. Fast DDS' UDP transport then still
+ *    looks 60 bytes before the end for that submessage's id (0x80) and, finding it in what is
+ *    left, would write its statistics over the last 56 bytes: such a datagram gets 4-byte
+ *    PAD submessages appended until that byte is another.
  *  - A reliable reader repeats a preemptive ACKNACK every 70 ms until the writer's first
  *    heartbeat arrives, and the writer answers each one with a heartbeat; discovery's
  *    endpoints repeat heartbeats every second and answer every ACKNACK, and neither can be
