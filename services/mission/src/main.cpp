@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "bolts_mission.h"
 #include "mission_runner.h"
 #include "processes.h"
 
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
   CLI::App app(kDescription, "jig-mission");
   app.footer(kFooter);
   app.add_option("SCENARIO", scenario,
-                 "valve (default), door, debris, wall, or a scenario directory");
+                 "valve (default), door, debris, wall, bolts (teleprogramming across the acoustic\n"
+                 "link), or a scenario directory");
   app.add_option_function<std::string>(
          "--operators",
          [&](const std::string& v) {
@@ -151,6 +153,20 @@ int main(int argc, char** argv) {
   app.add_flag("--no-record", no_record, "do not record the run")->excludes(record_option);
   if (const auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
 
+  // A teleprogramming scenario (bolts) is the remote site and one station across its link.
+  const std::string dir = scenario.find('/') == std::string::npos
+                              ? std::string(JIG_CONFIG_DIR) + "/scenarios/" + scenario
+                              : scenario;
+  if (jig::mission::IsTeleprogScenario(dir)) {
+    if (options.domain < 0) options.domain = 200 + static_cast<int>(std::random_device{}() % 30);
+    jig::mission::CatchStopSignals();
+    try {
+      return jig::mission::RunBoltsMission(dir, options);
+    } catch (const std::exception& e) {
+      std::cerr << "jig-mission: " << e.what() << "\n";
+      return 1;
+    }
+  }
   std::optional<jig::mission::MissionSetup> setup;
   try {
     setup = jig::mission::MissionSetup::Load(scenario, JIG_CONFIG_DIR, model_errors);
