@@ -1,3 +1,7 @@
+#include <jig/dds/teleprog_ack_conversion.h>
+#include <jig/dds/teleprog_channel.h>
+#include <jig/dds/teleprog_command_conversion.h>
+#include <jig/dds/teleprog_sample_conversion.h>
 #include <jig/dds/topics.h>
 #include <jig/idl/activityPubSubTypes.h>
 #include <jig/idl/chatPubSubTypes.h>
@@ -5,6 +9,7 @@
 #include <jig/idl/factPubSubTypes.h>
 #include <jig/idl/fixturePubSubTypes.h>
 #include <jig/idl/planningPubSubTypes.h>
+#include <jig/idl/teleprogPubSubTypes.h>
 #include <jig/idl/truthPubSubTypes.h>
 #include <jig/idl/worldPubSubTypes.h>
 #include <jig/recorder/recorded_topics.h>
@@ -71,10 +76,21 @@ const std::vector<RecordedTopic>& RecordedTopics() {
                                               dds::ExecutorStatusReaderQos(),
                                               dds::ExecutorStatusWriterQos()),
       Topic<idl::ChatMsgPubSubType>(dds::kChatTopic, dds::ChatReaderQos(), dds::ChatWriterQos()),
-      Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(),
-                                    dds::FactsWriterQos()),
+      Topic<idl::FactMsgPubSubType>(dds::kFactsTopic, dds::FactsReaderQos(), dds::FactsWriterQos()),
       Topic<idl::TaskTruthMsgPubSubType>(dds::kTruthTopic, dds::TruthReaderQos(),
                                          dds::TruthWriterQos(), false, dds::kTruthPartition),
+      Topic<idl::TeleCommandMsgPubSubType>(dds::kTeleprogCommandsTopic,
+                                           dds::TeleprogReaderQos(dds::kTeleprogCommandsTopic),
+                                           dds::TeleprogWriterQos(dds::kTeleprogCommandsTopic)),
+      Topic<idl::TeleControlMsgPubSubType>(dds::kTeleprogControlTopic,
+                                           dds::TeleprogReaderQos(dds::kTeleprogControlTopic),
+                                           dds::TeleprogWriterQos(dds::kTeleprogControlTopic)),
+      Topic<idl::TeleAckMsgPubSubType>(dds::kTeleprogAcksTopic,
+                                       dds::TeleprogReaderQos(dds::kTeleprogAcksTopic),
+                                       dds::TeleprogWriterQos(dds::kTeleprogAcksTopic)),
+      Topic<idl::TeleSampleMsgPubSubType>(dds::kTeleprogActualTopic,
+                                          dds::TeleprogReaderQos(dds::kTeleprogActualTopic),
+                                          dds::TeleprogWriterQos(dds::kTeleprogActualTopic)),
   };
   return topics;
 }

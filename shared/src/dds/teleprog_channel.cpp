@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace jig::dds {
@@ -76,6 +77,31 @@ std::string Guid(const SampleInfo& info) {
 }
 
 }  // namespace
+
+namespace {
+
+bool IsTeleprogTopic(const std::string& topic, bool* reliable) {
+  *reliable = topic != kTeleprogActualTopic;
+  if (topic == kTeleprogCommandsTopic || topic == kTeleprogControlTopic ||
+      topic == kTeleprogAcksTopic || topic == kTeleprogActualTopic) {
+    return true;
+  }
+  throw std::invalid_argument("not a teleprogramming topic (got '" + topic + "')");
+}
+
+}  // namespace
+
+DataReaderQos TeleprogReaderQos(const std::string& topic) {
+  bool reliable = true;
+  IsTeleprogTopic(topic, &reliable);
+  return reliable ? Reliable(DATAREADER_QOS_DEFAULT, -1) : Latest(DATAREADER_QOS_DEFAULT, -1);
+}
+
+DataWriterQos TeleprogWriterQos(const std::string& topic) {
+  bool reliable = true;
+  IsTeleprogTopic(topic, &reliable);
+  return reliable ? Reliable(DATAWRITER_QOS_DEFAULT, -1) : Latest(DATAWRITER_QOS_DEFAULT, -1);
+}
 
 std::string TeleprogStaticXml(const std::vector<std::string>& operators) {
   namespace ids = teleprog_ids;

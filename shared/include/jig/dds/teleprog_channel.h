@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <functional>
 #include <memory>
 #include <set>
@@ -30,6 +32,13 @@ constexpr std::int16_t kSiteControl = 12;
 constexpr std::int16_t kSiteAcks = 13;
 constexpr std::int16_t kSiteActual = 14;
 }  // namespace teleprog_ids
+
+/** The reader and writer QoS of teleprogramming topic `topic` (jig/teleprog_commands,
+ * _control, _acks: reliable, kept until taken; jig/teleprog_actual: the latest sample),
+ * without the user ids static discovery keys the channels' endpoints by (for the
+ * recorder and the replayer). @throws std::invalid_argument for another topic. */
+eprosima::fastdds::dds::DataReaderQos TeleprogReaderQos(const std::string& topic);
+eprosima::fastdds::dds::DataWriterQos TeleprogWriterQos(const std::string& topic);
 
 /** The participant name of the remote site (the executor). */
 inline constexpr const char* kTeleprogSiteName = "jig-executor";
