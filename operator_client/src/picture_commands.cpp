@@ -154,6 +154,13 @@ FixtureGlyph Glyph(const core::Fixture& f, const core::FixtureMap& all,
              points && std::holds_alternative<core::Points>(*points)) {
     g.shape = GlyphShape::kPath;
     for (const Vector3d& p : std::get<core::Points>(*points)) g.points.push_back(g.pose * p);
+    // A Path's arcs are drawn as arcs, not as chords between their points.
+    if (const auto* arcs = param("arcs");
+        arcs && std::holds_alternative<std::vector<double>>(*arcs)) {
+      for (const double i : std::get<std::vector<double>>(*arcs)) {
+        if (i >= 0) g.arcs.push_back(static_cast<std::size_t>(i));
+      }
+    }
     const auto* closed = param("closed");
     g.closed = closed && std::holds_alternative<double>(*closed) && std::get<double>(*closed) != 0;
   } else if (const auto* direction = param("direction"), *length = param("length");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "canvas.h"
 
@@ -45,13 +46,39 @@ std::vector<Vector3d> GlyphPoints(const FixtureGlyph& g) {
       points.push_back(g.pose * Vector3d(0, 0, g.length / 2));
       points.push_back(g.pose * Vector3d(0, 0, -g.length / 2));
       break;
-    case GlyphShape::kPath:
-      points.insert(points.end(), g.points.begin(), g.points.end());
+    case GlyphShape::kPath: {
+      const std::vector<Vector3d> line = PathLine(g);
+      points.insert(points.end(), line.begin(), line.end());
       break;
+    }
     case GlyphShape::kPoint:
       break;
   }
   return points;
+}
+
+// The arc from a through m to b, sampled (b included, a not), or false when the three points
+// are collinear (no circle passes through them).
+bool SampleArc(const Vector3d& a, const Vector3d& m, const Vector3d& b,
+               std::vector<Vector3d>& out) {
+  // The circumcentre of the triangle a m b, as the Path kind's constraints have it.
+  const Vector3d u = a - b, v = m - b, w = u.cross(v);
+  if (w.squaredNorm() < 1e-18) return false;
+  const Vector3d centre =
+      b + (u.squaredNorm() * v - v.squaredNorm() * u).cross(w) / (2 * w.squaredNorm());
+  const Vector3d normal = (m - a).cross(b - m).normalized();
+  const double radius = (a - centre).norm();
+  const Vector3d x = (a - centre) / radius;
+  const Vector3d y = normal.cross(x);
+  // Going round the normal (right-handed along a, m, b) meets m before b.
+  double sweep = std::atan2(y.dot(b - centre), x.dot(b - centre));
+  if (sweep <= 0) sweep += 2 * M_PI;
+  const int steps = std::max(2, static_cast<int>(std::ceil(sweep / (M_PI / 36))));
+  for (int i = 1; i <= steps; ++i) {
+    const double t = sweep * i / steps;
+    out.push_back(centre + radius * (std::cos(t) * x + std::sin(t) * y));
+  }
+  return true;
 }
 
 // The convex hull of 2-D points (Andrew's monotone chain), counterclockwise.
@@ -174,13 +201,14 @@ void DrawGlyph(cairo_t* cr, const SceneLayout& l, View view, const FixtureGlyph&
       break;
     }
     case GlyphShape::kPath: {
-      std::vector<Vector2d> points;
-      for (const Vector3d& p : g.points) points.push_back(l.Project(view, p));
+      std::vector<Vector2d> line;
+      for (const Vector3d& p : PathLine(g)) line.push_back(l.Project(view, p));
       SetColour(cr, colour);
       cairo_set_line_width(cr, 3);
-      Polygon(cr, points, g.closed);
+      Polygon(cr, line, g.closed);
       cairo_stroke(cr);
-      for (const Vector2d& p : points) Disc(cr, p, 3.5);
+      // A disc on each of the fixture's own points, arc midpoints included.
+      for (const Vector3d& p : g.points) Disc(cr, l.Project(view, p), 3.5);
       break;
     }
     case GlyphShape::kPoint:
@@ -215,6 +243,24 @@ void DrawLegend(cairo_t* cr, const SceneLayout& l, const SceneCounts& counts) {
 }
 
 }  // namespace
+
+std::vector<Vector3d> PathLine(const FixtureGlyph& g) {
+  std::vector<Vector3d> line;
+  if (g.points.empty()) return line;
+  const std::set<std::size_t> mids(g.arcs.begin(), g.arcs.end());
+  line.push_back(g.points.front());
+  std::size_t i = 0;
+  while (i + 1 < g.points.size()) {
+    if (mids.count(i + 1) > 0 && i + 2 < g.points.size() &&
+        SampleArc(g.points[i], g.points[i + 1], g.points[i + 2], line)) {
+      i += 2;
+    } else {
+      line.push_back(g.points[i + 1]);
+      i += 1;
+    }
+  }
+  return line;
+}
 
 Rgb RobotColour(RobotPhase phase) {
   return phase == RobotPhase::kSegmentStart ? Rgb{0.55, 0.40, 0.20} : Rgb{0.10, 0.15, 0.45};

@@ -240,6 +240,48 @@ TEST_F(SceneTest, AxisTurnArrowIsAnArcAboutTheAxis) {
   EXPECT_TRUE(ColourNear(pixels, l.Project(View::kSide, Vector3d(0.5, 0.5, 0.6)), colour));
 }
 
+// A Path's arc is drawn on its circle, not as the chord between its points.
+TEST_F(SceneTest, PathArcsAreDrawnOnTheirCircle) {
+  SceneModel m;
+  FixtureGlyph path;
+  path.name = "Cut";
+  path.shape = GlyphShape::kPath;
+  // A half circle of radius 0.2 about (0.5, 0.5, 0.5) in the horizontal plane, from its
+  // -x end through +y to its +x end, then a straight line on to (0.9, 0.5, 0.5).
+  path.points = {Vector3d(0.3, 0.5, 0.5), Vector3d(0.5, 0.7, 0.5), Vector3d(0.7, 0.5, 0.5),
+                 Vector3d(0.9, 0.5, 0.5)};
+  path.arcs = {1};
+  m.fixtures = {path};
+  const Vector3d centre(0.5, 0.5, 0.5);
+  const std::vector<Vector3d> line = PathLine(path);
+  ASSERT_GE(line.size(), 20u);
+  EXPECT_EQ(line.front(), path.points[0]);
+  EXPECT_TRUE(line.back().isApprox(path.points[3]));
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    EXPECT_NEAR(line[i].z(), 0.5, 1e-12);
+    // Every point but the straight part's end lies on the circle, on its +y side.
+    EXPECT_NEAR((line[i] - centre).norm(), 0.2, 1e-9) << i;
+    EXPECT_GE(line[i].y(), 0.5 - 1e-9) << i;
+  }
+  const std::string png = Path("arc.png");
+  DrawScene(m, png);
+  const SceneLayout l(m);
+  const PngPixels pixels(png);
+  const std::uint32_t colour = Packed(FixtureColour(0));
+  for (const double a : {M_PI / 4, M_PI / 2, 3 * M_PI / 4}) {
+    const Vector3d on = centre + 0.2 * Vector3d(std::cos(a), std::sin(a), 0);
+    EXPECT_TRUE(ColourNear(pixels, l.Project(View::kTop, on), colour)) << a;
+  }
+  // Not the chords: the middle of the chord from the first point to the midpoint.
+  EXPECT_FALSE(ColourNear(pixels, l.Project(View::kTop, Vector3d(0.4, 0.6, 0.5)), colour, 2));
+  // The straight part stays straight.
+  EXPECT_TRUE(ColourNear(pixels, l.Project(View::kTop, Vector3d(0.8, 0.5, 0.5)), colour));
+  // Collinear points cannot make an arc: they are joined straight.
+  FixtureGlyph flat = path;
+  flat.points = {Vector3d(0, 0, 0), Vector3d(0.1, 0, 0), Vector3d(0.2, 0, 0)};
+  EXPECT_EQ(PathLine(flat), flat.points);
+}
+
 TEST_F(SceneTest, SvgIsWrittenAndBadPathsAreRefusedWithTheReason) {
   const SceneModel m = KnownScene();
   const std::string svg = Path("scene.svg");

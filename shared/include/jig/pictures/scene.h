@@ -22,7 +22,8 @@ enum class GlyphShape {
   kBox,       ///< a box of edges `extent` (pose x y z), centred on its origin
   kAxis,      ///< a rotation axis along the pose's z through its origin, `length` long, with an
               ///< arrow turning `turn_rad` about it at `radius`, from the pose's x
-  kPath,      ///< the polyline `points` (world), closed when `closed`
+  kPath,      ///< the line through `points` (world), closed when `closed`; arcs through the
+              ///< points listed in `arcs`, straight lines elsewhere
   kPoint,     ///< a marker at the pose's origin
 };
 
@@ -36,8 +37,16 @@ struct FixtureGlyph {
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();        ///< m
   double turn_rad = 0;                                     ///< rad, right-handed about z
   std::vector<Eigen::Vector3d> points;                     ///< m, world
+  /** kPath: indices of points that are arc midpoints, as the Path kind has them: point i makes
+   * an arc from point i-1 through i to i+1. */
+  std::vector<std::size_t> arcs;
   bool closed = false;
 };
+
+/** The polyline a path glyph is drawn as (m, world): `points` joined by straight lines, and
+ * each arc (a midpoint in `arcs` with a point on either side) as the circle through its three
+ * points, sampled at least every 5 degrees. Collinear arc points are joined straight. */
+std::vector<Eigen::Vector3d> PathLine(const FixtureGlyph& glyph);
 
 /** Where in a plan a drawn robot configuration is. */
 enum class RobotPhase { kSegmentStart, kSegmentEnd };
