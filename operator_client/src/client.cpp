@@ -878,6 +878,12 @@ bool Client::FixtureDone(Call& call) {
   return true;
 }
 
+void Client::EndActivity() {
+  if (activity_fixture_.empty()) return;
+  session_.PublishActivity("", "idle");
+  activity_fixture_.clear();
+}
+
 bool Client::FixtureDigest(Call& call) {
   const std::string hex = fmt::format("{:016x}", Fnv1a(session_.Digest()));
   const std::size_t count = session_.Live().size();

@@ -83,26 +83,124 @@ std::string Newtons(const Eigen::Vector3d& f) {
 Client::~Client() = default;
 
 HandSession& Client::Hand() {
-  if (!hand_) hand_ = std::make_unique<HandSession>(session_, *executor_, facts_, model_);
+  if (!hand_) {
+    auto hand = std::make_unique<HandSession>(session_, *executor_, facts_, model_);
+    const std::lock_guard<std::mutex> lock(status_mutex_);
+    hand_ = std::move(hand);
+  }
   return *hand_;
 }
 
+// The status line: one bracketed part each, in this order; a part with nothing to say is
+// left out. Each part is composed by a function of its own.
 std::string Client::PromptStatus() const {
+  const std::lock_guard<std::mutex> lock(status_mutex_);
   std::string line;
-  if (executor_ != nullptr && executor_->MatchedExecutors() > 0) {
-    const dds::ExecutorStatusView s = executor_->status();
-    if (s.valid) {
-      line = fmt::format("[{} {}, {} queued", s.mode, s.state, s.queue.size());
-      // The age of the newest robot state: what the link and the state rate delay it by.
-      const dds::RobotStateView state = executor_->state();
-      if (state.valid) {
-        const double age_s = static_cast<double>(core::WallClockNs() - state.stamp_ns) * 1e-9;
-        if (age_s >= 0.1) line += ", robot seen " + FormatFixed(age_s, 1) + " s ago";
+  const auto part = [&line](const std::string& text) {
+    if (!text.empty()) line += "[" + text + "] ";
+  };
+  part(ExecutorPart());  // the executor's mode, state and queue; the robot state's age
+  part(ProgressPart());  // this operator's plans being computed; the segment running
+  part(OthersPart());    // what the other operators are editing
+  return line + (hand_ ? hand_->PromptLine() : "");  // the guided hand, when it is on
+}
+
+std::string Client::ExecutorPart() const {
+  if (executor_ == nullptr || executor_->MatchedExecutors() == 0) return "";
+  const dds::ExecutorStatusView s = executor_->status();
+  if (!s.valid) return "";
+  std::string text = fmt::format("{} {}, {} queued", s.mode, s.state, s.queue.size());
+  // The age of the newest robot state: what the link and the state rate delay it by.
+  const dds::RobotStateView state = executor_->state();
+  if (state.valid) {
+    const double age_s = static_cast<double>(core::WallClockNs() - state.stamp_ns) * 1e-9;
+    if (age_s >= 0.1) text += ", robot seen " + FormatFixed(age_s, 1) + " s ago";
+  }
+  return text;
+}
+
+std::string Client::ProgressPart() const {
+  std::vector<std::string> items;
+  const auto now = std::chrono::steady_clock::now();
+  // A spinner that turns while something is being computed, a quarter turn per 0.2 s.
+  static constexpr char kSpinner[] = {'|', '/', '-', '\\'};
+  const auto spin_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count();
+  const char spinner = kSpinner[(spin_ms / 200) % 4];
+  if (plans_ != nullptr) {
+    for (auto it = planning_.begin(); it != planning_.end();) {
+      if (plans_->Get(it->first)) {
+        it = planning_.erase(it);
+        continue;
       }
-      line += "] ";
+      const double waited = std::chrono::duration<double>(now - it->second).count();
+      items.push_back(
+          fmt::format("{} planning {} {} s", spinner, it->first, FormatFixed(waited, 1)));
+      ++it;
     }
   }
-  return line + (hand_ ? hand_->PromptLine() : "");
+  if (executor_ == nullptr || executor_->MatchedExecutors() == 0) return core::Join(items, "; ");
+  const dds::ExecutorStatusView s = executor_->status();
+  if (!s.valid || s.current_segment.empty()) return core::Join(items, "; ");
+  // The segment running: "PLAN/STEP". Which of its plan's segments it is, and how far along
+  // its trajectory in time (robot time since it started, of the trajectory's duration).
+  const std::string& id = s.current_segment;
+  const std::size_t slash = id.rfind('/');
+  const std::string plan_id = slash == std::string::npos ? id : id.substr(0, slash);
+  int step = -1;
+  if (slash != std::string::npos) {
+    try {
+      step = std::stoi(id.substr(slash + 1));
+    } catch (const std::exception&) {
+      step = -1;
+    }
+  }
+  auto known = plan_segments_.find(plan_id);
+  if (known == plan_segments_.end() && plans_ != nullptr) {
+    if (const auto result = plans_->Get(plan_id)) {
+      std::vector<std::pair<int, double>> segments;
+      for (const auto& seg : result->segments) segments.emplace_back(seg.step, seg.duration());
+      known = plan_segments_.emplace(plan_id, std::move(segments)).first;
+    }
+  }
+  double started = -1;
+  for (const auto& e : s.recent_events) {
+    if (e.type == "segment_started" && e.segment == id) started = e.sim_time_s;
+  }
+  if (started < 0) {
+    for (const auto& e : executor_->events()) {
+      if (e.type == "segment_started" && e.segment == id) started = e.sim_time_s;
+    }
+  }
+  const dds::RobotStateView state = executor_->state();
+  const double elapsed =
+      started >= 0 && state.valid ? std::max(0.0, state.sim_time_s - started) : -1;
+  std::string text = "running " + id;
+  if (known != plan_segments_.end()) {
+    const auto& segments = known->second;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      if (segments[i].first != step) continue;
+      text = fmt::format("{} segment {}/{}", plan_id, i + 1, segments.size());
+      const double duration = segments[i].second;
+      if (elapsed >= 0 && duration > 0) {
+        text += fmt::format(" {:.0f}% {}/{} s", 100 * std::min(1.0, elapsed / duration),
+                            FormatFixed(std::min(elapsed, duration), 1), FormatFixed(duration, 1));
+      }
+      break;
+    }
+  }
+  if (text.rfind("running ", 0) == 0 && elapsed >= 0) text += " " + FormatFixed(elapsed, 1) + " s";
+  items.push_back(text);
+  return core::Join(items, "; ");
+}
+
+std::string Client::OthersPart() const {
+  std::vector<std::string> items;
+  for (const auto& [name, activity] : session_.Activities()) {
+    if (activity.fixture.empty()) continue;
+    items.push_back(fmt::format("{} {} {}", name, activity.action, activity.fixture));
+  }
+  return core::Join(items, ", ");
 }
 
 bool Client::HandStart(Call& call) {
@@ -362,6 +460,7 @@ void Client::JogWithKeys() {
   raw.c_cc[VMIN] = 0;
   raw.c_cc[VTIME] = 0;
   tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+  terminal_taken_ = true;
   std::printf(
       "jogging: a/d or arrows left/right, w/s or arrows up/down, r/f or Page Up/Down towards/"
       "away from you, i/k j/l u/o turn, +/- speed; q or Esc leaves (the hand stays on until "
@@ -381,6 +480,7 @@ void Client::JogWithKeys() {
     std::fflush(stdout);
   }
   tcsetattr(STDIN_FILENO, TCSANOW, &old);
+  terminal_taken_ = false;
   std::printf("\n");
 }
 

@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
                                 [events](const jig::dds::FactSetting& f) { events->FactEvent(f); });
     client.SetFacts(&facts);
     client.SetTeleprog(&participant);
-    client.SetInterrupt(&terminal.stop());
+    client.SetInterrupt(&terminal.interrupt());
     int status = 0;
     if (interactive) {
       status = terminal.RunInteractive(client, operator_name + "@" + std::to_string(domain) + "> ");
@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
       status =
           terminal.RunScript(client, script_file.is_open() ? script_file : std::cin, stop_on_error);
     }
+    client.EndActivity();
     terminal.Linger(started, session, chat);
     facts.Flush(std::chrono::milliseconds(3000));
     return status;

@@ -52,6 +52,10 @@ bool Client::SendPlan(const std::vector<plan::PlanStep>& steps, double budget) {
   }
   plans_->Send(request);
   last_plan_id_ = request.id;
+  {
+    const std::lock_guard<std::mutex> lock(status_mutex_);
+    planning_[request.id] = std::chrono::steady_clock::now();
+  }
   const std::string note =
       plans_->MatchedPlanners() == 0
           ? " (no planner is running yet: it will not be answered until one is)"

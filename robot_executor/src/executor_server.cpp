@@ -371,6 +371,8 @@ void ExecutorServer::PublishStatus() {
   s.mode = execution::ModeName(executor_.mode());
   s.state = StateName(executor_.state());
   s.current_segment = executor_.active_id();
+  // The operators' status lines and `queue` show what is waiting to run.
+  s.queue = executor_.queued_ids();
   s.last_stop_reason = last_stop_;
   s.event_count = event_count_;
   for (const auto& e : recent_) s.recent_events.push_back(ToView(e));

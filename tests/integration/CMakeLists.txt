@@ -18,7 +18,9 @@ set(_integration_tests
   AFactOneOperatorSetsActivatesAnotherOperatorsFixture
   PressingThroughACommandSurfaceFiresItOnce
   AFixtureOnTheGripperMovesWithTheRobot
-  TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine)
+  TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine
+  TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtrlC
+  TheInteractivePromptShowsPlanningAndSegmentProgress)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints

@@ -1,6 +1,7 @@
 // The interactive client through a pseudo-terminal: the status line at the start of
-// the prompt follows the guided hand as it moves, and the line being typed survives
-// every redraw.
+// the prompt follows the guided hand as it moves, shows the other operators' activity and
+// the progress of plans and segments, and the line being typed survives every redraw;
+// Tab completes fixture names; Ctrl-C drops a line or stops a command, twice leaves.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <jig/core/pose.h>
@@ -18,6 +19,7 @@
 #include <thread>
 
 #include "harness.h"
+#include "readiness.h"
 #include "robot_side.h"
 
 namespace jig::testing {
@@ -52,6 +54,8 @@ class PtyClient {
     if (fd_ >= 0) close(fd_);
   }
   bool ok() const { return pid_ > 0 && fd_ >= 0; }
+  // Whether the client has not exited (yet).
+  bool Running() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
   void Type(const std::string& keys) {
     ASSERT_EQ(write(fd_, keys.data(), keys.size()), static_cast<ssize_t>(keys.size()));
   }
@@ -70,8 +74,10 @@ class PtyClient {
     }
     return done(out_);
   }
+  // Until `text` shows, ending in what arrives from now on (a prompt already shown, then
+  // the typed line's echo, count).
   bool ReadUntil(const std::string& text, std::chrono::milliseconds timeout) {
-    const std::size_t from = out_.size();
+    const std::size_t from = out_.size() + 1 > text.size() ? out_.size() + 1 - text.size() : 0;
     return ReadUntil(
         [&](const std::string& all) { return all.find(text, from) != std::string::npos; }, timeout);
   }
@@ -146,6 +152,226 @@ TEST(IntegrationTest, TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine) {
   EXPECT_EQ(pty.Wait(20s), 0) << pty.output();
   executor.Signal(SIGTERM);
   EXPECT_EQ(executor.Wait(10s), 0);
+}
+
+// Tab completes a fixture's name; another real client's edit is printed above the line
+// being typed, which stays intact; what the other operator edits shows in the status line
+// until it leaves; Ctrl-C drops the typed line (it does not run) and does not end the
+// client, stops a running command, and a second Ctrl-C in a row leaves; so does Ctrl-D.
+TEST(IntegrationTest, TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtrlC) {
+  const std::string dir = TestDir("terminal_keys");
+  const std::string prompt = "pat@" + std::to_string(TestDomain()) + "> ";
+  PtyClient pty(dir, "pat");
+  ASSERT_TRUE(pty.ok());
+  ASSERT_TRUE(pty.ReadUntil(prompt, 20s)) << pty.output();
+  Process rem = StartClient(dir, "rem",
+                            "fixture create Point LeftValve pose=\"1 0 1 0 0 0\"\n"
+                            "fixture create Point RightValve pose=\"1 0.5 1 0 0 0\"\n"
+                            "wait said go timeout=60\n"
+                            "fixture edit LeftValve\n"
+                            "fixture set LeftValve pose=\"1 0.1 1 0 0 0\"\n"
+                            "wait said bye timeout=60\n");
+  ASSERT_TRUE(pty.ReadUntil("* rem created RightValve (r1)", 20s)) << pty.output();
+
+  // Tab completion: "Le" is LeftValve alone; the completed line runs.
+  pty.Type("fixture show Le\t");
+  ASSERT_TRUE(pty.ReadUntil("ftValve ", 5s)) << pty.output();
+  pty.Type("\r");
+  EXPECT_TRUE(pty.ReadUntil("LeftValve (Point) r1 by rem", 10s)) << pty.output();
+
+  // Ctrl-C while typing drops the line and keeps the client.
+  pty.Type("fixture li");
+  ASSERT_TRUE(pty.ReadUntil(prompt + "fixture li", 5s)) << pty.output();
+  const std::size_t dropped_at = pty.output().size();
+  pty.Type("\x03");
+  ASSERT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        const std::size_t said = all.find("^C (Ctrl-C again or Ctrl-D to leave)", dropped_at);
+        return said != std::string::npos && all.find(prompt, said) != std::string::npos;
+      },
+      5s))
+      << pty.output();
+  EXPECT_TRUE(pty.Running()) << "one Ctrl-C ended the client: " << pty.output();
+
+  // A remote edit while a line is half typed: printed above it, the line redrawn intact.
+  pty.Type("fixture li");
+  ASSERT_TRUE(pty.ReadUntil(prompt + "fixture li", 5s)) << pty.output();
+  const std::size_t edit_at = pty.output().size();
+  Process go = StartClient(dir, "go", "wait readers 2\nsay go\n");
+  ASSERT_TRUE(pty.ReadUntil("* rem updated LeftValve (r2)", 20s)) << pty.output().substr(edit_at);
+  // The event came after the prompt; the prompt with the typed line is shown again after it,
+  // with what rem edits in the status line.
+  const std::regex redrawn(R"(\* rem updated LeftValve \(r2\)[\s\S]*\[rem editing LeftValve\] )" +
+                           std::string("pat@[0-9]+> fixture li"));
+  EXPECT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) { return std::regex_search(all.substr(edit_at), redrawn); }, 5s))
+      << pty.output().substr(edit_at);
+  pty.Type("st\r");
+  // The list shows LeftValve at r2: the finished line was `fixture list`.
+  EXPECT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        return std::regex_search(all.substr(edit_at), std::regex(R"(LeftValve +Point +r2 )"));
+      },
+      10s))
+      << pty.output().substr(edit_at);
+  EXPECT_EQ(go.Wait(20s), 0) << ReadFile(dir + "/go.log");
+
+  // A dropped line does not run: the deletion typed, then Ctrl-C, leaves RightValve.
+  pty.Type("fixture delete RightValve");
+  ASSERT_TRUE(pty.ReadUntil(prompt + "fixture delete RightValve", 5s)) << pty.output();
+  pty.Type("\x03");
+  ASSERT_TRUE(pty.ReadUntil("^C (Ctrl-C again or Ctrl-D to leave)", 5s)) << pty.output();
+  pty.Type("fixture show RightValve\r");
+  EXPECT_TRUE(pty.ReadUntil("RightValve (Point) r1 by rem", 10s)) << pty.output();
+  EXPECT_EQ(pty.output().find("deleted RightValve"), std::string::npos) << pty.output();
+
+  // While a command runs, the status line shows what runs, and events are printed as they
+  // come: rem leaves during the sleep, its activity is printed and leaves the status line.
+  const std::size_t sleep_at = pty.output().size();
+  pty.Type("sleep 60\r");
+  ASSERT_TRUE(pty.ReadUntil("... sleep 60 (Ctrl-C stops it)", 5s)) << pty.output().substr(sleep_at);
+  EXPECT_NE(pty.output().find("[rem editing LeftValve] ... sleep 60", sleep_at), std::string::npos)
+      << pty.output().substr(sleep_at);
+  Process bye = StartClient(dir, "bye", "say bye\n");
+  EXPECT_EQ(bye.Wait(20s), 0) << ReadFile(dir + "/bye.log");
+  EXPECT_EQ(rem.Wait(20s), 0) << ReadFile(dir + "/rem.log");
+  ASSERT_TRUE(pty.ReadUntil("* rem is idle", 10s)) << pty.output().substr(sleep_at);
+  const std::size_t idle_at = pty.output().find("* rem is idle", sleep_at);
+  // Still sleeping: no prompt since the sleep began.
+  EXPECT_EQ(pty.output().find(prompt, pty.output().find("... sleep 60", sleep_at)),
+            std::string::npos)
+      << pty.output().substr(sleep_at);
+  ASSERT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        return all.find("... sleep 60 (Ctrl-C stops it)", idle_at) != std::string::npos;
+      },
+      5s))
+      << pty.output().substr(idle_at);
+  EXPECT_EQ(pty.output().find("[rem editing", idle_at), std::string::npos)
+      << pty.output().substr(idle_at);
+  // Ctrl-C while a command runs stops the command, not the client, and does not count
+  // towards leaving: the next Ctrl-C at the prompt only drops the line.
+  const auto stopped_from = std::chrono::steady_clock::now();
+  pty.Type("\x03");
+  ASSERT_TRUE(pty.ReadUntil(prompt, 5s)) << pty.output().substr(idle_at);
+  EXPECT_LT(std::chrono::steady_clock::now() - stopped_from, 5s);
+  EXPECT_TRUE(pty.Running()) << pty.output();
+  pty.Type("fixture list\r");
+  ASSERT_TRUE(pty.ReadUntil("RightValve", 10s)) << pty.output();
+
+  // Two Ctrl-Cs in a row: the first drops the line, the second leaves, cleanly.
+  pty.Type("fixture");
+  ASSERT_TRUE(pty.ReadUntil(prompt + "fixture", 5s)) << pty.output();
+  pty.Type("\x03");
+  ASSERT_TRUE(pty.ReadUntil("^C (Ctrl-C again or Ctrl-D to leave)", 5s)) << pty.output();
+  pty.Type("\x03");
+  EXPECT_EQ(pty.Wait(20s), 0) << pty.output();
+  // The dropped lines are not in the history; the lines run are.
+  // (The line editor writes a space in the history file as \040.)
+  const std::string history =
+      std::regex_replace(ReadFile(dir + "/.jig_history"), std::regex(R"(\\040)"), " ");
+  EXPECT_NE(history.find("fixture show RightValve"), std::string::npos) << history;
+  EXPECT_EQ(history.find("fixture delete"), std::string::npos) << history;
+
+  // Ctrl-D on an empty line leaves too.
+  PtyClient quinn(dir, "quinn");
+  ASSERT_TRUE(quinn.ok());
+  ASSERT_TRUE(quinn.ReadUntil("quinn@", 20s)) << quinn.output();
+  quinn.Type("\x04");
+  EXPECT_EQ(quinn.Wait(20s), 0) << quinn.output();
+}
+
+// While this operator's plan is computed the status line shows a spinner and the seconds
+// waited; while a segment runs, its plan, segment i/n and how far along its trajectory it
+// is, growing, with the queue behind it.
+TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
+  const std::string dir = TestDir("terminal_progress");
+  const std::string domain = std::to_string(TestDomain());
+  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
+  Process world({Bin("jig-world"), "--domain", domain, "--scene", scene, "--no-watch"},
+                dir + "/world.log");
+  // Real time: a segment lasts long enough to be seen going.
+  Process executor(
+      {Bin("jig-executor"), "--domain", domain, "--scene", scene, "--base", "0 -0.55 0 0 0 0"},
+      dir + "/executor.log");
+  Process planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log");
+  {
+    Readiness ready;
+    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
+    ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
+    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
+  }
+  Process ana = StartClient(
+      dir, "ana",
+      "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
+      "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n");
+  ASSERT_EQ(ana.Wait(30s), 0) << ReadFile(dir + "/ana.log");
+  PtyClient pty(dir, "pat");
+  ASSERT_TRUE(pty.ok());
+  ASSERT_TRUE(pty.ReadUntil("pat@" + domain + "> ", 20s)) << pty.output();
+  ASSERT_TRUE(pty.ReadUntil("[Trj idle, 0 queued] ", 20s)) << pty.output();
+  pty.Type("fixture list\r");
+  ASSERT_TRUE(pty.ReadUntil("LeverHandle", 20s)) << pty.output();
+  const std::size_t plan_at = pty.output().size();
+  pty.Type("plan Plan(to=LeverHandle.pregrasp) budget=10\r");
+  EXPECT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        return std::regex_search(all.substr(plan_at),
+                                 std::regex(R"(\[[|/\\-] planning pat-1 [0-9]+\.[0-9] s\])"));
+      },
+      20s))
+      << pty.output().substr(plan_at);
+  ASSERT_TRUE(pty.ReadUntil("* plan pat-1 (pat): 1 segments", 60s)) << pty.output().substr(plan_at);
+  // Answered: no longer shown as being computed.
+  const std::size_t answered_at = pty.output().size();
+  pty.Type("plans\r");
+  const std::regex listed("pat-1 +pat +success[^\n]*\n[^\n]*pat@" + domain + "> ");
+  ASSERT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) { return std::regex_search(all.substr(answered_at), listed); },
+      10s))
+      << pty.output().substr(answered_at);
+  // The prompt after the list (the one before may have been drawn before the answer came).
+  const std::size_t listed_at = pty.output().find("success", answered_at);
+  EXPECT_EQ(pty.output().find("planning pat-1", listed_at), std::string::npos)
+      << pty.output().substr(answered_at);
+  const std::size_t run_at = pty.output().size();
+  pty.Type("execute pat-1\r");
+  const std::regex progress(R"(\[pat-1 segment 1/1 ([0-9]+)% ([0-9.]+)/([0-9.]+) s\])");
+  std::set<int> percents;
+  pty.ReadUntil(
+      [&](const std::string& all) {
+        const std::string since = all.substr(run_at);
+        percents.clear();
+        for (std::sregex_iterator it(since.begin(), since.end(), progress), end; it != end; ++it) {
+          percents.insert(std::stoi((*it)[1]));
+        }
+        // It ended, or the robot said why not.
+        return since.find("segment_ended pat-1/0") != std::string::npos ||
+               since.find("! robot") != std::string::npos;
+      },
+      60s);
+  EXPECT_NE(pty.output().find("segment_ended pat-1/0", run_at), std::string::npos)
+      << pty.output().substr(run_at);
+  EXPECT_GE(percents.size(), 3u) << "the segment's progress did not grow: "
+                                 << pty.output().substr(run_at);
+  if (!percents.empty()) {
+    EXPECT_LE(*percents.rbegin(), 100);
+    EXPECT_LT(*percents.begin(), *percents.rbegin());
+  }
+  const std::size_t ended_at = pty.output().find("segment_ended pat-1/0", run_at);
+  EXPECT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        return ended_at != std::string::npos &&
+               all.find("[Trj idle, 0 queued] pat@", ended_at) != std::string::npos;
+      },
+      20s))
+      << pty.output().substr(run_at);
+  pty.Type("quit\r");
+  EXPECT_EQ(pty.Wait(20s), 0) << pty.output();
+  for (Process* p : {&executor, &planner, &world}) p->Signal(SIGTERM);
+  EXPECT_EQ(executor.Wait(10s), 0);
+  EXPECT_EQ(planner.Wait(10s), 0);
+  EXPECT_EQ(world.Wait(10s), 0);
 }
 
 }  // namespace

@@ -15,11 +15,13 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jig::client {
@@ -106,10 +108,21 @@ class Client {
   /** Help text: the command list, or one command's usage. */
   static std::string Help(const std::string& command);
 
-  /** The status line the prompt starts with: the executor's mode, state and queue
-   * (and how old the robot's latest state is, from 0.1 s on), then the guided hand's
-   * active fixtures and the distance to the nearest; "" when there is neither. */
+  /** The status line the prompt starts with, one bracketed part each: the executor's mode,
+   * state and queue (and how old the robot's latest state is, from 0.1 s on); the progress
+   * of this operator's plans being computed (a spinner and the seconds waited) and of the
+   * segment running (its plan, segment i/n, the fraction of its trajectory's time); what the
+   * other operators are editing; the guided hand's active fixtures and the distance to the
+   * nearest. "" when there is none of these. */
   std::string PromptStatus() const;
+
+  /** True while a command reads the keys and draws on the terminal itself (key jogging):
+   * nothing else should draw a status line then. Thread-safe. */
+  bool TerminalTaken() const { return terminal_taken_; }
+
+  /** Tells the other operators this one no longer edits anything, if it said it did
+   * (`fixture edit`, `fixture set`): for a client that leaves. */
+  void EndActivity();
 
  private:
   /** One command line being run: its words, the line, and its key=value options
@@ -143,6 +156,11 @@ class Client {
   static const std::vector<Command>& Commands();
   static const Command* Find(const std::vector<std::string>& words);
   static std::string UsageOf(const std::string& name);
+
+  // The parts of the status line (hand_commands.cpp), "" when a part has nothing to say.
+  std::string ExecutorPart() const;
+  std::string ProgressPart() const;
+  std::string OthersPart() const;
 
   // The session's commands (client.cpp).
   bool FixtureCreate(Call& call);
@@ -240,6 +258,14 @@ class Client {
   std::vector<plan::PlanStep> pending_;  // the last wizard's expansion
   int plan_counter_ = 0;
   std::string last_plan_id_;
+  // This client's plan requests not answered yet, with when they were sent (the status line
+  // forgets them once answered), and the steps and durations of plans' segments seen there.
+  mutable std::map<std::string, std::chrono::steady_clock::time_point> planning_;
+  mutable std::map<std::string, std::vector<std::pair<int, double>>> plan_segments_;
+  // PromptStatus runs on the terminal's thread while a command runs: this guards what it
+  // reads that commands change (planning_, plan_segments_, hand_ being made).
+  mutable std::mutex status_mutex_;
+  std::atomic<bool> terminal_taken_{false};
   const std::atomic<bool>* interrupt_ = nullptr;
   std::unique_ptr<HandSession> hand_;  // made by the first hand command
   std::function<std::optional<world::WorldMap>()> world_map_;

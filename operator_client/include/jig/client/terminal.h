@@ -17,8 +17,9 @@ namespace jig::client {
  * script runner. One per process: it owns the signal handlers. */
 class Terminal {
  public:
-  /** Installs the SIGINT and SIGTERM handlers (they set stop() and wake the
-   * interactive loop) and ignores SIGPIPE.
+  /** Installs the SIGINT and SIGTERM handlers and ignores SIGPIPE. SIGTERM, and SIGINT
+   * outside the line editor's prompt, set stop() and interrupt(); SIGINT at the prompt
+   * (Ctrl-C) drops the line being typed, and a second one in a row leaves.
    * @throws std::logic_error if a Terminal already exists;
    *         std::runtime_error if the wake-up pipe cannot be made. */
   Terminal();
@@ -28,13 +29,18 @@ class Terminal {
 
   /** True once a stop signal arrived. */
   const std::atomic<bool>& stop() const { return stop_; }
+  /** True once SIGINT or SIGTERM arrived; in interactive mode, since the current command
+   * started: commands that can stop early watch it (Client::SetInterrupt). */
+  const std::atomic<bool>& interrupt() const { return interrupt_; }
 
   /** A Printer sink for interactive mode: lines from any thread are queued and
    * printed by the interactive loop above the line being typed. */
   Printer::Sink QueueingSink();
 
-  /** Reads lines with the line editor (history in $HOME/.jig_history) until
-   * Ctrl-D, `quit` or a stop signal. @return 0. */
+  /** Reads lines with the line editor (history in $HOME/.jig_history) until Ctrl-D,
+   * `quit`, two Ctrl-Cs in a row or SIGTERM. A Ctrl-C drops the line being typed (not
+   * run, not in the history) and says that a second one leaves; one while a command runs
+   * interrupts the command and does not count towards leaving. @return 0. */
   int RunInteractive(Client& client, const std::string& prompt);
 
   /** Runs every line of `in`. @return 0 when every command succeeded, else 1
@@ -51,6 +57,7 @@ class Terminal {
 
  private:
   std::atomic<bool> stop_{false};
+  std::atomic<bool> interrupt_{false};
 };
 
 /** The robot model for plan previews: `path`, else $JIG_ROBOT, else `fallback`.

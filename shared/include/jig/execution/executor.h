@@ -106,6 +106,12 @@ class Executor {
    * or refused) is ignored: false, and a kDuplicate event. */
   bool Enqueue(const std::string& plan_id, const plan::Segment& segment);
   std::size_t queue_size() const { return queue_.size(); }
+  /** The ids of the queued segments, next first (the running one is active_id()). */
+  std::vector<std::string> queued_ids() const {
+    std::vector<std::string> ids;
+    for (const Queued& q : queue_) ids.push_back(q.id);
+    return ids;
+  }
   /** The fixtures segments are validated against (the latest the service knows). */
   void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
   /** The world map that segments adjusted for moved fixtures are checked against
