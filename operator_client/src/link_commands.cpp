@@ -35,9 +35,9 @@ Json Milliseconds(double seconds) { return seconds < 0 ? Json() : Json(seconds *
 
 }  // namespace
 
-std::string Client::LinkPrompt() const {
+std::string Client::LinkPart() const {
   if (link_ == nullptr) return "";
-  return "[" + link::ShortLinkText(link_->figures()) + "] ";
+  return link::ShortLinkText(link_->figures());
 }
 
 void Client::WarnIfSlow(const std::string& command) {

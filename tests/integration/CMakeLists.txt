@@ -19,7 +19,10 @@ set(_integration_tests
   PressingThroughACommandSurfaceFiresItOnce
   AFixtureOnTheGripperMovesWithTheRobot
   TheInteractivePromptFollowsTheHandAndKeepsTheTypedLine
-  BothEndsMeasureTheLinkAndCountItsBytesPerTopic)
+  BothEndsMeasureTheLinkAndCountItsBytesPerTopic
+
+  TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtrlC
+  TheInteractivePromptShowsPlanningAndSegmentProgress)
 set(_mission_tests
   ValveScenarioScoresFullPoints
   DoorScenarioScoresFullPoints

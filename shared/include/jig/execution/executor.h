@@ -114,6 +114,12 @@ class Executor {
    * executor died, is reported stopped (a kStopped event) so that whoever waits for it
    * hears. Call before the first Tick. */
   void RestoreStarted(const std::vector<std::string>& ids, const std::string& interrupted);
+  /** The ids of the queued segments, next first (the running one is active_id()). */
+  std::vector<std::string> queued_ids() const {
+    std::vector<std::string> ids;
+    for (const Queued& q : queue_) ids.push_back(q.id);
+    return ids;
+  }
   /** The fixtures segments are validated against (the latest the service knows). */
   void SetFixtures(core::FixtureMap fixtures) { fixtures_ = std::move(fixtures); }
   /** The world map that segments adjusted for moved fixtures are checked against
