@@ -1,8 +1,10 @@
 // jig-bench-executor: the robot executor's core. Segment validation of a
 // 10-tag segment, the simulation flat out (a planned lever-valve turn under the
-// workspace force controller), and a 1 kHz real-time control loop paced with
-// sleep_until (optionally beside a CPU-heavy thread). JSON lines on stdout, the
-// last one a summary.
+// workspace force controller), what contact costs a simulator step (ten boards
+// falling into a pile and resting on each other and the ground, against the
+// same steps without contact), and a 1 kHz real-time control loop paced with
+// sleep_until (with that pile resting beside the robot, optionally beside a
+// CPU-heavy thread). JSON lines on stdout, the last one a summary.
 
 #include <jig/core/cli.h>
 #include <jig/core/fixture_store.h>
@@ -36,7 +38,9 @@ constexpr const char* kFooter =
     "adjust_us (the same segment when its fixtures moved 1 cm), sim_speed (simulated\n"
     "seconds per wall second of the executor and simulator flat out), sim_steps_per_s,\n"
     "missed_deadline_rate (fraction of 1 kHz ticks finishing after their deadline),\n"
-    "tick_us_p50/p99/max and late_us_max.";
+    "tick_us_p50/p99/max and late_us_max; contact_us_per_tick (the median step with ten\n"
+    "boards in contact less the median step without contact), contact_step_us_p99,\n"
+    "contact_points (in the resting pile).";
 
 using Clock = std::chrono::steady_clock;
 
@@ -185,7 +189,54 @@ int Main(int argc, char** argv) {
       {"grasped", sim->grasped()}};
   std::cout << f.dump() << std::endl;
 
-  // --- Real time: 1 kHz with sleep_until, the arm moving to the pregrasp and back.
+  // --- Contact: ten boards dropped crosswise into a pile, then resting; each step
+  // timed, and the same steps of the same scene with contact off.
+  std::string pile;
+  for (int i = 0; i < 10; ++i) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "debris pile%d pose=\"%.3f %.3f %.3f 0 0 %ddeg\" size=\"0.9 0.09 0.04\" "
+                  "mass=1.8\n",
+                  i, 0.3 + 0.04 * (i % 3), -1.2 + 0.03 * (i % 4), 0.05 + 0.06 * i, i % 2 ? 90 : 0);
+    pile += line;
+  }
+  const world::Scene pile_scene = world::Scene::FromString(pile, "pile.scene");
+  const auto time_steps = [&](bool contact, int* points) {
+    execution::SimulatorOptions options;
+    options.contact.enabled = contact;
+    execution::SimulatedRobot sim(model, options);
+    sim.LoadScene(pile_scene);
+    sim.SetConfiguration(home);
+    for (const auto& o : pile_scene.objects) sim.ReleaseSupport(o.name);
+    std::vector<double> step_us;
+    const int steps = 6000;
+    step_us.reserve(steps);
+    for (int i = 0; i < steps; ++i) {
+      const auto t0 = Clock::now();
+      sim.Step();
+      step_us.push_back(Seconds(Clock::now() - t0) * 1e6);
+    }
+    if (points) *points = sim.contact_points();
+    return step_us;
+  };
+  int pile_points = 0;
+  const std::vector<double> with_contact = time_steps(true, &pile_points);
+  const std::vector<double> without_contact = time_steps(false, nullptr);
+  const double contact_p50 = Quantile(with_contact, 0.5);
+  const double bare_p50 = Quantile(without_contact, 0.5);
+  const nlohmann::ordered_json c = {{"phase", "contact"},
+                                    {"bodies", pile_scene.objects.size()},
+                                    {"steps", with_contact.size()},
+                                    {"contact_points", pile_points},
+                                    {"contact_step_us_p50", contact_p50},
+                                    {"contact_step_us_p99", Quantile(with_contact, 0.99)},
+                                    {"contact_step_us_max", Quantile(with_contact, 1.0)},
+                                    {"no_contact_step_us_p50", bare_p50},
+                                    {"contact_us_per_tick", contact_p50 - bare_p50}};
+  std::cout << c.dump() << std::endl;
+
+  // --- Real time: 1 kHz with sleep_until, the arm moving to the pregrasp and back,
+  // the settled pile of boards in contact beside it.
   std::atomic<bool> stop{false};
   std::thread burner;
   if (load) {
@@ -197,7 +248,23 @@ int Main(int argc, char** argv) {
     });
   }
   const bool realtime = execution::TryRealTimePriority();
-  auto rt = make_executor(nullptr);
+  auto rt_sim = std::make_unique<execution::SimulatedRobot>(model);
+  rt_sim->LoadScene(pile_scene);
+  for (const auto& o : pile_scene.objects) rt_sim->ReleaseSupport(o.name);
+  for (int i = 0; i < 6000; ++i) rt_sim->Step();  // the pile settles
+  rt_sim->LoadScene(scene);
+  {
+    core::Pose error;
+    error.position = Eigen::Vector3d(0, 0.01, 0);
+    error.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitY()));
+    rt_sim->SetModelError("lever", error.ToIsometry());
+  }
+  rt_sim->SetConfiguration(home);
+  execution::ExecutorOptions rt_options;
+  rt_options.limits.max_force = 1e9;
+  auto rt = std::make_unique<execution::Executor>(model, std::move(rt_sim), rt_options);
+  rt->SetFixtures(plan::LeverValveStore().all());
   plan::Segment there = plan.segments[0];
   const long n = static_cast<long>(duration * 1000);
   std::vector<double> tick_us;
@@ -242,7 +309,8 @@ int Main(int argc, char** argv) {
                                     {"tick_us_p99", Quantile(tick_us, 0.99)},
                                     {"tick_us_max", Quantile(tick_us, 1.0)},
                                     {"late_us_max", late_max},
-                                    {"segments", round}};
+                                    {"segments", round},
+                                    {"resting_boards", pile_scene.objects.size()}};
   std::cout << r.dump() << std::endl;
 
   const nlohmann::ordered_json summary = {{"summary", true},
@@ -255,7 +323,10 @@ int Main(int argc, char** argv) {
                                           {"duration_s", duration},
                                           {"tick_us_p99", Quantile(tick_us, 0.99)},
                                           {"late_us_max", late_max},
-                                          {"turn_peak_force_n", peak}};
+                                          {"turn_peak_force_n", peak},
+                                          {"contact_us_per_tick", contact_p50 - bare_p50},
+                                          {"contact_step_us_p99", Quantile(with_contact, 0.99)},
+                                          {"contact_points", pile_points}};
   std::cout << summary.dump() << std::endl;
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 namespace jig::execution {
@@ -32,18 +33,22 @@ double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (a + s * ab - p).norm();
 }
 
-// Lowest world z of a free body: its box corners (and a drill's handle end).
-double LowestPoint(const TaskObject& o) {
-  double low = 1e9;
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d c((i & 1 ? 1 : -1) * o.half_size.x(), (i & 2 ? 1 : -1) * o.half_size.y(),
-                            (i & 4 ? 1 : -1) * o.half_size.z());
-    low = std::min(low, (o.body_pose * c).z());
-  }
-  for (const auto& h : o.handles) {
-    low = std::min({low, (o.body_pose * h.first).z(), (o.body_pose * h.second).z()});
-  }
-  return low;
+// Pair ids for the static-friction anchors: objects by index, the rest below.
+constexpr int kGround = -1;
+int ObstacleId(int k) { return -10 - k; }
+
+// The ground as a box: 1 m thick with its top at z = 0, wide enough to hold any
+// body near (x, y), so FCL's box-box gives a resting board its four corners.
+constexpr double kGroundHalfWidth = 50;
+
+Eigen::Matrix3d BoxInertia(double mass, const Eigen::Vector3d& half) {
+  const Eigen::Vector3d s = 4 * half.cwiseProduct(half);
+  return (mass / 12) * Eigen::Vector3d(s.y() + s.z(), s.x() + s.z(), s.x() + s.y()).asDiagonal();
+}
+
+bool IsFreeBody(const TaskObject& o) {
+  return o.joints.empty() &&
+         (o.type == TaskObject::Type::kDebris || o.type == TaskObject::Type::kDrill);
 }
 
 }  // namespace
@@ -94,11 +99,22 @@ SimulatedRobot::SimulatedRobot(const robot::RobotModel& model, SimulatorOptions 
   tau_cmd_ = Eigen::VectorXd::Zero(n);
   state_.q = model.Clamp(Eigen::VectorXd::Zero(n));
   state_.qd = Eigen::VectorXd::Zero(n);
+  // The links that touch task objects; links this robot lacks are skipped.
+  for (const std::string& name : options_.contact.robot_links) {
+    const int link = model.LinkIndex(name);
+    if (link < 0) continue;
+    for (const robot::CollisionShape& shape : model.links()[link].collision) {
+      robot_shapes_.push_back({link, shape, shape.origin.ToIsometry()});
+    }
+  }
   UpdateKinematics();
 }
 
 void SimulatedRobot::LoadScene(const world::Scene& scene) {
   for (const world::SceneObject& o : scene.objects) {
+    if (o.type == "box" || o.type == "wall") {
+      obstacles_.push_back({o.pose.ToIsometry(), BoxShape(o.Vector("size"))});
+    }
     TaskObject t;
     t.name = o.name;
     t.nominal = o.pose.ToIsometry();
@@ -125,6 +141,7 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       t.type = TaskObject::Type::kDoor;
       const Eigen::Vector3d size = o.Vector("size");
       const double th = size.x(), w = size.y();
+      t.half_size = size / 2;  // the panel (contact)
       const double latch_side = o.Text("hinge") == "left" ? 1.0 : -1.0;
       const bool pull = o.Text("opens") == "pull";
       ObjectJoint hinge;
@@ -251,7 +268,14 @@ void SimulatedRobot::SetGripper(bool closed) {
   state_.gripper_closed = closed;
   if (!closed && grasped_ >= 0) {
     TaskObject& o = objects_[grasped_];
-    o.fall_speed = 0;
+    if (IsFreeBody(o)) {
+      // It leaves the hand moving as the hand did.
+      o.velocity = RobotVelocityAt(o.body_pose.translation());
+      o.angular_velocity = (jacobian_ * state_.qd).tail<3>() +
+                           Eigen::Vector3d(0, 0, brakes_ ? 0 : base_velocity_.z());
+      // The fingers were around it: no contact between them until they are apart.
+      just_released_ = grasped_;
+    }
     grasped_ = -1;
   }
   state_.holding = grasped_ >= 0;
@@ -279,6 +303,15 @@ std::unique_ptr<RobotInterface> SimulatedRobot::CloneRobotOnly() const {
   copy->grasped_ = -1;
   copy->grasp_offset_ = Eigen::Isometry3d::Identity();
   copy->state_.holding = false;
+  copy->obstacles_.clear();
+  copy->anchors_.clear();
+  copy->loads_.clear();
+  copy->hinge_loads_.clear();
+  copy->coupling_.setZero();
+  copy->contact_wrench_.setZero();
+  copy->contact_points_ = 0;
+  copy->just_released_ = -1;
+  copy->UpdateKinematics();
   return copy;
 }
 
@@ -313,6 +346,8 @@ int SimulatedRobot::NearestGraspable(double* distance) const {
 void SimulatedRobot::Grasp(int object) {
   grasped_ = object;
   objects_[object].supported = false;
+  objects_[object].velocity.setZero();
+  objects_[object].angular_velocity.setZero();
   grasp_offset_ = objects_[object].HandleBody().inverse() * state_.tcp.ToIsometry();
   state_.holding = true;
 }
@@ -321,7 +356,7 @@ void SimulatedRobot::UpdateKinematics() {
   const Eigen::Isometry3d base = state_.base.ToIsometry();
   state_.tcp = core::Pose::FromIsometry(model_->LinkPose(state_.q, tip_, base));
   jacobian_ = model_->Jacobian(state_.q, tip_, base);
-  // The coupling wrench on the tcp.
+  // The coupling wrench on the tcp (and the contacts' from the last step).
   Wrench w;
   if (grasped_ >= 0) {
     const TaskObject& o = objects_[grasped_];
@@ -349,6 +384,9 @@ void SimulatedRobot::UpdateKinematics() {
       w.torque = (o.body_pose.translation() - state_.tcp.position).cross(w.force);
     }
   }
+  coupling_ << w.force, w.torque;
+  w.force += contact_wrench_.head<3>();
+  w.torque += contact_wrench_.tail<3>();
   state_.wrist = w;
 }
 
@@ -361,17 +399,8 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
       if (i == grasped_) {
         o.body_pose = state_.tcp.ToIsometry() * grasp_offset_.inverse();
       } else if (!o.supported) {
-        // Falls until its lowest point reaches the ground.
-        const double low = LowestPoint(o);
-        if (low > 1e-6 || o.fall_speed != 0) {
-          o.fall_speed += options_.gravity * dt;
-          o.body_pose.translation().z() -= o.fall_speed * dt;
-          const double now = LowestPoint(o);
-          if (now <= 0) {
-            o.body_pose.translation().z() -= now;
-            o.fall_speed = 0;
-          }
-        }
+        StepFreeBody(o, i < static_cast<int>(loads_.size()) ? loads_[i]
+                                                            : Eigen::Matrix<double, 6, 1>::Zero());
       }
       continue;
     }
@@ -395,7 +424,10 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
         j.velocity = 0;
         continue;
       }
-      const double tau = coupling[k] + j.external - j.spring * j.angle - j.viscous * j.velocity;
+      const double contact =
+          k == 0 && i < static_cast<int>(hinge_loads_.size()) ? hinge_loads_[i] : 0.0;
+      const double tau =
+          coupling[k] + contact + j.external - j.spring * j.angle - j.viscous * j.velocity;
       double v = j.velocity + dt * tau / j.inertia;
       const double stiction = j.coulomb * dt / j.inertia;
       if (std::abs(v) <= stiction) {
@@ -461,8 +493,8 @@ void SimulatedRobot::StepGripper() {
 
 void SimulatedRobot::Step() {
   const double dt = options_.dt;
-  Eigen::Matrix<double, 6, 1> wrench;
-  wrench << state_.wrist.force, state_.wrist.torque;
+  ComputeContacts();
+  const Eigen::Matrix<double, 6, 1> wrench = coupling_ + contact_wrench_;
   const bool articulated = grasped_ >= 0 && !objects_[grasped_].joints.empty();
   if (!brakes_) {
     const Eigen::VectorXd external = jacobian_.transpose() * wrench;
@@ -493,12 +525,222 @@ void SimulatedRobot::Step() {
     }
   }
   // The reaction on the object: minus the wrench on the tcp.
-  StepObjects(articulated ? Eigen::Matrix<double, 6, 1>(-wrench)
+  StepObjects(articulated ? Eigen::Matrix<double, 6, 1>(-coupling_)
                           : Eigen::Matrix<double, 6, 1>::Zero());
   if (!brakes_) StepGripper();
   RecordCut();
   state_.time += dt;
   UpdateKinematics();
+}
+
+void SimulatedRobot::ReleaseSupport(const std::string& object) {
+  for (TaskObject& o : objects_) {
+    if (o.name != object) continue;
+    if (!IsFreeBody(o)) {
+      throw std::invalid_argument("task object '" + object + "' is not a free body");
+    }
+    o.supported = false;
+    return;
+  }
+  throw std::invalid_argument("no task object named '" + object + "'");
+}
+
+Eigen::Vector3d SimulatedRobot::RobotVelocityAt(const Eigen::Vector3d& point) const {
+  const Eigen::Matrix<double, 6, 1> twist = jacobian_ * state_.qd;
+  Eigen::Vector3d v = twist.head<3>() + twist.tail<3>().cross(point - state_.tcp.position);
+  if (!brakes_) {
+    // The base's own motion, planar in its frame.
+    const Eigen::Isometry3d base = state_.base.ToIsometry();
+    v += base.linear() * Eigen::Vector3d(base_velocity_.x(), base_velocity_.y(), 0) +
+         Eigen::Vector3d(0, 0, base_velocity_.z()).cross(point - base.translation());
+  }
+  return v;
+}
+
+void SimulatedRobot::StepFreeBody(TaskObject& o, const Eigen::Matrix<double, 6, 1>& load) {
+  // Semi-implicit Euler of a rigid box (no gyroscopic term: these bodies do not spin).
+  const double dt = options_.dt;
+  const Eigen::Matrix3d r = o.body_pose.linear();
+  const Eigen::Matrix3d inertia = r * BoxInertia(o.mass, o.half_size) * r.transpose();
+  o.velocity += dt * (load.head<3>() / o.mass - Eigen::Vector3d(0, 0, options_.gravity));
+  o.angular_velocity += dt * inertia.ldlt().solve(load.tail<3>());
+  o.body_pose.translation() += dt * o.velocity;
+  const double turn = o.angular_velocity.norm() * dt;
+  if (turn > 0) {
+    const Eigen::Matrix3d rotated =
+        Eigen::AngleAxisd(turn, o.angular_velocity.normalized()).toRotationMatrix() * r;
+    o.body_pose.linear() = Eigen::Quaterniond(rotated).normalized().toRotationMatrix();
+  }
+}
+
+void SimulatedRobot::ComputeContacts() {
+  const ContactOptions& c = options_.contact;
+  const int n = static_cast<int>(objects_.size());
+  loads_.assign(n, Eigen::Matrix<double, 6, 1>::Zero());
+  hinge_loads_.assign(n, 0.0);
+  contact_wrench_.setZero();
+  contact_points_ = 0;
+  if (!c.enabled || n == 0) {
+    anchors_.clear();
+    return;
+  }
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  std::vector<int> released, placed;
+  for (int i = 0; i < n; ++i) {
+    if (!IsFreeBody(objects_[i]) || i == grasped_) continue;
+    (objects_[i].supported ? placed : released).push_back(i);
+  }
+  auto box_of = [&](int i) { return BoxShape(2 * objects_[i].half_size); };
+  auto velocity_of = [&](int i, const Eigen::Vector3d& p) {
+    const TaskObject& o = objects_[i];
+    return Eigen::Vector3d(o.velocity + o.angular_velocity.cross(p - o.body_pose.translation()));
+  };
+  auto push = [&](int i, const Eigen::Vector3d& p, const Eigen::Vector3d& f) {
+    loads_[i].head<3>() += f;
+    loads_[i].tail<3>() += (p - objects_[i].body_pose.translation()).cross(f);
+  };
+  std::set<std::pair<int, int>> touching, slipped;
+
+  // The force on the second shape at one contact point; `first` is the pose of
+  // the first body for the static-friction anchor (nullptr: no anchor, viscous
+  // friction). `v` is the second's velocity minus the first's at the point.
+  auto force = [&](const ContactPoint& cp, const Eigen::Vector3d& v, std::pair<int, int> key,
+                   const Eigen::Isometry3d* first, const Eigen::Isometry3d* second) {
+    ++contact_points_;
+    const Eigen::Vector3d& nrm = cp.normal;
+    const double vn = v.dot(nrm);
+    const double fn = c.stiffness * cp.depth - c.damping * vn;
+    if (fn <= 0) return Eigen::Vector3d(Eigen::Vector3d::Zero());
+    const Eigen::Vector3d vt = v - vn * nrm;
+    Eigen::Vector3d ft = -c.tangential_damping * vt;
+    if (first != nullptr) {
+      touching.insert(key);
+      auto it = anchors_.find(key);
+      if (it != anchors_.end()) {
+        // Where this point of the second body would be had the pair not moved since.
+        const Eigen::Vector3d then = *first * it->second * (second->inverse() * cp.point);
+        Eigen::Vector3d s = cp.point - then;
+        s -= s.dot(nrm) * nrm;
+        ft -= c.tangential_stiffness * s;
+      }
+    }
+    const double limit = c.friction * fn;
+    if (ft.norm() > limit) {
+      ft *= limit / ft.norm();
+      if (first != nullptr) slipped.insert(key);
+    }
+    return Eigen::Vector3d(fn * nrm + ft);
+  };
+
+  // Released bodies against the ground, the scenery and each other.
+  static const Eigen::Isometry3d kWorld = Eigen::Isometry3d::Identity();
+  const robot::CollisionShape ground =
+      BoxShape(Eigen::Vector3d(2 * kGroundHalfWidth, 2 * kGroundHalfWidth, 1));
+  for (std::size_t a = 0; a < released.size(); ++a) {
+    const int i = released[a];
+    const TaskObject& o = objects_[i];
+    const robot::CollisionShape box = box_of(i);
+    Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
+    floor.translation() << o.body_pose.translation().x(), o.body_pose.translation().y(), -0.5;
+    for (const ContactPoint& cp : ShapeContacts(ground, floor, box, o.body_pose, c.max_points)) {
+      push(i, cp.point, force(cp, velocity_of(i, cp.point), {kGround, i}, &kWorld, &o.body_pose));
+    }
+    for (int k = 0; k < static_cast<int>(obstacles_.size()); ++k) {
+      const Obstacle& ob = obstacles_[k];
+      for (const ContactPoint& cp :
+           ShapeContacts(ob.shape, ob.pose, box, o.body_pose, c.max_points)) {
+        push(i, cp.point,
+             force(cp, velocity_of(i, cp.point), {ObstacleId(k), i}, &kWorld, &o.body_pose));
+      }
+    }
+    for (int j : placed) {
+      const TaskObject& f = objects_[j];
+      for (const ContactPoint& cp :
+           ShapeContacts(box_of(j), f.body_pose, box, o.body_pose, c.max_points)) {
+        push(i, cp.point, force(cp, velocity_of(i, cp.point), {j, i}, &f.body_pose, &o.body_pose));
+      }
+    }
+    for (std::size_t b = a + 1; b < released.size(); ++b) {
+      const int j = released[b];
+      const TaskObject& other = objects_[j];
+      for (const ContactPoint& cp :
+           ShapeContacts(box, o.body_pose, box_of(j), other.body_pose, c.max_points)) {
+        const Eigen::Vector3d f = force(cp, velocity_of(j, cp.point) - velocity_of(i, cp.point),
+                                        {i, j}, &o.body_pose, &other.body_pose);
+        push(j, cp.point, f);
+        push(i, cp.point, -f);
+      }
+    }
+  }
+
+  // The robot's gripper and the body it holds against released bodies and door leaves.
+  std::vector<std::pair<robot::CollisionShape, Eigen::Isometry3d>> hand;
+  std::vector<int> leaves;
+  for (int i = 0; i < n; ++i) {
+    if (objects_[i].type == TaskObject::Type::kDoor && i != grasped_) leaves.push_back(i);
+  }
+  if (!released.empty() || !leaves.empty()) {
+    const Eigen::Isometry3d base = state_.base.ToIsometry();
+    for (const RobotShape& r : robot_shapes_) {
+      hand.emplace_back(r.shape, model_->LinkPose(state_.q, r.link, base) * r.in_link);
+    }
+    if (grasped_ >= 0 && IsFreeBody(objects_[grasped_])) {
+      hand.emplace_back(box_of(grasped_), objects_[grasped_].body_pose);
+    }
+  }
+  auto on_robot = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& f_on_robot) {
+    contact_wrench_.head<3>() += f_on_robot;
+    contact_wrench_.tail<3>() += (p - state_.tcp.position).cross(f_on_robot);
+  };
+  bool still_in_hand = false;
+  for (const auto& [shape, pose] : hand) {
+    for (int i : released) {
+      const TaskObject& o = objects_[i];
+      const std::vector<ContactPoint> points =
+          ShapeContacts(shape, pose, box_of(i), o.body_pose, c.max_points);
+      if (i == just_released_) {
+        still_in_hand = still_in_hand || !points.empty();
+        continue;
+      }
+      for (const ContactPoint& cp : points) {
+        const Eigen::Vector3d f =
+            force(cp, velocity_of(i, cp.point) - RobotVelocityAt(cp.point), {}, nullptr, nullptr);
+        push(i, cp.point, f);
+        on_robot(cp.point, -f);
+      }
+    }
+    for (int i : leaves) {
+      const TaskObject& door = objects_[i];
+      const Eigen::Vector3d size = door.half_size * 2;
+      Eigen::Isometry3d panel = door.Body(1);
+      panel.translation() += panel.linear() * Eigen::Vector3d(0, 0, door.half_size.z());
+      const Eigen::Isometry3d hinge_frame = door.Body(0);
+      const Eigen::Vector3d axis = hinge_frame.linear() * door.joints[0].axis;
+      const Eigen::Vector3d center = hinge_frame * door.joints[0].center;
+      for (const ContactPoint& cp :
+           ShapeContacts(shape, pose, BoxShape(size), panel, c.max_points)) {
+        const Eigen::Vector3d leaf_v = door.joints[0].velocity * axis.cross(cp.point - center);
+        const Eigen::Vector3d f =
+            force(cp, leaf_v - RobotVelocityAt(cp.point), {}, nullptr, nullptr);
+        hinge_loads_[i] += axis.dot((cp.point - center).cross(f));
+        on_robot(cp.point, -f);
+      }
+    }
+  }
+
+  if (!still_in_hand) just_released_ = -1;
+
+  // Anchors: new pairs start at their pose now, slipping pairs move on with it,
+  // pairs apart forget theirs.
+  auto pose_of = [&](int id) { return id >= 0 ? objects_[id].body_pose : kWorld; };
+  for (auto it = anchors_.begin(); it != anchors_.end();) {
+    it = touching.count(it->first) ? std::next(it) : anchors_.erase(it);
+  }
+  for (const auto& key : touching) {
+    if (!anchors_.count(key) || slipped.count(key)) {
+      anchors_[key] = pose_of(key.first).inverse() * pose_of(key.second);
+    }
+  }
 }
 
 void SimulatedRobot::RecordCut() {

@@ -45,11 +45,10 @@ TEST(SimulatorTest, DebrisFollowsTheGripperAndFallsWhenReleased) {
   ASSERT_TRUE(testing::ValvePlan().ok());
   SimulatedRobot probe(Chimp());
   probe.SetConfiguration(Reach());
-  const Eigen::Vector3d p = probe.tcp().position;
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "debris board pose=\"%.4f %.4f %.4f 0 0 0\" size=\"0.09 0.9 0.04\" mass=1.8\n",
-                p.x() + 0.005, p.y(), p.z());
+  // The board across the fingers (tcp x), its length along tcp y, as a piece of
+  // debris is grasped across its width.
+  const std::string line =
+      "debris board pose=\"" + probe.tcp().ToExactString() + "\" size=\"0.09 0.9 0.04\" mass=1.8\n";
   auto sim = std::make_unique<SimulatedRobot>(Chimp());
   sim->LoadScene(world::Scene::FromString(line, "debris.scene"));
   sim->SetConfiguration(Reach());
@@ -64,11 +63,20 @@ TEST(SimulatorTest, DebrisFollowsTheGripperAndFallsWhenReleased) {
   for (int i = 0; i < 1500; ++i) ex.Tick();
   EXPECT_NEAR(robot->FindObject("board")->body_pose.translation().z() - z0, 0.05, 0.005);
   ex.SetGripper(false);
-  for (int i = 0; i < 2000; ++i) ex.Tick();
+  for (int i = 0; i < 4000; ++i) ex.Tick();
   EXPECT_EQ(robot->grasped(), "");
-  // On the ground (it keeps the slight tilt it was carried with).
-  EXPECT_NEAR(robot->FindObject("board")->body_pose.translation().z(), 0.02, 0.002);
-  EXPECT_EQ(robot->FindObject("board")->fall_speed, 0);
+  // Fallen from the open fingers and at rest on the ground, on whichever side it landed.
+  const TaskObject& board = *robot->FindObject("board");
+  double lowest = 1e9;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d c((i & 1 ? 1 : -1) * board.half_size.x(),
+                            (i & 2 ? 1 : -1) * board.half_size.y(),
+                            (i & 4 ? 1 : -1) * board.half_size.z());
+    lowest = std::min(lowest, (board.body_pose * c).z());
+  }
+  EXPECT_NEAR(lowest, 0, 0.001);
+  EXPECT_LT(board.body_pose.translation().z(), 0.5);
+  EXPECT_LT(board.velocity.norm(), 0.01);
   EXPECT_TRUE(ex.robot().ReadState().wrist.force.isZero());
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <jig/core/pose.h>
+#include <jig/execution/contact.h>
 #include <jig/execution/robot_interface.h>
 #include <jig/robot/robot_model.h>
 #include <jig/world/scene.h>
@@ -49,6 +50,9 @@ struct SimulatorOptions {
   double cut_min_depth = 0.003;
   double cut_trace_spacing = 0.002;  ///< ... and moved this far since the last point (m)
   std::size_t cut_trace_max = 5000;  ///< points kept per wall (later ones are dropped)
+  /** Contact between free bodies, the ground, the scene's boxes and walls, door
+   * leaves and the robot's gripper (see SimulatedRobot and ContactOptions). */
+  ContactOptions contact;
 };
 
 /** One revolute joint of a task object (valve stem, door hinge, door handle). */
@@ -86,14 +90,19 @@ struct TaskObject {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> handles;
   double wheel_radius = 0;     ///< wheel valve: the rim circle (z = 0) is graspable
   double grip_half_width = 0;  ///< m: where the closing fingers stop on it
-  /** Free bodies (debris, drill): the box half size and the pose of the body in the world. */
+  /** Free bodies (debris, drill): the box half size and the pose of the body in the
+   * world. Door: the panel's half size (the leaf, bottom centre at the hinge body's origin). */
   Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
   /** True world pose of a free body (nominal * error at load). */
   Eigen::Isometry3d body_pose = Eigen::Isometry3d::Identity();
-  double mass = 0;        ///< kg
-  double fall_speed = 0;  ///< m/s downwards while falling
+  double mass = 0;  ///< kg
+  /** A free body's velocity (world, of its centre) and angular velocity (world). */
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
   /** A free body stays where the scene put it (on a table, leaning on a backstop)
-   * until it is first grasped; once released it falls to the ground. */
+   * until it is first grasped (or SimulatedRobot::ReleaseSupport): until then it
+   * does not move and is a fixed obstacle to other free bodies. Once released it
+   * is a rigid body under gravity and contact. */
   bool supported = false;
   /** Drill: the bit, from the centre of the body's +x face along +x to its tip
    * (body frame); bit_length 0 = no bit. */
@@ -125,7 +134,24 @@ struct TaskObject {
  * SimulatorOptions), its wrench acting on the arm (J^T w) and on its joints
  * (the torque about each TRUE axis); a free body (debris, drill) rides rigidly
  * on the tcp and its weight loads the wrist. Opening releases it; a free body
- * then falls to the ground (z = 0, keeping its orientation).
+ * then moves as a rigid body (a box of its mass, uniform density) under gravity
+ * and contact.
+ *
+ * Contact (SimulatorOptions::contact, the penalty model of ContactOptions), each
+ * step before the bodies move, with FCL's contact points:
+ * - a released free body against the ground (z = 0), the scene's `box` and
+ *   `wall` objects, free bodies still where the scene put them, and the other
+ *   released free bodies: they rest on each other without sinking further than
+ *   their weight compresses the contact springs (< 1 mm for a 2 kg board);
+ * - the robot's contact links (ContactOptions::robot_links) and the free body
+ *   it holds against released free bodies and door leaves (a door's leaf is its
+ *   panel box, turning with the hinge): the force pushes the body or turns the
+ *   leaf about its TRUE hinge axis, and its reaction acts on the arm through the
+ *   tcp's Jacobian and shows in the wrist wrench.
+ * Not modelled: the rest of the arm and the base touching anything, a held body
+ * touching the ground or fixed scenery, a door leaf touching free bodies, the
+ * object being grasped touching the gripper (the grasp models that), and free
+ * bodies the scene placed touching each other.
  *
  * Cutting: while a drill with a bit is held, its true bit tip is checked against
  * every wall with a `cut=` polygon (its true pose; the slab = the wall's box).
@@ -156,6 +182,12 @@ class SimulatedRobot final : public RobotInterface {
    * door, a person's push), applied every step until changed.
    * @throws std::invalid_argument for an unknown object or joint. */
   void SetExternalTorque(const std::string& object, int joint, double torque);
+  /** A free body the scene placed becomes a rigid body under gravity and contact
+   * at once (as if it were knocked loose), without being grasped.
+   * @throws std::invalid_argument for an unknown object or one that is not a free body. */
+  void ReleaseSupport(const std::string& object);
+  /** Contact points found in the last step. */
+  int contact_points() const { return contact_points_; }
 
   /** Places the robot at rest at `q` (clamped into the limits). */
   void SetConfiguration(const Eigen::VectorXd& q);
@@ -191,6 +223,21 @@ class SimulatedRobot final : public RobotInterface {
   int NearestGraspable(double* distance) const;
   void Grasp(int object);
   void RecordCut();
+  void ComputeContacts();
+  void StepFreeBody(TaskObject& o, const Eigen::Matrix<double, 6, 1>& load);
+  Eigen::Vector3d RobotVelocityAt(const Eigen::Vector3d& point) const;
+
+  /** A static box of the scene (box, wall): what released free bodies rest on. */
+  struct Obstacle {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    robot::CollisionShape shape;
+  };
+  /** A collision shape of one of the robot's contact links. */
+  struct RobotShape {
+    int link = -1;
+    robot::CollisionShape shape;
+    Eigen::Isometry3d in_link = Eigen::Isometry3d::Identity();
+  };
 
   const robot::RobotModel* model_;
   SimulatorOptions options_;
@@ -208,6 +255,19 @@ class SimulatedRobot final : public RobotInterface {
   std::vector<TaskObject> objects_;
   int grasped_ = -1;
   Eigen::Isometry3d grasp_offset_ = Eigen::Isometry3d::Identity();  // tcp in the grasped body
+  Eigen::Matrix<double, 6, 1> coupling_ = Eigen::Matrix<double, 6, 1>::Zero();  // grasp, on the tcp
+  Eigen::Matrix<double, 6, 1> contact_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();  // on the tcp
+  std::vector<Obstacle> obstacles_;
+  std::vector<RobotShape> robot_shapes_;
+  // Per object, from the last contact pass: force and torque about a free body's
+  // centre, and the torque about a door's hinge.
+  std::vector<Eigen::Matrix<double, 6, 1>> loads_;
+  std::vector<double> hinge_loads_;
+  // Static friction: the relative pose (second in first) of each touching pair
+  // when it came into contact or last slipped, keyed by the pair's ids.
+  std::map<std::pair<int, int>, Eigen::Isometry3d> anchors_;
+  int contact_points_ = 0;
+  int just_released_ = -1;  // the body the fingers opened on, until they are apart from it
 };
 
 }  // namespace jig::execution
