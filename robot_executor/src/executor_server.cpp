@@ -361,6 +361,12 @@ void ExecutorServer::PublishTruth() {
     }
     truth.objects.push_back(std::move(obj));
   }
+  // The robot's base, for the judge of a doorway driven through.
+  dds::TaskTruthView::Object robot;
+  robot.name = "robot";
+  robot.kind = "robot";
+  robot.pose = executor_.robot_state().base;
+  truth.objects.push_back(std::move(robot));
   truth_writer_.Publish(truth);
 }
 

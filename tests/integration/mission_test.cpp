@@ -74,10 +74,12 @@ void ExpectRecordedRun(const Mission& m) {
             static_cast<std::int64_t>(m.summary["task_s"].get<double>() * 1e9));
 }
 
-void ExpectFullPoints(const std::string& scenario, const std::vector<std::string>& extra = {}) {
+Mission ExpectFullPoints(const std::string& scenario, const std::vector<std::string>& extra = {}) {
   const Mission m = RunMission(scenario, extra);
-  ASSERT_TRUE(m.status.has_value()) << m.log;
-  ASSERT_TRUE(m.summary.is_object()) << m.log;
+  if (!m.status.has_value() || !m.summary.is_object()) {
+    ADD_FAILURE() << "no summary: " << m.log;
+    return m;
+  }
   EXPECT_EQ(m.summary["scenario"], scenario);
   EXPECT_EQ(m.summary["stopped"], false) << m.log;
   EXPECT_GT(m.summary["max_points"].get<int>(), 0);
@@ -86,6 +88,7 @@ void ExpectFullPoints(const std::string& scenario, const std::vector<std::string
   EXPECT_GT(m.summary["planning_share"].get<double>(), 0.0);
   EXPECT_EQ(*m.status, 0) << m.log;
   ExpectRecordedRun(m);
+  return m;
 }
 
 // Four operators: dan annotates the small wheel while ana did the others.
@@ -93,7 +96,28 @@ TEST(MissionTest, ValveScenarioScoresFullPoints) {
   ExpectFullPoints("valve", {"--operators", "4"});
 }
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
-TEST(MissionTest, DebrisScenarioScoresFullPoints) { ExpectFullPoints("debris"); }
+// Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
+// it; pipelined as the paper's four-operator cycle: each next piece's fixtures
+// exist before the robot has finished moving the current one (before its
+// liftoff, the third of its three segments, starts).
+TEST(MissionTest, DebrisScenarioScoresFullPoints) {
+  const Mission m = ExpectFullPoints("debris");
+  EXPECT_EQ(m.summary["max_points"], 3) << m.log;
+  if (!std::filesystem::exists(m.recording)) return;
+  const recorder::RunAnalysis run =
+      recorder::AnalyzeRecording(recorder::RecordingReader(m.recording));
+  const auto& starts = run.timeline.segment_starts_s;
+  ASSERT_GE(starts.size(), 30u) << "ten pieces, three segments each";
+  for (int piece = 1; piece < 10; ++piece) {
+    const std::string next = "Grasp" + std::to_string(piece + 1);
+    const auto f = std::find_if(run.timeline.fixtures.begin(), run.timeline.fixtures.end(),
+                                [&](const pictures::FixtureLifetime& l) { return l.name == next; });
+    ASSERT_NE(f, run.timeline.fixtures.end()) << next;
+    const double liftoff = starts[3 * piece - 1];
+    EXPECT_LT(f->life.begin_s, liftoff) << next << " made at " << f->life.begin_s << " s, piece "
+                                        << piece << "'s liftoff at " << liftoff << " s";
+  }
+}
 TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
 
 // The lever's true handle 5 cm from where its fixture says: beyond what the

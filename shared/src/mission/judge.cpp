@@ -38,11 +38,26 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
     }
     return p;
   };
-  for (const ScoreRule& r : rules_) {
-    const world::SceneObject* o = scene.Find(r.object);
-    if (!o)
-      throw std::invalid_argument("score '" + r.label + "': the scene has no object '" + r.object +
-                                  "'");
+  for (ScoreRule& r : rules_) {
+    if (r.kind == ScoreRule::Kind::kThrough) {
+      const world::SceneObject* d = scene.Find(r.doorway);
+      if (!d || d->type != "doorway") {
+        throw std::invalid_argument("score '" + r.label + "': the scene has no doorway '" +
+                                    r.doorway + "'");
+      }
+      doorways_[r.doorway] = {d->pose, d->Vector("size")};
+      driven_through_[r.label] = false;
+      continue;
+    }
+    if (r.kind == ScoreRule::Kind::kInZone && r.objects.empty()) r.objects = {r.object};
+    for (const std::string& name :
+         r.kind == ScoreRule::Kind::kInZone ? r.objects : std::vector<std::string>{r.object}) {
+      if (!scene.Find(name))
+        throw std::invalid_argument("score '" + r.label + "': the scene has no object '" + name +
+                                    "'");
+    }
+    const world::SceneObject* o =
+        scene.Find(r.kind == ScoreRule::Kind::kInZone ? r.objects[0] : r.object);
     if (r.kind == ScoreRule::Kind::kInZone) {
       const world::SceneObject* z = scene.Find(r.zone);
       if (!z || z->type != "drop_zone") {
@@ -76,6 +91,25 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
 
 void Judge::Observe(const std::vector<ObjectTruth>& objects) {
   for (const ObjectTruth& o : objects) {
+    if (o.name == "robot" && o.kind == "robot") {
+      // Through a doorway: the base's centre crossed the opening's plane (its
+      // x = 0) between two observations, within the opening's width and height.
+      const Eigen::Vector3d now = o.pose.position;
+      if (last_robot_) {
+        for (const ScoreRule& r : rules_) {
+          if (r.kind != ScoreRule::Kind::kThrough) continue;
+          const Zone& d = doorways_.at(r.doorway);
+          const Eigen::Vector3d a = d.pose.Inverse() * *last_robot_, b = d.pose.Inverse() * now;
+          if ((a.x() < 0) == (b.x() < 0) || a.x() == b.x()) continue;
+          const Eigen::Vector3d at = a + (b - a) * (-a.x() / (b.x() - a.x()));
+          if (std::abs(at.y()) <= d.size.y() / 2 && std::abs(at.z()) <= d.size.z() / 2) {
+            driven_through_[r.label] = true;
+          }
+        }
+      }
+      last_robot_ = now;
+      continue;
+    }
     std::vector<double>& m = max_angles_[o.name];
     if (m.size() < o.angles.size())
       m.resize(o.angles.size(), -std::numeric_limits<double>::infinity());
@@ -86,16 +120,70 @@ void Judge::Observe(const std::vector<ObjectTruth>& objects) {
 ScoreSheet Judge::Score(const std::vector<ObjectTruth>& final) const {
   ScoreSheet sheet;
   for (const ScoreRule& r : rules_) {
-    const ObjectTruth* truth = nullptr;
-    for (const ObjectTruth& o : final) {
-      if (o.name == r.object) truth = &o;
+    SubtaskScore s;
+    if (r.kind == ScoreRule::Kind::kThrough) {
+      s = Through(r);
+    } else if (r.kind == ScoreRule::Kind::kInZone && r.objects.size() > 1) {
+      s = Count(r, final);
+    } else {
+      const ObjectTruth* truth = nullptr;
+      for (const ObjectTruth& o : final) {
+        if (o.name == r.object) truth = &o;
+      }
+      s = ScoreOne(r, truth);
     }
-    SubtaskScore s = ScoreOne(r, truth);
     sheet.points += s.points;
     sheet.max_points += s.max_points;
     sheet.subtasks.push_back(std::move(s));
   }
   return sheet;
+}
+
+bool Judge::InZone(const ScoreRule& r, const ObjectTruth& truth) const {
+  const Zone& z = zones_.at(r.zone);
+  const Eigen::Vector3d local = z.pose.Inverse() * truth.pose.position;
+  return std::abs(local.x()) <= z.size.x() / 2 && std::abs(local.y()) <= z.size.y() / 2 &&
+         local.z() <= z.size.z() / 2 + 0.3;
+}
+
+SubtaskScore Judge::Count(const ScoreRule& r, const std::vector<ObjectTruth>& final) const {
+  const int needed = r.count > 0 ? r.count : static_cast<int>(r.objects.size());
+  SubtaskScore s{r.label, 0, r.points, ""};
+  int inside = 0;
+  std::vector<std::string> missing;
+  for (const std::string& name : r.objects) {
+    const ObjectTruth* truth = nullptr;
+    for (const ObjectTruth& o : final) {
+      if (o.name == name) truth = &o;
+    }
+    if (truth != nullptr && InZone(r, *truth)) {
+      ++inside;
+    } else if (truth != nullptr) {
+      const Eigen::Vector3d& p = truth->pose.position;
+      missing.push_back(name + " at " + Fixed(p.x(), 2) + " " + Fixed(p.y(), 2) + " " +
+                        Fixed(p.z(), 2));
+    } else {
+      missing.push_back(name + " (not reported)");
+    }
+  }
+  s.points = inside >= needed ? r.points : 0;
+  s.detail = std::to_string(inside) + " of " + std::to_string(r.objects.size()) + " inside '" +
+             r.zone + "' (needs " + std::to_string(needed) + ")";
+  if (!missing.empty() && inside < needed) {
+    std::string list;
+    for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
+    s.detail += "; not in it: " + list;
+  }
+  return s;
+}
+
+SubtaskScore Judge::Through(const ScoreRule& r) const {
+  SubtaskScore s{r.label, 0, r.points, ""};
+  const bool passed = driven_through_.at(r.label);
+  s.points = passed ? r.points : 0;
+  s.detail = std::string(passed ? "drove through '" : "did not drive through '") + r.doorway + "'";
+  if (!passed && !last_robot_) s.detail += " (no robot position was seen)";
+  return s;
 }
 
 SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const {
@@ -125,11 +213,7 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
       return s;
     }
     case ScoreRule::Kind::kInZone: {
-      const Zone& z = zones_.at(r.zone);
-      const Eigen::Vector3d local = z.pose.Inverse() * truth->pose.position;
-      const bool inside = std::abs(local.x()) <= z.size.x() / 2 &&
-                          std::abs(local.y()) <= z.size.y() / 2 &&
-                          local.z() <= z.size.z() / 2 + 0.3;
+      const bool inside = InZone(r, *truth);
       s.points = inside ? r.points : 0;
       s.detail = "at " + Fixed(truth->pose.position.x(), 2) + " " +
                  Fixed(truth->pose.position.y(), 2) + " " + Fixed(truth->pose.position.z(), 2) +
@@ -181,6 +265,8 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
                               : std::to_string(damage) + " cut points beside it (damage)");
       return s;
     }
+    case ScoreRule::Kind::kThrough:
+      return Through(r);
   }
   return s;
 }

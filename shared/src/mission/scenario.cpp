@@ -51,7 +51,7 @@ int Integer(const std::string& where, const std::string& key, const std::string&
 
 ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w) {
   const std::string usage =
-      "score \"LABEL\" OBJECT angle|in_zone|cut_edge key=value ... (see docs/scenarios.md)";
+      "score \"LABEL\" OBJECT angle|in_zone|cut_edge|through key=value ... (see docs/scenarios.md)";
   if (w.size() < 4) throw std::invalid_argument(where + ": " + usage);
   ScoreRule r;
   r.label = w[1];
@@ -63,13 +63,25 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     allowed.insert({"joint", "min", "at"});
   } else if (kind == "in_zone") {
     r.kind = ScoreRule::Kind::kInZone;
-    allowed.insert("zone");
+    allowed.insert({"zone", "count"});
+    r.objects = core::Split(r.object, ',');
+    for (const std::string& o : r.objects) {
+      if (o.empty())
+        throw std::invalid_argument(where + ": empty object name in '" + r.object + "'");
+    }
   } else if (kind == "cut_edge") {
     r.kind = ScoreRule::Kind::kCutEdge;
     allowed.insert({"edge", "tolerance"});
+  } else if (kind == "through") {
+    r.kind = ScoreRule::Kind::kThrough;
+    allowed.insert("doorway");
+    if (r.object != "robot") {
+      throw std::invalid_argument(where + ": a through score is the robot's (got '" + r.object +
+                                  "')");
+    }
   } else {
     throw std::invalid_argument(where + ": unknown score kind '" + kind +
-                                "' (angle, in_zone or cut_edge)");
+                                "' (angle, in_zone, cut_edge or through)");
   }
   bool has_min = false;
   for (std::size_t i = 4; i < w.size(); ++i) {
@@ -83,6 +95,8 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     if (key == "points") r.points = Integer(where, key, value, 1);
     if (key == "joint") r.joint = Integer(where, key, value, 0);
     if (key == "edge") r.edge = Integer(where, key, value, 0);
+    if (key == "count") r.count = Integer(where, key, value, 1);
+    if (key == "doorway") r.doorway = value;
     if (key == "min") {
       r.min = Number(where, key, value, true);
       has_min = true;
@@ -104,6 +118,13 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     throw std::invalid_argument(where + ": an angle score needs min=");
   if (r.kind == ScoreRule::Kind::kInZone && r.zone.empty()) {
     throw std::invalid_argument(where + ": an in_zone score needs zone=");
+  }
+  if (r.kind == ScoreRule::Kind::kInZone && r.count > static_cast<int>(r.objects.size())) {
+    throw std::invalid_argument(where + ": count=" + std::to_string(r.count) + " but " +
+                                std::to_string(r.objects.size()) + " objects are listed");
+  }
+  if (r.kind == ScoreRule::Kind::kThrough && r.doorway.empty()) {
+    throw std::invalid_argument(where + ": a through score needs doorway=");
   }
   return r;
 }

@@ -94,6 +94,7 @@ const std::vector<TypeSpec>& Types() {
        {size, Length("handle_radius", 0.02), Length("handle_length", 0.12), Length("mass", 1.5),
         non_negative("bit_length", 0.05)}},
       {"drop_zone", {size}},
+      {"doorway", {size}},
   };
   return types;
 }

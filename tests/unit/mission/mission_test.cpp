@@ -45,8 +45,9 @@ TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
   Write("play.jig", "fix: sleep 1\n");
   const std::string bad_kind =
       Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
-  EXPECT_THROW_MESSAGE(Scenario::FromFile(bad_kind, kConfig),
-                       bad_kind + ":3: unknown score kind 'turned' (angle, in_zone or cut_edge)");
+  EXPECT_THROW_MESSAGE(
+      Scenario::FromFile(bad_kind, kConfig),
+      bad_kind + ":3: unknown score kind 'turned' (angle, in_zone, cut_edge or through)");
   const std::string bad_min = Write(
       "b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
   EXPECT_THROW_MESSAGE(
@@ -134,6 +135,86 @@ TEST_F(JudgeTest, DropZoneFootprint) {
   EXPECT_THROW_MESSAGE(
       Judge(Make("score \"x\" board1 in_zone zone=nowhere\n", "debris.scene"), scene),
       "score 'x': the scene has no drop_zone 'nowhere'");
+}
+
+TEST_F(JudgeTest, DebrisPointsForFiveAndForTenPieces) {
+  const std::string file = Write("s", "");  // Make writes the scenario here
+  // As the Trials scored it: 1 point once five pieces are cleared, 1 more for all ten.
+  std::string all;
+  for (int i = 1; i <= 10; ++i)
+    all += (i > 1 ? "," : "") + std::string("board") + std::to_string(i);
+  Scenario s = Make("score \"five\" " + all + " in_zone zone=drop count=5\nscore \"ten\" " + all +
+                        " in_zone zone=drop count=10\n",
+                    "debris.scene");
+  ASSERT_EQ(s.scores[0].objects.size(), 10u);
+  EXPECT_EQ(s.scores[0].count, 5);
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  Judge judge(s, scene);
+  const core::Pose zone = scene.Find("drop")->pose;
+  std::vector<ObjectTruth> truth;
+  for (int i = 1; i <= 10; ++i) {
+    // Seven in the zone (piled up), three left on the backstop.
+    const Eigen::Vector3d at = i <= 7 ? zone.position + Eigen::Vector3d(0.05 * i - 0.2, 0, 0.02 * i)
+                                      : Eigen::Vector3d(1.03, 0.3 * i - 1.0, 0.3);
+    truth.push_back({"board" + std::to_string(i), "debris", core::Pose{at, {}}, {}, {}});
+  }
+  ScoreSheet sheet = judge.Score(truth);
+  ASSERT_EQ(sheet.subtasks.size(), 2u);
+  EXPECT_EQ(sheet.subtasks[0].points, 1);
+  EXPECT_EQ(sheet.subtasks[0].detail, "7 of 10 inside 'drop' (needs 5)");
+  EXPECT_EQ(sheet.subtasks[1].points, 0);
+  EXPECT_EQ(sheet.subtasks[1].detail,
+            "7 of 10 inside 'drop' (needs 10); not in it: board8 at 1.03 1.40 0.30, board9 at "
+            "1.03 1.70 0.30, board10 at 1.03 2.00 0.30");
+  EXPECT_EQ(sheet.points, 1);
+  EXPECT_EQ(sheet.max_points, 2);
+  truth.pop_back();  // one the simulator did not report counts as not in the zone
+  EXPECT_EQ(judge.Score(truth).subtasks[1].detail,
+            "7 of 10 inside 'drop' (needs 10); not in it: board8 at 1.03 1.40 0.30, board9 at "
+            "1.03 1.70 0.30, board10 (not reported)");
+  EXPECT_THROW_MESSAGE(
+      Make("score \"x\" board1,board2 in_zone zone=drop count=3\n", "debris.scene"),
+      file + ":3: count=3 but 2 objects are listed");
+  EXPECT_THROW_MESSAGE(
+      Judge(Make("score \"x\" board1,plank in_zone zone=drop count=1\n", "debris.scene"), scene),
+      "score 'x': the scene has no object 'plank'");
+}
+
+TEST_F(JudgeTest, DrivingThroughTheDoorway) {
+  const std::string file = Write("s", "");  // Make writes the scenario here
+  Scenario s = Make("score \"through\" robot through doorway=exit\n", "debris.scene");
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  const core::Pose door = scene.Find("exit")->pose;
+  auto robot_at = [&](double x, double y) {
+    return ObjectTruth{
+        "robot", "robot", core::Pose{door * Eigen::Vector3d(x, y, -door.position.z()), {}}, {}, {}};
+  };
+  {
+    Judge judge(s, scene);
+    EXPECT_EQ(judge.Score({}).subtasks[0].detail,
+              "did not drive through 'exit' (no robot position was seen)");
+    // Up to the opening and back again is not through it.
+    judge.Observe({robot_at(1.0, 0)});
+    judge.Observe({robot_at(0.02, 0.1)});
+    judge.Observe({robot_at(1.0, 0.1)});
+    EXPECT_EQ(judge.Score({}).points, 0);
+    EXPECT_EQ(judge.Score({}).subtasks[0].detail, "did not drive through 'exit'");
+    // Past the wall beside the opening is not through it either.
+    judge.Observe({robot_at(1.0, 0.8)});
+    judge.Observe({robot_at(-1.0, 0.8)});
+    judge.Observe({robot_at(1.0, 0.8)});
+    EXPECT_EQ(judge.Score({}).points, 0);
+    // Through the opening, between two observations far apart, counts.
+    judge.Observe({robot_at(1.0, 0.2)});
+    judge.Observe({robot_at(-0.5, 0.3)});
+    EXPECT_EQ(judge.Score({}).points, 1);
+    EXPECT_EQ(judge.Score({}).subtasks[0].detail, "drove through 'exit'");
+  }
+  EXPECT_THROW_MESSAGE(Make("score \"x\" board1 through doorway=exit\n", "debris.scene"),
+                       file + ":3: a through score is the robot's (got 'board1')");
+  EXPECT_THROW_MESSAGE(
+      Judge(Make("score \"x\" robot through doorway=drop\n", "debris.scene"), scene),
+      "score 'x': the scene has no doorway 'drop'");
 }
 
 TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {

@@ -136,7 +136,7 @@ TEST(SceneTest, RefusesMissingUnknownAndRepeatedParameters) {
 TEST(SceneTest, RefusesBadLines) {
   EXPECT_THROW_MESSAGE(Parse("# ok\ntabel t size=\"1 1 1\""),
                        "t.scene:2: unknown object type 'tabel' (known: resolution, box, cylinder, "
-                       "sphere, wall, valve, door, debris, drill, drop_zone)");
+                       "sphere, wall, valve, door, debris, drill, drop_zone, doorway)");
   EXPECT_THROW_MESSAGE(Parse("box size=\"1 1 1\""),
                        "t.scene:1: box needs a name: box NAME key=value ...");
   EXPECT_THROW_MESSAGE(Parse("box"), "t.scene:1: box needs a name: box NAME key=value ...");

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,8 @@ class Judge {
    *         lacks, or a cut edge the wall's `cut=` polygon does not have. */
   Judge(const Scenario& scenario, const world::Scene& scene);
 
-  /** Feeds one observation of the truth (for `at=max` rules). */
+  /** Feeds one observation of the truth (for `at=max` rules, and the robot's base
+   * for `through` rules: the object named "robot"). */
   void Observe(const std::vector<ObjectTruth>& objects);
   /** Scores the final truth. An object missing from `final` scores 0 with a reason. */
   ScoreSheet Score(const std::vector<ObjectTruth>& final) const;
@@ -52,6 +54,9 @@ class Judge {
     Eigen::Vector3d size;
   };
   SubtaskScore ScoreOne(const ScoreRule& rule, const ObjectTruth* truth) const;
+  SubtaskScore Count(const ScoreRule& rule, const std::vector<ObjectTruth>& final) const;
+  SubtaskScore Through(const ScoreRule& rule) const;
+  bool InZone(const ScoreRule& rule, const ObjectTruth& truth) const;
 
   std::vector<ScoreRule> rules_;
   std::map<std::string, Zone> zones_;
@@ -59,6 +64,10 @@ class Judge {
   std::map<std::string, std::vector<Eigen::Vector3d>> polygons_;
   std::map<std::string, core::Pose> wall_poses_;
   std::map<std::string, std::vector<double>> max_angles_;
+  /** Doorways by name, and the rules' labels whose doorway the robot has driven through. */
+  std::map<std::string, Zone> doorways_;
+  std::map<std::string, bool> driven_through_;
+  std::optional<Eigen::Vector3d> last_robot_;
 };
 
 }  // namespace jig::mission

@@ -16,9 +16,15 @@ struct ScoreRule {
     kInZone,   ///< a free body's true position inside a drop zone's footprint
     kCutEdge,  ///< edge `edge` of a wall's cut polygon cut (within `tolerance`, no damage beside
                ///< it)
+    kThrough,  ///< the robot's base drove through a doorway's opening
   };
   std::string label;   ///< "lever valve turned 90 deg"
-  std::string object;  ///< the scene's task object
+  std::string object;  ///< the scene's task object (as written: a list for kInZone, "robot")
+  /** kInZone: the objects of `object` (a comma-separated list), and how many of them
+   * must be in the zone (0: all). */
+  std::vector<std::string> objects;
+  int count = 0;
+  std::string doorway;  ///< kThrough: a doorway object of the scene
   Kind kind = Kind::kAngle;
   int joint = 0;
   double min = 0;           ///< rad (kAngle)
@@ -41,6 +47,8 @@ struct ScoreRule {
  *     model_error lever_valve "0.006 0.004 0 0 0 2deg"
  *     score "lever valve turned" lever_valve angle joint=0 min=85deg [at=end|max] [points=1]
  *     score "board1 dropped" board1 in_zone zone=drop
+ *     score "five pieces cleared" board1,board2,...,board10 in_zone zone=drop count=5
+ *     score "drove through the doorway" robot through doorway=exit
  *     score "edge 1 cut" drywall cut_edge edge=0 tolerance=0.01
  *     playbook playbook.jig                   # relative to the scenario file */
 struct Scenario {

@@ -66,8 +66,11 @@ struct SceneObject {
  *  drill      size (body)                 handle_radius(0.02) handle_length(0.12) mass(1.5 kg)
  *                                         bit_length(0.05; 0 = no bit)
  *  drop_zone  size                        -                          (not voxelised)
+ *  doorway    size (depth width height)   -                          (not voxelised: the
+ *                                         opening between walls the robot drives through)
  *
- * Frames: box/wall/debris/drop_zone/sphere/cylinder centred on the pose.
+ * Frames: box/wall/debris/drop_zone/doorway/sphere/cylinder centred on the pose
+ * (a doorway's x is the direction of passage).
  * valve: origin at the handle's centre of rotation, z = rotation axis pointing into
  * the mounting (the handle lies in z = 0, the stem from z = 0 to stem_length, the
  * body box behind it); the lever points along +x at angle 0, stops about +z.
