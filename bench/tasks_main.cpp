@@ -3,7 +3,10 @@
 // the share of it spent planning and waiting on the system (planning + comms
 // on the critical path). CHIMP at the DRC Trials spent 7.5% to 23.7% of each
 // task planning (valve: 23.7% of 1275 s); the goal here is under 2% everywhere,
-// with full points everywhere.
+// with full points everywhere. Scored as the Trials were: each task within 30
+// minutes of task time (judged as it stands when the time is up), its
+// interventions counted, and the points out of those of the tasks present, with
+// what of the Trials' five manipulation tasks (3 points each) is missing.
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
@@ -37,6 +40,21 @@ nlohmann::ordered_json RunMission(const std::string& command) {
   pclose(p);
   return summary;
 }
+
+// CHIMP's paper's five manipulation tasks of the Trials, 3 points each.
+struct TrialsTask {
+  const char* name;
+  int points;
+  const char* what;
+};
+constexpr TrialsTask kTrialsTasks[] = {
+    {"debris", 3, "five pieces, the next five, driving through the doorway"},
+    {"door", 3, "a push door, a pull door, a pull door with a spring closure"},
+    {"wall", 3, "three edges of the triangle cut"},
+    {"valve", 3, "a lever valve, a large and a small wheel valve"},
+    {"hose", 3, "hose past the marker, nozzle to the wye, coupling threaded"},
+};
+constexpr double kTimeLimitS = 1800;  // the Trials' 30 minutes per task
 
 }  // namespace
 
@@ -76,16 +94,18 @@ int main(int argc, char** argv) {
 
   const std::string mission = jig::core::ExecutableDir() + "/jig-mission";
   bool all_full = true, all_planning = true;
+  double total_points = 0, total_task = 0;
+  int total_max = 0, total_interventions = 0;
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
   for (const std::string& name : scenarios) {
     double task = 0, planning = 0, waiting = 0, worst_planning = 0;
-    int points = 0, max_points = 0, full_runs = 0;
+    int points = 0, max_points = 0, full_runs = 0, interventions = 0, over_time = 0;
     for (long run = 0; run < runs; ++run) {
       std::cerr << "jig-bench-tasks: " << name << " run " << run + 1 << "/" << runs << " at "
                 << speed << "x real time ..." << std::endl;
       const std::string command =
-          fmt::format("'{}' '{}' --json --speed {} --operators {} --domain {} 2>&1", mission, name,
-                      speed, operators, domain);
+          fmt::format("'{}' '{}' --json --speed {} --operators {} --domain {} --time-limit {} 2>&1",
+                      mission, name, speed, operators, domain, kTimeLimitS);
       const nlohmann::ordered_json summary = RunMission(command);
       if (!summary.is_object()) {
         std::cerr << "jig-bench-tasks: " << name << ": jig-mission printed no summary\n";
@@ -102,6 +122,8 @@ int main(int argc, char** argv) {
       planning += share;
       waiting += summary.value("waiting_share", 0.0);
       worst_planning = std::max(worst_planning, share);
+      interventions += summary.value("interventions", 0);
+      over_time += summary.value("time_limit_reached", false) ? 1 : 0;
     }
     const double n = static_cast<double>(runs);
     const bool full = full_runs == runs;
@@ -115,12 +137,42 @@ int main(int argc, char** argv) {
                      {"mean_task_s", task / n},
                      {"mean_planning_share", planning / n},
                      {"worst_planning_share", worst_planning},
-                     {"mean_waiting_share", waiting / n}});
+                     {"mean_waiting_share", waiting / n},
+                     {"interventions", interventions},
+                     {"time_limit_s", kTimeLimitS},
+                     {"runs_over_time_limit", over_time}});
+    total_points += points / n;
+    total_max += max_points;
+    total_task += task / n;
+    total_interventions += interventions;
+  }
+  // What of the Trials' manipulation tasks these scenarios leave out.
+  nlohmann::ordered_json missing = nlohmann::ordered_json::array();
+  int trials_max = 0;
+  for (const TrialsTask& t : kTrialsTasks) {
+    trials_max += t.points;
+    int present = -1;
+    for (const auto& row : table) {
+      if (row["scenario"] == t.name) present = row["max_points"].get<int>();
+    }
+    if (present < t.points) {
+      missing.push_back({{"task", t.name},
+                         {"points_missing", t.points - std::max(present, 0)},
+                         {"trials_subtasks", t.what},
+                         {"why", present < 0 ? "no scenario run" : "fewer subtasks scored"}});
+    }
   }
   const nlohmann::ordered_json summary = {{"benchmark", "tasks"},
                                           {"speed", speed},
                                           {"operators", operators},
                                           {"scenarios", table},
+                                          {"points", total_points},
+                                          {"max_points", total_max},
+                                          {"trials_max_points", trials_max},
+                                          {"missing", missing},
+                                          {"total_task_s", total_task},
+                                          {"interventions", total_interventions},
+                                          {"time_limit_s", kTimeLimitS},
                                           {"chimp_planning_share", "7.5% (door) to 23.7% (valve)"},
                                           {"goal_planning_share_below", 0.02},
                                           {"all_full_points", all_full},

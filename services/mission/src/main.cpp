@@ -137,6 +137,14 @@ int main(int argc, char** argv) {
          },
          "give up after S wall seconds (default 900; 14400 with --operators 0)")
       ->type_name("S");
+  app.add_option_function<std::string>(
+         "--time-limit",
+         [&](const std::string& v) {
+           options.time_limit_s = jig::core::ParseNumberIn(v, "--time-limit", 1, 86400);
+         },
+         "stop the task after S seconds of task time (simulated) and judge it as it stands "
+         "(default 1800: the Trials' 30 minutes)")
+      ->type_name("S");
   app.add_option("--keep", options.keep,
                  "keep every process' log in DIR (default: a temporary directory, removed at the "
                  "end unless the task stopped or lost points)")

@@ -30,6 +30,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -336,6 +337,7 @@ class Runner {
         }
       }
       const auto now = truth.truth();
+      if (TimeIsUp(now)) return TimeLimitText();
       if (now.valid) {
         judge_.Observe(Truth(now));
         if (Clock::now() >= next_score) {
@@ -369,6 +371,20 @@ class Runner {
                    SayIfAny(DescribeClientLine(op, line));
                  }));
     }
+  }
+
+  // The Trials' limit on the task's time, counted in simulated seconds from the
+  // first truth seen once the operators start (at any --speed).
+  bool TimeIsUp(const dds::TaskTruthView& now) {
+    if (!now.valid) return false;
+    if (!task_start_sim_s_) task_start_sim_s_ = now.sim_time_s;
+    if (now.sim_time_s - *task_start_sim_s_ < options_.time_limit_s) return false;
+    time_limit_reached_ = true;
+    return true;
+  }
+  std::string TimeLimitText() const {
+    return "the task's time limit (" + FormatFixed(options_.time_limit_s / 60, 0) +
+           " min of task time) is up";
   }
 
   // Until every operator is done, one fails, a service exits, the time is up or
@@ -405,6 +421,7 @@ class Runner {
       // The at=max rules need the truth as it goes.
       const auto now = truth.truth();
       if (now.valid) judge_.Observe(Truth(now));
+      if (TimeIsUp(now)) return TimeLimitText();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return failure;
@@ -478,6 +495,8 @@ class Runner {
     outcome.stopped = !failure.empty();
     outcome.failure = failure;
     outcome.recording = options_.recording;
+    outcome.time_limit_s = options_.time_limit_s;
+    outcome.time_limit_reached = time_limit_reached_;
     if (outcome.stopped && outcome.figures.stop_reason.empty()) {
       outcome.figures.stop_reason = executor.status().last_stop_reason;
     }
@@ -514,6 +533,8 @@ class Runner {
   const MissionSetup& setup_;
   const RunOptions options_;
   Judge judge_;
+  std::optional<double> task_start_sim_s_;
+  bool time_limit_reached_ = false;
   TaskRecord record_;
   const std::string bin_;
   WorkDir work_;

@@ -10,12 +10,15 @@ namespace jig::mission {
 
 struct RunOptions {
   int operators = 3;  ///< scripted operators; 0: people are the operators
-  double speed = 1;  ///< simulated seconds per wall second
+  double speed = 1;   ///< simulated seconds per wall second
   bool json = false;
   int domain = 0;
   std::string link = "local";
   double link_period_s = 0;  ///< seconds per state of an alternating link; 0: the profile's
   double timeout_s = 900;
+  /** The Trials' time limit of a task: 30 minutes of task time (simulated seconds from
+   * the operators' start); when it is up the task stops and is judged as it stands. */
+  double time_limit_s = 1800;
   std::string keep;       ///< where the logs go; "" for a temporary directory
   std::string recording;  ///< the recording jig-recorder writes; "" for none
   std::string scenario;   ///< the scenario as given (a name or a directory), for jig-timeline

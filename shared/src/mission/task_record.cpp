@@ -88,6 +88,7 @@ void TaskRecord::OnRobotEvent(const RobotEvent& e) {
     timeline_.Add(Activity::kComms, t - static_cast<std::int64_t>(e.delay_ms * 1e6), t);
   }
   if (k == "segment_started") segment_start_[e.segment] = t;
+  if (k == "stopped" || k == "estop" || k == "segment_refused") ++figures_.interventions;
   if (k == "segment_ended" || k == "stopped" || k == "aborted" || k == "segment_refused") {
     const auto it = segment_start_.find(e.segment);
     if (it != segment_start_.end()) {

@@ -157,10 +157,20 @@ TEST(ReportTest, SummaryKeepsItsFieldNamesAndReportShowsTheBreakdown) {
   const nlohmann::ordered_json j = SummaryJson(o);
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{
-                      "scenario", "points", "max_points", "task_s", "planning_share", "planning_s",
-                      "waiting_share", "operators", "speed", "plans", "segments", "stopped", "stop",
-                      "stop_reason", "seconds", "subtasks", "recording", "timeline"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"scenario",       "points",
+                                            "max_points",     "task_s",
+                                            "planning_share", "planning_s",
+                                            "waiting_share",  "operators",
+                                            "speed",          "plans",
+                                            "segments",       "interventions",
+                                            "time_limit_s",   "time_limit_reached",
+                                            "stopped",        "stop",
+                                            "stop_reason",    "seconds",
+                                            "subtasks",       "recording",
+                                            "timeline"}));
+  EXPECT_EQ(j["time_limit_s"], 1800);
+  EXPECT_EQ(j["time_limit_reached"], false);
+  EXPECT_EQ(j["interventions"], 0);
   EXPECT_TRUE(j["recording"].is_null());
   EXPECT_TRUE(j["timeline"].is_null());
   EXPECT_EQ(j["planning_share"], 0.1);

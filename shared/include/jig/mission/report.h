@@ -30,9 +30,11 @@ struct MissionOutcome {
   ScoreSheet sheet;
   TaskFigures figures;  ///< stop_reason: the executor's, also when it came from its status
   bool stopped = false;
-  std::string failure;    ///< why it stopped ("" if it did not)
-  std::string recording;  ///< the run's recording ("" when not recorded)
-  std::string timeline;   ///< its timeline picture ("" when none was drawn)
+  std::string failure;              ///< why it stopped ("" if it did not)
+  std::string recording;            ///< the run's recording ("" when not recorded)
+  std::string timeline;             ///< its timeline picture ("" when none was drawn)
+  double time_limit_s = 1800;       ///< task time (simulated s) the task had, as in the Trials
+  bool time_limit_reached = false;  ///< it stopped there and was judged as it stood
 };
 
 /** "10.0" below 10x, "20" from there: how the speed is stated with every figure. */

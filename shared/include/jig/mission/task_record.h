@@ -45,7 +45,10 @@ struct TaskFigures {
   double planning_s = 0;  ///< the planner's time, summed over every plan
   int plans = 0;
   int plans_failed = 0;
-  int segments = 0;           ///< segments executed to their end
+  int segments = 0;  ///< segments executed to their end
+  /** The robot's own stops (a safety limit, a refused segment) that people must
+   * recover from: what the Trials counted as an intervention when a team reset the robot. */
+  int interventions = 0;
   std::string stop_reason;    ///< the executor's reason for the first stop, abort or refusal
   std::string first_failure;  ///< "operator ana: plan send failed: ...", "" if none failed
 
