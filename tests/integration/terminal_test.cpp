@@ -361,8 +361,10 @@ TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
   const std::size_t ended_at = pty.output().find("segment_ended pat-1/0", run_at);
   EXPECT_TRUE(pty.ReadUntil(
       [&](const std::string& all) {
+        // The idle status, whatever the link part after it says, then the prompt.
+        static const std::regex idle(R"(\[Trj idle, 0 queued\] (\[rtt [^\]]*\] )?pat@)");
         return ended_at != std::string::npos &&
-               all.find("[Trj idle, 0 queued] pat@", ended_at) != std::string::npos;
+               std::regex_search(all.substr(ended_at), idle);
       },
       20s))
       << pty.output().substr(run_at);
