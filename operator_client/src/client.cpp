@@ -90,7 +90,7 @@ const std::vector<Client::Command>& Client::Commands() {
        "wizard valve GRASP AXIS | hinge GRASP LATCH HINGE | pick GRASP LIFT [DROP] | cut PATH "
        "APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it.",
-       &Client::Wizard, Needs::kPlanning},
+       &Client::Wizard, Needs::kPlanning, C::kWizard},
       {"execute", "execute PLAN [step=K]",
        "Queues a plan's segments (or step K of it) on the robot and runs them.",
        &Client::ExecutePlan, Needs::kExecutor, C::kPlan},
@@ -723,9 +723,15 @@ std::vector<std::string> Client::Complete(const std::string& before,
         case Completes::kCommand:
           verbs();
           break;
+        case Completes::kWizard:
+          for (const char* w : {"valve", "hinge", "pick", "cut"}) add(w);
+          break;
         case Completes::kNothing:
           break;
       }
+    } else if (command->completes == Completes::kWizard) {
+      // Every word after the wizard's name is a fixture.
+      for (const auto& f : session_.Live()) add(f.name);
     } else if (command->params) {
       // Parameter names of the fixture's kind, parent frames.
       std::string kind = command->completes == Completes::kKind ? words[name_words] : "";

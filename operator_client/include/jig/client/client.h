@@ -147,7 +147,7 @@ class Client {
   /** What a command needs of the client before it runs. */
   enum class Needs { kSession, kPlanning, kExecutor, kChat, kTeleprog };
   /** What the first word after a command's name completes to. */
-  enum class Completes { kNothing, kKind, kFixture, kPlan, kCommand };
+  enum class Completes { kNothing, kKind, kFixture, kPlan, kCommand, kWizard };
   /** One command of the language: dispatch, `help` and Tab completion read it. */
   struct Command {
     const char* name;  ///< one or two words
