@@ -24,6 +24,7 @@
 #include <fcl/fcl.h>
 #include <fmt/format.h>
 #include <jig/collision/collision_checker.h>
+#include <jig/collision/fcl_geometry.h>
 #include <octomap/octomap.h>
 
 #include <algorithm>
@@ -50,18 +51,6 @@ struct Shape {
   bool cached_hit = false;
   Eigen::Matrix<double, 3, 4> cached_tf;
 };
-
-std::shared_ptr<Geometry> MakeGeometry(const robot::CollisionShape& s) {
-  switch (s.type) {
-    case robot::CollisionShape::Type::kBox:
-      return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
-    case robot::CollisionShape::Type::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    case robot::CollisionShape::Type::kSphere:
-      return std::make_shared<fcl::Sphered>(s.radius);
-  }
-  return nullptr;
-}
 
 Shape MakeShape(int link, std::string name, bool attached, const Eigen::Isometry3d& in_link,
                 std::shared_ptr<Geometry> geometry) {
@@ -183,8 +172,7 @@ struct CollisionChecker::Impl {
     const auto& links = model.links();
     for (int l = 0; l < static_cast<int>(links.size()); ++l) {
       for (const robot::CollisionShape& s : links[l].collision) {
-        shapes.push_back(
-            MakeShape(l, links[l].name, false, s.origin.ToIsometry(), MakeGeometry(s)));
+        shapes.push_back(MakeShape(l, links[l].name, false, s.origin.ToIsometry(), FclGeometry(s)));
       }
     }
     num_link_shapes = shapes.size();
@@ -542,5 +530,17 @@ bool CollisionChecker::MotionInCollision(const Eigen::VectorXd& a, const Eigen::
 }
 
 bool CollisionChecker::has_world() const { return impl_->world != nullptr; }
+
+std::shared_ptr<fcl::CollisionGeometryd> FclGeometry(const robot::CollisionShape& s) {
+  switch (s.type) {
+    case robot::CollisionShape::Type::kBox:
+      return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
+    case robot::CollisionShape::Type::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case robot::CollisionShape::Type::kSphere:
+      return std::make_shared<fcl::Sphered>(s.radius);
+  }
+  return nullptr;
+}
 
 }  // namespace jig::collision

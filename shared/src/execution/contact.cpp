@@ -2,26 +2,12 @@
 // A bounding-sphere test comes first, so pairs that are apart (nearly all of
 // them, nearly always) cost a vector difference, not an FCL call.
 #include <fcl/fcl.h>
+#include <jig/collision/fcl_geometry.h>
 #include <jig/execution/contact.h>
 
 #include <memory>
 
 namespace jig::execution {
-namespace {
-
-std::shared_ptr<fcl::CollisionGeometryd> Geometry(const robot::CollisionShape& s) {
-  switch (s.type) {
-    case robot::CollisionShape::Type::kBox:
-      return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
-    case robot::CollisionShape::Type::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    case robot::CollisionShape::Type::kSphere:
-      return std::make_shared<fcl::Sphered>(s.radius);
-  }
-  return nullptr;
-}
-
-}  // namespace
 
 robot::CollisionShape BoxShape(const Eigen::Vector3d& size) {
   robot::CollisionShape s;
@@ -49,8 +35,8 @@ std::vector<ContactPoint> ShapeContacts(const robot::CollisionShape& a,
   std::vector<ContactPoint> out;
   const double reach = BoundingRadius(a) + BoundingRadius(b);
   if ((a_pose.translation() - b_pose.translation()).squaredNorm() > reach * reach) return out;
-  const fcl::CollisionObjectd oa(Geometry(a), a_pose.linear(), a_pose.translation());
-  const fcl::CollisionObjectd ob(Geometry(b), b_pose.linear(), b_pose.translation());
+  const fcl::CollisionObjectd oa(collision::FclGeometry(a), a_pose.linear(), a_pose.translation());
+  const fcl::CollisionObjectd ob(collision::FclGeometry(b), b_pose.linear(), b_pose.translation());
   fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_points)),
                                  /*enable_contact=*/true);
   fcl::CollisionResultd result;
