@@ -1,7 +1,7 @@
 # Benchmarks: each prints JSON lines, the last one a summary (scripts/bench NAME).
 add_library(jig_bench_util STATIC bench_util.cpp)
 target_include_directories(jig_bench_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jig_bench_util PUBLIC jig::core Threads::Threads)
+target_link_libraries(jig_bench_util PUBLIC jig::core Threads::Threads nlohmann_json::nlohmann_json)
 
 # The benchmarks' own wire type (the bare baseline pair), kept out of jig::idl.
 jig_idl_library(jig_bench_idl ${CMAKE_CURRENT_SOURCE_DIR}/bench.idl)
@@ -31,10 +31,10 @@ endif()
 
 if(TARGET jig-mission)
   add_executable(jig-bench-tasks tasks_main.cpp)
-  target_link_libraries(jig-bench-tasks PRIVATE jig::core)
+  target_link_libraries(jig-bench-tasks PRIVATE jig_bench_util jig::core)
   add_dependencies(jig-bench-tasks jig-mission)
   add_executable(jig-bench-faults faults_main.cpp)
-  target_link_libraries(jig-bench-faults PRIVATE jig::core)
+  target_link_libraries(jig-bench-faults PRIVATE jig_bench_util jig::core)
   add_dependencies(jig-bench-faults jig-mission)
 endif()
 

@@ -212,4 +212,22 @@ int RunMain(const char* name, int (*main)(int, char**), int argc, char** argv) {
   }
 }
 
+nlohmann::ordered_json LastJsonObjectOf(const std::string& command) {
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + command);
+  nlohmann::ordered_json summary;
+  char buf[8192];
+  while (fgets(buf, sizeof buf, p)) {
+    nlohmann::ordered_json j =
+        nlohmann::ordered_json::parse(buf, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object()) {
+      summary = std::move(j);
+    } else {
+      std::cerr << buf;
+    }
+  }
+  pclose(p);
+  return summary;
+}
+
 }  // namespace jig::bench

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -130,5 +131,11 @@ int RunBenchmark(int argc, char** argv, const char* name, const char* descriptio
 /** Installs SIGINT/SIGTERM handlers that set Interrupted(). */
 void CatchInterrupts();
 bool Interrupted();
+
+/** Runs `command` (through the shell) to its end: the last line of its standard output
+ * that is a JSON object (a program's summary), or a null value if none was. Its other
+ * lines go to standard error, as the run's progress.
+ * @throws std::runtime_error if the command cannot be started. */
+nlohmann::ordered_json LastJsonObjectOf(const std::string& command);
 
 }  // namespace jig::bench

@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "bench_util.h"
+
 namespace {
 
 constexpr const char* kDescription =
@@ -22,26 +24,6 @@ constexpr const char* kDescription =
     "world service, the store and an operator's client each killed (SIGKILL) once at a\n"
     "random moment and started again. Reports per run and in all: the kinds crashed, full\n"
     "points, fixtures lost and segments that started twice (goals: >= 5, yes, 0, 0).";
-
-// The last JSON object jig-mission printed (its summary), or a null value; its other
-// lines go to standard error, as progress.
-nlohmann::ordered_json RunMission(const std::string& command) {
-  FILE* p = popen(command.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run " + command);
-  nlohmann::ordered_json summary;
-  char buf[8192];
-  while (fgets(buf, sizeof buf, p)) {
-    nlohmann::ordered_json j =
-        nlohmann::ordered_json::parse(buf, nullptr, /*allow_exceptions=*/false);
-    if (j.is_object()) {
-      summary = std::move(j);
-    } else {
-      std::cerr << buf;
-    }
-  }
-  pclose(p);
-  return summary;
-}
 
 }  // namespace
 
@@ -81,7 +63,7 @@ int main(int argc, char** argv) {
         "'{}' '{}' --json --no-record --speed {} --domain {} --faults all --fault-seed {} "
         "--fault-window {} 2>&1",
         mission, scenario, speed, domain, seed + run, window);
-    const nlohmann::ordered_json s = RunMission(command);
+    const nlohmann::ordered_json s = jig::bench::LastJsonObjectOf(command);
     if (!s.is_object() || !s.contains("faults")) {
       std::cerr << "jig-bench-faults: run " << run + 1 << ": jig-mission printed no summary\n";
       fewest_kinds = 0;

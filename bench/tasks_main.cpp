@@ -19,27 +19,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
+
 namespace {
 
 constexpr const char* kDescription =
     "Runs each DRC scenario end to end with jig-mission and reports, per run and per\n"
     "scenario, points, task time and the shares of planning and of waiting on the\n"
     "system. Goal: planning < 2% of the task time and full points in every scenario.";
-
-// The last JSON object jig-mission printed (its summary), or a null value.
-nlohmann::ordered_json RunMission(const std::string& command) {
-  FILE* p = popen(command.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run " + command);
-  nlohmann::ordered_json summary;
-  char buf[8192];
-  while (fgets(buf, sizeof buf, p)) {
-    nlohmann::ordered_json j =
-        nlohmann::ordered_json::parse(buf, nullptr, /*allow_exceptions=*/false);
-    if (j.is_object()) summary = std::move(j);
-  }
-  pclose(p);
-  return summary;
-}
 
 // CHIMP's paper's five manipulation tasks of the Trials, 3 points each.
 struct TrialsTask {
@@ -106,7 +93,7 @@ int main(int argc, char** argv) {
       const std::string command =
           fmt::format("'{}' '{}' --json --speed {} --operators {} --domain {} --time-limit {} 2>&1",
                       mission, name, speed, operators, domain, kTimeLimitS);
-      const nlohmann::ordered_json summary = RunMission(command);
+      const nlohmann::ordered_json summary = jig::bench::LastJsonObjectOf(command);
       if (!summary.is_object()) {
         std::cerr << "jig-bench-tasks: " << name << ": jig-mission printed no summary\n";
         all_full = false;
