@@ -11,6 +11,7 @@
 
 #include "../unit/support/png_pixels.h"
 #include "harness.h"
+#include "lever_fixtures.h"
 #include "readiness.h"
 
 namespace jig::testing {
@@ -21,12 +22,6 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using test::PngPixels;
 using test::SameColour;
-
-const char* kLeverFixtures =
-    "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
-    "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n"
-    "fixture create Axis LeverValve target=LeverHandle points=\"0 0.1 0; 0 0 0.1; 0 -0.1 0\" "
-    "labels=\"min:0 max:90deg goal:90deg\" pose=\"1.10 -0.55 1.00 0 0 0\"\n";
 
 Vector3d Xyz(const Json& a) {
   return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "harness.h"
+#include "lever_fixtures.h"
 #include "readiness.h"
 #include "robot_side.h"
 
@@ -178,6 +179,12 @@ TEST(IntegrationTest, TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtr
   ASSERT_TRUE(pty.ReadUntil("ftValve ", 5s)) << pty.output();
   pty.Type("\r");
   EXPECT_TRUE(pty.ReadUntil("LeftValve (Point) r1 by rem", 10s)) << pty.output();
+  // A wizard's name, then its fixtures; Ctrl-U clears the line again.
+  pty.Type("wizard pi\t");
+  ASSERT_TRUE(pty.ReadUntil("wizard pick ", 5s)) << pty.output();
+  pty.Type("Ri\t");
+  ASSERT_TRUE(pty.ReadUntil("wizard pick RightValve ", 5s)) << pty.output();
+  pty.Type("\x15");
 
   // Ctrl-C while typing drops the line and keeps the client.
   pty.Type("fixture li");
@@ -301,10 +308,7 @@ TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
     ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
     ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
   }
-  Process ana = StartClient(
-      dir, "ana",
-      "fixture create GraspCylinder LeverHandle radius=0.015 length=0.2 pregrasp_offset=0.12 "
-      "pose=\"1.10 -0.67 1.00 0 0 0.7071067811865475 0.7071067811865476\"\n");
+  Process ana = StartClient(dir, "ana", kLeverFixtures);
   ASSERT_EQ(ana.Wait(30s), 0) << ReadFile(dir + "/ana.log");
   PtyClient pty(dir, "pat");
   ASSERT_TRUE(pty.ok());
@@ -363,8 +367,7 @@ TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
       [&](const std::string& all) {
         // The idle status, whatever the link part after it says, then the prompt.
         static const std::regex idle(R"(\[Trj idle, 0 queued\] (\[rtt [^\]]*\] )?pat@)");
-        return ended_at != std::string::npos &&
-               std::regex_search(all.substr(ended_at), idle);
+        return ended_at != std::string::npos && std::regex_search(all.substr(ended_at), idle);
       },
       20s))
       << pty.output().substr(run_at);
