@@ -121,6 +121,8 @@ int GetKey(FILE*) {
       continue;
     }
     if (ready == 0) {
+      // A Ctrl-C whose wake-up was drained between two lines is still one.
+      if (g_sigints.load() != g_sigints_seen) return OnCtrlC();
       RefreshStatus();
       continue;
     }
@@ -261,6 +263,7 @@ int Terminal::RunInteractive(Client& client, const std::string& prompt) {
       "jig: type `help` for commands, Tab to complete; Ctrl-C drops the line or stops a "
       "command, Ctrl-C twice or Ctrl-D leaves.\n");
   g_second_leaves = false;
+  g_sigints_seen = g_sigints.load();
   g_interactive = true;
   while (!stop_ && !client.quit_requested()) {
     // Outside the line editor: drain the wake-ups and print what is queued.
@@ -271,8 +274,6 @@ int Terminal::RunInteractive(Client& client, const std::string& prompt) {
     PrintPending(false);
     g_prompt = prompt;
     g_shown = PromptLine(client.PromptStatus(), prompt);
-    // Ctrl-Cs that came while a command ran were that command's.
-    g_sigints_seen = g_sigints.load();
     g_line_dropped = false;
     char* line = readline(g_shown.c_str());
     if (line == nullptr) break;
@@ -293,6 +294,9 @@ int Terminal::RunInteractive(Client& client, const std::string& prompt) {
     Wake('d');
     shower.join();
     interrupt_ = false;
+    // Ctrl-Cs that came while the command ran were that command's. (Not after a dropped
+    // line: a second Ctrl-C typed while "^C ..." is printed must still leave.)
+    g_sigints_seen = g_sigints.load();
   }
   g_interactive = false;
   write_history(history.c_str());
