@@ -11,50 +11,13 @@
 #include <thread>
 
 #include "harness.h"
-#include "lever_fixtures.h"
 #include "readiness.h"
+#include "valve_services.h"
 
 namespace jig::testing {
 namespace {
 
 using namespace std::chrono_literals;
-
-// The services of one test, in its own folder and on its own domain.
-struct Services {
-  explicit Services(const std::string& test)
-      : Services(TestDir(test), std::to_string(TestDomain())) {}
-  Services(const std::string& dir, const std::string& domain)
-      : dir(dir),
-        world({Bin("jig-world"), "--domain", domain, "--scene",
-               std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--no-watch"},
-              dir + "/world.log"),
-        executor({Bin("jig-executor"), "--domain", domain, "--scene",
-                  std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene", "--speed", "20",
-                  "--base", "0 -0.55 0 0 0 0"},
-                 dir + "/executor.log"),
-        planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log") {
-    WaitUntilReady();
-  }
-  // Until the world map is published, the executor's status and state are on
-  // their topics and a planner reads requests (it gets the durable map as this
-  // test did). @throws std::runtime_error (failing the test) with what is missing.
-  void WaitUntilReady() {
-    Readiness ready;
-    const auto check = [&ready](bool ok, const Process& process) {
-      if (!ok) throw std::runtime_error(ready.missing() + "\n" + ReadFile(process.log()));
-    };
-    check(ready.WaitForWorld("valves", 20s), world);
-    check(ready.WaitForExecutor(20s), executor);
-    check(ready.WaitForPlanner(20s), planner);
-  }
-  // ana's client: the lever valve's fixtures, a moment for the planner and the
-  // executor to see them and the robot state, then `script`.
-  Process StartAna(const std::string& script) const {
-    return StartClient(dir, "ana", std::string(kLeverFixtures) + "sleep 1\n" + script);
-  }
-  std::string dir;
-  Process world, executor, planner;
-};
 
 TEST(IntegrationTest, PlannedValveTurnRunsOnTheSimulatedRobot) {
   Services s("execution");

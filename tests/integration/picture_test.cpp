@@ -11,8 +11,8 @@
 
 #include "../unit/support/png_pixels.h"
 #include "harness.h"
-#include "lever_fixtures.h"
 #include "readiness.h"
+#include "valve_services.h"
 
 namespace jig::testing {
 namespace {
@@ -63,21 +63,8 @@ int VoxelPixels(const PngPixels& pixels, const pictures::SceneLayout& l, picture
 }
 
 TEST(IntegrationTest, PlanRenderDrawsTheWorldFixturesRobotAndGripperPath) {
-  const std::string dir = TestDir("pictures");
-  const std::string domain = std::to_string(TestDomain());
-  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
-  Process world({Bin("jig-world"), "--domain", domain, "--scene", scene, "--no-watch"},
-                dir + "/world.log");
-  Process executor({Bin("jig-executor"), "--domain", domain, "--scene", scene, "--speed", "20",
-                    "--base", "0 -0.55 0 0 0 0"},
-                   dir + "/executor.log");
-  Process planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log");
-  {
-    Readiness ready;
-    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
-    ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
-    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
-  }
+  Services services("pictures");
+  const std::string& dir = services.dir;
   Process ana = StartClient(
       dir, "ana",
       std::string(kLeverFixtures) +
@@ -172,12 +159,12 @@ TEST(IntegrationTest, PlanRenderDrawsTheWorldFixturesRobotAndGripperPath) {
   EXPECT_EQ(errors[3], "no fixture named 'Nope'");
   EXPECT_EQ(errors[4], "usage: plan render ID PATH.png|svg");
 
-  executor.Signal(SIGTERM);
-  planner.Signal(SIGTERM);
-  world.Signal(SIGTERM);
-  EXPECT_EQ(executor.Wait(10s), 0);
-  EXPECT_EQ(planner.Wait(10s), 0);
-  EXPECT_EQ(world.Wait(10s), 0);
+  services.executor.Signal(SIGTERM);
+  services.planner.Signal(SIGTERM);
+  services.world.Signal(SIGTERM);
+  EXPECT_EQ(services.executor.Wait(10s), 0);
+  EXPECT_EQ(services.planner.Wait(10s), 0);
+  EXPECT_EQ(services.world.Wait(10s), 0);
 }
 
 }  // namespace

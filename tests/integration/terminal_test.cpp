@@ -19,9 +19,9 @@
 #include <thread>
 
 #include "harness.h"
-#include "lever_fixtures.h"
 #include "readiness.h"
 #include "robot_side.h"
+#include "valve_services.h"
 
 namespace jig::testing {
 namespace {
@@ -292,22 +292,10 @@ TEST(IntegrationTest, TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtr
 // waited; while a segment runs, its plan, segment i/n and how far along its trajectory it
 // is, growing, with the queue behind it.
 TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
-  const std::string dir = TestDir("terminal_progress");
-  const std::string domain = std::to_string(TestDomain());
-  const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
-  Process world({Bin("jig-world"), "--domain", domain, "--scene", scene, "--no-watch"},
-                dir + "/world.log");
   // Real time: a segment lasts long enough to be seen going.
-  Process executor(
-      {Bin("jig-executor"), "--domain", domain, "--scene", scene, "--base", "0 -0.55 0 0 0 0"},
-      dir + "/executor.log");
-  Process planner({Bin("jig-planner"), "--domain", domain}, dir + "/planner.log");
-  {
-    Readiness ready;
-    ASSERT_TRUE(ready.WaitForWorld("valves", 20s)) << ready.missing() << ReadFile(world.log());
-    ASSERT_TRUE(ready.WaitForExecutor(20s)) << ready.missing() << ReadFile(executor.log());
-    ASSERT_TRUE(ready.WaitForPlanner(20s)) << ready.missing() << ReadFile(planner.log());
-  }
+  Services services("terminal_progress", "1");
+  const std::string& dir = services.dir;
+  const std::string domain = std::to_string(TestDomain());
   Process ana = StartClient(dir, "ana", kLeverFixtures);
   ASSERT_EQ(ana.Wait(30s), 0) << ReadFile(dir + "/ana.log");
   PtyClient pty(dir, "pat");
@@ -373,10 +361,10 @@ TEST(IntegrationTest, TheInteractivePromptShowsPlanningAndSegmentProgress) {
       << pty.output().substr(run_at);
   pty.Type("quit\r");
   EXPECT_EQ(pty.Wait(20s), 0) << pty.output();
-  for (Process* p : {&executor, &planner, &world}) p->Signal(SIGTERM);
-  EXPECT_EQ(executor.Wait(10s), 0);
-  EXPECT_EQ(planner.Wait(10s), 0);
-  EXPECT_EQ(world.Wait(10s), 0);
+  for (Process* p : {&services.executor, &services.planner, &services.world}) p->Signal(SIGTERM);
+  EXPECT_EQ(services.executor.Wait(10s), 0);
+  EXPECT_EQ(services.planner.Wait(10s), 0);
+  EXPECT_EQ(services.world.Wait(10s), 0);
 }
 
 }  // namespace
