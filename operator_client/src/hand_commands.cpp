@@ -156,12 +156,11 @@ std::string Client::ProgressPart() const {
       step = -1;
     }
   }
-  auto known = plan_segments_.find(plan_id);
-  if (known == plan_segments_.end() && plans_ != nullptr) {
+  // The plan's segments: which of them is running and its duration.
+  std::vector<std::pair<int, double>> segments;
+  if (plans_ != nullptr) {
     if (const auto result = plans_->Get(plan_id)) {
-      std::vector<std::pair<int, double>> segments;
       for (const auto& seg : result->segments) segments.emplace_back(seg.step, seg.duration());
-      known = plan_segments_.emplace(plan_id, std::move(segments)).first;
     }
   }
   double started = -1;
@@ -177,18 +176,15 @@ std::string Client::ProgressPart() const {
   const double elapsed =
       started >= 0 && state.valid ? std::max(0.0, state.sim_time_s - started) : -1;
   std::string text = "running " + id;
-  if (known != plan_segments_.end()) {
-    const auto& segments = known->second;
-    for (std::size_t i = 0; i < segments.size(); ++i) {
-      if (segments[i].first != step) continue;
-      text = fmt::format("{} segment {}/{}", plan_id, i + 1, segments.size());
-      const double duration = segments[i].second;
-      if (elapsed >= 0 && duration > 0) {
-        text += fmt::format(" {:.0f}% {}/{} s", 100 * std::min(1.0, elapsed / duration),
-                            FormatFixed(std::min(elapsed, duration), 1), FormatFixed(duration, 1));
-      }
-      break;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (segments[i].first != step) continue;
+    text = fmt::format("{} segment {}/{}", plan_id, i + 1, segments.size());
+    const double duration = segments[i].second;
+    if (elapsed >= 0 && duration > 0) {
+      text += fmt::format(" {:.0f}% {}/{} s", 100 * std::min(1.0, elapsed / duration),
+                          FormatFixed(std::min(elapsed, duration), 1), FormatFixed(duration, 1));
     }
+    break;
   }
   if (text.rfind("running ", 0) == 0 && elapsed >= 0) text += " " + FormatFixed(elapsed, 1) + " s";
   items.push_back(text);

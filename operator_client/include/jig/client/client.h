@@ -272,11 +272,10 @@ class Client {
   int plan_counter_ = 0;
   std::string last_plan_id_;
   // This client's plan requests not answered yet, with when they were sent (the status line
-  // forgets them once answered), and the steps and durations of plans' segments seen there.
+  // forgets them once answered).
   mutable std::map<std::string, std::chrono::steady_clock::time_point> planning_;
-  mutable std::map<std::string, std::vector<std::pair<int, double>>> plan_segments_;
   // PromptStatus runs on the terminal's thread while a command runs: this guards what it
-  // reads that commands change (planning_, plan_segments_, hand_ being made).
+  // reads that commands change (planning_, hand_ being made).
   mutable std::mutex status_mutex_;
   std::atomic<bool> terminal_taken_{false};
   const std::atomic<bool>* interrupt_ = nullptr;
