@@ -200,12 +200,8 @@ void HandSession::Start(guidance::DeviceKind kind, const std::string& tool) {
   }
   // The device first: a missing 3D mouse is said whether or not a robot is there.
   // A client started a moment ago may have matched the executor before its first state
-  // sample arrived (best effort, 100 times a second): give it that moment.
-  dds::RobotStateView state = executor_.state();
-  for (int i = 0; i < 100 && !state.valid && executor_.MatchedExecutors() > 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    state = executor_.state();
-  }
+  // sample arrived: give it that moment (but no wait for an executor not matched).
+  const dds::RobotStateView state = executor_.WaitForState(std::chrono::milliseconds(0));
   if (!state.valid) {
     throw std::runtime_error("no robot state yet: the hand starts where the robot's tool is (" +
                              std::string(executor_.MatchedExecutors() == 0

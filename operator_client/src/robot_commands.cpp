@@ -169,7 +169,9 @@ bool Client::Queue(Call& call) {
 }
 
 bool Client::Robot(Call&) {
-  const auto r = executor_->state();
+  // A client started a moment ago has no state yet: give discovery and the first sample
+  // their moment, as the hand's start does.
+  const auto r = executor_->WaitForState();
   if (!r.valid) throw std::runtime_error("no robot state yet" + ExecutorNote());
   std::string human = fmt::format(
       "mode {}  t={} s\n  base {} {} yaw {}\n  gripper {}{}\n  wrist force {} N, torque {} N m",

@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 
 namespace jig::dds {
 
@@ -134,6 +135,22 @@ void ExecutorClient::OnStatus() {
       for (const auto& e : fresh) on_event_(e);
     }
   }
+}
+
+RobotStateView ExecutorClient::WaitForState(std::chrono::milliseconds match,
+                                            std::chrono::milliseconds first) const {
+  const auto poll = std::chrono::milliseconds(10);
+  const auto matched_by = std::chrono::steady_clock::now() + match;
+  while (MatchedExecutors() == 0 && std::chrono::steady_clock::now() < matched_by) {
+    std::this_thread::sleep_for(poll);
+  }
+  RobotStateView s = state();
+  const auto first_by = std::chrono::steady_clock::now() + first;
+  while (!s.valid && MatchedExecutors() > 0 && std::chrono::steady_clock::now() < first_by) {
+    std::this_thread::sleep_for(poll);
+    s = state();
+  }
+  return s;
 }
 
 RobotStateView ExecutorClient::state() const {

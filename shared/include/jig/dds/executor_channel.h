@@ -35,6 +35,11 @@ class ExecutorClient {
   /** The latest robot state, its joint_names filled in from the robot description when
    * one with its joint_names_id arrived (empty otherwise). */
   RobotStateView state() const;
+  /** state(), waiting for a first sample when there is none yet: up to `match` for an
+   * executor to be matched (discovery takes a moment), then up to `first` for its first
+   * state (best effort, so it may come after the match). valid false if none came. */
+  RobotStateView WaitForState(std::chrono::milliseconds match = std::chrono::seconds(5),
+                              std::chrono::milliseconds first = std::chrono::seconds(2)) const;
   /** The robot's joint names (valid false until they arrived). */
   RobotDescriptionView description() const;
   ExecutorStatusView status() const;
