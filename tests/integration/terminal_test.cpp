@@ -284,6 +284,16 @@ TEST(IntegrationTest, TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtr
   PtyClient quinn(dir, "quinn");
   ASSERT_TRUE(quinn.ok());
   ASSERT_TRUE(quinn.ReadUntil("quinn@", 20s)) << quinn.output();
+  // A key typed before the line editor reads keys (its first prompt is printed a moment
+  // before) can be lost with the terminal's mode change: wait for the prompt's first
+  // redraw, which the editor's key loop makes.
+  ASSERT_TRUE(quinn.ReadUntil(
+      [](const std::string& all) {
+        const std::size_t first = all.find("quinn@");
+        return first != std::string::npos && all.find("quinn@", first + 1) != std::string::npos;
+      },
+      20s))
+      << quinn.output();
   quinn.Type("\x04");
   EXPECT_EQ(quinn.Wait(20s), 0) << quinn.output();
 }
