@@ -138,8 +138,16 @@ int Scenario::max_points() const {
 }
 
 Scenario Scenario::FromFile(const std::string& path, const std::string& config_dir) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read the scenario file '" + path + "'");
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error("cannot read the scenario file '" + path + "'");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return FromString(text.str(), path, config_dir);
+}
+
+Scenario Scenario::FromString(const std::string& text, const std::string& path,
+                              const std::string& config_dir) {
+  std::istringstream in(text);
   Scenario s;
   const std::string dir = DirOf(path);
   s.name = dir.substr(dir.find_last_of('/') == std::string::npos ? 0 : dir.find_last_of('/') + 1);
@@ -200,9 +208,16 @@ Scenario Scenario::FromFile(const std::string& path, const std::string& config_d
 }
 
 Playbook Playbook::FromFile(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error("cannot read the playbook '" + path + "'");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return FromString(text.str(), path);
+}
+
+Playbook Playbook::FromString(const std::string& text, const std::string& path) {
   static const std::set<std::string> kRoles = {"fix", "fix2", "sup", "tel"};
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read the playbook '" + path + "'");
+  std::istringstream in(text);
   Playbook p;
   std::string line;
   int number = 0;

@@ -73,6 +73,24 @@ TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
   EXPECT_EQ(s.max_points(), 2);
 }
 
+TEST(ScenarioTest, FromStringReadsAsFromFileAndNamesItsSource) {
+  const std::string path = kConfig + "/scenarios/valve/scenario";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const Scenario from_file = Scenario::FromFile(path, kConfig);
+  const Scenario from_text = Scenario::FromString(text.str(), path, kConfig);
+  EXPECT_EQ(from_text.name, "valve");
+  EXPECT_EQ(from_text.scene_path, from_file.scene_path);
+  EXPECT_EQ(from_text.playbook_path, from_file.playbook_path);
+  EXPECT_EQ(from_text.max_points(), from_file.max_points());
+  EXPECT_THROW_MESSAGE(Scenario::FromString("scene valves.scene\nspeed 3\n", "typed", kConfig),
+                       "typed:2: unknown directive 'speed' (description, scene, base, "
+                       "model_error, score, playbook)");
+  EXPECT_THROW_MESSAGE(Playbook::FromString("\n", "typed.jig"),
+                       "typed.jig: the playbook has no commands");
+}
+
 TEST(PlaybookTest, SplitsByRoleInOrderAndRefusesUntaggedLines) {
   const std::string path = Write("p.jig",
                                  "# comment\nfix: fixture create Point P\nsup: wait fixture "

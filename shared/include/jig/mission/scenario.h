@@ -66,6 +66,11 @@ struct Scenario {
    * @throws std::invalid_argument "FILE:LINE: ..." naming the bad directive or value,
    *         std::runtime_error if the file cannot be read. */
   static Scenario FromFile(const std::string& path, const std::string& config_dir);
+  /** The scenario file's text as FromFile reads it: `path` names it in error messages and
+   * is where relative paths are resolved (the scenario's directory is its name).
+   * @throws std::invalid_argument as FromFile. */
+  static Scenario FromString(const std::string& text, const std::string& path,
+                             const std::string& config_dir);
 };
 
 /** The operators' playbook: a jig script whose lines are tagged with the role
@@ -80,6 +85,9 @@ struct Playbook {
 
   /** @throws std::invalid_argument "FILE:LINE: ..." for an untagged line or an unknown role. */
   static Playbook FromFile(const std::string& path);
+  /** A playbook's text; `source` names it in error messages.
+   * @throws std::invalid_argument as FromFile. */
+  static Playbook FromString(const std::string& text, const std::string& source);
   /** The script of the operator that plays `roles`, in playbook order. */
   std::string ScriptFor(const std::vector<std::string>& roles) const;
 };
