@@ -49,6 +49,11 @@ function(jig_add_dds_tests exe suite prefix first_domain labels timeout)
 endfunction()
 
 if(JIG_WITH_DDS)
+  # scripts/pki refuses hostile --operators lists with their reason, writing nothing.
+  add_test(NAME PkiTest.HostileOperatorListsAreRefused
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pki/operators_test.sh)
+  set_tests_properties(PkiTest.HostileOperatorListsAreRefused PROPERTIES
+                       LABELS "unit;security" TIMEOUT 60)
   add_subdirectory(conformance)
   add_subdirectory(integration)
 endif()
