@@ -12,7 +12,7 @@ target_compile_definitions(jig_test_harness PUBLIC
   JIG_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/test-work"
   JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(jig_conformance_tests conformance_test.cpp)
+add_executable(jig_conformance_tests conformance_test.cpp hostile_test.cpp)
 target_link_libraries(jig_conformance_tests PRIVATE jig_test_harness GTest::gtest_main)
 add_dependencies(jig_conformance_tests jig jig-store jig-test-inject)
 
@@ -31,3 +31,7 @@ set(_conformance_tests
   ConcurrentAttachesThatMakeACycleAreUndoneTheSameEverywhere)
 jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 100 conformance 180
   ${_conformance_tests})
+# Unreadable samples (jig-test-inject --hostile) are dropped and what follows still arrives.
+jig_add_dds_tests(jig_conformance_tests HostileTest Hostile 225 conformance 180
+  AnUnknownEncapsulationIsDroppedAndTheNextSampleArrives
+  ABadBooleanByteIsDroppedAndTheNextSampleArrives)

@@ -23,6 +23,33 @@
 
 using namespace eprosima::fastdds::dds;
 
+namespace {
+
+// The fixture type with one byte of every serialised sample replaced: what a faulty
+// or hostile writer puts on the wire, which no reader can deserialise.
+class HostileFixtureType : public jig::idl::FixtureMsgPubSubType {
+ public:
+  HostileFixtureType(std::size_t offset, unsigned char value) : offset_(offset), value_(value) {}
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    if (!FixtureMsgPubSubType::serialize(data, payload)) return false;
+    if (offset_ < payload->length) payload->data[offset_] = value_;
+    return true;
+  }
+
+ private:
+  std::size_t offset_;
+  unsigned char value_;
+};
+
+std::vector<unsigned char> Bytes(jig::idl::FixtureMsg msg) {
+  jig::idl::FixtureMsgPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
+  type.serialize(&msg, &payload);
+  return {payload.data, payload.data + payload.length};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::string name, kind = "GraspCylinder", author = "mallory", parent = "world", identity;
   std::map<std::string, std::string> params;
@@ -30,6 +57,7 @@ int main(int argc, char** argv) {
   int domain = 0, readers = 1;
   unsigned long generation = 1, revision = 1, base = 0;
   bool deleted = false;
+  std::string hostile;
   CLI::App app(
       "Publishes one hand-made fixture sample, bypassing every local check, the way a "
       "faulty or foreign implementation might. Test helper only.",
@@ -44,6 +72,10 @@ int main(int argc, char** argv) {
   app.add_option("--base", base, "the revision it claims to be made from (default 0)");
   app.add_option("--readers", readers, "fixture readers to wait for before writing (default 1)");
   app.add_flag("--deleted", deleted, "send it as a tombstone");
+  app.add_option("--hostile", hostile,
+                 "send it unreadable: 'encapsulation' (an unknown one) or 'boolean' (its "
+                 "deleted flag the byte 2)")
+      ->check(CLI::IsMember({"encapsulation", "boolean"}));
   app.add_option("--identity", identity,
                  "with --security: the identity to load (default jig-test-inject)");
   const auto key_value = [](const std::string& option, const std::string& kv) {
@@ -90,8 +122,20 @@ int main(int argc, char** argv) {
         jig::dds::ParticipantOptions::FromEnv(domain, "jig-test-inject");
     options.identity = identity;
     jig::dds::Participant participant(options);
-    Topic* topic = participant.GetTopic(jig::dds::kFixturesTopic,
-                                        TypeSupport(new jig::idl::FixtureMsgPubSubType()));
+    TypeSupport type(new jig::idl::FixtureMsgPubSubType());
+    if (hostile == "encapsulation") {
+      // The representation identifier's low byte: 0x07 is no CDR kind.
+      type = TypeSupport(new HostileFixtureType(1, 0x07));
+    } else if (hostile == "boolean") {
+      // The one byte that differs between the sample and its tombstone is the flag.
+      jig::idl::FixtureMsg other = msg;
+      other.deleted(!msg.deleted());
+      const auto a = Bytes(msg), b = Bytes(other);
+      std::size_t at = 0;
+      while (at < a.size() && at < b.size() && a[at] == b[at]) ++at;
+      type = TypeSupport(new HostileFixtureType(at, 0x02));
+    }
+    Topic* topic = participant.GetTopic(jig::dds::kFixturesTopic, type);
     PublisherQos pub_qos = PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(jig::dds::FixturesWriterPartition(99).c_str());
     const jig::dds::PublisherPtr publisher = participant.CreatePublisher(pub_qos);

@@ -3,6 +3,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <jig/dds/link_transport.h>
 #include <jig/dds/participant.h>
+#include <jig/dds/guarded_type.h>
 #include <jig/dds/teleprog_channel.h>
 #include <jig/dds/topics.h>
 
@@ -445,10 +446,12 @@ DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
   return *out;
 }
 
-Topic* Participant::GetTopic(const std::string& name, TypeSupport type) {
+Topic* Participant::GetTopic(const std::string& name, TypeSupport generated) {
   for (Topic* topic : topics_) {
     if (topic->get_name() == name) return topic;
   }
+  // Whatever a writer on the domain sends, reading it must not throw (GuardedType).
+  TypeSupport type(new GuardedType(std::move(generated)));
   if (participant_->find_type(type.get_type_name()).empty() &&
       type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("Fast DDS refused to register type " + type.get_type_name());

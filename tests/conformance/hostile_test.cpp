@@ -1,0 +1,45 @@
+// A sample no reader can deserialise (a faulty or hostile writer's), sent over real DDS
+// to a real client: it is dropped with a reason, and the samples after it still arrive.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "harness.h"
+
+namespace jig::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+void SendUnreadableThenAGoodOne(const std::string& how) {
+  const std::string dir = TestDir("hostile_" + how);
+  Process ana = StartClient(dir, "ana", "wait fixture After timeout=40\nsleep 0.5\nfixture list\n");
+  Process inject({Bin("jig-test-inject"), "--domain", std::to_string(TestDomain()), "--name",
+                  "Hostile", "--param", "radius=0.05", "--param", "length=0.3", "--hostile", how},
+                 dir + "/inject.log");
+  ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
+  Process zed = StartClient(
+      dir, "zed", "fixture create GraspCylinder After radius=0.05 length=0.3\nsleep 1\n");
+  ASSERT_EQ(zed.Wait(60s), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(ana.Wait(60s), 0) << ReadFile(dir + "/ana.log");
+  const auto list = Results(dir + "/ana.log", "fixture list");
+  ASSERT_EQ(list.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Names(list[0], "fixtures", "name"), std::vector<std::string>{"After"}) << list[0];
+  // What arrived in place of the unreadable sample was refused, saying why.
+  const auto dropped = Events(dir + "/ana.log", "dropped");
+  ASSERT_EQ(dropped.size(), 1u) << ReadFile(dir + "/ana.log");
+  EXPECT_EQ(Field(dropped[0], "fixture"), "") << dropped[0];
+}
+
+TEST(HostileTest, AnUnknownEncapsulationIsDroppedAndTheNextSampleArrives) {
+  SendUnreadableThenAGoodOne("encapsulation");
+}
+
+TEST(HostileTest, ABadBooleanByteIsDroppedAndTheNextSampleArrives) {
+  SendUnreadableThenAGoodOne("boolean");
+}
+
+}  // namespace
+}  // namespace jig::testing
