@@ -115,7 +115,10 @@ CLI::Option* AddDomainOption(CLI::App& app, int* domain, bool required) {
 std::string CheckSecurityDir(const std::string& dir) {
   std::error_code error;
   const std::filesystem::path path = std::filesystem::absolute(dir, error);
-  if (dir.empty() || error || !std::filesystem::is_regular_file(path / "ca" / "identity_ca.pem")) {
+  // The error_code form: a name the file system refuses (longer than NAME_MAX, say) is
+  // no PKI either, not a std::filesystem_error out of the option's parser.
+  if (dir.empty() || error ||
+      !std::filesystem::is_regular_file(path / "ca" / "identity_ca.pem", error)) {
     throw std::invalid_argument("--security: '" + dir + "' is not a jig PKI (no " +
                                 (std::filesystem::path(dir) / "ca" / "identity_ca.pem").string() +
                                 "; make one with scripts/pki)");

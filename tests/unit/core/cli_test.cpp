@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <jig/core/cli.h>
+#include <support/expect_throw_message.h>
 
 #include <string>
 
@@ -50,6 +51,18 @@ TEST(FoldLinesTest, HelpIsFoldedToTheWidth) {
                 std::string(30, ' ') + "terminal, so it is folded into its column\n"),
       std::string::npos)
       << help;
+}
+
+// Found by the security fuzz target: a name longer than the file system takes made
+// std::filesystem throw its own error out of the --security option's parser.
+TEST(CheckSecurityDirTest, ANameTooLongForTheFileSystemIsNoPki) {
+  const std::string dir(300, 'a');
+  EXPECT_THROW_MESSAGE(CheckSecurityDir(dir), "--security: '" + dir + "' is not a jig PKI (no " +
+                                                  dir +
+                                                  "/ca/identity_ca.pem; make one with scripts/pki)");
+  EXPECT_THROW_MESSAGE(CheckSecurityDir(""),
+                       "--security: '' is not a jig PKI (no ca/identity_ca.pem; make one with "
+                       "scripts/pki)");
 }
 
 }  // namespace
