@@ -1,6 +1,7 @@
 #include <jig/dds/guarded_type.h>
 
 #include <exception>
+#include <mutex>
 #include <utility>
 
 namespace jig::dds {
@@ -53,6 +54,11 @@ void* GuardedType::createData() { return inner_->createData(); }
 void GuardedType::deleteData(void* data) { inner_->deleteData(data); }
 
 bool GuardedType::getKey(void* data, InstanceHandle_t* handle, bool force_md5) {
+  // The generated getKey serialises into one key buffer of the type object, and Fast DDS
+  // calls it from the writing thread and the receive threads at once (one type serves a
+  // topic's writer and reader): unserialised, two keys mix and a sample lands in another
+  // fixture's instance.
+  std::lock_guard<std::mutex> lock(key_mutex_);
   return inner_->getKey(data, handle, force_md5);
 }
 

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
 
 namespace jig::dds {
 
@@ -13,7 +14,8 @@ namespace jig::dds {
  * again and nothing after it is ever read. Here deserialize returns false instead
  * and leaves the type's default sample (every field empty) in `data`, which Fast DDS
  * takes out of the history; the samples after it arrive. Everything else is
- * the generated type's: name, sizes, keys, serialisation. Participant::GetTopic
+ * the generated type's: name, sizes, keys, serialisation; getKey, whose generated code
+ * uses one buffer of the type object, is called by one thread at a time. Participant::GetTopic
  * registers every jig type through it. */
 class GuardedType : public eprosima::fastdds::dds::TopicDataType {
  public:
@@ -36,6 +38,7 @@ class GuardedType : public eprosima::fastdds::dds::TopicDataType {
   void Reset(void* data);
 
   eprosima::fastdds::dds::TypeSupport inner_;
+  std::mutex key_mutex_;
 };
 
 }  // namespace jig::dds
