@@ -255,7 +255,7 @@ core::Fixture FixtureSession::Commit(core::Fixture version) {
     result = store_.Apply(version, author_);
   }
   changed_.notify_all();
-  if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  if (result.status == core::ApplyResult::Status::kApplied) Applied(version);
   // A peer's attach that arrived between preparing this edit and applying it can close
   // a cycle with it.
   if (result.status == core::ApplyResult::Status::kApplied && !version.deleted &&
@@ -355,7 +355,7 @@ bool FixtureSession::Inject(const core::Fixture& fixture) {
     result = store_.Apply(version);
   }
   changed_.notify_all();
-  if (on_applied_ && result.status == core::ApplyResult::Status::kApplied) on_applied_(version);
+  if (result.status == core::ApplyResult::Status::kApplied) Applied(version);
   if (result.status == core::ApplyResult::Status::kApplied && !version.deleted &&
       version.parent.kind == core::FrameRef::Kind::kFixture) {
     CheckCycle(version.name);
@@ -409,7 +409,7 @@ void FixtureSession::OnSamples() {
     }
     if (result.status != core::ApplyResult::Status::kApplied) continue;
     changed_.notify_all();
-    if (on_applied_) on_applied_(f);
+    Applied(f);
     SessionEvent event;
     event.fixture = f.name;
     event.author = f.stamp.author;
@@ -649,7 +649,23 @@ bool FixtureSession::Flush(std::chrono::milliseconds timeout) const {
 int FixtureSession::MatchedReaders() const { return writer_listener_->matched(); }
 
 void FixtureSession::SetOnApplied(std::function<void(const core::Fixture&)> on_applied) {
+  // The reader has run since the constructor: what it applied before now is handed over
+  // too (the store would otherwise never save it), and the handler is set under the lock
+  // that the listener thread reads it under.
+  std::lock_guard<std::mutex> applied(applied_mutex_);
   on_applied_ = std::move(on_applied);
+  if (!on_applied_) return;
+  core::FixtureMap winners;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    winners = store_.all();
+  }
+  for (const auto& [name, fixture] : winners) on_applied_(fixture);
+}
+
+void FixtureSession::Applied(const core::Fixture& version) {
+  std::lock_guard<std::mutex> applied(applied_mutex_);
+  if (on_applied_) on_applied_(version);
 }
 
 }  // namespace jig::dds

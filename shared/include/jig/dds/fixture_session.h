@@ -129,7 +129,9 @@ class FixtureSession {
    * (a session's writer does not match its own reader). */
   int MatchedReaders() const;
 
-  /** Called for every version that becomes the winner (local or remote), under no lock. */
+  /** Called for every version that becomes the winner (local or remote), one call at a
+   * time and under none of the session's other locks; at once for every version that won
+   * before it was set. */
   void SetOnApplied(std::function<void(const core::Fixture&)> on_applied);
 
  private:
@@ -159,6 +161,8 @@ class FixtureSession {
   Participant& participant_;
   core::Author author_;
   EventHandler on_event_;
+  void Applied(const core::Fixture& version);
+  std::mutex applied_mutex_;  // guards on_applied_ and serialises its calls
   std::function<void(const core::Fixture&)> on_applied_;
 
   mutable std::mutex mutex_;
