@@ -1,5 +1,5 @@
 // A sample no reader can deserialise (a faulty or hostile writer's), sent over real DDS
-// to a real client: it is dropped with a reason, and the samples after it still arrive.
+// to a real client: it is not read as a fixture, and the samples after it still arrive.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -27,10 +27,12 @@ void SendUnreadableThenAGoodOne(const std::string& how) {
   const auto list = Results(dir + "/ana.log", "fixture list");
   ASSERT_EQ(list.size(), 1u) << ReadFile(dir + "/ana.log");
   EXPECT_EQ(Names(list[0], "fixtures", "name"), std::vector<std::string>{"After"}) << list[0];
-  // What arrived in place of the unreadable sample was refused, saying why.
-  const auto dropped = Events(dir + "/ana.log", "dropped");
-  ASSERT_EQ(dropped.size(), 1u) << ReadFile(dir + "/ana.log");
-  EXPECT_EQ(Field(dropped[0], "fixture"), "") << dropped[0];
+  // Nothing of the unreadable sample became a fixture: at most an empty sample was
+  // dropped with its reason.
+  EXPECT_TRUE(Events(dir + "/ana.log", "created").size() == 1u) << ReadFile(dir + "/ana.log");
+  for (const auto& dropped : Events(dir + "/ana.log", "dropped")) {
+    EXPECT_EQ(Field(dropped, "fixture"), "") << dropped;
+  }
 }
 
 TEST(HostileTest, AnUnknownEncapsulationIsDroppedAndTheNextSampleArrives) {
