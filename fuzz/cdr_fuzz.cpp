@@ -87,13 +87,13 @@ Entry Make(const char* name, std::function<void(const Msg&)> convert, Msg exampl
 
 idl::FixtureMsg ExampleFixture() {
   core::FixtureStore store;
-  return dds::ToMsg(store.PrepareCreate(
-      core::Author{"ana", 42}, "Axis", "Axis1", core::FrameRef::World(),
-      core::Pose::FromXyzRpy(1, 2, 3, 0.1, 0.2, 0.3),
-      {{"center", "0 0 0"},
-       {"points", "1 0 0; 0 1 0; -1 0 0; 0 -1 0"},
-       {"labels", "min:0 max:3.14 goal:1.57"},
-       {"target", "GraspCylinder1"}}));
+  return dds::ToMsg(store.PrepareCreate(core::Author{"ana", 42}, "Axis", "Axis1",
+                                        core::FrameRef::World(),
+                                        core::Pose::FromXyzRpy(1, 2, 3, 0.1, 0.2, 0.3),
+                                        {{"center", "0 0 0"},
+                                         {"points", "1 0 0; 0 1 0; -1 0 0; 0 -1 0"},
+                                         {"labels", "min:0 max:3.14 goal:1.57"},
+                                         {"target", "GraspCylinder1"}}));
 }
 
 idl::WorldMapMsg ExampleMap() {
@@ -144,8 +144,7 @@ const std::vector<Entry>& Entries() {
       Make<idl::LinkStatsMsgPubSubType, idl::LinkStatsMsg>(
           "link_stats", [](const idl::LinkStatsMsg& m) { dds::FromMsg(m); }, {}),
       Make<idl::PlanRequestMsgPubSubType, idl::PlanRequestMsg>(
-          "plan_request", [](const idl::PlanRequestMsg& m) { dds::FromMsg(m); },
-          ExampleRequest()),
+          "plan_request", [](const idl::PlanRequestMsg& m) { dds::FromMsg(m); }, ExampleRequest()),
       Make<idl::PlanResultMsgPubSubType, idl::PlanResultMsg>(
           "plan_result", [](const idl::PlanResultMsg& m) { dds::FromMsg(m); }, {}),
       Make<idl::TeleCommandMsgPubSubType, idl::TeleCommandMsg>(

@@ -20,8 +20,8 @@ void SendUnreadableThenAGoodOne(const std::string& how) {
                   "Hostile", "--param", "radius=0.05", "--param", "length=0.3", "--hostile", how},
                  dir + "/inject.log");
   ASSERT_EQ(inject.Wait(30s), 0) << ReadFile(dir + "/inject.log");
-  Process zed = StartClient(
-      dir, "zed", "fixture create GraspCylinder After radius=0.05 length=0.3\nsleep 1\n");
+  Process zed = StartClient(dir, "zed",
+                            "fixture create GraspCylinder After radius=0.05 length=0.3\nsleep 1\n");
   ASSERT_EQ(zed.Wait(60s), 0) << ReadFile(dir + "/zed.log");
   ASSERT_EQ(ana.Wait(60s), 0) << ReadFile(dir + "/ana.log");
   const auto list = Results(dir + "/ana.log", "fixture list");

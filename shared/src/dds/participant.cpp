@@ -1,9 +1,9 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <jig/dds/guarded_type.h>
 #include <jig/dds/link_transport.h>
 #include <jig/dds/participant.h>
-#include <jig/dds/guarded_type.h>
 #include <jig/dds/teleprog_channel.h>
 #include <jig/dds/topics.h>
 

@@ -57,9 +57,9 @@ TEST(FoldLinesTest, HelpIsFoldedToTheWidth) {
 // std::filesystem throw its own error out of the --security option's parser.
 TEST(CheckSecurityDirTest, ANameTooLongForTheFileSystemIsNoPki) {
   const std::string dir(300, 'a');
-  EXPECT_THROW_MESSAGE(CheckSecurityDir(dir), "--security: '" + dir + "' is not a jig PKI (no " +
-                                                  dir +
-                                                  "/ca/identity_ca.pem; make one with scripts/pki)");
+  EXPECT_THROW_MESSAGE(CheckSecurityDir(dir),
+                       "--security: '" + dir + "' is not a jig PKI (no " + dir +
+                           "/ca/identity_ca.pem; make one with scripts/pki)");
   EXPECT_THROW_MESSAGE(CheckSecurityDir(""),
                        "--security: '' is not a jig PKI (no ca/identity_ca.pem; make one with "
                        "scripts/pki)");
