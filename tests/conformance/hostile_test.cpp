@@ -1,5 +1,9 @@
 // A sample no reader can deserialise (a faulty or hostile writer's), sent over real DDS
 // to a real client: it is not read as a fixture, and the samples after it still arrive.
+// Before GuardedType the client aborted on either sample: Fast CDR's BadParamException
+// ("Unexpected CDR type received in Cdr::read_encapsulation", "Unexpected byte value in
+// Cdr::deserialize(bool), expected 0 or 1") left the generated deserialize on Fast DDS's
+// receive thread, where nothing catches it.
 #include <gtest/gtest.h>
 
 #include <chrono>
