@@ -9,14 +9,14 @@ namespace jig::dds {
 /** A generated type's support whose deserialize never throws. fastddsgen's code
  * catches only Fast CDR's NotEnoughMemoryException; a sample with an unknown
  * encapsulation or a boolean byte other than 0 or 1 (any writer on the domain can
- * send one) throws BadParamException out of Fast DDS's take into the reader's
- * thread, and the sample stays in the reader's history, so every later take throws
- * again and nothing after it is ever read. Here deserialize returns false instead
- * and leaves the type's default sample (every field empty) in `data`, which Fast DDS
- * takes out of the history; the samples after it arrive. Everything else is
- * the generated type's: name, sizes, keys, serialisation; getKey, whose generated code
- * uses one buffer of the type object, is called by one thread at a time. Participant::GetTopic
- * registers every jig type through it. */
+ * send one) throws BadParamException out of it, on Fast DDS's receive thread (which
+ * deserialises a keyed sample to find its instance) where nothing catches it: the
+ * receiving process aborted (jig-test-inject --hostile showed it on a client). Here
+ * deserialize returns false instead and leaves the type's default sample (every field
+ * empty) in `data`, which every receiver refuses or ignores; the samples after it
+ * arrive. Everything else is the generated type's: name, sizes, keys, serialisation;
+ * getKey, whose generated code uses one buffer of the type object, is called by one
+ * thread at a time. Participant::GetTopic registers every jig type through it. */
 class GuardedType : public eprosima::fastdds::dds::TopicDataType {
  public:
   explicit GuardedType(eprosima::fastdds::dds::TypeSupport inner);
