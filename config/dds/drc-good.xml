@@ -16,8 +16,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -29,8 +33,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -42,8 +50,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -55,8 +67,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -68,8 +84,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -81,8 +101,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -94,8 +118,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -107,8 +135,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -120,8 +152,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -133,8 +169,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -146,8 +186,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>
@@ -159,8 +203,12 @@
         <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>12</sec><nanosec>400000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>4</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
       </rtps>

@@ -14,6 +14,7 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -326,6 +327,35 @@ bool ExecutorServer::Gripper(const dds::ExecutorCommand& c) {
   return true;
 }
 
+bool ExecutorServer::StateDue() {
+  if (options_.idle_repeat_s <= 0) return true;
+  const auto& s = executor_.robot_state();
+  // What an operator sees of the robot; time moves on at rest and is left out.
+  std::vector<double> now(s.q.data(), s.q.data() + s.q.size());
+  now.insert(now.end(), s.qd.data(), s.qd.data() + s.qd.size());
+  now.insert(now.end(),
+             {s.base.position.x(), s.base.position.y(), s.base.Rpy().z(), s.wrist.force.x(),
+              s.wrist.force.y(), s.wrist.force.z(), s.wrist.torque.x(), s.wrist.torque.y(),
+              s.wrist.torque.z(), s.gripper_closed ? 1.0 : 0.0, s.holding ? 1.0 : 0.0});
+  const std::string mode = execution::ModeName(executor_.mode());
+  const int readers = state_writer_.MatchedReaders();
+  const auto clock = std::chrono::steady_clock::now();
+  // A newly matched reader (best effort, volatile) would otherwise wait a whole repeat
+  // period for its first state.
+  bool due = readers > state_readers_ || mode != state_mode_sent_ ||
+             now.size() != state_sent_.size() ||
+             clock - state_sent_at_ >= std::chrono::duration<double>(options_.idle_repeat_s);
+  // Below a micrometre, a microradian or a millinewton nothing moved.
+  for (std::size_t i = 0; !due && i < now.size(); ++i)
+    due = std::abs(now[i] - state_sent_[i]) > 1e-6;
+  state_readers_ = readers;
+  if (!due) return false;
+  state_sent_ = std::move(now);
+  state_mode_sent_ = mode;
+  state_sent_at_ = clock;
+  return true;
+}
+
 void ExecutorServer::PublishState() {
   const auto& s = executor_.robot_state();
   dds::RobotStateView v;
@@ -381,7 +411,7 @@ void ExecutorServer::PublishTruth() {
   truth_writer_.Publish(truth);
 }
 
-void ExecutorServer::PublishStatus() {
+void ExecutorServer::PublishStatus(bool only_if_changed) {
   dds::ExecutorStatusView s;
   s.robot = model_.name();
   s.stamp_ns = core::WallClockNs();
@@ -393,6 +423,20 @@ void ExecutorServer::PublishStatus() {
   s.last_stop_reason = last_stop_;
   s.event_count = event_count_;
   for (const auto& e : recent_) s.recent_events.push_back(ToView(e));
+  if (options_.idle_repeat_s > 0) {
+    // Transient local: a late joiner gets the last one anyway, so an unchanged status is
+    // only repeated now and then.
+    std::string said = s.mode + '\n' + s.state + '\n' + s.current_segment + '\n' +
+                       s.last_stop_reason + '\n' + std::to_string(s.event_count);
+    for (const auto& q : s.queue) said += '\n' + q;
+    const auto clock = std::chrono::steady_clock::now();
+    if (only_if_changed && said == status_sent_ &&
+        clock - status_sent_at_ < std::chrono::duration<double>(options_.idle_repeat_s)) {
+      return;
+    }
+    status_sent_ = std::move(said);
+    status_sent_at_ = clock;
+  }
   idl::ExecutorStatusMsg msg = dds::ToMsg(s);
   status_dirty_ = false;  // a refused status is not retried every cycle: the next one says it all
   status_writer_.Write(&msg, "the executor status");
@@ -441,7 +485,7 @@ void ExecutorServer::Tick() {
   if (t >= next_state_) {
     next_state_ = t + 1.0 / options_.state_rate_hz;
     try {
-      PublishState();
+      if (StateDue()) PublishState();
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: " << e.what() << '\n';
     }
@@ -457,7 +501,7 @@ void ExecutorServer::Tick() {
   if (status_dirty_ || t >= next_status_) {
     next_status_ = t + options_.status_period_s;
     try {
-      PublishStatus();
+      PublishStatus(/*only_if_changed=*/!status_dirty_);
     } catch (const std::exception& e) {
       std::cerr << "jig-executor: " << e.what() << '\n';
     }

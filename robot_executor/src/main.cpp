@@ -141,6 +141,7 @@ int main(int argc, char** argv) {
     server_options.state_rate_hz = state_rate;
     server_options.speed = speed;
     server_options.status_period_s = participant.sizing().status_period_s;
+    server_options.idle_repeat_s = participant.sizing().idle_repeat_s;
     server_options.state_file = state_path;
     // The robot's end of the link statistics: it measures and publishes the link too.
     jig::dds::LinkStatsChannel link_stats(participant, "jig-executor");

@@ -17,6 +17,9 @@ using namespace eprosima::fastdds::dds;
 
 namespace {
 
+// On a shaped link, every this many samples carries the bytes per topic.
+constexpr std::uint64_t kTopicsEvery = 4;
+
 std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -79,7 +82,7 @@ LinkStatsChannel::~LinkStatsChannel() {
   if (thread_.joinable()) thread_.join();
   if (publish_) {
     try {
-      Publish();  // the totals up to the end, for whoever sums up the run
+      Publish(/*with_topics=*/true);  // the totals up to the end, for whoever sums up the run
     } catch (const std::exception& e) {
       std::cerr << "jig: " << e.what() << '\n';
     }
@@ -109,17 +112,22 @@ void LinkStatsChannel::Run() {
   }
 }
 
-void LinkStatsChannel::Publish() {
+void LinkStatsChannel::Publish(bool with_topics) {
   LinkStatsSample s;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const double now = Now();
+    // The bytes per topic make a sample five times larger (about 700 bytes with twenty
+    // topics, to every peer): on a shaped link they go with every kTopicsEvery-th sample
+    // only, and readers keep the last ones they heard.
+    with_topics = with_topics || participant_.link() == nullptr || published_ % kTopicsEvery == 0;
+    ++published_;
     if (const LinkCounters* c = participant_.link_counters()) {
       std::map<std::string, std::uint64_t> tx, rx;
       for (const auto& [topic, bytes] : c->PerTopic()) {
         tx[topic] = bytes.tx;
         rx[topic] = bytes.rx;
-        s.topics[topic] = {bytes.tx, bytes.rx};
+        if (with_topics) s.topics[topic] = {bytes.tx, bytes.rx};
       }
       traffic_.AddTraffic(now, c->rx_bytes.load(), c->tx_bytes.load(), std::move(tx),
                           std::move(rx));
@@ -165,7 +173,9 @@ void LinkStatsChannel::OnData() {
     for (const auto& echo : sample.echoes) {
       if (const auto rtt = probe_.Echoed(echo, now_ns)) it->second.AddRoundTrip(now, *rtt);
     }
-    peers_[sample.node] = std::move(sample);
+    auto& peer = peers_[sample.node];
+    if (sample.topics.empty()) sample.topics = std::move(peer.topics);
+    peer = std::move(sample);
   }
 }
 

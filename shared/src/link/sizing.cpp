@@ -95,6 +95,26 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // rarer, since each one crosses the link to every peer.
   sizing.lease_s = std::ceil(4 + 5 * rtt);
   sizing.announce_s = sizing.lease_s / 4;
+  // The first announcements introduce participants to each other: five within half a
+  // second would all be lost together in a queue that a starting side fills, and the
+  // periodic ones below are minutes apart over acoustic. Half a round trip apart they
+  // meet different queues.
+  sizing.initial_announce_s = std::max(0.1, rtt / 2);
+  const double rate = profile.min_rate_bps();
+  if (rate > 0) {
+    // A quiet link carries only what keeps everyone in touch: announcements, unchanged
+    // states and statuses repeated, link statistics. Each gets its share of
+    // kQuietFraction of the slowest rate, which sets its period; over the DRC links the
+    // round trip's periods above are the longer ones, over acoustic the budget's.
+    const double quiet = kQuietFraction * rate / 8;
+    sizing.announce_s = std::max(sizing.announce_s, std::ceil(kAnnouncementBytes / (0.4 * quiet)));
+    // Three announcements lost in a row, or queued behind a full link, lose no peer.
+    sizing.lease_s = std::max(sizing.lease_s, 3 * sizing.announce_s + 2 * rtt);
+    sizing.idle_repeat_s =
+        std::max(sizing.status_period_s, std::ceil(kRepeatBytes / (0.25 * quiet)));
+    sizing.stats_period_s =
+        std::max(sizing.stats_period_s, std::ceil(kStatsBytes / (0.25 * quiet)));
+  }
   // A heartbeat per round trip and a half, one repair per NACK within a round trip:
   // faster ones only resend what is still on its way.
   sizing.heartbeat_s = std::max(3.0, 1.5 * rtt);
@@ -103,7 +123,6 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // and the writers' answers to each filled the link while participants met.
   sizing.initial_acknack_s = std::max(0.07, 1.25 * rtt);
   sizing.heartbeat_response_s = std::min(0.1, std::max(0.005, rtt / 20));
-  const double rate = profile.min_rate_bps();
   if (rate > 0) {
     const double bytes_per_s = kDataFraction * LinkShare(side, role) * rate / 8;
     // Periods that hold one full datagram at least: the flow controller also caps a
@@ -121,16 +140,24 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // The link's statistics right after the commands: their round trip is the one a command
   // sees, not one queued behind plans.
   sizing.priorities = {
-      {"jig/estop", -10},      {"jig/executor_commands", -10},
+      {"jig/estop", -10},
+      {"jig/executor_commands", -10},
       {"jig/link_stats", -9},
-      {"jig/fixtures", 0},     {"jig/plan_requests", 0},
-      {"jig/plan_results", 0}, {"jig/robot_description", 0},
-      {"jig/facts", 0},        {"jig/teleprog_commands", -5},
-      {"jig/teleprog_control", -5}, {"jig/teleprog_acks", -5},
+      {"jig/fixtures", 0},
+      {"jig/plan_requests", 0},
+      {"jig/plan_results", 0},
+      {"jig/robot_description", 0},
+      {"jig/facts", 0},
+      {"jig/teleprog_commands", -5},
+      {"jig/teleprog_control", -5},
+      {"jig/teleprog_acks", -5},
       {"jig/teleprog_actual", 9},
-      {"jig/activity", 2},     {"jig/chat", 3},
-      {"jig/world_map", 5},    {"jig/executor_status", 8},
-      {"jig/robot_state", 9},  {"jig/truth", 10},
+      {"jig/activity", 2},
+      {"jig/chat", 3},
+      {"jig/world_map", 5},
+      {"jig/executor_status", 8},
+      {"jig/robot_state", 9},
+      {"jig/truth", 10},
   };
   return sizing;
 }
@@ -182,6 +209,9 @@ std::string DdsProfilesXml(const LinkProfile& profile) {
       x += "        <builtin>\n          <discovery_config>\n";
       x += Duration("leaseDuration", s.lease_s, 12);
       x += Duration("leaseAnnouncement", s.announce_s, 12);
+      x += "            <initialAnnouncements>\n              <count>5</count>\n";
+      x += Duration("period", s.initial_announce_s, 14);
+      x += "            </initialAnnouncements>\n";
       x += "          </discovery_config>\n        </builtin>\n";
       x += "      </rtps>\n";
       if (s.flow_period_ms > 0) {

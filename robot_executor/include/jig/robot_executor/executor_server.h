@@ -33,7 +33,11 @@ struct ExecutorServerOptions {
   /** How long a command waits for the plan it names, and the fixtures the plan's
    * segments are tagged with (they may arrive after the command). */
   std::chrono::milliseconds plan_wait{3000};
-  double status_period_s = 0.5;    ///< status at least this often (simulated s), and on every event
+  double status_period_s = 0.5;  ///< status at least this often (simulated s), and on every event
+  /** 0: the state and status at their rates always. Otherwise, while neither changes
+   * (the robot at rest, nothing queued), each is repeated only this often (wall
+   * seconds); the state goes at once to a reader matched since the last one. */
+  double idle_repeat_s = 0;
   std::size_t recent_events = 32;  ///< events each status sample repeats
   /** Where the executor's state is kept for a restart (SaveExecutorState): at once when a
    * segment starts, after every event, and at least every `state_save_period` (wall
@@ -88,9 +92,10 @@ class ExecutorServer {
   bool Ready(const Pending& pending) const;
   void Handle(const Pending& pending);
   void Refuse(execution::ExecutorEvent::Kind kind, const std::string& text);
+  bool StateDue();
   void PublishState();
   void PublishTruth();
-  void PublishStatus();
+  void PublishStatus(bool only_if_changed = false);
   void SaveState();
 
   bool Execute(const dds::ExecutorCommand& c);
@@ -128,6 +133,13 @@ class ExecutorServer {
   bool save_now_ = false;
   std::chrono::steady_clock::time_point next_save_{};
   double next_state_ = 0, next_status_ = 0, next_truth_ = 0;
+  // What the last state and status said (time and stamp aside), when they went and to
+  // how many readers: unchanged ones are repeated only every idle_repeat_s.
+  std::vector<double> state_sent_;
+  std::string state_mode_sent_;
+  std::string status_sent_;
+  std::chrono::steady_clock::time_point state_sent_at_{}, status_sent_at_{};
+  int state_readers_ = 0;
   // The trace sent last per object, and when: it goes out only when it grew, at
   // most once a second.
   std::map<std::string, std::pair<std::size_t, std::chrono::steady_clock::time_point>> trace_sent_;

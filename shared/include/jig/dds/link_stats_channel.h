@@ -62,7 +62,7 @@ class LinkStatsChannel {
   class Listener;
   void OnData();
   void Run();
-  void Publish();
+  void Publish(bool with_topics = false);
   link::LinkFigures FiguresLocked(double now_s) const;
   double Now() const;
 
@@ -75,6 +75,7 @@ class LinkStatsChannel {
   std::condition_variable wake_;
   bool stop_ = false;
   link::RoundTripProbe probe_;
+  std::uint64_t published_ = 0;  // samples sent: a shaped link's carry the topics now and then
   mutable link::LinkMonitor traffic_;                             // the byte counters
   mutable std::map<std::string, link::LinkMonitor> round_trips_;  // per peer
   std::map<std::string, LinkStatsSample> peers_;

@@ -37,8 +37,10 @@ struct DdsSizing {
   /** The participant's flow controller; 0 bytes: none (synchronous writes). */
   std::uint64_t flow_period_ms = 0;
   std::int32_t flow_bytes_per_period = 0;
-  double lease_s = 4;             ///< a peer silent this long is gone
-  double announce_s = 1.5;        ///< participant announcements this often
+  double lease_s = 4;       ///< a peer silent this long is gone
+  double announce_s = 1.5;  ///< participant announcements this often
+  /** The first five announcements this far apart (Fast DDS' default 0.1 s). */
+  double initial_announce_s = 0.1;
   double heartbeat_s = 3;         ///< reliable writers: a heartbeat this often while unacknowledged
   double nack_suppression_s = 0;  ///< a repair is not resent within this time
   /** Reliable readers: a preemptive acknowledgement this often until the writer's first
@@ -51,6 +53,9 @@ struct DdsSizing {
   /** Each end's link statistics (jig/link_stats) this often: a probe and its echoes per
    * round trip or two, no more (each crosses the link to every peer). */
   double stats_period_s = 1;
+  /** The executor's state and status, while neither changes, only this often (0: at
+   * their rates always); a change goes at once. */
+  double idle_repeat_s = 0;
   /** The flow controller's order of writers (topics not listed: 0). */
   std::vector<TopicPriority> priorities;
 
@@ -64,6 +69,22 @@ double LinkShare(Side side, Role role);
 /** Fraction of the slowest rate that writers' data may take on one side; the rest is
  * left for discovery, heartbeats and acknowledgements. */
 constexpr double kDataFraction = 0.6;
+
+/** Fraction of the slowest rate that a quiet link may carry (the issue's goal: 10 % of
+ * the acoustic link): participant announcements (40 % of it), the executor's unchanged
+ * state and status repeated (25 %) and the link statistics (25 %); the rest is left to
+ * heartbeats and acknowledgements. */
+constexpr double kQuietFraction = 0.1;
+/** What one round of participant announcements costs across the link: each of about ten
+ * participants announces itself to each of the four or five across (about 450 bytes on
+ * the wire each, measured with tcpdump). */
+constexpr double kAnnouncementBytes = 40 * 450;
+/** One repeat of the executor's state (about 450 bytes) and status (about 2.4 kB) to the
+ * three operators across. */
+constexpr double kRepeatBytes = 3 * (450 + 2400);
+/** One round of link statistics: about twelve samples cross (five ends, each to the two
+ * or three across), about 300 bytes each with the bytes per topic in every fourth. */
+constexpr double kStatsBytes = 12 * 300;
 
 /** Datagrams stay below this size on a shaped link (a 1500-byte path MTU less IP and UDP
  * headers and room for a tunnel). */
