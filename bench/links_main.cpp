@@ -11,6 +11,7 @@
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
 #include <jig/link/harness.h>
+#include <jig/link/sizing.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sched.h>
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -112,8 +114,32 @@ double EstopMs(const std::string& log) {
   return -1;
 }
 
+// A Fast DDS discovery server's profile for `profile`: its announcements and lease as
+// jig's participants have them, its datagrams under the link's limit.
+std::string DiscoveryServerXml(const std::string& profile_name) {
+  const auto s = jig::link::SizeForLink(jig::link::FindLinkProfile(profile_name), Side::kRobot,
+                                        jig::link::Role::kOther);
+  auto duration = [](const char* tag, double seconds) {
+    return fmt::format("<{0}><sec>{1}</sec><nanosec>0</nanosec></{0}>", tag,
+                       static_cast<long long>(std::ceil(seconds)));
+  };
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+      "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>\n"
+      "<transport_descriptors><transport_descriptor><transport_id>udp</transport_id>"
+      "<type>UDPv4</type><maxMessageSize>{}</maxMessageSize></transport_descriptor>"
+      "</transport_descriptors>\n"
+      "<participant profile_name=\"jig.discovery_server\" is_default_profile=\"true\"><rtps>"
+      "<userTransports><transport_id>udp</transport_id></userTransports>"
+      "<useBuiltinTransports>false</useBuiltinTransports>"
+      "<builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol>{}{}"
+      "</discovery_config></builtin></rtps></participant>\n</profiles></dds>\n",
+      s.max_message_size ? s.max_message_size : 1400, duration("leaseDuration", s.lease_s),
+      duration("leaseAnnouncement", s.announce_s));
+}
+
 Json RunProfile(const std::string& profile_name, const std::string& dir, int edits, double idle_s,
-                double settle_s, bool estop, std::vector<double>* edit_s,
+                double settle_s, bool estop, bool server, std::vector<double>* edit_s,
                 std::vector<double>* edit_bytes, double* idle_rate, double* estop_ms) {
   jig::link::HarnessOptions options;
   options.profile = jig::link::FindLinkProfile(profile_name);
@@ -127,10 +153,26 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
   const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
   const std::string d = "7";
   std::vector<std::unique_ptr<jig::bench::LinkProcess>> procs;
-  auto start = [&](Side side, std::vector<std::string> args, const std::string& name) {
-    procs.push_back(std::make_unique<jig::bench::LinkProcess>(
-        link, side, args, link.Environment(side), dir + "/" + name + ".log", SIGTERM));
+  const std::string server_at = link.address(Side::kRobot) + ":11811";
+  auto env = [&](Side side) {
+    auto e = link.Environment(side);
+    // Fast DDS makes every participant a client of this server (ROS_DISCOVERY_SERVER).
+    if (server) e["ROS_DISCOVERY_SERVER"] = server_at;
+    return e;
   };
+  auto start = [&](Side side, std::vector<std::string> args, const std::string& name) {
+    procs.push_back(std::make_unique<jig::bench::LinkProcess>(link, side, args, env(side),
+                                                              dir + "/" + name + ".log", SIGTERM));
+  };
+  if (server) {
+    jig::bench::WriteFile(dir + "/server.xml", DiscoveryServerXml(profile_name));
+    procs.push_back(std::make_unique<jig::bench::LinkProcess>(
+        link, Side::kRobot,
+        std::vector<std::string>{"fast-discovery-server", "-i", "0", "-l",
+                                 link.address(Side::kRobot), "-p", "11811", "-x",
+                                 dir + "/server.xml"},
+        link.Environment(Side::kRobot), dir + "/discovery-server.log", SIGINT));
+  }
   start(Side::kRobot, {bin + "/jig-world", "--domain", d, "--scene", scene, "--no-watch"}, "world");
   start(Side::kRobot, {bin + "/jig-planner", "--domain", d}, "planner");
   start(Side::kRobot,
@@ -252,7 +294,8 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
                {"bytes_per_edit", jig::bench::RoundTo(jig::bench::Quantile(*edit_bytes, 0.5), 0)},
                {"edits", edits},
                {"estop_ms", estop ? Json(jig::bench::RoundTo(*estop_ms, 1)) : Json(nullptr)},
-               {"shaper", jig::link::ShaperName(link.shaper())}};
+               {"shaper", jig::link::ShaperName(link.shaper())},
+               {"discovery", server ? "server" : "simple"}};
   return line;
 }
 
@@ -282,7 +325,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> profiles = {"drc-bad", "acoustic"};
   long edits = 5;
   double idle_s = 60, settle_s = 30;
-  bool keep = false, full = false, missions = true;
+  bool keep = false, full = false, missions = true, server = false;
   double drc_period_s = 10;
   CLI::App app(kDescription, "jig-bench-links");
   app.add_option_function<std::string>(
@@ -310,6 +353,17 @@ int main(int argc, char** argv) {
          [&](const std::string& t) { settle_s = jig::core::ParseNumberIn(t, "--settle", 0, 3600); },
          "seconds after everyone is up before idle traffic is measured (default 30)")
       ->type_name("S");
+  app.add_option_function<std::string>(
+         "--discovery",
+         [&](const std::string& t) {
+           if (t != "simple" && t != "server") {
+             throw std::invalid_argument("--discovery must be simple or server (got '" + t + "')");
+           }
+           server = t == "server";
+         },
+         "simple (default: every participant announces itself to every other) or server\n"
+         "(fast-discovery-server on the robot side, every participant its client)")
+      ->type_name("KIND");
   app.add_flag("--keep", keep, "keep the processes' logs (their folder is printed)");
   app.add_flag(
       "--full", full,
@@ -337,7 +391,7 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(sub);
       std::cerr << "links: " << p << ": idle traffic and fixture edits\n";
       Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, p == "drc-bad",
-                             &edit_s, &bytes, &idle_rate, &estop);
+                             server, &edit_s, &bytes, &idle_rate, &estop);
       if (p == "drc-bad") estop_ms = estop;
       std::cout << line.dump() << std::endl;
       if (p == "acoustic") {
