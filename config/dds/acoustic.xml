@@ -16,12 +16,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -33,12 +29,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -50,12 +42,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -67,12 +55,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -84,12 +68,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -101,12 +81,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -118,12 +94,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -135,12 +107,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -152,12 +120,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -169,12 +133,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -186,12 +146,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
@@ -203,12 +159,8 @@
         <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1100</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>360</sec><nanosec>0</nanosec></leaseAnnouncement>
-            <initialAnnouncements>
-              <count>5</count>
-              <period><sec>5</sec><nanosec>0</nanosec></period>
-            </initialAnnouncements>
+            <leaseDuration><sec>54</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>13</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>

@@ -214,13 +214,6 @@ Participant::Participant(const ParticipantOptions& options)
     }
   }
   discovery_ = options.discovery;
-  if (link_ && discovery_ == Discovery::kSimple) {
-    // The first announcements are what introduces participants to each other: with the
-    // periodic ones minutes apart, five sent within half a second would all be lost
-    // together in a queue that a starting side fills. Half a round trip apart they meet
-    // different queues.
-    builtin.discovery_config.initial_announcements.period = Seconds(sizing_.initial_announce_s);
-  }
   if (discovery_ != Discovery::kSimple) {
     // Five announcements in the first half second each cross the link to every peer
     // port: over 10 kbit/s that burst alone takes seconds. The lease's period follows.

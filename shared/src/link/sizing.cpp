@@ -95,21 +95,15 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // rarer, since each one crosses the link to every peer.
   sizing.lease_s = std::ceil(4 + 5 * rtt);
   sizing.announce_s = sizing.lease_s / 4;
-  // The first announcements introduce participants to each other: five within half a
-  // second would all be lost together in a queue that a starting side fills, and the
-  // periodic ones below are minutes apart over acoustic. Half a round trip apart they
-  // meet different queues.
-  sizing.initial_announce_s = std::max(0.1, rtt / 2);
   const double rate = profile.min_rate_bps();
   if (rate > 0) {
-    // A quiet link carries only what keeps everyone in touch: announcements, unchanged
-    // states and statuses repeated, link statistics. Each gets its share of
-    // kQuietFraction of the slowest rate, which sets its period; over the DRC links the
-    // round trip's periods above are the longer ones, over acoustic the budget's.
+    // A quiet link carries only what keeps everyone in touch: unchanged states and
+    // statuses repeated, link statistics, announcements. The first two get their share
+    // of kQuietFraction of the slowest rate, which sets their period; over the DRC links
+    // the round trip's periods above are the longer ones, over acoustic the budget's.
+    // (Announcements at their share, 360 s over acoustic, left participants unmatched
+    // for minutes: they keep the round trip's period.)
     const double quiet = kQuietFraction * rate / 8;
-    sizing.announce_s = std::max(sizing.announce_s, std::ceil(kAnnouncementBytes / (0.4 * quiet)));
-    // Three announcements lost in a row, or queued behind a full link, lose no peer.
-    sizing.lease_s = std::max(sizing.lease_s, 3 * sizing.announce_s + 2 * rtt);
     sizing.idle_repeat_s =
         std::max(sizing.status_period_s, std::ceil(kRepeatBytes / (0.25 * quiet)));
     sizing.stats_period_s =
@@ -209,9 +203,6 @@ std::string DdsProfilesXml(const LinkProfile& profile) {
       x += "        <builtin>\n          <discovery_config>\n";
       x += Duration("leaseDuration", s.lease_s, 12);
       x += Duration("leaseAnnouncement", s.announce_s, 12);
-      x += "            <initialAnnouncements>\n              <count>5</count>\n";
-      x += Duration("period", s.initial_announce_s, 14);
-      x += "            </initialAnnouncements>\n";
       x += "          </discovery_config>\n        </builtin>\n";
       x += "      </rtps>\n";
       if (s.flow_period_ms > 0) {

@@ -36,10 +36,6 @@ TEST(LinkProfilesXmlTest, FastDdsReadsTheShippedProfilesAsTheTableSaysThem) {
         EXPECT_DOUBLE_EQ(discovery.leaseDuration.to_ns() * 1e-9, s.lease_s) << id;
         EXPECT_DOUBLE_EQ(discovery.leaseDuration_announcementperiod.to_ns() * 1e-9, s.announce_s)
             << id;
-        EXPECT_DOUBLE_EQ(discovery.initial_announcements.period.to_ns() * 1e-9,
-                         s.initial_announce_s)
-            << id;
-        EXPECT_EQ(discovery.initial_announcements.count, 5u) << id;
         EXPECT_FALSE(qos.transport().use_builtin_transports) << id;
       }
     }

@@ -42,11 +42,8 @@ TEST(LinkSizingTest, DrcBadIsSizedForItsTwoSecondRoundTrip) {
   const DdsSizing s = SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient);
   EXPECT_TRUE(s.shaped);
   EXPECT_EQ(s.max_message_size, kLinkMaxMessage);
-  // Announcements within their share of a quiet link (40 % of 10 %: 500 B/s for about
-  // 18 kB a round), a lease that three lost in a row do not end.
-  EXPECT_EQ(s.announce_s, 36);
-  EXPECT_EQ(s.lease_s, 3 * 36 + 4);
-  EXPECT_EQ(s.initial_announce_s, 1);
+  EXPECT_EQ(s.lease_s, 14);
+  EXPECT_EQ(s.announce_s, 3.5);
   EXPECT_EQ(s.heartbeat_s, 3);
   EXPECT_EQ(s.nack_suppression_s, 2);
   EXPECT_EQ(s.initial_acknack_s, 2.5);
@@ -65,21 +62,16 @@ TEST(LinkSizingTest, DrcBadIsSizedForItsTwoSecondRoundTrip) {
 TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
   const DdsSizing s = SizeForLink(FindLinkProfile("acoustic"), Side::kRobot, Role::kExecutor);
   // Each of these would take more than a tenth of 10 kbit/s at the round trip's periods:
-  // announcements every 13.5 s (1.3 kB/s), the link statistics every 20 s, the state and
-  // status of a robot at rest at their rates.
-  EXPECT_EQ(s.announce_s, 360);
-  EXPECT_EQ(s.lease_s, 3 * 360 + 20);
-  EXPECT_EQ(s.initial_announce_s, 5);
+  // the link statistics every 20 s, the state and status of a robot at rest at their rates.
+  EXPECT_EQ(s.lease_s, 54);
   EXPECT_EQ(s.idle_repeat_s, 274);
   EXPECT_EQ(s.heartbeat_s, 15);
   EXPECT_EQ(s.nack_suppression_s, 10);
   EXPECT_EQ(s.initial_acknack_s, 12.5);
   EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.5 * 1250, 1);
   EXPECT_EQ(s.stats_period_s, 116) << "link statistics within a quarter of a quiet link's tenth";
-  // Together within 90 % of 125 B/s, the rest left to heartbeats and acknowledgements.
-  EXPECT_LE(kAnnouncementBytes / s.announce_s + kRepeatBytes / s.idle_repeat_s +
-                kStatsBytes / s.stats_period_s,
-            125 * 0.9);
+  // Together within half of 125 B/s.
+  EXPECT_LE(kRepeatBytes / s.idle_repeat_s + kStatsBytes / s.stats_period_s, 125 * 0.5);
 }
 
 TEST(LinkSizingTest, LinkStatisticsGoRightAfterTheCommandsEverySecondOrTwoRoundTrips) {

@@ -37,10 +37,8 @@ struct DdsSizing {
   /** The participant's flow controller; 0 bytes: none (synchronous writes). */
   std::uint64_t flow_period_ms = 0;
   std::int32_t flow_bytes_per_period = 0;
-  double lease_s = 4;       ///< a peer silent this long is gone
-  double announce_s = 1.5;  ///< participant announcements this often
-  /** The first five announcements this far apart (Fast DDS' default 0.1 s). */
-  double initial_announce_s = 0.1;
+  double lease_s = 4;             ///< a peer silent this long is gone
+  double announce_s = 1.5;        ///< participant announcements this often
   double heartbeat_s = 3;         ///< reliable writers: a heartbeat this often while unacknowledged
   double nack_suppression_s = 0;  ///< a repair is not resent within this time
   /** Reliable readers: a preemptive acknowledgement this often until the writer's first
@@ -71,14 +69,10 @@ double LinkShare(Side side, Role role);
 constexpr double kDataFraction = 0.6;
 
 /** Fraction of the slowest rate that a quiet link may carry (the issue's goal: 10 % of
- * the acoustic link): participant announcements (40 % of it), the executor's unchanged
- * state and status repeated (25 %) and the link statistics (25 %); the rest is left to
- * heartbeats and acknowledgements. */
+ * the acoustic link): the executor's unchanged state and status repeated (25 % of it)
+ * and the link statistics (25 %); the rest is left to announcements, heartbeats and
+ * acknowledgements. */
 constexpr double kQuietFraction = 0.1;
-/** What one round of participant announcements costs across the link: each of about ten
- * participants announces itself to each of the four or five across (about 450 bytes on
- * the wire each, measured with tcpdump). */
-constexpr double kAnnouncementBytes = 40 * 450;
 /** One repeat of the executor's state (about 450 bytes) and status (about 2.4 kB) to the
  * three operators across. */
 constexpr double kRepeatBytes = 3 * (450 + 2400);
