@@ -95,6 +95,20 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // rarer, since each one crosses the link to every peer.
   sizing.lease_s = std::ceil(4 + 5 * rtt);
   sizing.announce_s = sizing.lease_s / 4;
+  const double rate = profile.min_rate_bps();
+  if (rate > 0) {
+    // A quiet link carries only what keeps everyone in touch: unchanged states and
+    // statuses repeated, link statistics, announcements. The first two get their share
+    // of kQuietFraction of the slowest rate, which sets their period; over the DRC links
+    // the round trip's periods above are the longer ones, over acoustic the budget's.
+    // (Announcements at their share, 360 s over acoustic, left participants unmatched
+    // for minutes: they keep the round trip's period.)
+    const double quiet = kQuietFraction * rate / 8;
+    sizing.idle_repeat_s =
+        std::max(sizing.status_period_s, std::ceil(kRepeatBytes / (0.25 * quiet)));
+    sizing.stats_period_s =
+        std::max(sizing.stats_period_s, std::ceil(kStatsBytes / (0.25 * quiet)));
+  }
   // A heartbeat per round trip and a half, one repair per NACK within a round trip:
   // faster ones only resend what is still on its way.
   sizing.heartbeat_s = std::max(3.0, 1.5 * rtt);
@@ -103,7 +117,6 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // and the writers' answers to each filled the link while participants met.
   sizing.initial_acknack_s = std::max(0.07, 1.25 * rtt);
   sizing.heartbeat_response_s = std::min(0.1, std::max(0.005, rtt / 20));
-  const double rate = profile.min_rate_bps();
   if (rate > 0) {
     const double bytes_per_s = kDataFraction * LinkShare(side, role) * rate / 8;
     // Periods that hold one full datagram at least: the flow controller also caps a
@@ -121,16 +134,24 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
   // The link's statistics right after the commands: their round trip is the one a command
   // sees, not one queued behind plans.
   sizing.priorities = {
-      {"jig/estop", -10},      {"jig/executor_commands", -10},
+      {"jig/estop", -10},
+      {"jig/executor_commands", -10},
       {"jig/link_stats", -9},
-      {"jig/fixtures", 0},     {"jig/plan_requests", 0},
-      {"jig/plan_results", 0}, {"jig/robot_description", 0},
-      {"jig/facts", 0},        {"jig/teleprog_commands", -5},
-      {"jig/teleprog_control", -5}, {"jig/teleprog_acks", -5},
+      {"jig/fixtures", 0},
+      {"jig/plan_requests", 0},
+      {"jig/plan_results", 0},
+      {"jig/robot_description", 0},
+      {"jig/facts", 0},
+      {"jig/teleprog_commands", -5},
+      {"jig/teleprog_control", -5},
+      {"jig/teleprog_acks", -5},
       {"jig/teleprog_actual", 9},
-      {"jig/activity", 2},     {"jig/chat", 3},
-      {"jig/world_map", 5},    {"jig/executor_status", 8},
-      {"jig/robot_state", 9},  {"jig/truth", 10},
+      {"jig/activity", 2},
+      {"jig/chat", 3},
+      {"jig/world_map", 5},
+      {"jig/executor_status", 8},
+      {"jig/robot_state", 9},
+      {"jig/truth", 10},
   };
   return sizing;
 }

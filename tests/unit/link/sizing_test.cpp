@@ -61,12 +61,17 @@ TEST(LinkSizingTest, DrcBadIsSizedForItsTwoSecondRoundTrip) {
 
 TEST(LinkSizingTest, AcousticIsSizedForItsTenSecondRoundTrip) {
   const DdsSizing s = SizeForLink(FindLinkProfile("acoustic"), Side::kRobot, Role::kExecutor);
+  // Each of these would take more than a tenth of 10 kbit/s at the round trip's periods:
+  // the link statistics every 20 s, the state and status of a robot at rest at their rates.
   EXPECT_EQ(s.lease_s, 54);
+  EXPECT_EQ(s.idle_repeat_s, 274);
   EXPECT_EQ(s.heartbeat_s, 15);
   EXPECT_EQ(s.nack_suppression_s, 10);
   EXPECT_EQ(s.initial_acknack_s, 12.5);
   EXPECT_NEAR(s.flow_bytes_per_s(), 0.6 * 0.5 * 1250, 1);
-  EXPECT_EQ(s.stats_period_s, 20) << "link statistics every two round trips";
+  EXPECT_EQ(s.stats_period_s, 116) << "link statistics within a quarter of a quiet link's tenth";
+  // Together within half of 125 B/s.
+  EXPECT_LE(kRepeatBytes / s.idle_repeat_s + kStatsBytes / s.stats_period_s, 125 * 0.5);
 }
 
 TEST(LinkSizingTest, LinkStatisticsGoRightAfterTheCommandsEverySecondOrTwoRoundTrips) {
@@ -74,7 +79,7 @@ TEST(LinkSizingTest, LinkStatisticsGoRightAfterTheCommandsEverySecondOrTwoRoundT
   EXPECT_EQ(SizeForLink(FindLinkProfile("drc-good"), Side::kRobot, Role::kExecutor).stats_period_s,
             2);
   const DdsSizing s = SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kClient);
-  EXPECT_EQ(s.stats_period_s, 4);
+  EXPECT_EQ(s.stats_period_s, 12);  // 3.6 kB a round in a quarter of 1250 B/s
   int commands = 0, stats = 0;
   for (const auto& p : s.priorities) {
     if (p.topic == "jig/executor_commands") commands = p.priority;

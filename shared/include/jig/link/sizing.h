@@ -51,6 +51,9 @@ struct DdsSizing {
   /** Each end's link statistics (jig/link_stats) this often: a probe and its echoes per
    * round trip or two, no more (each crosses the link to every peer). */
   double stats_period_s = 1;
+  /** The executor's state and status, while neither changes, only this often (0: at
+   * their rates always); a change goes at once. */
+  double idle_repeat_s = 0;
   /** The flow controller's order of writers (topics not listed: 0). */
   std::vector<TopicPriority> priorities;
 
@@ -64,6 +67,18 @@ double LinkShare(Side side, Role role);
 /** Fraction of the slowest rate that writers' data may take on one side; the rest is
  * left for discovery, heartbeats and acknowledgements. */
 constexpr double kDataFraction = 0.6;
+
+/** Fraction of the slowest rate that a quiet link may carry (the issue's goal: 10 % of
+ * the acoustic link): the executor's unchanged state and status repeated (25 % of it)
+ * and the link statistics (25 %); the rest is left to announcements, heartbeats and
+ * acknowledgements. */
+constexpr double kQuietFraction = 0.1;
+/** One repeat of the executor's state (about 450 bytes) and status (about 2.4 kB) to the
+ * three operators across. */
+constexpr double kRepeatBytes = 3 * (450 + 2400);
+/** One round of link statistics: about twelve samples cross (five ends, each to the two
+ * or three across), about 300 bytes each with the bytes per topic in every fourth. */
+constexpr double kStatsBytes = 12 * 300;
 
 /** Datagrams stay below this size on a shaped link (a 1500-byte path MTU less IP and UDP
  * headers and room for a tunnel). */
