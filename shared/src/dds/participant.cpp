@@ -377,15 +377,34 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
       (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask), topic);
 }
 
-// Hands a reader's callbacks to its owner's listener one at a time: the drain
-// after set_listener and a middleware thread must not take samples at once, or
-// two writes of one writer could be applied out of order.
+// Hands a reader's samples to its owner's listener one drain at a time: the drain
+// after set_listener and a middleware thread must not take samples at once, or two
+// writes of one writer could be applied out of order. No lock is held while the
+// owner takes samples: Fast DDS calls on_data_available holding the reader's own
+// mutex, and take() needs that mutex, so a lock held across both would deadlock a
+// reader created just as data arrives. A call that finds a drain under way only
+// marks more data, and the drain under way takes it before it ends.
 class Participant::SerializedListener : public DataReaderListener {
  public:
   explicit SerializedListener(DataReaderListener* inner) : inner_(inner) {}
   void on_data_available(DataReader* r) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inner_->on_data_available(r);
+    {
+      std::lock_guard<std::mutex> lock(drain_mutex_);
+      if (draining_) {
+        more_ = true;
+        return;
+      }
+      draining_ = true;
+    }
+    for (;;) {
+      inner_->on_data_available(r);
+      std::lock_guard<std::mutex> lock(drain_mutex_);
+      if (!more_) {
+        draining_ = false;
+        return;
+      }
+      more_ = false;
+    }
   }
   void on_subscription_matched(DataReader* r, const SubscriptionMatchedStatus& s) override {
     Forward(&DataReaderListener::on_subscription_matched, r, s);
@@ -409,15 +428,19 @@ class Participant::SerializedListener : public DataReaderListener {
   }
 
  private:
+  // Status callbacks come one at a time, as they did before the data drain lost its lock.
   template <typename Status>
   void Forward(void (DataReaderListener::*callback)(DataReader*, const Status&), DataReader* r,
                const Status& s) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(status_mutex_);
     (inner_->*callback)(r, s);
   }
 
   DataReaderListener* inner_;
-  std::mutex mutex_;
+  std::mutex drain_mutex_;
+  bool draining_ = false;
+  bool more_ = false;
+  std::mutex status_mutex_;
 };
 
 DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
