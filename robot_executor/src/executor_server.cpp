@@ -492,19 +492,45 @@ void ExecutorServer::SaveState() {
 }
 
 long ExecutorServer::Run(const std::atomic<bool>& stop) {
-  const auto wall_start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
   const double sim_start = executor_.robot_state().time;
-  long ticks = 0;
+  const auto report_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options_.loop_report_s));
+  auto next_report = wall_start + report_period;
+  loop_ = LoopFigures{};
   while (!stop) {
     Tick();
-    ++ticks;
-    // Pace the simulation: `speed` simulated seconds per wall second.
+    ++loop_.ticks;
+    // Pace the simulation: `speed` simulated seconds per wall second. The next tick is
+    // due then; this one is late when it ended after that.
     const double t = executor_.robot_state().time;
-    execution::WaitUntil(wall_start +
-                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>((t - sim_start) / options_.speed)));
+    const auto due =
+        wall_start + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>((t - sim_start) / options_.speed));
+    const auto now = Clock::now();
+    if (now > due) {
+      ++loop_.late;
+      loop_.late_max_us =
+          std::max(loop_.late_max_us, std::chrono::duration<double, std::micro>(now - due).count());
+    }
+    if (options_.loop_report_s > 0 && now >= next_report) {
+      loop_.wall_s = std::chrono::duration<double>(now - wall_start).count();
+      std::cout << "jig-executor: " << loop_.Text() << std::endl;
+      next_report += report_period;
+    }
+    execution::WaitUntil(due);
   }
-  return ticks;
+  loop_.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return loop_.ticks;
+}
+
+std::string LoopFigures::Text() const {
+  const double rate = wall_s > 0 ? ticks / wall_s : 0;
+  const double percent = ticks > 0 ? 100.0 * late / ticks : 0;
+  return fmt::format(
+      "loop: {} ticks in {:.3f} s ({:.1f} Hz), {} late ({:.4f} %), latest by {:.0f} us", ticks,
+      wall_s, rate, late, percent, late_max_us);
 }
 
 }  // namespace jig::robot_executor

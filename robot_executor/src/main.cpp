@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   namespace rx = jig::robot_executor;
   int domain = -1;
   std::string scene_path, robot_path = JIG_DEFAULT_ROBOT, link = "local", state_path;
-  double speed = 1.0, state_rate = 0;
+  double speed = 1.0, state_rate = 0, loop_report = 0;
   bool teleprog = false;
   jig::core::Pose base;
   std::vector<rx::ModelError> model_errors;
@@ -69,6 +69,11 @@ int main(int argc, char** argv) {
                  "and task objects), and start from it when it exists: after a crash the robot\n"
                  "stands at rest where it stopped and no segment that ran runs again")
       ->type_name("FILE");
+  app.add_option("--loop-report", loop_report,
+                 "print the 1 kHz loop's figures (ticks, rate, ticks past their deadline) every\n"
+                 "S wall seconds; they are printed once at the end in any case")
+      ->check(CLI::Range(0.1, 86400.0))
+      ->type_name("S");
   app.add_flag("--teleprog", teleprog,
                "be the remote site of teleprogramming instead: the station's symbolic commands\n"
                "run on the simulated subsea bolting box (config/scenarios/bolts; one hole 8 mm\n"
@@ -142,6 +147,7 @@ int main(int argc, char** argv) {
     server_options.speed = speed;
     server_options.status_period_s = participant.sizing().status_period_s;
     server_options.state_file = state_path;
+    server_options.loop_report_s = loop_report;
     // The robot's end of the link statistics: it measures and publishes the link too.
     jig::dds::LinkStatsChannel link_stats(participant, "jig-executor");
     rx::ExecutorServer server(participant, robot->executor(), robot->simulator(), *model,
@@ -161,6 +167,7 @@ int main(int argc, char** argv) {
               << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
     const long ticks = server.Run(stop);
+    std::cout << "jig-executor: " << server.loop_figures().Text() << std::endl;
     const jig::link::LinkFigures f = link_stats.figures();
     std::cout << "jig-executor: link: round trip " << jig::link::DurationText(f.rtt_s) << ", "
               << f.rx_bytes << " B received, " << f.tx_bytes << " B sent" << std::endl;

@@ -40,6 +40,21 @@ struct ExecutorServerOptions {
    * time); "" for nowhere. */
   std::string state_file;
   std::chrono::milliseconds state_save_period{20};
+  /** Every this many wall seconds Run prints the loop's figures (LoopFigures, one
+   * "jig-executor: loop: ..." line on stdout); 0 for never. */
+  double loop_report_s = 0;
+};
+
+/** The control loop's figures since Run began (wall time). A tick is late when it
+ * ends after the moment the next tick is due. */
+struct LoopFigures {
+  long ticks = 0;
+  long late = 0;           ///< ticks that ended after the next one was due
+  double late_max_us = 0;  ///< the latest of them, past its deadline
+  double wall_s = 0;       ///< wall seconds since Run began
+
+  /** "loop: 10000 ticks in 10.000 s (1000.0 Hz), 3 late (0.0300 %), latest by 812 us". */
+  std::string Text() const;
 };
 
 /** The executor's DDS side: takes the operators' commands (in order, each waiting
@@ -62,6 +77,8 @@ class ExecutorServer {
   void Tick();
   /** Ticks, paced at `speed`, until `stop`; returns the ticks run. */
   long Run(const std::atomic<bool>& stop);
+  /** The loop's figures of the last Run (the one still running: as of its last report). */
+  const LoopFigures& loop_figures() const { return loop_; }
 
   /** After a restart, before the first Tick: events count on from the saved count, and
    * the executor is told which segments started before (RestoreStarted). The simulator's
@@ -104,6 +121,7 @@ class ExecutorServer {
   const execution::SimulatedRobot& simulator_;
   const robot::RobotModel& model_;
   ExecutorServerOptions options_;
+  LoopFigures loop_;
   dds::TruthPublisher truth_writer_;
 
   std::atomic<std::uint64_t> fixture_changes_{1};
