@@ -10,12 +10,15 @@ add_executable(jig-bench-propagation propagation_main.cpp)
 target_link_libraries(jig-bench-propagation PRIVATE jig_bench_util jig_bench_idl jig::dds jig::idl jig::core)
 
 add_executable(jig-bench-security security_main.cpp)
-target_link_libraries(jig-bench-security PRIVATE jig_bench_util jig::dds jig::core)
+target_link_libraries(jig-bench-security PRIVATE jig_bench_util jig::dds jig::link jig::core)
 target_compile_definitions(jig-bench-security PRIVATE JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(jig-bench-security jig-bench-propagation)
 
 add_executable(jig-bench-load load_main.cpp)
 target_link_libraries(jig-bench-load PRIVATE jig_bench_util jig::dds jig::idl jig::core)
+target_compile_definitions(jig-bench-load PRIVATE JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# It runs a real jig-executor beside the operators.
+add_dependencies(jig-bench-load jig-executor)
 
 if(TARGET jig::planning AND TARGET jig::world)
   add_executable(jig-bench-planning planning_main.cpp)
