@@ -66,6 +66,7 @@ struct Options {
   double minutes = 10;
   long seed = 1;
   int domain = -1;
+  int lease_s = 4;
   bool keep = false;
   bool executor = true;
   // The operator role only.
@@ -94,6 +95,11 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("N");
   core::AddDomainOption(app, &o.domain, /*required=*/false)
       ->description("DDS domain 0..232 (default: $JIG_DOMAIN, else 211)");
+  app.add_option("--lease", o.lease_s,
+                 "the operators' participant lease in seconds (default 4, as jig's): with many\n"
+                 "processes on few cores one may not run for longer, and its peers drop it")
+      ->check(CLI::Range(1, 600))
+      ->type_name("S");
   app.add_flag("!--no-executor", o.executor, "run no jig-executor beside the operators");
   app.add_flag("--keep", o.keep, "keep the temporary folder with the operators' logs and dumps");
   // The operator role's options, set by the parent.
@@ -227,7 +233,10 @@ int RunOperator(const Options& o) {
   // can be reported twice (once when the winner replaces it, once at commit).
   std::mutex conflicts_mutex;
   std::set<std::pair<std::string, std::uint64_t>> conflicts;
-  dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:" + me));
+  dds::ParticipantOptions participant_options =
+      dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:" + me);
+  participant_options.lease_duration_s = o.lease_s;
+  dds::Participant participant(participant_options);
   dds::FixtureSession session(
       participant, core::Author{me, RandomSession()}, [&](const dds::SessionEvent& e) {
         using Type = dds::SessionEvent::Type;
@@ -265,12 +274,28 @@ int RunOperator(const Options& o) {
     ready.push_back("Ready_" + OperatorName(op));
     done.push_back("Done_" + OperatorName(op));
   }
-  if (!session.WaitUntil([&](const core::FixtureStore& s) { return HasAllLive(s, everything); },
-                         timeout)) {
-    throw std::runtime_error("timed out waiting for every operator's fixtures");
+  // Until every fixture is here and every operator's reader matched, what is missing
+  // goes to the parent every second (setup is the slow part with many operators).
+  const auto setup_until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    long live = 0;
+    const bool all = session.WaitUntil(
+        [&](const core::FixtureStore& s) {
+          live = 0;
+          for (const auto& n : everything) live += s.FindLive(n) != nullptr;
+          return live == static_cast<long>(everything.size());
+        },
+        std::chrono::seconds(1));
+    const long matched = static_cast<long>(session.MatchedReaders());
+    WriteFileAtomic(ReportPath(o.dir, o.op, "setup"),
+                    std::to_string(live) + " " + std::to_string(matched) + "\n");
+    if (all && matched >= o.operators - 1) break;
+    if (std::chrono::steady_clock::now() >= setup_until) {
+      throw std::runtime_error("timed out in setup: " + std::to_string(live) + " of " +
+                               std::to_string(everything.size()) + " fixtures, " +
+                               std::to_string(matched) + " readers matched");
+    }
   }
-  WaitFor([&] { return session.MatchedReaders() >= o.operators - 1; }, timeout,
-          "every operator's reader to match", std::chrono::milliseconds(20));
   session.Create("GraspCylinder", "Ready_" + me, core::FrameRef::World(), core::Pose::Identity(),
                  {});
   if (!session.WaitUntil([&](const core::FixtureStore& s) { return HasAllLive(s, ready); },
@@ -527,7 +552,9 @@ int RunParent(const Options& o) {
     std::cerr << "load: jig-executor ready" << (executor->realtime() ? " (real-time priority)" : "")
               << "\n";
   }
-  const long timeout_s = 300 + static_cast<long>(std::ceil(seconds));
+  // Setup (every fixture to every operator) grows with operators times fixtures.
+  const long timeout_s =
+      300 + o.operators * o.fixtures / 50 + static_cast<long>(std::ceil(seconds));
   std::vector<std::unique_ptr<Child>> children;
   std::vector<Child*> raw;
   for (int op = 1; op <= o.operators; ++op) {
@@ -556,8 +583,12 @@ int RunParent(const Options& o) {
   const auto deadline = started + std::chrono::seconds(2 * timeout_s);
   auto next_progress = started + std::chrono::seconds(5);
   std::optional<Executor::Loop> loop_from, loop_to;
+  double setup_s = -1;  // until every operator edits
   std::string failure;
   for (;;) {
+    if (setup_s < 0 && AllExist(dir.path(), o.operators, "progress")) {
+      setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    }
     if (executor && !loop_from && AllExist(dir.path(), o.operators, "progress")) {
       loop_from = executor->latest();
     }
@@ -592,6 +623,18 @@ int RunParent(const Options& o) {
       }
       std::cerr << "load: " << elapsed.count() << " s, " << editing << "/" << o.operators
                 << " editing, " << acked << " edits acknowledged";
+      if (editing < o.operators) {
+        // Setup: the fewest fixtures and matched readers any operator has.
+        long live = -1, matched = -1;
+        for (int op = 1; op <= o.operators; ++op) {
+          std::istringstream in(ReadFile(ReportPath(dir.path(), op, "setup")));
+          long l = 0, m = 0;
+          in >> l >> m;
+          live = live < 0 ? l : std::min(live, l);
+          matched = matched < 0 ? m : std::min(matched, m);
+        }
+        std::cerr << ", setup: fixtures >= " << live << ", readers >= " << matched;
+      }
       if (executor) {
         const Executor::Loop l = executor->latest();
         std::cerr << ", executor " << l.ticks << " ticks, " << l.late << " late";
@@ -689,6 +732,8 @@ int RunParent(const Options& o) {
       {"fixtures", o.fixtures},
       {"live_fixtures_min", live_min},
       {"minutes", o.minutes},
+      {"lease_s", o.lease_s},
+      {"setup_s", RoundTo(setup_s, 1)},
       {"target_edits_per_s", o.edits_per_s},
       {"edits", total_acked},
       {"refused", refused},

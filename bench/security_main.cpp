@@ -9,6 +9,8 @@
 #include <jig/core/text.h>
 #include <jig/dds/fixture_session.h>
 #include <jig/dds/participant.h>
+#include <jig/link/harness.h>
+#include <jig/link/profile.h>
 #include <signal.h>
 
 #include <chrono>
@@ -32,16 +34,22 @@ constexpr const char* kDescription =
     "client to three others (jig-bench-propagation's jig phase) with security over the\n"
     "same without, alternating plain and secure runs, and the time a joining operator\n"
     "needs until a fixture already on the domain reaches it, with and without security.\n"
-    "Prints one JSON line per run and join series, then a summary line.";
+    "With --link PROFILE (root, network namespaces: scripts/link's harness) the joins are\n"
+    "also timed across that shaped link, the holder on the robot's side and the joiner\n"
+    "on the operators'. Prints one JSON line per run and join series, then a summary line\n"
+    "(secure_ratio, handshake_ms; link_handshake_ms and link_plain_join_ms with --link).";
 
 constexpr const char* kHeld = "Held";
 
 struct Options {
-  std::string role;  // empty: the parent; "holder": keeps one fixture on the domain
+  std::string role;  // empty: the parent; "holder": keeps one fixture on the domain;
+                     // "joiner": joins once and writes how long the fixture took to --out
   long edits = 400;
   double rate = 100;
   long rounds = 3;
   long joins = 10;
+  std::string link;
+  long link_joins = 3;
   int domain = -1;
   bool keep = false;
   std::string out;
@@ -62,8 +70,15 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("J");
   core::AddDomainOption(app, &o.domain, /*required=*/false)
       ->description("DDS domain 0..232 (default: $JIG_DOMAIN, else 212)");
+  app.add_option_function<std::string>(
+         "--link", [&o](const std::string& t) { o.link = link::FindLinkProfile(t).name; },
+         "also time the joins across this shaped link (drc-good, drc-bad, ...; needs root)")
+      ->type_name("PROFILE");
+  app.add_option("--link-joins", o.link_joins, "joins timed per mode across --link (default 3)")
+      ->check(CLI::Range(1L, 100L))
+      ->type_name("J");
   app.add_flag("--keep", o.keep, "keep the temporary folder (PKI, logs)");
-  app.add_option("--role", o.role)->check(CLI::IsMember({"holder"}))->group("");
+  app.add_option("--role", o.role)->check(CLI::IsMember({"holder", "joiner"}))->group("");
   app.add_option("--out", o.out)->group("");
   app.final_callback([&o] {
     if (o.domain < 0) o.domain = 212;
@@ -81,6 +96,23 @@ int RunHolder(const Options& o) {
   while (FileExists(o.out) && !Interrupted()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  return 0;
+}
+
+// The joiner (across a link): from its participant's creation until the held fixture
+// is in its store, in ms, written to --out.
+int RunJoiner(const Options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  dds::Participant participant(dds::ParticipantOptions::FromEnv(o.domain, "jig-bench:B"));
+  dds::FixtureSession session(participant, core::Author{"B", RandomSession()}, nullptr);
+  if (!session.WaitUntil(
+          [](const core::FixtureStore& store) { return store.FindLive(kHeld) != nullptr; },
+          std::chrono::seconds(120))) {
+    throw std::runtime_error("got no fixture within 120 s");
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  WriteFileAtomic(o.out, std::to_string(ms) + "\n");
   return 0;
 }
 
@@ -133,12 +165,27 @@ class Parent {
                                            {"max_ms", RoundTo(Quantile(v, 1.0), 1)}};
       std::cout << line.dump() << std::endl;
     }
+    std::map<std::string, std::vector<double>> link_joins;
+    if (!o_.link.empty()) {
+      for (const bool secure : {false, true}) {
+        const std::string mode = secure ? "secure" : "plain";
+        link_joins[mode] = LinkJoins(secure);
+        const auto& v = link_joins[mode];
+        const nlohmann::ordered_json line = {{"phase", "link_join"},
+                                             {"link", o_.link},
+                                             {"mode", mode},
+                                             {"joins", v.size()},
+                                             {"median_ms", RoundTo(Quantile(v, 0.5), 1)},
+                                             {"max_ms", RoundTo(Quantile(v, 1.0), 1)}};
+        std::cout << line.dump() << std::endl;
+      }
+    }
     const double plain = Quantile(medians["plain"], 0.5);
     const double secure = Quantile(medians["secure"], 0.5);
     const double ratio = plain > 0 ? secure / plain : 0;
     const double plain_all3 = Quantile(all3["plain"], 0.5);
     const double secure_all3 = Quantile(all3["secure"], 0.5);
-    const nlohmann::ordered_json summary = {
+    nlohmann::ordered_json summary = {
         {"summary", "security"},
         {"rounds", o_.rounds},
         {"edits_per_run", o_.edits},
@@ -153,6 +200,11 @@ class Parent {
         {"handshake_ms", RoundTo(Quantile(joins["secure"], 0.5), 1)},
         {"plain_join_ms", RoundTo(Quantile(joins["plain"], 0.5), 1)},
         {"goal_met", ratio > 0 && ratio <= 1.5}};
+    if (!o_.link.empty()) {
+      summary["link"] = o_.link;
+      summary["link_handshake_ms"] = RoundTo(Quantile(link_joins["secure"], 0.5), 1);
+      summary["link_plain_join_ms"] = RoundTo(Quantile(link_joins["plain"], 0.5), 1);
+    }
     std::cout << summary.dump() << std::endl;
     return 0;
   }
@@ -224,6 +276,57 @@ class Parent {
     return ms;
   }
 
+  // The same joins across a shaped link: the holder on the robot's side, each joiner a
+  // process of its own on the operators' side (a namespace is a process' property).
+  std::vector<double> LinkJoins(bool secure) {
+    const std::string mode = secure ? "secure" : "plain";
+    const std::string why = link::NamespacesUnavailable();
+    if (!why.empty()) throw std::runtime_error("--link needs network namespaces: " + why);
+    link::HarnessOptions harness;
+    harness.profile = link::FindLinkProfile(o_.link);
+    harness.tag = secure ? "bsecs" : "bsecp";
+    link::LinkHarness shaped(harness);
+    const auto env = [&](link::Side side) {
+      auto e = shaped.Environment(side);
+      e["JIG_SECURITY"] = secure ? pki_ : "";
+      return e;
+    };
+    const std::string self = core::ExecutableDir() + "/jig-bench-security";
+    const std::string marker = dir_.path() + "/link-holder-" + mode;
+    core::SubprocessOptions holder_options;
+    holder_options.env = env(link::Side::kRobot);
+    holder_options.parent_death_signal = SIGKILL;
+    core::Subprocess holder(
+        shaped.Command(link::Side::kRobot, {self, "--role", "holder", "--out", marker, "--domain",
+                                            std::to_string(o_.domain)}),
+        dir_.path() + "/link-holder-" + mode + ".log", holder_options);
+    WaitFor([&] { return FileExists(marker); }, std::chrono::seconds(60), "the holder");
+    std::vector<double> ms;
+    for (long j = 0; j < o_.link_joins && !Interrupted(); ++j) {
+      const std::string out = dir_.path() + "/link-join-" + mode + std::to_string(j + 1);
+      const std::string log = out + ".log";
+      core::SubprocessOptions options;
+      options.env = env(link::Side::kOperator);
+      options.parent_death_signal = SIGKILL;
+      core::Subprocess joiner(
+          shaped.Command(link::Side::kOperator, {self, "--role", "joiner", "--out", out, "--domain",
+                                                 std::to_string(o_.domain)}),
+          log, options);
+      const auto status = joiner.Wait(std::chrono::seconds(150));
+      if (status != 0 || !FileExists(out)) {
+        dir_.Keep();
+        throw std::runtime_error("joiner " + std::to_string(j + 1) + " (" + mode + ") across " +
+                                 o_.link + " failed: " + Tail(log));
+      }
+      ms.push_back(std::stod(ReadFile(out)));
+      std::cerr << "security: " << mode << " join " << j + 1 << " across " << o_.link << ": "
+                << ms.back() << " ms\n";
+    }
+    std::remove(marker.c_str());
+    holder.Wait(std::chrono::seconds(10));
+    return ms;
+  }
+
   Options o_;
   TempDir dir_;
   std::string pki_;
@@ -237,5 +340,5 @@ int main(int argc, char** argv) {
   return RunBenchmark<Options>(
       argc, argv, "jig-bench-security", kDescription, AddOptions,
       [](const Options& o) { return o.role; }, [](const Options& o) { return Parent(o).Run(); },
-      [](const Options& o) { return RunHolder(o); });
+      [](const Options& o) { return o.role == "joiner" ? RunJoiner(o) : RunHolder(o); });
 }

@@ -14,6 +14,7 @@ using eprosima::fastrtps::rtps::octet;
 constexpr std::uint32_t kHeaderSize = 20;  // "RTPS", version, vendor, GUID prefix
 constexpr std::uint8_t kAckNack = 0x06;
 constexpr std::uint8_t kHeartbeat = 0x07;
+constexpr std::uint8_t kInfoTs = 0x09;
 constexpr std::uint8_t kInfoSrc = 0x0c;
 constexpr std::uint8_t kInfoDst = 0x0e;
 constexpr std::uint8_t kData = 0x15;
@@ -24,6 +25,8 @@ constexpr std::uint8_t kPad = 0x01;
 // The statistics submessage: its header and the 56 bytes Fast DDS' UDP transport fills in.
 constexpr std::uint32_t kStatisticsSize = 4 + 56;
 constexpr std::uint32_t kPadSize = 4;
+// The writer of DDS Security's handshake messages (ParticipantStatelessMessage).
+constexpr std::uint8_t kStatelessWriter[4] = {0x00, 0x02, 0x01, 0xc3};
 
 // Fast DDS' UDP transport takes a datagram whose byte kStatisticsSize from its end is
 // kStatistics for one that ends in a statistics submessage, and writes the destination,
@@ -186,9 +189,10 @@ std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, s
   const bool eprosima = data[6] == kEprosima[0] && data[7] == kEprosima[1];
   std::uint32_t length = size;
   std::string dst(12, '\0');
-  // Each acknowledgement or heartbeat: its endpoints, and what it says but its count.
+  // Each acknowledgement or heartbeat: its endpoints, and what it says but its count; each
+  // handshake message: its writer, sequence number and content.
   std::vector<std::pair<std::string, std::string>> control;
-  bool other = false;
+  bool other = false, stamped = false, handshake = false;
   for (std::uint32_t at = kHeaderSize; at + 4 <= size;) {
     const std::uint8_t id = data[at];
     const bool little = (data[at + 1] & 1) != 0;
@@ -202,6 +206,18 @@ std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, s
     }
     if (id == kInfoDst && len >= 12) {
       dst.assign(reinterpret_cast<const char*>(data + body), 12);
+    } else if (id == kInfoTs) {
+      stamped = true;  // a resent handshake's time stamp is new: what it stamps decides
+    } else if (id == kData && len >= 20 && std::memcmp(data + body + 8, kStatelessWriter, 4) == 0) {
+      // A DDS Security handshake message: Fast DDS 2.9 resends each one every 500 ms
+      // until the answer comes, which takes a round trip and more on a slow link. Each
+      // copy is a few kB (certificate and signed permissions), so the copies alone
+      // filled the link and the queue dropped fragments of every one. The same message
+      // (writer, sequence number, content) passes once per interval.
+      const auto* p = reinterpret_cast<const char*>(data + body);
+      handshake = true;
+      control.emplace_back(std::string(1, static_cast<char>(id)) + dst + std::string(p + 4, 16),
+                           std::string(p + 20, len - 20));
     } else if ((id == kAckNack || id == kHeartbeat) && len >= 12) {
       const auto* p = reinterpret_cast<const char*>(data + body);
       control.emplace_back(
@@ -213,6 +229,7 @@ std::uint32_t LinkFilter::Filter(const std::uint8_t* data, std::uint32_t size, s
     if (len == 0) break;  // the last submessage runs to the end of the datagram
     at = body + len;
   }
+  if (stamped && !handshake) other = true;
   if (!other && !control.empty()) {
     std::lock_guard<std::mutex> lock(mutex_);
     bool repeated = true;

@@ -156,6 +156,38 @@ TEST(LinkFilterTest, HeartbeatsAreRepeatedOncePerIntervalDataAlways) {
   EXPECT_GT(Pass(filter, heartbeat(2, false), t0 + std::chrono::seconds(4)), 0u);
 }
 
+TEST(LinkFilterTest, AHandshakeMessageIsResentOncePerIntervalOtherDataAlways) {
+  LinkFilter filter(2.5);
+  // INFO_DST, INFO_TS (`stamp`) and a DATA of writer `writer` (0x000201c3: the DDS
+  // Security handshake's) with sequence number `sn` and a 40-byte payload.
+  auto message = [](std::uint32_t writer, std::uint32_t sn, std::uint8_t stamp) {
+    Bytes m = Header();
+    InfoDst(&m, 1);
+    m.insert(m.end(), {0x09, 0x01, 8, 0});
+    Append32(&m, stamp);
+    Append32(&m, stamp);
+    m.insert(m.end(), {0x15, 0x05, 60, 0, 0, 0, 16, 0});
+    Append32(&m, 0xc4010200);  // reader 0x000201c4, as bytes 00 02 01 c4
+    for (int i = 3; i >= 0; --i) m.push_back(static_cast<std::uint8_t>(writer >> (8 * i)));
+    Append32(&m, 0);
+    Append32(&m, sn);
+    m.insert(m.end(), 40, 0x5a);
+    return m;
+  };
+  const auto t0 = LinkFilter::Clock::now();
+  const std::uint32_t kHandshake = 0x000201c3, kFixtures = 0x00000102;
+  EXPECT_EQ(Pass(filter, message(kHandshake, 1, 1), t0), message(kHandshake, 1, 1).size());
+  // Fast DDS' resends 500 ms apart, with a new time stamp: dropped within the interval.
+  EXPECT_EQ(Pass(filter, message(kHandshake, 1, 2), t0 + std::chrono::milliseconds(500)), 0u);
+  EXPECT_EQ(Pass(filter, message(kHandshake, 1, 3), t0 + std::chrono::milliseconds(2000)), 0u);
+  // The next message of the handshake goes at once; the first one again after the interval.
+  EXPECT_GT(Pass(filter, message(kHandshake, 2, 3), t0 + std::chrono::milliseconds(2000)), 0u);
+  EXPECT_GT(Pass(filter, message(kHandshake, 1, 4), t0 + std::chrono::milliseconds(2600)), 0u);
+  // Any other writer's data always passes, repeated or not.
+  EXPECT_GT(Pass(filter, message(kFixtures, 1, 1), t0), 0u);
+  EXPECT_GT(Pass(filter, message(kFixtures, 1, 1), t0 + std::chrono::milliseconds(10)), 0u);
+}
+
 TEST(LinkFilterTest, PassesWhatItDoesNotKnowUnchanged) {
   LinkFilter filter(2.5);
   const Bytes junk = {1, 2, 3, 4, 5};

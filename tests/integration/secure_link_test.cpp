@@ -1,0 +1,31 @@
+// DDS Security across a shaped drc-bad link (100 kbit/s, 1 s one way): every process
+// of either side loads its identity from a fresh scripts/pki deployment, the
+// authentication handshake completes across the link, and a fixture edit and a plan
+// round trip work as they do without security. Needs root and network namespaces;
+// says so and skips otherwise.
+#include <gtest/gtest.h>
+#include <harness.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "link_dds_scenario.h"
+
+namespace jig::link {
+namespace {
+
+TEST(SecureLinkTest, HandshakeFixtureEditsAndPlansCrossADrcBadLink) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = jig::testing::TestDir("secure_link");
+  const std::string pki = dir + "/pki";
+  const std::string log = dir + "/pki.log";
+  ASSERT_EQ(std::system((std::string(JIG_SOURCE_DIR) + "/scripts/pki " + pki +
+                         " --operators ana:supervisor,ben:fixturer >" + log + " 2>&1")
+                            .c_str()),
+            0)
+      << jig::testing::ReadFile(log);
+  CrossADrcBadLink(dir, "t9", jig::testing::TestDomain(), pki);
+}
+
+}  // namespace
+}  // namespace jig::link
