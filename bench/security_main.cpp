@@ -62,8 +62,9 @@ void AddOptions(CLI::App& app, Options& o) {
   app.add_option("--rate", o.rate, "edits per second (default 100)")
       ->check(CLI::Range(1.0, 10000.0))
       ->type_name("HZ");
-  app.add_option("--rounds", o.rounds, "rounds of (plain, secure) propagation runs (default 3)")
-      ->check(CLI::Range(1L, 100L))
+  app.add_option("--rounds", o.rounds,
+                 "rounds of (plain, secure) propagation runs (default 3; 0: joins only)")
+      ->check(CLI::Range(0L, 100L))
       ->type_name("R");
   app.add_option("--joins", o.joins, "joining operators timed per mode (default 10)")
       ->check(CLI::Range(1L, 1000L))
