@@ -312,6 +312,24 @@ struct Planner::Search {
     return std::nullopt;
   }
 
+  // Graspable fixtures the gripper is at the grasp of at q (a request that starts
+  // with the handle already in the hand, e.g. the turn planned after the grasp):
+  // they are held from the start, and their voxels are not obstacles.
+  std::set<std::string> HeldAt(const Eigen::VectorXd& q) {
+    const Failure before = deepest;
+    std::set<std::string> held;
+    const core::Pose tip = Tip(q);
+    for (const auto& [name, f] : fixtures()) {
+      if (!Graspable(f)) continue;
+      const auto c = Lookup(plan::ConstraintRef{name, "grasp"}, -1, q, false);
+      if (c && c->subject == "gripper:" + p.options_.gripper && c->tsr.Contains(tip, 2e-3)) {
+        held.insert(name);
+      }
+    }
+    deepest = before;
+    return held;
+  }
+
   void Tag(const std::string& name, std::vector<plan::FixtureTag>& tags) const {
     for (const auto& t : tags) {
       if (t.name == name) return;
@@ -1176,6 +1194,16 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
     }
     checker_->AttachBox(name, link, attached->second, KindOf(f).Extent(f));
   }
+  // What the hand holds at the start is part of neither the obstacles nor the
+  // start's collisions.
+  std::set<std::string> held;
+  {
+    Search probe{*this, request, SearchState{fixtures, {}, {}}, started, {}, {}, &fixtures};
+    held = probe.HeldAt(start);
+    std::vector<collision::OrientedBox> boxes;
+    for (const auto& name : held) probe.Exclude(name, start, boxes);
+    probe.SetExclusions(boxes);
+  }
   collision::Contact contact;
   if (checker_->InCollision(start, base_, &contact)) {
     return finish(Status::kStartInCollision, -1,
@@ -1184,7 +1212,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
   }
   Search search{*this,
                 request,
-                SearchState{fixtures, {}, {}},
+                SearchState{fixtures, {}, held},
                 started + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(request.time_budget_s)),
                 {},
@@ -1199,7 +1227,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
     // costs nothing and gives the plans it gave before.
     around.reset(new Search{*this,
                             request,
-                            SearchState{fixtures, {}, {}},
+                            SearchState{fixtures, {}, held},
                             search.deadline,
                             {},
                             {},

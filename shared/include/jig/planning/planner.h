@@ -92,7 +92,9 @@ struct PlannerOptions {
  *   surface where an approach Vector pushed a bit in; `to=` regions of the same
  *   path (`P.vertexK`) move with it.
  * - A GraspCylinder reached at `grasp` is in the hand until a step goes to its
- *   `pregrasp`: its voxels are ignored meanwhile.
+ *   `pregrasp`: its voxels are ignored meanwhile. A request that starts with the
+ *   gripper at a GraspCylinder's `grasp` (within 2 mm / 2 mrad: the turn planned
+ *   after the grasp was executed) starts with it in the hand.
  * - Live Box fixtures whose parent chain ends at a robot link are collision
  *   checked as part of the robot during Plan(). */
 class Planner {
