@@ -46,7 +46,8 @@ constexpr double kTimeLimitS = 1800;  // the Trials' 30 minutes per task
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenarios = {"valve", "door", "debris", "wall"};
+  std::vector<std::string> scenarios = {"valve", "door", "door_pull", "door_spring", "debris",
+                                        "wall"};
   long runs = 1, operators = 3;
   int domain = 230;
   double speed = 1;
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
                throw std::invalid_argument("--scenarios: empty name in '" + list + "'");
            }
          },
-         "comma-separated (default valve,door,debris,wall)")
+         "comma-separated (default valve,door,door_pull,door_spring,debris,wall)")
       ->type_name("LIST");
   app.add_option("--runs", runs, "runs per scenario (default 1)")
       ->check(CLI::Range(1L, 100L))
@@ -138,9 +139,13 @@ int main(int argc, char** argv) {
   int trials_max = 0;
   for (const TrialsTask& t : kTrialsTasks) {
     trials_max += t.points;
+    // A task's scenarios: its name, and NAME_X for its further parts (door_pull).
     int present = -1;
     for (const auto& row : table) {
-      if (row["scenario"] == t.name) present = row["max_points"].get<int>();
+      const std::string scenario = row["scenario"].get<std::string>();
+      if (scenario == t.name || scenario.rfind(std::string(t.name) + "_", 0) == 0) {
+        present = std::max(present, 0) + row["max_points"].get<int>();
+      }
     }
     if (present < t.points) {
       missing.push_back({{"task", t.name},

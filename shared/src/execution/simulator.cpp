@@ -135,6 +135,13 @@ SimulatedRobot::SimulatedRobot(const robot::RobotModel& model, SimulatorOptions 
       robot_shapes_.push_back({link, shape, shape.origin.ToIsometry()});
     }
   }
+  for (const std::string& name : options_.contact.base_links) {
+    const int link = model.LinkIndex(name);
+    if (link < 0) continue;
+    for (const robot::CollisionShape& shape : model.links()[link].collision) {
+      base_shapes_.push_back({link, shape, shape.origin.ToIsometry()});
+    }
+  }
   UpdateKinematics();
 }
 
@@ -179,7 +186,8 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       hinge.axis = Eigen::Vector3d(0, 0, pull ? -latch_side : latch_side);
       const double mass = 25;  // kg: a hollow-core panel
       hinge.inertia = mass * w * w / 3;
-      hinge.viscous = 2;
+      // A door closer's damping (a spring door closes in seconds, not at once).
+      hinge.viscous = o.Number("damping");
       hinge.coulomb = 0.5;
       hinge.spring = o.Number("spring");
       hinge.lower = 0;
@@ -680,14 +688,16 @@ void SimulatedRobot::ReleaseSupport(const std::string& object) {
 
 Eigen::Vector3d SimulatedRobot::RobotVelocityAt(const Eigen::Vector3d& point) const {
   const Eigen::Matrix<double, 6, 1> twist = jacobian_ * state_.qd;
-  Eigen::Vector3d v = twist.head<3>() + twist.tail<3>().cross(point - state_.tcp.position);
-  if (!brakes_) {
-    // The base's own motion, planar in its frame.
-    const Eigen::Isometry3d base = state_.base.ToIsometry();
-    v += base.linear() * Eigen::Vector3d(base_velocity_.x(), base_velocity_.y(), 0) +
+  return twist.head<3>() + twist.tail<3>().cross(point - state_.tcp.position) +
+         BaseVelocityAt(point);
+}
+
+Eigen::Vector3d SimulatedRobot::BaseVelocityAt(const Eigen::Vector3d& point) const {
+  if (brakes_) return Eigen::Vector3d::Zero();
+  // The base's own motion, planar in its frame.
+  const Eigen::Isometry3d base = state_.base.ToIsometry();
+  return base.linear() * Eigen::Vector3d(base_velocity_.x(), base_velocity_.y(), 0) +
          Eigen::Vector3d(0, 0, base_velocity_.z()).cross(point - base.translation());
-  }
-  return v;
 }
 
 void SimulatedRobot::StepFreeBody(TaskObject& o, const Eigen::Matrix<double, 6, 1>& load) {
@@ -857,6 +867,31 @@ void SimulatedRobot::ComputeContacts() {
             force(cp, leaf_v - RobotVelocityAt(cp.point), {}, nullptr, nullptr);
         hinge_loads_[i] += axis.dot((cp.point - center).cross(f));
         on_robot(cp.point, -f);
+      }
+    }
+  }
+
+  // The base against every door leaf (the held door's too): it moves as
+  // commanded, so only the leaf feels the force.
+  if (!base_shapes_.empty()) {
+    const Eigen::Isometry3d base = state_.base.ToIsometry();
+    for (int i = 0; i < n; ++i) {
+      const TaskObject& door = objects_[i];
+      if (door.type != TaskObject::Type::kDoor) continue;
+      Eigen::Isometry3d panel = door.Body(1);
+      panel.translation() += panel.linear() * Eigen::Vector3d(0, 0, door.half_size.z());
+      const robot::CollisionShape leaf = BoxShape(door.half_size * 2);
+      const Eigen::Isometry3d hinge_frame = door.Body(0);
+      const Eigen::Vector3d axis = hinge_frame.linear() * door.joints[0].axis;
+      const Eigen::Vector3d center = hinge_frame * door.joints[0].center;
+      for (const RobotShape& r : base_shapes_) {
+        const Eigen::Isometry3d pose = model_->LinkPose(state_.q, r.link, base) * r.in_link;
+        for (const ContactPoint& cp : ShapeContacts(r.shape, pose, leaf, panel, c.max_points)) {
+          const Eigen::Vector3d leaf_v = door.joints[0].velocity * axis.cross(cp.point - center);
+          const Eigen::Vector3d f =
+              force(cp, leaf_v - BaseVelocityAt(cp.point), {}, nullptr, nullptr);
+          hinge_loads_[i] += axis.dot((cp.point - center).cross(f));
+        }
       }
     }
   }

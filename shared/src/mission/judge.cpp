@@ -41,12 +41,27 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
   for (ScoreRule& r : rules_) {
     if (r.kind == ScoreRule::Kind::kThrough) {
       const world::SceneObject* d = scene.Find(r.doorway);
-      if (!d || d->type != "doorway") {
-        throw std::invalid_argument("score '" + r.label + "': the scene has no doorway '" +
+      if (!d || (d->type != "doorway" && d->type != "door")) {
+        throw std::invalid_argument("score '" + r.label + "': the scene has no doorway or door '" +
                                     r.doorway + "'");
       }
-      doorways_[r.doorway] = {d->pose, d->Vector("size")};
+      if (d->type == "door") {
+        // The door's opening: its frame is at the panel's bottom centre, the
+        // opening's plane its x = 0 (the truth: the frame stands where the door does).
+        const Eigen::Vector3d size = d->Vector("size");
+        const core::Pose centre =
+            true_pose(*d) * core::Pose{Eigen::Vector3d(0, 0, size.z() / 2),
+                                       Eigen::Quaterniond::Identity()};
+        doorways_[r.doorway] = {centre, size, d->name};
+      } else {
+        if (r.min != 0) {
+          throw std::invalid_argument("score '" + r.label + "': min= needs a door ('" +
+                                      r.doorway + "' is a doorway, which has no leaf)");
+        }
+        doorways_[r.doorway] = {d->pose, d->Vector("size"), ""};
+      }
       driven_through_[r.label] = false;
+      open_at_crossing_[r.label] = -std::numeric_limits<double>::infinity();
       continue;
     }
     if (r.kind == ScoreRule::Kind::kInZone && r.objects.empty()) r.objects = {r.object};
@@ -90,6 +105,12 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
 }
 
 void Judge::Observe(const std::vector<ObjectTruth>& objects) {
+  auto hinge_angle = [&](const std::string& door) {
+    for (const ObjectTruth& o : objects) {
+      if (o.name == door && !o.angles.empty()) return o.angles[0];
+    }
+    return -std::numeric_limits<double>::infinity();
+  };
   for (const ObjectTruth& o : objects) {
     if (o.name == "robot" && o.kind == "robot") {
       // Through a doorway: the base's centre crossed the opening's plane (its
@@ -102,8 +123,13 @@ void Judge::Observe(const std::vector<ObjectTruth>& objects) {
           const Eigen::Vector3d a = d.pose.Inverse() * *last_robot_, b = d.pose.Inverse() * now;
           if ((a.x() < 0) == (b.x() < 0) || a.x() == b.x()) continue;
           const Eigen::Vector3d at = a + (b - a) * (-a.x() / (b.x() - a.x()));
-          if (std::abs(at.y()) <= d.size.y() / 2 && std::abs(at.z()) <= d.size.z() / 2) {
+          // The base's centre is at the floor: a door's opening starts there.
+          if (std::abs(at.y()) <= d.size.y() / 2 && std::abs(at.z()) <= d.size.z() / 2 + 1e-6) {
             driven_through_[r.label] = true;
+            if (!d.door.empty()) {
+              double& open = open_at_crossing_[r.label];
+              open = std::max(open, hinge_angle(d.door));
+            }
           }
         }
       }
@@ -179,10 +205,22 @@ SubtaskScore Judge::Count(const ScoreRule& r, const std::vector<ObjectTruth>& fi
 
 SubtaskScore Judge::Through(const ScoreRule& r) const {
   SubtaskScore s{r.label, 0, r.points, ""};
-  const bool passed = driven_through_.at(r.label);
+  const bool crossed = driven_through_.at(r.label);
+  const Zone& d = doorways_.at(r.doorway);
+  if (d.door.empty() || !crossed) {
+    s.points = crossed ? r.points : 0;
+    s.detail =
+        std::string(crossed ? "drove through '" : "did not drive through '") + r.doorway + "'";
+    if (!crossed && !last_robot_) s.detail += " (no robot position was seen)";
+    return s;
+  }
+  // Through a door: it must have been open as far as the rule says when the base crossed.
+  const double open = open_at_crossing_.at(r.label);
+  const bool passed = open >= r.min - 1e-9;
   s.points = passed ? r.points : 0;
-  s.detail = std::string(passed ? "drove through '" : "did not drive through '") + r.doorway + "'";
-  if (!passed && !last_robot_) s.detail += " (no robot position was seen)";
+  s.detail = "drove through '" + r.doorway + "' with it open " +
+             (std::isfinite(open) ? Fixed(Deg(open)) : std::string("?")) + " deg (needs " +
+             Fixed(Deg(r.min)) + ")";
   return s;
 }
 

@@ -74,7 +74,7 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     allowed.insert({"edge", "tolerance"});
   } else if (kind == "through") {
     r.kind = ScoreRule::Kind::kThrough;
-    allowed.insert("doorway");
+    allowed.insert({"doorway", "min"});
     if (r.object != "robot") {
       throw std::invalid_argument(where + ": a through score is the robot's (got '" + r.object +
                                   "')");

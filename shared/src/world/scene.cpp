@@ -85,7 +85,7 @@ const std::vector<TypeSpec>& Types() {
       {"door",
        {size, Required("hinge", ParamType::kText, Check::kChoice, {"left", "right"}),
         Length("handle_height", 0.95), Length("handle_length", 0.12),
-        Length("handle_radius", 0.012), non_negative("spring", 0),
+        Length("handle_radius", 0.012), non_negative("spring", 0), non_negative("damping", 2),
         Optional("latch_turn", ParamType::kNumber, Check::kLatchAngle, Degrees(45)),
         Optional("opens", ParamType::kText, Check::kChoice, std::string("pull"),
                  {"pull", "push"})}},

@@ -46,6 +46,75 @@ TEST(DoorTest, OpensOnlyOnceTheHandleIsTurnedAndItsSpringClosesIt) {
   EXPECT_LT(sim.ObjectAngle("door", 0), 2 * kDeg);
 }
 
+// Drives the base at `speed` (m/s, +x) from `start` until its centre is `past`
+// metres beyond the door's plane (x = 1.0); returns the hinge angle when the
+// centre crossed the plane.
+double DriveThrough(SimulatedRobot& sim, const core::Pose& start, double speed, double past) {
+  sim.SetBase(start);
+  sim.SetBaseVelocity(Eigen::Vector3d(speed, 0, 0));
+  double at_crossing = -1;
+  while (sim.ReadState().base.position.x() < 1.0 + past) {
+    const double before = sim.ReadState().base.position.x();
+    sim.Step();
+    if (before < 1.0 && sim.ReadState().base.position.x() >= 1.0) {
+      at_crossing = sim.ObjectAngle("door", 0);
+    }
+    if (sim.ReadState().time > 30) break;
+  }
+  sim.SetBaseVelocity(Eigen::Vector3d::Zero());
+  return at_crossing;
+}
+
+// The push door, unlatched and pushed ajar: the base's front pushes the leaf
+// open ahead of it as the robot drives through (contact: base link vs. leaf).
+TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
+  SimulatedRobot sim(Chimp());
+  sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door.scene"));
+  sim.SetExternalTorque("door", 1, 3);
+  Simulate(sim, 1.0);
+  sim.SetExternalTorque("door", 0, 10);
+  Simulate(sim, 0.5);
+  sim.SetExternalTorque("door", 0, 0);
+  sim.SetExternalTorque("door", 1, 0);
+  Simulate(sim, 2.0);
+  const double ajar = sim.ObjectAngle("door", 0);
+  ASSERT_GT(ajar, 1 * kDeg);
+  ASSERT_LT(ajar, 30 * kDeg);
+  // In line with the opening's latch side: the 0.6 m base spans y -0.44 .. 0.16.
+  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(0, -0.14, 0, 0, 0, 0), 0.4, 0.6);
+  EXPECT_GT(open, 60 * kDeg);
+  EXPECT_GT(sim.ObjectAngle("door", 0), 60 * kDeg);
+  // Without a spring it stays where the base left it.
+  const double left = sim.ObjectAngle("door", 0);
+  Simulate(sim, 2.0);
+  EXPECT_NEAR(sim.ObjectAngle("door", 0), left, 1 * kDeg);
+}
+
+// The spring door let go at 40 deg: its closer is slow enough for the base to
+// get into the gap, and then the leaf rests on the base, which holds it open
+// as it passes; once the base is through, the closer shuts it.
+TEST(DoorTest, TheBaseHoldsASpringDoorOpenWhileItPasses) {
+  SimulatedRobot sim(Chimp());
+  sim.LoadScene(
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_spring.scene"));
+  sim.SetExternalTorque("door", 1, 3);
+  Simulate(sim, 1.0);
+  sim.SetExternalTorque("door", 0, 25);
+  while (sim.ObjectAngle("door", 0) < 40 * kDeg && sim.ReadState().time < 20) sim.Step();
+  sim.SetExternalTorque("door", 0, 0);
+  sim.SetExternalTorque("door", 1, 0);
+  ASSERT_GE(sim.ObjectAngle("door", 0), 40 * kDeg);
+  // Let go and left alone, the closer would shut it within seconds ...
+  SimulatedRobot alone(sim);
+  Simulate(alone, 12.0);
+  EXPECT_LT(alone.ObjectAngle("door", 0), 2 * kDeg);
+  // ... but the base, its centre 1.35 m from the plane, drives into the gap first.
+  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(-0.35, -0.14, 0, 0, 0, 0), 0.5, 0.6);
+  EXPECT_GT(open, 60 * kDeg);
+  Simulate(sim, 15.0);
+  EXPECT_LT(sim.ObjectAngle("door", 0), 45 * kDeg);
+}
+
 TEST(DoorTest, ExternalTorquesNeedAnExistingJoint) {
   SimulatedRobot sim(Chimp());
   sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door.scene"));

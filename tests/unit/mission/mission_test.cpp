@@ -28,7 +28,7 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoads) {
-  for (const std::string name : {"valve", "door", "debris", "wall"}) {
+  for (const std::string name : {"valve", "door", "door_pull", "door_spring", "debris", "wall"}) {
     const std::string path = kConfig + "/scenarios/" + name + "/scenario";
     Scenario s = Scenario::FromFile(path, kConfig);
     EXPECT_EQ(s.name, name);
@@ -214,7 +214,42 @@ TEST_F(JudgeTest, DrivingThroughTheDoorway) {
                        file + ":3: a through score is the robot's (got 'board1')");
   EXPECT_THROW_MESSAGE(
       Judge(Make("score \"x\" robot through doorway=drop\n", "debris.scene"), scene),
-      "score 'x': the scene has no doorway 'drop'");
+      "score 'x': the scene has no doorway or door 'drop'");
+  EXPECT_THROW_MESSAGE(
+      Judge(Make("score \"x\" robot through doorway=exit min=30deg\n", "debris.scene"), scene),
+      "score 'x': min= needs a door ('exit' is a doorway, which has no leaf)");
+}
+
+// Through a door held open: the base crosses the door's plane within its panel's
+// width while the hinge is open at least min= (judged on the true door pose).
+TEST_F(JudgeTest, DrivingThroughADoorHeldOpen) {
+  Scenario s = Make("score \"through\" robot through doorway=door min=40deg\n", "door.scene");
+  s.model_errors.push_back({"door", core::Pose::FromXyzRpy(0, 0.1, 0, 0, 0, 0)});
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  const core::Pose door = scene.Find("door")->pose;  // x towards the robot
+  auto robot_at = [&](double x, double y) {
+    return ObjectTruth{"robot", "robot", core::Pose{door * Eigen::Vector3d(x, y, 0), {}}, {}, {}};
+  };
+  auto door_open = [&](double deg) {
+    return ObjectTruth{"door", "door", door, {deg * M_PI / 180, 0}, {}};
+  };
+  Judge judge(s, scene);
+  // Through while it was open 20 deg only: crossed, not scored.
+  judge.Observe({robot_at(0.5, -0.2), door_open(20)});
+  judge.Observe({door_open(20), robot_at(-0.5, -0.2)});
+  EXPECT_EQ(judge.Score({}).points, 0);
+  EXPECT_EQ(judge.Score({}).subtasks[0].detail,
+            "drove through 'door' with it open 20.0 deg (needs 40.0)");
+  // Beside the true door's opening (0.44 m either side of y = 0.1): not through it.
+  judge.Observe({robot_at(-0.5, -0.4), door_open(60)});
+  judge.Observe({robot_at(0.5, -0.4), door_open(60)});
+  EXPECT_EQ(judge.Score({}).points, 0);
+  // Back through it open 55 deg.
+  judge.Observe({robot_at(0.5, 0.3), door_open(55)});
+  judge.Observe({robot_at(-0.5, 0.3), door_open(55)});
+  EXPECT_EQ(judge.Score({}).points, 1);
+  EXPECT_EQ(judge.Score({}).subtasks[0].detail,
+            "drove through 'door' with it open 55.0 deg (needs 40.0)");
 }
 
 TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {

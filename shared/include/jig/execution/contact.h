@@ -35,6 +35,11 @@ struct ContactOptions {
    * (SimulatorOptions::grasp_distance, TaskObject::grip_half_width), not onto the
    * object's faces, so as shapes they would hold up what they have let go of. */
   std::vector<std::string> robot_links = {"gripper_base"};
+  /** The robot's links that push door leaves only (their URDF collision shapes): the
+   * mobile base, driven as commanded whatever pushes back (its drives are far
+   * stronger than a door), so the contact's reaction does not act on the robot.
+   * A person walking through a door holds it open with the body the same way. */
+  std::vector<std::string> base_links = {"base_link"};
 };
 
 /** One point where two shapes overlap. */

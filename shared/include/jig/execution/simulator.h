@@ -147,8 +147,12 @@ struct TaskObject {
  *   it holds against released free bodies and door leaves (a door's leaf is its
  *   panel box, turning with the hinge): the force pushes the body or turns the
  *   leaf about its TRUE hinge axis, and its reaction acts on the arm through the
- *   tcp's Jacobian and shows in the wrist wrench.
- * Not modelled: the rest of the arm and the base touching anything, a held body
+ *   tcp's Jacobian and shows in the wrist wrench;
+ * - the robot's base links (ContactOptions::base_links) against door leaves, the
+ *   held door's included: the base drives a door open or holds a spring door
+ *   open as it passes; the base moves as commanded (no reaction on the robot).
+ * Not modelled: the rest of the arm touching anything, the base touching
+ * anything but door leaves, a held body
  * touching the ground or fixed scenery, a door leaf touching free bodies, the
  * object being grasped touching the gripper (the grasp models that), and free
  * bodies the scene placed touching each other.
@@ -239,6 +243,7 @@ class SimulatedRobot final : public RobotInterface {
   void ComputeContacts();
   void StepFreeBody(TaskObject& o, const Eigen::Matrix<double, 6, 1>& load);
   Eigen::Vector3d RobotVelocityAt(const Eigen::Vector3d& point) const;
+  Eigen::Vector3d BaseVelocityAt(const Eigen::Vector3d& point) const;
 
   /** A static box of the scene (box, wall): what released free bodies rest on. */
   struct Obstacle {
@@ -272,6 +277,7 @@ class SimulatedRobot final : public RobotInterface {
   Eigen::Matrix<double, 6, 1> contact_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();  // on the tcp
   std::vector<Obstacle> obstacles_;
   std::vector<RobotShape> robot_shapes_;
+  std::vector<RobotShape> base_shapes_;  // ContactOptions::base_links
   // Per object, from the last contact pass: force and torque about a free body's
   // centre, and the torque about a door's hinge.
   std::vector<Eigen::Matrix<double, 6, 1>> loads_;

@@ -43,7 +43,8 @@ class Judge {
   Judge(const Scenario& scenario, const world::Scene& scene);
 
   /** Feeds one observation of the truth (for `at=max` rules, and the robot's base
-   * for `through` rules: the object named "robot"). */
+   * for `through` rules: the object named "robot", with a door's hinge angle from
+   * the same observation). */
   void Observe(const std::vector<ObjectTruth>& objects);
   /** Scores the final truth. An object missing from `final` scores 0 with a reason. */
   ScoreSheet Score(const std::vector<ObjectTruth>& final) const;
@@ -52,6 +53,7 @@ class Judge {
   struct Zone {
     core::Pose pose;
     Eigen::Vector3d size;
+    std::string door;  ///< the door whose opening this is ("" for a doorway)
   };
   SubtaskScore ScoreOne(const ScoreRule& rule, const ObjectTruth* truth) const;
   SubtaskScore Count(const ScoreRule& rule, const std::vector<ObjectTruth>& final) const;
@@ -67,6 +69,8 @@ class Judge {
   /** Doorways by name, and the rules' labels whose doorway the robot has driven through. */
   std::map<std::string, Zone> doorways_;
   std::map<std::string, bool> driven_through_;
+  /** Through a door: the largest hinge angle seen at a crossing, per rule label. */
+  std::map<std::string, double> open_at_crossing_;
   std::optional<Eigen::Vector3d> last_robot_;
 };
 

@@ -24,10 +24,12 @@ struct ScoreRule {
    * must be in the zone (0: all). */
   std::vector<std::string> objects;
   int count = 0;
-  std::string doorway;  ///< kThrough: a doorway object of the scene
+  /** kThrough: a doorway or a door of the scene; for a door, `min` is how far
+   * (rad) its hinge must be open when the base crosses its plane (0: any). */
+  std::string doorway;
   Kind kind = Kind::kAngle;
   int joint = 0;
-  double min = 0;           ///< rad (kAngle)
+  double min = 0;           ///< rad (kAngle; kThrough through a door: open at least)
   bool at_max = false;      ///< kAngle: the largest angle seen during the run, not the final one
   std::string zone;         ///< kInZone: a drop_zone object of the scene
   int edge = 0;             ///< kCutEdge: from vertex `edge` to the next one
@@ -49,6 +51,7 @@ struct ScoreRule {
  *     score "board1 dropped" board1 in_zone zone=drop
  *     score "five pieces cleared" board1,board2,...,board10 in_zone zone=drop count=5
  *     score "drove through the doorway" robot through doorway=exit
+ *     score "through the spring door" robot through doorway=door min=40deg
  *     score "edge 1 cut" drywall cut_edge edge=0 tolerance=0.01
  *     playbook playbook.jig                   # relative to the scenario file */
 struct Scenario {
