@@ -46,8 +46,8 @@ constexpr double kTimeLimitS = 1800;  // the Trials' 30 minutes per task
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenarios = {"valve", "door", "door_pull", "door_spring", "debris",
-                                        "wall"};
+  std::vector<std::string> scenarios = {"valve",       "door",   "door_pull",
+                                        "door_spring", "debris", "wall"};
   long runs = 1, operators = 3;
   int domain = 230;
   double speed = 1;

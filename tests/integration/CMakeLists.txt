@@ -37,7 +37,8 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mis
 # The three DRC doors' second and third: pull doors opened with the hinge wizard.
 jig_add_dds_tests(jig_integration_tests MissionTest DoorMission 173 "integration;mission" 360
   PullDoorScenarioScoresFullPoints
-  SpringDoorScenarioScoresFullPoints)
+  SpringDoorScenarioScoresFullPoints
+  PullDoorWithAnotherModelErrorScoresFullPoints)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).

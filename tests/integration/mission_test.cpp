@@ -109,6 +109,14 @@ void ExpectDoorDrivenThrough(const std::string& scenario) {
 }
 TEST(MissionTest, PullDoorScenarioScoresFullPoints) { ExpectDoorDrivenThrough("door_pull"); }
 TEST(MissionTest, SpringDoorScenarioScoresFullPoints) { ExpectDoorDrivenThrough("door_spring"); }
+// The pull door's playbook was tuned on the scenario's model error (5 mm, 1.5
+// deg); another one, 8 mm the other way and turned -2 deg, is absorbed the
+// same way (the grasp, the force controller along the swing, the base's push).
+TEST(MissionTest, PullDoorWithAnotherModelErrorScoresFullPoints) {
+  const Mission m =
+      ExpectFullPoints("door_pull", {"--model-error", "door=-0.008 0.006 0.003 0 0 -2deg"});
+  EXPECT_EQ(m.summary["max_points"], 1) << m.log;
+}
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its

@@ -49,14 +49,13 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
         // The door's opening: its frame is at the panel's bottom centre, the
         // opening's plane its x = 0 (the truth: the frame stands where the door does).
         const Eigen::Vector3d size = d->Vector("size");
-        const core::Pose centre =
-            true_pose(*d) * core::Pose{Eigen::Vector3d(0, 0, size.z() / 2),
-                                       Eigen::Quaterniond::Identity()};
+        const core::Pose centre = true_pose(*d) * core::Pose{Eigen::Vector3d(0, 0, size.z() / 2),
+                                                             Eigen::Quaterniond::Identity()};
         doorways_[r.doorway] = {centre, size, d->name};
       } else {
         if (r.min != 0) {
-          throw std::invalid_argument("score '" + r.label + "': min= needs a door ('" +
-                                      r.doorway + "' is a doorway, which has no leaf)");
+          throw std::invalid_argument("score '" + r.label + "': min= needs a door ('" + r.doorway +
+                                      "' is a doorway, which has no leaf)");
         }
         doorways_[r.doorway] = {d->pose, d->Vector("size"), ""};
       }
