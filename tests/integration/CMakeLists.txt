@@ -34,11 +34,6 @@ jig_add_dds_tests(jig_integration_tests IntegrationTest Integration 140 integrat
   ${_integration_tests})
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mission" 360
   ${_mission_tests})
-# The three DRC doors' second and third: pull doors opened with the hinge wizard.
-jig_add_dds_tests(jig_integration_tests MissionTest DoorMission 173 "integration;mission" 360
-  PullDoorScenarioScoresFullPoints
-  SpringDoorScenarioScoresFullPoints
-  PullDoorWithAnotherModelErrorScoresFullPoints)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).

@@ -96,27 +96,6 @@ TEST(MissionTest, ValveScenarioScoresFullPoints) {
   ExpectFullPoints("valve", {"--operators", "4"});
 }
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
-// The pull doors: the hinge wizard's plan (grasp, latch turn, the swing about
-// the hinge Axis, back out) runs through the planner and the executor, and the
-// base drives through the gap, pushing the leaf open (the spring door's closer
-// pushing it back onto the base as it passes).
-void ExpectDoorDrivenThrough(const std::string& scenario) {
-  const Mission m = ExpectFullPoints(scenario);
-  ASSERT_TRUE(m.summary.is_object()) << m.log;
-  EXPECT_EQ(m.summary["max_points"], 1) << m.log;
-  EXPECT_EQ(m.summary["plans"], 1) << m.log;
-  EXPECT_GE(m.summary["segments"].get<int>(), 5) << m.log;
-}
-TEST(MissionTest, PullDoorScenarioScoresFullPoints) { ExpectDoorDrivenThrough("door_pull"); }
-TEST(MissionTest, SpringDoorScenarioScoresFullPoints) { ExpectDoorDrivenThrough("door_spring"); }
-// The pull door's playbook was tuned on the scenario's model error (5 mm, 1.5
-// deg); another one, 8 mm the other way and turned -2 deg, is absorbed the
-// same way (the grasp, the force controller along the swing, the base's push).
-TEST(MissionTest, PullDoorWithAnotherModelErrorScoresFullPoints) {
-  const Mission m =
-      ExpectFullPoints("door_pull", {"--model-error", "door=-0.008 0.006 0.003 0 0 -2deg"});
-  EXPECT_EQ(m.summary["max_points"], 1) << m.log;
-}
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its

@@ -81,8 +81,7 @@ int main(int argc, char** argv) {
   CLI::App app(kDescription, "jig-mission");
   app.footer(kFooter);
   app.add_option("SCENARIO", scenario,
-                 "valve (default), door (push), door_pull, door_spring, debris, wall, bolts\n"
-                 "(teleprogramming across the acoustic "
+                 "valve (default), door, debris, wall, bolts (teleprogramming across the acoustic\n"
                  "link), or a scenario directory");
   app.add_option_function<std::string>(
          "--operators",

@@ -81,8 +81,10 @@ TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
   ASSERT_GT(ajar, 1 * kDeg);
   ASSERT_LT(ajar, 30 * kDeg);
   // In line with the opening's latch side: the 0.6 m base spans y -0.44 .. 0.16.
+  // When its centre crosses the plane the leaf rests on its front-left corner,
+  // 0.4 m on and 0.28 m from the hinge: atan(0.4 / 0.28) = 55 deg.
   const double open = DriveThrough(sim, core::Pose::FromXyzRpy(0, -0.14, 0, 0, 0, 0), 0.4, 0.6);
-  EXPECT_GT(open, 60 * kDeg);
+  EXPECT_GT(open, 45 * kDeg);
   EXPECT_GT(sim.ObjectAngle("door", 0), 60 * kDeg);
   // Without a spring it stays where the base left it.
   const double left = sim.ObjectAngle("door", 0);
@@ -90,8 +92,11 @@ TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
   EXPECT_NEAR(sim.ObjectAngle("door", 0), left, 1 * kDeg);
 }
 
-// The spring door let go at 40 deg: its closer is slow enough for the base to
-// get into the gap, and then the leaf rests on the base, which holds it open
+// A pull door's leaf swings towards the robot: a base driving straight in
+// with its side 0.28 m from the hinge gets past the leaf's free edge onto its
+// far face only when the door is open more than acos(0.28 / 0.88) = 71 deg.
+// The spring door let go at 80 deg, as the base starts 1.2 m from the plane:
+// its closer brings the leaf onto the base's side, and the base holds it open
 // as it passes; once the base is through, the closer shuts it.
 TEST(DoorTest, TheBaseHoldsASpringDoorOpenWhileItPasses) {
   SimulatedRobot sim(Chimp());
@@ -99,20 +104,38 @@ TEST(DoorTest, TheBaseHoldsASpringDoorOpenWhileItPasses) {
       world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_spring.scene"));
   sim.SetExternalTorque("door", 1, 3);
   Simulate(sim, 1.0);
-  sim.SetExternalTorque("door", 0, 25);
+  sim.SetExternalTorque("door", 0, 40);
+  while (sim.ObjectAngle("door", 0) < 80 * kDeg && sim.ReadState().time < 20) sim.Step();
+  sim.SetExternalTorque("door", 0, 0);
+  sim.SetExternalTorque("door", 1, 0);
+  ASSERT_GE(sim.ObjectAngle("door", 0), 80 * kDeg);
+  // Let go and left alone, the closer all but shuts it within seconds ...
+  SimulatedRobot alone(sim);
+  Simulate(alone, 12.0);
+  EXPECT_LT(alone.ObjectAngle("door", 0), 5 * kDeg);
+  // ... but the base drives in first, its sides spanning y -0.44 .. 0.16.
+  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(-0.2, -0.14, 0, 0, 0, 0), 0.5, 0.6);
+  EXPECT_GT(open, 45 * kDeg);
+  Simulate(sim, 15.0);
+  EXPECT_LT(sim.ObjectAngle("door", 0), 10 * kDeg);
+}
+
+// The same door open 40 deg only: the base meets the leaf's near face and
+// pushes it shut (what the playbooks must avoid: the door is opened wide first).
+TEST(DoorTest, TheBasePushesAPullDoorNotOpenWideEnoughShut) {
+  SimulatedRobot sim(Chimp());
+  sim.LoadScene(
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_pull.scene"));
+  sim.SetExternalTorque("door", 1, 3);
+  Simulate(sim, 1.0);
+  sim.SetExternalTorque("door", 0, 20);
   while (sim.ObjectAngle("door", 0) < 40 * kDeg && sim.ReadState().time < 20) sim.Step();
   sim.SetExternalTorque("door", 0, 0);
   sim.SetExternalTorque("door", 1, 0);
-  ASSERT_GE(sim.ObjectAngle("door", 0), 40 * kDeg);
-  // Let go and left alone, the closer would shut it within seconds ...
-  SimulatedRobot alone(sim);
-  Simulate(alone, 12.0);
-  EXPECT_LT(alone.ObjectAngle("door", 0), 2 * kDeg);
-  // ... but the base, its centre 1.35 m from the plane, drives into the gap first.
-  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(-0.35, -0.14, 0, 0, 0, 0), 0.5, 0.6);
-  EXPECT_GT(open, 60 * kDeg);
-  Simulate(sim, 15.0);
-  EXPECT_LT(sim.ObjectAngle("door", 0), 45 * kDeg);
+  Simulate(sim, 3.0);  // no spring: it stays about where it was let go
+  ASSERT_GT(sim.ObjectAngle("door", 0), 35 * kDeg);
+  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(-0.45, -0.14, 0, 0, 0, 0), 0.3, 0.6);
+  EXPECT_LT(open, 1 * kDeg);
 }
 
 TEST(DoorTest, ExternalTorquesNeedAnExistingJoint) {

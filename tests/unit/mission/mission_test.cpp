@@ -28,7 +28,7 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoads) {
-  for (const std::string name : {"valve", "door", "door_pull", "door_spring", "debris", "wall"}) {
+  for (const std::string name : {"valve", "door", "debris", "wall"}) {
     const std::string path = kConfig + "/scenarios/" + name + "/scenario";
     Scenario s = Scenario::FromFile(path, kConfig);
     EXPECT_EQ(s.name, name);
