@@ -70,10 +70,11 @@ double DriveThrough(SimulatedRobot& sim, const core::Pose& start, double speed, 
 TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
   SimulatedRobot sim(Chimp());
   sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door.scene"));
+  sim.SetBase(core::Pose::FromXyzRpy(-2, -0.14, 0, 0, 0, 0));  // out of the way
   sim.SetExternalTorque("door", 1, 3);
   Simulate(sim, 1.0);
-  sim.SetExternalTorque("door", 0, 10);
-  Simulate(sim, 0.5);
+  sim.SetExternalTorque("door", 0, 5);
+  while (sim.ObjectAngle("door", 0) < 5 * kDeg && sim.ReadState().time < 20) sim.Step();
   sim.SetExternalTorque("door", 0, 0);
   sim.SetExternalTorque("door", 1, 0);
   Simulate(sim, 2.0);
@@ -102,6 +103,7 @@ TEST(DoorTest, TheBaseHoldsASpringDoorOpenWhileItPasses) {
   SimulatedRobot sim(Chimp());
   sim.LoadScene(
       world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_spring.scene"));
+  sim.SetBase(core::Pose::FromXyzRpy(-2, -0.14, 0, 0, 0, 0));  // out of the leaf's swing
   sim.SetExternalTorque("door", 1, 3);
   Simulate(sim, 1.0);
   sim.SetExternalTorque("door", 0, 40);
@@ -126,6 +128,7 @@ TEST(DoorTest, TheBasePushesAPullDoorNotOpenWideEnoughShut) {
   SimulatedRobot sim(Chimp());
   sim.LoadScene(
       world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_pull.scene"));
+  sim.SetBase(core::Pose::FromXyzRpy(-2, -0.14, 0, 0, 0, 0));  // out of the leaf's swing
   sim.SetExternalTorque("door", 1, 3);
   Simulate(sim, 1.0);
   sim.SetExternalTorque("door", 0, 20);
