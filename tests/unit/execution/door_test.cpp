@@ -86,6 +86,7 @@ TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
   // 0.4 m on and 0.28 m from the hinge: atan(0.4 / 0.28) = 55 deg.
   const double open = DriveThrough(sim, core::Pose::FromXyzRpy(0, -0.14, 0, 0, 0, 0), 0.4, 0.6);
   EXPECT_GT(open, 45 * kDeg);
+  Simulate(sim, 5.0);  // the leaf, pushed aside at the base's speed, coasts to rest
   EXPECT_GT(sim.ObjectAngle("door", 0), 60 * kDeg);
   // Without a spring it stays where the base left it.
   const double left = sim.ObjectAngle("door", 0);
