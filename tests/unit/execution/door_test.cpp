@@ -73,7 +73,7 @@ TEST(DoorTest, TheBaseDrivingThroughPushesAPushDoorOpen) {
   sim.SetBase(core::Pose::FromXyzRpy(-2, -0.14, 0, 0, 0, 0));  // out of the way
   sim.SetExternalTorque("door", 1, 3);
   Simulate(sim, 1.0);
-  sim.SetExternalTorque("door", 0, 5);
+  sim.SetExternalTorque("door", 0, 3);
   while (sim.ObjectAngle("door", 0) < 5 * kDeg && sim.ReadState().time < 20) sim.Step();
   sim.SetExternalTorque("door", 0, 0);
   sim.SetExternalTorque("door", 1, 0);
