@@ -203,7 +203,11 @@ std::vector<Eigen::Vector3d> PalmCorners(const SimulatedRobot& sim) {
 // A push door whose leaf faces the gripper 2 cm in front of it (world +x), the
 // hinge 0.44 m to the gripper's left (+y).
 std::unique_ptr<SimulatedRobot> DoorInFront(double* face_x) {
-  auto sim = std::make_unique<SimulatedRobot>(Chimp());
+  // The door stands where the gripper reaches, over the base's footprint: here
+  // only the gripper pushes it (the base pushing leaves is DoorTest's).
+  SimulatorOptions options;
+  options.contact.base_links.clear();
+  auto sim = std::make_unique<SimulatedRobot>(Chimp(), options);
   sim->SetConfiguration(Home());
   const Eigen::Vector3d tcp = sim->tcp().position;
   *face_x = GripperReach(*sim, Eigen::Vector3d::UnitX()) + 0.02;

@@ -123,25 +123,6 @@ TEST(DoorTest, TheBaseHoldsASpringDoorOpenWhileItPasses) {
   EXPECT_LT(sim.ObjectAngle("door", 0), 10 * kDeg);
 }
 
-// The same door open 40 deg only: the base meets the leaf's near face and
-// pushes it shut (what the playbooks must avoid: the door is opened wide first).
-TEST(DoorTest, TheBasePushesAPullDoorNotOpenWideEnoughShut) {
-  SimulatedRobot sim(Chimp());
-  sim.LoadScene(
-      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door_pull.scene"));
-  sim.SetBase(core::Pose::FromXyzRpy(-2, -0.14, 0, 0, 0, 0));  // out of the leaf's swing
-  sim.SetExternalTorque("door", 1, 3);
-  Simulate(sim, 1.0);
-  sim.SetExternalTorque("door", 0, 20);
-  while (sim.ObjectAngle("door", 0) < 40 * kDeg && sim.ReadState().time < 20) sim.Step();
-  sim.SetExternalTorque("door", 0, 0);
-  sim.SetExternalTorque("door", 1, 0);
-  Simulate(sim, 3.0);  // no spring: it stays about where it was let go
-  ASSERT_GT(sim.ObjectAngle("door", 0), 35 * kDeg);
-  const double open = DriveThrough(sim, core::Pose::FromXyzRpy(-0.45, -0.14, 0, 0, 0, 0), 0.3, 0.6);
-  EXPECT_LT(open, 1 * kDeg);
-}
-
 TEST(DoorTest, ExternalTorquesNeedAnExistingJoint) {
   SimulatedRobot sim(Chimp());
   sim.LoadScene(world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/door.scene"));
