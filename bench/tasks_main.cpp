@@ -138,9 +138,13 @@ int main(int argc, char** argv) {
   int trials_max = 0;
   for (const TrialsTask& t : kTrialsTasks) {
     trials_max += t.points;
+    // A task's scenarios: its name, and NAME_X for its further parts (door_pull).
     int present = -1;
     for (const auto& row : table) {
-      if (row["scenario"] == t.name) present = row["max_points"].get<int>();
+      const std::string scenario = row["scenario"].get<std::string>();
+      if (scenario == t.name || scenario.rfind(std::string(t.name) + "_", 0) == 0) {
+        present = std::max(present, 0) + row["max_points"].get<int>();
+      }
     }
     if (present < t.points) {
       missing.push_back({{"task", t.name},
