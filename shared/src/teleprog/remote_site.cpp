@@ -149,15 +149,17 @@ Ack RemoteExecutor::Submit(const Command& c) {
   ack.remote_time_s = site_->time_s();
   if (seen_.count(c.id)) {
     ack.status = Ack::Status::kReceived;
-    for (const auto& [id, status] : done_) {
-      if (id == c.id) ack.status = status;
+    // A command that ended is answered with its end as it was (the position, the
+    // contact, the failure report): the first answer may have been lost.
+    for (const auto& done : done_) {
+      if (done.id == c.id) return done;
     }
     return ack;
   }
   seen_.insert(c.id);
   if (resumed_once_ && SeqBefore(c.seq, accept_from_)) {
     ack.status = Ack::Status::kWithdrawn;
-    done_.emplace_back(c.id, ack.status);
+    done_.push_back(ack);
     return ack;
   }
   auto at = std::find_if(queue_.begin(), queue_.end(),
@@ -178,7 +180,7 @@ void RemoteExecutor::Resume(std::uint16_t seq) {
       ack.status = Ack::Status::kWithdrawn;
       ack.actual = site_->tool();
       ack.remote_time_s = site_->time_s();
-      done_.emplace_back(it->id, ack.status);
+      done_.push_back(ack);
       acks_.push_back(ack);
       it = queue_.erase(it);
     } else {
@@ -303,7 +305,7 @@ void RemoteExecutor::Finish(bool ok, const Detection& detection) {
   } else if (contacted_) {
     labels_.SetContact(current_.id, contact_);
   }
-  done_.emplace_back(current_.id, ack.status);
+  done_.push_back(ack);
   acks_.push_back(ack);
 }
 

@@ -160,5 +160,121 @@ TEST(EncodingTest, MalformedBytesAreRefusedWithTheReason) {
   EXPECT_THROW_MESSAGE(DecodeSample({1, 2}), "sample bytes: truncated at offset 0 (of 2)");
 }
 
+TEST(EncodingTest, ABatchCarriesConsecutiveCommandsForThreeBytesEachBesidesTheirBodies) {
+  Command move;
+  move.id = 4712;
+  move.seq = 65001;
+  move.frame = LabelRef::Contact(4711);
+  move.target = {0.0123, -0.5, 0.02};
+  move.expect.duration_s = 0.5;
+  const std::vector<std::uint8_t> bytes = EncodeCommandBatch({Guarded(), move});
+  // 6 header; the guarded move: 3 + 39 (its target 6 bytes); the move: 3 + 1 type + 1
+  // flags + 4 contact id + 6 target + 2 duration.
+  EXPECT_EQ(bytes.size(), 6u + 3 + 39 + 3 + 14);
+  const std::vector<Command> back = DecodeCommandBatch(bytes);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].id, 4711u);
+  EXPECT_EQ(back[0].seq, 65000);
+  EXPECT_EQ(back[0].frame, Guarded().frame);
+  EXPECT_NEAR(back[0].contact.max, 0.036, 1e-4);
+  EXPECT_EQ(back[1].id, 4712u);
+  EXPECT_EQ(back[1].seq, 65001);
+  EXPECT_EQ(back[1].frame, LabelRef::Contact(4711));
+  // The target at 0.1 mm.
+  EXPECT_NEAR(back[1].target.x(), 0.0123, 1e-9);
+  EXPECT_NEAR(back[1].target.y(), -0.5, 1e-9);
+}
+
+TEST(EncodingTest, ABatchRefusesWhatItCannotSayWithTheReason) {
+  Command far = Guarded();
+  far.id = 5000;
+  EXPECT_THROW_MESSAGE(EncodeCommandBatch({Guarded(), far}),
+                       "command batch: command 5000 (sequence number 65000) does not follow "
+                       "command 4711 (65000) within 255");
+  Command wide = Guarded();
+  wide.target = {3.5, 0, 0};
+  EXPECT_THROW_MESSAGE(EncodeCommandBatch({wide}),
+                       "command batch: command 4711's target is over 3.2 m from its label");
+  EXPECT_THROW_MESSAGE(EncodeCommandBatch({}), "command batch: no command");
+  auto bytes = EncodeCommandBatch({Guarded()});
+  bytes[6] = 40;  // the length says one byte more than the body has
+  bytes.push_back(0);
+  EXPECT_THROW_MESSAGE(DecodeCommandBatch(bytes),
+                       "command batch bytes: command 4711 is 39 bytes, not the 40 its length "
+                       "says at offset 6 (of 49)");
+  // What does not fit one batch is split, in order.
+  std::vector<Command> many;
+  for (std::uint32_t i = 0; i < 12; ++i) {
+    Command c = Guarded();
+    c.id = 10 + i;
+    c.seq = static_cast<std::uint16_t>(10 + i);
+    many.push_back(c);
+  }
+  many.push_back(far);
+  const auto batches = SplitIntoBatches(many);
+  // 5 of 42 bytes fill 216 of 250, then 5 more, then 2; 5000 is too far from 21.
+  ASSERT_EQ(batches.size(), 4u);
+  EXPECT_EQ(batches[0].size(), 5u);
+  EXPECT_EQ(batches[2].size(), 2u);
+  ASSERT_EQ(batches[3].size(), 1u);
+  EXPECT_EQ(batches[3].front().id, 5000u);
+  for (const auto& b : batches) EXPECT_LE(EncodeCommandBatch(b).size(), kMaxBatchBytes);
+}
+
+TEST(EncodingTest, ASiteReportCarriesWhatArrivedAndTheRecordsSinceTheLastOne) {
+  SiteReport r;
+  r.sample.command = 7;
+  r.sample.time_s = 20.5;
+  EXPECT_EQ(EncodeSiteReport(r).size(), kSampleBytes);
+  for (std::uint32_t id : {3u, 5u, 6u}) r.MarkReceived(id);
+  EXPECT_TRUE(r.Received(3));
+  EXPECT_FALSE(r.Received(4));
+  EXPECT_TRUE(r.Received(5));
+  for (std::uint32_t id : {24u, 8u}) r.MarkReceived(id);
+  EXPECT_EQ(r.received_top, 24u);
+  EXPECT_TRUE(r.Received(24));
+  EXPECT_TRUE(r.Received(24 - 16));
+  EXPECT_FALSE(r.Received(7));  // never arrived
+  EXPECT_FALSE(r.Received(6));  // arrived, but 18 below the highest: past the mask
+  EXPECT_FALSE(r.Received(25));
+  Ack done;
+  done.id = 6;
+  done.status = Ack::Status::kExecuted;
+  done.actual = {0.9, -0.05, 0.36};
+  done.has_contact = true;
+  done.contact = {0.9, -0.05, 0.3512};
+  Ack fail;
+  fail.id = 8;
+  fail.status = Ack::Status::kFailed;
+  fail.detection.kind = ErrorKind::kEarlyContact;
+  fail.detection.sign = -1;
+  fail.detection.value = 0.0202;
+  fail.detection.expected = 0.0345;
+  fail.state = BehaviourState::kInserting;
+  fail.cause = 1;
+  fail.before = {0.95, 0, 0.4};
+  fail.after = {0.95, 0, 0.3698};
+  r.acks = {done, fail};
+  EXPECT_EQ(RecordBytes(done), 17u);
+  EXPECT_EQ(RecordBytes(fail), 35u);
+  const auto bytes = EncodeSiteReport(r);
+  EXPECT_EQ(bytes.size(), kSampleBytes + 7 + 17 + 35);
+  const SiteReport back = DecodeSiteReport(bytes);
+  EXPECT_TRUE(back.Received(24));
+  EXPECT_TRUE(back.Received(8));
+  ASSERT_EQ(back.acks.size(), 2u);
+  EXPECT_EQ(back.acks[0].status, Ack::Status::kExecuted);
+  EXPECT_NEAR(back.acks[0].contact.z(), 0.3512, 1e-9);
+  EXPECT_DOUBLE_EQ(back.acks[0].remote_time_s, 20.5);
+  EXPECT_EQ(back.acks[1].detection.kind, ErrorKind::kEarlyContact);
+  EXPECT_EQ(back.acks[1].detection.sign, -1);
+  EXPECT_NEAR(back.acks[1].detection.value, 0.0202, 1e-7);
+  EXPECT_NEAR(back.acks[1].after.z(), 0.3698, 1e-9);
+  EXPECT_EQ(back.acks[1].state, BehaviourState::kInserting);
+  auto bad = bytes;
+  bad[kSampleBytes + 7 + 4] = 9;
+  EXPECT_THROW_MESSAGE(DecodeSiteReport(bad), "site report bytes: unknown status 9 at offset 38 (of 86)");
+}
+
 }  // namespace
 }  // namespace jig::teleprog

@@ -132,7 +132,8 @@ class RemoteExecutor {
   void SetFeature(const std::string& name, const Eigen::Isometry3d& frame);
   /** Queues a command; returns the acknowledgement to send (kReceived, or
    * kWithdrawn for one older than the last resume). A duplicate of a queued or
-   * finished command is acknowledged with its last status and not queued. */
+   * finished command is acknowledged with its last status (a finished one with its
+   * report as it was) and not queued. */
   Ack Submit(const Command& command);
   /** Accepts commands again from sequence number `seq` on; older queued ones are
    * withdrawn (their acks are in TakeAcks). */
@@ -160,7 +161,7 @@ class RemoteExecutor {
   LabelTable labels_;
   std::deque<Command> queue_;
   std::set<std::uint32_t> seen_;
-  std::vector<std::pair<std::uint32_t, Ack::Status>> done_;
+  std::vector<Ack> done_;  // each command's end, as reported
   std::vector<Ack> acks_;
   bool paused_ = false;
   bool resumed_once_ = false;

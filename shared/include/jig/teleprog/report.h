@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace jig::teleprog {
 
@@ -87,6 +88,24 @@ struct ActualSample {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m, world
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< N, world, on the tool
   bool paused = false;
+};
+
+/** What the remote site streams back: the actual sample, and with it (when `has_acks`)
+ * which commands arrived (cumulative: the highest id and the 16 below it) and the
+ * acknowledgements since the last report: executed, failed, withdrawn, and the last
+ * status of a command delivered again. Each record is sent once; a lost one is made good
+ * by the station sending its command again (the site answers a duplicate with its last
+ * status). */
+struct SiteReport {
+  ActualSample sample;
+  bool has_acks = false;
+  std::uint32_t received_top = 0;   ///< the highest command id received (0: none)
+  std::uint16_t received_mask = 0;  ///< bit i: command received_top - 1 - i received
+  std::vector<Ack> acks;
+  /** Whether the report says command `id` arrived. */
+  bool Received(std::uint32_t id) const;
+  /** Adds `id` to what arrived (sets has_acks). */
+  void MarkReceived(std::uint32_t id);
 };
 
 }  // namespace jig::teleprog

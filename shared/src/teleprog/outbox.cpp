@@ -1,0 +1,83 @@
+#include <jig/teleprog/outbox.h>
+
+namespace jig::teleprog {
+
+Outbox::Outbox(OutboxOptions options) : options_(options) {}
+
+void Outbox::Add(const Command& command, double t_s) {
+  Entry e;
+  e.command = command;
+  e.made_s = t_s;
+  entries_[command.id] = e;
+}
+
+std::size_t Outbox::held() const {
+  std::size_t n = 0;
+  for (const auto& [id, e] : entries_) n += e.sent_s < 0 ? 1 : 0;
+  return n;
+}
+
+std::vector<Command> Outbox::Due(double t_s, bool flush) {
+  std::vector<Command> out;
+  double oldest = t_s;
+  std::size_t waiting = 0;
+  for (const auto& [id, e] : entries_) {
+    if (e.sent_s >= 0) continue;
+    ++waiting;
+    oldest = std::min(oldest, e.made_s);
+  }
+  const bool release =
+      waiting > 0 && (flush || waiting >= options_.batch || t_s - oldest >= options_.hold_s);
+  for (auto& [id, e] : entries_) {
+    bool due = false;
+    if (e.sent_s < 0) {
+      due = release;
+    } else if (e.lost_record) {
+      due = true;
+    } else {
+      due = t_s - e.sent_s >= (e.arrived ? options_.done_resend_s : options_.resend_s);
+    }
+    if (!due) continue;
+    if (e.sent_s >= 0) ++resends_;
+    e.sent_s = t_s;
+    e.lost_record = false;
+    out.push_back(e.command);
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double) {
+  std::vector<std::uint32_t> arrived;
+  for (auto& [id, e] : entries_) {
+    if (e.arrived || e.sent_s < 0 || !report.Received(id)) continue;
+    e.arrived = true;
+    arrived.push_back(id);
+  }
+  return arrived;
+}
+
+bool Outbox::OnAck(const Ack& ack, double) {
+  if (ack.status == Ack::Status::kReceived) return false;
+  const auto seen = done_.find(ack.id);
+  if (seen != done_.end() && seen->second == ack.status) return false;
+  const auto it = entries_.find(ack.id);
+  if (it == entries_.end() && seen == done_.end()) return false;
+  done_[ack.id] = ack.status;
+  if (it == entries_.end()) return true;  // another end of one done with (cannot happen twice)
+  const std::uint16_t seq = it->second.command.seq;
+  entries_.erase(it);
+  // The site runs commands in sequence order: an earlier one that arrived and has not
+  // ended lost its record (a withdrawal ends those after a failure, and reports them).
+  if (ack.status == Ack::Status::kExecuted) {
+    for (auto& [id, e] : entries_) {
+      if (e.arrived && e.sent_s >= 0 && static_cast<std::int16_t>(e.command.seq - seq) < 0) {
+        e.lost_record = true;
+      }
+    }
+  }
+  return true;
+}
+
+void Outbox::Forget(std::uint32_t id) { entries_.erase(id); }
+
+}  // namespace jig::teleprog

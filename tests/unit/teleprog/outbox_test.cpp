@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+#include <jig/teleprog/outbox.h>
+
+namespace jig::teleprog {
+namespace {
+
+Command Move(std::uint32_t id) {
+  Command c;
+  c.id = id;
+  c.seq = static_cast<std::uint16_t>(id);
+  c.target = {0, 0, 0.01 * id};
+  return c;
+}
+
+std::vector<std::uint32_t> Ids(const std::vector<Command>& commands) {
+  std::vector<std::uint32_t> ids;
+  for (const auto& c : commands) ids.push_back(c.id);
+  return ids;
+}
+
+Ack Executed(std::uint32_t id) {
+  Ack a;
+  a.id = id;
+  a.status = Ack::Status::kExecuted;
+  return a;
+}
+
+OutboxOptions Acoustic() {
+  OutboxOptions o;
+  o.hold_s = 3;
+  o.batch = 3;
+  o.resend_s = 16;
+  o.done_resend_s = 48;
+  return o;
+}
+
+TEST(OutboxTest, CommandsWaitToShareASampleUntilTheBatchIsFullOrTheOldestHeldLongEnough) {
+  Outbox box(Acoustic());
+  box.Add(Move(1), 0.0);
+  box.Add(Move(2), 0.5);
+  EXPECT_TRUE(box.Due(1.0).empty());
+  EXPECT_EQ(box.held(), 2u);
+  EXPECT_EQ(Ids(box.Due(3.0)), (std::vector<std::uint32_t>{1, 2}));  // 1 waited 3 s
+  box.Add(Move(3), 4.0);
+  box.Add(Move(4), 4.5);
+  box.Add(Move(5), 5.0);
+  EXPECT_EQ(Ids(box.Due(5.0)), (std::vector<std::uint32_t>{3, 4, 5}));  // a full batch
+  box.Add(Move(6), 6.0);
+  EXPECT_EQ(Ids(box.Due(6.0, /*flush=*/true)), (std::vector<std::uint32_t>{6}));
+  EXPECT_EQ(box.resends(), 0u);
+  EXPECT_EQ(box.pending(), 6u);
+}
+
+TEST(OutboxTest, ALostCommandIsSentAgainAndOneThatArrivedIsNot) {
+  Outbox box(Acoustic());
+  box.Add(Move(1), 0.0);
+  box.Add(Move(2), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 2u);
+  // The site's report says 2 arrived: 1 was lost on the way.
+  SiteReport report;
+  report.MarkReceived(2);
+  EXPECT_EQ(box.OnReport(report, 12.0), (std::vector<std::uint32_t>{2}));
+  EXPECT_TRUE(box.Due(15.9).empty());
+  EXPECT_EQ(Ids(box.Due(16.0)), (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(box.resends(), 1u);
+  // Once it ended, nothing more of it goes.
+  EXPECT_TRUE(box.OnAck(Executed(1), 28.0));
+  EXPECT_TRUE(box.OnAck(Executed(2), 28.0));
+  EXPECT_TRUE(box.Due(100.0).empty());
+  EXPECT_EQ(box.pending(), 0u);
+  // A second copy of an end (a failure report comes twice) is not news.
+  EXPECT_FALSE(box.OnAck(Executed(2), 29.0));
+}
+
+TEST(OutboxTest, ACommandWhoseEndRecordWasLostIsSentAgainOnceALaterOneEnded) {
+  Outbox box(Acoustic());
+  for (std::uint32_t id = 1; id <= 3; ++id) box.Add(Move(id), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 3u);
+  SiteReport report;
+  for (std::uint32_t id = 1; id <= 3; ++id) report.MarkReceived(id);
+  EXPECT_EQ(box.OnReport(report, 12.0).size(), 3u);
+  // 2's end came, 1's did not: the site runs in sequence order, so 1's record was lost.
+  EXPECT_TRUE(box.OnAck(Executed(2), 13.0));
+  EXPECT_EQ(Ids(box.Due(13.0)), (std::vector<std::uint32_t>{1}));
+  // 3 arrived and is still running or queued: it waits for its end.
+  EXPECT_TRUE(box.Due(47.9).empty());
+  EXPECT_EQ(Ids(box.Due(48.0)), (std::vector<std::uint32_t>{3}));
+}
+
+TEST(OutboxTest, AForgottenCommandIsNeverSent) {
+  Outbox box(Acoustic());
+  box.Add(Move(1), 0.0);
+  box.Add(Move(2), 0.0);
+  box.Forget(2);
+  EXPECT_EQ(Ids(box.Due(0.0, true)), (std::vector<std::uint32_t>{1}));
+  Ack withdrawn;
+  withdrawn.id = 2;
+  withdrawn.status = Ack::Status::kWithdrawn;
+  EXPECT_FALSE(box.OnAck(withdrawn, 12.0));  // not the outbox's any more
+}
+
+}  // namespace
+}  // namespace jig::teleprog
