@@ -132,12 +132,22 @@ void LinkCounters::Count(const std::uint8_t* data, std::uint32_t size, bool sent
   // Each DATA or DATA_FRAG submessage is its writer's topic's; the header and everything
   // else (heartbeats, ACKNACKs, timestamps, gaps) is control. Sums equal the totals.
   std::vector<std::pair<const std::string*, std::uint32_t>> parts;
-  static const std::string discovery = kDiscoveryBytes, unknown = kUnknownBytes;
+  static const std::string discovery = kDiscoveryBytes, unknown = kUnknownBytes,
+                           control_name = kControlBytes;
   std::uint32_t attributed = 0;
+  // The topic of the writer a HEARTBEAT or ACKNACK names (the datagram's, on the wire).
+  const std::string* named = nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
+  auto topic_of = [&](const WireGuid& guid) -> const std::string* {
+    if ((guid[15] & 0xc0) == 0xc0) return &discovery;  // builtin: participants, endpoints
+    if (const auto it = writers_.find(guid); it != writers_.end()) return &it->second;
+    return &unknown;
+  };
   if (size >= kHeaderSize && std::memcmp(data, "RTPS", 4) == 0) {
     WireGuid guid{};
     std::memcpy(guid.data(), data + 8, 12);
+    WireGuid dst{};
+    bool has_dst = false;
     for (std::uint32_t at = kHeaderSize; at + 4 <= size;) {
       const std::uint8_t id = data[at];
       const bool little = (data[at + 1] & 1) != 0;
@@ -148,26 +158,43 @@ void LinkCounters::Count(const std::uint8_t* data, std::uint32_t size, bool sent
       if (body + len > size) break;
       if (id == kInfoSrc && len >= 20) {
         std::memcpy(guid.data(), data + body + 8, 12);
+      } else if (id == kInfoDst && len >= 12) {
+        std::memcpy(dst.data(), data + body, 12);
+        has_dst = true;
       } else if ((id == kData || id == kDataFrag) && len >= 12) {
         std::memcpy(guid.data() + 12, data + body + 8, 4);
-        const std::string* topic = &unknown;
-        if ((guid[15] & 0xc0) == 0xc0) {
-          topic = &discovery;  // a builtin writer: participants, endpoints, liveliness
-        } else if (const auto it = writers_.find(guid); it != writers_.end()) {
-          topic = &it->second;
-        }
+        const std::string* topic = topic_of(guid);
         parts.emplace_back(topic, len + 4);
         attributed += len + 4;
+      } else if (id == kHeartbeat && len >= 8 && named == nullptr) {
+        WireGuid writer = guid;
+        std::memcpy(writer.data() + 12, data + body + 4, 4);
+        named = topic_of(writer);
+      } else if (id == kAckNack && len >= 8 && named == nullptr && has_dst) {
+        WireGuid writer = dst;
+        std::memcpy(writer.data() + 12, data + body + 4, 4);
+        named = topic_of(writer);
       }
       at = body + len;
     }
   }
+  const std::uint64_t wire = size + kIpUdpBytes;
+  std::uint64_t shared = 0;
   for (const auto& [topic, bytes] : parts) {
     TopicBytes& t = topics_[*topic];
     (sent ? t.tx : t.rx) += bytes;
+    const std::uint64_t share = wire * bytes / attributed;
+    (sent ? t.wire_tx : t.wire_rx) += share;
+    shared += share;
   }
   TopicBytes& control = topics_[kControlBytes];
   (sent ? control.tx : control.rx) += size - attributed;
+  // What the integer shares left over goes to the first topic; a datagram without data is
+  // the named writer's topic, else control.
+  const std::string& rest_name =
+      !parts.empty() ? *parts.front().first : (named ? *named : control_name);
+  TopicBytes& rest = topics_[rest_name];
+  (sent ? rest.wire_tx : rest.wire_rx) += wire - shared;
 }
 
 std::map<std::string, TopicBytes> LinkCounters::PerTopic() const {

@@ -258,5 +258,53 @@ TEST(LinkCountersTest, EachDataSubmessageIsItsWritersTopicsAndTheRestIsControl) 
   EXPECT_EQ(counters.PerTopic()[kControlBytes].rx, 20u + 20u + 40u);
 }
 
+TEST(LinkCountersTest, WholeDatagramsOnTheWireAreSharedAmongTheirTopics) {
+  LinkCounters counters;
+  const Bytes header = Header();
+  WireGuid commands{};
+  std::copy(header.begin() + 8, header.begin() + 20, commands.begin());
+  commands[14] = 1;
+  commands[15] = 0x02;
+  counters.AddWriter(commands, kTeleprogCommandsTopic);
+  // One datagram of commands: its header, INFO_DST and all, and IP and UDP, are theirs.
+  Bytes m = Header();
+  InfoDst(&m, 1);
+  Data(&m, {0, 0, 1, 0x02}, 60);
+  counters.Count(m.data(), static_cast<std::uint32_t>(m.size()), true);
+  auto per = counters.PerTopic();
+  EXPECT_EQ(per[kTeleprogCommandsTopic].tx, 84u);
+  EXPECT_EQ(per[kTeleprogCommandsTopic].wire_tx, m.size() + kIpUdpBytes);
+  EXPECT_EQ(per[kControlBytes].wire_tx, 0u);
+
+  // Two topics in one datagram share it by the sizes of their DATA submessages.
+  Bytes two = Header();
+  Data(&two, {0, 0, 1, 0x02}, 76);  // 100 bytes
+  Data(&two, {0, 0, 2, 0x03}, 26);  // 50 bytes, nobody's
+  counters.Count(two.data(), static_cast<std::uint32_t>(two.size()), true);
+  per = counters.PerTopic();
+  const std::uint64_t wire = two.size() + kIpUdpBytes;  // 198
+  EXPECT_EQ(per[kTeleprogCommandsTopic].wire_tx, m.size() + kIpUdpBytes + wire - wire * 50 / 150);
+  EXPECT_EQ(per[kUnknownBytes].wire_tx, wire * 50 / 150);
+
+  // A datagram of only an ACKNACK is the topic of the writer it answers (the INFO_DST's
+  // participant and the writer's entity id), received here.
+  WireGuid remote{};
+  std::fill(remote.begin(), remote.begin() + 12, 7);
+  remote[12] = 0xc2;
+  remote[13] = 0x03;
+  counters.AddWriter(remote, kTeleprogControlTopic);
+  Bytes ack = Header();
+  InfoDst(&ack, 7);
+  AckNack(&ack, 1);
+  counters.Count(ack.data(), static_cast<std::uint32_t>(ack.size()), false);
+  per = counters.PerTopic();
+  EXPECT_EQ(per[kTeleprogControlTopic].wire_rx, ack.size() + kIpUdpBytes);
+  EXPECT_EQ(per[kTeleprogControlTopic].rx, 0u);  // no DATA: its bytes are control's
+  EXPECT_EQ(per[kControlBytes].rx, ack.size());
+  std::uint64_t sum = 0;
+  for (const auto& [topic, bytes] : per) sum += bytes.wire_tx + bytes.wire_rx;
+  EXPECT_EQ(sum, m.size() + two.size() + ack.size() + 3 * kIpUdpBytes);
+}
+
 }  // namespace
 }  // namespace jig::dds

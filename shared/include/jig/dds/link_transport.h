@@ -17,11 +17,19 @@ namespace jig::dds {
 /** A writer's GUID as it travels: the 12-byte prefix, then the 4-byte entity id. */
 using WireGuid = std::array<std::uint8_t, 16>;
 
-/** Per topic, bytes sent and received. */
+/** Per topic, bytes sent and received: `tx`, `rx` its DATA and DATA_FRAG submessages;
+ * `wire_tx`, `wire_rx` whole datagrams as they cross the wire (IP and UDP headers, 28
+ * bytes, included), a datagram's bytes shared among its topics by their submessages'
+ * sizes; a datagram of HEARTBEATs or ACKNACKs is the topic of the writer they name. */
 struct TopicBytes {
   std::uint64_t tx = 0;
   std::uint64_t rx = 0;
+  std::uint64_t wire_tx = 0;
+  std::uint64_t wire_rx = 0;
 };
+
+/** IPv4 and UDP headers of a datagram. */
+inline constexpr std::uint32_t kIpUdpBytes = 28;
 
 /** What the per-topic figures call bytes that belong to no user topic. */
 inline constexpr const char* kDiscoveryBytes = "(discovery)";  ///< Fast DDS' builtin writers
