@@ -145,10 +145,12 @@ const std::vector<Client::Command>& Client::Commands() {
       {"wait fact", "wait fact NAME true|false [timeout=S]",
        "Waits until fact NAME is set to that value (by any operator). Default timeout 10 s.",
        &Client::WaitFact, Needs::kSession},
-      {"teleprogram start", "teleprogram start [conservativeness=0|1|2] [timeout=S]",
+      {"teleprogram start", "teleprogram start [conservativeness=0|1|2] [mode=teleprogram|move-and-wait] [timeout=S]",
        "Teleprogramming of the subsea bolting task: waits for the remote site (jig-executor "
        "--teleprog; default 60 s), then the simulated hand works the playbook in the station's "
-       "model and the station sends symbolic commands on line, running ahead of the robot.",
+       "model and the station sends symbolic commands on line, running ahead of the robot. "
+       "mode=move-and-wait: after every step the hand waits until the robot's state says "
+       "its commands ran (direct teleoperation over the delay, for comparison).",
        &Client::TeleprogramStart, Needs::kTeleprog},
       {"teleprogram connect", "teleprogram connect [timeout=S]",
        "Waits until the remote site of teleprogramming matches (default 60 s); says how long "
@@ -164,6 +166,12 @@ const std::vector<Client::Command>& Client::Commands() {
        "Moves a fixture feature (a hole) by (m, world) in the station's model and at the remote "
        "site: an edit of the world model.",
        &Client::TeleprogramMove, Needs::kTeleprog},
+      {"teleprogram search", "teleprogram search FIXTURE [radius=M] [step=M] [timeout=S]",
+       "While recovering: taps with the carried bolt on a grid around a hole (default 10 mm "
+       "around, every 4 mm, nearest first); the tap that goes deeper than the box top fails at "
+       "the remote site, and the hole's fixture is moved to where the site says it stopped. "
+       "Default timeout 120 s.",
+       &Client::TeleprogramSearch, Needs::kTeleprog},
       {"teleprogram wait", "teleprogram wait done|failure [timeout=S]",
        "Waits until the task is done (every command answered) or a failure is reported. Default "
        "timeout 120 s.",

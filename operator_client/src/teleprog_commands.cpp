@@ -32,6 +32,7 @@ Json EntryJson(const HistoryEntry& e) {
             {"status", teleprog::StatusName(e.status)},
             {"verification", e.command.verification},
             {"overridden", e.overridden},
+            {"search", e.search},
             {"generated_s", e.generated_s},
             {"sent_s", Time(e.sent_s)},
             {"received_s", Time(e.received_s)},
@@ -88,21 +89,32 @@ bool Client::TeleprogramStart(Call& call) {
   const std::string usage = UsageOf(call.name);
   if (cmd.positional.size() != 2) throw std::invalid_argument("usage: " + usage);
   for (const auto& key : cmd.option_order) {
-    if (key != "conservativeness" && key != "timeout") {
+    if (key != "conservativeness" && key != "timeout" && key != "mode") {
       throw std::invalid_argument("unknown option '" + key + "' (usage: " + usage + ")");
     }
+  }
+  bool move_and_wait = false;
+  if (cmd.options.count("mode")) {
+    const std::string& mode = cmd.options["mode"];
+    if (mode != "teleprogram" && mode != "move-and-wait") {
+      throw std::invalid_argument("mode must be teleprogram or move-and-wait (got '" + mode +
+                                  "')");
+    }
+    move_and_wait = mode == "move-and-wait";
   }
   TeleprogSession& session = Teleprog();
   if (cmd.options.count("conservativeness")) {
     session.SetConservativeness(
         static_cast<int>(core::ParseInteger(cmd.options["conservativeness"], "conservativeness")));
   }
-  const double matched_s = session.Start(call.Timeout(60));
+  const double matched_s = session.Start(call.Timeout(60), move_and_wait);
   printer_.Result(call.name, true,
-                  fmt::format("teleprogramming started: the remote site answered after {:.1f} s, "
+                  fmt::format("{} started: the remote site answered after {:.1f} s, "
                               "conservativeness {}",
-                              matched_s, session.conservativeness()),
+                              move_and_wait ? "move-and-wait" : "teleprogramming", matched_s,
+                              session.conservativeness()),
                   {{"matched_s", matched_s},
+                   {"mode", move_and_wait ? "move-and-wait" : "teleprogram"},
                    {"conservativeness", session.conservativeness()},
                    {"discovery", dds::DiscoveryName(participant_->discovery())}},
                   "");
@@ -136,20 +148,31 @@ bool Client::TeleprogramStatus(Call& call) {
   Words(call.words, 2, 2, UsageOf(call.name));
   const TeleprogTally t = Teleprog().Tally();
   const double per_command = t.sent ? static_cast<double>(t.payload) / t.sent : 0;
+  const double wire_per_command =
+      t.commands ? static_cast<double>(t.command_wire_bytes) / t.commands : 0;
   printer_.Result(
       call.name, true,
-      fmt::format("{}: {} commands ({} sent, {:.1f} B of payload each), {} errors reported{}",
+      fmt::format("{}: {} commands ({} sent in {} samples, {} of them again, {:.1f} B of "
+                  "payload each{}), {} errors reported{}",
                   t.done      ? "done"
                   : t.running ? "running"
                               : "stopped",
-                  t.commands, t.sent, per_command, t.errors_detected,
-                  t.recovering ? ", recovering" : ""),
+                  t.commands, t.sent, t.batches, t.resends, per_command,
+                  t.command_wire_bytes
+                      ? fmt::format(", {:.1f} B on the wire per command", wire_per_command)
+                      : "",
+                  t.errors_detected, t.recovering ? ", recovering" : ""),
       {{"running", t.running},
        {"done", t.done},
        {"recovering", t.recovering},
        {"commands", t.commands},
        {"sent", t.sent},
        {"payload_bytes", t.payload},
+       {"resends", t.resends},
+       {"batches", t.batches},
+       {"command_wire_bytes", t.command_wire_bytes},
+       {"control_wire_bytes", t.control_wire_bytes},
+       {"mode", t.move_and_wait ? "move-and-wait" : "teleprogram"},
        {"errors_detected", t.errors_detected},
        {"acks", t.acks},
        {"samples", t.samples},
@@ -168,6 +191,34 @@ bool Client::TeleprogramMove(Call& call) {
                   fmt::format("{} moved by {} to ({:.4f} {:.4f} {:.4f})", call.words[2],
                               Millimetres(offset), p.x(), p.y(), p.z()),
                   {{"fixture", call.words[2]}, {"offset", Vec(offset)}, {"position", Vec(p)}}, "");
+  return true;
+}
+
+bool Client::TeleprogramSearch(Call& call) {
+  CommandLine& cmd = call.options();
+  const std::string usage = UsageOf(call.name);
+  if (cmd.positional.size() != 3) throw std::invalid_argument("usage: " + usage);
+  teleprog::SearchOptions options;
+  for (const auto& key : cmd.option_order) {
+    if (key == "radius") {
+      options.radius_m = core::ParseNumber(cmd.options[key], "radius");
+    } else if (key == "step") {
+      options.step_m = core::ParseNumber(cmd.options[key], "step");
+    } else if (key != "timeout") {
+      throw std::invalid_argument("unknown option '" + key + "' (usage: " + usage + ")");
+    }
+  }
+  const auto found = Teleprog().Search(cmd.positional[2], options, call.Timeout(120));
+  printer_.Result(call.name, true,
+                  fmt::format("tap {} of {} found {}: moved by {} to ({:.4f} {:.4f} {:.4f})",
+                              found.tap, found.taps, cmd.positional[2], Millimetres(found.offset),
+                              found.position.x(), found.position.y(), found.position.z()),
+                  {{"fixture", cmd.positional[2]},
+                   {"tap", found.tap},
+                   {"taps", found.taps},
+                   {"offset", Vec(found.offset)},
+                   {"position", Vec(found.position)}},
+                  "");
   return true;
 }
 

@@ -3,6 +3,7 @@
 // robot) to its DDS side, the ExecutorServer.
 #include <jig/core/cli.h>
 #include <jig/dds/link_stats_channel.h>
+#include <jig/dds/link_transport.h>
 #include <jig/dds/participant.h>
 #include <jig/execution/pacer.h>
 #include <jig/link/profile.h>
@@ -99,6 +100,15 @@ int main(int argc, char** argv) {
       std::cout << "jig-executor: " << server.delivered() << " commands delivered, "
                 << server.duplicates() << " of them again, " << server.executor().started()
                 << " run" << std::endl;
+      std::cout << "jig-executor: " << server.AckText() << std::endl;
+      if (const jig::dds::LinkCounters* counters = participant.link_counters()) {
+        // The wire bytes of each teleprogramming topic (whole datagrams, IP and UDP included).
+        std::cout << "jig-executor: wire bytes:";
+        for (const auto& [topic, bytes] : counters->PerTopic()) {
+          std::cout << " " << topic << " tx " << bytes.wire_tx << " rx " << bytes.wire_rx << ";";
+        }
+        std::cout << std::endl;
+      }
       std::cout << "jig-executor: truth: " << server.TruthText() << std::endl;
       std::cout << "jig-executor: stopped after " << ticks << " ticks" << std::endl;
     } catch (const std::exception& e) {

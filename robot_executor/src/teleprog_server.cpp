@@ -12,9 +12,9 @@ namespace jig::robot_executor {
 
 namespace {
 
-// A sample's datagram: RTPS header 20, INFO_TS 12, DATA 24, encapsulation and the
-// sequence's length 8, then IP and UDP 28.
-constexpr double kSampleWireBytes = teleprog::kSampleBytes + 20 + 12 + 24 + 8 + 28;
+// A sample's datagram: RTPS header 20, INFO_DST 16, INFO_TS 12, DATA 24, encapsulation
+// and the sequence's length 8, then IP and UDP 28.
+constexpr double kSampleWireBytes = teleprog::kSampleBytes + 20 + 16 + 12 + 24 + 8 + 28;
 
 Eigen::Isometry3d At(const Eigen::Vector3d& p) {
   return Eigen::Isometry3d(Eigen::Translation3d(p));
@@ -78,32 +78,88 @@ void TeleprogServer::Tick() {
   }
   for (const auto& c : commands) {
     ++delivered_;
-    if (std::find(seen_.begin(), seen_.end(), c.id) != seen_.end()) {
+    const bool again = std::find(seen_.begin(), seen_.end(), c.id) != seen_.end();
+    if (again) {
       ++duplicates_;
       Log(fmt::format("command {} delivered again: acknowledged, not run again", c.id));
     } else {
       seen_.push_back(c.id);
     }
-    channel_.Send(remote_.Submit(c));
+    const bool in_window = c.id + 16 >= report_.received_top;
+    report_.MarkReceived(c.id);
+    receipts_ = kReceiptReports;
+    const teleprog::Ack ack = remote_.Submit(c);
+    // A new command's arrival is in the report's received mask; a record is needed for
+    // what the mask cannot say: a status past received (a duplicate of a command that
+    // ran, a withdrawal), or an id too far below the highest.
+    if (ack.status != teleprog::Ack::Status::kReceived || !in_window) Record(ack);
   }
   remote_.Step();
+  bool urgent = false;
   for (const auto& ack : remote_.TakeAcks()) {
     if (ack.status == teleprog::Ack::Status::kFailed) {
       Log(fmt::format("command {} failed: {} while {}; {}", ack.id, ack.detection.Text(),
                       teleprog::BehaviourStateName(ack.state), teleprog::CauseText(ack.cause)));
+      // The report goes at once on its own topic, and again in the next site report.
+      failure_bytes_ += channel_.Send(ack);
+      ++failure_reports_;
+      urgent = true;
     } else if (ack.status == teleprog::Ack::Status::kWithdrawn) {
       Log(fmt::format("command {} withdrawn", ack.id));
     } else if (ack.status == teleprog::Ack::Status::kExecuted) {
       Log(fmt::format("command {} executed", ack.id));
     }
-    channel_.Send(ack);
+    Record(ack);
   }
   ++ticks_;
   const double t = ticks_ * site_.compliance().dt;
-  if (t >= next_sample_) {
+  if (t >= next_sample_ || urgent) {
     next_sample_ = t + options_.sample_period_s;
-    channel_.Send(remote_.Sample());
+    SendReport();
   }
+}
+
+void TeleprogServer::Record(const teleprog::Ack& ack) {
+  // The last word on a command replaces an earlier one not yet sent.
+  for (auto& a : report_.acks) {
+    if (a.id == ack.id) {
+      a = ack;
+      return;
+    }
+  }
+  report_.acks.push_back(ack);
+}
+
+void TeleprogServer::SendReport() {
+  teleprog::SiteReport report = report_;
+  report.sample = remote_.Sample();
+  report.has_acks = receipts_ > 0 || !report_.acks.empty();
+  if (receipts_ > 0) --receipts_;
+  // As many records as one sample holds; the rest go with the next.
+  std::size_t bytes = teleprog::kSampleBytes + 7;
+  std::size_t take = 0;
+  while (take < report_.acks.size() &&
+         bytes + teleprog::RecordBytes(report_.acks[take]) <= teleprog::kMaxBatchBytes) {
+    bytes += teleprog::RecordBytes(report_.acks[take]);
+    ++take;
+  }
+  report.acks.assign(report_.acks.begin(), report_.acks.begin() + take);
+  report_.acks.erase(report_.acks.begin(), report_.acks.begin() + take);
+  channel_.Send(report);
+  ++reports_;
+  if (report.has_acks) {
+    ++ack_reports_;
+    records_ += report.acks.size();
+    ack_bytes_ += bytes - teleprog::kSampleBytes;
+  }
+  if (!report_.acks.empty()) next_sample_ = 0;  // the rest at the next cycle
+}
+
+std::string TeleprogServer::AckText() const {
+  return fmt::format(
+      "{} acknowledgements in {} of {} site reports ({} bytes added to the actual samples), {} "
+      "failure reports at once ({} bytes)",
+      records_, ack_reports_, reports_, ack_bytes_, failure_reports_, failure_bytes_);
 }
 
 long TeleprogServer::Run(const std::atomic<bool>& stop) {

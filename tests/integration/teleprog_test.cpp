@@ -52,17 +52,20 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
   options.name = "jig:tester";
   dds::Participant participant(options);
   std::mutex mutex;
-  std::vector<teleprog::Ack> acks;
+  std::vector<teleprog::Ack> acks;  // the records of the site reports, in order
   std::vector<teleprog::ActualSample> samples;
+  bool arrived = false;
   dds::TeleprogStationChannel station(
       participant,
       [&](const teleprog::Ack& a) {
         std::lock_guard<std::mutex> lock(mutex);
         acks.push_back(a);
       },
-      [&](const teleprog::ActualSample& s) {
+      [&](const teleprog::SiteReport& r) {
         std::lock_guard<std::mutex> lock(mutex);
-        samples.push_back(s);
+        samples.push_back(r.sample);
+        arrived = arrived || r.Received(1);
+        for (const auto& a : r.acks) acks.push_back(a);
       });
   ASSERT_TRUE(station.WaitForSite(30s));
 
@@ -74,7 +77,7 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
   c.target = {0, 0.04, 0};
   c.expect.duration_s = 0.5;
   teleprog::Validate(c);
-  station.Send(c);
+  station.Send({c});
   auto executed = [&] {
     std::lock_guard<std::mutex> lock(mutex);
     int n = 0;
@@ -83,22 +86,25 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
   };
   for (int i = 0; i < 100 && executed() == 0; ++i) std::this_thread::sleep_for(50ms);
   ASSERT_EQ(executed(), 1);
-  station.Send(c);  // the same command again, as a resend across a lossy link would
-  std::this_thread::sleep_for(1500ms);
+  station.Send({c});  // the same command again, as the station's resend would
+  for (int i = 0; i < 60 && executed() < 2; ++i) std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(1000ms);
   {
     std::lock_guard<std::mutex> lock(mutex);
-    ASSERT_EQ(acks.size(), 3u);
-    EXPECT_EQ(acks[0].status, teleprog::Ack::Status::kReceived);
-    EXPECT_EQ(acks[1].status, teleprog::Ack::Status::kExecuted);
+    // Its arrival said by the site reports' mask, its end by one record each time.
+    EXPECT_TRUE(arrived);
+    ASSERT_EQ(acks.size(), 2u);
+    EXPECT_EQ(acks[0].id, 1u);
+    EXPECT_EQ(acks[0].status, teleprog::Ack::Status::kExecuted);
     // The duplicate: acknowledged with its last status, not run again.
-    EXPECT_EQ(acks[2].id, 1u);
-    EXPECT_EQ(acks[2].status, teleprog::Ack::Status::kExecuted);
+    EXPECT_EQ(acks[1].id, 1u);
+    EXPECT_EQ(acks[1].status, teleprog::Ack::Status::kExecuted);
     ASSERT_FALSE(samples.empty());
     // Moved by 4 cm once, not 8 cm.
     EXPECT_NEAR(samples.back().position.y(), 0.04, 0.003);
     EXPECT_NEAR(samples.back().position.x(), 0.7, 0.003);
-    EXPECT_NEAR(acks[1].actual.y(), 0.04, 0.003);
-    EXPECT_NEAR(acks[1].actual.z(), 0.5, 0.003);
+    EXPECT_NEAR(acks[0].actual.y(), 0.04, 0.003);
+    EXPECT_NEAR(acks[0].actual.z(), 0.5, 0.003);
   }
   site.Signal(SIGINT);
   ASSERT_TRUE(site.Wait(10s).has_value());
@@ -110,7 +116,8 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
 
 // The bolting task across the acoustic link: the insertion into the hole the model has
 // 8 mm wrong fails at the remote site, the report crosses back, the operator winds back,
-// moves the hole's fixture and resumes, and the task ends with the truth as planned.
+// searches for the hole with taps (the one over the hole fails at the site, which says
+// where), the hole's fixture is moved there, and the task ends with the truth as planned.
 TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("teleprog_acoustic");
@@ -134,7 +141,7 @@ TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) 
             "teleprogram start timeout=60\n"
             "teleprogram wait failure timeout=60\n"
             "rewind\n"
-            "teleprogram move Hole3 0.008 0 0\n"
+            "teleprogram search Hole3 timeout=120\n"
             "resume\n"
             "teleprogram wait done timeout=90\n"
             "teleprogram status\n"
@@ -158,11 +165,90 @@ TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) 
   ASSERT_EQ(failures.size(), 1u) << ReadFile(log);
   EXPECT_EQ(Field(failures[0], "state"), "inserting") << failures[0];
   EXPECT_NE(Field(failures[0], "cause").find("missed the hole"), std::string::npos) << failures[0];
+  // The hole was found where it truly is: 8 mm along +x of the model (within the grid's
+  // step, which the hole's capture of a bolt covers).
+  const auto found = Results(log, "teleprogram search");
+  ASSERT_EQ(found.size(), 1u) << ReadFile(log);
+  EXPECT_EQ(Field(found[0], "ok"), "true") << found[0];
+  ASSERT_TRUE(found[0].contains("offset")) << found[0];
+  EXPECT_NEAR(found[0]["offset"][0].get<double>(), 0.008, 0.003) << found[0];
+  EXPECT_NEAR(found[0]["offset"][1].get<double>(), 0.0, 0.003) << found[0];
   const auto done = Results(log, "teleprogram wait");
   ASSERT_EQ(done.size(), 2u) << ReadFile(log);
   EXPECT_EQ(Field(done[1], "ok"), "true") << done[1];
   std::cout << "the task took " << Field(done[1], "elapsed_s") << " s\n";
   // Judged against the site's truth.
+  EXPECT_EQ(LineOf(dir + "/executor.log", "jig-executor: truth: "),
+            "jig-executor: truth: Hole1 empty, Hole2 empty, Hole3 bolt in (0.0 mm out); socket "
+            "carrying a bolt")
+      << ReadFile(dir + "/executor.log");
+}
+
+// The bolting task across the acoustic link with 15 % of the packets lost (its rate and
+// delay, the processes sized for it): commands and acknowledgements are best effort, so
+// the lost ones are made good by the station sending the command again; the site, being
+// idempotent by id, runs every command once however often it arrives.
+TEST(TeleprogTest, ALostCommandIsSentAgainAndADuplicateNeverRunsTwiceAcrossALossyLink) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("teleprog_lossy");
+  link::HarnessOptions options;
+  options.profile = link::FindLinkProfile("acoustic");
+  options.profile.states[0].loss = 0.15;
+  options.tag = "tp" + std::to_string(TestDomain());
+  link::LinkHarness harness(options);
+  auto env = [&](link::Side side) {
+    auto e = harness.Environment(side);
+    e["JIG_DDS_DISCOVERY"] = "static";
+    e["JIG_TELEPROG_OPERATORS"] = "ana";
+    return e;
+  };
+  const std::string domain = std::to_string(TestDomain());
+  Process site(
+      harness.Command(link::Side::kRobot, {Bin("jig-executor"), "--domain", domain, "--teleprog"}),
+      dir + "/executor.log", WithEnv(env(link::Side::kRobot)));
+  ASSERT_TRUE(WaitForText(dir + "/executor.log", "jig-executor: ready", 30s))
+      << ReadFile(dir + "/executor.log");
+  WriteFile(dir + "/ana.jig",
+            "teleprogram start timeout=120\n"
+            "teleprogram wait failure timeout=120\n"
+            "rewind\n"
+            "teleprogram search Hole3 timeout=120\n"
+            "resume\n"
+            "teleprogram wait done timeout=200\n"
+            "teleprogram status\n"
+            "history\n");
+  Process ana(
+      harness.Command(link::Side::kOperator, {Bin("jig"), "--operator", "ana", "--domain", domain,
+                                              "--json", "--script", dir + "/ana.jig"}),
+      dir + "/ana.log", WithEnv(env(link::Side::kOperator)));
+  const auto status = ana.Wait(420s);
+  site.Signal(SIGINT);
+  ASSERT_TRUE(site.Wait(10s).has_value());
+  ASSERT_TRUE(status.has_value()) << ReadFile(dir + "/ana.log");
+  const std::string log = dir + "/ana.log";
+  ASSERT_EQ(*status, 0) << ReadFile(log) << ReadFile(dir + "/executor.log");
+  const auto tally = Results(log, "teleprogram status");
+  ASSERT_EQ(tally.size(), 1u) << ReadFile(log);
+  EXPECT_EQ(Field(tally[0], "done"), "true") << tally[0];
+  // Something was lost and sent again.
+  EXPECT_GT(std::stoi(Field(tally[0], "resends")), 0) << tally[0];
+  // Every command that ran at the site ran once: as many started as the history says ran.
+  const auto history = Results(log, "history");
+  ASSERT_EQ(history.size(), 1u) << ReadFile(log);
+  int ran = 0;
+  for (const auto& entry : history[0]["commands"]) {
+    const std::string st = entry.value("status", "");
+    ran += st == "executed" || st == "failed" ? 1 : 0;
+  }
+  const std::string counts = [&] {
+    const std::string text = ReadFile(dir + "/executor.log");
+    const auto at = text.find(" commands delivered, ");
+    const auto start = text.rfind('\n', at) + 1;
+    return text.substr(start, text.find('\n', at) - start);
+  }();
+  std::cout << counts << "; " << Field(tally[0], "resends") << " resends\n";
+  EXPECT_NE(counts.find(", " + std::to_string(ran) + " run"), std::string::npos)
+      << counts << " against " << ran << " executed or failed in the history";
   EXPECT_EQ(LineOf(dir + "/executor.log", "jig-executor: truth: "),
             "jig-executor: truth: Hole1 empty, Hole2 empty, Hole3 bolt in (0.0 mm out); socket "
             "carrying a bolt")

@@ -4,6 +4,7 @@
 #include <jig/dds/teleprog_command_conversion.h>
 #include <jig/dds/teleprog_sample_conversion.h>
 #include <jig/idl/teleprogPubSubTypes.h>
+#include <jig/teleprog/encoding.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -20,9 +21,9 @@ using namespace eprosima::fastdds::dds;
 
 namespace {
 
-// Commands, acknowledgements and control: reliable, each kept until taken (a lost one is
-// repaired at the heartbeat the participant's link sizing sets); the station waits for
-// the site before it sends, so nothing needs keeping for late joiners.
+// Control: reliable, each kept until taken (a lost one is repaired at the heartbeat the
+// participant's link sizing sets); the station waits for the site before it sends, so
+// nothing needs keeping for late joiners.
 template <typename Qos>
 Qos Reliable(Qos qos, std::int16_t id) {
   qos.reliability().kind = RELIABLE_RELIABILITY_QOS;
@@ -35,13 +36,17 @@ Qos Reliable(Qos qos, std::int16_t id) {
   return qos;
 }
 
-// Actual samples: the newest supersedes a lost one.
+// Commands, acknowledgements and site reports: best effort, so that no heartbeat or
+// ACKNACK crosses the link for them. A lost command is sent again by the station when
+// its acknowledgement does not come (the site is idempotent by id); a lost
+// acknowledgement is answered again at that duplicate. The depth keeps what the flow
+// controller has not sent yet, and what a listener has not taken.
 template <typename Qos>
 Qos Latest(Qos qos, std::int16_t id) {
   qos.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = VOLATILE_DURABILITY_QOS;
   qos.history().kind = KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
+  qos.history().depth = 32;
   qos.endpoint().user_defined_id = id;
   qos.data_sharing().off();
   return qos;
@@ -81,7 +86,7 @@ std::string Guid(const SampleInfo& info) {
 namespace {
 
 bool IsTeleprogTopic(const std::string& topic, bool* reliable) {
-  *reliable = topic != kTeleprogActualTopic;
+  *reliable = topic == kTeleprogControlTopic;
   if (topic == kTeleprogCommandsTopic || topic == kTeleprogControlTopic ||
       topic == kTeleprogAcksTopic || topic == kTeleprogActualTopic) {
     return true;
@@ -111,15 +116,15 @@ std::string TeleprogStaticXml(const std::vector<std::string>& operators) {
   const std::string sample = idl::TeleSampleMsgPubSubType().getName();
   std::string x = "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<staticdiscovery>\n";
   x += ParticipantXml(kTeleprogSiteName,
-                      {{false, ids::kSiteCommands, kTeleprogCommandsTopic, command, true},
+                      {{false, ids::kSiteCommands, kTeleprogCommandsTopic, command, false},
                        {false, ids::kSiteControl, kTeleprogControlTopic, control, true},
-                       {true, ids::kSiteAcks, kTeleprogAcksTopic, ack, true},
+                       {true, ids::kSiteAcks, kTeleprogAcksTopic, ack, false},
                        {true, ids::kSiteActual, kTeleprogActualTopic, sample, false}});
   for (const auto& name : operators) {
     x += ParticipantXml("jig:" + name,
-                        {{true, ids::kStationCommands, kTeleprogCommandsTopic, command, true},
+                        {{true, ids::kStationCommands, kTeleprogCommandsTopic, command, false},
                          {true, ids::kStationControl, kTeleprogControlTopic, control, true},
-                         {false, ids::kStationAcks, kTeleprogAcksTopic, ack, true},
+                         {false, ids::kStationAcks, kTeleprogAcksTopic, ack, false},
                          {false, ids::kStationActual, kTeleprogActualTopic, sample, false}});
   }
   return x + "</staticdiscovery>\n";
@@ -140,7 +145,7 @@ class TeleprogStationChannel::Listener : public DataReaderListener {
       } else {
         idl::TeleSampleMsg msg;
         while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-          if (info.valid_data && owner_->on_sample_) owner_->on_sample_(FromMsg(msg));
+          if (info.valid_data && owner_->on_report_) owner_->on_report_(FromMsg(msg));
         }
       }
     } catch (const std::exception& e) {
@@ -157,15 +162,15 @@ class TeleprogStationChannel::Listener : public DataReaderListener {
 
 TeleprogStationChannel::TeleprogStationChannel(
     Participant& participant, std::function<void(const teleprog::Ack&)> on_ack,
-    std::function<void(const teleprog::ActualSample&)> on_sample)
-    : participant_(participant), on_ack_(std::move(on_ack)), on_sample_(std::move(on_sample)) {
+    std::function<void(const teleprog::SiteReport&)> on_report)
+    : participant_(participant), on_ack_(std::move(on_ack)), on_report_(std::move(on_report)) {
   namespace ids = teleprog_ids;
   ack_listener_ = std::make_unique<Listener>(this, true);
   sample_listener_ = std::make_unique<Listener>(this, false);
   command_writer_.Open(participant_,
                        participant_.GetTopic(kTeleprogCommandsTopic,
                                              TypeSupport(new idl::TeleCommandMsgPubSubType())),
-                       Reliable(DATAWRITER_QOS_DEFAULT, ids::kStationCommands),
+                       Latest(DATAWRITER_QOS_DEFAULT, ids::kStationCommands),
                        "teleprogramming commands");
   control_writer_.Open(participant_,
                        participant_.GetTopic(kTeleprogControlTopic,
@@ -175,7 +180,7 @@ TeleprogStationChannel::TeleprogStationChannel(
   ack_reader_.Open(
       participant_,
       participant_.GetTopic(kTeleprogAcksTopic, TypeSupport(new idl::TeleAckMsgPubSubType())),
-      Reliable(DATAREADER_QOS_DEFAULT, ids::kStationAcks), ack_listener_.get(),
+      Latest(DATAREADER_QOS_DEFAULT, ids::kStationAcks), ack_listener_.get(),
       StatusMask::data_available(), "teleprogramming acknowledgements");
   sample_reader_.Open(
       participant_,
@@ -186,10 +191,15 @@ TeleprogStationChannel::TeleprogStationChannel(
 
 TeleprogStationChannel::~TeleprogStationChannel() = default;
 
-std::size_t TeleprogStationChannel::Send(const teleprog::Command& command) {
-  idl::TeleCommandMsg msg = ToMsg(command);
-  command_writer_.Write(&msg, "teleprogramming command " + std::to_string(command.id));
-  return SerializedSize(msg);
+std::size_t TeleprogStationChannel::Send(const std::vector<teleprog::Command>& commands) {
+  std::size_t bytes = 0;
+  for (const auto& batch : teleprog::SplitIntoBatches(commands)) {
+    idl::TeleCommandMsg msg = ToMsg(batch);
+    command_writer_.Write(&msg, "teleprogramming command " + std::to_string(batch.front().id));
+    bytes += SerializedSize(msg);
+    ++batches_;
+  }
+  return bytes;
 }
 
 void TeleprogStationChannel::Control(TeleprogControl control) {
@@ -223,7 +233,8 @@ class TeleprogSiteChannel::Listener : public DataReaderListener {
       if (commands_) {
         idl::TeleCommandMsg msg;
         while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-          if (info.valid_data && owner_->on_command_) owner_->on_command_(FromMsg(msg));
+          if (!info.valid_data || !owner_->on_command_) continue;
+          for (const auto& c : FromMsg(msg)) owner_->on_command_(c);
         }
       } else {
         idl::TeleControlMsg msg;
@@ -257,7 +268,7 @@ TeleprogSiteChannel::TeleprogSiteChannel(Participant& participant,
   ack_writer_.Open(
       participant_,
       participant_.GetTopic(kTeleprogAcksTopic, TypeSupport(new idl::TeleAckMsgPubSubType())),
-      Reliable(DATAWRITER_QOS_DEFAULT, ids::kSiteAcks), "teleprogramming acknowledgements");
+      Latest(DATAWRITER_QOS_DEFAULT, ids::kSiteAcks), "teleprogramming acknowledgements");
   sample_writer_.Open(
       participant_,
       participant_.GetTopic(kTeleprogActualTopic, TypeSupport(new idl::TeleSampleMsgPubSubType())),
@@ -265,7 +276,7 @@ TeleprogSiteChannel::TeleprogSiteChannel(Participant& participant,
   command_reader_.Open(participant_,
                        participant_.GetTopic(kTeleprogCommandsTopic,
                                              TypeSupport(new idl::TeleCommandMsgPubSubType())),
-                       Reliable(DATAREADER_QOS_DEFAULT, ids::kSiteCommands),
+                       Latest(DATAREADER_QOS_DEFAULT, ids::kSiteCommands),
                        command_listener_.get(), StatusMask::data_available(),
                        "teleprogramming commands");
   control_reader_.Open(participant_,
@@ -277,14 +288,16 @@ TeleprogSiteChannel::TeleprogSiteChannel(Participant& participant,
 
 TeleprogSiteChannel::~TeleprogSiteChannel() = default;
 
-void TeleprogSiteChannel::Send(const teleprog::Ack& ack) {
+std::size_t TeleprogSiteChannel::Send(const teleprog::Ack& ack) {
   idl::TeleAckMsg msg = ToMsg(ack);
   ack_writer_.Write(&msg, "teleprogramming acknowledgement");
+  return SerializedSize(msg);
 }
 
-void TeleprogSiteChannel::Send(const teleprog::ActualSample& sample) {
-  idl::TeleSampleMsg msg = ToMsg(sample);
+std::size_t TeleprogSiteChannel::Send(const teleprog::SiteReport& report) {
+  idl::TeleSampleMsg msg = ToMsg(report);
   sample_writer_.Write(&msg, "teleprogramming actual position");
+  return SerializedSize(msg);
 }
 
 int TeleprogSiteChannel::Stations() const {

@@ -4,14 +4,14 @@
 
 namespace jig::dds {
 
-idl::TeleCommandMsg ToMsg(const teleprog::Command& command) {
+idl::TeleCommandMsg ToMsg(const std::vector<teleprog::Command>& commands) {
   idl::TeleCommandMsg msg;
-  msg.bytes(teleprog::EncodeCommand(command));
+  msg.bytes(teleprog::EncodeCommandBatch(commands));
   return msg;
 }
 
-teleprog::Command FromMsg(const idl::TeleCommandMsg& msg) {
-  return teleprog::DecodeCommand(msg.bytes());
+std::vector<teleprog::Command> FromMsg(const idl::TeleCommandMsg& msg) {
+  return teleprog::DecodeCommandBatch(msg.bytes());
 }
 
 std::size_t SerializedSize(const idl::TeleCommandMsg& msg) {

@@ -4,14 +4,14 @@
 
 namespace jig::dds {
 
-idl::TeleSampleMsg ToMsg(const teleprog::ActualSample& sample) {
+idl::TeleSampleMsg ToMsg(const teleprog::SiteReport& report) {
   idl::TeleSampleMsg msg;
-  msg.bytes(teleprog::EncodeSample(sample));
+  msg.bytes(teleprog::EncodeSiteReport(report));
   return msg;
 }
 
-teleprog::ActualSample FromMsg(const idl::TeleSampleMsg& msg) {
-  return teleprog::DecodeSample(msg.bytes());
+teleprog::SiteReport FromMsg(const idl::TeleSampleMsg& msg) {
+  return teleprog::DecodeSiteReport(msg.bytes());
 }
 
 std::size_t SerializedSize(const idl::TeleSampleMsg& msg) {

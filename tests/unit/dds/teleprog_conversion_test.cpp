@@ -25,27 +25,26 @@ teleprog::Command Guarded() {
   return c;
 }
 
-TEST(TeleprogConversionTest, CommandRoundTripsAndItsPayloadIsSmall) {
+TEST(TeleprogConversionTest, CommandBatchRoundTripsAndItsPayloadIsSmall) {
   const teleprog::Command c = Guarded();
-  const idl::TeleCommandMsg msg = ToMsg(c);
-  EXPECT_EQ(msg.bytes(), teleprog::EncodeCommand(c));
-  const teleprog::Command back = FromMsg(msg);
-  EXPECT_EQ(back.id, c.id);
-  EXPECT_EQ(back.frame, c.frame);
-  EXPECT_EQ(back.type, c.type);
-  EXPECT_NEAR(back.contact.max, 0.046, 1e-4);
-  // 4 encapsulation + 4 sequence length + the encoding (51 bytes). On the wire the RTPS
-  // header (20), INFO_TS (12) and the DATA submessage header (24) come on top: 115 bytes.
-  EXPECT_EQ(SerializedSize(msg), 4u + 4 + 51);
-  teleprog::Command widest = c;
-  widest.frame = teleprog::LabelRef::Fixture("eleven_char");
-  widest.expect.gripper = {0.03, 0.04};
-  widest.verification = true;
-  EXPECT_EQ(SerializedSize(ToMsg(widest)), 4u + 4 + teleprog::kMaxCommandBytes);
-  EXPECT_LE(20 + 12 + 24 + SerializedSize(ToMsg(widest)), 128u);
+  const idl::TeleCommandMsg msg = ToMsg(std::vector<teleprog::Command>{c});
+  EXPECT_EQ(msg.bytes(), teleprog::EncodeCommandBatch({c}));
+  const std::vector<teleprog::Command> back = FromMsg(msg);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].id, c.id);
+  EXPECT_EQ(back[0].frame, c.frame);
+  EXPECT_EQ(back[0].type, c.type);
+  EXPECT_NEAR(back[0].contact.max, 0.046, 1e-4);
+  // 4 encapsulation + 4 sequence length + the batch: 6 header, 3 per command, the body (39).
+  EXPECT_EQ(SerializedSize(msg), 4u + 4 + 6 + 3 + 39);
+  // A second command in the same sample adds only its 3 bytes and its body.
+  teleprog::Command next = c;
+  next.id = 17;
+  next.seq = 17;
+  EXPECT_EQ(SerializedSize(ToMsg({c, next})), 4u + 4 + 6 + 2 * (3 + 39));
 }
 
-TEST(TeleprogConversionTest, AckAndSampleRoundTrip) {
+TEST(TeleprogConversionTest, AckAndSiteReportRoundTrip) {
   teleprog::Ack a;
   a.id = 16;
   a.status = teleprog::Ack::Status::kFailed;
@@ -61,20 +60,33 @@ TEST(TeleprogConversionTest, AckAndSampleRoundTrip) {
   EXPECT_TRUE(back.after.isApprox(a.after, 1e-6));
   EXPECT_EQ(SerializedSize(msg), 4u + 4 + teleprog::kAckBytes + 36);
 
-  teleprog::ActualSample s;
-  s.command = 16;
-  s.time_s = 12.5;
-  s.position = {0.95, 0, 0.34};
-  const teleprog::ActualSample sb = FromMsg(ToMsg(s));
-  EXPECT_EQ(sb.command, 16u);
-  EXPECT_DOUBLE_EQ(sb.time_s, 12.5);
-  EXPECT_LE(SerializedSize(ToMsg(s)), 4u + 4 + 28);
+  teleprog::SiteReport r;
+  r.sample.command = 16;
+  r.sample.time_s = 12.5;
+  r.sample.position = {0.95, 0, 0.34};
+  const teleprog::SiteReport plain = FromMsg(ToMsg(r));
+  EXPECT_EQ(plain.sample.command, 16u);
+  EXPECT_DOUBLE_EQ(plain.sample.time_s, 12.5);
+  EXPECT_FALSE(plain.has_acks);
+  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes + 1);  // padded to 4
+  r.MarkReceived(16);
+  teleprog::Ack done;
+  done.id = 15;
+  done.status = teleprog::Ack::Status::kExecuted;
+  done.actual = {0.95, 0, 0.36};
+  r.acks.push_back(done);
+  const teleprog::SiteReport acked = FromMsg(ToMsg(r));
+  EXPECT_TRUE(acked.Received(16));
+  ASSERT_EQ(acked.acks.size(), 1u);
+  EXPECT_EQ(acked.acks[0].id, 15u);
+  // The sample, 7 bytes of what arrived and an 11-byte record, padded to 4.
+  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes + 7 + 11 + 3);
 }
 
 TEST(TeleprogConversionTest, MalformedSamplesAreRefusedWithTheReason) {
   idl::TeleCommandMsg msg;
   msg.bytes({1, 0, 0, 0});
-  EXPECT_THROW_MESSAGE(FromMsg(msg), "command bytes: truncated at offset 4 (of 4)");
+  EXPECT_THROW_MESSAGE(FromMsg(msg), "command batch bytes: truncated at offset 4 (of 4)");
 }
 
 TEST(TeleprogConversionTest, ControlRoundTripsAndRefusesBadValues) {
@@ -111,6 +123,14 @@ TEST(TeleprogConversionTest, StaticDiscoveryDescribesTheSiteAndEachStation) {
   }
   EXPECT_EQ(endpoints, 8u);
   EXPECT_NE(xml.find("<topicName>jig/teleprog_actual</topicName>"), std::string::npos);
+  // Only the control topic is reliable (one writer, one reader): the rest is best effort,
+  // so no heartbeat or ACKNACK crosses the link for commands and their acknowledgements.
+  std::size_t reliable = 0;
+  for (std::size_t at = xml.find(">RELIABLE_RELIABILITY_QOS<"); at != std::string::npos;
+       at = xml.find(">RELIABLE_RELIABILITY_QOS<", at + 1)) {
+    ++reliable;
+  }
+  EXPECT_EQ(reliable, 2u);
 }
 
 }  // namespace

@@ -243,6 +243,7 @@ class Client {
   bool TeleprogramStop(Call& call);
   bool TeleprogramStatus(Call& call);
   bool TeleprogramMove(Call& call);
+  bool TeleprogramSearch(Call& call);
   bool TeleprogramWait(Call& call);
   bool History(Call& call);
   bool Rewind(Call& call);

@@ -32,7 +32,8 @@ double TeleprogSamplePeriod(const link::DdsSizing& sizing);
  * again and never run twice), run under compliant, guarded control on the simulated
  * bolting site with their expectations checked every cycle; a mismatch pauses the
  * site and the failure report goes back at once. Actual positions stream back every
- * `sample_period_s`. Resumes and fixture edits arrive on the control topic. Runs on
+ * `sample_period_s`, each with the acknowledgements since the one before
+ * (teleprog::SiteReport): which commands arrived, and each one's end. Resumes and fixture edits arrive on the control topic. Runs on
  * one thread (Run or Tick); the middleware only queues what arrives. */
 class TeleprogServer {
  public:
@@ -55,9 +56,17 @@ class TeleprogServer {
   /** The truth, one line: "Hole1 empty, Hole2 empty, Hole3 bolt in (0.0 mm out); socket
    * carrying". */
   std::string TruthText() const;
+  /** What went back about the commands: "12 acknowledgements in 9 of 40 site reports (141
+   * bytes added to the actual samples), 1 failure reports at once (76 bytes)". */
+  std::string AckText() const;
 
  private:
+  // Site reports that still carry the received mask after the last arrival (a lost one
+  // would otherwise leave the station waiting for its resend timeout).
+  static constexpr int kReceiptReports = 2;
   void Log(const std::string& line) const;
+  void Record(const teleprog::Ack& ack);
+  void SendReport();
 
   teleprog::BoltsSite site_;
   teleprog::RemoteExecutor remote_;
@@ -67,6 +76,10 @@ class TeleprogServer {
   std::deque<dds::TeleprogControl> controls_;  // from the middleware, under mutex_
   std::vector<std::uint32_t> seen_;            // ids delivered before (duplicates)
   std::size_t delivered_ = 0, duplicates_ = 0;
+  teleprog::SiteReport report_;  // what arrived, and the records not yet sent
+  int receipts_ = 0;
+  std::size_t reports_ = 0, ack_reports_ = 0, records_ = 0, ack_bytes_ = 0;
+  std::size_t failure_reports_ = 0, failure_bytes_ = 0;
   double next_sample_ = 0;
   long ticks_ = 0;
   dds::TeleprogSiteChannel channel_;  // last: its callbacks use the members above

@@ -33,8 +33,9 @@ constexpr std::int16_t kSiteAcks = 13;
 constexpr std::int16_t kSiteActual = 14;
 }  // namespace teleprog_ids
 
-/** The reader and writer QoS of teleprogramming topic `topic` (jig/teleprog_commands,
- * _control, _acks: reliable, kept until taken; jig/teleprog_actual: the latest sample),
+/** The reader and writer QoS of teleprogramming topic `topic` (jig/teleprog_control:
+ * reliable, kept until taken; jig/teleprog_commands, _acks, _actual: best effort, the
+ * station's resends and the site's idempotence by id making good what is lost),
  * without the user ids static discovery keys the channels' endpoints by (for the
  * recorder and the replayer). @throws std::invalid_argument for another topic. */
 eprosima::fastdds::dds::DataReaderQos TeleprogReaderQos(const std::string& topic);
@@ -48,21 +49,25 @@ inline constexpr const char* kTeleprogSiteName = "jig-executor";
  * for NAME in `operators`): the only endpoints that match under Discovery::kStatic. */
 std::string TeleprogStaticXml(const std::vector<std::string>& operators);
 
-/** The master station's end of teleprogramming: commands and control out, the remote
- * site's acknowledgements and actual samples in. The callbacks run on a middleware
+/** The master station's end of teleprogramming: commands (in batches) and control out,
+ * the remote site's failure reports and site reports (actual samples with the
+ * acknowledgements) in. The callbacks run on a middleware
  * thread, one at a time per topic; what they throw is logged, never passed to Fast DDS. */
 class TeleprogStationChannel {
  public:
   /** @throws std::runtime_error if Fast DDS refuses a reader or writer. */
   TeleprogStationChannel(Participant& participant, std::function<void(const teleprog::Ack&)> on_ack,
-                         std::function<void(const teleprog::ActualSample&)> on_sample);
+                         std::function<void(const teleprog::SiteReport&)> on_report);
   ~TeleprogStationChannel();
   TeleprogStationChannel(const TeleprogStationChannel&) = delete;
   TeleprogStationChannel& operator=(const TeleprogStationChannel&) = delete;
 
-  /** Sends `command`; returns the bytes of its serialized payload.
-   * @pre teleprog::Validate(command) passes. @throws std::runtime_error if the write fails. */
-  std::size_t Send(const teleprog::Command& command);
+  /** Sends `commands` (in id order) in as few samples as teleprog::SplitIntoBatches
+   * makes; returns the bytes of their serialized payloads.
+   * @pre teleprog::Validate passes for each. @throws std::runtime_error if a write fails. */
+  std::size_t Send(const std::vector<teleprog::Command>& commands);
+  /** Samples written on the commands topic. */
+  std::size_t batches() const { return batches_; }
   /** Sends `control` with the next control id. @throws as ToMsg, or if the write fails. */
   void Control(TeleprogControl control);
   /** Whether a remote site reads the commands and writes acknowledgements. */
@@ -74,15 +79,16 @@ class TeleprogStationChannel {
   class Listener;
   Participant& participant_;
   std::function<void(const teleprog::Ack&)> on_ack_;
-  std::function<void(const teleprog::ActualSample&)> on_sample_;
+  std::function<void(const teleprog::SiteReport&)> on_report_;
   std::uint32_t next_control_ = 1;
+  std::size_t batches_ = 0;
   std::unique_ptr<Listener> ack_listener_, sample_listener_;
   Writer command_writer_, control_writer_;
   Reader ack_reader_, sample_reader_;  // last: closed first
 };
 
-/** The remote site's end: commands and control in, acknowledgements and actual
- * samples out. Control messages are passed on once per id. Callbacks as above. */
+/** The remote site's end: commands (each of a batch in turn) and control in, failure
+ * reports and site reports out. Control messages are passed on once per id. Callbacks as above. */
 class TeleprogSiteChannel {
  public:
   /** @throws std::runtime_error if Fast DDS refuses a reader or writer. */
@@ -93,9 +99,10 @@ class TeleprogSiteChannel {
   TeleprogSiteChannel(const TeleprogSiteChannel&) = delete;
   TeleprogSiteChannel& operator=(const TeleprogSiteChannel&) = delete;
 
-  /** @throws std::runtime_error if the write fails. */
-  void Send(const teleprog::Ack& ack);
-  void Send(const teleprog::ActualSample& sample);
+  /** Returns the bytes of the serialized payload. @throws std::runtime_error if the
+   * write fails. */
+  std::size_t Send(const teleprog::Ack& ack);
+  std::size_t Send(const teleprog::SiteReport& report);
   /** Stations whose commands this site reads. */
   int Stations() const;
 

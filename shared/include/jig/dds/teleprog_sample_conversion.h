@@ -7,13 +7,13 @@
 
 namespace jig::dds {
 
-/** Topic jig/teleprog_actual: the robot's actual positions, best effort, the last
- * one kept (a newer sample supersedes a lost one), at the rate the link carries. */
+/** Topic jig/teleprog_actual: the robot's actual positions, best effort, at the rate the
+ * link carries, each with the acknowledgements since the one before (teleprog::SiteReport). */
 inline constexpr const char* kTeleprogActualTopic = "jig/teleprog_actual";
 
-idl::TeleSampleMsg ToMsg(const teleprog::ActualSample& sample);
-/** @throws std::invalid_argument "sample bytes: ..." for a malformed sample. */
-teleprog::ActualSample FromMsg(const idl::TeleSampleMsg& msg);
+idl::TeleSampleMsg ToMsg(const teleprog::SiteReport& report);
+/** @throws std::invalid_argument "site report bytes: ..." for a malformed sample. */
+teleprog::SiteReport FromMsg(const idl::TeleSampleMsg& msg);
 /** Bytes of the sample's serialized payload (CDR encapsulation included). */
 std::size_t SerializedSize(const idl::TeleSampleMsg& msg);
 
