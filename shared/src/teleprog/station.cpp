@@ -297,6 +297,74 @@ void Station::Override(std::uint32_t id, bool success) {
   e.overridden = true;
 }
 
+std::vector<Command> Station::Search(const std::string& name, const SearchOptions& o,
+                                     double t_s) {
+  if (!recovering_) {
+    throw std::invalid_argument("search: nothing to recover from (no failure was reported)");
+  }
+  const LabelRef frame = LabelRef::Fixture(name);
+  if (!labels_.Has(frame)) {
+    throw std::invalid_argument(fmt::format("search: no fixture '{}' (known: {})", name,
+                                            core::Join(labels_.Names())));
+  }
+  if (!(o.radius_m > 0) || !(o.step_m > 0) || o.step_m > o.radius_m) {
+    throw std::invalid_argument(
+        fmt::format("search: radius {} m and step {} m must be positive, the step at most the "
+                    "radius",
+                    core::FormatNumber(o.radius_m), core::FormatNumber(o.step_m)));
+  }
+  // The grid's points within the radius, nearest first (then by angle, for a fixed order);
+  // the feature itself is where the failed insertion was.
+  std::vector<Eigen::Vector2d> points;
+  const int n = static_cast<int>(std::floor(o.radius_m / o.step_m + 1e-9));
+  for (int i = -n; i <= n; ++i) {
+    for (int j = -n; j <= n; ++j) {
+      const Eigen::Vector2d p(i * o.step_m, j * o.step_m);
+      if ((i != 0 || j != 0) && p.norm() <= o.radius_m + 1e-9) points.push_back(p);
+    }
+  }
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const double da = a.norm(), db = b.norm();
+    if (std::abs(da - db) > 1e-9) return da < db;
+    return std::atan2(a.y(), a.x()) < std::atan2(b.y(), b.x());
+  });
+  const double depth = o.height_m - options_.bolt_length_m;
+  std::vector<Command> out;
+  std::vector<HistoryEntry> entries;
+  std::uint32_t id = next_id_;
+  std::uint16_t seq = next_seq_;
+  for (const auto& p : points) {
+    Command tap;
+    tap.id = id++;
+    tap.seq = seq++;
+    tap.type = CommandType::kTap;
+    tap.frame = frame;
+    tap.target = {p.x(), p.y(), o.height_m};
+    tap.direction = -Eigen::Vector3d::UnitZ();
+    tap.contact = Range{std::max(0.0, depth - o.tolerance_m), depth + o.tolerance_m};
+    tap.expect.contact = Expectations::Contact::kMake;
+    for (auto& r : tap.expect.force) {
+      r = Range{-options_.segmenter.contact_force_n, options_.segmenter.contact_force_n};
+    }
+    tap.expect.duration_s = o.tap_s;
+    tap.verification = true;
+    Validate(tap);
+    HistoryEntry e;
+    e.command = tap;
+    e.search = true;
+    e.generated_s = t_s;
+    e.commanded = labels_.ToWorld(frame, tap.target);
+    e.before = model_;
+    e.after = model_;
+    entries.push_back(std::move(e));
+    out.push_back(tap);
+  }
+  next_id_ = id;
+  next_seq_ = seq;
+  for (auto& e : entries) history_.push_back(std::move(e));
+  return out;
+}
+
 std::uint16_t Station::Resume(double t_s) {
   recovering_ = false;
   tap_due_ = 0;

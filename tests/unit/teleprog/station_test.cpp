@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <jig/teleprog/bolts_task.h>
+#include <jig/teleprog/remote_site.h>
 #include <jig/teleprog/station.h>
 
 #include "support/expect_throw_message.h"
@@ -245,6 +247,90 @@ TEST(StationConservativenessTest, TapsAreInsertedByLevel) {
   EXPECT_THROW_MESSAGE(station.SetConservativeness(3),
                        "conservativeness must be 0, 1 or 2 (got 3)");
   EXPECT_EQ(station.conservativeness(), 0);
+}
+
+// The recovery of the missed hole: the station's search taps around Hole3 run on the
+// true site (Hole3 8 mm from the model); the tap over the hole fails deeper than the
+// box top, and the site's report says where the hole is.
+TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
+  const BoltsLayout layout = DefaultBoltsLayout();
+  StationOptions options;
+  options.bolt_length_m = layout.site.bolt_length;
+  Station station(layout.Labels(), options);
+  HandSample s;
+  s.position = {0.95, 0, 0.36};
+  s.facts = {kSocketHasBolt};
+  station.Start(s);
+  const std::size_t before = station.history().size();
+  EXPECT_THROW_MESSAGE(station.Search("Hole3", {}, 1.0),
+                       "search: nothing to recover from (no failure was reported)");
+  // The insertion fails: the bolt stands on the box top.
+  Command insert;
+  insert.type = CommandType::kGuardedMove;
+  insert.frame = LabelRef::Fixture("Hole3");
+  insert.target = {0, 0, 0.06};
+  insert.direction = {0, 0, -1};
+  insert.contact = {0.034, 0.046};
+  insert.expect.contact = Expectations::Contact::kMake;
+  insert = station.Add(insert, 1.0);
+  Ack fail;
+  fail.id = insert.id;
+  fail.status = Ack::Status::kFailed;
+  fail.detection.kind = ErrorKind::kEarlyContact;
+  fail.state = BehaviourState::kInserting;
+  ASSERT_TRUE(station.OnAck(fail, 11.0));
+  const std::size_t with_insert = station.history().size();
+  EXPECT_EQ(with_insert, before + 1);
+  EXPECT_THROW_MESSAGE(station.Search("Hole9", {}, 12.0),
+                       "search: no fixture 'Hole9' (known: world, fixture:Hole1, fixture:Hole2, "
+                       "fixture:Hole3)");
+  SearchOptions wide;
+  wide.step_m = 0.02;
+  EXPECT_THROW_MESSAGE(station.Search("Hole3", wide, 12.0),
+                       "search: radius 0.01 m and step 0.02 m must be positive, the step at most "
+                       "the radius");
+  EXPECT_EQ(station.history().size(), with_insert);  // nothing changed
+
+  const std::vector<Command> taps = station.Search("Hole3", {}, 12.0);
+  // Every 4 mm within 10 mm, the feature itself left out: 4 at 4 mm, 4 at 5.7, 4 at 8, 8 at 8.9.
+  ASSERT_EQ(taps.size(), 20u);
+  EXPECT_EQ(taps.front().seq, insert.seq + 1);
+  EXPECT_NEAR(taps.front().target.head<2>().norm(), 0.004, 1e-12);
+  EXPECT_NEAR(taps.back().target.head<2>().norm(), std::hypot(0.008, 0.004), 1e-12);
+  EXPECT_TRUE(station.recovering());
+  EXPECT_TRUE(station.history().back().search);
+
+  // The taps on the true site, the bolt carried above where the model has Hole3.
+  BoltsSite site(layout.TrueHoles(), layout.site);
+  site.Place({0.95, 0, 0.36}, true);
+  RemoteExecutor remote(&site);
+  for (const auto& h : layout.holes) {
+    remote.SetFeature(h.name, Eigen::Isometry3d(Eigen::Translation3d(h.position)));
+  }
+  for (const Command& c : taps) remote.Submit(c);
+  std::vector<Ack> acks;
+  for (int i = 0; i < 60000 && !remote.paused() && !remote.idle(); ++i) {
+    remote.Step();
+    for (const Ack& a : remote.TakeAcks()) acks.push_back(a);
+  }
+  ASSERT_TRUE(remote.paused());
+  ASSERT_FALSE(acks.empty());
+  const Ack& found = acks.back();
+  ASSERT_EQ(found.status, Ack::Status::kFailed);
+  EXPECT_EQ(found.detection.kind, ErrorKind::kNoContact);
+  // The tap 8 mm along +x: where the hole truly is.
+  const Command& tap = station.Find(found.id).command;
+  EXPECT_NEAR(tap.target.x(), 0.008, 1e-12);
+  EXPECT_NEAR(tap.target.y(), 0, 1e-12);
+  EXPECT_NEAR(found.after.x(), layout.TrueHoles()[2].position.x(), 0.003);
+  EXPECT_NEAR(found.after.y(), layout.TrueHoles()[2].position.y(), 0.003);
+  for (std::size_t i = 0; i + 1 < acks.size(); ++i) {
+    EXPECT_EQ(acks[i].status, Ack::Status::kExecuted) << acks[i].id;
+    station.OnAck(acks[i], 20.0);
+  }
+  EXPECT_TRUE(station.OnAck(found, 21.0));
+  EXPECT_EQ(*station.failed(), found.id);
+  EXPECT_EQ(station.history().back().status, HistoryEntry::Status::kWithdrawn);
 }
 
 }  // namespace

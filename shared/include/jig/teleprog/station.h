@@ -41,6 +41,7 @@ struct HistoryEntry {
   ModelState before, after;
   std::vector<std::pair<std::string, bool>> changes;  ///< facts it changed, holds afterwards
   bool overridden = false;
+  bool search = false;         ///< a tap of Station::Search (its failure is a find)
   std::optional<Ack> failure;  ///< the remote site's report
   HistoryEntry();
 };
@@ -58,6 +59,18 @@ struct StationOptions {
   Eigen::Vector3d tap_offset{0.05, 0, 0.06};
   double bolt_length_m = 0.03;  ///< what a bolt in the socket adds to a tap's reach
   double tap_tolerance_m = 0.008;
+  double tap_s = 1.0;
+};
+
+/** A search for a hole with the carried bolt (Station::Search): taps on a square grid
+ * around where the model has the hole, nearest first. */
+struct SearchOptions {
+  double radius_m = 0.01;  ///< how far from the model's position
+  /** Grid pitch: at most the site's capture of a bolt by a hole (3 mm) times sqrt(2), so
+   * that no hole within the radius falls between the taps. */
+  double step_m = 0.004;
+  double height_m = 0.06;      ///< each tap starts this far above the feature
+  double tolerance_m = 0.006;  ///< on the box top's depth
   double tap_s = 1.0;
 };
 
@@ -115,6 +128,18 @@ class Station {
    * @throws std::invalid_argument "no command 42 in the history (commands 1 to
    *         17)" or "command 12 was withdrawn: it never ran". */
   void Override(std::uint32_t id, bool success);
+  /** While recovering: a search for fixture feature `name` (a hole) with the bolt the
+   * socket carries: a tap at each point of a grid around the feature, nearest first,
+   * each expecting the box top (the bolt's length below the socket). The first tap over
+   * the hole goes deeper, fails ("no contact within ...") and pauses the site, which
+   * reports where the tool is: the hole. The taps after it are then withdrawn as after
+   * any failure. Returns the taps to send; the station stays recovering, and the remote
+   * site must accept them (a resume from the first one's sequence number).
+   * @throws std::invalid_argument "search: nothing to recover from (no failure was
+   *         reported)", "search: no fixture 'X' (known: ...)", or for a radius or step
+   *         that is not positive. Nothing changes when it throws. */
+  std::vector<Command> Search(const std::string& name, const SearchOptions& options, double t_s);
+
   /** Leaves recovery; the hand continues from the model's state. Returns the
    * sequence number from which the remote site accepts commands again. */
   std::uint16_t Resume(double t_s);
