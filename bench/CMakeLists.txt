@@ -53,14 +53,19 @@ if(TARGET jig::guidance)
   add_executable(jig-bench-guidance guidance_main.cpp)
   target_link_libraries(jig-bench-guidance PRIVATE jig_bench_util jig::guidance jig::core)
 endif()
+# scripts/bench teleprogramming: the bolting task across the real acoustic link
+# (teleprogramming_link_main.cpp); --modelled runs the simulated-time model, which also
+# builds without DDS.
 if(TARGET jig::teleprog)
-  add_executable(jig-bench-teleprogramming teleprogramming_main.cpp)
-  target_link_libraries(jig-bench-teleprogramming PRIVATE jig_bench_util jig::teleprog jig::link
-                        jig::core nlohmann_json::nlohmann_json)
+  add_executable(jig-bench-teleprogramming-model teleprogramming_model_main.cpp)
+  target_link_libraries(jig-bench-teleprogramming-model PRIVATE jig_bench_util jig::teleprog
+                        jig::link jig::core nlohmann_json::nlohmann_json)
 endif()
 if(TARGET jig-executor AND TARGET jig)
-  add_executable(jig-bench-teleprog-link teleprog_link_main.cpp)
-  target_link_libraries(jig-bench-teleprog-link PRIVATE jig_bench_util jig_bench_link jig::link jig::core
-                        nlohmann_json::nlohmann_json)
-  add_dependencies(jig-bench-teleprog-link jig jig-executor)
+  add_executable(jig-bench-teleprogramming teleprogramming_link_main.cpp)
+  target_link_libraries(jig-bench-teleprogramming PRIVATE jig_bench_util jig_bench_link jig::link
+                        jig::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(jig-bench-teleprogramming PRIVATE
+                             JIG_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  add_dependencies(jig-bench-teleprogramming jig jig-executor jig-bench-teleprogramming-model)
 endif()

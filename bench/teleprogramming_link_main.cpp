@@ -1,11 +1,14 @@
-// scripts/bench teleprog-link: teleprogramming's minimal process set across the
-// acoustic link (10 kbit/s, 5 s each way, 1 % loss), every process real: the remote
-// site (jig-executor --teleprog) on the robot side and one station (jig) on the
-// operator side. Per discovery configuration: how long the station takes to match the
-// site and the bytes that took, then the bytes per second crossing the link idle; then
-// the bolting task with the cheapest one: task time, the insertion error detected and
-// recovered, bytes per command on the wire. Bytes are IP packets as the link's delay
-// line delivers them; the last line is the summary.
+// scripts/bench teleprogramming: the bolting task (remove two bolts, insert one, one hole
+// 8 mm from where the model has it) across the REAL acoustic link (10 kbit/s, 5 s each
+// way, 1 % loss; jig-link's namespaces), every process real: the remote site
+// (jig-executor --teleprog) on the robot side and one station (jig playing the bolts
+// scenario's playbook) on the operator side, done two ways in the same run:
+// teleprogramming and move-and-wait (the operator moves, then waits for the robot's state
+// before the next move). Bytes per command are measured on the wire: the datagrams of the
+// commands topic as the station's UDP transport counts them (IP and UDP headers included),
+// the failure reports' datagrams, and the bytes the acknowledgements add to the actual
+// positions the site streams anyway. --modelled runs the simulated-time model instead;
+// --discovery compares discovery configurations first. The last line is the summary.
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/subprocess.h>
@@ -15,6 +18,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -34,14 +39,21 @@ using jig::link::Side;
 using Json = nlohmann::ordered_json;
 
 constexpr const char* kDescription =
-    "Runs the remote site of teleprogramming (jig-executor --teleprog) on the robot side\n"
-    "and one station (jig) on the operator side of the acoustic link (jig-link's\n"
-    "namespaces; needs root) and measures, per discovery configuration (simple, lean,\n"
-    "static: JIG_DDS_DISCOVERY): match_s (the station's participant to both directions\n"
-    "matched), match_bytes (both directions until then), idle_bytes_per_s (both\n"
-    "directions, after settling). Then the bolting task with the cheapest: task_s,\n"
-    "errors_detected, commands, bytes_per_command (the command datagrams captured by the\n"
-    "link, over the commands sent) and link_use (the busier direction over its capacity).";
+    "Runs the bolting task by teleprogramming and by move-and-wait across the real acoustic\n"
+    "link (jig-link's namespaces; needs root): the remote site (jig-executor --teleprog) on\n"
+    "the robot side, one station (jig, the bolts scenario's playbook) on the operator side,\n"
+    "static discovery.\n"
+    "Summary fields: teleprogramming_s, move_and_wait_s (task time of each way, from the\n"
+    "start of the hand to the station hearing the last command's end), speedup (their\n"
+    "ratio), link_use (the busier direction's bytes, everything the link carried, over its\n"
+    "capacity during the teleprogrammed task), bytes_per_command (teleprogrammed: the\n"
+    "command datagrams on the wire with IP and UDP headers, resends included, plus the\n"
+    "failure reports' datagrams and the bytes acknowledgements added to the actual\n"
+    "positions, over the commands), errors_injected, errors_detected, detection_commands\n"
+    "(commands the robot ran after the faulty one up to the one that detected it).\n"
+    "--modelled: the simulated-time model instead (jig-bench-teleprogramming-model).\n"
+    "--discovery MODE...: first, per discovery configuration, match_s, match_bytes and\n"
+    "idle_bytes_per_s.";
 
 std::vector<Json> JsonLines(const std::string& log) {
   std::vector<Json> out;
@@ -144,44 +156,133 @@ Json Discovery(const std::string& discovery, const std::string& dir, const std::
           {"idle_s", idle_s}};
 }
 
-Json Task(const std::string& discovery, const std::string& dir, const std::string& bin,
+// The wire bytes the site's log reports for `topic` ("jig-executor: wire bytes: T tx N rx
+// M; ..."), sent (`tx`) or received.
+std::uint64_t SiteWire(const std::string& log, const std::string& topic, bool tx) {
+  const std::string text = jig::bench::ReadFile(log);
+  const auto line = text.find("jig-executor: wire bytes:");
+  if (line == std::string::npos) return 0;
+  const auto at = text.find(" " + topic + " tx ", line);
+  if (at == std::string::npos || at > text.find('\n', line)) return 0;
+  std::istringstream in(text.substr(at + topic.size() + 5));
+  std::uint64_t t = 0, r = 0;
+  std::string word;
+  in >> t >> word >> r;
+  return tx ? t : r;
+}
+
+// A number of the site's acknowledgement line: what precedes `after` in it.
+std::uint64_t SiteAckFigure(const std::string& log, const std::string& after) {
+  const std::string text = jig::bench::ReadFile(log);
+  const auto line = text.find(" acknowledgements in ");
+  if (line == std::string::npos) return 0;
+  const auto end = text.find('\n', line);
+  const auto at = text.find(after, line);
+  if (at == std::string::npos || at > end) return 0;
+  const auto start = text.find_last_of(" (", at - 1) + 1;
+  return std::stoull(text.substr(start, at - start));
+}
+
+// The playbook of the bolts scenario, waiting for the site first, in `mode`.
+std::string Playbook(const std::string& mode) {
+  const std::string path = std::string(JIG_CONFIG_DIR) + "/scenarios/bolts/playbook.jig";
+  std::istringstream in(jig::bench::ReadFile(path));
+  std::string out = "teleprogram connect timeout=300\n";
+  bool started = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("teleprogram start", 0) == 0) {
+      line += " mode=" + mode;
+      started = true;
+    } else if (line.rfind("teleprogram wait", 0) == 0) {
+      // Move-and-wait takes a round trip per step: the playbook's timeouts are for teleprogramming.
+      line += " timeout=900";
+    }
+    out += line + "\n";
+  }
+  if (!started) throw std::runtime_error(path + ": no 'teleprogram start' line");
+  return out;
+}
+
+Json Task(const std::string& mode, const std::string& dir, const std::string& bin,
           const std::string& domain) {
-  Run run = StartSite(discovery, dir, bin, domain);
-  StartStation(run, discovery, dir, bin, domain,
-               "teleprogram connect timeout=300\n"
-               "teleprogram start\n"
-               "teleprogram wait failure timeout=120\n"
-               "rewind\n"
-               "teleprogram move Hole3 0.008 0 0\n"
-               "resume\n"
-               "teleprogram wait done timeout=300\n"
-               "teleprogram status\n");
+  Run run = StartSite("static", dir, bin, domain);
   const std::uint64_t up0 = Bytes(*run.link, Side::kRobot);
   const std::uint64_t down0 = Bytes(*run.link, Side::kOperator);
-  jig::bench::WaitFor([&] { return run.station->Exited(); }, std::chrono::seconds(800),
-                      "the task (" + dir + "/ana.log)", std::chrono::milliseconds(200));
+  StartStation(run, "static", dir, bin, domain, Playbook(mode));
+  const auto started = Clock::now();
+  long last_said = 0;
+  jig::bench::WaitFor(
+      [&] {
+        const long s = static_cast<long>(
+            std::chrono::duration<double>(Clock::now() - started).count());
+        if (s / 30 > last_said) {
+          last_said = s / 30;
+          std::cerr << "teleprogramming: " << mode << " running for " << s << " s\n";
+        }
+        return run.station->Exited();
+      },
+      std::chrono::seconds(1500), "the task (" + dir + "/ana.log)", std::chrono::milliseconds(200));
   const Json status = Result(dir + "/ana.log", "teleprogram status");
+  const Json history = Result(dir + "/ana.log", "history");
   run.site->Stop();
-  if (!status.is_object()) {
-    throw std::runtime_error("the bolting task did not end: " + jig::bench::Tail(dir + "/ana.log"));
+  if (!status.is_object() || !status.value("done", false)) {
+    throw std::runtime_error("the bolting task (" + mode +
+                             ") did not end: " + jig::bench::Tail(dir + "/ana.log"));
   }
+  const std::string site_log = dir + "/executor.log";
   const double task_s = status.value("elapsed_s", 0.0);
   const double up = Bytes(*run.link, Side::kRobot) - up0;
   const double down = Bytes(*run.link, Side::kOperator) - down0;
   const double capacity = 1e4 / 8 * task_s;
   const std::string truth = [&] {
-    const std::string text = jig::bench::ReadFile(dir + "/executor.log");
+    const std::string text = jig::bench::ReadFile(site_log);
     const auto at = text.find("jig-executor: truth: ");
     return at == std::string::npos ? std::string()
                                    : text.substr(at + 21, text.find('\n', at) - at - 21);
   }();
-  return {{"discovery", discovery},
+  const int commands = status.value("commands", 0);
+  const std::uint64_t command_wire = status.value("command_wire_bytes", std::uint64_t{0});
+  const std::uint64_t failure_wire = SiteWire(site_log, "jig/teleprog_acks", true);
+  const std::uint64_t ack_added = SiteAckFigure(site_log, " bytes added");
+  // The commands topic's heartbeats and ACKNACKs, were there any (best effort: none).
+  const std::uint64_t command_control = SiteWire(site_log, "jig/teleprog_commands", true);
+  const double per_command =
+      commands > 0 ? double(command_wire + failure_wire + ack_added + command_control) / commands
+                   : 0;
+  // Commands the robot ran after the faulty one, up to the one that detected it: the faulty
+  // one is the failed one unless that was a verification (then the tool_on before it).
+  int detection = 0;
+  if (history.is_object()) {
+    const Json& entries = history["commands"];
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      if (entries[i].value("status", "") != "failed" || entries[i].value("overridden", false)) {
+        continue;
+      }
+      if (!entries[i].value("verification", false)) continue;
+      for (std::size_t j = i; j-- > 0;) {
+        if (entries[j].value("type", "") == "tool_on") break;
+        const std::string st = entries[j].value("status", "");
+        detection += st == "executed" ? 1 : 0;
+      }
+      detection += 1;
+    }
+  }
+  return {{"mode", mode},
           {"task_s", jig::bench::RoundTo(task_s, 2)},
           {"done", status.value("done", false)},
           {"errors_detected", status.value("errors_detected", 0)},
-          {"commands", status.value("commands", 0)},
+          {"commands", commands},
           {"sent", status.value("sent", 0)},
+          {"resends", status.value("resends", 0)},
+          {"batches", status.value("batches", 0)},
           {"payload_bytes", status.value("payload_bytes", 0)},
+          {"command_wire_bytes", command_wire},
+          {"failure_report_wire_bytes", failure_wire},
+          {"ack_bytes_in_samples", ack_added},
+          {"command_control_wire_bytes", command_control},
+          {"control_wire_bytes", status.value("control_wire_bytes", std::uint64_t{0})},
+          {"bytes_per_command", jig::bench::RoundTo(per_command, 1)},
+          {"detection_commands", detection},
           {"to_robot_bytes", up},
           {"to_operator_bytes", down},
           {"link_use", capacity > 0 ? jig::bench::RoundTo(std::max(up, down) / capacity, 3) : 0},
@@ -189,57 +290,80 @@ Json Task(const std::string& discovery, const std::string& dir, const std::strin
 }
 
 int Main(int argc, char** argv) {
-  std::vector<std::string> modes = {"simple", "lean", "static"};
-  double settle_s = 20, idle_s = 60;
-  bool task = true;
-  int domain = 219;
-  CLI::App app(kDescription, "jig-bench-teleprog-link");
-  app.add_option("--discovery", modes, "the configurations to compare (default all three)")
-      ->type_name("MODE ...")
-      ->check(CLI::IsMember({"simple", "lean", "static"}));
-  app.add_option("--settle", settle_s, "seconds after matching before the idle window (default 20)")
-      ->check(CLI::Range(0.0, 600.0));
-  app.add_option("--idle", idle_s, "seconds of the idle window (default 60)")
-      ->check(CLI::Range(1.0, 3600.0));
-  app.add_flag("!--no-task", task, "skip the bolting task");
-  jig::core::AddDomainOption(app, &domain, false)->description("DDS domain id (default 219)");
-  if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
-  if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
-    std::cerr << "jig-bench-teleprog-link: the acoustic link needs network namespaces: " << why
+  // The simulated-time model has its own options: everything after --modelled is its.
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) != "--modelled") continue;
+    const std::string model = jig::core::ExecutableDir() + "/jig-bench-teleprogramming-model";
+    std::vector<char*> args = {const_cast<char*>(model.c_str())};
+    for (int j = i + 1; j < argc; ++j) args.push_back(argv[j]);
+    args.push_back(nullptr);
+    execv(model.c_str(), args.data());
+    std::cerr << "jig-bench-teleprogramming: cannot run " << model << ": " << std::strerror(errno)
               << "\n";
     return 1;
   }
+  std::vector<std::string> modes;
+  double settle_s = 20, idle_s = 60;
+  bool modelled = false;
+  bool wait_way = true;
+  int domain = 220;
+  CLI::App app(kDescription, "jig-bench-teleprogramming");
+  app.add_flag("--modelled", modelled,
+               "run the simulated-time model instead (its options follow; --modelled --help)");
+  app.add_option("--discovery", modes,
+                 "first compare these discovery configurations (simple, lean, static)")
+      ->type_name("MODE ...")
+      ->check(CLI::IsMember({"simple", "lean", "static"}));
+  app.add_option("--settle", settle_s,
+                 "--discovery: seconds after matching before the idle window (default 20)")
+      ->check(CLI::Range(0.0, 600.0));
+  app.add_option("--idle", idle_s, "--discovery: seconds of the idle window (default 60)")
+      ->check(CLI::Range(1.0, 3600.0));
+  app.add_flag("!--no-move-and-wait", wait_way, "teleprogramming only (no speedup then)");
+  jig::core::AddDomainOption(app, &domain, false)->description("DDS domain id (default 220)");
+  if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
+  if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
+    std::cerr << "jig-bench-teleprogramming: the acoustic link needs network namespaces: " << why
+              << " (--modelled runs the simulated-time model without them)\n";
+    return 1;
+  }
   const std::string bin = jig::core::ExecutableDir();
-  jig::bench::TempDir dir("jig-bench-teleprog-link");
+  jig::bench::TempDir dir("jig-bench-teleprogramming");
   const std::string d = std::to_string(domain);
-  Json summary = {{"type", "summary"}};
-  std::string cheapest;
-  double cheapest_rate = -1;
+  Json summary = {{"type", "summary"}, {"link", "acoustic"}, {"measured", "real link"}};
   for (const auto& mode : modes) {
     const std::string sub = dir.path() + "/" + mode;
     std::filesystem::create_directories(sub);
-    std::cerr << "teleprog-link: " << mode << " discovery\n";
+    std::cerr << "teleprogramming: " << mode << " discovery\n";
     const Json line = Discovery(mode, sub, bin, d, settle_s, idle_s);
     std::cout << line.dump() << std::endl;
     summary[mode + "_match_s"] = line["match_s"];
     summary[mode + "_idle_bytes_per_s"] = line["idle_bytes_per_s"];
-    const double rate = line["idle_bytes_per_s"].get<double>();
-    if (cheapest_rate < 0 || rate < cheapest_rate) {
-      cheapest_rate = rate;
-      cheapest = mode;
-    }
   }
-  summary["cheapest"] = cheapest;
-  if (task) {
-    const std::string sub = dir.path() + "/task";
+  std::vector<std::string> ways = {"teleprogram"};
+  if (wait_way) ways.push_back("move-and-wait");
+  Json tele, wait;
+  for (const auto& way : ways) {
+    const std::string sub = dir.path() + "/" + way;
     std::filesystem::create_directories(sub);
-    std::cerr << "teleprog-link: the bolting task over " << cheapest << " discovery\n";
-    Json line = Task(cheapest, sub, bin, d);
+    std::cerr << "teleprogramming: the bolting task, " << way << "\n";
+    Json line = Task(way, sub, bin, d);
     std::cout << line.dump() << std::endl;
-    for (const char* key : {"task_s", "errors_detected", "commands", "link_use"}) {
-      summary[key] = line[key];
-    }
+    (way == "teleprogram" ? tele : wait) = line;
   }
+  const double tp = tele["task_s"].get<double>();
+  summary["teleprogramming_s"] = tele["task_s"];
+  if (wait.is_object()) {
+    summary["move_and_wait_s"] = wait["task_s"];
+    summary["speedup"] = tp > 0 ? jig::bench::RoundTo(wait["task_s"].get<double>() / tp, 2) : 0;
+  }
+  summary["link_use"] = tele["link_use"];
+  summary["bytes_per_command"] = tele["bytes_per_command"];
+  summary["errors_injected"] = 1;
+  summary["errors_detected"] = tele["errors_detected"];
+  summary["detection_commands"] = tele["detection_commands"];
+  summary["commands"] = tele["commands"];
+  summary["resends"] = tele["resends"];
   std::cout << summary.dump() << std::endl;
   return 0;
 }
@@ -247,5 +371,5 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return jig::bench::RunMain("jig-bench-teleprog-link", Main, argc, argv);
+  return jig::bench::RunMain("jig-bench-teleprogramming", Main, argc, argv);
 }

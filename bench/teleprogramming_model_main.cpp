@@ -1,4 +1,4 @@
-// jig-bench-teleprogramming: the bolting task (remove two bolts, insert one, one
+// jig-bench-teleprogramming-model (scripts/bench teleprogramming --modelled): the bolting task (remove two bolts, insert one, one
 // hole 8 mm from where the model has it) done two ways with the same simulated
 // operator hand, in the same run: teleprogramming (symbolic commands streamed
 // while the station's model runs ahead, errors detected at the remote site) and
@@ -70,7 +70,7 @@ int Main(int argc, char** argv) {
   CLI::App app(
       "The bolting task over the acoustic link, teleprogrammed and move-and-wait, with the same "
       "simulated operator hand; then what each conservativeness level costs and catches.",
-      "jig-bench-teleprogramming");
+      "jig-bench-teleprogramming-model");
   app.footer(kFooter);
   app.add_option("--runs", runs, "runs each way, one loss pattern (seed) each (default 5)")
       ->check(CLI::Range(1, 1000))
@@ -154,5 +154,5 @@ int Main(int argc, char** argv) {
 }  // namespace jig::bench
 
 int main(int argc, char** argv) {
-  return jig::bench::RunMain("jig-bench-teleprogramming", jig::bench::Main, argc, argv);
+  return jig::bench::RunMain("jig-bench-teleprogramming-model", jig::bench::Main, argc, argv);
 }
