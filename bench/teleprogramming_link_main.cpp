@@ -19,8 +19,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -213,8 +213,8 @@ Json Task(const std::string& mode, const std::string& dir, const std::string& bi
   long last_said = 0;
   jig::bench::WaitFor(
       [&] {
-        const long s = static_cast<long>(
-            std::chrono::duration<double>(Clock::now() - started).count());
+        const long s =
+            static_cast<long>(std::chrono::duration<double>(Clock::now() - started).count());
         if (s / 30 > last_said) {
           last_said = s / 30;
           std::cerr << "teleprogramming: " << mode << " running for " << s << " s\n";

@@ -1,10 +1,10 @@
-// jig-bench-teleprogramming-model (scripts/bench teleprogramming --modelled): the bolting task (remove two bolts, insert one, one
-// hole 8 mm from where the model has it) done two ways with the same simulated
-// operator hand, in the same run: teleprogramming (symbolic commands streamed
-// while the station's model runs ahead, errors detected at the remote site) and
-// move-and-wait (the operator moves, then waits for the robot's state before the
-// next move). Then the cost and catch of each conservativeness level with a seized
-// bolt injected as well. JSON lines on stdout, the last one a summary.
+// jig-bench-teleprogramming-model (scripts/bench teleprogramming --modelled): the bolting task
+// (remove two bolts, insert one, one hole 8 mm from where the model has it) done two ways with the
+// same simulated operator hand, in the same run: teleprogramming (symbolic commands streamed while
+// the station's model runs ahead, errors detected at the remote site) and move-and-wait (the
+// operator moves, then waits for the robot's state before the next move). Then the cost and catch
+// of each conservativeness level with a seized bolt injected as well. JSON lines on stdout, the
+// last one a summary.
 
 #include <jig/core/cli.h>
 #include <jig/link/profile.h>

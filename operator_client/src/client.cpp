@@ -145,7 +145,8 @@ const std::vector<Client::Command>& Client::Commands() {
       {"wait fact", "wait fact NAME true|false [timeout=S]",
        "Waits until fact NAME is set to that value (by any operator). Default timeout 10 s.",
        &Client::WaitFact, Needs::kSession},
-      {"teleprogram start", "teleprogram start [conservativeness=0|1|2] [mode=teleprogram|move-and-wait] [timeout=S]",
+      {"teleprogram start",
+       "teleprogram start [conservativeness=0|1|2] [mode=teleprogram|move-and-wait] [timeout=S]",
        "Teleprogramming of the subsea bolting task: waits for the remote site (jig-executor "
        "--teleprog; default 60 s), then the simulated hand works the playbook in the station's "
        "model and the station sends symbolic commands on line, running ahead of the robot. "

@@ -97,8 +97,7 @@ bool Client::TeleprogramStart(Call& call) {
   if (cmd.options.count("mode")) {
     const std::string& mode = cmd.options["mode"];
     if (mode != "teleprogram" && mode != "move-and-wait") {
-      throw std::invalid_argument("mode must be teleprogram or move-and-wait (got '" + mode +
-                                  "')");
+      throw std::invalid_argument("mode must be teleprogram or move-and-wait (got '" + mode + "')");
     }
     move_and_wait = mode == "move-and-wait";
   }

@@ -156,16 +156,15 @@ void TeleprogSession::OnAckLocked(const teleprog::Ack& ack, double t) {
       f.position = MoveFixtureLocked(search_hole_, f.offset);
     }
     found_ = f;
-    printer_.JsonEvent(
-        {{"event", "teleprogram found"},
-         {"fixture", search_hole_},
-         {"tap", ack.id},
-         {"position", {f.position.x(), f.position.y(), f.position.z()}},
-         {"offset", {f.offset.x(), f.offset.y(), f.offset.z()}},
-         {"at_s", t}},
-        fmt::format("* tap {} found {} {:.1f} mm {:+.1f} {:+.1f} from the model", ack.id,
-                    search_hole_, f.offset.norm() * 1000, f.offset.x() * 1000,
-                    f.offset.y() * 1000));
+    printer_.JsonEvent({{"event", "teleprogram found"},
+                        {"fixture", search_hole_},
+                        {"tap", ack.id},
+                        {"position", {f.position.x(), f.position.y(), f.position.z()}},
+                        {"offset", {f.offset.x(), f.offset.y(), f.offset.z()}},
+                        {"at_s", t}},
+                       fmt::format("* tap {} found {} {:.1f} mm {:+.1f} {:+.1f} from the model",
+                                   ack.id, search_hole_, f.offset.norm() * 1000,
+                                   f.offset.x() * 1000, f.offset.y() * 1000));
     changed_.notify_all();
     return;
   }
@@ -360,8 +359,8 @@ TeleprogSession::Found TeleprogSession::Search(const std::string& name,
     return true;
   };
   if (!changed_.wait_for(lock, timeout, ended) && !ended()) {
-    throw std::runtime_error(fmt::format("the search for {} did not end within {} s", name,
-                                         timeout.count() / 1000.0));
+    throw std::runtime_error(
+        fmt::format("the search for {} did not end within {} s", name, timeout.count() / 1000.0));
   }
   if (!found_) {
     throw std::runtime_error(fmt::format("no hole found within {:.0f} mm of {} ({} taps ran)",

@@ -79,8 +79,8 @@ class TeleprogSession {
 
   /** What a search found. */
   struct Found {
-    std::uint32_t tap = 0;                             ///< the tap that went into the hole
-    int taps = 0;                                      ///< taps of the search
+    std::uint32_t tap = 0;                               ///< the tap that went into the hole
+    int taps = 0;                                        ///< taps of the search
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the hole's new position, m
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();    ///< from where the model had it
   };
@@ -112,7 +112,7 @@ class TeleprogSession {
   teleprog::Station station_;
   teleprog::ModelHand hand_;
   std::map<std::uint32_t, int> phase_of_;
-  std::optional<int> redo_phase_;    // set by an override to failure during recovery
+  std::optional<int> redo_phase_;  // set by an override to failure during recovery
   dds::Participant& participant_;
   teleprog::Outbox outbox_;
   bool move_and_wait_ = false;
@@ -120,7 +120,7 @@ class TeleprogSession {
   std::string search_hole_;
   std::vector<std::uint32_t> search_taps_;
   std::optional<Found> found_;
-  std::vector<teleprog::Ack> acks_;  // from the middleware, under mutex_
+  std::vector<teleprog::Ack> acks_;            // from the middleware, under mutex_
   std::vector<teleprog::SiteReport> reports_;  // from the middleware, under mutex_
   std::optional<teleprog::ActualSample> last_sample_;
   TeleprogTally tally_;

@@ -276,9 +276,8 @@ TeleprogSiteChannel::TeleprogSiteChannel(Participant& participant,
   command_reader_.Open(participant_,
                        participant_.GetTopic(kTeleprogCommandsTopic,
                                              TypeSupport(new idl::TeleCommandMsgPubSubType())),
-                       Latest(DATAREADER_QOS_DEFAULT, ids::kSiteCommands),
-                       command_listener_.get(), StatusMask::data_available(),
-                       "teleprogramming commands");
+                       Latest(DATAREADER_QOS_DEFAULT, ids::kSiteCommands), command_listener_.get(),
+                       StatusMask::data_available(), "teleprogramming commands");
   control_reader_.Open(participant_,
                        participant_.GetTopic(kTeleprogControlTopic,
                                              TypeSupport(new idl::TeleControlMsgPubSubType())),

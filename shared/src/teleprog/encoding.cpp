@@ -269,9 +269,8 @@ std::vector<std::uint8_t> EncodeCommandBatch(const std::vector<Command>& command
           c.id, c.seq, id, seq));
     }
     if (std::max(std::abs(c.target.minCoeff()), std::abs(c.target.maxCoeff())) > kMaxTargetM) {
-      throw std::invalid_argument(
-          fmt::format("command batch: command {}'s target is over {} m from its label", c.id,
-                      kMaxTargetM));
+      throw std::invalid_argument(fmt::format(
+          "command batch: command {}'s target is over {} m from its label", c.id, kMaxTargetM));
     }
     Writer body;
     PutBody(body, c, true);
@@ -506,9 +505,9 @@ void SiteReport::MarkReceived(std::uint32_t id) {
   has_acks = true;
   if (id > received_top) {
     const std::uint32_t shift = id - received_top;
-    const std::uint32_t mask =
-        shift > 16 ? 0 : ((static_cast<std::uint32_t>(received_mask) << shift) |
-                          (received_top > 0 ? 1u << (shift - 1) : 0u));
+    const std::uint32_t mask = shift > 16 ? 0
+                                          : ((static_cast<std::uint32_t>(received_mask) << shift) |
+                                             (received_top > 0 ? 1u << (shift - 1) : 0u));
     received_mask = static_cast<std::uint16_t>(mask);
     received_top = id;
   } else if (id < received_top && received_top - id <= 16) {

@@ -297,15 +297,14 @@ void Station::Override(std::uint32_t id, bool success) {
   e.overridden = true;
 }
 
-std::vector<Command> Station::Search(const std::string& name, const SearchOptions& o,
-                                     double t_s) {
+std::vector<Command> Station::Search(const std::string& name, const SearchOptions& o, double t_s) {
   if (!recovering_) {
     throw std::invalid_argument("search: nothing to recover from (no failure was reported)");
   }
   const LabelRef frame = LabelRef::Fixture(name);
   if (!labels_.Has(frame)) {
-    throw std::invalid_argument(fmt::format("search: no fixture '{}' (known: {})", name,
-                                            core::Join(labels_.Names())));
+    throw std::invalid_argument(
+        fmt::format("search: no fixture '{}' (known: {})", name, core::Join(labels_.Names())));
   }
   if (!(o.radius_m > 0) || !(o.step_m > 0) || o.step_m > o.radius_m) {
     throw std::invalid_argument(

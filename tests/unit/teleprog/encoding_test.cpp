@@ -273,7 +273,8 @@ TEST(EncodingTest, ASiteReportCarriesWhatArrivedAndTheRecordsSinceTheLastOne) {
   EXPECT_EQ(back.acks[1].state, BehaviourState::kInserting);
   auto bad = bytes;
   bad[kSampleBytes + 7 + 4] = 9;
-  EXPECT_THROW_MESSAGE(DecodeSiteReport(bad), "site report bytes: unknown status 9 at offset 38 (of 86)");
+  EXPECT_THROW_MESSAGE(DecodeSiteReport(bad),
+                       "site report bytes: unknown status 9 at offset 38 (of 86)");
 }
 
 }  // namespace

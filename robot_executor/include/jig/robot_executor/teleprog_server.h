@@ -33,8 +33,9 @@ double TeleprogSamplePeriod(const link::DdsSizing& sizing);
  * bolting site with their expectations checked every cycle; a mismatch pauses the
  * site and the failure report goes back at once. Actual positions stream back every
  * `sample_period_s`, each with the acknowledgements since the one before
- * (teleprog::SiteReport): which commands arrived, and each one's end. Resumes and fixture edits arrive on the control topic. Runs on
- * one thread (Run or Tick); the middleware only queues what arrives. */
+ * (teleprog::SiteReport): which commands arrived, and each one's end. Resumes and fixture edits
+ * arrive on the control topic. Runs on one thread (Run or Tick); the middleware only queues what
+ * arrives. */
 class TeleprogServer {
  public:
   /** The site's truth is `layout.TrueHoles()`; its fixture features are the model's
