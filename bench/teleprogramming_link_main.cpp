@@ -194,7 +194,10 @@ std::string Playbook(const std::string& mode) {
       line += " mode=" + mode;
       started = true;
     } else if (line.rfind("teleprogram wait", 0) == 0) {
-      // Move-and-wait takes a round trip per step: the playbook's timeouts are for teleprogramming.
+      // Move-and-wait takes a round trip per step: the playbook's timeouts are for
+      // teleprogramming.
+      const auto at = line.find(" timeout=");
+      if (at != std::string::npos) line = line.substr(0, at);
       line += " timeout=900";
     }
     out += line + "\n";
