@@ -261,7 +261,8 @@ Json Task(const std::string& mode, const std::string& dir, const std::string& bi
       if (entries[i].value("status", "") != "failed" || entries[i].value("overridden", false)) {
         continue;
       }
-      if (!entries[i].value("verification", false)) continue;
+      // A search's tap fails when it finds the hole: that is no error caught.
+      if (!entries[i].value("verification", false) || entries[i].value("search", false)) continue;
       for (std::size_t j = i; j-- > 0;) {
         if (entries[j].value("type", "") == "tool_on") break;
         const std::string st = entries[j].value("status", "");
