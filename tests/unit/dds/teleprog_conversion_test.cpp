@@ -68,7 +68,7 @@ TEST(TeleprogConversionTest, AckAndSiteReportRoundTrip) {
   EXPECT_EQ(plain.sample.command, 16u);
   EXPECT_DOUBLE_EQ(plain.sample.time_s, 12.5);
   EXPECT_FALSE(plain.has_acks);
-  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes + 1);  // padded to 4
+  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes);
   r.MarkReceived(16);
   teleprog::Ack done;
   done.id = 15;
@@ -79,8 +79,8 @@ TEST(TeleprogConversionTest, AckAndSiteReportRoundTrip) {
   EXPECT_TRUE(acked.Received(16));
   ASSERT_EQ(acked.acks.size(), 1u);
   EXPECT_EQ(acked.acks[0].id, 15u);
-  // The sample, 7 bytes of what arrived and an 11-byte record, padded to 4.
-  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes + 7 + 11 + 3);
+  // The sample, 7 bytes of what arrived and an 11-byte record.
+  EXPECT_EQ(SerializedSize(ToMsg(r)), 4u + 4 + teleprog::kSampleBytes + 7 + 11);
 }
 
 TEST(TeleprogConversionTest, MalformedSamplesAreRefusedWithTheReason) {
