@@ -136,7 +136,17 @@ void TeleprogSession::OnAckLocked(const teleprog::Ack& ack, double t) {
   if (!outbox_.OnAck(ack, t)) return;
   ++tally_.acks;
   changed_.notify_all();
-  if (!station_.OnAck(ack, t)) return;
+  bool failed = false;
+  try {
+    failed = station_.OnAck(ack, t);
+  } catch (const std::exception& e) {
+    // A report the history cannot take (a wind-back past a command that ran) is said,
+    // never thrown out of the station's thread.
+    printer_.JsonEvent({{"event", "teleprogram error"}, {"command", ack.id}, {"error", e.what()}},
+                       fmt::format("* command {}: {}", ack.id, e.what()));
+    return;
+  }
+  if (!failed) return;
   // Wound back: the commands after the failing one will never need to arrive.
   for (const auto& e : station_.history()) {
     if (e.status == teleprog::HistoryEntry::Status::kWithdrawn) outbox_.Forget(e.command.id);

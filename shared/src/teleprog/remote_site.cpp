@@ -171,6 +171,7 @@ Ack RemoteExecutor::Submit(const Command& c) {
 
 void RemoteExecutor::Resume(std::uint16_t seq) {
   accept_from_ = seq;
+  expected_seq_ = seq;
   resumed_once_ = true;
   paused_ = false;
   for (auto it = queue_.begin(); it != queue_.end();) {
@@ -230,6 +231,7 @@ BehaviourState RemoteExecutor::StateFor(const Command& c) const {
 void RemoteExecutor::StartNext() {
   current_ = queue_.front();
   queue_.pop_front();
+  expected_seq_ = static_cast<std::uint16_t>(current_.seq + 1);
   ++started_count_;
   running_ = true;
   before_ = site_->tool();
@@ -311,7 +313,9 @@ void RemoteExecutor::Finish(bool ok, const Detection& detection) {
 
 void RemoteExecutor::Step() {
   const ComplianceOptions& k = site_->compliance();
-  if (!running_ && !paused_ && !queue_.empty()) StartNext();
+  // In sequence order with no gap: over a lossy link a later command can arrive before an
+  // earlier one's resend, and must wait for it.
+  if (!running_ && !paused_ && !queue_.empty() && queue_.front().seq == expected_seq_) StartNext();
   if (!running_) {
     site_->Step(ref_, Eigen::Vector3d::Zero());
     return;

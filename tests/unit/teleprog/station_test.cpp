@@ -307,6 +307,7 @@ TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
   for (const auto& h : layout.holes) {
     remote.SetFeature(h.name, Eigen::Isometry3d(Eigen::Translation3d(h.position)));
   }
+  remote.Resume(taps.front().seq);  // as the station's session does before the taps
   for (const Command& c : taps) remote.Submit(c);
   std::vector<Ack> acks;
   for (int i = 0; i < 60000 && !remote.paused() && !remote.idle(); ++i) {

@@ -166,6 +166,7 @@ class RemoteExecutor {
   bool paused_ = false;
   bool resumed_once_ = false;
   std::uint16_t accept_from_ = 0;
+  std::uint16_t expected_seq_ = 1;  // the next command to run (the station's first is 1)
   std::size_t started_count_ = 0;
   // The running command.
   bool running_ = false;
