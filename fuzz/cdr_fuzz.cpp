@@ -149,7 +149,10 @@ const std::vector<Entry>& Entries() {
           "plan_result", [](const idl::PlanResultMsg& m) { dds::FromMsg(m); }, {}),
       Make<idl::TeleCommandMsgPubSubType, idl::TeleCommandMsg>(
           "teleprog_command",
-          [](const idl::TeleCommandMsg& m) { teleprog::Validate(dds::FromMsg(m)); }, {}),
+          [](const idl::TeleCommandMsg& m) {
+            for (const auto& command : dds::FromMsg(m)) teleprog::Validate(command);
+          },
+          {}),
       Make<idl::TeleAckMsgPubSubType, idl::TeleAckMsg>(
           "teleprog_ack", [](const idl::TeleAckMsg& m) { dds::FromMsg(m); }, {}),
       Make<idl::TeleSampleMsgPubSubType, idl::TeleSampleMsg>(

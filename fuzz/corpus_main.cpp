@@ -15,8 +15,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 extern "C" __attribute__((weak)) int LLVMFuzzerInitialize(int* argc, char*** argv);
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::cerr << "usage: " << argv[0] << " FILE|DIR...  (feeds each file to the fuzz target)\n";
+  const std::string name = std::filesystem::path(argv[0]).filename().string();
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    (argc < 2 ? std::cerr : std::cout)
+        << "Usage: " << name << " FILE|DIR...\n"
+        << "Feeds each file (each file of each DIR) to this fuzz target's parser once,\n"
+        << "without libFuzzer; fails if the parser crashes. scripts/fuzz runs the fuzzer.\n";
     return argc < 2 ? 2 : 0;
   }
   if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
