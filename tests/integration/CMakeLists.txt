@@ -112,6 +112,6 @@ jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 229 integration 6
 # each way (its script gives up after 210 s).
 jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 230 "integration;link" 400
   TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError)
-# The same with 15 % of the packets lost (TeleprogTest.ALostCommandIsSentAgain...) is not
-# registered yet: its one run found the site running a command before an earlier lost one
-# arrived; the site now waits for the gap, but the test has not run again since.
+# The same with 15 % of the packets lost: lost commands are sent again, duplicates run once.
+jig_add_dds_tests(jig_teleprog_dds_tests TeleprogTest Teleprog 219 "integration;link" 400
+  ALostCommandIsSentAgainAndADuplicateNeverRunsTwiceAcrossALossyLink)
