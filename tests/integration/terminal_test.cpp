@@ -263,8 +263,19 @@ TEST(IntegrationTest, TheInteractiveClientCompletesShowsRemoteEditsAndHandlesCtr
   ASSERT_TRUE(pty.ReadUntil(prompt, 5s)) << pty.output().substr(idle_at);
   EXPECT_LT(std::chrono::steady_clock::now() - stopped_from, 5s);
   EXPECT_TRUE(pty.Running()) << pty.output();
+  const std::size_t list_at = pty.output().size();
   pty.Type("fixture list\r");
   ASSERT_TRUE(pty.ReadUntil("RightValve", 10s)) << pty.output();
+  // Keys typed while the command's output ends and the line editor takes the terminal
+  // back can be lost with the mode change: wait for the prompt and one redraw of it,
+  // which the editor's key loop makes.
+  ASSERT_TRUE(pty.ReadUntil(
+      [&](const std::string& all) {
+        const std::size_t first = all.find(prompt, all.find("RightValve", list_at));
+        return first != std::string::npos && all.find(prompt, first + 1) != std::string::npos;
+      },
+      10s))
+      << pty.output().substr(list_at);
 
   // Two Ctrl-Cs in a row: the first drops the line, the second leaves, cleanly.
   pty.Type("fixture");
