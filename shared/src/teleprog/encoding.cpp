@@ -121,6 +121,35 @@ double FromU16(std::uint16_t v, double scale) {
   return v == 65535 ? std::numeric_limits<double>::infinity() : v / scale;
 }
 
+// A failed command's detection, behavioural state and cause, as an ack and a site
+// report's record both carry them: 1 kind, 1 axis and sign, 4 value, 4 expected, 1 state,
+// 1 cause.
+void PutFailure(Writer& w, const Ack& a) {
+  w.U8(static_cast<std::uint8_t>(a.detection.kind));
+  w.U8(static_cast<std::uint8_t>(a.detection.axis | (a.detection.sign < 0 ? 0x80 : 0)));
+  w.F32(a.detection.value);
+  w.F32(std::isfinite(a.detection.expected) ? a.detection.expected : 0.0);
+  w.U8(static_cast<std::uint8_t>(a.state));
+  w.U8(a.cause);
+}
+void GetFailure(Reader& r, Ack* out) {
+  Ack& a = *out;
+  const std::size_t kind_at = r.at();
+  const std::uint8_t kind = r.U8();
+  if (kind > 8) r.Fail(kind_at, fmt::format("unknown error kind {}", kind));
+  a.detection.kind = static_cast<ErrorKind>(kind);
+  const std::uint8_t axis = r.U8();
+  a.detection.axis = axis & 0x3;
+  a.detection.sign = (axis & 0x80) ? -1 : 1;
+  a.detection.value = r.F32();
+  a.detection.expected = r.F32();
+  const std::size_t state_at = r.at();
+  const std::uint8_t state = r.U8();
+  if (state > 8) r.Fail(state_at, fmt::format("unknown behavioural state {}", state));
+  a.state = static_cast<BehaviourState>(state);
+  a.cause = r.U8();
+}
+
 }  // namespace
 
 namespace {
@@ -351,12 +380,7 @@ std::vector<std::uint8_t> EncodeAck(const Ack& a) {
                                    0xFFFF));
   if (a.has_contact) w.Vec(a.contact);
   if (failure) {
-    w.U8(static_cast<std::uint8_t>(a.detection.kind));
-    w.U8(static_cast<std::uint8_t>(a.detection.axis | (a.detection.sign < 0 ? 0x80 : 0)));
-    w.F32(a.detection.value);
-    w.F32(std::isfinite(a.detection.expected) ? a.detection.expected : 0.0);
-    w.U8(static_cast<std::uint8_t>(a.state));
-    w.U8(a.cause);
+    PutFailure(w, a);
     w.Vec(a.before);
     w.Vec(a.after);
   }
@@ -377,20 +401,7 @@ Ack DecodeAck(const std::vector<std::uint8_t>& bytes) {
   a.has_contact = flags & kAckHasContact;
   if (a.has_contact) a.contact = r.Vec();
   if (flags & kAckHasFailure) {
-    const std::size_t kind_at = r.at();
-    const std::uint8_t kind = r.U8();
-    if (kind > 8) r.Fail(kind_at, fmt::format("unknown error kind {}", kind));
-    a.detection.kind = static_cast<ErrorKind>(kind);
-    const std::uint8_t axis = r.U8();
-    a.detection.axis = axis & 0x3;
-    a.detection.sign = (axis & 0x80) ? -1 : 1;
-    a.detection.value = r.F32();
-    a.detection.expected = r.F32();
-    const std::size_t state_at = r.at();
-    const std::uint8_t state = r.U8();
-    if (state > 8) r.Fail(state_at, fmt::format("unknown behavioural state {}", state));
-    a.state = static_cast<BehaviourState>(state);
-    a.cause = r.U8();
+    GetFailure(r, &a);
     a.before = r.Vec();
     a.after = r.Vec();
   }
@@ -447,12 +458,7 @@ void PutRecord(Writer& w, const Ack& a) {
   PutPosition(w, a.actual);
   if (a.has_contact) PutPosition(w, a.contact);
   if (failure) {
-    w.U8(static_cast<std::uint8_t>(a.detection.kind));
-    w.U8(static_cast<std::uint8_t>(a.detection.axis | (a.detection.sign < 0 ? 0x80 : 0)));
-    w.F32(a.detection.value);
-    w.F32(std::isfinite(a.detection.expected) ? a.detection.expected : 0.0);
-    w.U8(static_cast<std::uint8_t>(a.state));
-    w.U8(a.cause);
+    PutFailure(w, a);
     PutPosition(w, a.before);
     PutPosition(w, a.after);
   }
@@ -472,20 +478,7 @@ Ack GetRecord(Reader& r) {
   a.has_contact = status & kRecordContact;
   if (a.has_contact) a.contact = GetPosition(r);
   if (status & kRecordFailure) {
-    const std::size_t kind_at = r.at();
-    const std::uint8_t kind = r.U8();
-    if (kind > 8) r.Fail(kind_at, fmt::format("unknown error kind {}", kind));
-    a.detection.kind = static_cast<ErrorKind>(kind);
-    const std::uint8_t axis = r.U8();
-    a.detection.axis = axis & 0x3;
-    a.detection.sign = (axis & 0x80) ? -1 : 1;
-    a.detection.value = r.F32();
-    a.detection.expected = r.F32();
-    const std::size_t state_at = r.at();
-    const std::uint8_t state = r.U8();
-    if (state > 8) r.Fail(state_at, fmt::format("unknown behavioural state {}", state));
-    a.state = static_cast<BehaviourState>(state);
-    a.cause = r.U8();
+    GetFailure(r, &a);
     a.before = GetPosition(r);
     a.after = GetPosition(r);
   }
