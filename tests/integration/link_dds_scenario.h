@@ -11,19 +11,11 @@
 #include <map>
 #include <string>
 
+#include "link_namespaces.h"
+
 namespace jig::link {
 
-inline jig::core::SubprocessOptions WithEnv(std::map<std::string, std::string> env) {
-  jig::core::SubprocessOptions options;
-  options.env = std::move(env);
-  return options;
-}
-
-#define SKIP_WITHOUT_NAMESPACES()                                                     \
-  do {                                                                                \
-    const std::string why = NamespacesUnavailable();                                  \
-    if (!why.empty()) GTEST_SKIP() << "skipped: no network namespaces here: " << why; \
-  } while (0)
+using jig::testing::WithEnv;
 
 // The real services on the robot side, two operators' clients on either side of a
 // drc-bad link (100 kbit/s, 1 s one way), shaped below DDS: a fixture edit arrives one

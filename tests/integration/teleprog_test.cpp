@@ -10,25 +10,17 @@
 #include <signal.h>
 
 #include <chrono>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
+
+#include "link_namespaces.h"
 
 namespace jig::testing {
 namespace {
 
 using namespace std::chrono_literals;
-
-#define SKIP_WITHOUT_NAMESPACES()                                                     \
-  do {                                                                                \
-    const std::string why = link::NamespacesUnavailable();                            \
-    if (!why.empty()) GTEST_SKIP() << "skipped: no network namespaces here: " << why; \
-  } while (0)
-
-core::SubprocessOptions WithEnv(std::map<std::string, std::string> env) {
-  core::SubprocessOptions options;
-  options.env = std::move(env);
-  return options;
-}
 
 // The line of `log` that starts with `prefix`, "" when there is none.
 std::string LineOf(const std::string& log, const std::string& prefix) {
@@ -37,6 +29,51 @@ std::string LineOf(const std::string& log, const std::string& prefix) {
   if (at == std::string::npos) return "";
   return text.substr(at, text.find('\n', at) - at);
 }
+
+// The remote site (jig-executor --teleprog) on the robot side of a shaped acoustic link,
+// static discovery, ana its one operator; `loss` replaces the profile's loss when given.
+struct AcousticSite {
+  explicit AcousticSite(const std::string& dir, std::optional<double> loss = std::nullopt)
+      : dir(dir),
+        harness(Options(loss)),
+        domain(std::to_string(TestDomain())),
+        site(harness.Command(link::Side::kRobot,
+                             {Bin("jig-executor"), "--domain", domain, "--teleprog"}),
+             dir + "/executor.log", WithEnv(Env(link::Side::kRobot))) {}
+  static link::HarnessOptions Options(std::optional<double> loss) {
+    link::HarnessOptions options;
+    options.profile = link::FindLinkProfile("acoustic");
+    if (loss) options.profile.states[0].loss = *loss;
+    options.tag = "tp" + std::to_string(TestDomain());
+    return options;
+  }
+  std::map<std::string, std::string> Env(link::Side side) const {
+    auto e = harness.Environment(side);
+    e["JIG_DDS_DISCOVERY"] = "static";
+    e["JIG_TELEPROG_OPERATORS"] = "ana";
+    return e;
+  }
+  // Runs ana's station on the operator side with `script` (written to ana.jig, logged to
+  // ana.log), then stops the site (site_stopped says whether it left in 10 s). Ana's exit
+  // status, or none if she did not finish within `timeout`.
+  std::optional<int> Station(const std::string& script, std::chrono::seconds timeout) {
+    WriteFile(dir + "/ana.jig", script);
+    Process ana(
+        harness.Command(link::Side::kOperator, {Bin("jig"), "--operator", "ana", "--domain", domain,
+                                                "--json", "--script", dir + "/ana.jig"}),
+        dir + "/ana.log", WithEnv(Env(link::Side::kOperator)));
+    const auto status = ana.Wait(timeout);
+    site.Signal(SIGINT);
+    site_stopped = site.Wait(10s).has_value();
+    return status;
+  }
+
+  std::string dir;
+  link::LinkHarness harness;
+  std::string domain;
+  Process site;
+  bool site_stopped = false;
+};
 
 // A station in this process, talking to a real jig-executor over loopback: the same
 // command delivered twice is acknowledged twice and runs once.
@@ -121,38 +158,20 @@ TEST(TeleprogTest, ADuplicateCommandDeliveryNeverMovesTheRobotTwice) {
 TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("teleprog_acoustic");
-  link::HarnessOptions options;
-  options.profile = link::FindLinkProfile("acoustic");
-  options.tag = "tp" + std::to_string(TestDomain());
-  link::LinkHarness harness(options);
-  auto env = [&](link::Side side) {
-    auto e = harness.Environment(side);
-    e["JIG_DDS_DISCOVERY"] = "static";
-    e["JIG_TELEPROG_OPERATORS"] = "ana";
-    return e;
-  };
-  const std::string domain = std::to_string(TestDomain());
-  Process site(
-      harness.Command(link::Side::kRobot, {Bin("jig-executor"), "--domain", domain, "--teleprog"}),
-      dir + "/executor.log", WithEnv(env(link::Side::kRobot)));
+  AcousticSite run(dir);
   ASSERT_TRUE(WaitForText(dir + "/executor.log", "jig-executor: ready", 30s))
       << ReadFile(dir + "/executor.log");
-  WriteFile(dir + "/ana.jig",
-            "teleprogram start timeout=60\n"
-            "teleprogram wait failure timeout=60\n"
-            "rewind\n"
-            "teleprogram search Hole3 timeout=120\n"
-            "resume\n"
-            "teleprogram wait done timeout=90\n"
-            "teleprogram status\n"
-            "history\n");
-  Process ana(
-      harness.Command(link::Side::kOperator, {Bin("jig"), "--operator", "ana", "--domain", domain,
-                                              "--json", "--script", dir + "/ana.jig"}),
-      dir + "/ana.log", WithEnv(env(link::Side::kOperator)));
-  const auto status = ana.Wait(240s);
-  site.Signal(SIGINT);
-  ASSERT_TRUE(site.Wait(10s).has_value());
+  const auto status = run.Station(
+      "teleprogram start timeout=60\n"
+      "teleprogram wait failure timeout=60\n"
+      "rewind\n"
+      "teleprogram search Hole3 timeout=120\n"
+      "resume\n"
+      "teleprogram wait done timeout=90\n"
+      "teleprogram status\n"
+      "history\n",
+      240s);
+  ASSERT_TRUE(run.site_stopped);
   ASSERT_TRUE(status.has_value()) << ReadFile(dir + "/ana.log");
   const std::string log = dir + "/ana.log";
   EXPECT_EQ(*status, 0) << ReadFile(log) << ReadFile(dir + "/executor.log");
@@ -191,39 +210,20 @@ TEST(TeleprogTest, TheBoltsTaskAcrossTheAcousticLinkDetectsAndRecoversTheError) 
 TEST(TeleprogTest, ALostCommandIsSentAgainAndADuplicateNeverRunsTwiceAcrossALossyLink) {
   SKIP_WITHOUT_NAMESPACES();
   const std::string dir = TestDir("teleprog_lossy");
-  link::HarnessOptions options;
-  options.profile = link::FindLinkProfile("acoustic");
-  options.profile.states[0].loss = 0.15;
-  options.tag = "tp" + std::to_string(TestDomain());
-  link::LinkHarness harness(options);
-  auto env = [&](link::Side side) {
-    auto e = harness.Environment(side);
-    e["JIG_DDS_DISCOVERY"] = "static";
-    e["JIG_TELEPROG_OPERATORS"] = "ana";
-    return e;
-  };
-  const std::string domain = std::to_string(TestDomain());
-  Process site(
-      harness.Command(link::Side::kRobot, {Bin("jig-executor"), "--domain", domain, "--teleprog"}),
-      dir + "/executor.log", WithEnv(env(link::Side::kRobot)));
+  AcousticSite run(dir, 0.15);
   ASSERT_TRUE(WaitForText(dir + "/executor.log", "jig-executor: ready", 30s))
       << ReadFile(dir + "/executor.log");
-  WriteFile(dir + "/ana.jig",
-            "teleprogram start timeout=120\n"
-            "teleprogram wait failure timeout=120\n"
-            "rewind\n"
-            "teleprogram search Hole3 timeout=120\n"
-            "resume\n"
-            "teleprogram wait done timeout=200\n"
-            "teleprogram status\n"
-            "history\n");
-  Process ana(
-      harness.Command(link::Side::kOperator, {Bin("jig"), "--operator", "ana", "--domain", domain,
-                                              "--json", "--script", dir + "/ana.jig"}),
-      dir + "/ana.log", WithEnv(env(link::Side::kOperator)));
-  const auto status = ana.Wait(420s);
-  site.Signal(SIGINT);
-  ASSERT_TRUE(site.Wait(10s).has_value());
+  const auto status = run.Station(
+      "teleprogram start timeout=120\n"
+      "teleprogram wait failure timeout=120\n"
+      "rewind\n"
+      "teleprogram search Hole3 timeout=120\n"
+      "resume\n"
+      "teleprogram wait done timeout=200\n"
+      "teleprogram status\n"
+      "history\n",
+      420s);
+  ASSERT_TRUE(run.site_stopped);
   ASSERT_TRUE(status.has_value()) << ReadFile(dir + "/ana.log");
   const std::string log = dir + "/ana.log";
   ASSERT_EQ(*status, 0) << ReadFile(log) << ReadFile(dir + "/executor.log");
