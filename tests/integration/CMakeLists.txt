@@ -29,7 +29,8 @@ set(_mission_tests
   DebrisScenarioScoresFullPoints
   WallScenarioScoresFullPoints
   TooLargeModelErrorStopsWithTheExecutorsReason
-  PeopleJoinWithThePrintedCommandAndCtrlCPrintsTheScore)
+  PeopleJoinWithThePrintedCommandAndCtrlCPrintsTheScore
+  ValveScenarioScoresFullPointsWithAnotherModelError)
 jig_add_dds_tests(jig_integration_tests IntegrationTest Integration 140 integration 180
   ${_integration_tests})
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mission" 360

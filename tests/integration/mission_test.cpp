@@ -91,9 +91,49 @@ Mission ExpectFullPoints(const std::string& scenario, const std::vector<std::str
   return m;
 }
 
+// The next valve's fixtures (the names the valve playbook gives them), the
+// first of which must exist before the current valve's execution ends.
+struct NextFixtures {
+  const char* name;
+  int last_segment;  // index of the current valve's last segment (4 per valve)
+};
+
+// Each next valve's fixtures exist before the start of the current valve's
+// last segment (the retreat after its turn), as the paper's pipelining has it.
+void ExpectValvePipelined(const Mission& m) {
+  if (!std::filesystem::exists(m.recording)) return;
+  const recorder::RunAnalysis run =
+      recorder::AnalyzeRecording(recorder::RecordingReader(m.recording));
+  const auto& starts = run.timeline.segment_starts_s;
+  ASSERT_GE(starts.size(), 12u) << "three valves, four segments each";
+  for (const NextFixtures next : {NextFixtures{"LargeRim", 3}, NextFixtures{"SmallRim", 7}}) {
+    const auto f = std::find_if(
+        run.timeline.fixtures.begin(), run.timeline.fixtures.end(),
+        [&](const pictures::FixtureLifetime& l) { return l.name == next.name; });
+    ASSERT_NE(f, run.timeline.fixtures.end()) << next.name;
+    const double end = starts[next.last_segment];
+    EXPECT_LT(f->life.begin_s, end) << next.name << " made at " << f->life.begin_s
+                                    << " s, the previous valve's last segment at " << end << " s";
+  }
+}
+
 // Four operators: dan annotates the small wheel while ana did the others.
 TEST(MissionTest, ValveScenarioScoresFullPoints) {
-  ExpectFullPoints("valve", {"--operators", "4"});
+  ExpectValvePipelined(ExpectFullPoints("valve", {"--operators", "4"}));
+}
+
+// The playbook was tuned on the scenario's model error; the same playbook with
+// each true valve displaced the other way (and more) still earns every point:
+// the fixtures and the force controller absorb it, not the script.
+TEST(MissionTest, ValveScenarioScoresFullPointsWithAnotherModelError) {
+  const Mission m = ExpectFullPoints(
+      "valve", {"--model-error", "lever_valve=-0.007 0.005 -0.004 0 0 -2deg", "--model-error",
+                "large_wheel=-0.006 -0.004 0.005 0 0 1deg", "--model-error",
+                "small_wheel=0.005 -0.005 -0.004 -1deg 0 0"});
+  // The scenario's own lever error is 0.8 cm: this run had the replacement.
+  EXPECT_NE(m.log.find("model error: the true lever_valve is off by 0.9 cm / 2.0 deg"),
+            std::string::npos)
+      << m.log;
 }
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
