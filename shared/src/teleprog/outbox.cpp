@@ -1,5 +1,7 @@
 #include <jig/teleprog/outbox.h>
 
+#include <algorithm>
+
 namespace jig::teleprog {
 
 Outbox::Outbox(OutboxOptions options) : options_(options) {}
@@ -32,15 +34,16 @@ std::vector<Command> Outbox::Due(double t_s, bool flush) {
     bool due = false;
     if (e.sent_s < 0) {
       due = release;
-    } else if (e.lost_record) {
+    } else if (e.lost) {
       due = true;
     } else {
       due = t_s - e.sent_s >= (e.arrived ? options_.done_resend_s : options_.resend_s);
     }
     if (!due) continue;
     if (e.sent_s >= 0) ++resends_;
+    if (e.sent_s < 0) e.first_sent_s = t_s;
     e.sent_s = t_s;
-    e.lost_record = false;
+    e.lost = false;
     out.push_back(e.command);
   }
   return out;
@@ -48,10 +51,23 @@ std::vector<Command> Outbox::Due(double t_s, bool flush) {
 
 std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double) {
   std::vector<std::uint32_t> arrived;
+  // The latest sending the report says arrived: a command's first (a later copy of it may
+  // still be on its way).
+  double latest_arrived = -1;
   for (auto& [id, e] : entries_) {
-    if (e.arrived || e.sent_s < 0 || !report.Received(id)) continue;
+    if (e.sent_s < 0 || !report.Received(id)) continue;
+    latest_arrived = std::max(latest_arrived, e.first_sent_s);
+    if (e.arrived) continue;
     e.arrived = true;
     arrived.push_back(id);
+  }
+  // The link delivers in order: a command sent before one that arrived, and that the
+  // report can speak of (its id not below the received mask's reach), was lost. It goes
+  // again now instead of a round trip and more later.
+  for (auto& [id, e] : entries_) {
+    if (e.arrived || e.sent_s < 0 || e.sent_s >= latest_arrived) continue;
+    if (id < report.received_top && report.received_top - id > 16) continue;
+    e.lost = true;
   }
   return arrived;
 }
@@ -71,7 +87,7 @@ bool Outbox::OnAck(const Ack& ack, double) {
   if (ack.status == Ack::Status::kExecuted) {
     for (auto& [id, e] : entries_) {
       if (e.arrived && e.sent_s >= 0 && static_cast<std::int16_t>(e.command.seq - seq) < 0) {
-        e.lost_record = true;
+        e.lost = true;
       }
     }
   }

@@ -87,6 +87,57 @@ TEST(OutboxTest, ACommandWhoseEndRecordWasLostIsSentAgainOnceALaterOneEnded) {
   EXPECT_EQ(Ids(box.Due(48.0)), (std::vector<std::uint32_t>{3}));
 }
 
+TEST(OutboxTest, ACommandSentBeforeOneThatArrivedWasLostAndGoesAgainAtOnce) {
+  Outbox box(Acoustic());
+  box.Add(Move(1), 0.0);
+  ASSERT_EQ(Ids(box.Due(0.0, true)), (std::vector<std::uint32_t>{1}));
+  box.Add(Move(2), 1.0);
+  ASSERT_EQ(Ids(box.Due(1.0, true)), (std::vector<std::uint32_t>{2}));
+  // 2 arrived, 1 did not: the link delivers in order, so 1 was lost. It goes again now,
+  // not 16 s after it was sent.
+  SiteReport report;
+  report.MarkReceived(2);
+  EXPECT_EQ(box.OnReport(report, 7.0), (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(Ids(box.Due(7.0)), (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(box.resends(), 1u);
+  // The next report left before the copy could arrive: it says nothing new of 1.
+  EXPECT_TRUE(box.OnReport(report, 8.8).empty());
+  EXPECT_TRUE(box.Due(8.8).empty());
+  EXPECT_EQ(box.resends(), 1u);
+}
+
+TEST(OutboxTest, NoLossIsInferredFromTheSameSamplesCopyOrBeyondTheMasksReach) {
+  Outbox box(Acoustic());
+  // 1 and 2 went together: 2's arrival says nothing of 1 (it is still on its way, or the
+  // report's receipt of it was lost with it).
+  box.Add(Move(1), 0.0);
+  box.Add(Move(2), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 2u);
+  SiteReport report;
+  report.MarkReceived(2);
+  box.OnReport(report, 7.0);
+  EXPECT_TRUE(box.Due(7.0).empty());
+  // 3 sent after them, 20 to 36 later still: the report's mask reaches 16 below 36, not 3.
+  box.Add(Move(3), 1.0);
+  ASSERT_EQ(box.Due(1.0, true).size(), 1u);
+  for (std::uint32_t id = 20; id <= 36; ++id) box.Add(Move(id), 2.0);
+  ASSERT_EQ(box.Due(2.0, true).size(), 17u);
+  for (std::uint32_t id = 20; id <= 36; ++id) report.MarkReceived(id);
+  EXPECT_EQ(box.OnReport(report, 8.0).size(), 17u);
+  EXPECT_TRUE(box.Due(8.0).empty());
+  // 37 went at 9 and again at 26, 38 at 11: 37's arrival may be its first copy's, which
+  // says nothing of 38.
+  box.Add(Move(37), 9.0);
+  ASSERT_EQ(box.Due(9.0, true).size(), 1u);
+  box.Add(Move(38), 11.0);
+  ASSERT_EQ(box.Due(11.0, true).size(), 1u);
+  EXPECT_EQ(Ids(box.Due(26.0)), (std::vector<std::uint32_t>{1, 3, 37}));  // 16 s unheard of
+  report.MarkReceived(37);
+  EXPECT_EQ(box.OnReport(report, 26.5), (std::vector<std::uint32_t>{37}));
+  EXPECT_TRUE(box.Due(26.5).empty());
+  EXPECT_EQ(Ids(box.Due(27.0)), (std::vector<std::uint32_t>{38}));  // its own 16 s
+}
+
 TEST(OutboxTest, AForgottenCommandIsNeverSent) {
   Outbox box(Acoustic());
   box.Add(Move(1), 0.0);

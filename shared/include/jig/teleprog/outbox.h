@@ -25,8 +25,9 @@ struct OutboxOptions {
 
 /** The station's commands between being made and their last acknowledgement. Commands
  * are held a little so that several share a sample; one whose arrival (or end) is not
- * reported in time is sent again, as is one whose end record was lost (a later command
- * in the site's sequence ended before it). The remote site is idempotent by id, so a
+ * reported in time is sent again, as is one that was lost (a command sent after it
+ * arrived) or whose end record was lost (a later command in the site's sequence ended
+ * before it). The remote site is idempotent by id, so a
  * resend never moves the robot twice. */
 class Outbox {
  public:
@@ -37,7 +38,9 @@ class Outbox {
   /** What to send now, in id order: the held commands once `batch` of them wait or the
    * oldest waited `hold_s` (all of them when `flush`), and the resends due. */
   std::vector<Command> Due(double t_s, bool flush = false);
-  /** A site report: the commands it says arrived. Returns their ids (newly arrived). */
+  /** A site report: the commands it says arrived. Returns their ids (newly arrived). A
+   * command sent before one the report says arrived, and within the report's reach, was
+   * lost (the link delivers in order): it is due again at once. */
   std::vector<std::uint32_t> OnReport(const SiteReport& report, double t_s);
   /** An acknowledgement past received: the command is done with (and any command of an
    * earlier sequence number not done with has lost its record: it is due again).
@@ -58,9 +61,10 @@ class Outbox {
   struct Entry {
     Command command;
     double made_s = 0;
-    double sent_s = -1;  // <0: held
+    double sent_s = -1;        // the last sending; <0: held
+    double first_sent_s = -1;  // the first sending
     bool arrived = false;
-    bool lost_record = false;
+    bool lost = false;  // the command or its end record was lost: due again at once
   };
   OutboxOptions options_;
   std::map<std::uint32_t, Entry> entries_;
