@@ -28,15 +28,18 @@ teleprog::StationOptions Options(const teleprog::BoltsLayout& layout) {
   return options;
 }
 
-// Over a shaped link commands wait up to 3 s to share a sample (the station runs ahead
-// of the robot, so it costs the task little) and are sent again when the site's report
-// of their arrival has not come a round trip and a few site reports later; on loopback
-// every command goes at once and is sent again after 2 s.
+// Over a shaped link commands wait to share a sample, three of them at most (a second and
+// a half of a free motion) and never longer than 3 s or the motion they belong to (the
+// loop sends what is held once the hand rests): the site, which runs a one-way delay
+// behind the hand, would otherwise wait for commands it could be running. They are sent
+// again when the site's report of their arrival has not come a round trip and a few site
+// reports later; on loopback every command goes at once and is sent again after 2 s.
 teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   teleprog::OutboxOptions o;
   if (!participant.sizing().shaped) return o;
   const double rtt = participant.link() ? 2 * participant.link()->max_delay_s() : 0;
   o.hold_s = 3;
+  o.batch = 3;
   o.resend_s = rtt + 6;
   o.done_resend_s = 3 * (rtt + 6);
   return o;
@@ -230,8 +233,10 @@ void TeleprogSession::Loop() {
         tally_.control_wire_bytes = it->second.wire_tx;
       }
     }
-    // Resends (and held commands, once the hand is done or stopped for a failure).
-    FlushLocked(t, hand_.done() || station_.recovering());
+    // Resends, and the held commands once the hand rests between motions (the last of a
+    // motion, the guarded move into a contact and the wrench's run, goes at once), is done
+    // or stopped for a failure.
+    FlushLocked(t, hand_.resting() || station_.recovering());
     if (station_.recovering() || tally_.done) continue;
     if (!hand_.done()) {
       if (move_and_wait_ && hand_.between_steps()) {

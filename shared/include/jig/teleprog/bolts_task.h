@@ -73,6 +73,9 @@ class ModelHand {
    * waits here). */
   bool between_steps() const { return between_; }
   void Continue() { between_ = false; }
+  /** Whether the hand is between motions: done, in its reaction time after a step, or
+   * waiting to go on. */
+  bool resting() const { return done() || between_ || wait_s_ > 0; }
   /** Move-and-wait: after every step the hand waits for Continue(). */
   void set_gated(bool gated) { gated_ = gated; }
   int phase() const;
