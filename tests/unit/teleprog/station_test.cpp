@@ -316,6 +316,9 @@ TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
   }
   ASSERT_TRUE(remote.paused());
   ASSERT_FALSE(acks.empty());
+  // Ten taps up to the one over the hole, each from a centimetre above the box top: the
+  // site found it in under 10 s (from 2 cm, each tap a second down, it took 25 s).
+  EXPECT_LT(site.time_s(), 10.0);
   const Ack& found = acks.back();
   ASSERT_EQ(found.status, Ack::Status::kFailed);
   EXPECT_EQ(found.detection.kind, ErrorKind::kNoContact);

@@ -69,9 +69,13 @@ struct SearchOptions {
   /** Grid pitch: at most the site's capture of a bolt by a hole (3 mm) times sqrt(2), so
    * that no hole within the radius falls between the taps. */
   double step_m = 0.004;
-  double height_m = 0.06;      ///< each tap starts this far above the feature
+  /** Each tap starts this far above the feature: the carried bolt's tip 1 cm above the
+   * box top, clear of it while the tool moves to the next point. */
+  double height_m = 0.05;
   double tolerance_m = 0.006;  ///< on the box top's depth
-  double tap_s = 1.0;
+  /** s of a tap's way down (and of the move to its start): a centimetre at the site's
+   * guarded speed. */
+  double tap_s = 0.3;
 };
 
 /** The master station's side of teleprogramming: the guided hand becomes
