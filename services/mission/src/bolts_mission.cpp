@@ -5,6 +5,7 @@
 #include <jig/core/subprocess.h>
 #include <jig/core/text.h>
 #include <jig/core/words.h>
+#include <jig/dds/teleprog_wire.h>
 #include <jig/link/harness.h>
 #include <jig/teleprog/bolts_task.h>
 #include <unistd.h>
@@ -225,13 +226,22 @@ int RunBoltsMission(const std::string& dir, const RunOptions& options) {
   const double task_s = status.is_object() ? status.value("elapsed_s", 0.0) : 0.0;
   const int commands = status.is_object() ? status.value("commands", 0) : 0;
   const double capacity = link_options.profile.min_rate_bps() / 8 * task_s;
-  const double bytes_per_command = commands > 0 ? double(up + down) / commands : 0;
+  // What a command costs on the wire with its acknowledgement, as scripts/bench
+  // teleprogramming counts it: the station's command datagrams (resends included), the
+  // failure reports' datagrams and what the acknowledgements added to the site reports.
+  const std::uint64_t command_wire =
+      status.is_object() ? status.value("command_wire_bytes", std::uint64_t{0}) : 0;
+  const double bytes_per_command = dds::TeleprogBytesPerCommand(
+      command_wire, dds::ParseTeleprogSiteLog(executor),
+      static_cast<std::size_t>(std::max(commands, 0)));
   const double link_use = capacity > 0 ? std::max(up, down) / capacity : 0;
   std::cout << fmt::format(
-      "score {}/{}; task {:.1f} s; {} commands; errors injected 1, detected {}; {:.0f} B per "
-      "command on the link (both ways, all traffic); link use {:.3f}; truth: {}\n",
+      "score {}/{}; task {:.1f} s; {} commands; errors injected 1, detected {}; {:.1f} B per "
+      "command on the wire, acknowledgement included ({:.0f} B per command of all the link "
+      "carried, both ways); link use {:.3f}; truth: {}\n",
       points, s.scores.size(), task_s, commands,
-      status.is_object() ? status.value("errors_detected", 0) : 0, bytes_per_command, link_use,
+      status.is_object() ? status.value("errors_detected", 0) : 0, bytes_per_command,
+      commands > 0 ? double(up + down) / commands : 0.0, link_use,
       truth.empty() ? "(none: see " + work + ")" : truth);
   if (options.json) {
     const Json summary = {
@@ -242,7 +252,7 @@ int RunBoltsMission(const std::string& dir, const RunOptions& options) {
         {"errors_detected", status.is_object() ? status.value("errors_detected", 0) : 0},
         {"errors_injected", 1},
         {"commands", commands},
-        {"bytes_per_command", std::round(bytes_per_command)},
+        {"bytes_per_command", std::round(bytes_per_command * 10) / 10},
         {"link_use", std::round(link_use * 1000) / 1000},
         {"link", s.link},
         {"to_robot_bytes", up},
