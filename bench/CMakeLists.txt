@@ -67,7 +67,7 @@ endif()
 if(TARGET jig-executor AND TARGET jig)
   add_executable(jig-bench-teleprogramming teleprogramming_link_main.cpp)
   target_link_libraries(jig-bench-teleprogramming PRIVATE jig_bench_util jig_bench_link jig::link
-                        jig::core nlohmann_json::nlohmann_json)
+                        jig::dds jig::core nlohmann_json::nlohmann_json)
   target_compile_definitions(jig-bench-teleprogramming PRIVATE
                              JIG_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_dependencies(jig-bench-teleprogramming jig jig-executor jig-bench-teleprogramming-model)

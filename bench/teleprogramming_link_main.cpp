@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/subprocess.h>
+#include <jig/dds/teleprog_wire.h>
 #include <jig/link/harness.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -51,6 +52,9 @@ constexpr const char* kDescription =
     "failure reports' datagrams and the bytes acknowledgements added to the actual\n"
     "positions, over the commands), errors_injected, errors_detected, detection_commands\n"
     "(commands the robot ran after the faulty one up to the one that detected it).\n"
+    "Each way's line also has its timeline (s on the station's clock): the faulty command\n"
+    "made and sent, its failure heard, the search sent and the hole found, the redo's first\n"
+    "command sent, the last command made and sent, done; to_failure_s, search_s, redo_s.\n"
     "--modelled: the simulated-time model instead (jig-bench-teleprogramming-model).\n"
     "--discovery MODE...: first, per discovery configuration, match_s, match_bytes and\n"
     "idle_bytes_per_s.";
@@ -156,31 +160,75 @@ Json Discovery(const std::string& discovery, const std::string& dir, const std::
           {"idle_s", idle_s}};
 }
 
-// The wire bytes the site's log reports for `topic` ("jig-executor: wire bytes: T tx N rx
-// M; ..."), sent (`tx`) or received.
-std::uint64_t SiteWire(const std::string& log, const std::string& topic, bool tx) {
-  const std::string text = jig::bench::ReadFile(log);
-  const auto line = text.find("jig-executor: wire bytes:");
-  if (line == std::string::npos) return 0;
-  const auto at = text.find(" " + topic + " tx ", line);
-  if (at == std::string::npos || at > text.find('\n', line)) return 0;
-  std::istringstream in(text.substr(at + topic.size() + 5));
-  std::uint64_t t = 0, r = 0;
-  std::string word;
-  in >> t >> word >> r;
-  return tx ? t : r;
+// The station's `at_s` of the first event `name` in a client's JSON log; null if none.
+Json EventAt(const std::string& log, const std::string& name) {
+  for (const auto& j : JsonLines(log)) {
+    if (j.value("type", "") == "event" && j.value("event", "") == name && j.contains("at_s")) {
+      return j["at_s"];
+    }
+  }
+  return nullptr;
 }
 
-// A number of the site's acknowledgement line: what precedes `after` in it.
-std::uint64_t SiteAckFigure(const std::string& log, const std::string& after) {
-  const std::string text = jig::bench::ReadFile(log);
-  const auto line = text.find(" acknowledgements in ");
-  if (line == std::string::npos) return 0;
-  const auto end = text.find('\n', line);
-  const auto at = text.find(after, line);
-  if (at == std::string::npos || at > end) return 0;
-  const auto start = text.find_last_of(" (", at - 1) + 1;
-  return std::stoull(text.substr(start, at - start));
+// Where the task's time went, on the station's clock (s since the hand started): the
+// faulty command made and sent, its failure heard, the search's taps sent and the hole
+// found, the redo's first command sent, the last command made and sent, the task done;
+// then the three stretches between (to the failure, the search, the redo to the end).
+Json Timeline(const std::string& log, const Json& history) {
+  Json t = Json::object();
+  if (!history.is_object()) return t;
+  const Json& entries = history["commands"];
+  auto time = [](const Json& e, const char* key) {
+    return e.contains(key) && e[key].is_number() ? e[key].get<double>() : -1.0;
+  };
+  double first_sent = -1, faulty_made = -1, faulty_sent = -1, search_sent = -1;
+  double redo_sent = -1, last_made = -1, last_sent = -1;
+  std::uint32_t last_tap = 0;
+  for (const auto& e : entries) {
+    if (e.value("search", false)) last_tap = std::max(last_tap, e.value("id", 0u));
+  }
+  for (const auto& e : entries) {
+    const double sent = time(e, "sent_s");
+    if (sent >= 0 && (first_sent < 0 || sent < first_sent)) first_sent = sent;
+    const bool search = e.value("search", false);
+    if (search && sent >= 0 && (search_sent < 0 || sent < search_sent)) search_sent = sent;
+    if (!search && faulty_made < 0 && e.value("status", "") == "failed" &&
+        !e.value("overridden", false)) {
+      faulty_made = time(e, "generated_s");
+      faulty_sent = sent;
+    }
+    if (!search && last_tap > 0 && e.value("id", 0u) > last_tap && sent >= 0 &&
+        (redo_sent < 0 || sent < redo_sent)) {
+      redo_sent = sent;
+    }
+    if (e.value("status", "") == "executed") {
+      last_made = std::max(last_made, time(e, "generated_s"));
+      last_sent = std::max(last_sent, sent);
+    }
+  }
+  auto put = [&t](const char* key, double v) {
+    t[key] = v >= 0 ? Json(jig::bench::RoundTo(v, 2)) : Json(nullptr);
+  };
+  const Json failure = EventAt(log, "teleprogram failure");
+  const Json found = EventAt(log, "teleprogram found");
+  const Json done = EventAt(log, "teleprogram done");
+  auto at = [](const Json& j) { return j.is_number() ? j.get<double>() : -1.0; };
+  put("first_sent_s", first_sent);
+  put("faulty_made_s", faulty_made);
+  put("faulty_sent_s", faulty_sent);
+  put("failure_heard_s", at(failure));
+  put("search_sent_s", search_sent);
+  put("found_s", at(found));
+  put("redo_sent_s", redo_sent);
+  put("last_made_s", last_made);
+  put("last_sent_s", last_sent);
+  put("done_s", at(done));
+  if (at(failure) >= 0 && at(found) >= 0 && at(done) >= 0) {
+    put("to_failure_s", at(failure));
+    put("search_s", at(found) - at(failure));
+    put("redo_s", at(done) - at(found));
+  }
+  return t;
 }
 
 // The playbook of the bolts scenario, waiting for the site first, in `mode`.
@@ -245,13 +293,12 @@ Json Task(const std::string& mode, const std::string& dir, const std::string& bi
   }();
   const int commands = status.value("commands", 0);
   const std::uint64_t command_wire = status.value("command_wire_bytes", std::uint64_t{0});
-  const std::uint64_t failure_wire = SiteWire(site_log, "jig/teleprog_acks", true);
-  const std::uint64_t ack_added = SiteAckFigure(site_log, " bytes added");
-  // The commands topic's heartbeats and ACKNACKs, were there any (best effort: none).
-  const std::uint64_t command_control = SiteWire(site_log, "jig/teleprog_commands", true);
-  const double per_command =
-      commands > 0 ? double(command_wire + failure_wire + ack_added + command_control) / commands
-                   : 0;
+  // The failure reports, the acknowledgements in the site reports and the commands
+  // topic's heartbeats and ACKNACKs, were there any (best effort: none).
+  const jig::dds::TeleprogSiteWire site_wire =
+      jig::dds::ParseTeleprogSiteLog(jig::bench::ReadFile(site_log));
+  const double per_command = jig::dds::TeleprogBytesPerCommand(
+      command_wire, site_wire, static_cast<std::size_t>(std::max(commands, 0)));
   // Commands the robot ran after the faulty one, up to the one that detected it: the faulty
   // one is the failed one unless that was a verification (then the tool_on before it).
   int detection = 0;
@@ -281,15 +328,16 @@ Json Task(const std::string& mode, const std::string& dir, const std::string& bi
           {"batches", status.value("batches", 0)},
           {"payload_bytes", status.value("payload_bytes", 0)},
           {"command_wire_bytes", command_wire},
-          {"failure_report_wire_bytes", failure_wire},
-          {"ack_bytes_in_samples", ack_added},
-          {"command_control_wire_bytes", command_control},
+          {"failure_report_wire_bytes", site_wire.failure_report_wire_bytes},
+          {"ack_bytes_in_samples", site_wire.ack_bytes_in_samples},
+          {"command_control_wire_bytes", site_wire.command_control_wire_bytes},
           {"control_wire_bytes", status.value("control_wire_bytes", std::uint64_t{0})},
           {"bytes_per_command", jig::bench::RoundTo(per_command, 1)},
           {"detection_commands", detection},
           {"to_robot_bytes", up},
           {"to_operator_bytes", down},
           {"link_use", capacity > 0 ? jig::bench::RoundTo(std::max(up, down) / capacity, 3) : 0},
+          {"timeline", Timeline(dir + "/ana.log", history)},
           {"truth", truth}};
 }
 
@@ -324,6 +372,9 @@ int Main(int argc, char** argv) {
   app.add_option("--idle", idle_s, "--discovery: seconds of the idle window (default 60)")
       ->check(CLI::Range(1.0, 3600.0));
   app.add_flag("!--no-move-and-wait", wait_way, "teleprogramming only (no speedup then)");
+  std::string keep;
+  app.add_option("--keep", keep, "keep every process's log in DIR (else a folder removed at the end)")
+      ->type_name("DIR");
   jig::core::AddDomainOption(app, &domain, false)->description("DDS domain id (default 220)");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
@@ -332,11 +383,13 @@ int Main(int argc, char** argv) {
     return 1;
   }
   const std::string bin = jig::core::ExecutableDir();
-  jig::bench::TempDir dir("jig-bench-teleprogramming");
+  jig::bench::TempDir temp("jig-bench-teleprogramming");
+  if (!keep.empty()) std::filesystem::create_directories(keep);
+  const std::string root = keep.empty() ? temp.path() : keep;
   const std::string d = std::to_string(domain);
   Json summary = {{"type", "summary"}, {"link", "acoustic"}, {"measured", "real link"}};
   for (const auto& mode : modes) {
-    const std::string sub = dir.path() + "/" + mode;
+    const std::string sub = root + "/" + mode;
     std::filesystem::create_directories(sub);
     std::cerr << "teleprogramming: " << mode << " discovery\n";
     const Json line = Discovery(mode, sub, bin, d, settle_s, idle_s);
@@ -348,7 +401,7 @@ int Main(int argc, char** argv) {
   if (wait_way) ways.push_back("move-and-wait");
   Json tele, wait;
   for (const auto& way : ways) {
-    const std::string sub = dir.path() + "/" + way;
+    const std::string sub = root + "/" + way;
     std::filesystem::create_directories(sub);
     std::cerr << "teleprogramming: the bolting task, " << way << "\n";
     Json line = Task(way, sub, bin, d);
