@@ -249,8 +249,13 @@ void TeleprogSession::Loop() {
       // on (a late wake-up is caught up), and the station hears it every 10 ms.
       while (hand_t_ + dt <= t && !hand_.done()) {
         hand_t_ += dt;
+        const bool was_between = hand_.between_steps();
         const teleprog::HandSample s = hand_.Tick(hand_t_, dt);
-        if (++hand_ticks_ % 10 == 0) SendLocked(station_.Record(s));
+        // The sample that ends a step is heard too: the wrench's run becomes its command
+        // only once the station hears it stop, and move-and-wait waits for that command
+        // (it went on at once when the step ended between two of the 10 ms samples).
+        const bool step_ended = hand_.between_steps() && !was_between;
+        if (++hand_ticks_ % 10 == 0 || step_ended) SendLocked(station_.Record(s));
       }
       continue;
     }
