@@ -28,20 +28,20 @@ teleprog::StationOptions Options(const teleprog::BoltsLayout& layout) {
   return options;
 }
 
-// Over a shaped link commands wait to share a sample, three of them at most (a second and
-// a half of a free motion) and never longer than 3 s or the motion they belong to (the
-// loop sends what is held once the hand rests): the site, which runs a one-way delay
-// behind the hand, would otherwise wait for commands it could be running. They are sent
-// again when the site's report of their arrival has not come a round trip and a few site
-// reports later; on loopback every command goes at once and is sent again after 2 s.
+// Over a shaped link commands wait to share a sample, five of them at most and never
+// longer than 3 s or the motion they belong to (the loop sends what is held once the hand
+// rests): the site, which runs a one-way delay behind the hand, would otherwise wait for
+// commands it could be running. They are sent again when the site's report of their
+// arrival has not come a round trip and a few site reports later; on loopback every
+// command goes at once and is sent again after 2 s.
 teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   teleprog::OutboxOptions o;
   if (!participant.sizing().shaped) return o;
   const double rtt = participant.link() ? 2 * participant.link()->max_delay_s() : 0;
   o.hold_s = 3;
-  o.batch = 3;
   o.resend_s = rtt + 6;
   o.done_resend_s = 3 * (rtt + 6);
+  o.rtt_s = rtt;
   return o;
 }
 

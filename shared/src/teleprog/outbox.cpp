@@ -72,7 +72,7 @@ std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double) {
   return arrived;
 }
 
-bool Outbox::OnAck(const Ack& ack, double) {
+bool Outbox::OnAck(const Ack& ack, double t_s) {
   if (ack.status == Ack::Status::kReceived) return false;
   const auto seen = done_.find(ack.id);
   if (seen != done_.end() && seen->second == ack.status) return false;
@@ -84,9 +84,12 @@ bool Outbox::OnAck(const Ack& ack, double) {
   entries_.erase(it);
   // The site runs commands in sequence order: an earlier one that arrived and has not
   // ended lost its record (a withdrawal ends those after a failure, and reports them).
+  // One sent again less than a round trip ago is on its way to be answered: every later
+  // end until then would send it yet again.
   if (ack.status == Ack::Status::kExecuted) {
     for (auto& [id, e] : entries_) {
-      if (e.arrived && e.sent_s >= 0 && static_cast<std::int16_t>(e.command.seq - seq) < 0) {
+      if (e.arrived && e.sent_s >= 0 && static_cast<std::int16_t>(e.command.seq - seq) < 0 &&
+          t_s - e.sent_s >= options_.rtt_s) {
         e.lost = true;
       }
     }

@@ -31,6 +31,7 @@ OutboxOptions Acoustic() {
   o.batch = 3;
   o.resend_s = 16;
   o.done_resend_s = 48;
+  o.rtt_s = 10;
   return o;
 }
 
@@ -85,6 +86,24 @@ TEST(OutboxTest, ACommandWhoseEndRecordWasLostIsSentAgainOnceALaterOneEnded) {
   // 3 arrived and is still running or queued: it waits for its end.
   EXPECT_TRUE(box.Due(47.9).empty());
   EXPECT_EQ(Ids(box.Due(48.0)), (std::vector<std::uint32_t>{3}));
+}
+
+TEST(OutboxTest, ACommandSentAgainForALostRecordWaitsARoundTripForItsAnswer) {
+  Outbox box(Acoustic());
+  for (std::uint32_t id = 1; id <= 4; ++id) box.Add(Move(id), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 4u);
+  SiteReport report;
+  for (std::uint32_t id = 1; id <= 4; ++id) report.MarkReceived(id);
+  ASSERT_EQ(box.OnReport(report, 7.0).size(), 4u);
+  EXPECT_TRUE(box.OnAck(Executed(2), 12.0));
+  EXPECT_EQ(Ids(box.Due(12.0)), (std::vector<std::uint32_t>{1}));
+  // The next report's end of 3 left the site before the copy of 1 could get there.
+  EXPECT_TRUE(box.OnAck(Executed(3), 13.8));
+  EXPECT_TRUE(box.Due(13.8).empty());
+  // A round trip after the copy, still no end of 1: it is sent again.
+  EXPECT_TRUE(box.OnAck(Executed(4), 22.0));
+  EXPECT_EQ(Ids(box.Due(22.0)), (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(box.resends(), 2u);
 }
 
 TEST(OutboxTest, ACommandSentBeforeOneThatArrivedWasLostAndGoesAgainAtOnce) {

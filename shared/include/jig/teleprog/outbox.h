@@ -21,6 +21,9 @@ struct OutboxOptions {
   /** s after its last sending that a command that arrived but whose end nobody said is
    * sent again (the site answers a duplicate with its last status). */
   double done_resend_s = 6;
+  /** s of the link's round trip: a copy sent less long ago cannot have been answered, so a
+   * later command's end says nothing of it. */
+  double rtt_s = 0;
 };
 
 /** The station's commands between being made and their last acknowledgement. Commands
@@ -43,7 +46,8 @@ class Outbox {
    * lost (the link delivers in order): it is due again at once. */
   std::vector<std::uint32_t> OnReport(const SiteReport& report, double t_s);
   /** An acknowledgement past received: the command is done with (and any command of an
-   * earlier sequence number not done with has lost its record: it is due again).
+   * earlier sequence number not done with, and not sent again within a round trip, has
+   * lost its record: it is due again).
    * Returns whether it is new (false: a repeat, or an id not in the outbox). */
   bool OnAck(const Ack& ack, double t_s);
   /** Drops `id` (withdrawn by the station: it never needs to arrive). */
