@@ -22,6 +22,13 @@ double Smooth(double s) {
 
 constexpr double kMaxSpeed = 0.15;  // m/s of any reference motion
 constexpr double kTapHold = 0.1;    // s a tap rests on the surface before going back
+// m from its start a tap's tool must be before it goes down: where a tap is, is what it
+// finds out (a search's grid point within a hole's capture of a bolt).
+constexpr double kTapArrive = 0.0003;
+
+double ArriveFor(CommandType type, const ComplianceOptions& k) {
+  return type == CommandType::kTap ? kTapArrive : k.arrive_m;
+}
 
 }  // namespace
 
@@ -263,7 +270,7 @@ void RemoteExecutor::StartNext() {
       goal_ = frame_ * current_.target;
       dir_ = (frame_.linear() * current_.direction).normalized();
       // Already at the start of the guarded part: go straight to it.
-      if ((goal_ - before_).norm() < site_->compliance().arrive_m) {
+      if ((goal_ - before_).norm() < ArriveFor(current_.type, site_->compliance())) {
         phase_ = 1;
         start_ = before_;
       }
@@ -340,8 +347,8 @@ void RemoteExecutor::Step() {
       // Free motion to where the guarded part starts (part of the same command).
       const double s = Smooth(phase_t_ / move_s_);
       ref_ = before_ + s * (goal_ - before_);
-      if (phase_t_ >= move_s_ &&
-          ((site_->tool() - goal_).norm() < k.arrive_m || phase_t_ >= move_s_ + k.settle_s)) {
+      const bool arrived = (site_->tool() - goal_).norm() < ArriveFor(type, k);
+      if (phase_t_ >= move_s_ && (arrived || phase_t_ >= move_s_ + k.settle_s)) {
         phase_ = 1;
         phase_t_ = 0;
         start_ = site_->tool();

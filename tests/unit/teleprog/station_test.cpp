@@ -326,8 +326,10 @@ TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
   const Command& tap = station.Find(found.id).command;
   EXPECT_NEAR(tap.target.x(), 0.008, 1e-12);
   EXPECT_NEAR(tap.target.y(), 0, 1e-12);
-  EXPECT_NEAR(found.after.x(), layout.TrueHoles()[2].position.x(), 0.003);
-  EXPECT_NEAR(found.after.y(), layout.TrueHoles()[2].position.y(), 0.003);
+  // Where the tool stopped is the hole, well within its capture of a bolt (3 mm): each tap
+  // goes down only once the tool is at its point.
+  EXPECT_NEAR(found.after.x(), layout.TrueHoles()[2].position.x(), 0.001);
+  EXPECT_NEAR(found.after.y(), layout.TrueHoles()[2].position.y(), 0.001);
   for (std::size_t i = 0; i + 1 < acks.size(); ++i) {
     EXPECT_EQ(acks[i].status, Ack::Status::kExecuted) << acks[i].id;
     station.OnAck(acks[i], 20.0);
