@@ -373,7 +373,8 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 3600.0));
   app.add_flag("!--no-move-and-wait", wait_way, "teleprogramming only (no speedup then)");
   std::string keep;
-  app.add_option("--keep", keep, "keep every process's log in DIR (else a folder removed at the end)")
+  app.add_option("--keep", keep,
+                 "keep every process's log in DIR (else a folder removed at the end)")
       ->type_name("DIR");
   jig::core::AddDomainOption(app, &domain, false)->description("DDS domain id (default 220)");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;

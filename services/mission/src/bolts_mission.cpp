@@ -231,9 +231,9 @@ int RunBoltsMission(const std::string& dir, const RunOptions& options) {
   // failure reports' datagrams and what the acknowledgements added to the site reports.
   const std::uint64_t command_wire =
       status.is_object() ? status.value("command_wire_bytes", std::uint64_t{0}) : 0;
-  const double bytes_per_command = dds::TeleprogBytesPerCommand(
-      command_wire, dds::ParseTeleprogSiteLog(executor),
-      static_cast<std::size_t>(std::max(commands, 0)));
+  const double bytes_per_command =
+      dds::TeleprogBytesPerCommand(command_wire, dds::ParseTeleprogSiteLog(executor),
+                                   static_cast<std::size_t>(std::max(commands, 0)));
   const double link_use = capacity > 0 ? std::max(up, down) / capacity : 0;
   std::cout << fmt::format(
       "score {}/{}; task {:.1f} s; {} commands; errors injected 1, detected {}; {:.1f} B per "

@@ -36,8 +36,8 @@ TEST(TeleprogWireTest, ASiteThatSaidNothingCostsNothingAndNoCommandsGiveZero) {
 }
 
 TEST(TeleprogWireTest, HeartbeatsOfTheCommandsTopicCountAsTheCommands) {
-  const TeleprogSiteWire w = ParseTeleprogSiteLog(
-      "jig-executor: wire bytes: jig/teleprog_commands tx 552 rx 7448;\n");
+  const TeleprogSiteWire w =
+      ParseTeleprogSiteLog("jig-executor: wire bytes: jig/teleprog_commands tx 552 rx 7448;\n");
   EXPECT_EQ(w.command_control_wire_bytes, 552u);
   EXPECT_EQ(w.failure_report_wire_bytes, 0u);
   EXPECT_DOUBLE_EQ(TeleprogBytesPerCommand(7448, w, 40), 8000.0 / 40);
