@@ -30,8 +30,8 @@ struct OutboxOptions {
  * are held a little so that several share a sample; one whose arrival (or end) is not
  * reported in time is sent again, as is one that was lost (a command sent after it
  * arrived) or whose end record was lost (a later command in the site's sequence ended
- * before it). The remote site is idempotent by id, so a
- * resend never moves the robot twice. */
+ * before it). The remote site is idempotent by id, so a resend never moves the robot
+ * twice. */
 class Outbox {
  public:
   explicit Outbox(OutboxOptions options = {});
