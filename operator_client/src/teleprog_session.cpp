@@ -28,10 +28,12 @@ teleprog::StationOptions Options(const teleprog::BoltsLayout& layout) {
   return options;
 }
 
-// Over a shaped link commands wait up to 3 s to share a sample (the station runs ahead
-// of the robot, so it costs the task little) and are sent again when the site's report
-// of their arrival has not come a round trip and a few site reports later; on loopback
-// every command goes at once and is sent again after 2 s.
+// Over a shaped link commands wait to share a sample, five of them at most and never
+// longer than 3 s or the motion they belong to (the loop sends what is held once the hand
+// rests): the site, which runs a one-way delay behind the hand, would otherwise wait for
+// commands it could be running. They are sent again when the site's report of their
+// arrival has not come a round trip and a few site reports later; on loopback every
+// command goes at once and is sent again after 2 s.
 teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   teleprog::OutboxOptions o;
   if (!participant.sizing().shaped) return o;
@@ -39,6 +41,7 @@ teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   o.hold_s = 3;
   o.resend_s = rtt + 6;
   o.done_resend_s = 3 * (rtt + 6);
+  o.rtt_s = rtt;
   return o;
 }
 
@@ -230,8 +233,10 @@ void TeleprogSession::Loop() {
         tally_.control_wire_bytes = it->second.wire_tx;
       }
     }
-    // Resends (and held commands, once the hand is done or stopped for a failure).
-    FlushLocked(t, hand_.done() || station_.recovering());
+    // Resends, and the held commands once the hand rests between motions (the last of a
+    // motion, the guarded move into a contact and the wrench's run, goes at once), is done
+    // or stopped for a failure.
+    FlushLocked(t, hand_.resting() || station_.recovering());
     if (station_.recovering() || tally_.done) continue;
     if (!hand_.done()) {
       if (move_and_wait_ && hand_.between_steps()) {
@@ -244,8 +249,13 @@ void TeleprogSession::Loop() {
       // on (a late wake-up is caught up), and the station hears it every 10 ms.
       while (hand_t_ + dt <= t && !hand_.done()) {
         hand_t_ += dt;
+        const bool was_between = hand_.between_steps();
         const teleprog::HandSample s = hand_.Tick(hand_t_, dt);
-        if (++hand_ticks_ % 10 == 0) SendLocked(station_.Record(s));
+        // The sample that ends a step is heard too: the wrench's run becomes its command
+        // only once the station hears it stop, and move-and-wait waits for that command
+        // (it went on at once when the step ended between two of the 10 ms samples).
+        const bool step_ended = hand_.between_steps() && !was_between;
+        if (++hand_ticks_ % 10 == 0 || step_ended) SendLocked(station_.Record(s));
       }
       continue;
     }

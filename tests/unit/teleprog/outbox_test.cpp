@@ -31,6 +31,7 @@ OutboxOptions Acoustic() {
   o.batch = 3;
   o.resend_s = 16;
   o.done_resend_s = 48;
+  o.rtt_s = 10;
   return o;
 }
 
@@ -85,6 +86,75 @@ TEST(OutboxTest, ACommandWhoseEndRecordWasLostIsSentAgainOnceALaterOneEnded) {
   // 3 arrived and is still running or queued: it waits for its end.
   EXPECT_TRUE(box.Due(47.9).empty());
   EXPECT_EQ(Ids(box.Due(48.0)), (std::vector<std::uint32_t>{3}));
+}
+
+TEST(OutboxTest, ACommandSentAgainForALostRecordWaitsARoundTripForItsAnswer) {
+  Outbox box(Acoustic());
+  for (std::uint32_t id = 1; id <= 4; ++id) box.Add(Move(id), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 4u);
+  SiteReport report;
+  for (std::uint32_t id = 1; id <= 4; ++id) report.MarkReceived(id);
+  ASSERT_EQ(box.OnReport(report, 7.0).size(), 4u);
+  EXPECT_TRUE(box.OnAck(Executed(2), 12.0));
+  EXPECT_EQ(Ids(box.Due(12.0)), (std::vector<std::uint32_t>{1}));
+  // The next report's end of 3 left the site before the copy of 1 could get there.
+  EXPECT_TRUE(box.OnAck(Executed(3), 13.8));
+  EXPECT_TRUE(box.Due(13.8).empty());
+  // A round trip after the copy, still no end of 1: it is sent again.
+  EXPECT_TRUE(box.OnAck(Executed(4), 22.0));
+  EXPECT_EQ(Ids(box.Due(22.0)), (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(box.resends(), 2u);
+}
+
+TEST(OutboxTest, ACommandSentBeforeOneThatArrivedWasLostAndGoesAgainAtOnce) {
+  Outbox box(Acoustic());
+  box.Add(Move(1), 0.0);
+  ASSERT_EQ(Ids(box.Due(0.0, true)), (std::vector<std::uint32_t>{1}));
+  box.Add(Move(2), 1.0);
+  ASSERT_EQ(Ids(box.Due(1.0, true)), (std::vector<std::uint32_t>{2}));
+  // 2 arrived, 1 did not: the link delivers in order, so 1 was lost. It goes again now,
+  // not 16 s after it was sent.
+  SiteReport report;
+  report.MarkReceived(2);
+  EXPECT_EQ(box.OnReport(report, 7.0), (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(Ids(box.Due(7.0)), (std::vector<std::uint32_t>{1}));
+  EXPECT_EQ(box.resends(), 1u);
+  // The next report left before the copy could arrive: it says nothing new of 1.
+  EXPECT_TRUE(box.OnReport(report, 8.8).empty());
+  EXPECT_TRUE(box.Due(8.8).empty());
+  EXPECT_EQ(box.resends(), 1u);
+}
+
+TEST(OutboxTest, NoLossIsInferredFromTheSameSamplesCopyOrBeyondTheMasksReach) {
+  Outbox box(Acoustic());
+  // 1 and 2 went together: 2's arrival says nothing of 1 (it is still on its way, or the
+  // report's receipt of it was lost with it).
+  box.Add(Move(1), 0.0);
+  box.Add(Move(2), 0.0);
+  ASSERT_EQ(box.Due(0.0, true).size(), 2u);
+  SiteReport report;
+  report.MarkReceived(2);
+  box.OnReport(report, 7.0);
+  EXPECT_TRUE(box.Due(7.0).empty());
+  // 3 sent after them, 20 to 36 later still: the report's mask reaches 16 below 36, not 3.
+  box.Add(Move(3), 1.0);
+  ASSERT_EQ(box.Due(1.0, true).size(), 1u);
+  for (std::uint32_t id = 20; id <= 36; ++id) box.Add(Move(id), 2.0);
+  ASSERT_EQ(box.Due(2.0, true).size(), 17u);
+  for (std::uint32_t id = 20; id <= 36; ++id) report.MarkReceived(id);
+  EXPECT_EQ(box.OnReport(report, 8.0).size(), 17u);
+  EXPECT_TRUE(box.Due(8.0).empty());
+  // 37 went at 9 and again at 26, 38 at 11: 37's arrival may be its first copy's, which
+  // says nothing of 38.
+  box.Add(Move(37), 9.0);
+  ASSERT_EQ(box.Due(9.0, true).size(), 1u);
+  box.Add(Move(38), 11.0);
+  ASSERT_EQ(box.Due(11.0, true).size(), 1u);
+  EXPECT_EQ(Ids(box.Due(26.0)), (std::vector<std::uint32_t>{1, 3, 37}));  // 16 s unheard of
+  report.MarkReceived(37);
+  EXPECT_EQ(box.OnReport(report, 26.5), (std::vector<std::uint32_t>{37}));
+  EXPECT_TRUE(box.Due(26.5).empty());
+  EXPECT_EQ(Ids(box.Due(27.0)), (std::vector<std::uint32_t>{38}));  // its own 16 s
 }
 
 TEST(OutboxTest, AForgottenCommandIsNeverSent) {

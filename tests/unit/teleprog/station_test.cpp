@@ -316,6 +316,9 @@ TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
   }
   ASSERT_TRUE(remote.paused());
   ASSERT_FALSE(acks.empty());
+  // Ten taps up to the one over the hole, each from a centimetre above the box top: the
+  // site found it in under 10 s (from 2 cm, each tap a second down, it took 25 s).
+  EXPECT_LT(site.time_s(), 10.0);
   const Ack& found = acks.back();
   ASSERT_EQ(found.status, Ack::Status::kFailed);
   EXPECT_EQ(found.detection.kind, ErrorKind::kNoContact);
@@ -323,8 +326,10 @@ TEST(StationSearchTest, TapsFindTheMissedHoleFromWhatTheSiteReports) {
   const Command& tap = station.Find(found.id).command;
   EXPECT_NEAR(tap.target.x(), 0.008, 1e-12);
   EXPECT_NEAR(tap.target.y(), 0, 1e-12);
-  EXPECT_NEAR(found.after.x(), layout.TrueHoles()[2].position.x(), 0.003);
-  EXPECT_NEAR(found.after.y(), layout.TrueHoles()[2].position.y(), 0.003);
+  // Where the tool stopped is the hole, well within its capture of a bolt (3 mm): each tap
+  // goes down only once the tool is at its point.
+  EXPECT_NEAR(found.after.x(), layout.TrueHoles()[2].position.x(), 0.001);
+  EXPECT_NEAR(found.after.y(), layout.TrueHoles()[2].position.y(), 0.001);
   for (std::size_t i = 0; i + 1 < acks.size(); ++i) {
     EXPECT_EQ(acks[i].status, Ack::Status::kExecuted) << acks[i].id;
     station.OnAck(acks[i], 20.0);
