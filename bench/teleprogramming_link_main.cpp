@@ -55,6 +55,8 @@ constexpr const char* kDescription =
     "Each way's line also has its timeline (s on the station's clock): the faulty command\n"
     "made and sent, its failure heard, the search sent and the hole found, the redo's first\n"
     "command sent, the last command made and sent, done; to_failure_s, search_s, redo_s.\n"
+    "--runs N: each way N times, alternating; the summary's figures are then the medians\n"
+    "(speedup: of move-and-wait's over teleprogramming's) and speedups lists each run's.\n"
     "--modelled: the simulated-time model instead (jig-bench-teleprogramming-model).\n"
     "--discovery MODE...: first, per discovery configuration, match_s, match_bytes and\n"
     "idle_bytes_per_s.";
@@ -372,6 +374,9 @@ int Main(int argc, char** argv) {
   app.add_option("--idle", idle_s, "--discovery: seconds of the idle window (default 60)")
       ->check(CLI::Range(1.0, 3600.0));
   app.add_flag("!--no-move-and-wait", wait_way, "teleprogramming only (no speedup then)");
+  int runs = 1;
+  app.add_option("--runs", runs, "each way this many times; medians in the summary (default 1)")
+      ->check(CLI::Range(1, 20));
   std::string keep;
   app.add_option("--keep", keep,
                  "keep every process's log in DIR (else a folder removed at the end)")
@@ -400,28 +405,58 @@ int Main(int argc, char** argv) {
   }
   std::vector<std::string> ways = {"teleprogram"};
   if (wait_way) ways.push_back("move-and-wait");
-  Json tele, wait;
-  for (const auto& way : ways) {
-    const std::string sub = root + "/" + way;
-    std::filesystem::create_directories(sub);
-    std::cerr << "teleprogramming: the bolting task, " << way << "\n";
-    Json line = Task(way, sub, bin, d);
-    std::cout << line.dump() << std::endl;
-    (way == "teleprogram" ? tele : wait) = line;
+  std::vector<Json> teles, waits;
+  for (int run = 1; run <= runs; ++run) {
+    for (const auto& way : ways) {
+      const std::string sub = root + "/" + way + (runs > 1 ? "-" + std::to_string(run) : "");
+      std::filesystem::create_directories(sub);
+      std::cerr << "teleprogramming: the bolting task, " << way
+                << (runs > 1 ? " (run " + std::to_string(run) + " of " + std::to_string(runs) + ")"
+                             : "")
+                << "\n";
+      Json line = Task(way, sub, bin, d);
+      if (runs > 1) line["run"] = run;
+      std::cout << line.dump() << std::endl;
+      (way == "teleprogram" ? teles : waits).push_back(line);
+    }
   }
-  const double tp = tele["task_s"].get<double>();
-  summary["teleprogramming_s"] = tele["task_s"];
-  if (wait.is_object()) {
-    summary["move_and_wait_s"] = wait["task_s"];
-    summary["speedup"] = tp > 0 ? jig::bench::RoundTo(wait["task_s"].get<double>() / tp, 2) : 0;
+  // The median of a field over the runs (the middle one's, or the mean of the middle two).
+  const auto median = [](const std::vector<Json>& lines, const char* field) {
+    std::vector<double> v;
+    for (const auto& l : lines) v.push_back(l[field].get<double>());
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+  };
+  const double tp = median(teles, "task_s");
+  summary["runs"] = runs;
+  summary["teleprogramming_s"] = jig::bench::RoundTo(tp, 2);
+  if (!waits.empty()) {
+    const double mw = median(waits, "task_s");
+    summary["move_and_wait_s"] = jig::bench::RoundTo(mw, 2);
+    summary["speedup"] = tp > 0 ? jig::bench::RoundTo(mw / tp, 2) : 0;
+    if (runs > 1) {
+      Json speedups = Json::array();
+      for (int r = 0; r < runs; ++r) {
+        const double t = teles[r]["task_s"].get<double>();
+        speedups.push_back(
+            t > 0 ? jig::bench::RoundTo(waits[r]["task_s"].get<double>() / t, 2) : 0.0);
+      }
+      summary["speedups"] = speedups;
+    }
   }
-  summary["link_use"] = tele["link_use"];
-  summary["bytes_per_command"] = tele["bytes_per_command"];
-  summary["errors_injected"] = 1;
-  summary["errors_detected"] = tele["errors_detected"];
-  summary["detection_commands"] = tele["detection_commands"];
-  summary["commands"] = tele["commands"];
-  summary["resends"] = tele["resends"];
+  summary["link_use"] = jig::bench::RoundTo(median(teles, "link_use"), 3);
+  summary["bytes_per_command"] = jig::bench::RoundTo(median(teles, "bytes_per_command"), 1);
+  int detected = 0, detection = 0;
+  for (const auto& l : teles) {
+    detected += l["errors_detected"].get<int>();
+    detection = std::max(detection, l["detection_commands"].get<int>());
+  }
+  summary["errors_injected"] = runs;
+  summary["errors_detected"] = detected;
+  summary["detection_commands"] = detection;  // the largest of any run
+  summary["commands"] = jig::bench::RoundTo(median(teles, "commands"), 1);
+  summary["resends"] = jig::bench::RoundTo(median(teles, "resends"), 1);
   std::cout << summary.dump() << std::endl;
   return 0;
 }

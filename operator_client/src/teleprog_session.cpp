@@ -31,8 +31,9 @@ teleprog::StationOptions Options(const teleprog::BoltsLayout& layout) {
 // Over a shaped link commands wait to share a sample, five of them at most and never
 // longer than 3 s or the motion they belong to (the loop sends what is held once the hand
 // rests): the site, which runs a one-way delay behind the hand, would otherwise wait for
-// commands it could be running. They are sent again when the site's report of their
-// arrival has not come a round trip and a few site reports later; on loopback every
+// commands it could be running. They are sent again when a site report made after they
+// should have arrived does not say they did (or, failing reports, a round trip and 6 s
+// later); on loopback every
 // command goes at once and is sent again after 2 s.
 teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   teleprog::OutboxOptions o;
@@ -42,6 +43,9 @@ teleprog::OutboxOptions OutboxFor(const dds::Participant& participant) {
   o.resend_s = rtt + 6;
   o.done_resend_s = 3 * (rtt + 6);
   o.rtt_s = rtt;
+  // A batch's transmission (0.3 s at 10 kbit/s) and an announcement ahead of it or of the
+  // report (about 1 kB, 0.8 s): a report made 2 s past the expected arrival is sure.
+  o.arrival_margin_s = 2;
   return o;
 }
 

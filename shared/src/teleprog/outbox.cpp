@@ -49,7 +49,7 @@ std::vector<Command> Outbox::Due(double t_s, bool flush) {
   return out;
 }
 
-std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double) {
+std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double t_s) {
   std::vector<std::uint32_t> arrived;
   // The latest sending the report says arrived: a command's first (a later copy of it may
   // still be on its way).
@@ -68,6 +68,19 @@ std::vector<std::uint32_t> Outbox::OnReport(const SiteReport& report, double) {
     if (e.arrived || e.sent_s < 0 || e.sent_s >= latest_arrived) continue;
     if (id < report.received_top && report.received_top - id > 16) continue;
     e.lost = true;
+  }
+  // A report made after a command must have arrived, and silent of it, means the command
+  // was lost: this finds a lost last sample (nothing sent after it to reveal the gap) a
+  // round trip and a report period after its sending instead of at the resend timer.
+  if (options_.arrival_margin_s > 0 && options_.rtt_s > 0) {
+    const double made_s = t_s - options_.rtt_s / 2;
+    for (auto& [id, e] : entries_) {
+      if (e.arrived || e.lost || e.sent_s < 0) continue;
+      if (made_s < e.sent_s + options_.rtt_s / 2 + options_.arrival_margin_s) continue;
+      // A report with receipts speaks only of the 16 ids below its top (and the top).
+      if (report.has_acks && id < report.received_top && report.received_top - id > 16) continue;
+      e.lost = true;
+    }
   }
   return arrived;
 }

@@ -157,6 +157,43 @@ TEST(OutboxTest, NoLossIsInferredFromTheSameSamplesCopyOrBeyondTheMasksReach) {
   EXPECT_EQ(Ids(box.Due(27.0)), (std::vector<std::uint32_t>{38}));  // its own 16 s
 }
 
+// The last sample of a task is lost: nothing sent after it can show the gap. The first
+// report made after it must have arrived (sent + half the round trip + the margin), with
+// receipts or without, sends it again.
+TEST(OutboxTest, ALostLastSampleGoesAgainAtTheFirstReportMadeAfterItShouldHaveArrived) {
+  OutboxOptions o = Acoustic();
+  o.arrival_margin_s = 2;
+  Outbox box(o);
+  box.Add(Move(1), 0.0);
+  ASSERT_EQ(Ids(box.Due(0.0, true)), (std::vector<std::uint32_t>{1}));
+  box.Add(Move(2), 1.0);
+  ASSERT_EQ(Ids(box.Due(1.0, true)), (std::vector<std::uint32_t>{2}));
+  SiteReport with_receipts;
+  with_receipts.MarkReceived(1);
+  // Made at 6.9: 2 may still be on its way (due there by 8).
+  EXPECT_EQ(box.OnReport(with_receipts, 11.9), (std::vector<std::uint32_t>{1}));
+  EXPECT_TRUE(box.Due(11.9).empty());
+  // Made at 8.2, and still only 1: 2 was lost. It goes now, not at 17.
+  EXPECT_TRUE(box.OnReport(with_receipts, 13.2).empty());
+  EXPECT_EQ(Ids(box.Due(13.2)), (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(box.resends(), 1u);
+  // Reports without receipts: nothing arrived in their last two periods. The copy, sent
+  // at 13.2, is not taken for lost before a report made at 20.2.
+  SiteReport quiet;
+  EXPECT_TRUE(box.OnReport(quiet, 25.0).empty());
+  EXPECT_TRUE(box.Due(25.0).empty());
+  EXPECT_TRUE(box.OnReport(quiet, 25.3).empty());
+  EXPECT_EQ(Ids(box.Due(25.3)), (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(box.resends(), 2u);
+  // Without the margin (the default) the same reports infer nothing: the timer decides.
+  Outbox timers(Acoustic());
+  timers.Add(Move(2), 1.0);
+  ASSERT_EQ(timers.Due(1.0, true).size(), 1u);
+  timers.OnReport(quiet, 13.2);
+  EXPECT_TRUE(timers.Due(13.2).empty());
+  EXPECT_EQ(Ids(timers.Due(17.0)), (std::vector<std::uint32_t>{2}));
+}
+
 TEST(OutboxTest, AForgottenCommandIsNeverSent) {
   Outbox box(Acoustic());
   box.Add(Move(1), 0.0);

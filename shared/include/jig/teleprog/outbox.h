@@ -24,6 +24,13 @@ struct OutboxOptions {
   /** s of the link's round trip: a copy sent less long ago cannot have been answered, so a
    * later command's end says nothing of it. */
   double rtt_s = 0;
+  /** s a command may take beyond half the round trip to reach the site (its transmission
+   * and the queues it and the report wait in). With `rtt_s`, a report received at t was
+   * made at t - rtt_s / 2: one made later than a command's sending + rtt_s / 2 + this
+   * margin that does not say it arrived means it was lost (a report without receipts says
+   * nothing arrived in its last two periods). 0: no such inference (the resend timers
+   * only). */
+  double arrival_margin_s = 0;
 };
 
 /** The station's commands between being made and their last acknowledgement. Commands
@@ -43,7 +50,8 @@ class Outbox {
   std::vector<Command> Due(double t_s, bool flush = false);
   /** A site report: the commands it says arrived. Returns their ids (newly arrived). A
    * command sent before one the report says arrived, and within the report's reach, was
-   * lost (the link delivers in order): it is due again at once. */
+   * lost (the link delivers in order): it is due again at once. So is one the report,
+   * made late enough (`arrival_margin_s`), does not say arrived. */
   std::vector<std::uint32_t> OnReport(const SiteReport& report, double t_s);
   /** An acknowledgement past received: the command is done with (and any command of an
    * earlier sequence number not done with, and not sent again within a round trip, has
