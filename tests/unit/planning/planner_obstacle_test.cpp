@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+#include <jig/collision/collision_checker.h>
+#include <jig/core/fixture_store.h>
+#include <jig/planning/planner.h>
+#include <jig/world/scene.h>
+#include <support/chimp.h>
+
+#include <cmath>
+
+namespace jig::planning {
+namespace {
+
+using core::Pose;
+using test::Chimp;
+
+// A thin upright rod (1.5 cm radius, 10 cm long) beside the elbow's path in the
+// large wheel's turn, where the continuation of the turn from the grasp runs
+// into it and a swing of the elbow on the turn's manifold passes it.
+constexpr const char* kRod =
+    "cylinder rod pose=\"0.53 -0.03 1.21 0 0 0\" radius=0.015 length=0.1\n";
+
+const world::Scene& Valves() {
+  static const world::Scene scene =
+      world::Scene::FromFile(std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene");
+  return scene;
+}
+
+world::Scene WithRod() {
+  world::Scene scene = Valves();
+  const world::Scene rod = world::Scene::FromString(kRod, "rod.scene");
+  scene.objects.insert(scene.objects.end(), rod.objects.begin(), rod.objects.end());
+  return scene;
+}
+
+const world::SceneObject& Wheel() { return *Valves().Find("large_wheel"); }
+
+// The large wheel as the planning benchmark models it: a GraspCylinder on the
+// rim's lowest segment, the gripper coming from the robot's side, and the Axis
+// that turns it a full turn.
+core::FixtureMap WheelFixtures() {
+  const Eigen::Vector3d radial(0, -1, 0), tangent(1, 0, 0);  // rim angle -90 deg
+  test::FixtureBuilder f;
+  f.Add("GraspCylinder", "G", core::FrameRef::World(),
+        Wheel().pose * Pose{Wheel().Number("radius") * radial,
+                            Pose::RotationFromAxes(-Eigen::Vector3d::UnitZ(), -radial, tangent)},
+        {{"radius", "0.02"}, {"length", "0.08"}, {"pregrasp_offset", "0.12"}});
+  f.Add("Axis", "A", core::FrameRef::World(), Wheel().pose,
+        {{"points", "0.1 0 0; 0 0.1 0; -0.1 0 0"},
+         {"labels", "min:0 max:360deg goal:360deg"},
+         {"target", "G"}});
+  return f.all();
+}
+
+Pose Base() {
+  const Pose& v = Wheel().pose;
+  return Pose::FromXyzRpy(v.position.x() - 1.20, v.position.y(), 0, 0, 0, 0);
+}
+
+// The arm folded in front of the chest (the benchmark's ready posture).
+Eigen::VectorXd Ready() {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(Chimp().num_variables());
+  const double ready[7] = {0, -0.2, 0, 2.0, 0, 0.6, 0};
+  for (int i = 0; i < 7; ++i)
+    q[Chimp().VariableIndex("arm_joint_" + std::to_string(i + 1))] = ready[i];
+  return Chimp().Clamp(q);
+}
+
+plan::PlanRequest Request(const std::string& steps, const Eigen::VectorXd& start) {
+  plan::PlanRequest r;
+  r.id = "rod";
+  r.time_budget_s = 10;
+  r.steps = plan::ParsePlanSteps(steps);
+  r.start = start;
+  return r;
+}
+
+constexpr const char* kGrasp = "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp)";
+constexpr const char* kTurn =
+    "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
+constexpr std::uint32_t kSeed = 1;
+
+// The first motion of `path` that collides with the rod alone, checked at the
+// planner's 1 cm step bound; -1 if none does.
+int FirstHit(const collision::CollisionChecker& rod, const std::vector<Eigen::VectorXd>& path) {
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (rod.MotionInCollision(path[i - 1], path[i], Base(), 0.01)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TEST(PlannerObstacleTest, GoesAroundARodOnTheTurnsManifoldWhereContinuationCollides) {
+  // The whole wheel plan without the rod, executed up to the grasp; then the
+  // rod is in the world map and the turn is planned again from the grasp.
+  Planner before(Chimp());
+  before.SetWorld(world::BuildOctree(Valves()));
+  before.SetBase(Base());
+  before.SetSeed(kSeed);
+  const plan::PlanResult whole = before.Plan(
+      Request(std::string(kGrasp) + "; " + kTurn, Ready()), WheelFixtures(), Ready());
+  ASSERT_TRUE(whole.ok()) << whole.reason;
+  const Eigen::VectorXd grasp = whole.segments[1].waypoints.back();
+
+  collision::CollisionChecker rod(Chimp());
+  rod.SetWorld(world::BuildOctree(world::Scene::FromString(kRod, "rod.scene")));
+  // The rod is clear of the way to the grasp, and in the way of the turn planned
+  // without it.
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(FirstHit(rod, whole.segments[k].waypoints), -1) << k;
+  EXPECT_GT(FirstHit(rod, whole.segments[2].waypoints), 0);
+
+  const auto with_rod = world::BuildOctree(WithRod());
+  PlannerOptions continuation_only;
+  continuation_only.manifold_detours = false;
+  Planner ablation(Chimp(), continuation_only);
+  ablation.SetWorld(with_rod);
+  ablation.SetBase(Base());
+  ablation.SetSeed(kSeed);
+  const plan::PlanResult blocked = ablation.Plan(Request(kTurn, grasp), WheelFixtures(), grasp);
+  EXPECT_EQ(blocked.status, plan::PlanResult::Status::kUnreachable);
+  EXPECT_EQ(blocked.reason,
+            "step 1: moving along A.initial_to_goal collides at 24% of the way (arm_link_3 with "
+            "world)");
+
+  Planner planner(Chimp());
+  planner.SetWorld(with_rod);
+  planner.SetBase(Base());
+  planner.SetSeed(kSeed);
+  const plan::PlanResult around = planner.Plan(Request(kTurn, grasp), WheelFixtures(), grasp);
+  ASSERT_TRUE(around.ok()) << around.reason;
+  ASSERT_EQ(around.segments.size(), 2u);
+  const std::vector<Eigen::VectorXd>& turn = around.segments[0].waypoints;
+  EXPECT_LT((turn.front() - grasp).norm(), 1e-9);
+  // Every motion of the plan clears the rod at the 1 cm step bound.
+  for (const auto& seg : around.segments) EXPECT_EQ(FirstHit(rod, seg.waypoints), -1);
+  // Every waypoint of the turn holds the rim where it was grasped: at the same
+  // distance from the wheel's axis and the same depth along it, within the
+  // manifold tolerance; a full turn ends where it started.
+  const Pose& hub = Wheel().pose;
+  const Eigen::Vector3d at_grasp = hub.Inverse() * test::TcpPose(grasp, Base()).position;
+  for (const auto& q : turn) {
+    const Eigen::Vector3d local = hub.Inverse() * test::TcpPose(q, Base()).position;
+    EXPECT_NEAR(local.head<2>().norm(), at_grasp.head<2>().norm(), kManifoldTolerance);
+    EXPECT_NEAR(local.z(), at_grasp.z(), kManifoldTolerance);
+  }
+  EXPECT_LT((test::TcpPose(turn.back(), Base()).position -
+             test::TcpPose(turn.front(), Base()).position)
+                .norm(),
+            kManifoldTolerance);
+  for (const auto& q : turn) EXPECT_TRUE(Chimp().WithinLimits(q, 1e-6));
+}
+
+}  // namespace
+}  // namespace jig::planning
