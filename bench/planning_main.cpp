@@ -32,8 +32,9 @@ constexpr const char* kDescription =
     "The DRC Trials manipulation scenarios (lever valve, large and small wheel valves\n"
     "turned 360 deg, door handle, debris pick and liftoff, drill grasp and triangular\n"
     "wall cut), a sanity scenario (a straight 15 cm line along a Vector) and one with\n"
-    "an obstacle that the continuation of an along= step runs into (valve_pipe: a pipe\n"
-    "beside the elbow's path in the lever turn), each planned from N random starts by\n"
+    "an obstacle that the continuation of an along= step runs into (wheel_rod: a rod\n"
+    "beside the elbow's path in the large wheel's turn, seen after the grasp, from the\n"
+    "ready posture), the others planned from N random starts, by\n"
     "jig's planner, by the same planner committing to the first IK solution of every\n"
     "goal (the commit_early ablation), on the obstacle scenario by the planner without\n"
     "detours on the manifold (the continuation_only ablation), and by baselines\n"
@@ -82,7 +83,7 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("S");
   app.add_option("--scenario", o.scenario,
                  "only this scenario (sanity_line, lever_valve, large_wheel, small_wheel, "
-                 "door_handle, debris, wall_cut, valve_pipe)")
+                 "door_handle, debris, wall_cut, wheel_rod)")
       ->type_name("NAME");
   app.add_option("--goal-samples", o.goal_samples,
                  "goal samples per free-space step (default: the planner's)")
@@ -142,6 +143,11 @@ struct Phase {
   // (a tool is attached where the hand holds it).
   std::function<core::FixtureMap(const robot::RobotModel&, const Eigen::VectorXd&, const Pose&)>
       fixtures;
+  // An obstacle the world map gains only after this phase ran (null: none): the
+  // phase's motions must still clear it, at the planner's step bound.
+  std::shared_ptr<const octomap::OcTree> seen_after;
+  // How many of the plan's segments run before the next phase (-1: all).
+  int executed = -1;
 };
 
 struct Scenario {
@@ -153,6 +159,7 @@ struct Scenario {
   // continuation-only ablation runs, and the obstacle goals apply.
   bool obstacle = false;
   bool obstacle_time_goal = false;  // p90 < 100 ms (the valve)
+  bool ready_start = false;         // every run starts at the ready posture
 };
 
 // A phase whose fixtures do not depend on how the previous phase ended.
@@ -167,9 +174,9 @@ const char* kValveComposite =
     "Plan(to=G.pregrasp); Plan(along=G.approach, to=G.grasp); "
     "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
 
-// The obstacle of the scenario that needs a detour on the manifold (scene-file lines).
-const char* kValvePipe =
-    "cylinder pipe pose=\"0.30 -0.85 1.10 0 90deg 0\" radius=0.03 length=0.6\n";
+// The obstacle of the scenario that needs a detour on the manifold (scene-file
+// lines): a thin upright rod beside the elbow's path in the large wheel's turn.
+const char* kWheelRod = "cylinder rod pose=\"0.53 -0.03 1.21 0 0 0\" radius=0.015 length=0.1\n";
 
 std::shared_ptr<const octomap::OcTree> World(const world::Scene& scene) {
   return world::BuildOctree(scene);
@@ -396,15 +403,29 @@ world::Scene With(world::Scene scene, const std::string& extra) {
   return scene;
 }
 
-// The lever valve with a pipe running up the wall beside it, where the elbow
-// goes in the natural way of the turn: the turn must go around it on the manifold.
-Scenario ValvePipe(const world::Scene& scene) {
-  Scenario s = LeverValve(With(scene, kValvePipe));
-  s.name = "valve_pipe";
-  s.description = "90 deg lever valve with a pipe beside the elbow's natural path during the turn";
+// The large wheel with a rod beside the elbow's path in the turn, seen only once
+// the arm is at the wheel: the whole wheel plan from the ready posture without
+// the rod, executed up to the grasp; then the turn and the release planned again
+// from the grasp with the rod in the world map. The continuation of the turn from
+// that grasp runs into the rod; the turn must go around it on the manifold.
+Scenario WheelRod(const world::Scene& scene) {
+  Scenario s = Wheel(scene, "large_wheel", "wheel_rod", -M_PI / 2);
+  s.description =
+      "large wheel (360 deg) from the ready posture, a rod beside the elbow's path seen after "
+      "the grasp: the turn and release planned again from the grasp";
+  const Phase whole = s.phases.front();
+  Phase grasp = whole;
+  grasp.seen_after = World(world::Scene::FromString(kWheelRod, "obstacle"));
+  grasp.executed = 2;  // to the pregrasp, then the approach to the grasp
+  Phase turn = whole;
+  turn.steps =
+      "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
+  turn.world = World(With(scene, kWheelRod));
+  s.phases = {grasp, turn};
   s.valve_composite = false;
   s.obstacle = true;
   s.obstacle_time_goal = true;
+  s.ready_start = true;
   return s;
 }
 
@@ -506,6 +527,7 @@ class Runner {
                              : method == Method::kAtlas   ? planning::AlongMethod::kAtlas
                                                           : planning::AlongMethod::kTangentBundle;
     }
+    options_ = options;
     for (const Phase& phase : scenario.phases) {
       auto planner = std::make_unique<planning::Planner>(model, options);
       planner->SetWorld(phase.world);
@@ -517,7 +539,8 @@ class Runner {
   // Run `seed`: the start from the seed (the same for every method), IK seeds too.
   RunResult Run(std::uint32_t seed) {
     std::mt19937 start_rng(seed * 7919u + 17u);
-    Eigen::VectorXd q = RandomStart(model_, *planners_[0], start_rng);
+    Eigen::VectorXd q =
+        scenario_.ready_start ? Ready(model_) : RandomStart(model_, *planners_[0], start_rng);
     RunResult out;
     out.ok = true;
     Pose previous_base = scenario_.phases[0].base;
@@ -539,16 +562,42 @@ class Runner {
                       ": " + r.reason;
         return out;
       }
-      q = r.segments.back().waypoints.back();
+      const std::size_t executed =
+          phase.executed < 0 ? r.segments.size()
+                             : std::min(r.segments.size(), static_cast<std::size_t>(phase.executed));
+      if (phase.seen_after && !ClearOf(phase.seen_after, phase.base, r, executed)) {
+        out.ok = false;
+        out.failure = "request " + std::to_string(i + 1) +
+                      ": its motions cross the obstacle seen after it (not a valid start)";
+        return out;
+      }
+      q = r.segments[executed - 1].waypoints.back();
       previous_base = phase.base;
     }
     return out;
   }
 
  private:
+  // Every motion of the first `executed` segments of `r` clear of `obstacle` at
+  // the planner's step bound.
+  bool ClearOf(std::shared_ptr<const octomap::OcTree> obstacle, const Pose& base,
+               const plan::PlanResult& r, std::size_t executed) const {
+    planning::Planner check(model_, options_);
+    check.SetWorld(std::move(obstacle));
+    check.SetBase(base);
+    for (std::size_t i = 0; i < executed; ++i) {
+      const auto& seg = r.segments[i];
+      for (std::size_t k = 1; k < seg.waypoints.size(); ++k) {
+        if (!check.ValidMotion(seg.waypoints[k - 1], seg.waypoints[k])) return false;
+      }
+    }
+    return true;
+  }
+
   const robot::RobotModel& model_;
   const Scenario& scenario_;
   double budget_;
+  planning::PlannerOptions options_;
   std::vector<std::unique_ptr<planning::Planner>> planners_;
 };
 
@@ -580,7 +629,7 @@ int Main(const Options& options) {
   scenarios.push_back(DoorHandle(door));
   scenarios.push_back(Debris(debris));
   scenarios.push_back(WallCut(wall));
-  scenarios.push_back(ValvePipe(valves));
+  scenarios.push_back(WheelRod(valves));
   if (!options.scenario.empty()) {
     scenarios.erase(std::remove_if(scenarios.begin(), scenarios.end(),
                                    [&](const Scenario& s) { return s.name != options.scenario; }),
@@ -596,6 +645,9 @@ int Main(const Options& options) {
   nlohmann::ordered_json verdicts = nlohmann::ordered_json::array();
   nlohmann::ordered_json per_scenario = nlohmann::ordered_json::object();
   double commit_early_sum = 0;
+  // Over the obstacle scenarios: ours, and the continuation alone.
+  double obstacle_sum = 0, continuation_only_sum = 0;
+  int obstacle_scenarios = 0;
   std::string table =
       "scenario      ours: ok%  med ms   p90 ms | early: ok%  med ms | projected: ok%  med ms | "
       "atlas: ok%  med   p90 | tangent: ok%  med   p90 | speedup p90  med/proj\n";
@@ -726,6 +778,11 @@ int Main(const Options& options) {
           continuation_only.success_rate();
     }
     commit_early_sum += early.success_rate();
+    if (scenario.obstacle) {
+      ++obstacle_scenarios;
+      obstacle_sum += ours.success_rate();
+      continuation_only_sum += continuation_only.success_rate();
+    }
     table += fmt::format(
         "{:<13} {:5.1f} {:8.2f} {:8.2f} | {:10.1f} {:6.1f} | {:14.1f} {:7.1f} | {:9.1f} {:5.0f} "
         "{:5.0f} | {:11.1f} {:5.0f} {:5.0f} | {:10.1f}x {:8.1f}x\n",
@@ -745,6 +802,12 @@ int Main(const Options& options) {
       {"results", verdicts},
       {"per_scenario", per_scenario},
       {"commit_early_success_rate", scenarios.empty() ? 0.0 : commit_early_sum / scenarios.size()},
+      {"obstacle_success_rate",
+       obstacle_scenarios > 0 ? nlohmann::ordered_json(obstacle_sum / obstacle_scenarios)
+                              : nlohmann::ordered_json()},
+      {"continuation_only_success_rate",
+       obstacle_scenarios > 0 ? nlohmann::ordered_json(continuation_only_sum / obstacle_scenarios)
+                              : nlohmann::ordered_json()},
       {"all_goals_met", all_pass}};
   std::cout << summary.dump() << std::endl;
   return 0;
