@@ -46,7 +46,7 @@ constexpr double kTimeLimitS = 1800;  // the Trials' 30 minutes per task
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenarios = {"valve", "door", "debris", "wall"};
+  std::vector<std::string> scenarios = {"valve", "door", "debris", "wall", "hose"};
   long runs = 1, operators = 3;
   int domain = 230;
   double speed = 1;
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                throw std::invalid_argument("--scenarios: empty name in '" + list + "'");
            }
          },
-         "comma-separated (default valve,door,debris,wall)")
+         "comma-separated (default valve,door,debris,wall,hose)")
       ->type_name("LIST");
   app.add_option("--runs", runs, "runs per scenario (default 1)")
       ->check(CLI::Range(1L, 100L))

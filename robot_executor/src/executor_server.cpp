@@ -43,6 +43,10 @@ const char* ObjectKindName(execution::TaskObject::Type type) {
       return "drill";
     case T::kWall:
       return "wall";
+    case T::kHose:
+      return "hose";
+    case T::kWye:
+      return "wye";
   }
   return "?";
 }
@@ -388,8 +392,10 @@ void ExecutorServer::PublishTruth() {
     dds::TaskTruthView::Object obj;
     obj.name = o.name;
     obj.kind = ObjectKindName(o.type);
+    // Free bodies where they are (a seated hose end where its thread has turned it).
     obj.pose = core::Pose::FromIsometry(
-        (o.type == T::kDebris || o.type == T::kDrill) ? o.body_pose : o.TruePose());
+        o.type == T::kDebris || o.type == T::kDrill || o.type == T::kHose ? o.HandleBody()
+                                                                          : o.TruePose());
     for (std::size_t j = 0; j < o.joints.size(); ++j) {
       obj.angles.push_back(simulator_.ObjectAngle(o.name, static_cast<int>(j)));
     }

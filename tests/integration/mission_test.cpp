@@ -119,6 +119,12 @@ TEST(MissionTest, DebrisScenarioScoresFullPoints) {
   }
 }
 TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
+// The hose off the reel past the marker, its nozzle to the wye, its coupling
+// threaded on a full turn, as the Trials scored it (3 points).
+TEST(MissionTest, HoseScenarioScoresFullPoints) {
+  const Mission m = ExpectFullPoints("hose");
+  EXPECT_EQ(m.summary["max_points"], 3) << m.log;
+}
 
 // The lever's true handle 5 cm from where its fixture says: beyond what the
 // grasp and the force controller absorb. The executor refuses the turn, and

@@ -26,6 +26,13 @@ Eigen::Isometry3d RotationAbout(const Eigen::Vector3d& center, const Eigen::Vect
   return p;
 }
 
+// A joint's motion at its angle: the turn about its axis, and along it for a thread.
+Eigen::Isometry3d JointMotion(const ObjectJoint& j) {
+  Eigen::Isometry3d m = RotationAbout(j.center, j.axis, j.angle);
+  if (j.pitch != 0) m.translation() += j.axis * (j.pitch * j.angle / (2 * M_PI));
+  return m;
+}
+
 double DistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                          const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -49,7 +56,8 @@ Eigen::Matrix3d BoxInertia(double mass, const Eigen::Vector3d& half) {
 
 bool IsFreeBody(const TaskObject& o) {
   return o.joints.empty() &&
-         (o.type == TaskObject::Type::kDebris || o.type == TaskObject::Type::kDrill);
+         (o.type == TaskObject::Type::kDebris || o.type == TaskObject::Type::kDrill ||
+          o.type == TaskObject::Type::kHose);
 }
 
 using Json = nlohmann::json;
@@ -85,7 +93,7 @@ Eigen::Isometry3d TaskObject::Body(int k) const {
   if (joints.empty()) return body_pose;
   Eigen::Isometry3d b = TruePose();
   for (int i = 0; i < k && i < static_cast<int>(joints.size()); ++i) {
-    b = b * RotationAbout(joints[i].center, joints[i].axis, joints[i].angle);
+    b = b * JointMotion(joints[i]);
   }
   return b;
 }
@@ -231,6 +239,35 @@ void SimulatedRobot::LoadScene(const world::Scene& scene) {
       } else {
         t.grip_half_width = std::min(0.05, std::min(t.half_size.x(), t.half_size.y()));
       }
+    } else if (o.type == "hose") {
+      t.type = TaskObject::Type::kHose;
+      const double c = o.Number("coupling_length") / 2;
+      const double rc = o.Number("coupling_radius");
+      t.coupling_half_length = c;
+      // Contact: the coupling (the hose behind it is not a body here).
+      t.half_size = Eigen::Vector3d(rc, rc, c);
+      t.mass = o.Number("mass");
+      t.body_pose = t.nominal;
+      t.supported = true;
+      // Graspable: the nozzle (the hose's end behind the coupling) and the coupling's rim.
+      t.handles.push_back(
+          {Eigen::Vector3d(0, 0, -c), Eigen::Vector3d(0, 0, -c - o.Number("nozzle_length"))});
+      t.wheel_radius = rc;
+      t.grip_half_width = o.Number("radius");
+      ObjectJoint& th = t.thread;
+      th.name = "thread";
+      th.inertia = 0.01;
+      th.coulomb = o.Number("friction_coulomb");
+      th.viscous = o.Number("friction_viscous");
+      th.pitch = o.Number("pitch");
+      th.lower = 0;
+      th.upper = 2 * M_PI * o.Number("thread_length") / th.pitch;
+    } else if (o.type == "wye") {
+      t.type = TaskObject::Type::kWye;
+      t.body_pose = t.nominal;
+      t.supported = true;
+      t.seat_tolerance = o.Number("seat_tolerance");
+      t.seat_angle = o.Number("seat_angle");
     } else if (o.type == "wall" && o.Has("cut")) {
       t.type = TaskObject::Type::kWall;
       t.half_size = o.Vector("size") / 2;
@@ -304,6 +341,10 @@ std::string SimulatedRobot::SaveState() const {
     obj["error"] = ToJson(o.error);
     obj["body_pose"] = ToJson(o.body_pose);
     obj["supported"] = o.supported;
+    if (o.type == TaskObject::Type::kHose) {
+      obj["seated_on"] = o.seated_on;
+      obj["nominal"] = ToJson(o.nominal);
+    }
     Json trace = Json::array();
     for (const Eigen::Vector3d& point : o.trace) trace.push_back(ToJson(point));
     obj["trace"] = trace;
@@ -344,6 +385,15 @@ void SimulatedRobot::RestoreState(const std::string& text) {
       if (name != o.name) {
         throw std::invalid_argument("task object '" + name + "' where the scene has '" + o.name +
                                     "'");
+      }
+      if (o.type == TaskObject::Type::kHose) {
+        // A seated hose end turns on its thread about the seat it was put on.
+        o.seated_on = obj.at("seated_on").get<std::string>();
+        o.joints.clear();
+        if (!o.seated_on.empty()) {
+          o.joints = {o.thread};
+          o.nominal = IsometryFrom(obj.at("nominal"));
+        }
       }
       const auto angles = obj.at("angles").get<std::vector<double>>();
       if (angles.size() != o.joints.size()) {
@@ -510,7 +560,8 @@ void SimulatedRobot::UpdateKinematics() {
         const Eigen::Vector3d axis = body.linear() * o.joints[k].axis;
         const Eigen::Vector3d center = body * o.joints[k].center;
         w_h += o.joints[k].velocity * axis;
-        v_h += o.joints[k].velocity * axis.cross(h.translation() - center);
+        v_h += o.joints[k].velocity *
+               (axis.cross(h.translation() - center) + o.joints[k].pitch / (2 * M_PI) * axis);
       }
       const Eigen::Matrix<double, 6, 1> twist = jacobian_ * state_.qd;
       // The coupling spring: the pose error from the tcp to the handle frame.
@@ -553,8 +604,10 @@ void SimulatedRobot::StepObjects(const Eigen::Matrix<double, 6, 1>& on_object) {
         const Eigen::Isometry3d body = o.Body(k);
         const Eigen::Vector3d axis = body.linear() * o.joints[k].axis;
         const Eigen::Vector3d center = body * o.joints[k].center;
+        // A thread's pitch turns a push along its axis into a torque about it too.
         coupling[k] =
-            axis.dot((h.translation() - center).cross(on_object.head<3>()) + on_object.tail<3>());
+            axis.dot((h.translation() - center).cross(on_object.head<3>()) + on_object.tail<3>() +
+                     o.joints[k].pitch / (2 * M_PI) * on_object.head<3>());
       }
     }
     for (int k = 0; k < static_cast<int>(o.joints.size()); ++k) {
@@ -634,6 +687,7 @@ void SimulatedRobot::StepGripper() {
 
 void SimulatedRobot::Step() {
   const double dt = options_.dt;
+  SeatCouplings();
   ComputeContacts();
   const Eigen::Matrix<double, 6, 1> wrench = coupling_ + contact_wrench_;
   const bool articulated = grasped_ >= 0 && !objects_[grasped_].joints.empty();
@@ -681,6 +735,27 @@ void SimulatedRobot::ReleaseSupport(const std::string& object) {
       throw std::invalid_argument("task object '" + object + "' is not a free body");
     }
     o.supported = false;
+    return;
+  }
+  throw std::invalid_argument("no task object named '" + object + "'");
+}
+
+void SimulatedRobot::PlaceBody(const std::string& object, const Eigen::Isometry3d& pose) {
+  for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
+    TaskObject& o = objects_[i];
+    if (o.name != object) continue;
+    if (!IsFreeBody(o)) {
+      throw std::invalid_argument("task object '" + object + "' is not a free body");
+    }
+    if (i == grasped_) throw std::invalid_argument("task object '" + object + "' is in the hand");
+    o.body_pose = pose;
+    o.velocity.setZero();
+    o.angular_velocity.setZero();
+    o.supported = false;
+    // Its static friction starts afresh where it now is.
+    for (auto it = anchors_.begin(); it != anchors_.end();) {
+      it = it->first.first == i || it->first.second == i ? anchors_.erase(it) : std::next(it);
+    }
     return;
   }
   throw std::invalid_argument("no task object named '" + object + "'");
@@ -907,6 +982,45 @@ void SimulatedRobot::ComputeContacts() {
   for (const auto& key : touching) {
     if (!anchors_.count(key) || slipped.count(key)) {
       anchors_[key] = pose_of(key.first).inverse() * pose_of(key.second);
+    }
+  }
+}
+
+void SimulatedRobot::SeatCouplings() {
+  for (int i = 0; i < static_cast<int>(objects_.size()); ++i) {
+    TaskObject& hose = objects_[i];
+    // In the hand it goes where the hand takes it; on the reel it stays there.
+    if (hose.type != TaskObject::Type::kHose || !hose.seated_on.empty() || i == grasped_ ||
+        hose.supported) {
+      continue;
+    }
+    const double c = hose.coupling_half_length;
+    const Eigen::Vector3d face = hose.body_pose * Eigen::Vector3d(0, 0, c);
+    const Eigen::Vector3d axis = hose.body_pose.linear().col(2);
+    for (const TaskObject& wye : objects_) {
+      if (wye.type != TaskObject::Type::kWye) continue;
+      const Eigen::Isometry3d inlet = wye.TruePose();
+      const Eigen::Vector3d local = inlet.inverse() * face;
+      const double tilt = std::acos(std::clamp(axis.dot(inlet.linear().col(2)), -1.0, 1.0));
+      if (local.head<2>().norm() > wye.seat_tolerance || tilt > wye.seat_angle ||
+          local.z() < -kSeatGap || local.z() > 2 * c) {
+        continue;
+      }
+      // Seated: the coupling's face on the inlet's, its axis the inlet's, turned
+      // about it as it came (the threads catch wherever they meet).
+      const Eigen::Vector3d x = inlet.linear().transpose() * hose.body_pose.linear().col(0);
+      Eigen::Isometry3d seat = inlet;
+      seat.rotate(Eigen::AngleAxisd(std::atan2(x.y(), x.x()), Eigen::Vector3d::UnitZ()));
+      seat.translate(Eigen::Vector3d(0, 0, -c));
+      hose.nominal = seat;
+      hose.error = Eigen::Isometry3d::Identity();
+      hose.joints = {hose.thread};
+      hose.seated_on = wye.name;
+      hose.velocity.setZero();
+      hose.angular_velocity.setZero();
+      hose.body_pose = hose.HandleBody();
+      if (just_released_ == i) just_released_ = -1;
+      break;
     }
   }
 }

@@ -63,6 +63,38 @@ Judge::Judge(const Scenario& scenario, const world::Scene& scene) : rules_(scena
       open_at_crossing_[r.label] = -std::numeric_limits<double>::infinity();
       continue;
     }
+    if (r.kind == ScoreRule::Kind::kPast || r.kind == ScoreRule::Kind::kTouch ||
+        r.kind == ScoreRule::Kind::kThreaded) {
+      const world::SceneObject* o = scene.Find(r.object);
+      if (!o) {
+        throw std::invalid_argument("score '" + r.label + "': the scene has no object '" +
+                                    r.object + "'");
+      }
+      const world::SceneObject* t = scene.Find(r.target);
+      if (r.kind == ScoreRule::Kind::kPast) {
+        if (!t || t->type != "marker") {
+          throw std::invalid_argument("score '" + r.label + "': the scene has no marker '" +
+                                      r.target + "'");
+        }
+        markers_[r.target] = {t->pose, t->Vector("size"), ""};
+        carried_past_[r.label] = false;
+        continue;
+      }
+      if (o->type != "hose") {
+        throw std::invalid_argument("score '" + r.label + "': '" + r.object + "' is a " + o->type +
+                                    ", not a hose");
+      }
+      if (!t || t->type != "wye") {
+        throw std::invalid_argument("score '" + r.label + "': the scene has no wye '" + r.target +
+                                    "'");
+      }
+      wyes_[r.target] = true_pose(*t);
+      coupling_half_lengths_[r.object] = o->Number("coupling_length") / 2;
+      if (r.kind == ScoreRule::Kind::kTouch) {
+        closest_[r.label] = std::numeric_limits<double>::infinity();
+      }
+      continue;
+    }
     if (r.kind == ScoreRule::Kind::kInZone && r.objects.empty()) r.objects = {r.object};
     for (const std::string& name :
          r.kind == ScoreRule::Kind::kInZone ? r.objects : std::vector<std::string>{r.object}) {
@@ -135,6 +167,24 @@ void Judge::Observe(const std::vector<ObjectTruth>& objects) {
       last_robot_ = now;
       continue;
     }
+    for (const ScoreRule& r : rules_) {
+      if (r.object != o.name) continue;
+      if (r.kind == ScoreRule::Kind::kTouch) {
+        closest_[r.label] = std::min(closest_[r.label], FaceDistance(r, o));
+      } else if (r.kind == ScoreRule::Kind::kPast) {
+        // Past the marker: its position crossed the marker's plane (x = 0) between
+        // two observations, within the marker's width.
+        const auto last = last_positions_.find(o.name);
+        if (last == last_positions_.end()) continue;
+        const Zone& m = markers_.at(r.target);
+        const Eigen::Vector3d a = m.pose.Inverse() * last->second;
+        const Eigen::Vector3d b = m.pose.Inverse() * o.pose.position;
+        if ((a.x() < 0) == (b.x() < 0) || a.x() == b.x()) continue;
+        const Eigen::Vector3d at = a + (b - a) * (-a.x() / (b.x() - a.x()));
+        if (std::abs(at.y()) <= m.size.y() / 2) carried_past_[r.label] = true;
+      }
+    }
+    last_positions_[o.name] = o.pose.position;
     std::vector<double>& m = max_angles_[o.name];
     if (m.size() < o.angles.size())
       m.resize(o.angles.size(), -std::numeric_limits<double>::infinity());
@@ -223,6 +273,15 @@ SubtaskScore Judge::Through(const ScoreRule& r) const {
   return s;
 }
 
+double Judge::FaceDistance(const ScoreRule& r, const ObjectTruth& hose) const {
+  const double c = coupling_half_lengths_.at(r.object);
+  const Eigen::Vector3d face =
+      wyes_.at(r.target).Inverse() * (hose.pose * Eigen::Vector3d(0, 0, c));
+  // On the inlet is from its face (z = 0) to a coupling's length over it.
+  const double axial = std::max(0.0, -face.z()) + std::max(0.0, face.z() - 2 * c);
+  return std::hypot(face.head<2>().norm(), axial);
+}
+
 SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const {
   SubtaskScore s{r.label, 0, r.points, ""};
   if (!truth) {
@@ -304,6 +363,34 @@ SubtaskScore Judge::ScoreOne(const ScoreRule& r, const ObjectTruth* truth) const
     }
     case ScoreRule::Kind::kThrough:
       return Through(r);
+    case ScoreRule::Kind::kPast: {
+      const bool past = carried_past_.at(r.label);
+      s.points = past ? r.points : 0;
+      s.detail =
+          "'" + r.object + "' " + (past ? "carried past '" : "never crossed '") + r.target + "'";
+      return s;
+    }
+    case ScoreRule::Kind::kTouch: {
+      const double closest = std::min(closest_.at(r.label), FaceDistance(r, *truth));
+      const bool touched = closest <= r.tolerance + 1e-9;
+      s.points = touched ? r.points : 0;
+      s.detail = "the coupling came within " + Fixed(closest * 100, 1) + " cm of '" + r.target +
+                 "' (needs " + Fixed(r.tolerance * 100, 1) + ")";
+      return s;
+    }
+    case ScoreRule::Kind::kThreaded: {
+      // Seated: the simulator reports the thread's angle; it sits on this wye's inlet.
+      const bool seated = !truth->angles.empty() && FaceDistance(r, *truth) <= 0.03;
+      if (!seated) {
+        s.detail = "'" + r.object + "' is not threaded onto '" + r.target + "'";
+        return s;
+      }
+      const double angle = truth->angles[0];
+      s.points = angle >= r.min - 1e-9 ? r.points : 0;
+      s.detail = "turned " + Fixed(Deg(angle)) + " deg onto '" + r.target + "' (needs " +
+                 Fixed(Deg(r.min)) + ")";
+      return s;
+    }
   }
   return s;
 }

@@ -51,7 +51,8 @@ int Integer(const std::string& where, const std::string& key, const std::string&
 
 ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w) {
   const std::string usage =
-      "score \"LABEL\" OBJECT angle|in_zone|cut_edge|through key=value ... (see docs/scenarios.md)";
+      "score \"LABEL\" OBJECT angle|in_zone|cut_edge|through|past|touch|threaded key=value ... "
+      "(see docs/scenarios.md)";
   if (w.size() < 4) throw std::invalid_argument(where + ": " + usage);
   ScoreRule r;
   r.label = w[1];
@@ -79,9 +80,18 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
       throw std::invalid_argument(where + ": a through score is the robot's (got '" + r.object +
                                   "')");
     }
+  } else if (kind == "past") {
+    r.kind = ScoreRule::Kind::kPast;
+    allowed.insert("marker");
+  } else if (kind == "touch") {
+    r.kind = ScoreRule::Kind::kTouch;
+    allowed.insert({"wye", "tolerance"});
+  } else if (kind == "threaded") {
+    r.kind = ScoreRule::Kind::kThreaded;
+    allowed.insert({"wye", "min"});
   } else {
     throw std::invalid_argument(where + ": unknown score kind '" + kind +
-                                "' (angle, in_zone, cut_edge or through)");
+                                "' (angle, in_zone, cut_edge, through, past, touch or threaded)");
   }
   bool has_min = false;
   for (std::size_t i = 4; i < w.size(); ++i) {
@@ -97,6 +107,7 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
     if (key == "edge") r.edge = Integer(where, key, value, 0);
     if (key == "count") r.count = Integer(where, key, value, 1);
     if (key == "doorway") r.doorway = value;
+    if (key == "marker" || key == "wye") r.target = value;
     if (key == "min") {
       r.min = Number(where, key, value, true);
       has_min = true;
@@ -125,6 +136,16 @@ ScoreRule ParseScore(const std::string& where, const std::vector<std::string>& w
   }
   if (r.kind == ScoreRule::Kind::kThrough && r.doorway.empty()) {
     throw std::invalid_argument(where + ": a through score needs doorway=");
+  }
+  if (r.kind == ScoreRule::Kind::kPast && r.target.empty()) {
+    throw std::invalid_argument(where + ": a past score needs marker=");
+  }
+  if ((r.kind == ScoreRule::Kind::kTouch || r.kind == ScoreRule::Kind::kThreaded) &&
+      r.target.empty()) {
+    throw std::invalid_argument(where + ": a " + kind + " score needs wye=");
+  }
+  if (r.kind == ScoreRule::Kind::kThreaded && !has_min) {
+    throw std::invalid_argument(where + ": a threaded score needs min=");
   }
   return r;
 }

@@ -115,6 +115,22 @@ std::vector<Primitive> DrillPrimitives(const SceneObject& o) {
   return {MakeBox(Eigen::Vector3d::Zero(), size), MakeCylinder(handle, hr, hl)};
 }
 
+// Hose end: the coupling centred on the origin along z, the nozzle behind it.
+std::vector<Primitive> HosePrimitives(const SceneObject& o) {
+  const double c = o.Number("coupling_length") / 2;
+  const double nozzle = o.Number("nozzle_length");
+  return {MakeCylinder(core::Pose::Identity(), o.Number("coupling_radius"), 2 * c),
+          CylinderBetween(Eigen::Vector3d(0, 0, -c), Eigen::Vector3d(0, 0, -c - nozzle),
+                          o.Number("radius"))};
+}
+
+// Wye: its body behind the inlet. The inlet's thread itself is not an obstacle:
+// a coupling goes over it, and a hand turning the coupling holds it there.
+std::vector<Primitive> WyePrimitives(const SceneObject& o) {
+  const Eigen::Vector3d body = o.Vector("body");
+  return {MakeBox(Eigen::Vector3d(0, 0, o.Number("inlet_length") + body.z() / 2), body)};
+}
+
 // World-frame axis-aligned half extents of a primitive.
 Eigen::Vector3d HalfExtents(const Primitive& p) {
   const Eigen::Matrix3d r = p.pose.orientation.toRotationMatrix();
@@ -191,8 +207,12 @@ std::vector<Primitive> ObjectPrimitives(const SceneObject& object) {
     local = DoorPrimitives(object);
   } else if (t == "drill") {
     local = DrillPrimitives(object);
+  } else if (t == "hose") {
+    local = HosePrimitives(object);
+  } else if (t == "wye") {
+    local = WyePrimitives(object);
   }
-  // drop_zone (and anything else that is not an obstacle): nothing.
+  // drop_zone, doorway, marker (and anything else that is not an obstacle): nothing.
   for (Primitive& p : local) p.pose = object.pose * p.pose;
   return local;
 }

@@ -93,8 +93,20 @@ const std::vector<TypeSpec>& Types() {
       {"drill",
        {size, Length("handle_radius", 0.02), Length("handle_length", 0.12), Length("mass", 1.5),
         non_negative("bit_length", 0.05)}},
+      {"hose",
+       {Length("radius", 0.02), Length("coupling_radius", 0.055), Length("coupling_length", 0.04),
+        Length("nozzle_length", 0.16), Length("mass", 1.5), Length("pitch", 0.0034),
+        Length("thread_length", 0.02), non_negative("friction_coulomb", 1),
+        non_negative("friction_viscous", 0.3)}},
+      {"wye",
+       {Length("inlet_radius", 0.025), Length("inlet_length", 0.08),
+        Optional("body", ParamType::kVector, Check::kPositiveVector,
+                 Eigen::Vector3d(0.12, 0.2, 0.12)),
+        Length("seat_tolerance", 0.01),
+        Optional("seat_angle", ParamType::kNumber, Check::kLatchAngle, Degrees(8))}},
       {"drop_zone", {size}},
       {"doorway", {size}},
+      {"marker", {size}},
   };
   return types;
 }
@@ -203,6 +215,14 @@ std::string CheckObject(const SceneObject& object) {
     }
     if (!lever && object.Number("handle_radius") >= object.Number("radius")) {
       return "handle_radius must be smaller than radius";
+    }
+  } else if (object.type == "hose") {
+    if (object.Number("coupling_radius") <= object.Number("radius")) {
+      return "coupling_radius must be larger than radius (the hose)";
+    }
+  } else if (object.type == "wye") {
+    if (object.Number("inlet_radius") >= object.Vector("body").y() / 2) {
+      return "inlet_radius must be smaller than half the body's width";
     }
   } else if (object.type == "door") {
     const Eigen::Vector3d& size = object.Vector("size");

@@ -28,7 +28,7 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoads) {
-  for (const std::string name : {"valve", "door", "debris", "wall"}) {
+  for (const std::string name : {"valve", "door", "debris", "wall", "hose"}) {
     const std::string path = kConfig + "/scenarios/" + name + "/scenario";
     Scenario s = Scenario::FromFile(path, kConfig);
     EXPECT_EQ(s.name, name);
@@ -47,7 +47,9 @@ TEST(ScenarioTest, RefusesBadDirectivesWithFileAndLine) {
       Write("a", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve turned min=1\n");
   EXPECT_THROW_MESSAGE(
       Scenario::FromFile(bad_kind, kConfig),
-      bad_kind + ":3: unknown score kind 'turned' (angle, in_zone, cut_edge or through)");
+      bad_kind +
+          ":3: unknown score kind 'turned' (angle, in_zone, cut_edge, through, past, "
+          "touch or threaded)");
   const std::string bad_min = Write(
       "b", "scene valves.scene\nplaybook play.jig\nscore \"x\" lever_valve angle min=ninety\n");
   EXPECT_THROW_MESSAGE(
@@ -294,6 +296,86 @@ TEST_F(JudgeTest, CutEdgesCoveredWithoutDamage) {
   EXPECT_EQ(sheet.subtasks[0].points, 0) << sheet.subtasks[0].detail;
   EXPECT_NE(sheet.subtasks[0].detail.find("1 cut points beside it (damage)"), std::string::npos)
       << sheet.subtasks[0].detail;
+}
+
+// The hose, judged on the truth: its coupling carried across the marker's line,
+// its face within the tolerance of the wye's TRUE inlet at some time, and seated
+// on that wye (the simulator reports the thread's angle) turned far enough.
+TEST_F(JudgeTest, HoseCarriedPastTheMarkerTouchedToTheWyeAndThreaded) {
+  Scenario s = Make(
+      "score \"past\" hose past marker=line\nscore \"touched\" hose touch wye=wye "
+      "tolerance=0.01\nscore \"threaded\" hose threaded wye=wye min=355deg\n",
+      "hose.scene");
+  s.model_errors.push_back({"wye", core::Pose::FromXyzRpy(0, 0.02, 0, 0, 0, 0)});
+  const world::Scene scene = world::Scene::FromFile(s.scene_path);
+  Judge judge(s, scene);
+  const core::Pose on_reel = scene.Find("hose")->pose;
+  // The true inlet: 2 cm off the scene's along the wye's y (world y).
+  const core::Pose inlet = scene.Find("wye")->pose * core::Pose::FromXyzRpy(0, 0.02, 0, 0, 0, 0);
+  const double c = 0.02;  // the coupling's half length: its face is 2 cm ahead of its centre
+  auto hose_at = [&](const Eigen::Vector3d& p, std::vector<double> angles = {}) {
+    return ObjectTruth{"hose", "hose", core::Pose{p, on_reel.orientation}, std::move(angles), {}};
+  };
+  auto face_at = [&](const Eigen::Vector3d& in_inlet, std::vector<double> angles = {}) {
+    return hose_at(inlet * in_inlet - on_reel.orientation * Eigen::Vector3d(0, 0, c),
+                   std::move(angles));
+  };
+  judge.Observe({hose_at(on_reel.position)});
+  ScoreSheet sheet = judge.Score({hose_at(on_reel.position)});
+  EXPECT_EQ(sheet.points, 0);
+  EXPECT_EQ(sheet.subtasks[0].detail, "'hose' never crossed 'line'");
+  EXPECT_EQ(sheet.subtasks[2].detail, "'hose' is not threaded onto 'wye'");
+  // Carried across the line (y = 0.6) beside its 2 m: not past it.
+  judge.Observe({hose_at(Eigen::Vector3d(2.5, 0.5, 1.0))});
+  judge.Observe({hose_at(Eigen::Vector3d(2.5, 0.7, 1.0))});
+  EXPECT_EQ(judge.Score({}).subtasks[0].points, 0);
+  // Across it, then half a centimetre in front of the inlet where the scene has
+  // it (2.1 cm from the true inlet): not touched yet.
+  judge.Observe({hose_at(Eigen::Vector3d(0.9, 0.5, 1.0))});
+  judge.Observe({hose_at(Eigen::Vector3d(0.9, 0.7, 1.0))});
+  judge.Observe({face_at(Eigen::Vector3d(0, -0.02, -0.005))});
+  sheet = judge.Score({face_at(Eigen::Vector3d(0, -0.02, -0.005))});
+  EXPECT_EQ(sheet.subtasks[0].points, 1);
+  EXPECT_EQ(sheet.subtasks[0].detail, "'hose' carried past 'line'");
+  EXPECT_EQ(sheet.subtasks[1].points, 0);
+  EXPECT_EQ(sheet.subtasks[1].detail, "the coupling came within 2.1 cm of 'wye' (needs 1.0)");
+  // Touched for one observation, then taken away again: the touch counts.
+  judge.Observe({face_at(Eigen::Vector3d(0.004, 0, -0.002))});
+  sheet = judge.Score({hose_at(Eigen::Vector3d(0.9, 1.6, 0.2))});
+  EXPECT_EQ(sheet.subtasks[1].points, 1);
+  EXPECT_EQ(sheet.subtasks[1].detail, "the coupling came within 0.4 cm of 'wye' (needs 1.0)");
+  // Seated and turned 300 degrees: not threaded far enough; 360: threaded.
+  sheet = judge.Score({face_at(Eigen::Vector3d(0, 0, 0.003), {300 * M_PI / 180})});
+  EXPECT_EQ(sheet.subtasks[2].points, 0);
+  EXPECT_EQ(sheet.subtasks[2].detail, "turned 300.0 deg onto 'wye' (needs 355.0)");
+  sheet = judge.Score({face_at(Eigen::Vector3d(0, 0, 0.0034), {2 * M_PI})});
+  EXPECT_EQ(sheet.subtasks[2].points, 1);
+  EXPECT_EQ(sheet.subtasks[2].detail, "turned 360.0 deg onto 'wye' (needs 355.0)");
+  EXPECT_EQ(sheet.points, 3);
+  EXPECT_EQ(sheet.max_points, 3);
+  // Rules naming what the scene lacks, or a hose rule on something else, are refused.
+  EXPECT_THROW_MESSAGE(Judge(Make("score \"x\" hose past marker=wye\n", "hose.scene"), scene),
+                       "score 'x': the scene has no marker 'wye'");
+  EXPECT_THROW_MESSAGE(Judge(Make("score \"x\" hose touch wye=line\n", "hose.scene"), scene),
+                       "score 'x': the scene has no wye 'line'");
+  EXPECT_THROW_MESSAGE(Judge(Make("score \"x\" wye threaded wye=wye min=1\n", "hose.scene"), scene),
+                       "score 'x': 'wye' is a wye, not a hose");
+}
+
+TEST(ScenarioTest, HoseRulesNeedTheirTarget) {
+  Write("play.jig", "fix: sleep 1\n");
+  const std::string no_marker =
+      Write("h1", "scene hose.scene\nplaybook play.jig\nscore \"x\" hose past\n");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_marker, kConfig),
+                       no_marker + ":3: a past score needs marker=");
+  const std::string no_min =
+      Write("h2", "scene hose.scene\nplaybook play.jig\nscore \"x\" hose threaded wye=wye\n");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_min, kConfig),
+                       no_min + ":3: a threaded score needs min=");
+  const std::string no_wye =
+      Write("h3", "scene hose.scene\nplaybook play.jig\nscore \"x\" hose touch tolerance=0.01\n");
+  EXPECT_THROW_MESSAGE(Scenario::FromFile(no_wye, kConfig),
+                       no_wye + ":3: a touch score needs wye=");
 }
 
 TEST(TimelineTest, CriticalPathCountsEachInstantOnce) {

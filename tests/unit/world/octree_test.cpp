@@ -155,7 +155,7 @@ TEST(OctreeTest, RefusesAbsurdVoxelCounts) {
 TEST(WorldScenesTest, LeaveTheRobotsSpaceFree) {
   // Robot at the origin facing +x: base 0.8 x 0.6 m, torso up to ~1.6 m.
   const std::string dir = std::string(JIG_SOURCE_DIR) + "/config/scenes/";
-  for (const char* name : {"valves", "door", "debris", "wall"}) {
+  for (const char* name : {"valves", "door", "debris", "wall", "hose"}) {
     SCOPED_TRACE(name);
     const auto tree = BuildOctree(Scene::FromFile(dir + name + ".scene"));
     const octomap::point3d lo(-0.45, -0.35, 0.0), hi(0.45, 0.35, 1.8);

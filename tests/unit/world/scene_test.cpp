@@ -61,6 +61,37 @@ TEST(SceneTest, FillsDefaultsOfTaskObjects) {
   EXPECT_EQ(s.Find("dr")->Number("handle_length"), 0.12);
 }
 
+TEST(SceneTest, HoseWyeAndMarker) {
+  const Scene s = Parse(
+      "hose h\n"
+      "wye w seat_angle=10deg\n"
+      "marker m size=\"0.05 2 0.01\"\n");
+  const SceneObject& hose = *s.Find("h");
+  EXPECT_EQ(hose.Number("coupling_radius"), 0.055);
+  EXPECT_EQ(hose.Number("pitch"), 0.0034);
+  EXPECT_EQ(hose.Number("thread_length"), 0.02);
+  EXPECT_EQ(hose.Number("friction_coulomb"), 1);
+  const SceneObject& wye = *s.Find("w");
+  EXPECT_EQ(wye.Number("seat_angle"), 10 * (M_PI / 180));
+  EXPECT_EQ(wye.Number("seat_tolerance"), 0.01);
+  EXPECT_EQ(wye.Vector("body"), Eigen::Vector3d(0.12, 0.2, 0.12));
+  // The hose and the wye are obstacles (the wye's body behind its inlet); a marker is not.
+  EXPECT_EQ(ObjectPrimitives(hose).size(), 2u);
+  const std::vector<Primitive> body = ObjectPrimitives(wye);
+  ASSERT_EQ(body.size(), 1u);
+  EXPECT_NEAR(body[0].pose.position.z(), 0.08 + 0.06, 1e-12);
+  EXPECT_TRUE(ObjectPrimitives(*s.Find("m")).empty());
+  EXPECT_THROW_MESSAGE(
+      Parse("hose h radius=0.06"),
+      "t.scene:1: hose 'h': coupling_radius must be larger than radius (the hose)");
+  EXPECT_THROW_MESSAGE(
+      Parse("wye w inlet_radius=0.2"),
+      "t.scene:1: wye 'w': inlet_radius must be smaller than half the body's width");
+  EXPECT_THROW_MESSAGE(Parse("hose h pitch=0"),
+                       "t.scene:1: hose 'h': pitch must be a positive number (got \"0\")");
+  EXPECT_THROW_MESSAGE(Parse("marker m"), "t.scene:1: marker 'm': missing size");
+}
+
 TEST(SceneTest, AnglesAreInRadiansOrDegreesWithTheUnit) {
   const Scene s = Parse(
       "valve a kind=lever handle_length=0.25 stops=\"-10deg 110deg\"\n"
@@ -136,7 +167,8 @@ TEST(SceneTest, RefusesMissingUnknownAndRepeatedParameters) {
 TEST(SceneTest, RefusesBadLines) {
   EXPECT_THROW_MESSAGE(Parse("# ok\ntabel t size=\"1 1 1\""),
                        "t.scene:2: unknown object type 'tabel' (known: resolution, box, cylinder, "
-                       "sphere, wall, valve, door, debris, drill, drop_zone, doorway)");
+                       "sphere, wall, valve, door, debris, drill, hose, wye, drop_zone, doorway, "
+                       "marker)");
   EXPECT_THROW_MESSAGE(Parse("box size=\"1 1 1\""),
                        "t.scene:1: box needs a name: box NAME key=value ...");
   EXPECT_THROW_MESSAGE(Parse("box"), "t.scene:1: box needs a name: box NAME key=value ...");
@@ -170,7 +202,7 @@ TEST(SceneTest, MissingFileIsNamed) {
 
 TEST(SceneTest, EveryConfigSceneLoadsAndVoxelises) {
   const std::string dir = std::string(JIG_SOURCE_DIR) + "/config/scenes/";
-  for (const char* name : {"valves", "door", "debris", "wall"}) {
+  for (const char* name : {"valves", "door", "debris", "wall", "hose"}) {
     SCOPED_TRACE(name);
     const Scene s = Scene::FromFile(dir + name + ".scene");
     EXPECT_FALSE(s.objects.empty());

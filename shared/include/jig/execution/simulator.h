@@ -68,11 +68,14 @@ struct ObjectJoint {
   double spring = 0;                                 ///< N m/rad towards angle 0
   double lower = -1e9, upper = 1e9;                  ///< rad (hard stops)
   double external = 0;  ///< N m applied from outside (a gust of wind, a push)
+  /** m along the axis per turn: a thread (a helical joint, turning by angle moves the
+   * body pitch * angle / 2 pi along the axis); 0 = a plain revolute joint. */
+  double pitch = 0;
 };
 
 /** A task object of the scene as the simulator models it. */
 struct TaskObject {
-  enum class Type { kValve, kDoor, kDebris, kDrill, kWall };
+  enum class Type { kValve, kDoor, kDebris, kDrill, kWall, kHose, kWye };
   std::string name;
   Type type = Type::kValve;
   /** The scene's pose (what the operators' fixtures were made from). */
@@ -113,6 +116,17 @@ struct TaskObject {
    * it was inside the slab (true pose), in the order they were cut. */
   std::vector<Eigen::Vector3d> cut;
   std::vector<Eigen::Vector3d> trace;
+  /** Hose end (body frame: origin at the coupling's centre, z along the hose out of
+   * the coupling): a free body until its coupling is seated on a wye, then turning
+   * on `thread` (its only joint, about the wye's axis; body 0 = the seat). */
+  ObjectJoint thread;
+  double coupling_half_length = 0;  ///< m: the coupling's front face is at z = +this
+  std::string seated_on;            ///< the wye it is threaded onto ("" = not seated)
+  /** Wye (frame: origin at the centre of the inlet's face, z along the inlet's axis
+   * into the wye): how far off the axis (m) and how tilted (rad) a coupling's face can
+   * be and still seat. */
+  double seat_tolerance = 0;
+  double seat_angle = 0;
 
   /** True pose of the object frame. */
   Eigen::Isometry3d TruePose() const { return nominal * error; }
@@ -157,6 +171,16 @@ struct TaskObject {
  * object being grasped touching the gripper (the grasp models that), and free
  * bodies the scene placed touching each other.
  *
+ * Hose and wye: a hose end is a free body (carried like debris, graspable on its
+ * nozzle and on its coupling's rim) until a step finds it out of the hand with its
+ * coupling seated on a wye's inlet (by the TRUE poses): the coupling's axis within
+ * the wye's `seat_angle` of the inlet's axis, the centre of its front face within
+ * `seat_tolerance` of that axis and in contact with the inlet's face (at most
+ * kSeatGap in front of it, at most the coupling's length past it). From then on it
+ * turns on its thread about the inlet's axis (a helical joint: each turn moves it
+ * `pitch` further on, between 0 and its thread length), like a valve: a grasp on its
+ * rim turns it through the coupling spring.
+ *
  * Cutting: while a drill with a bit is held, its true bit tip is checked against
  * every wall with a `cut=` polygon (its true pose; the slab = the wall's box).
  * When the tip is inside the slab deeper than `cut_min_depth` past either face
@@ -169,8 +193,8 @@ class SimulatedRobot final : public RobotInterface {
    *         wrong size. `model` must outlive this object and its copies. */
   explicit SimulatedRobot(const robot::RobotModel& model, SimulatorOptions options = {});
 
-  /** Adds the scene's task objects (valve, door, debris, drill, and walls with a
-   * `cut=` polygon); others are ignored.
+  /** Adds the scene's task objects (valve, door, debris, drill, hose, wye, and walls
+   * with a `cut=` polygon); others are ignored.
    * @throws std::invalid_argument for a parameter it cannot read. */
   void LoadScene(const world::Scene& scene);
   /** Sets the true pose of `object` to nominal * delta (delta in the object's frame).
@@ -190,6 +214,17 @@ class SimulatedRobot final : public RobotInterface {
    * at once (as if it were knocked loose), without being grasped.
    * @throws std::invalid_argument for an unknown object or one that is not a free body. */
   void ReleaseSupport(const std::string& object);
+  /** A hose end seats on a wye when its coupling's face is at most this far (m) in
+   * front of the inlet's face. */
+  static constexpr double kSeatGap = 0.003;
+
+  /** Puts a free body at world pose `pose`, at rest and no longer where the scene
+   * placed it: a person setting it down there, or letting go of it (a hose end let
+   * go of on a wye's inlet seats in the next step).
+   * @throws std::invalid_argument for an unknown object, one that is not a free body,
+   *         or the one in the hand. */
+  void PlaceBody(const std::string& object, const Eigen::Isometry3d& pose);
+
   /** Contact points found in the last step. */
   int contact_points() const { return contact_points_; }
 
@@ -240,6 +275,7 @@ class SimulatedRobot final : public RobotInterface {
   int NearestGraspable(double* distance) const;
   void Grasp(int object);
   void RecordCut();
+  void SeatCouplings();
   void ComputeContacts();
   void StepFreeBody(TaskObject& o, const Eigen::Matrix<double, 6, 1>& load);
   Eigen::Vector3d RobotVelocityAt(const Eigen::Vector3d& point) const;

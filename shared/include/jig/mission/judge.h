@@ -38,13 +38,14 @@ struct ScoreSheet {
  * objects (the simulator's truth), not against what the operators' fixtures say. */
 class Judge {
  public:
-  /** @throws std::invalid_argument if a rule names an object or zone the scene
-   *         lacks, or a cut edge the wall's `cut=` polygon does not have. */
+  /** @throws std::invalid_argument if a rule names an object, zone, marker or wye
+   *         the scene lacks (or a hose rule an object that is not a hose), or a cut
+   *         edge the wall's `cut=` polygon does not have. */
   Judge(const Scenario& scenario, const world::Scene& scene);
 
-  /** Feeds one observation of the truth (for `at=max` rules, and the robot's base
-   * for `through` rules: the object named "robot", with a door's hinge angle from
-   * the same observation). */
+  /** Feeds one observation of the truth (for `at=max` rules, `past` and `touch`
+   * rules, and the robot's base for `through` rules: the object named "robot",
+   * with a door's hinge angle from the same observation). */
   void Observe(const std::vector<ObjectTruth>& objects);
   /** Scores the final truth. An object missing from `final` scores 0 with a reason. */
   ScoreSheet Score(const std::vector<ObjectTruth>& final) const;
@@ -72,6 +73,19 @@ class Judge {
   /** Through a door: the largest hinge angle seen at a crossing, per rule label. */
   std::map<std::string, double> open_at_crossing_;
   std::optional<Eigen::Vector3d> last_robot_;
+  /** Markers by name; wyes' TRUE poses (the inlet's face, z into the wye); a hose
+   * end's coupling half length (its face is at z = +this of its pose). */
+  std::map<std::string, Zone> markers_;
+  std::map<std::string, core::Pose> wyes_;
+  std::map<std::string, double> coupling_half_lengths_;
+  /** Past a marker, per rule label; each object's last position seen. */
+  std::map<std::string, bool> carried_past_;
+  std::map<std::string, Eigen::Vector3d> last_positions_;
+  /** Touch: the closest the coupling's face came to the wye's inlet, per rule label (m). */
+  std::map<std::string, double> closest_;
+  /** How far the centre of the coupling's face is from being on the inlet: from
+   * its axis, and in front of its face or more than a coupling's length past it. */
+  double FaceDistance(const ScoreRule& rule, const ObjectTruth& hose) const;
 };
 
 }  // namespace jig::mission

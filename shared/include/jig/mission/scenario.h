@@ -12,11 +12,14 @@ namespace jig::mission {
 /** How one subtask is judged against the simulator's truth. */
 struct ScoreRule {
   enum class Kind {
-    kAngle,    ///< a joint of a task object turned to at least `min` (valve turned, door open)
-    kInZone,   ///< a free body's true position inside a drop zone's footprint
-    kCutEdge,  ///< edge `edge` of a wall's cut polygon cut (within `tolerance`, no damage beside
-               ///< it)
-    kThrough,  ///< the robot's base drove through a doorway's opening
+    kAngle,     ///< a joint of a task object turned to at least `min` (valve turned, door open)
+    kInZone,    ///< a free body's true position inside a drop zone's footprint
+    kCutEdge,   ///< edge `edge` of a wall's cut polygon cut (within `tolerance`, no damage beside
+                ///< it)
+    kThrough,   ///< the robot's base drove through a doorway's opening
+    kPast,      ///< an object carried past a marker: its true position crossed the marker's plane
+    kTouch,     ///< a hose end's coupling touched a wye's inlet (within `tolerance`) at some time
+    kThreaded,  ///< a hose end's coupling seated on a wye and turned at least `min` onto it
   };
   std::string label;   ///< "lever valve turned 90 deg"
   std::string object;  ///< the scene's task object (as written: a list for kInZone, "robot")
@@ -27,13 +30,15 @@ struct ScoreRule {
   /** kThrough: a doorway or a door of the scene; for a door, `min` is how far
    * (rad) its hinge must be open when the base crosses its plane (0: any). */
   std::string doorway;
+  /** kPast: a marker of the scene; kTouch, kThreaded: a wye. */
+  std::string target;
   Kind kind = Kind::kAngle;
   int joint = 0;
-  double min = 0;           ///< rad (kAngle; kThrough through a door: open at least)
+  double min = 0;           ///< rad (kAngle, kThreaded; kThrough through a door: open at least)
   bool at_max = false;      ///< kAngle: the largest angle seen during the run, not the final one
   std::string zone;         ///< kInZone: a drop_zone object of the scene
   int edge = 0;             ///< kCutEdge: from vertex `edge` to the next one
-  double tolerance = 0.01;  ///< m (kCutEdge)
+  double tolerance = 0.01;  ///< m (kCutEdge, kTouch)
   int points = 1;
 };
 
@@ -53,6 +58,9 @@ struct ScoreRule {
  *     score "drove through the doorway" robot through doorway=exit
  *     score "through the spring door" robot through doorway=door min=40deg
  *     score "edge 1 cut" drywall cut_edge edge=0 tolerance=0.01
+ *     score "hose past the marker" hose past marker=line
+ *     score "nozzle touched to the wye" hose touch wye=wye [tolerance=0.01]
+ *     score "coupling threaded" hose threaded wye=wye min=355deg
  *     playbook playbook.jig                   # relative to the scenario file */
 struct Scenario {
   std::string name;  ///< the scenario directory's name
