@@ -34,9 +34,10 @@ jig_add_dds_tests(jig_integration_tests IntegrationTest Integration 140 integrat
   ${_integration_tests})
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mission" 360
   ${_mission_tests})
-# The hose scenario on its own domain, clear of the list above as it grows.
+# The hose scenario on its own domains, clear of the list above as it grows.
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 173 "integration;mission" 360
-  HoseScenarioScoresFullPoints)
+  HoseScenarioScoresFullPoints
+  HoseScenarioScoresFullPointsWithAnotherModelError)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).

@@ -125,6 +125,13 @@ TEST(MissionTest, HoseScenarioScoresFullPoints) {
   const Mission m = ExpectFullPoints("hose");
   EXPECT_EQ(m.summary["max_points"], 3) << m.log;
 }
+// The same playbook against another model error than the one it was written
+// with: the wye and the hose end off the other way by a few millimetres and a
+// degree or two.
+TEST(MissionTest, HoseScenarioScoresFullPointsWithAnotherModelError) {
+  ExpectFullPoints("hose", {"--model-error", "wye=0.004 -0.003 0.002 -1deg 1deg 0",
+                            "--model-error", "hose=-0.002 0.003 -0.002 0 -1deg 2deg"});
+}
 
 // The lever's true handle 5 cm from where its fixture says: beyond what the
 // grasp and the force controller absorb. The executor refuses the turn, and
