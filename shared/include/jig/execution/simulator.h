@@ -93,8 +93,9 @@ struct TaskObject {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> handles;
   double wheel_radius = 0;     ///< wheel valve: the rim circle (z = 0) is graspable
   double grip_half_width = 0;  ///< m: where the closing fingers stop on it
-  /** Free bodies (debris, drill): the box half size and the pose of the body in the
-   * world. Door: the panel's half size (the leaf, bottom centre at the hinge body's origin). */
+  /** Free bodies (debris, drill, a hose end off its wye: the coupling's box): the box
+   * half size and the pose of the body in the world. Door: the panel's half size (the
+   * leaf, bottom centre at the hinge body's origin). */
   Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
   /** True world pose of a free body (nominal * error at load). */
   Eigen::Isometry3d body_pose = Eigen::Isometry3d::Identity();
@@ -146,8 +147,8 @@ struct TaskObject {
  * handle radius, else fully closed) that object is grasped. An articulated
  * object (valve, door) is then held by the coupling spring (see
  * SimulatorOptions), its wrench acting on the arm (J^T w) and on its joints
- * (the torque about each TRUE axis); a free body (debris, drill) rides rigidly
- * on the tcp and its weight loads the wrist. Opening releases it; a free body
+ * (the torque about each TRUE axis); a free body (debris, drill, hose end) rides
+ * rigidly on the tcp and its weight loads the wrist. Opening releases it; a free body
  * then moves as a rigid body (a box of its mass, uniform density) under gravity
  * and contact.
  *
