@@ -65,9 +65,19 @@ struct SceneObject {
  *  debris     size                        mass(2 kg)
  *  drill      size (body)                 handle_radius(0.02) handle_length(0.12) mass(1.5 kg)
  *                                         bit_length(0.05; 0 = no bit)
+ *  hose       -                           radius(0.02) coupling_radius(0.055)
+ *                                         coupling_length(0.04) nozzle_length(0.16)
+ *                                         mass(1.5 kg) pitch(0.0034 m a turn)
+ *                                         thread_length(0.02) friction_coulomb(1 N m)
+ *                                         friction_viscous(0.3 N m s/rad)
+ *  wye        -                           inlet_radius(0.025) inlet_length(0.08)
+ *                                         body("0.12 0.2 0.12") seat_tolerance(0.01)
+ *                                         seat_angle(8deg, at most 90deg)
  *  drop_zone  size                        -                          (not voxelised)
  *  doorway    size (depth width height)   -                          (not voxelised: the
  *                                         opening between walls the robot drives through)
+ *  marker     size (depth width height)   -                          (not voxelised: a line
+ *                                         on the floor that something is carried past)
  *
  * Frames: box/wall/debris/drop_zone/doorway/sphere/cylinder centred on the pose
  * (a doorway's x is the direction of passage).
@@ -79,6 +89,13 @@ struct SceneObject {
  * handles on both faces, near the latch edge, pointing towards the hinge.
  * drill: body box centred on the pose, handle a cylinder along z under its rear half,
  * the bit from the centre of the +x face along +x.
+ * hose: the hose's end as it hangs off its reel: origin at the centre of the
+ * coupling (a cylinder along z, its front face at z = coupling_length / 2), the
+ * nozzle (the hose, graspable) behind it along -z.
+ * wye: origin at the centre of the inlet's face, z along the inlet's axis into the
+ * wye (the threaded inlet from z = 0 to inlet_length, the body box behind it); a
+ * hose's coupling is threaded onto it turning about +z.
+ * marker: like a doorway, its plane is its x = 0, `size` its depth, width, height.
  * Defaults are written into SceneObject::params, so a simulator sees every value. */
 struct Scene {
   std::string source;
