@@ -159,6 +159,19 @@ TEST(MissionTest, DebrisScenarioScoresFullPoints) {
   }
 }
 TEST(MissionTest, WallScenarioScoresFullPoints) { ExpectFullPoints("wall"); }
+// The hose off the reel past the marker, its nozzle to the wye, its coupling
+// threaded on a full turn, as the Trials scored it (3 points).
+TEST(MissionTest, HoseScenarioScoresFullPoints) {
+  const Mission m = ExpectFullPoints("hose");
+  EXPECT_EQ(m.summary["max_points"], 3) << m.log;
+}
+// The same playbook against another model error than the one it was written
+// with: the wye and the hose end off the other way by a few millimetres and a
+// degree or two.
+TEST(MissionTest, HoseScenarioScoresFullPointsWithAnotherModelError) {
+  ExpectFullPoints("hose", {"--model-error", "wye=0.004 -0.003 0.002 -1deg 1deg 0",
+                            "--model-error", "hose=-0.002 0.003 -0.002 0 -1deg 2deg"});
+}
 
 // The lever's true handle 5 cm from where its fixture says: beyond what the
 // grasp and the force controller absorb. The executor refuses the turn, and
