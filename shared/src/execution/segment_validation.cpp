@@ -190,6 +190,63 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
     r.status = ValidationResult::Status::kAdjusted;
     return r;
   }
+  const bool compliant =
+      distance > options_.start_tolerance && r.segment.controller == "workspace_force";
+  const robot::KinematicChain chain(model_, tip_, arm_);
+  const Eigen::Isometry3d base_frame = base.ToIsometry();
+  double dp = 0, da = 0;
+  if (compliant) {
+    const Eigen::Isometry3d here = chain.TipPose(current, base_frame);
+    const Eigen::Isometry3d start = chain.TipPose(r.segment.waypoints.front(), base_frame);
+    dp = (here.translation() - start.translation()).norm();
+    da = AngleBetween(Eigen::Quaterniond(here.linear()), Eigen::Quaterniond(start.linear()));
+  }
+  if (compliant && dp <= options_.compliant_position_tolerance &&
+      da <= options_.compliant_angle_tolerance) {
+    // A compliant segment after a compliant one (a door swung after its handle's
+    // turn) starts where the object let the arm go, the handle sprung back a few
+    // degrees. The force controller follows the tcp: every waypoint's planned tcp
+    // pose is solved again from the robot's joints, and the segment runs from there.
+    const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
+    Eigen::VectorXd q = r.segment.waypoints.front();
+    for (int v : arm_) q[v] = current[v];
+    r.segment.waypoints.front() = q;
+    for (std::size_t w = 1; w < r.segment.waypoints.size(); ++w) {
+      const Eigen::Isometry3d target = chain.TipPose(r.segment.waypoints[w], base_frame);
+      // From the waypoint before, solved: the path stays on the robot's branch.
+      const Eigen::VectorXd planned = r.segment.waypoints[w];
+      for (int v = 0; v < q.size(); ++v) {
+        if (std::find(arm_.begin(), arm_.end(), v) == arm_.end()) q[v] = planned[v];
+      }
+      double residual = 0;
+      for (int iter = 0; iter <= options_.ik_iterations; ++iter) {
+        robot::Matrix6Xd j(6, arm_.size());
+        const robot::Vector6d e = robot::PoseError(target, chain.Evaluate(q, base_frame, j));
+        residual = e.norm();
+        if (residual < options_.ik_tolerance || iter == options_.ik_iterations) break;
+        const Eigen::VectorXd dq = robot::DampedLeastSquaresStep(j, e, 1e-6);
+        for (std::size_t i = 0; i < arm_.size(); ++i) {
+          const int v = arm_[i];
+          q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
+        }
+      }
+      r.max_ik_residual = std::max(r.max_ik_residual, residual);
+      if (residual > 10 * options_.ik_tolerance) {
+        r.reason = fmt::format(
+            "cannot start {} from the robot's joints: waypoint {} is unreachable from them "
+            "(residual {:.4f})",
+            seg_name, w, residual);
+        r.segment = {};
+        r.moved.clear();
+        return r;
+      }
+      r.segment.waypoints[w] = q;
+    }
+    r.joined = "solved again from the robot's joints, " + core::FormatFixed(distance, 2) +
+               " rad off its start (its tcp " + Cm(dp) + " / " + Deg(da) + ")";
+    r.status = ValidationResult::Status::kAdjusted;
+    return r;
+  }
   if (distance > options_.start_tolerance) {
     r.reason =
         "the robot is " + core::FormatFixed(distance, 2) + " rad from the start of " + seg_name;

@@ -54,6 +54,8 @@ struct ResolvedStep {
   std::string moved_fixture;  // a fixture the gripper carries along (Axis target)
   core::Pose grip;            // the gripper in that fixture's frame
   std::vector<collision::OrientedBox> exclusions;
+  // The regions this step turns held fixtures' objects through, by fixture.
+  std::vector<std::pair<std::string, collision::OrientedBox>> turned;
 };
 
 // What the search carries from step to step and restores when it backtracks.
@@ -62,6 +64,10 @@ struct SearchState {
   std::map<std::string, core::Pose>
       anchors;                 // Vector fixtures: the subject's pose where first used
   std::set<std::string> held;  // GraspCylinders grasped and not yet released
+  // Regions earlier steps turned a held fixture's object through (a door swung
+  // about its hinge): the voxel world still has the object where it was before
+  // the turn, where the hand now is, until the hand leaves it at its pregrasp.
+  std::map<std::string, std::vector<collision::OrientedBox>> turned;
 };
 
 bool SameFrame(const core::Tsr& a, const core::Tsr& b) {
@@ -395,8 +401,10 @@ struct Planner::Search {
       if (KindOf(fixtures().at(ref.fixture)).turns_subject()) {
         // The whole disc the target sweeps about the axis is the object being turned.
         const double reach = (tsr.origin.Inverse() * target_world).position.head<2>().norm();
-        out.exclusions.push_back(
-            {tsr.origin, Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)});
+        const collision::OrientedBox disc{tsr.origin,
+                                          Eigen::Vector3d(2 * reach + 0.15, 2 * reach + 0.15, 0.3)};
+        out.exclusions.push_back(disc);
+        out.turned.emplace_back(target, disc);
       }
     } else {
       Fail(Status::kInvalidRequest, step,
@@ -467,17 +475,25 @@ struct Planner::Search {
       if (!name.empty()) Exclude(name, q, out.exclusions);
     }
     for (const auto& name : state.held) Exclude(name, q, out.exclusions);
+    for (const auto& [name, boxes] : state.turned) {
+      out.exclusions.insert(out.exclusions.end(), boxes.begin(), boxes.end());
+    }
     return out;
   }
 
   // After a step: a graspable fixture reached at `grasp` is in the hand until the
-  // gripper is back at its `pregrasp`.
-  void NoteGrasp(int step) {
+  // gripper is back at its `pregrasp`; what a step turned it through stays out
+  // of the voxel world until then.
+  void NoteGrasp(int step, const ResolvedStep& rs) {
+    for (const auto& [name, box] : rs.turned) state.turned[name].push_back(box);
     const plan::ConstraintRef& to = request.steps[step].to;
     const auto it = fixtures().find(to.fixture);
     if (it == fixtures().end() || !Graspable(it->second)) return;
     if (to.constraint == "grasp") state.held.insert(to.fixture);
-    if (to.constraint == "pregrasp") state.held.erase(to.fixture);
+    if (to.constraint == "pregrasp") {
+      state.held.erase(to.fixture);
+      state.turned.erase(to.fixture);
+    }
   }
 
   void SetExclusions(const std::vector<collision::OrientedBox>& boxes) {
@@ -1041,7 +1057,7 @@ struct Planner::Search {
         moved.parent = core::FrameRef::World();
         moved.pose = Tip(end) * rs->grip.Inverse();
       }
-      NoteGrasp(step);
+      NoteGrasp(step, *rs);
       segments.push_back(Timed(step, *rs, *path));
       if (Run(step + 1, end)) return true;
       segments.pop_back();
@@ -1078,7 +1094,7 @@ struct Planner::Search {
         if (TimedOut()) break;
         continue;
       }
-      NoteGrasp(step);
+      NoteGrasp(step, *rs);
       const std::size_t at = segments.size();
       const bool rest = p.options_.lookahead ? Run(step + 1, goal.q) : true;
       if (!rest) {
@@ -1198,7 +1214,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
   // start's collisions.
   std::set<std::string> held;
   {
-    Search probe{*this, request, SearchState{fixtures, {}, {}}, started, {}, {}, &fixtures};
+    Search probe{*this, request, SearchState{fixtures, {}, {}, {}}, started, {}, {}, &fixtures};
     held = probe.HeldAt(start);
     std::vector<collision::OrientedBox> boxes;
     for (const auto& name : held) probe.Exclude(name, start, boxes);
@@ -1212,7 +1228,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
   }
   Search search{*this,
                 request,
-                SearchState{fixtures, {}, held},
+                SearchState{fixtures, {}, held, {}},
                 started + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(request.time_budget_s)),
                 {},
@@ -1227,7 +1243,7 @@ plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::Fix
     // costs nothing and gives the plans it gave before.
     around.reset(new Search{*this,
                             request,
-                            SearchState{fixtures, {}, held},
+                            SearchState{fixtures, {}, held, {}},
                             search.deadline,
                             {},
                             {},

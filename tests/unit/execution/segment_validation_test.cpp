@@ -145,6 +145,34 @@ TEST_F(SegmentValidationTest, RefusesWhenTheRobotIsNotAtTheStart) {
   EXPECT_EQ(r.reason, "the robot is 0.31 rad from the start of segment 3");
 }
 
+TEST_F(SegmentValidationTest, StartsACompliantSegmentFromTheRobotsJointsNearItsStartPose) {
+  // After a compliant turn the handle springs back a few degrees in the hand: a
+  // compliant segment after it (a door's swing) is solved again from the robot's
+  // joints for its planned tcp poses.
+  const plan::Segment& s = Turn();
+  ASSERT_EQ(s.controller, "workspace_force");
+  Eigen::VectorXd q = s.waypoints.front();
+  const int roll = Chimp().ChainVariables(Chimp().RequireLink("gripper_tcp")).back();
+  q[roll] += 0.08;  // the tcp turned 4.6 deg about its axis
+  ValidationResult r = validator_.Validate(s, store_.all(), q, {});
+  ASSERT_EQ(r.status, ValidationResult::Status::kAdjusted) << r.reason;
+  EXPECT_EQ(r.joined.rfind("solved again from the robot's joints, 0.08 rad off its start", 0), 0u)
+      << r.joined;
+  ASSERT_EQ(r.segment.waypoints.size(), s.waypoints.size());
+  EXPECT_EQ(r.segment.waypoints.front(), q);
+  EXPECT_EQ(r.segment.times, s.times);
+  for (std::size_t i = 1; i < s.waypoints.size(); ++i) {
+    const core::Pose want = jig::test::TcpPose(s.waypoints[i]);
+    const core::Pose got = jig::test::TcpPose(r.segment.waypoints[i]);
+    EXPECT_LT((want.position - got.position).norm(), 2e-4) << i;
+    EXPECT_LT(want.orientation.angularDistance(got.orientation), 2e-4) << i;
+  }
+  // Turned further than the compliant tolerance, it is refused.
+  q[roll] += 0.1;
+  EXPECT_EQ(validator_.Validate(s, store_.all(), q, {}).reason,
+            "the robot is 0.18 rad from the start of segment 3");
+}
+
 TEST_F(SegmentValidationTest, JoinsAJointSegmentFromNearItsStart) {
   // After a compliant turn the arm ends off the planned end: the retract joins
   // from where the robot is with a straight joint move.

@@ -115,7 +115,13 @@ TEST(PlannerDoorTest, OpensTheDoorByItsHandleThenSwingsItAboutTheHinge) {
   request.id = "door";
   request.time_budget_s = 10;
   request.steps = plan::HingeSteps("Handle", "Latch", "Hinge", door.fixtures);
-  const Eigen::VectorXd start = test::Home();
+  // The gripper open, as the simulated robot starts and as it backs out: the
+  // open fingers, beside the handle swung 6 cm, are where the voxel world still
+  // has the shut leaf.
+  Eigen::VectorXd start = test::Home();
+  for (const char* finger : {"gripper_finger_left_joint", "gripper_finger_right_joint"}) {
+    start[Chimp().VariableIndex(finger)] = 0.05;
+  }
   const plan::PlanResult r = planner.Plan(request, door.fixtures, start);
   ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
   ASSERT_EQ(r.segments.size(), 5u);

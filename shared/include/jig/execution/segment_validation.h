@@ -20,6 +20,12 @@ struct ValidationOptions {
    * straight joint move from the robot to its start prepended (after a compliant
    * segment that ended off its plan); farther is refused. */
   double join_tolerance = 0.5;
+  /** m and rad: a workspace_force segment farther than start_tolerance from the
+   * robot in joint space whose first tcp pose is within these of the robot's is
+   * solved again from the robot's joints (after a compliant turn whose object
+   * sprang back a little: a door's handle before its swing); farther is refused. */
+  double compliant_position_tolerance = 0.02;
+  double compliant_angle_tolerance = 6 * M_PI / 180;
   std::string tip_link = "gripper_tcp";
   double ik_tolerance = 1e-4;  ///< m and rad per adjusted waypoint
   int ik_iterations = 50;
@@ -66,6 +72,8 @@ struct ValidationResult {
  * - "fixtures 'Valve' and 'Handle' moved differently (1.5 cm / 0.0° apart): cannot adjust"
  * - "cannot adjust segment 2 for fixture 'Handle': waypoint 7 is unreachable (residual ...)"
  * - "the robot is 0.31 rad from the start of segment 2"
+ * - "cannot start segment 4 from the robot's joints: waypoint 3 is unreachable from them
+ *    (residual ...)"
  * (segment numbers are step + 1, as the planner's messages count steps). */
 class SegmentValidator {
  public:

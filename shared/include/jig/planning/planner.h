@@ -95,6 +95,11 @@ struct PlannerOptions {
  *   `pregrasp`: its voxels are ignored meanwhile. A request that starts with the
  *   gripper at a GraspCylinder's `grasp` (within 2 mm / 2 mrad: the turn planned
  *   after the grasp was executed) starts with it in the hand.
+ * - An Axis that turns a held fixture (a valve, a door about its hinge) turns the
+ *   whole disc the fixture sweeps about it: the voxels there are ignored during
+ *   the turn and, since the voxel world still has the object where it was before
+ *   the turn (a door's leaf where the open fingers now are), in the steps after
+ *   it until the gripper is back at that fixture's `pregrasp`.
  * - Live Box fixtures whose parent chain ends at a robot link are collision
  *   checked as part of the robot during Plan(). */
 class Planner {
