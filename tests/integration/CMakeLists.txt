@@ -39,6 +39,9 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 160 "integration;mis
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 173 "integration;mission" 360
   HoseScenarioScoresFullPoints
   HoseScenarioScoresFullPointsWithAnotherModelError)
+# The push door with another model error, on its own domain (166 is the list's last).
+jig_add_dds_tests(jig_integration_tests MissionTest Mission 167 "integration;mission" 360
+  DoorScenarioScoresFullPointsWithAnotherModelError)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).

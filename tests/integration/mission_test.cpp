@@ -136,6 +136,14 @@ TEST(MissionTest, ValveScenarioScoresFullPointsWithAnotherModelError) {
       << m.log;
 }
 TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
+
+// The push door's playbook (the hinge wizard, then the base driving through)
+// with the true door displaced the other way from the scenario's error.
+TEST(MissionTest, DoorScenarioScoresFullPointsWithAnotherModelError) {
+  const Mission m = ExpectFullPoints("door", {"--model-error", "door=-0.006 0.005 0 0 0 -1deg"});
+  EXPECT_NE(m.log.find("model error: the true door is off by 0.8 cm / 1.0 deg"), std::string::npos)
+      << m.log;
+}
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its
