@@ -262,6 +262,71 @@ TEST(ContactTest, PushedLeafRotatesAboutItsHinge) {
   (void)face;
 }
 
+// The pull door's missing step (docs/scenarios.md): after the hinge wizard has
+// pulled it 40 deg open, the hand pushes the leaf's far face on past 75 deg,
+// where a base driving in gets past its free edge. Here the door is placed
+// about the gripper (only the gripper pushes, as in DoorInFront): 0.35 m from
+// the hinge, its far face at 40 deg stands 2 cm in front of the palm (+x).
+TEST(ContactTest, HandPushesAPullDoorsFarFaceFromFortyPastSeventyFiveDegrees) {
+  SimulatorOptions options;
+  options.contact.base_links.clear();
+  auto owned = std::make_unique<SimulatedRobot>(Chimp(), options);
+  SimulatedRobot* sim = owned.get();
+  sim->SetConfiguration(Home());
+  const Eigen::Vector3d tcp = sim->tcp().position;
+  const double reach = GripperReach(*sim, Eigen::Vector3d::UnitX());
+  // In the door's frame (x: its normal on the approach side, the hinge at
+  // y = -0.44), a pull door's leaf at angle a runs from the hinge along
+  // (sin a, cos a) and its far face looks along (-cos a, sin a). Turned by
+  // `yaw`, the push direction -far(40 deg) is the world's +x.
+  const double open = 40 * kDeg, yaw = 40 * kDeg, r = 0.35;
+  const Eigen::Vector2d hinge(0, -0.44), along(std::sin(open), std::cos(open)),
+      far(-std::cos(open), std::sin(open));
+  const Eigen::Vector2d on_face = hinge + r * along + 0.02 * far;  // door frame
+  const Eigen::Rotation2Dd turn(yaw);
+  const Eigen::Vector2d target(reach + 0.02, tcp.y());
+  const Eigen::Vector2d centre = target - turn * on_face;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "door door pose=\"%.4f %.4f 0 0 0 %.4f\" size=\"0.04 0.88 %.2f\" hinge=left "
+                "latch_turn=45deg opens=pull\n",
+                centre.x(), centre.y(), yaw, tcp.z() + 0.6);
+  // The leaf is pulled open with the robot out of its swing (the hinge wizard's part).
+  sim->SetBase(core::Pose::FromXyzRpy(-3, 0, 0, 0, 0, 0));
+  sim->LoadScene(world::Scene::FromString(line, "door.scene"));
+  sim->SetExternalTorque("door", 1, 3);
+  Simulate(*sim, 1.0);
+  // Held at 40 deg for 3 s (a damped spring on the hinge, as the arm holds it)
+  // and let go at rest: the leaf has 0.5 N m of hinge friction and no closer.
+  double previous = sim->ObjectAngle("door", 0);
+  for (int i = 0; i < 3000; ++i) {
+    const double now = sim->ObjectAngle("door", 0);
+    sim->SetExternalTorque("door", 0, 40 * (open - now) - 20 * (now - previous) / 1e-3);
+    previous = now;
+    sim->Step();
+  }
+  sim->SetExternalTorque("door", 0, 0);
+  sim->SetExternalTorque("door", 1, 0);
+  Simulate(*sim, 1.0);
+  const double pulled = sim->ObjectAngle("door", 0);
+  ASSERT_GT(pulled, 38 * kDeg);
+  ASSERT_LT(pulled, 50 * kDeg);
+  sim->SetBase(core::Pose::Identity());
+  Executor ex(Chimp(), std::move(owned));
+  double felt = 0;
+  for (int push = 0; push < 3; ++push) {
+    ex.Teleop(Eigen::Vector3d(0.1, 0, 0));
+    for (int i = 0; i < 3000; ++i) {
+      ex.Tick();
+      felt = std::max(felt, ex.robot().ReadState().wrist.force.norm());
+    }
+  }
+  const double angle = sim->ObjectAngle("door", 0);
+  EXPECT_GT(felt, 1.0);  // the palm pushed the leaf
+  EXPECT_GT(angle, 75 * kDeg) << "pulled to " << pulled / kDeg << " deg, pushed to " << angle / kDeg
+                              << " deg";
+}
+
 TEST(ContactTest, LatchedLeafStopsTheGripper) {
   double face = 0;
   auto owned = DoorInFront(&face);
