@@ -87,8 +87,8 @@ const std::vector<Client::Command>& Client::Commands() {
        "Waits for the result of plan ID (default: the last sent).", &Client::WaitPlan,
        Needs::kPlanning, C::kPlan},
       {"wizard",
-       "wizard valve GRASP AXIS | hinge GRASP LATCH HINGE | pick GRASP LIFT [DROP] | cut PATH "
-       "APPROACH",
+       "wizard valve GRASP AXIS | hinge GRASP LATCH HINGE | pick GRASP LIFT [DROP] | place DROP "
+       "| cut PATH APPROACH",
        "Expands a short command into a composite request and prints it; `plan send` sends it.",
        &Client::Wizard, Needs::kPlanning, C::kWizard},
       {"execute", "execute PLAN [step=K]",
@@ -733,7 +733,7 @@ std::vector<std::string> Client::Complete(const std::string& before,
           verbs();
           break;
         case Completes::kWizard:
-          for (const char* w : {"valve", "hinge", "pick", "cut"}) add(w);
+          for (const char* w : {"valve", "hinge", "pick", "place", "cut"}) add(w);
           break;
         case Completes::kNothing:
           break;

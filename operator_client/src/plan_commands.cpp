@@ -198,6 +198,9 @@ bool Client::Wizard(Call& call) {
     } else if (kind == "pick") {
       need(4, 5, "GRASP LIFT [DROP]");
       pending_ = plan::PickSteps(w[2], w[3], w.size() == 5 ? w[4] : "", fixtures);
+    } else if (kind == "place") {
+      need(3, 3, "DROP");
+      pending_ = plan::PlaceSteps(w[2], fixtures);
     } else if (kind == "cut") {
       need(4, 4, "PATH APPROACH");
       pending_ = plan::CutSteps(w[2], w[3], fixtures);

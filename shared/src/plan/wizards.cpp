@@ -121,11 +121,15 @@ std::vector<PlanStep> PickSteps(const std::string& grasp, const std::string& lif
   std::vector<PlanStep> steps = GraspSteps(grasp);
   steps.push_back(Along(lift, "along", lift, "end"));
   if (!drop.empty()) {
-    // The place: the gripper into the drop box.
-    RequireConstraints(fixtures, "DROP", drop, {"inside"});
-    steps.push_back(To(drop, "inside"));
+    const std::vector<PlanStep> place = PlaceSteps(drop, fixtures);
+    steps.insert(steps.end(), place.begin(), place.end());
   }
   return steps;
+}
+
+std::vector<PlanStep> PlaceSteps(const std::string& drop, const core::FixtureMap& fixtures) {
+  RequireConstraints(fixtures, "DROP", drop, {"inside"});
+  return {To(drop, "inside")};
 }
 
 std::vector<PlanStep> CutSteps(const std::string& path, const std::string& approach,

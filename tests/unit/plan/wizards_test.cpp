@@ -68,6 +68,13 @@ TEST(WizardsTest, PicksAndPlaces) {
             "Plan(along=Approach.along, to=Approach.end); Plan(to=Bin.inside)");
 }
 
+TEST(WizardsTest, PlacesAloneWithThePicksPlaceStep) {
+  EXPECT_EQ(Text(PlaceSteps("Bin", WallFixtures())), "Plan(to=Bin.inside)");
+  EXPECT_THROW_MESSAGE(PlaceSteps("Tri", WallFixtures()),
+                       "DROP 'Tri' (a PlanarPath) has no constraint 'inside' (it has: start, "
+                       "segment0, segment1, segment2, vertex0, vertex1, vertex2, end)");
+}
+
 TEST(WizardsTest, CutsEveryEdgeOfAClosedPathAndBackOut) {
   EXPECT_EQ(Text(CutSteps("Tri", "Approach", WallFixtures())),
             "Plan(to=Tri.start); Plan(along=Approach.along, to=Approach.end); "

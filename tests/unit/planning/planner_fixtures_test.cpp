@@ -2,6 +2,7 @@
 // and full turns of wheel valves.
 #include <gtest/gtest.h>
 #include <jig/core/fixture_store.h>
+#include <jig/plan/wizards.h>
 #include <jig/planning/planner.h>
 #include <jig/world/scene.h>
 #include <support/chimp.h>
@@ -28,8 +29,7 @@ plan::PlanRequest Request(const std::string& steps, double budget = 5) {
 }
 
 // A horizontal bar 1 m ahead, grasped from the robot's side, and a liftoff.
-core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
-  Store s;
+void AddBarAndLiftoff(Store& s, const std::string& direction = "0 0 1") {
   s.Add("GraspCylinder", "G", core::FrameRef::World(),
         core::Pose{
             Eigen::Vector3d(1.0, -0.2, 1.0),
@@ -38,6 +38,11 @@ core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
   // Placed far from the bar: a Vector moves the gripper from where it is.
   s.Add("Vector", "V", core::FrameRef::World(), core::Pose::FromXyzRpy(5, 5, 0, 0.3, 0, 0),
         {{"direction", direction}, {"distance", "0.15"}});
+}
+
+core::FixtureMap BarAndLiftoff(const std::string& direction = "0 0 1") {
+  Store s;
+  AddBarAndLiftoff(s, direction);
   return s.all();
 }
 
@@ -102,6 +107,38 @@ TEST(PlannerFixturesTest, ApproachesAGraspAtTheRollItsPregraspWasReachedAt) {
   // In to the axis (grasp_offset 0) and back out to the pregrasp standoff.
   EXPECT_LT(in_bar(r.segments[1].waypoints.back()).position.norm(), 1e-3);
   EXPECT_NEAR(in_bar(r.segments[2].waypoints.back()).position.norm(), 0.12, 1e-3);
+}
+
+// The pick wizard with its place step: the bar lifted off, then carried into a
+// drop box to the robot's right that the liftoff's end is outside of.
+TEST(PlannerFixturesTest, APickWithAPlaceStepPlansThePlaceIntoTheDropBox) {
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(world::Scene{}));
+  Store s;
+  AddBarAndLiftoff(s);
+  const Eigen::Vector3d centre(0.8, -0.7, 0.9), size(0.2, 0.2, 0.2);
+  s.Add("Box", "Drop", core::FrameRef::World(), core::Pose{centre, Eigen::Quaterniond::Identity()},
+        {{"size", "0.2 0.2 0.2"}});
+  plan::PlanRequest request;
+  request.id = "t";
+  request.time_budget_s = 5;
+  request.steps = plan::PickSteps("G", "V", "Drop", s.all());
+  ASSERT_EQ(request.steps.size(), 4u);
+  const plan::PlanResult r = planner.Plan(request, s.all(), Home());
+  ASSERT_TRUE(r.ok()) << plan::StatusName(r.status) << ": " << r.reason;
+  ASSERT_EQ(r.segments.size(), 4u);
+  const plan::Segment& place = r.segments[3];
+  EXPECT_EQ(place.step, 3);
+  ASSERT_EQ(place.tags.size(), 1u);
+  EXPECT_EQ(place.tags[0].name, "Drop");
+  EXPECT_TRUE(place.waypoints.front().isApprox(r.segments[2].waypoints.back(), 1e-9));
+  auto inside = [&](const Eigen::VectorXd& q) {
+    const Eigen::Vector3d d = TcpPose(q).position - centre;
+    return (d.cwiseAbs() - 0.5 * size).maxCoeff() <= 1e-3;
+  };
+  EXPECT_FALSE(inside(place.waypoints.front()));
+  EXPECT_TRUE(inside(place.waypoints.back()))
+      << TcpPose(place.waypoints.back()).position.transpose();
 }
 
 TEST(PlannerFixturesTest, VectorStartIsWhereItWasFirstUsed) {

@@ -41,6 +41,12 @@ std::vector<PlanStep> HingeSteps(const std::string& grasp, const std::string& la
 std::vector<PlanStep> PickSteps(const std::string& grasp, const std::string& lift,
                                 const std::string& drop, const core::FixtureMap& fixtures);
 
+/** Placing: the pick's place step alone, the gripper into `drop`'s box, for a
+ * piece the robot has carried to where it can reach the box (by driving, after
+ * the pick's liftoff was planned from where the piece was).
+ * @throws std::invalid_argument when `drop` has no `inside`. */
+std::vector<PlanStep> PlaceSteps(const std::string& drop, const core::FixtureMap& fixtures);
+
 /** Cutting a path: the tool tip to `path`'s start, in along `approach` to its end,
  * along every segment of the path to the vertex it ends at, and out along
  * `approach` back to its start.
