@@ -139,7 +139,8 @@ TEST(MissionTest, DoorScenarioScoresFullPoints) { ExpectFullPoints("door"); }
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its
-// liftoff, the third of its three segments, starts).
+// liftoff, the third of its four segments, starts; the fourth, planned where it
+// stands beside the zone, places it).
 TEST(MissionTest, DebrisScenarioScoresFullPoints) {
   const Mission m = ExpectFullPoints("debris");
   EXPECT_EQ(m.summary["max_points"], 3) << m.log;
@@ -147,13 +148,13 @@ TEST(MissionTest, DebrisScenarioScoresFullPoints) {
   const recorder::RunAnalysis run =
       recorder::AnalyzeRecording(recorder::RecordingReader(m.recording));
   const auto& starts = run.timeline.segment_starts_s;
-  ASSERT_GE(starts.size(), 30u) << "ten pieces, three segments each";
+  ASSERT_GE(starts.size(), 40u) << "ten pieces, four segments each";
   for (int piece = 1; piece < 10; ++piece) {
     const std::string next = "Grasp" + std::to_string(piece + 1);
     const auto f = std::find_if(run.timeline.fixtures.begin(), run.timeline.fixtures.end(),
                                 [&](const pictures::FixtureLifetime& l) { return l.name == next; });
     ASSERT_NE(f, run.timeline.fixtures.end()) << next;
-    const double liftoff = starts[3 * piece - 1];
+    const double liftoff = starts[4 * piece - 2];
     EXPECT_LT(f->life.begin_s, liftoff) << next << " made at " << f->life.begin_s << " s, piece "
                                         << piece << "'s liftoff at " << liftoff << " s";
   }
