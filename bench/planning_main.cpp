@@ -176,7 +176,7 @@ const char* kValveComposite =
 
 // The obstacle of the scenario that needs a detour on the manifold (scene-file
 // lines): a thin upright rod beside the elbow's path in the large wheel's turn.
-const char* kWheelRod = "cylinder rod pose=\"0.53 -0.03 1.21 0 0 0\" radius=0.015 length=0.1\n";
+const char* kWheelRod = "cylinder rod pose=\"0.57 -0.05 1.17 0 0 0\" radius=0.015 length=0.1\n";
 
 std::shared_ptr<const octomap::OcTree> World(const world::Scene& scene) {
   return world::BuildOctree(scene);
