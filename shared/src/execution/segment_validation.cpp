@@ -21,6 +21,27 @@ std::string Cm(double metres) { return fmt::format("{:.1f} cm", metres * 100); }
 
 std::string Deg(double radians) { return fmt::format("{:.1f}\u00b0", radians * kRadToDeg); }
 
+// Damped least squares of the arm's joints in `q` towards the tip pose `target`, within
+// the joint limits. Returns the pose error left.
+double SolveTip(const robot::KinematicChain& chain, const Eigen::Isometry3d& target,
+                const Eigen::Isometry3d& base_frame, const std::vector<int>& arm,
+                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int iterations,
+                double tolerance, Eigen::VectorXd& q) {
+  double residual = 0;
+  for (int iter = 0; iter <= iterations; ++iter) {
+    robot::Matrix6Xd j(6, arm.size());
+    const robot::Vector6d e = robot::PoseError(target, chain.Evaluate(q, base_frame, j));
+    residual = e.norm();
+    if (residual < tolerance || iter == iterations) break;
+    const Eigen::VectorXd dq = robot::DampedLeastSquaresStep(j, e, 1e-6);
+    for (std::size_t i = 0; i < arm.size(); ++i) {
+      const int v = arm[i];
+      q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
+    }
+  }
+  return residual;
+}
+
 struct Move {
   const plan::FixtureTag* tag;
   core::Pose now;
@@ -136,18 +157,8 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
       const Eigen::Isometry3d target = d.ToIsometry() * chain.TipPose(old_q, base_frame);
       // Damped least squares from the old waypoint plus the last correction.
       Eigen::VectorXd q = old_q + correction;
-      double residual = 0;
-      for (int iter = 0; iter <= options_.ik_iterations; ++iter) {
-        robot::Matrix6Xd j(6, arm_.size());
-        const robot::Vector6d e = robot::PoseError(target, chain.Evaluate(q, base_frame, j));
-        residual = e.norm();
-        if (residual < options_.ik_tolerance || iter == options_.ik_iterations) break;
-        const Eigen::VectorXd dq = robot::DampedLeastSquaresStep(j, e, 1e-6);
-        for (std::size_t i = 0; i < arm_.size(); ++i) {
-          const int v = arm_[i];
-          q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
-        }
-      }
+      const double residual = SolveTip(chain, target, base_frame, arm_, lower, upper,
+                                       options_.ik_iterations, options_.ik_tolerance, q);
       r.max_ik_residual = std::max(r.max_ik_residual, residual);
       if (residual > 10 * options_.ik_tolerance) {
         r.reason = fmt::format(
@@ -218,18 +229,8 @@ ValidationResult SegmentValidator::Validate(const plan::Segment& segment,
       for (int v = 0; v < q.size(); ++v) {
         if (std::find(arm_.begin(), arm_.end(), v) == arm_.end()) q[v] = planned[v];
       }
-      double residual = 0;
-      for (int iter = 0; iter <= options_.ik_iterations; ++iter) {
-        robot::Matrix6Xd j(6, arm_.size());
-        const robot::Vector6d e = robot::PoseError(target, chain.Evaluate(q, base_frame, j));
-        residual = e.norm();
-        if (residual < options_.ik_tolerance || iter == options_.ik_iterations) break;
-        const Eigen::VectorXd dq = robot::DampedLeastSquaresStep(j, e, 1e-6);
-        for (std::size_t i = 0; i < arm_.size(); ++i) {
-          const int v = arm_[i];
-          q[v] = std::clamp(q[v] + dq[i], lower[v], upper[v]);
-        }
-      }
+      const double residual = SolveTip(chain, target, base_frame, arm_, lower, upper,
+                                       options_.ik_iterations, options_.ik_tolerance, q);
       r.max_ik_residual = std::max(r.max_ik_residual, residual);
       if (residual > 10 * options_.ik_tolerance) {
         r.reason = fmt::format(
