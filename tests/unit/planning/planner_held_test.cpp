@@ -9,6 +9,7 @@ namespace {
 
 using core::Pose;
 using test::Chimp;
+using test::Ready;
 
 const world::Scene& Valves() {
   static const world::Scene scene =
@@ -37,15 +38,6 @@ core::FixtureMap LeverFixtures() {
 Pose Base() {
   const Pose& v = Valves().Find("lever_valve")->pose;
   return Pose::FromXyzRpy(v.position.x() - 1.20, v.position.y(), 0, 0, 0, 0);
-}
-
-// The arm folded in front of the chest (the benchmark's ready posture).
-Eigen::VectorXd Ready() {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(Chimp().num_variables());
-  const double ready[7] = {0, -0.2, 0, 2.0, 0, 0.6, 0};
-  for (int i = 0; i < 7; ++i)
-    q[Chimp().VariableIndex("arm_joint_" + std::to_string(i + 1))] = ready[i];
-  return Chimp().Clamp(q);
 }
 
 plan::PlanRequest Request(const std::string& steps, const Eigen::VectorXd& start) {

@@ -12,6 +12,7 @@ namespace {
 
 using core::Pose;
 using test::Chimp;
+using test::Ready;
 
 // A thin upright rod (1.5 cm radius, 10 cm long) beside the elbow's path in the
 // large wheel's turn, where the continuation of the turn from the grasp runs
@@ -54,15 +55,6 @@ core::FixtureMap WheelFixtures() {
 Pose Base() {
   const Pose& v = Wheel().pose;
   return Pose::FromXyzRpy(v.position.x() - 1.20, v.position.y(), 0, 0, 0, 0);
-}
-
-// The arm folded in front of the chest (the benchmark's ready posture).
-Eigen::VectorXd Ready() {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(Chimp().num_variables());
-  const double ready[7] = {0, -0.2, 0, 2.0, 0, 0.6, 0};
-  for (int i = 0; i < 7; ++i)
-    q[Chimp().VariableIndex("arm_joint_" + std::to_string(i + 1))] = ready[i];
-  return Chimp().Clamp(q);
 }
 
 plan::PlanRequest Request(const std::string& steps, const Eigen::VectorXd& start) {

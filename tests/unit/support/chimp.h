@@ -25,6 +25,16 @@ inline Eigen::VectorXd Home() {
   return Chimp().Clamp(Eigen::VectorXd::Zero(Chimp().num_variables()));
 }
 
+/** The arm folded in front of the chest (the planning benchmark's ready posture). */
+inline Eigen::VectorXd Ready() {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(Chimp().num_variables());
+  const double ready[7] = {0, -0.2, 0, 2.0, 0, 0.6, 0};
+  for (int i = 0; i < 7; ++i) {
+    q[Chimp().VariableIndex("arm_joint_" + std::to_string(i + 1))] = ready[i];
+  }
+  return Chimp().Clamp(q);
+}
+
 /** The gripper tool frame's pose at `q`, the base at `base`, as fixtures and
  * TSRs take poses. */
 inline core::Pose TcpPose(const Eigen::VectorXd& q,
