@@ -444,6 +444,12 @@ void FixtureSession::CheckCycle(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
     cycle = core::FindParentCycle(name, store_.all());
     if (!cycle) return;
+    if (!cycles_told_
+             .emplace(cycle->undone, cycle->undone_author, cycle->undone_session,
+                      cycle->undone_revision)
+             .second) {
+      return;
+    }
     for (const std::string& member : cycle->members) {
       const core::Fixture* f = store_.FindLive(member);
       made_by.push_back(member + " by " + (f ? f->stamp.author : std::string("?")));

@@ -16,8 +16,10 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace jig::dds {
@@ -182,6 +184,9 @@ class FixtureSession {
     std::optional<core::Pose> world;
   };
   std::map<std::string, BeforeAttach> before_attach_;
+  // The cycles already reported, by the write they undo (name, author, session, revision):
+  // a commit and a received sample that close the same cycle at once both find it.
+  std::set<std::tuple<std::string, std::string, std::uint64_t, std::uint64_t>> cycles_told_;
 
   std::mutex publish_mutex_;  // serialises writes so history order matches commit order
 
