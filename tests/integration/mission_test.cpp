@@ -107,14 +107,55 @@ void ExpectValvePipelined(const Mission& m) {
   const auto& starts = run.timeline.segment_starts_s;
   ASSERT_GE(starts.size(), 12u) << "three valves, four segments each";
   for (const NextFixtures next : {NextFixtures{"LargeRim", 3}, NextFixtures{"SmallRim", 7}}) {
-    const auto f = std::find_if(
-        run.timeline.fixtures.begin(), run.timeline.fixtures.end(),
-        [&](const pictures::FixtureLifetime& l) { return l.name == next.name; });
+    const auto f =
+        std::find_if(run.timeline.fixtures.begin(), run.timeline.fixtures.end(),
+                     [&](const pictures::FixtureLifetime& l) { return l.name == next.name; });
     ASSERT_NE(f, run.timeline.fixtures.end()) << next.name;
     const double end = starts[next.last_segment];
     EXPECT_LT(f->life.begin_s, end) << next.name << " made at " << f->life.begin_s
                                     << " s, the previous valve's last segment at " << end << " s";
   }
+}
+
+// The pid of the process whose command line starts with `program` and holds `arg`, or -1.
+int FindProcess(const std::string& program, const std::string& arg) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string pid = entry.path().filename();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = ReadFile(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    const auto slash = cmdline.rfind('/', cmdline.find(' '));
+    const std::string tail = slash == std::string::npos ? cmdline : cmdline.substr(slash + 1);
+    if (tail.rfind(program + " ", 0) == 0 &&
+        (" " + tail).find(" " + arg + " ") != std::string::npos) {
+      return std::stoi(pid);
+    }
+  }
+  return -1;
+}
+
+// Debian's Fast DDS 2.9 aborts now and then on an assertion in its participant discovery:
+// a planner that dies that way is started again and the task still ends with full points.
+TEST(MissionTest, APlannerThatAbortsIsStartedAgainAndTheTaskEndsWithFullPoints) {
+  const std::string dir = TestDir("mission_abort_" + std::to_string(TestDomain()));
+  const std::string d = std::to_string(TestDomain());
+  Process mission({Bin("jig-mission"), "hose", "--fast", "--json", "--domain", d, "--keep",
+                   dir + "/logs", "--no-record", "--timeout", "300"},
+                  dir + "/mission.log");
+  ASSERT_TRUE(WaitForText(dir + "/mission.log", " plays ", 90s)) << ReadFile(dir + "/mission.log");
+  const int planner = FindProcess("jig-planner", d);
+  ASSERT_GT(planner, 0) << "no jig-planner on domain " << d;
+  ASSERT_EQ(kill(planner, SIGABRT), 0);
+  ASSERT_TRUE(mission.Wait(330s).has_value()) << ReadFile(dir + "/mission.log");
+  const std::string log = ReadFile(dir + "/mission.log");
+  EXPECT_NE(log.find("[mission] jig-planner died (status 134); starting it again"),
+            std::string::npos)
+      << log;
+  const std::vector<Json> json = JsonLines(dir + "/mission.log");
+  ASSERT_FALSE(json.empty()) << log;
+  EXPECT_EQ(json.back()["stopped"], false) << log;
+  EXPECT_EQ(json.back()["points"], json.back()["max_points"]) << log;
+  EXPECT_EQ(mission.Wait(0s), 0) << log;
 }
 
 // Four operators: dan annotates the small wheel while ana did the others.
@@ -126,10 +167,10 @@ TEST(MissionTest, ValveScenarioScoresFullPoints) {
 // each true valve displaced the other way (and more) still earns every point:
 // the fixtures and the force controller absorb it, not the script.
 TEST(MissionTest, ValveScenarioScoresFullPointsWithAnotherModelError) {
-  const Mission m = ExpectFullPoints(
-      "valve", {"--model-error", "lever_valve=-0.007 0.005 -0.004 0 0 -2deg", "--model-error",
-                "large_wheel=-0.006 -0.004 0.005 0 0 1deg", "--model-error",
-                "small_wheel=0.005 -0.005 -0.004 -1deg 0 0"});
+  const Mission m =
+      ExpectFullPoints("valve", {"--model-error", "lever_valve=-0.007 0.005 -0.004 0 0 -2deg",
+                                 "--model-error", "large_wheel=-0.006 -0.004 0.005 0 0 1deg",
+                                 "--model-error", "small_wheel=0.005 -0.005 -0.004 -1deg 0 0"});
   // The scenario's own lever error is 0.8 cm: this run had the replacement.
   EXPECT_NE(m.log.find("model error: the true lever_valve is off by 0.9 cm / 2.0 deg"),
             std::string::npos)
@@ -178,8 +219,8 @@ TEST(MissionTest, HoseScenarioScoresFullPoints) {
 // with: the wye and the hose end off the other way by a few millimetres and a
 // degree or two.
 TEST(MissionTest, HoseScenarioScoresFullPointsWithAnotherModelError) {
-  ExpectFullPoints("hose", {"--model-error", "wye=0.004 -0.003 0.002 -1deg 1deg 0",
-                            "--model-error", "hose=-0.002 0.003 -0.002 0 -1deg 2deg"});
+  ExpectFullPoints("hose", {"--model-error", "wye=0.004 -0.003 0.002 -1deg 1deg 0", "--model-error",
+                            "hose=-0.002 0.003 -0.002 0 -1deg 2deg"});
 }
 
 // The lever's true handle 5 cm from where its fixture says: beyond what the

@@ -223,12 +223,10 @@ class Runner {
     }
     world_ = Start("world", {bin_ + "/jig-world", "--domain", d, "--scene", scenario.scene_path,
                              "--no-watch"});
-    std::vector<std::string> planner_args = {bin_ + "/jig-planner", "--domain", d};
-    if (faults()) {
-      // Plans outlive a planner's crash: an executor that restarts later still finds them.
-      planner_args.push_back("--state");
-      planner_args.push_back(work_.path() + "/planner.state");
-    }
+    // Plans outlive a planner's crash: an executor that restarts later still finds them,
+    // and a planner started again after a crash answers the requests still open.
+    std::vector<std::string> planner_args = {bin_ + "/jig-planner", "--domain", d, "--state",
+                                             work_.path() + "/planner.state"};
     planner_ = Start("planner", planner_args);
     executor_ = Start("executor", executor_args);
   }
@@ -282,6 +280,23 @@ class Runner {
   }
 
   bool faults() const { return !options_.faults.empty(); }
+
+  // A planner that died by a signal (Debian's Fast DDS 2.9 aborts now and then on an
+  // assertion in its participant discovery) is started again, as an operator would: it
+  // keeps its answers on file, and answers the requests still open. Says so; true when it
+  // was started again. Any other service that ends, or a planner ending a fourth time,
+  // ends the task.
+  bool Restarted(std::unique_ptr<Process>& service, int status) {
+    if (service->name() != "planner" || status <= 128 || planner_restarts_ >= 3) return false;
+    ++planner_restarts_;
+    Say("[mission] jig-planner died (status " + std::to_string(status) +
+        "); starting it again, its answers kept in " + work_.path() + "/planner.state");
+    std::ofstream(service->log(), std::ios::app)
+        << "[mission] started again after status " << status << "\n";
+    service = Launch(link::Side::kRobot, "planner", argv_.at("planner"));
+    planner_ = service.get();
+    return true;
+  }
 
   // The service `name` killed (SIGKILL) and started again with the same arguments, its
   // output appended to the same log.
@@ -454,7 +469,7 @@ class Runner {
       if (Clock::now() > deadline)
         return "timed out after " + FormatFixed(options_.timeout_s, 0) + " s";
       for (auto& s : services_) {
-        if (auto st = s->Poll()) {
+        if (auto st = s->Poll(); st && !Restarted(s, *st)) {
           return "jig-" + s->name() + " exited (status " + std::to_string(*st) +
                  "): " + ReadText(s->log());
         }
@@ -537,7 +552,7 @@ class Runner {
       }
       if (const std::string first = record_.FirstFailure(); !first.empty()) failure = first;
       for (auto& s : services_) {
-        if (auto st = s->Poll(); st && failure.empty()) {
+        if (auto st = s->Poll(); st && failure.empty() && !Restarted(s, *st)) {
           failure = "jig-" + s->name() + " exited (status " + std::to_string(*st) +
                     "): " + ReadText(s->log());
         }
@@ -732,6 +747,7 @@ class Runner {
   WorkDir work_;
   std::unique_ptr<link::LinkHarness> link_;  // before the processes: they go first
   std::vector<std::unique_ptr<Process>> services_;
+  int planner_restarts_ = 0;
   std::vector<std::unique_ptr<Process>> clients_;
   Process* recorder_ = nullptr;
   int recorder_readers_ = 0;  ///< readers of plan requests and commands that are the recorder's
