@@ -31,6 +31,9 @@ set(_conformance_tests
   ConcurrentAttachesThatMakeACycleAreUndoneTheSameEverywhere)
 jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 100 conformance 180
   ${_conformance_tests})
+# A late joiner gets each fixture once, from its author or, once the author left, a relay.
+jig_add_dds_tests(jig_conformance_tests ConformanceTest Conformance 227 conformance 180
+  ALateJoinerGetsEachFixtureOnceFromTheAuthorOrOnceItLeftARelay)
 # Unreadable samples (jig-test-inject --hostile) are dropped and what follows still arrives.
 jig_add_dds_tests(jig_conformance_tests HostileTest Hostile 225 conformance 180
   AnUnknownEncapsulationIsDroppedAndTheNextSampleArrives

@@ -1,10 +1,17 @@
 // Multi-process conformance tests: real `jig` clients and `jig-store` over real
 // DDS, each test on its own domain (JIG_TEST_DOMAIN, set per test by CTest).
 #include <gtest/gtest.h>
+#include <jig/dds/endpoint.h>
+#include <jig/dds/participant.h>
+#include <jig/dds/topics.h>
+#include <jig/idl/fixturePubSubTypes.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <chrono>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <iostream>
 #include <map>
 #include <set>
@@ -174,6 +181,88 @@ TEST(ConformanceTest, LateJoinerGetsFixturesFromWhoeverIsStillRunning) {
   ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
   ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
   EXPECT_EQ(DigestOf(dir + "/cat.log"), DigestOf(dir + "/ben.log"));
+}
+
+// Every sample of fixtures named `prefix`N a reader joining now receives in `window`: the
+// number of copies per fixture, and which writers sent them.
+struct Copies {
+  std::map<std::string, int> per_fixture;
+  std::set<eprosima::fastdds::dds::InstanceHandle_t> writers;
+};
+Copies CopiesALateReaderGets(const std::string& prefix, std::chrono::milliseconds window) {
+  using namespace eprosima::fastdds::dds;
+  dds::Participant participant(
+      dds::ParticipantOptions::FromEnv(TestDomain(), "jig-test-late-reader"));
+  Topic* topic =
+      participant.GetTopic(dds::kFixturesTopic, TypeSupport(new idl::FixtureMsgPubSubType()));
+  // Each session writes in a partition of its own (jig.<session>): this reader hears them all.
+  SubscriberQos sub_qos = SUBSCRIBER_QOS_DEFAULT;
+  sub_qos.partition().push_back("jig.*");
+  dds::SubscriberPtr subscriber = participant.CreateSubscriber(sub_qos);
+  dds::Reader reader;
+  reader.Open(participant, topic, dds::FixturesReaderQos(), nullptr, StatusMask::none(), "fixtures",
+              subscriber.get());
+  Copies copies;
+  const auto until = std::chrono::steady_clock::now() + window;
+  while (std::chrono::steady_clock::now() < until) {
+    idl::FixtureMsg msg;
+    SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || msg.name().rfind(prefix, 0) != 0) continue;
+      ++copies.per_fixture[msg.name()];
+      copies.writers.insert(info.publication_handle);
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return copies;
+}
+
+// A late joiner gets each fixture once, from the writer that still holds it: its author
+// while the author runs, one survivor's relay once the author has gone. Each session used
+// to relay every peer's fixture as well, so N sessions sent a joiner N copies of each.
+TEST(ConformanceTest, ALateJoinerGetsEachFixtureOnceFromTheAuthorOrOnceItLeftARelay) {
+  const std::string dir = TestDir("relay_once");
+  constexpr int kFixtures = 20;
+  std::string fixtures;
+  for (int k = 1; k <= kFixtures; ++k) fixtures += Cylinder("F" + std::to_string(k));
+  Process ana =
+      StartClient(dir, "ana", fixtures + "wait fixture Bye timeout=60\n" + Cylinder("Left_ana"));
+  Process ben = StartClient(dir, "ben",
+                            "wait fixtures " + std::to_string(kFixtures) + " timeout=30\n" +
+                                Cylinder("Ready_ben") + "wait fixture End timeout=50\n" +
+                                Cylinder("Got_ben"));
+  Process cat = StartClient(dir, "cat",
+                            "wait fixture Ready_ben timeout=30\n" + Cylinder("Ready_cat") +
+                                "wait fixture End timeout=50\n" + Cylinder("Got_cat"));
+  ASSERT_TRUE(WaitForText(dir + "/cat.log", "created Ready_cat", 40s))
+      << ReadFile(dir + "/cat.log");
+  std::this_thread::sleep_for(1s);  // ben's and cat's sessions have matched each other
+  const Copies first = CopiesALateReaderGets("F", 3s);
+  ASSERT_EQ(first.per_fixture.size(), static_cast<std::size_t>(kFixtures));
+  for (const auto& [name, n] : first.per_fixture) EXPECT_EQ(n, 1) << name;
+  EXPECT_EQ(first.writers.size(), 1u) << "only ana's writer sends them";
+
+  // Each marker's author stays until those it is for have answered.
+  Process zed = StartClient(dir, "zed", Cylinder("Bye") + "wait fixture Left_ana timeout=30\n");
+  ASSERT_EQ(zed.Wait(kExit), 0) << ReadFile(dir + "/zed.log");
+  ASSERT_EQ(ana.Wait(kExit), 0) << ReadFile(dir + "/ana.log");
+  std::this_thread::sleep_for(2s);  // ben and cat have seen ana's writer go, and relayed
+  const Copies second = CopiesALateReaderGets("F", 3s);
+  ASSERT_EQ(second.per_fixture.size(), static_cast<std::size_t>(kFixtures));
+  // ben and cat both lost the writer that delivered them, so each relays them: at most one
+  // copy per survivor, and none from the author who left.
+  for (const auto& [name, n] : second.per_fixture) {
+    EXPECT_GE(n, 1) << name;
+    EXPECT_LE(n, 2) << name;
+  }
+  for (const auto& w : second.writers) EXPECT_EQ(first.writers.count(w), 0u);
+
+  Process end = StartClient(
+      dir, "dan",
+      Cylinder("End") + "wait fixture Got_ben timeout=30\n" + "wait fixture Got_cat timeout=30\n");
+  ASSERT_EQ(end.Wait(kExit), 0) << ReadFile(dir + "/dan.log");
+  ASSERT_EQ(ben.Wait(kExit), 0) << ReadFile(dir + "/ben.log");
+  ASSERT_EQ(cat.Wait(kExit), 0) << ReadFile(dir + "/cat.log");
 }
 
 // The voice loop: what an operator said reaches one who joins later (while

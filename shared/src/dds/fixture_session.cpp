@@ -99,7 +99,9 @@ class FixtureSession::ReaderListener : public DataReaderListener {
   // merge rule makes them agree again.
   void on_subscription_matched(DataReader*, const SubscriptionMatchedStatus& status) override {
     try {
-      if (status.current_count_change < 0) session_->Post([s = session_] { s->RelayMissing(); });
+      if (session_->WriterMatched(status.last_publication_handle, status.current_count)) {
+        session_->Post([s = session_] { s->RelayMissing(); });
+      }
     } catch (...) {
     }
   }
@@ -174,6 +176,13 @@ FixtureSession::FixtureSession(Participant& participant, core::Author author, Ev
                fixtures_subscriber_.get());
   activity_reader_.Open(participant_, activity, ActivityReaderQos(), activity_listener_.get(),
                         StatusMask::data_available(), "activity");
+  // Writers matched while the reader was created, before its listener was set, were not
+  // reported to it: count them, or the first of them to go looks like no change.
+  SubscriptionMatchedStatus matched;
+  if (reader_->get_subscription_matched_status(matched) == ReturnCode_t::RETCODE_OK) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    matched_writers_ = std::max(matched_writers_, matched.current_count);
+  }
   // Last, so a refused entity above leaves no thread to join; tasks posted
   // meanwhile wait in the queue.
   worker_ = std::thread([this] { WorkerLoop(); });
@@ -379,6 +388,7 @@ void FixtureSession::OnSamples() {
       return a.second.source_timestamp < b.second.source_timestamp;
     });
   }
+  bool relay_late = false;
   for (const auto& [msg, info] : batch) {
     // Fast DDS hands this session's own writes to its own reader inside write();
     // Commit and Inject apply them themselves, so skip them before any work.
@@ -408,6 +418,12 @@ void FixtureSession::OnSamples() {
       rename = result.local_edit_lost && result.previous && IsCreateCollision(*result.previous, f);
     }
     if (result.status != core::ApplyResult::Status::kApplied) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      delivered_by_[f.name] = info.publication_handle;
+      // Its writer's going was reported before this sample was read: relay it now.
+      if (gone_writers_.count(info.publication_handle) > 0) relay_late = true;
+    }
     changed_.notify_all();
     Applied(f);
     SessionEvent event;
@@ -435,6 +451,7 @@ void FixtureSession::OnSamples() {
     // Checked here, as it arrives: not first when someone resolves a pose.
     if (!f.deleted && f.parent.kind == core::FrameRef::Kind::kFixture) CheckCycle(f.name);
   }
+  if (relay_late) Post([this] { RelayMissing(); });
 }
 
 void FixtureSession::CheckCycle(const std::string& name) {
@@ -554,10 +571,30 @@ void FixtureSession::RelayMissing() {
       auto it = written_.find(name);
       auto identity = std::make_tuple(f.stamp.generation, f.stamp.revision, f.stamp.author,
                                       f.stamp.session, f.deleted);
-      if (it == written_.end() || it->second != identity) missing.push_back(f);
+      if (it != written_.end() && it->second == identity) continue;
+      // Still in the history of the writer that delivered it.
+      if (const auto by = delivered_by_.find(name);
+          !relay_all_ && by != delivered_by_.end() && gone_writers_.count(by->second) == 0) {
+        continue;
+      }
+      missing.push_back(f);
     }
+    relay_all_ = false;
   }
   for (const auto& f : missing) Publish(f);
+}
+
+bool FixtureSession::WriterMatched(const InstanceHandle_t& writer, int count) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // By the count, not current_count_change, which also holds matches made before the
+  // listener was set (and so reports such a writer's going as no change).
+  const int went = matched_writers_ - count;
+  matched_writers_ = count;
+  if (went <= 0) return false;
+  gone_writers_.insert(writer);
+  // The status names only the last writer that went.
+  if (went > 1) relay_all_ = true;
+  return true;
 }
 
 void FixtureSession::PublishActivity(const std::string& fixture, const std::string& action) {

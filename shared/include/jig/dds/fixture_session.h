@@ -156,6 +156,9 @@ class FixtureSession {
   void OnSamples();
   void OnActivity();
   void RelayMissing();
+  // The fixtures reader's match status changed: `count` writers matched now, `writer` the
+  // last one that came or went. True when some went.
+  bool WriterMatched(const eprosima::fastdds::dds::InstanceHandle_t& writer, int count);
   void Post(std::function<void()> task);
   void WorkerLoop();
   void Emit(const std::vector<SessionEvent>& events);
@@ -175,6 +178,16 @@ class FixtureSession {
   // so a relay writes only what its history lacks.
   std::map<std::string, std::tuple<std::uint32_t, std::uint64_t, std::string, std::uint64_t, bool>>
       written_;
+  // Which writer delivered each fixture's winning version, and the writers seen to go: one
+  // not gone keeps that version in its history for late joiners, so only what a vanished
+  // writer delivered needs relaying. Without this every session re-published every peer's
+  // fixture on each match, and N sessions' histories each held all F fixtures: N * N * F
+  // samples for the next joiner. (Gone, not matched: a sample can arrive before its
+  // writer's match is reported.)
+  std::map<std::string, eprosima::fastdds::dds::InstanceHandle_t> delivered_by_;
+  std::set<eprosima::fastdds::dds::InstanceHandle_t> gone_writers_;
+  bool relay_all_ = false;  // several writers went at once: which ones is not known
+  int matched_writers_ = 0;
 
   // Before each of this session's attaches: the version it replaced and its world pose
   // then (when it resolved without a robot), by name, with the revision the attach wrote.
