@@ -144,6 +144,18 @@ TEST(MissionTest, DoorScenarioScoresFullPointsWithAnotherModelError) {
   EXPECT_NE(m.log.find("model error: the true door is off by 0.8 cm / 1.0 deg"), std::string::npos)
       << m.log;
 }
+// The pull door: the hinge wizard pulls it 40 deg open, the hand goes round the
+// leaf's free edge and a planned push on its far face swings it open, and the
+// base drives through past the edge (with the scenario's model error).
+TEST(MissionTest, DoorPullScenarioScoresFullPoints) {
+  const Mission m = ExpectFullPoints("door_pull");
+  EXPECT_EQ(m.summary["max_points"], 1) << m.log;
+  EXPECT_NE(m.log.find("model error: the true door is off by 0.6 cm / 1.5 deg"), std::string::npos)
+      << m.log;
+  EXPECT_NE(m.log.find("1/1  pull door opened and driven through: drove through 'door' with it open"),
+            std::string::npos)
+      << m.log;
+}
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its
