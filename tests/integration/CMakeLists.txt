@@ -42,9 +42,10 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 173 "integration;mis
 # The push door with another model error, on its own domain (166 is the list's last).
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 167 "integration;mission" 360
   DoorScenarioScoresFullPointsWithAnotherModelError)
-# The pull door, on its own domain.
+# The pull doors, on their own domains.
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 175 "integration;mission" 360
-  DoorPullScenarioScoresFullPoints)
+  DoorPullScenarioScoresFullPoints
+  DoorSpringScenarioScoresFullPoints)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).

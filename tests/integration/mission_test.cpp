@@ -156,6 +156,17 @@ TEST(MissionTest, DoorPullScenarioScoresFullPoints) {
             std::string::npos)
       << m.log;
 }
+// The spring door: the hinge wizard pulls it 40 deg open against its closer, the
+// base drives into the gap as the hand lets go and holds the leaf open with its
+// side while it lines up and drives through; the closer shuts it behind it.
+TEST(MissionTest, DoorSpringScenarioScoresFullPoints) {
+  const Mission m = ExpectFullPoints("door_spring");
+  EXPECT_EQ(m.summary["max_points"], 1) << m.log;
+  EXPECT_NE(m.log.find("1/1  spring door held open and driven through: drove through 'door' with "
+                       "it open"),
+            std::string::npos)
+      << m.log;
+}
 // Ten pieces (1 point for five, 1 for ten) and the doorway, as the Trials scored
 // it; pipelined as the paper's four-operator cycle: each next piece's fixtures
 // exist before the robot has finished moving the current one (before its
