@@ -6,7 +6,9 @@
 // with full points everywhere. Scored as the Trials were: each task within 30
 // minutes of task time (judged as it stands when the time is up), its
 // interventions counted, and the points out of those of the tasks present, with
-// what of the Trials' five manipulation tasks (3 points each) is missing.
+// what of the Trials' five manipulation tasks (3 points each) is missing. A
+// task run as several scenarios (the door's push, pull and spring doors) is
+// summed over them: its points, its time and its share of planning.
 #include <fmt/format.h>
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
@@ -46,7 +48,8 @@ constexpr double kTimeLimitS = 1800;  // the Trials' 30 minutes per task
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> scenarios = {"valve", "door", "debris", "wall", "hose"};
+  std::vector<std::string> scenarios = {"valve", "door",  "door_pull", "door_spring",
+                                        "debris", "wall", "hose"};
   long runs = 1, operators = 3;
   int domain = 230;
   double speed = 1;
@@ -60,7 +63,7 @@ int main(int argc, char** argv) {
                throw std::invalid_argument("--scenarios: empty name in '" + list + "'");
            }
          },
-         "comma-separated (default valve,door,debris,wall,hose)")
+         "comma-separated (default valve,door,door_pull,door_spring,debris,wall,hose)")
       ->type_name("LIST");
   app.add_option("--runs", runs, "runs per scenario (default 1)")
       ->check(CLI::Range(1L, 100L))
@@ -85,7 +88,7 @@ int main(int argc, char** argv) {
   int total_max = 0, total_interventions = 0;
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
   for (const std::string& name : scenarios) {
-    double task = 0, planning = 0, waiting = 0, worst_planning = 0;
+    double task = 0, planning = 0, planning_s = 0, waiting = 0, worst_planning = 0;
     int points = 0, max_points = 0, full_runs = 0, interventions = 0, over_time = 0;
     for (long run = 0; run < runs; ++run) {
       std::cerr << "jig-bench-tasks: " << name << " run " << run + 1 << "/" << runs << " at "
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
       full_runs += pts == max_points && !summary.value("stopped", true) ? 1 : 0;
       task += summary.value("task_s", 0.0);
       planning += share;
+      planning_s += summary.value("planning_s", 0.0);
       waiting += summary.value("waiting_share", 0.0);
       worst_planning = std::max(worst_planning, share);
       interventions += summary.value("interventions", 0);
@@ -123,6 +127,7 @@ int main(int argc, char** argv) {
                      {"max_points", max_points},
                      {"mean_task_s", task / n},
                      {"mean_planning_share", planning / n},
+                     {"mean_planning_s", planning_s / n},
                      {"worst_planning_share", worst_planning},
                      {"mean_waiting_share", waiting / n},
                      {"interventions", interventions},
@@ -133,18 +138,39 @@ int main(int argc, char** argv) {
     total_task += task / n;
     total_interventions += interventions;
   }
-  // What of the Trials' manipulation tasks these scenarios leave out.
+  // Per Trials task, over its scenarios (its name, and NAME_X for its further
+  // parts: door_pull), and what of the Trials' manipulation tasks these
+  // scenarios leave out.
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
   nlohmann::ordered_json missing = nlohmann::ordered_json::array();
   int trials_max = 0;
+  bool all_task_planning = true;
   for (const TrialsTask& t : kTrialsTasks) {
     trials_max += t.points;
-    // A task's scenarios: its name, and NAME_X for its further parts (door_pull).
     int present = -1;
+    double points = 0, task_s = 0, planning_s = 0;
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
     for (const auto& row : table) {
       const std::string scenario = row["scenario"].get<std::string>();
       if (scenario == t.name || scenario.rfind(std::string(t.name) + "_", 0) == 0) {
         present = std::max(present, 0) + row["max_points"].get<int>();
+        names.push_back(scenario);
+        points += row["mean_points"].get<double>();
+        task_s += row["mean_task_s"].get<double>();
+        planning_s += row["mean_planning_s"].get<double>();
       }
+    }
+    if (present >= 0) {
+      const double share = task_s > 0 ? planning_s / task_s : 0;
+      all_task_planning = all_task_planning && share < 0.02;
+      tasks.push_back({{"task", t.name},
+                       {"scenarios", names},
+                       {"mean_points", points},
+                       {"max_points", present},
+                       {"trials_points", t.points},
+                       {"mean_task_s", task_s},
+                       {"mean_planning_s", planning_s},
+                       {"planning_share", share}});
     }
     if (present < t.points) {
       missing.push_back({{"task", t.name},
@@ -157,6 +183,7 @@ int main(int argc, char** argv) {
                                           {"speed", speed},
                                           {"operators", operators},
                                           {"scenarios", table},
+                                          {"tasks", tasks},
                                           {"points", total_points},
                                           {"max_points", total_max},
                                           {"trials_max_points", trials_max},
@@ -167,7 +194,17 @@ int main(int argc, char** argv) {
                                           {"chimp_planning_share", "7.5% (door) to 23.7% (valve)"},
                                           {"goal_planning_share_below", 0.02},
                                           {"all_full_points", all_full},
-                                          {"all_goals_met", all_full && all_planning}};
+                                          {"all_goals_met", all_full && all_planning &&
+                                                                all_task_planning}};
   std::cout << summary.dump() << std::endl;
-  return all_full && all_planning ? 0 : 1;
+  std::cerr << fmt::format(
+      "jig-bench-tasks: points {} of {} (the Trials' {}) in {:.1f} s of task time\n", total_points,
+      total_max, trials_max, total_task);
+  for (const auto& task : tasks) {
+    std::cerr << fmt::format("  {:7} {}/{}  {:7.1f} s  planning {:.2f}%\n",
+                             task["task"].get<std::string>(), task["mean_points"].get<double>(),
+                             task["max_points"].get<int>(), task["mean_task_s"].get<double>(),
+                             100 * task["planning_share"].get<double>());
+  }
+  return all_full && all_planning && all_task_planning ? 0 : 1;
 }
