@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   CLI::App app(kDescription, "jig-mission");
   app.footer(kFooter);
   app.add_option("SCENARIO", scenario,
-                 "valve (default), door, debris, wall, hose, bolts (teleprogramming across the\n"
-                 "acoustic link), or a scenario directory");
+                 "valve (default), door (push), door_pull, door_spring, debris, wall, hose,\n"
+                 "bolts (teleprogramming across the acoustic link), or a scenario directory");
   app.add_option_function<std::string>(
          "--operators",
          [&](const std::string& v) {
