@@ -45,6 +45,10 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 167 "integration;mis
 # A planner that aborts mid-task is started again.
 jig_add_dds_tests(jig_integration_tests MissionTest Mission 168 "integration;mission" 360
   APlannerThatAbortsIsStartedAgainAndTheTaskEndsWithFullPoints)
+# The pull doors, on their own domains.
+jig_add_dds_tests(jig_integration_tests MissionTest Mission 175 "integration;mission" 360
+  DoorPullScenarioScoresFullPoints
+  DoorSpringScenarioScoresFullPoints)
 
 # The link harness: real namespaces, veth, tc and the delay line (label "link";
 # each test skips, saying why, where namespaces cannot be made).
