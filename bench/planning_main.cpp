@@ -143,11 +143,16 @@ struct Phase {
   // (a tool is attached where the hand holds it).
   std::function<core::FixtureMap(const robot::RobotModel&, const Eigen::VectorXd&, const Pose&)>
       fixtures;
-  // An obstacle the world map gains only after this phase ran (null: none): the
-  // phase's motions must still clear it, at the planner's step bound.
-  std::shared_ptr<const octomap::OcTree> seen_after;
+  // An obstacle the world map gains only after this phase was planned (null:
+  // none): the segments it runs must clear it at the planner's step bound.
+  std::shared_ptr<const octomap::OcTree> seen_after = nullptr;
   // How many of the plan's segments run before the next phase (-1: all).
   int executed = -1;
+  // Where a free motion to be run crosses `seen_after` (the executor checks every
+  // segment against the world map before it runs and refuses one that collides),
+  // the operator plans it again to the same configuration with this world map,
+  // which has the obstacle. Null: a crossing fails the run.
+  std::shared_ptr<const octomap::OcTree> replan_world = nullptr;
 };
 
 struct Scenario {
@@ -404,23 +409,29 @@ world::Scene With(world::Scene scene, const std::string& extra) {
 }
 
 // The large wheel with a rod beside the elbow's path in the turn, seen only once
-// the arm is at the wheel: the whole wheel plan from the ready posture without
-// the rod, executed up to the grasp; then the turn and the release planned again
-// from the grasp with the rod in the world map. The continuation of the turn from
-// that grasp runs into the rod; the turn must go around it on the manifold.
+// the plan was made: the whole wheel plan from the ready posture without the rod;
+// then the rod is in the world map and the segments to the grasp are checked
+// against it before they run: a free motion that crosses it is refused and
+// planned again to the same configuration with the rod known. The arm goes to
+// the grasp, and the turn and the release are planned again from there. The
+// continuation of the turn from that grasp runs into the rod; the turn must go
+// around it on the manifold.
 Scenario WheelRod(const world::Scene& scene) {
   Scenario s = Wheel(scene, "large_wheel", "wheel_rod", -M_PI / 2);
   s.description =
       "large wheel (360 deg) from the ready posture, a rod beside the elbow's path seen after "
-      "the grasp: the turn and release planned again from the grasp";
+      "the plan was made: a free motion to the grasp that crosses it planned again to the same "
+      "configuration, the turn and release planned again from the grasp";
   const Phase whole = s.phases.front();
+  const auto with_rod = World(With(scene, kWheelRod));
   Phase grasp = whole;
   grasp.seen_after = World(world::Scene::FromString(kWheelRod, "obstacle"));
   grasp.executed = 2;  // to the pregrasp, then the approach to the grasp
+  grasp.replan_world = with_rod;
   Phase turn = whole;
   turn.steps =
       "Plan(along=A.initial_to_goal, to=A.goal); Plan(along=G.approach, to=G.pregrasp)";
-  turn.world = World(With(scene, kWheelRod));
+  turn.world = with_rod;
   s.phases = {grasp, turn};
   s.valve_composite = false;
   s.obstacle = true;
@@ -482,6 +493,7 @@ struct RunResult {
   bool ok = false;
   double ms = 0;
   std::string failure;
+  int replans = 0;  // free motions refused for an obstacle seen after them and planned again
 };
 
 struct Stats {
@@ -489,6 +501,7 @@ struct Stats {
   int ok = 0;
   double median_ms = 0, p90_ms = 0;
   std::map<std::string, int> failures;  // reason -> count
+  int replanned = 0;  // runs with a free motion planned again for an obstacle seen after it
   double success_rate() const { return runs > 0 ? static_cast<double>(ok) / runs : 0; }
 };
 
@@ -497,6 +510,7 @@ Stats Summarise(const std::vector<RunResult>& runs) {
   std::vector<double> ms;
   for (const auto& r : runs) {
     ++s.runs;
+    if (r.replans > 0) ++s.replanned;
     if (r.ok)
       ++s.ok;
     else
@@ -533,6 +547,13 @@ class Runner {
       planner->SetWorld(phase.world);
       planner->SetBase(phase.base);
       planners_.push_back(std::move(planner));
+      std::unique_ptr<planning::Planner> replanner;
+      if (phase.replan_world) {
+        replanner = std::make_unique<planning::Planner>(model, options);
+        replanner->SetWorld(phase.replan_world);
+        replanner->SetBase(phase.base);
+      }
+      replanners_.push_back(std::move(replanner));
     }
   }
 
@@ -554,7 +575,7 @@ class Runner {
       request.steps = plan::ParsePlanSteps(phase.steps);
       request.start = q;
       const core::FixtureMap fixtures = phase.fixtures(model_, q, previous_base);
-      const plan::PlanResult r = planner.Plan(request, fixtures, q);
+      plan::PlanResult r = planner.Plan(request, fixtures, q);
       out.ms += 1e3 * r.planning_time_s;
       if (!r.ok()) {
         out.ok = false;
@@ -565,11 +586,32 @@ class Runner {
       const std::size_t executed =
           phase.executed < 0 ? r.segments.size()
                              : std::min(r.segments.size(), static_cast<std::size_t>(phase.executed));
-      if (phase.seen_after && !ClearOf(phase.seen_after, phase.base, r, executed)) {
-        out.ok = false;
-        out.failure = "request " + std::to_string(i + 1) +
-                      ": its motions cross the obstacle seen after it (not a valid start)";
-        return out;
+      for (std::size_t k = 0; phase.seen_after && k < executed; ++k) {
+        plan::Segment& seg = r.segments[k];
+        if (ClearOf(phase.seen_after, phase.base, seg)) continue;
+        const bool free_motion = seg.constraint.rfind("to=", 0) == 0;
+        if (!replanners_[i] || !free_motion) {
+          out.ok = false;
+          out.failure = "request " + std::to_string(i + 1) + ": its " + seg.constraint +
+                        " crosses the obstacle seen after it";
+          return out;
+        }
+        // Refused before it runs; planned again to the same configuration with the
+        // obstacle in the world map.
+        ++out.replans;
+        replanners_[i]->SetSeed(seed);
+        const plan::PlanResult again = replanners_[i]->PlanMotion(
+            seg.waypoints.front(), seg.waypoints.back(), budget_);
+        out.ms += 1e3 * again.planning_time_s;
+        if (!again.ok()) {
+          out.ok = false;
+          out.failure = "request " + std::to_string(i + 1) + ": its " + seg.constraint +
+                        " crosses the obstacle seen after it, and planned again: " +
+                        plan::StatusName(again.status) + ": " + again.reason;
+          return out;
+        }
+        seg.waypoints = again.segments[0].waypoints;
+        seg.times = again.segments[0].times;
       }
       q = r.segments[executed - 1].waypoints.back();
       previous_base = phase.base;
@@ -578,18 +620,14 @@ class Runner {
   }
 
  private:
-  // Every motion of the first `executed` segments of `r` clear of `obstacle` at
-  // the planner's step bound.
+  // Every motion of `seg` clear of `obstacle` at the planner's step bound.
   bool ClearOf(std::shared_ptr<const octomap::OcTree> obstacle, const Pose& base,
-               const plan::PlanResult& r, std::size_t executed) const {
+               const plan::Segment& seg) const {
     planning::Planner check(model_, options_);
     check.SetWorld(std::move(obstacle));
     check.SetBase(base);
-    for (std::size_t i = 0; i < executed; ++i) {
-      const auto& seg = r.segments[i];
-      for (std::size_t k = 1; k < seg.waypoints.size(); ++k) {
-        if (!check.ValidMotion(seg.waypoints[k - 1], seg.waypoints[k])) return false;
-      }
+    for (std::size_t k = 1; k < seg.waypoints.size(); ++k) {
+      if (!check.ValidMotion(seg.waypoints[k - 1], seg.waypoints[k])) return false;
     }
     return true;
   }
@@ -599,6 +637,7 @@ class Runner {
   double budget_;
   planning::PlannerOptions options_;
   std::vector<std::unique_ptr<planning::Planner>> planners_;
+  std::vector<std::unique_ptr<planning::Planner>> replanners_;  // per phase; null: none
 };
 
 nlohmann::ordered_json StatsJson(const Stats& s) {
@@ -610,6 +649,7 @@ nlohmann::ordered_json StatsJson(const Stats& s) {
           {"success_rate", s.success_rate()},
           {"median_ms", s.median_ms},
           {"p90_ms", s.p90_ms},
+          {"replanned_runs", s.replanned},
           {"failures", failures}};
 }
 
@@ -675,7 +715,11 @@ int Main(const Options& options) {
       stats[m] = Summarise(runs);
       std::cerr << "  " << scenario.name << " " << MethodName(m) << ": " << stats[m].ok << "/"
                 << stats[m].runs << " ok, median " << Num(stats[m].median_ms) << " ms, p90 "
-                << Num(stats[m].p90_ms) << " ms\n";
+                << Num(stats[m].p90_ms) << " ms"
+                << (stats[m].replanned > 0
+                        ? ", " + std::to_string(stats[m].replanned) + " planned again"
+                        : std::string())
+                << "\n";
       for (const auto& [reason, count] : stats[m].failures) {
         std::cerr << "      " << count << "x " << reason << "\n";
       }

@@ -229,6 +229,25 @@ class SweepMotionValidator : public ob::MotionValidator {
   Eigen::VectorXd full_;
 };
 
+// Times `path` into `seg` at `velocity_scale` of the velocity limits of the arm joints.
+void TimeWaypoints(const robot::RobotModel& model, const std::vector<int>& arm,
+                   double velocity_scale, const std::vector<Eigen::VectorXd>& path,
+                   plan::Segment* seg) {
+  const Eigen::VectorXd vmax = model.VelocityLimits() * velocity_scale;
+  double t = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) {
+      double dt = 0;
+      for (int j : arm) {
+        if (vmax[j] > 0) dt = std::max(dt, std::abs(path[i][j] - path[i - 1][j]) / vmax[j]);
+      }
+      t += std::max(dt, 1e-3);
+    }
+    seg->times.push_back(t);
+    seg->waypoints.push_back(path[i]);
+  }
+}
+
 }  // namespace
 
 struct Planner::Search {
@@ -1009,19 +1028,7 @@ struct Planner::Search {
         (s.along.empty() ? "" : "along=" + s.along.ToString() + " ") + "to=" + s.to.ToString();
     seg.controller = rs.closes_chain ? "workspace_force" : "joint";
     seg.tags = rs.tags;
-    const Eigen::VectorXd vmax = p.model_.VelocityLimits() * p.options_.velocity_scale;
-    double t = 0;
-    for (std::size_t i = 0; i < path.size(); ++i) {
-      if (i > 0) {
-        double dt = 0;
-        for (int j : p.arm_) {
-          if (vmax[j] > 0) dt = std::max(dt, std::abs(path[i][j] - path[i - 1][j]) / vmax[j]);
-        }
-        t += std::max(dt, 1e-3);
-      }
-      seg.times.push_back(t);
-      seg.waypoints.push_back(path[i]);
-    }
+    TimeWaypoints(p.model_, p.arm_, p.options_.velocity_scale, path, &seg);
     return seg;
   }
 
@@ -1152,6 +1159,78 @@ bool Planner::ValidMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
            "% of the way, checked every " + Fmt(100 * options_.max_sweep, 1) + " cm";
   }
   return false;
+}
+
+plan::PlanResult Planner::PlanMotion(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                                     double time_budget_s) {
+  const auto started = Clock::now();
+  plan::PlanResult result;
+  result.variable_names = model_.VariableNames();
+  auto finish = [&](Status status, std::string reason) {
+    result.status = status;
+    result.failed_step = status == Status::kSuccess ? -1 : 0;
+    result.reason = std::move(reason);
+    result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+    return result;
+  };
+  if (!(time_budget_s > 0)) {
+    return finish(Status::kInvalidRequest,
+                  "the time budget must be > 0 s (got " + Fmt(time_budget_s) + ")");
+  }
+  for (const Eigen::VectorXd* q : {&start, &goal}) {
+    const char* which = q == &start ? "start" : "goal";
+    if (q->size() != model_.num_variables()) {
+      return finish(Status::kInvalidRequest, std::string("the ") + which + " has " +
+                                                 std::to_string(q->size()) +
+                                                 " values; the robot has " +
+                                                 std::to_string(model_.num_variables()) + " joints");
+    }
+    if (!model_.WithinLimits(*q, 1e-6)) {
+      return finish(Status::kInvalidRequest,
+                    std::string("the ") + which + " is outside the joint limits");
+    }
+  }
+  if (!checker_->has_world()) {
+    return finish(Status::kNoWorld, "the planner has no world map: nothing to check collisions against");
+  }
+  // Nothing is held and nothing is excluded: the motion is checked against the
+  // whole world map.
+  checker_->ClearAttached();
+  if (!exclusions_.empty()) {
+    exclusions_.clear();
+    checker_->SetWorldExclusions({});
+  }
+  collision::Contact contact;
+  if (checker_->InCollision(start, base_, &contact)) {
+    return finish(Status::kStartInCollision, "the start configuration is in collision (" +
+                                                 contact.first + " with " + contact.second + ")");
+  }
+  if (checker_->InCollision(goal, base_, &contact)) {
+    return finish(Status::kUnreachable, "the goal configuration is in collision (" +
+                                            contact.first + " with " + contact.second + ")");
+  }
+  plan::PlanRequest request;
+  request.time_budget_s = time_budget_s;
+  const core::FixtureMap none;
+  Search search{*this,
+                request,
+                SearchState{none, {}, {}, {}},
+                started + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(time_budget_s)),
+                {},
+                {},
+                &none};
+  const auto path = search.Connect(start, goal);
+  if (!path) {
+    return finish(search.TimedOut() ? Status::kTimeout : Status::kUnreachable,
+                  "no collision-free path to the goal configuration");
+  }
+  plan::Segment seg;
+  seg.constraint = "to=joints";
+  seg.controller = "joint";
+  TimeWaypoints(model_, arm_, options_.velocity_scale, *path, &seg);
+  result.segments.push_back(std::move(seg));
+  return finish(Status::kSuccess, "");
 }
 
 plan::PlanResult Planner::Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,

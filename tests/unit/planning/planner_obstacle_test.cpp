@@ -12,6 +12,7 @@ namespace {
 
 using core::Pose;
 using test::Chimp;
+using test::Home;
 using test::Ready;
 
 // A thin upright rod (1.5 cm radius, 10 cm long) beside the elbow's path in the
@@ -138,6 +139,84 @@ TEST(PlannerObstacleTest, GoesAroundARodOnTheTurnsManifoldWhereContinuationColli
                 .norm(),
             kManifoldTolerance);
   for (const auto& q : turn) EXPECT_TRUE(Chimp().WithinLimits(q, 1e-6));
+}
+
+// The benchmark's rod (wheel_rod), where the straight free motion from the ready
+// posture to some of the wheel's pregrasps, planned before the rod was seen,
+// sweeps the arm through it.
+constexpr const char* kBenchRod =
+    "cylinder rod pose=\"0.57 -0.05 1.17 0 0 0\" radius=0.015 length=0.1\n";
+
+TEST(PlannerObstacleTest, AFreeMotionThatCrossesARodSeenLaterIsPlannedAgainToTheSameConfiguration) {
+  const world::Scene rod_only = world::Scene::FromString(kBenchRod, "rod.scene");
+  collision::CollisionChecker rod(Chimp());
+  rod.SetWorld(world::BuildOctree(rod_only));
+  // A wheel plan made without the rod whose way to the pregrasp crosses it.
+  Planner before(Chimp());
+  before.SetWorld(world::BuildOctree(Valves()));
+  before.SetBase(Base());
+  std::vector<Eigen::VectorXd> crossing;
+  for (std::uint32_t seed = 1; seed <= 20 && crossing.empty(); ++seed) {
+    before.SetSeed(seed);
+    const plan::PlanResult whole = before.Plan(
+        Request(std::string(kGrasp) + "; " + kTurn, Ready()), WheelFixtures(), Ready());
+    ASSERT_TRUE(whole.ok()) << seed << ": " << whole.reason;
+    if (FirstHit(rod, whole.segments[0].waypoints) > 0) crossing = whole.segments[0].waypoints;
+  }
+  ASSERT_FALSE(crossing.empty()) << "no way to the pregrasp crosses the rod in seeds 1-20";
+
+  world::Scene with_rod = Valves();
+  with_rod.objects.insert(with_rod.objects.end(), rod_only.objects.begin(), rod_only.objects.end());
+  Planner planner(Chimp());
+  planner.SetWorld(world::BuildOctree(with_rod));
+  planner.SetBase(Base());
+  planner.SetSeed(kSeed);
+  const plan::PlanResult again = planner.PlanMotion(crossing.front(), crossing.back(), 5);
+  ASSERT_TRUE(again.ok()) << again.reason;
+  ASSERT_EQ(again.segments.size(), 1u);
+  const plan::Segment& seg = again.segments[0];
+  EXPECT_EQ(seg.controller, "joint");
+  EXPECT_EQ(seg.constraint, "to=joints");
+  ASSERT_GT(seg.waypoints.size(), 2u);  // not the straight line: it crosses the rod
+  EXPECT_LT((seg.waypoints.front() - crossing.front()).norm(), 1e-12);
+  EXPECT_LT((seg.waypoints.back() - crossing.back()).norm(), 1e-12);
+  EXPECT_EQ(FirstHit(rod, seg.waypoints), -1);
+  for (std::size_t i = 1; i < seg.waypoints.size(); ++i) {
+    EXPECT_TRUE(planner.ValidMotion(seg.waypoints[i - 1], seg.waypoints[i])) << i;
+    EXPECT_GT(seg.times[i], seg.times[i - 1]);
+  }
+}
+
+TEST(PlannerObstacleTest, AFreeMotionToAConfigurationIsRefusedWithItsReason) {
+  Planner planner(Chimp());
+  planner.SetBase(Base());
+  const plan::PlanResult no_world = planner.PlanMotion(Ready(), Home(), 1);
+  EXPECT_EQ(no_world.status, plan::PlanResult::Status::kNoWorld);
+  EXPECT_EQ(no_world.reason, "the planner has no world map: nothing to check collisions against");
+
+  planner.SetWorld(world::BuildOctree(Valves()));
+  const plan::PlanResult no_budget = planner.PlanMotion(Ready(), Home(), 0);
+  EXPECT_EQ(no_budget.status, plan::PlanResult::Status::kInvalidRequest);
+  EXPECT_EQ(no_budget.reason, "the time budget must be > 0 s (got 0.000)");
+
+  const plan::PlanResult short_goal = planner.PlanMotion(Ready(), Eigen::VectorXd::Zero(3), 1);
+  EXPECT_EQ(short_goal.status, plan::PlanResult::Status::kInvalidRequest);
+  EXPECT_EQ(short_goal.reason, "the goal has 3 values; the robot has " +
+                                   std::to_string(Chimp().num_variables()) + " joints");
+
+  // A block where the gripper is at the goal.
+  const Eigen::Vector3d at = test::TcpPose(Home(), Base()).position;
+  world::Scene block = Valves();
+  const world::Scene box = world::Scene::FromString(
+      "box block pose=\"" + std::to_string(at.x()) + " " + std::to_string(at.y()) + " " +
+          std::to_string(at.z()) + " 0 0 0\" size=\"0.1 0.1 0.1\"\n",
+      "block.scene");
+  block.objects.insert(block.objects.end(), box.objects.begin(), box.objects.end());
+  planner.SetWorld(world::BuildOctree(block));
+  const plan::PlanResult goal_hit = planner.PlanMotion(Ready(), Home(), 1);
+  EXPECT_EQ(goal_hit.status, plan::PlanResult::Status::kUnreachable);
+  EXPECT_EQ(goal_hit.reason.rfind("the goal configuration is in collision (", 0), 0u)
+      << goal_hit.reason;
 }
 
 }  // namespace

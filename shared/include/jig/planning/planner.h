@@ -131,6 +131,15 @@ class Planner {
   plan::PlanResult Plan(const plan::PlanRequest& request, const core::FixtureMap& fixtures,
                         const Eigen::VectorXd& current);
 
+  /** A free joint motion from `start` to the configuration `goal` (the arm's
+   * joints; the others stay at start's), collision-free against the whole world
+   * map at the options' max_sweep: straight if it can be, else OMPL RRTConnect in
+   * joint space. How a refused free segment is planned again to the same
+   * configuration, e.g. once an obstacle in its way is in the world map. One
+   * "joint" segment on success; never throws for a planning failure. */
+  plan::PlanResult PlanMotion(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                              double time_budget_s);
+
   /** True if q is collision-free. */
   bool Valid(const Eigen::VectorXd& q) const;
   /** True if the straight joint motion from a to b is collision-free, checked at
