@@ -216,7 +216,7 @@ TEST(MissionSetupTest, LoadsAScenarioWithItsModelErrorsAndRefusesUnknownOnes) {
   }
   EXPECT_EQ(lever_errors, 1);
   EXPECT_THROW_MESSAGE(MissionSetup::Load("nope", kConfig, {}),
-                       "no scenario 'nope' (known: bolts, debris, door, hose, valve, wall)");
+                       "no scenario 'nope' (known: bolts, debris, door, door_pull, door_spring, hose, valve, wall)");
   try {
     MissionSetup::Load("valve", kConfig, {{"nope", core::Pose::Identity()}});
     ADD_FAILURE() << "no throw";
