@@ -50,6 +50,7 @@ if(JIG_WITH_DDS)
     add_subdirectory(robot_executor)
   endif()
   add_subdirectory(interop)
+  add_subdirectory(bridge)
 endif()
 
 if(JIG_BUILD_TESTS)

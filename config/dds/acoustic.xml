@@ -88,6 +88,19 @@
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 12445 ms -->
     </participant>
+    <participant profile_name="jig.acoustic.robot.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>176</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>44</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
+    </participant>
     <participant profile_name="jig.acoustic.operator.executor">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -165,6 +178,19 @@
         </builtin>
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 18667 ms -->
+    </participant>
+    <participant profile_name="jig.acoustic.operator.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.acoustic.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>176</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>44</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
     </participant>
     <data_writer profile_name="jig.acoustic.writer.jig/estop">
       <qos>

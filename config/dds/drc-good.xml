@@ -88,6 +88,19 @@
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1406 bytes every 125 ms -->
     </participant>
+    <participant profile_name="jig.drc-good.robot.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 7500 bytes every 100 ms -->
+    </participant>
     <participant profile_name="jig.drc-good.operator.executor">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -165,6 +178,19 @@
         </builtin>
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
+    <participant profile_name="jig.drc-good.operator.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc-good.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 7500 bytes every 100 ms -->
     </participant>
     <data_writer profile_name="jig.drc-good.writer.jig/estop">
       <qos>

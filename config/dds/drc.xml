@@ -88,6 +88,19 @@
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1245 ms -->
     </participant>
+    <participant profile_name="jig.drc.robot.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>20</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>5</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
+    </participant>
     <participant profile_name="jig.drc.operator.executor">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -165,6 +178,19 @@
         </builtin>
       </rtps>
       <!-- flow controller jig.link: HIGH_PRIORITY, 1400 bytes every 1867 ms -->
+    </participant>
+    <participant profile_name="jig.drc.operator.bridge">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>jig.drc.udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>20</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>5</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+      <!-- flow controller jig.link: HIGH_PRIORITY, 1402 bytes every 187 ms -->
     </participant>
     <data_writer profile_name="jig.drc.writer.jig/estop">
       <qos>

@@ -14,6 +14,7 @@
 #include <jig/world/scene.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -128,7 +129,13 @@ int main(int argc, char** argv) {
               << "Run 'jig-executor --help' for the options.\n";
     return 2;
   }
-  if (state_rate == 0) state_rate = jig::link::FindLinkProfile(link).robot_state_hz;
+  // Behind a side's jig-bridge the robot side's own readers (the planner) get every state;
+  // the bridge decimates it to the link's rate.
+  const char* gateway_env = std::getenv("JIG_LINK_GATEWAY");
+  const bool gateway = gateway_env && std::string(gateway_env) == "1";
+  if (state_rate == 0) {
+    state_rate = jig::link::FindLinkProfile(gateway ? "local" : link).robot_state_hz;
+  }
 
   // A bad robot, scene or model error is the operator's mistake: said before any DDS.
   std::optional<jig::robot::RobotModel> model;
@@ -174,7 +181,8 @@ int main(int argc, char** argv) {
     // Real time needs a real-time thread where the system grants one.
     const bool realtime = speed <= 1.0 && jig::execution::TryRealTimePriority();
     std::cout << "jig-executor: " << model->name() << " in " << scene_path << ", speed x" << speed
-              << ", domain " << domain << ", state at " << state_rate << " Hz (" << link << ")"
+              << ", domain " << domain << ", state at " << state_rate << " Hz (" << link
+              << (gateway ? ", decimated across the link by jig-bridge" : "") << ")"
               << (realtime ? ", real-time priority" : "") << std::endl;
     std::cout << "jig-executor: ready" << std::endl;
     const long ticks = server.Run(stop);

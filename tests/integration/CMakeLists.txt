@@ -51,6 +51,18 @@ add_dependencies(jig_link_harness_tests jig-link jig jig-world jig-planner jig-e
   jig-mission)
 gtest_discover_tests(jig_link_harness_tests PROPERTIES LABELS link TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
+# jig-bridge's relay on the loopback: each case on its domain and the next two (side B's
+# own domain and the bridges' link domain), claimed here so that no other test takes them.
+add_executable(jig_bridge_tests bridge_test.cpp)
+target_link_libraries(jig_bridge_tests PRIVATE jig_test_harness jig::dds GTest::gtest_main)
+jig_add_dds_tests(jig_bridge_tests BridgeTest Bridge 187 integration 120
+  RelaysBothWaysWithoutLoopsOrLossAndServesLateJoiners)
+jig_add_dds_tests(jig_bridge_tests BridgeTest Bridge 190 integration 120
+  DecimatesRobotStateTowardsTheLinkOnlyAndSendsTheLastOne)
+foreach(_d 188 189 191 192)
+  set_property(GLOBAL PROPERTY JIG_TEST_DOMAIN_${_d} "Bridge (side B and link domains)")
+endforeach()
+
 # DDS Security across the drc-bad link: the handshake, a fixture edit and a plan round trip
 # (labels "link" and "security"; skips, saying why, without namespaces). Not registered
 # while its case is disabled (the clients' fixtures do not cross yet; see the test); to

@@ -86,6 +86,9 @@ ParticipantOptions ParticipantOptions::FromEnv(int domain, std::string name) {
   if (const char* side = std::getenv("JIG_LINK_SIDE"); side && *side) {
     options.side = link::ParseSide(side);
   }
+  if (const char* g = std::getenv("JIG_LINK_GATEWAY"); g && *g) {
+    options.gateway = std::string(g) == "1";
+  }
   if (const char* s = std::getenv("JIG_SECURITY"); s && *s) options.security_dir = s;
   if (const char* d = std::getenv("JIG_DDS_DISCOVERY"); d && *d) {
     options.discovery = ParseDiscovery(d);
@@ -201,7 +204,8 @@ Participant::Participant(const ParticipantOptions& options)
   double lease_s = options.lease_duration_s;
   double announce_s = options.lease_duration_s > 2 ? 1.5 : 0.5;
   std::uint32_t max_message = options.max_message_size;
-  if (link_) {
+  gateway_ = link_ != nullptr && options.gateway;
+  if (shaped()) {
     lease_s = std::max(lease_s, sizing_.lease_s);
     announce_s = std::max(announce_s, sizing_.announce_s);
     if (max_message == 0) max_message = sizing_.max_message_size;
@@ -252,8 +256,8 @@ Participant::Participant(const ParticipantOptions& options)
       // Every datagram is counted for the link's figures (jig/link_stats); shaped, what
       // each one carries is also trimmed.
       link_counters_ = std::make_shared<LinkCounters>();
-      qos.transport().user_transports.push_back(MakeLinkTransport(
-          udp, sizing_.initial_acknack_s, link_counters_, /*filter=*/link_ != nullptr));
+      qos.transport().user_transports.push_back(
+          MakeLinkTransport(udp, sizing_.initial_acknack_s, link_counters_, /*filter=*/shaped()));
     } else {
       auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
       qos.transport().user_transports.push_back(shm);
@@ -265,8 +269,15 @@ Participant::Participant(const ParticipantOptions& options)
       throw std::invalid_argument("initial peer must be an IPv4 address (got '" + peer + "')");
     }
     locator.kind = LOCATOR_KIND_UDPv4;
+    if (options.peer_participant_id >= 0) {
+      // RTPS' well-known port of that participant's metatraffic unicast (PB 7400, DG 250,
+      // PG 2, d1 10).
+      locator.port = static_cast<std::uint32_t>(7400 + 250 * options.domain + 10 +
+                                                2 * options.peer_participant_id);
+    }
     builtin.initialPeersList.push_back(locator);
   }
+  if (options.participant_id >= 0) qos.wire_protocol().participant_id = options.participant_id;
   if (link_counters_) discovery_listener_ = std::make_unique<DiscoveryListener>(link_counters_);
   // The listener only hears of remote writers (discovery is not a masked status), for the
   // bytes per topic.
@@ -346,7 +357,7 @@ DataWriter* Participant::CreateWriter(Topic* topic, const DataWriterQos& qos,
   if (discovery_ == Discovery::kStatic && sized.endpoint().user_defined_id <= 0) {
     sized.endpoint().user_defined_id = next_user_id_++;
   }
-  if (!link_) {
+  if (!shaped()) {
     return CountWriter(
         (publisher ? publisher : publisher_)->create_datawriter(topic, sized, listener, mask),
         topic);
@@ -451,7 +462,7 @@ DataReader* Participant::CreateReader(Topic* topic, const DataReaderQos& qos,
   if (discovery_ == Discovery::kStatic && sized.endpoint().user_defined_id <= 0) {
     sized.endpoint().user_defined_id = next_user_id_++;
   }
-  if (link_) {
+  if (shaped()) {
     auto& times = sized.reliable_reader_qos().times;
     times.initialAcknackDelay = Seconds(sizing_.initial_acknack_s);
     times.heartbeatResponseDelay = Seconds(sizing_.heartbeat_response_s);

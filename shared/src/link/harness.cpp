@@ -1,5 +1,6 @@
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <jig/core/cli.h>
 #include <jig/core/text.h>
 #include <jig/link/harness.h>
 #include <sched.h>
@@ -258,6 +259,7 @@ LinkHarness::LinkHarness(const HarnessOptions& options)
     Apply(profile_.states[0], true);
     changed_at_ = std::chrono::steady_clock::now();
     if (profile_.alternating()) alternator_ = std::thread([this] { Alternate(); });
+    if (!options.bridge.empty()) StartBridges(options);
   } catch (...) {
     Remove();
     throw;
@@ -274,7 +276,59 @@ LinkHarness::~LinkHarness() {
   Remove();
 }
 
+int LinkDomainFor(int domain) {
+  return domain == core::kMaxDomainId ? domain - 1 : core::kMaxDomainId;
+}
+
+void LinkHarness::StartBridges(const HarnessOptions& options) {
+  bridge_ = options.bridge;
+  link_domain_ = LinkDomainFor(options.domain);
+  for (int i = 0; i < 2; ++i) {
+    const Side side = i == 0 ? Side::kRobot : Side::kOperator;
+    std::vector<std::string> args = {bridge_,
+                                     "--side",
+                                     i == 0 ? "robot" : "operator",
+                                     "--domain",
+                                     std::to_string(options.domain),
+                                     "--link-domain",
+                                     std::to_string(link_domain_),
+                                     "--profile",
+                                     profile_.name,
+                                     "--address",
+                                     address_[i],
+                                     "--peer",
+                                     address_[1 - i]};
+    if (!options.bridge_log_dir.empty()) {
+      // The shell only redirects: exec leaves the bridge with the shell's process id.
+      std::string line = "exec";
+      for (const auto& a : args) line += " '" + a + "'";
+      line += " >> '" + options.bridge_log_dir + "/bridge-" + (i == 0 ? "robot" : "operator") +
+              ".log' 2>&1";
+      args = {"sh", "-c", line};
+    }
+    bridges_.push_back(Spawn(Command(side, args), {}, true));
+  }
+}
+
+void LinkHarness::StopBridges() {
+  for (pid_t pid : bridges_) kill(-pid, SIGTERM);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (pid_t pid : bridges_) {
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > until) {
+        kill(-pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  bridges_.clear();
+}
+
 void LinkHarness::Remove() {
+  StopBridges();
   delay_line_.reset();
   for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
     // Deleting a namespace deletes its veth end, qdiscs and filters with it.
@@ -361,6 +415,23 @@ std::chrono::steady_clock::time_point LinkHarness::changed_at() const {
 
 std::map<std::string, std::string> LinkHarness::Environment(Side side) const {
   const int i = Index(side);
+  if (gateway()) {
+    // The side's bridge crosses the link: its processes stay on their loopback (UDP only,
+    // never shared memory, which both namespaces share).
+    return {
+        {"JIG_DDS_INTERFACES", "127.0.0.1"},
+        {"JIG_DDS_PEERS", "127.0.0.1"},
+        {"JIG_DDS_TRANSPORT", "udp"},
+        {"JIG_LINK_PROFILE", profile_.name},
+        {"JIG_LINK_SIDE", side == Side::kRobot ? "robot" : "operator"},
+        {"JIG_LINK_GATEWAY", "1"},
+        {"JIG_LINK_ROBOT_NS", ns_[0]},
+        {"JIG_LINK_OPERATOR_NS", ns_[1]},
+        {"JIG_LINK_ROBOT_ADDRESS", address_[0]},
+        {"JIG_LINK_OPERATOR_ADDRESS", address_[1]},
+        {"JIG_LINK_SHAPER", profile_.shaped() ? ShaperName(shaper_) : "none"},
+    };
+  }
   return {
       {"JIG_DDS_INTERFACES", address_[i]},
       // A side's own address too: its services find each other through it.

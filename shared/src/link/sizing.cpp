@@ -13,6 +13,7 @@ Role RoleOf(const std::string& name) {
   if (name == "jig-world") return Role::kWorld;
   if (name == "jig-store") return Role::kStore;
   if (name.rfind("jig:", 0) == 0) return Role::kClient;
+  if (name == "jig-bridge") return Role::kBridge;
   return Role::kOther;
 }
 
@@ -30,6 +31,8 @@ std::string RoleName(Role role) {
       return "client";
     case Role::kOther:
       return "other";
+    case Role::kBridge:
+      return "bridge";
   }
   return "other";
 }
@@ -47,6 +50,8 @@ double DdsSizing::flow_bytes_per_s() const {
 }
 
 double LinkShare(Side side, Role role) {
+  // A bridge is its side's only participant on the link.
+  if (role == Role::kBridge) return 1.0;
   // The robot side's data is the robot's state and status, plan results and the world
   // map; the operators' side sends fixtures, plan requests and commands. A typical side
   // (the robot's four services and a client; three clients and a store) adds up to 1.
@@ -62,6 +67,7 @@ double LinkShare(Side side, Role role) {
         return 0.05;
       case Role::kClient:
       case Role::kOther:
+      case Role::kBridge:
         return 0.15;
     }
   }
@@ -108,6 +114,14 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
         std::max(sizing.status_period_s, std::ceil(kRepeatBytes / (0.25 * quiet)));
     sizing.stats_period_s =
         std::max(sizing.stats_period_s, std::ceil(kStatsBytes / (0.25 * quiet)));
+    if (role == Role::kBridge) {
+      // Two participants meet across the link, not ten: their announcements may take
+      // their share of a quiet link, and both bridges start together, so the first ones
+      // (and the answer each sends a newly found participant) are not missed.
+      sizing.announce_s =
+          std::max(sizing.announce_s, std::ceil(2 * kAnnounceBytes / (kAnnounceShare * quiet)));
+      sizing.lease_s = std::max(sizing.lease_s, 4 * sizing.announce_s);
+    }
   }
   // A heartbeat per round trip and a half, one repair per NACK within a round trip:
   // faster ones only resend what is still on its way.
@@ -158,7 +172,8 @@ DdsSizing SizeForLink(const LinkProfile& profile, Side side, Role role,
 
 const std::vector<Role>& AllRoles() {
   static const std::vector<Role> kRoles = {Role::kExecutor, Role::kPlanner, Role::kWorld,
-                                           Role::kStore,    Role::kClient,  Role::kOther};
+                                           Role::kStore,    Role::kClient,  Role::kOther,
+                                           Role::kBridge};
   return kRoles;
 }
 

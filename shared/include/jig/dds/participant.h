@@ -58,6 +58,11 @@ struct ParticipantOptions {
   Transport transport = Transport::kUdp;
   /** Unicast initial peers ("127.0.0.1", "10.0.0.2"); empty: multicast discovery. */
   std::vector<std::string> initial_peers;
+  /** This participant's id on its domain (which sets its ports); -1: Fast DDS picks. */
+  int participant_id = -1;
+  /** The initial peers' participant id: announcements go to its port only; -1: to the
+   * first few ids' ports. */
+  int peer_participant_id = -1;
   /** Largest datagram (bytes); 0 keeps Fast DDS' default. */
   std::uint32_t max_message_size = 0;
   /** Network interfaces (IPv4 addresses) used for UDP; empty means every interface.
@@ -74,6 +79,11 @@ struct ParticipantOptions {
   std::string link;
   /** The participant's side of the link (`JIG_LINK_SIDE`: robot or operator). */
   link::Side side = link::Side::kOperator;
+  /** The side's jig-bridge crosses the link for it (`JIG_LINK_GATEWAY=1`, set by the
+   * harness): the participant is on its side's own domain, loopback only, and not shaped
+   * (no flow controller, no link filter, Fast DDS' timings); `link` and `side` still say
+   * what lies beyond, for the periods that suit it (sizing(), link()). */
+  bool gateway = false;
   /** `JIG_DDS_DISCOVERY`; default kSimple. */
   Discovery discovery = Discovery::kSimple;
   /** kStatic: Fast DDS' static EDP XML describing the remote participants' endpoints
@@ -91,7 +101,8 @@ struct ParticipantOptions {
   /** Options with transport, initial peers and message size read from
    * `JIG_DDS_TRANSPORT`, `JIG_DDS_PEERS` (comma separated), `JIG_DDS_INTERFACES` (comma-separated
    * addresses, or `all`), `JIG_DDS_MAX_MESSAGE`, `JIG_LINK_PROFILE`, `JIG_LINK_SIDE` and
-   * `JIG_SECURITY`, `JIG_DDS_DISCOVERY` and `JIG_TELEPROG_OPERATORS` (comma separated).
+   * `JIG_SECURITY`, `JIG_DDS_DISCOVERY`, `JIG_TELEPROG_OPERATORS` (comma separated) and
+   * `JIG_LINK_GATEWAY`.
    * @throws std::invalid_argument for an unknown link profile, side or discovery. */
   static ParticipantOptions FromEnv(int domain, std::string name);
 };
@@ -129,6 +140,10 @@ class Participant {
   int domain() const { return domain_; }
   /** The shaped link this participant is sized for; nullptr when there is none. */
   const link::LinkProfile* link() const { return link_; }
+  /** True when the participant itself is shaped for link() (not behind a gateway). */
+  bool shaped() const { return link_ != nullptr && !gateway_; }
+  /** True behind a side's jig-bridge (ParticipantOptions::gateway). */
+  bool gateway() const { return gateway_; }
   /** What the participant was sized to (not shaped without a link). */
   const link::DdsSizing& sizing() const { return sizing_; }
   /** Bytes this participant sent and received (per topic too); nullptr when it is not on
@@ -187,6 +202,7 @@ class Participant {
                                                   eprosima::fastdds::dds::Topic* topic);
   int domain_;
   link::Side side_;
+  bool gateway_ = false;
   Discovery discovery_ = Discovery::kSimple;
   std::atomic<std::int16_t> next_user_id_{kFirstAutomaticUserId};
   const link::LinkProfile* link_ = nullptr;

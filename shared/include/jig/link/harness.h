@@ -32,6 +32,15 @@ struct HarnessOptions {
   std::string tag;
   /** Called (from the harness' thread) after every change of the link's state. */
   std::function<void(const LinkState&)> on_change;
+  /** The link gateway: the path of jig-bridge, started once per side (its only
+   * participant on the link) with every process of the side on the side's own domain,
+   * loopback only. Empty: no gateway, every process's own participant crosses the link. */
+  std::string bridge;
+  /** The domain the bridges relay (every process's --domain). */
+  int domain = 0;
+  /** Each bridge's output goes to DIR/bridge-robot.log and DIR/bridge-operator.log;
+   * empty: to this process' own. */
+  std::string bridge_log_dir;
 };
 
 /** Says why namespaces cannot be made here ("" when they can: root, `ip` and `tc`). */
@@ -62,11 +71,17 @@ class LinkHarness {
   std::chrono::steady_clock::time_point changed_at() const;
 
   /** The environment a process on `side` needs: JIG_DDS_INTERFACES, JIG_DDS_PEERS
-   * (both ends' addresses), JIG_LINK_* (profile, namespaces, addresses, shaper). */
+   * (both ends' addresses; with a gateway, loopback only), JIG_LINK_* (profile,
+   * namespaces, addresses, shaper, JIG_LINK_GATEWAY=1 with a gateway). */
   std::map<std::string, std::string> Environment(Side side) const;
 
   /** `args` prefixed so they run inside `side`'s namespace. */
   std::vector<std::string> Command(Side side, const std::vector<std::string>& args) const;
+
+  /** True when each side's jig-bridge crosses the link (HarnessOptions::bridge). */
+  bool gateway() const { return !bridge_.empty(); }
+  /** The domain the two bridges meet on (across the link). */
+  int link_domain() const { return link_domain_; }
 
   /** Counters of the delay line for packets towards `side` (zero under netem). */
   DelayLineCounters Delivered(Side side) const;
@@ -75,6 +90,8 @@ class LinkHarness {
   void Apply(const LinkState& state, bool first);
   void Remove();
   void Alternate();
+  void StartBridges(const HarnessOptions& options);
+  void StopBridges();
 
   LinkProfile profile_;
   std::string tag_;
@@ -93,7 +110,14 @@ class LinkHarness {
   std::size_t state_index_ = 0;
   std::chrono::steady_clock::time_point changed_at_;
   std::thread alternator_;
+  std::string bridge_;
+  int link_domain_ = 0;
+  std::vector<pid_t> bridges_;
 };
+
+/** The domain two bridges meet on across the link for a side's `domain`: another id, so
+ * that a bridge's two participants never share a domain's ports. */
+int LinkDomainFor(int domain);
 
 /** Runs a tool (`ip`, `tc`, ...) and returns its exit status; its stdout and stderr
  * go to `*output` when given. */

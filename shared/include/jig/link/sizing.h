@@ -9,10 +9,11 @@
 namespace jig::link {
 
 /** What a participant does, which sets its share of its side's link budget. */
-enum class Role { kExecutor, kPlanner, kWorld, kStore, kClient, kOther };
+enum class Role { kExecutor, kPlanner, kWorld, kStore, kClient, kOther, kBridge };
 
 /** The role of a participant by its name: `jig-executor`, `jig-planner`, `jig-world`,
- * `jig-store`, `jig:OPERATOR` (a client); anything else is kOther. */
+ * `jig-store`, `jig:OPERATOR` (a client), `jig-bridge` (a side's link gateway: the only
+ * participant of its side on the link); anything else is kOther. */
 Role RoleOf(const std::string& participant_name);
 std::string RoleName(Role role);
 
@@ -61,7 +62,8 @@ struct DdsSizing {
   double flow_bytes_per_s() const;
 };
 
-/** This participant's share of its side's data budget over `profile` (0..1). */
+/** This participant's share of its side's data budget over `profile` (0..1): a bridge
+ * carries the whole side's. */
 double LinkShare(Side side, Role role);
 
 /** Fraction of the slowest rate that writers' data may take on one side; the rest is
@@ -79,6 +81,12 @@ constexpr double kRepeatBytes = 3 * (450 + 2400);
 /** One round of link statistics: about twelve samples cross (five ends, each to the two
  * or three across), about 300 bytes each with the bytes per topic in every fourth. */
 constexpr double kStatsBytes = 12 * 300;
+
+/** The share of kQuietFraction a bridge's participant announcements may take (two
+ * bridges, one announcement each per period); kAnnounceBytes is one announcement with the
+ * bridge's static endpoints in it. */
+constexpr double kAnnounceShare = 0.4;
+constexpr double kAnnounceBytes = 1100;
 
 /** Datagrams stay below this size on a shaped link (a 1500-byte path MTU less IP and UDP
  * headers and room for a tunnel). */
