@@ -139,10 +139,16 @@ std::string DiscoveryServerXml(const std::string& profile_name) {
 }
 
 Json RunProfile(const std::string& profile_name, const std::string& dir, int edits, double idle_s,
-                double settle_s, bool estop, bool server, std::vector<double>* edit_s,
+                double settle_s, bool estop, bool server, bool gateway, std::vector<double>* edit_s,
                 std::vector<double>* edit_bytes, double* idle_rate, double* estop_ms) {
+  const std::string d = "7";
   jig::link::HarnessOptions options;
   options.profile = jig::link::FindLinkProfile(profile_name);
+  if (gateway) {
+    options.bridge = jig::core::ExecutableDir() + "/jig-bridge";
+    options.domain = std::stoi(d);
+    options.bridge_log_dir = dir;
+  }
   jig::link::LinkHarness link(options);
   if (link.shaper() != jig::link::Shaper::kDelayLine) {
     throw std::runtime_error("bytes are counted by jig's delay line: run with it (got " +
@@ -151,7 +157,6 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
   const double rtt_ms = LinkRoundTripMs(link, 3);
   const std::string bin = jig::core::ExecutableDir();
   const std::string scene = std::string(JIG_SOURCE_DIR) + "/config/scenes/valves.scene";
-  const std::string d = "7";
   std::vector<std::unique_ptr<jig::bench::LinkProcess>> procs;
   const std::string server_at = link.address(Side::kRobot) + ":11811";
   auto env = [&](Side side) {
@@ -295,16 +300,18 @@ Json RunProfile(const std::string& profile_name, const std::string& dir, int edi
                {"edits", edits},
                {"estop_ms", estop ? Json(jig::bench::RoundTo(*estop_ms, 1)) : Json(nullptr)},
                {"shaper", jig::link::ShaperName(link.shaper())},
-               {"discovery", server ? "server" : "simple"}};
+               {"discovery", server ? "server" : "simple"},
+               {"gateway", gateway}};
   return line;
 }
 
 // jig-mission SCENARIO across `profile` (period_s > 0: its alternation), to the end; the
 // summary it printed, or a null value.
 Json RunMission(const std::string& scenario, const std::string& profile, double period_s,
-                const std::string& dir) {
-  std::string command = fmt::format("'{}/jig-mission' '{}' --json --link '{}' --keep '{}'",
-                                    jig::core::ExecutableDir(), scenario, profile, dir);
+                const std::string& dir, bool gateway) {
+  std::string command =
+      fmt::format("'{}/jig-mission' '{}' --json --link '{}' --keep '{}' --gateway {}",
+                  jig::core::ExecutableDir(), scenario, profile, dir, gateway ? "on" : "off");
   if (period_s > 0) command += fmt::format(" --link-period {}", period_s);
   if (profile == "local") command += " --domain 231";
   command += fmt::format(" > '{}/mission.out' 2>&1", dir);
@@ -326,6 +333,7 @@ int main(int argc, char** argv) {
   long edits = 5;
   double idle_s = 60, settle_s = 30;
   bool keep = false, full = false, missions = true, server = false;
+  std::string gateway = "on";
   double drc_period_s = 10;
   CLI::App app(kDescription, "jig-bench-links");
   app.add_option_function<std::string>(
@@ -370,6 +378,18 @@ int main(int argc, char** argv) {
       "the valve mission under drc with its 60 s period (default: 10 s, so that a task of\n"
       "about a minute sees both states)");
   app.add_flag("!--no-missions", missions, "skip the valve missions (local and drc)");
+  app.add_option_function<std::string>(
+         "--gateway",
+         [&](const std::string& t) {
+           if (t != "on" && t != "off" && t != "both") {
+             throw std::invalid_argument("--gateway must be on, off or both (got '" + t + "')");
+           }
+           gateway = t;
+         },
+         "one jig-bridge per side crosses the link (on, the default), every process's own\n"
+         "participant does (off), or both in turn in one run (off first: the summary's *_off\n"
+         "figures)")
+      ->type_name("on|off|both");
   if (auto status = jig::core::ParseCommandLine(app, argc, argv)) return *status;
   if (const std::string why = jig::link::NamespacesUnavailable(); !why.empty()) {
     std::cerr << "jig-bench-links: " << why << "\n";
@@ -383,29 +403,42 @@ int main(int argc, char** argv) {
       std::cerr << "links: logs in " << dir.path() << "\n";
     }
     Json summary = {{"type", "summary"}};
-    double idle = -1, acoustic_edit = -1, edit_bytes = -1, estop_ms = -1;
-    for (const auto& p : profiles) {
-      std::vector<double> edit_s, bytes;
-      double idle_rate = 0, estop = -1;
-      const std::string sub = dir.path() + "/" + p;
-      std::filesystem::create_directories(sub);
-      std::cerr << "links: " << p << ": idle traffic and fixture edits\n";
-      Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, p == "drc-bad",
-                             server, &edit_s, &bytes, &idle_rate, &estop);
-      if (p == "drc-bad") estop_ms = estop;
-      std::cout << line.dump() << std::endl;
-      if (p == "acoustic") {
-        acoustic_edit = jig::bench::Quantile(edit_s, 0.5);
-        idle = idle_rate;
-        edit_bytes = jig::bench::Quantile(bytes, 0.5);
-      } else if (idle < 0) {
-        idle = idle_rate;
-        edit_bytes = jig::bench::Quantile(bytes, 0.5);
-      }
-    }
     auto figure = [](double v, int digits) -> Json {
       return v < 0 ? Json(nullptr) : Json(jig::bench::RoundTo(v, digits));
     };
+    std::vector<bool> ways;
+    if (gateway != "on") ways.push_back(false);
+    if (gateway != "off") ways.push_back(true);
+    for (const bool way : ways) {
+      double idle = -1, acoustic_edit = -1, edit_bytes = -1, estop_ms = -1;
+      for (const auto& p : profiles) {
+        std::vector<double> edit_s, bytes;
+        double idle_rate = 0, estop = -1;
+        const std::string sub = dir.path() + "/" + p + (way ? "" : "-direct");
+        std::filesystem::create_directories(sub);
+        std::cerr << "links: " << p << (way ? " (through the bridges)" : " (no bridges)")
+                  << ": idle traffic and fixture edits\n";
+        Json line = RunProfile(p, sub, static_cast<int>(edits), idle_s, settle_s, p == "drc-bad",
+                               server, way, &edit_s, &bytes, &idle_rate, &estop);
+        if (p == "drc-bad") estop_ms = estop;
+        std::cout << line.dump() << std::endl;
+        if (p == "acoustic") {
+          acoustic_edit = jig::bench::Quantile(edit_s, 0.5);
+          idle = idle_rate;
+          edit_bytes = jig::bench::Quantile(bytes, 0.5);
+        } else if (idle < 0) {
+          idle = idle_rate;
+          edit_bytes = jig::bench::Quantile(bytes, 0.5);
+        }
+      }
+      // With both, the run without bridges is the baseline beside the summary's figures.
+      const std::string suffix = way || ways.size() == 1 ? "" : "_off";
+      summary["bytes_per_edit" + suffix] = figure(edit_bytes, 0);
+      summary["idle_bytes_per_s" + suffix] = figure(idle, 1);
+      summary["acoustic_edit_s" + suffix] = figure(acoustic_edit, 3);
+      summary["estop_ms_drc_bad" + suffix] = figure(estop_ms, 1);
+    }
+    summary["gateway"] = gateway;
     Json ratio = nullptr, points_full = nullptr;
     if (missions) {
       const double period = full ? 60 : drc_period_s;
@@ -413,8 +446,8 @@ int main(int argc, char** argv) {
       const char* names[2] = {"local", "drc"};
       for (int i = 0; i < 2; ++i) {
         std::cerr << "links: the valve mission over " << names[i] << "\n";
-        runs[i] =
-            RunMission("valve", names[i], i == 1 ? period : 0, dir.path() + "/mission-" + names[i]);
+        runs[i] = RunMission("valve", names[i], i == 1 ? period : 0,
+                             dir.path() + "/mission-" + names[i], gateway != "off");
         if (!runs[i].is_object()) {
           throw std::runtime_error(std::string("jig-mission valve --link ") + names[i] +
                                    " printed no summary (logs in " + dir.path() + ")");
@@ -444,10 +477,6 @@ int main(int argc, char** argv) {
     }
     summary["drc_valve_ratio"] = ratio;
     summary["drc_valve_points_full"] = points_full;
-    summary["bytes_per_edit"] = figure(edit_bytes, 0);
-    summary["idle_bytes_per_s"] = figure(idle, 1);
-    summary["acoustic_edit_s"] = figure(acoustic_edit, 3);
-    summary["estop_ms_drc_bad"] = figure(estop_ms, 1);
     std::cout << summary.dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "jig-bench-links: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include <jig/core/cli.h>
 #include <jig/core/text.h>
 #include <jig/dds/bridge.h>
+#include <jig/dds/link_transport.h>
 #include <jig/link/sizing.h>
 
 #include <atomic>
@@ -84,7 +85,22 @@ int main(int argc, char** argv) {
   }
   static std::atomic<bool> stop{false};
   jig::core::StopOnSignals(&stop);
-  const auto print = [](const jig::dds::Bridge& bridge) {
+  const auto print = [](jig::dds::Bridge& bridge) {
+    // What crossed the link, as the link participant's transport counted it (whole
+    // datagrams, IP and UDP headers included).
+    if (const jig::dds::LinkCounters* c = bridge.link_participant().link_counters()) {
+      std::cout << fmt::format("jig-bridge: link: {} B sent in {} datagrams, {} B received in {}",
+                               c->tx_bytes.load() + jig::dds::kIpUdpBytes * c->tx_datagrams.load(),
+                               c->tx_datagrams.load(),
+                               c->rx_bytes.load() + jig::dds::kIpUdpBytes * c->rx_datagrams.load(),
+                               c->rx_datagrams.load())
+                << std::endl;
+      for (const auto& [topic, b] : c->PerTopic()) {
+        std::cout << fmt::format("jig-bridge: link: {}: {} B sent, {} B received", topic, b.wire_tx,
+                                 b.wire_rx)
+                  << std::endl;
+      }
+    }
     for (const auto& [topic, c] : bridge.Counts()) {
       if (c.to_link + c.to_local + c.decimated + c.unchanged + c.disposed == 0) continue;
       std::cout << fmt::format(

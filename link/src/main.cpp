@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
   bool clean = false;
   bool quiet = false;
   std::string profiles_dir;
+  bool gateway = false;
+  int domain = jig::core::DomainFromEnv(0);
   app.add_option("PROFILE", profile_name, "local, drc-good, drc-bad, drc or acoustic");
   app.add_option_function<std::string>(
          "--period",
@@ -137,6 +139,22 @@ int main(int argc, char** argv) {
                  "names the namespaces jig-TAG-robot and jig-TAG-operator (default: the process "
                  "id)")
       ->type_name("TAG");
+  app.add_option_function<std::string>(
+         "--gateway",
+         [&](const std::string& v) {
+           if (v != "on" && v != "off") {
+             throw std::invalid_argument("--gateway must be on or off (got '" + v + "')");
+           }
+           gateway = v == "on";
+         },
+         "on: one jig-bridge per side is its only participant across the link, every process\n"
+         "of a side on the side's own loopback and --domain (default off: every process's\n"
+         "own participant crosses)")
+      ->type_name("on|off");
+  app.add_option_function<std::string>(
+         "--domain", [&](const std::string& v) { domain = jig::core::ParseDomain(v); },
+         "the domain the bridges relay (default: JIG_DOMAIN, else 0)")
+      ->type_name("N");
   app.add_flag("--clean", clean,
                "remove namespaces left by jig-link processes that are gone, then exit");
   app.add_flag("--quiet", quiet, "say nothing about the link (errors still go to stderr)");
@@ -191,6 +209,10 @@ int main(int argc, char** argv) {
   }
   options.shaper = shaper;
   options.tag = tag;
+  if (gateway) {
+    options.bridge = jig::core::ExecutableDir() + "/jig-bridge";
+    options.domain = domain;
+  }
   if (!quiet) {
     options.on_change = [](const jig::link::LinkState& s) {
       std::cerr << "jig-link: the link is now " << jig::link::DescribeState(s) << "\n";

@@ -9,3 +9,5 @@ target_compile_definitions(jig-mission PRIVATE JIG_CONFIG_DIR="${PROJECT_SOURCE_
 add_dependencies(jig-mission jig-recorder jig-timeline)
 # The bolts scenario runs the remote site and a station.
 add_dependencies(jig-mission jig jig-executor)
+# A shaped link is crossed by one jig-bridge per side.
+add_dependencies(jig-mission jig-bridge)

@@ -48,7 +48,7 @@ jig_add_dds_tests(jig_integration_tests MissionTest Mission 167 "integration;mis
 add_executable(jig_link_harness_tests link_test.cpp)
 target_link_libraries(jig_link_harness_tests PRIVATE jig_test_harness jig::link GTest::gtest_main)
 add_dependencies(jig_link_harness_tests jig-link jig jig-world jig-planner jig-executor
-  jig-mission)
+  jig-mission jig-bridge)
 gtest_discover_tests(jig_link_harness_tests PROPERTIES LABELS link TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 # jig-bridge's relay on the loopback: each case on its domain and the next two (side B's

@@ -25,8 +25,10 @@ using jig::testing::WithEnv;
 // `dir` holds the logs, `tag` names the link's namespaces, every participant is on
 // `domain_id`; with a `security_dir` (scripts/pki's, with ana a supervisor and ben a
 // fixturer) every process loads its identity from it.
+// With `gateway`, each side's jig-bridge is its only participant on the link (its logs in
+// `dir` too), and every process is on its side's own domain.
 inline void CrossADrcBadLink(const std::string& dir, const std::string& tag, int domain_id,
-                             const std::string& security_dir) {
+                             const std::string& security_dir, bool gateway = false) {
   using jig::testing::Bin;
   using jig::testing::Process;
   using jig::testing::ReadFile;
@@ -34,6 +36,11 @@ inline void CrossADrcBadLink(const std::string& dir, const std::string& tag, int
   HarnessOptions options;
   options.profile = FindLinkProfile("drc-bad");
   options.tag = tag;
+  if (gateway) {
+    options.bridge = Bin("jig-bridge");
+    options.domain = domain_id;
+    options.bridge_log_dir = dir;
+  }
   LinkHarness link(options);
   // Every process of either side: the link's transport, and the deployment's identities.
   const auto env = [&](Side side) {

@@ -364,5 +364,17 @@ TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLink) {
   CrossADrcBadLink(TestDir("link_dds"), "t8", 7, "");
 }
 
+// The same through the link gateway: one jig-bridge per side crosses the link.
+TEST(LinkDdsTest, FixtureEditsAndPlansCrossADrcBadLinkThroughBridges) {
+  SKIP_WITHOUT_NAMESPACES();
+  const std::string dir = TestDir("link_dds_bridges");
+  CrossADrcBadLink(dir, "t10", 191, "", /*gateway=*/true);
+  // Only the two bridges met across the link: each matched the other's endpoints.
+  for (const std::string side : {"robot", "operator"}) {
+    const std::string log = dir + "/bridge-" + side + ".log";
+    EXPECT_NE(ReadFile(log).find("link endpoints matched"), std::string::npos) << ReadFile(log);
+  }
+}
+
 }  // namespace
 }  // namespace jig::link

@@ -243,10 +243,16 @@ class Runner {
     options.on_change = [](const link::LinkState& s) {
       Say("[link] the link is now " + link::DescribeState(s));
     };
+    if (options_.gateway) {
+      options.bridge = bin_ + "/jig-bridge";
+      options.domain = options_.domain;
+      options.bridge_log_dir = work_.path();
+    }
     link_ = std::make_unique<link::LinkHarness>(options);
-    Say(fmt::format("   link {}: {} ({}), robot side {}, operators {}", options_.link,
+    Say(fmt::format("   link {}: {} ({}), robot side {}, operators {}{}", options_.link,
                     link::DescribeState(link_->state()), link::ShaperName(link_->shaper()),
-                    link_->ns(link::Side::kRobot), link_->ns(link::Side::kOperator)));
+                    link_->ns(link::Side::kRobot), link_->ns(link::Side::kOperator),
+                    options_.gateway ? ", one jig-bridge per side" : ""));
     // The mission's participant is made by this thread, and Fast DDS' threads inherit
     // its namespace; the environment sizes it as the robot side's.
     for (const auto& [key, value] : link_->Environment(link::Side::kRobot)) {

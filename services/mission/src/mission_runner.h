@@ -16,6 +16,9 @@ struct RunOptions {
   int domain = 0;
   std::string link = "local";
   double link_period_s = 0;  ///< seconds per state of an alternating link; 0: the profile's
+  /** A shaped link: one jig-bridge per side crosses it (every process on its side's own
+   * domain); false: every process's own participant crosses it. */
+  bool gateway = true;
   double timeout_s = 900;
   /** The Trials' time limit of a task: 30 minutes of task time (simulated seconds from
    * the operators' start); when it is up the task stops and is judged as it stands. */
