@@ -281,8 +281,12 @@ class TypedRelay : public Bridge::Relay {
         continue;
       }
       if (d.to_link && keyed_ && skip_repeats_) {
-        auto it = d.last.find(info.instance_handle);
-        if (it != d.last.end() && it->second == msg) {
+        // Neither what went across last, nor what came from across (a session here
+        // re-published the far side's version): the far side holds it already.
+        auto sent = d.last.find(info.instance_handle);
+        auto came = to_local_.last.find(info.instance_handle);
+        if ((sent != d.last.end() && sent->second == msg) ||
+            (came != to_local_.last.end() && came->second == msg)) {
           ++counts_.unchanged;
           continue;
         }

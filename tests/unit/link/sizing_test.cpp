@@ -120,9 +120,27 @@ TEST(LinkSizingTest, RolesAndSidesByName) {
   EXPECT_EQ(RoleOf("jig-store"), Role::kStore);
   EXPECT_EQ(RoleOf("jig:ana"), Role::kClient);
   EXPECT_EQ(RoleOf("jig-mission"), Role::kOther);
+  EXPECT_EQ(RoleOf("jig-bridge"), Role::kBridge);
   EXPECT_EQ(ParseSide("robot"), Side::kRobot);
   EXPECT_EQ(ParseSide("operator"), Side::kOperator);
   EXPECT_THROW_MESSAGE(ParseSide("moon"), "link side must be robot or operator (got 'moon')");
+}
+
+TEST(LinkSizingTest, ABridgeCarriesItsWholeSideAndAnnouncesItselfWithinAQuietLink) {
+  const auto& acoustic = FindLinkProfile("acoustic");
+  const DdsSizing bridge = SizeForLink(acoustic, Side::kRobot, Role::kBridge);
+  const DdsSizing executor = SizeForLink(acoustic, Side::kRobot, Role::kExecutor);
+  EXPECT_DOUBLE_EQ(LinkShare(Side::kRobot, Role::kBridge), 1.0);
+  EXPECT_DOUBLE_EQ(LinkShare(Side::kOperator, Role::kBridge), 1.0);
+  EXPECT_NEAR(bridge.flow_bytes_per_s(), kDataFraction * 1e4 / 8, 1);
+  // Two bridges' announcements (kAnnounceBytes each) at 40 % of a tenth of 10 kbit/s.
+  EXPECT_EQ(bridge.announce_s, 44);
+  EXPECT_EQ(bridge.lease_s, 176);
+  EXPECT_GT(bridge.announce_s, executor.announce_s);
+  // Over drc-bad the same share is a few seconds; the round trip's lease still holds.
+  const DdsSizing bad = SizeForLink(FindLinkProfile("drc-bad"), Side::kOperator, Role::kBridge);
+  EXPECT_EQ(bad.announce_s, 5);
+  EXPECT_EQ(bad.lease_s, 20);
 }
 
 TEST(LinkSizingTest, RefusesANegativeRate) {

@@ -76,9 +76,11 @@ inline constexpr const char* kBridgeName = "jig-bridge";
  * against the writer's instance handle), so nothing loops; a disposed instance is
  * disposed on the other side. Towards the link only: robot state is decimated to
  * BridgeOptions::state_hz (the latest sample goes when its turn comes, so the last state
- * before a stop always crosses), and a keyed sample equal to the last one sent for its
- * instance (a fixture a session re-published for a new local reader) is not sent again:
- * the link's reliable writer already delivers the last one. */
+ * before a stop always crosses), and a fixture, fact, plan result, robot description or
+ * world map equal to the last one sent or received for its instance (a session
+ * re-published it for a new local reader) is not sent: the far side holds it already.
+ * A new local fixtures reader gets what this side sent across again (as a session's
+ * RelayMissing would), also when the session that wrote it is gone. */
 class Bridge {
  public:
   /** @throws std::invalid_argument for an unknown profile or a bad address,
