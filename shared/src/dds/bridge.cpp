@@ -33,45 +33,54 @@ namespace {
 // reads as kFirstLinkId + 2 i + 1, the same on both bridges.
 constexpr std::int16_t kFirstLinkId = 100;
 
+struct TopicSpec;
+
+template <typename PubSub>
+std::unique_ptr<Bridge::Relay> MakeRelay(Participant& local, Participant& link,
+                                         const TopicSpec& spec, std::int16_t id, double period);
+
 struct TopicSpec {
   const char* topic;
   std::function<TypeSupport()> type;
   std::function<DataWriterQos()> writer_qos;
   std::function<DataReaderQos()> reader_qos;
   bool keyed;
+  // The relay of this topic's type (`period`: the least time between samples towards the
+  // link, 0 for every one).
+  std::unique_ptr<Bridge::Relay> (*make)(Participant& local, Participant& link,
+                                         const TopicSpec& spec, std::int16_t id, double period);
 };
 
 template <typename PubSub>
-std::function<TypeSupport()> TypeOf() {
-  return [] { return TypeSupport(new PubSub()); };
+TopicSpec Spec(const char* topic, DataWriterQos (*writer_qos)(), DataReaderQos (*reader_qos)(),
+               bool keyed = true) {
+  return {topic,      [] { return TypeSupport(new PubSub()); },
+          writer_qos, reader_qos,
+          keyed,      &MakeRelay<PubSub>};
 }
 
 const std::vector<TopicSpec>& Specs() {
   static const std::vector<TopicSpec> kSpecs = {
-      {kEStopTopic, TypeOf<idl::ExecutorCommandMsgPubSubType>(), ExecutorCommandsWriterQos,
-       ExecutorCommandsReaderQos, true},
-      {kExecutorCommandsTopic, TypeOf<idl::ExecutorCommandMsgPubSubType>(),
-       ExecutorCommandsWriterQos, ExecutorCommandsReaderQos, true},
-      {kLinkStatsTopic, TypeOf<idl::LinkStatsMsgPubSubType>(), LinkStatsWriterQos,
-       LinkStatsReaderQos, true},
-      {kFixturesTopic, TypeOf<idl::FixtureMsgPubSubType>(), FixturesWriterQos, FixturesReaderQos,
-       true},
-      {kActivityTopic, TypeOf<idl::ActivityMsgPubSubType>(), ActivityWriterQos, ActivityReaderQos,
-       true},
-      {kFactsTopic, TypeOf<idl::FactMsgPubSubType>(), FactsWriterQos, FactsReaderQos, true},
-      {kPlanRequestsTopic, TypeOf<idl::PlanRequestMsgPubSubType>(), PlanRequestsWriterQos,
-       PlanRequestsReaderQos, true},
-      {kPlanResultsTopic, TypeOf<idl::PlanResultMsgPubSubType>(), PlanResultsWriterQos,
-       PlanResultsReaderQos, true},
-      {kRobotDescriptionTopic, TypeOf<idl::RobotDescriptionMsgPubSubType>(),
-       RobotDescriptionWriterQos, RobotDescriptionReaderQos, true},
-      {kWorldMapTopic, TypeOf<idl::WorldMapMsgPubSubType>(), WorldMapWriterQos, WorldMapReaderQos,
-       true},
-      {kChatTopic, TypeOf<idl::ChatMsgPubSubType>(), ChatWriterQos, ChatReaderQos, false},
-      {kExecutorStatusTopic, TypeOf<idl::ExecutorStatusMsgPubSubType>(), ExecutorStatusWriterQos,
-       ExecutorStatusReaderQos, true},
-      {kRobotStateTopic, TypeOf<idl::RobotStateMsgPubSubType>(), RobotStateWriterQos,
-       RobotStateReaderQos, true},
+      Spec<idl::ExecutorCommandMsgPubSubType>(kEStopTopic, ExecutorCommandsWriterQos,
+                                              ExecutorCommandsReaderQos),
+      Spec<idl::ExecutorCommandMsgPubSubType>(kExecutorCommandsTopic, ExecutorCommandsWriterQos,
+                                              ExecutorCommandsReaderQos),
+      Spec<idl::LinkStatsMsgPubSubType>(kLinkStatsTopic, LinkStatsWriterQos, LinkStatsReaderQos),
+      Spec<idl::FixtureMsgPubSubType>(kFixturesTopic, FixturesWriterQos, FixturesReaderQos),
+      Spec<idl::ActivityMsgPubSubType>(kActivityTopic, ActivityWriterQos, ActivityReaderQos),
+      Spec<idl::FactMsgPubSubType>(kFactsTopic, FactsWriterQos, FactsReaderQos),
+      Spec<idl::PlanRequestMsgPubSubType>(kPlanRequestsTopic, PlanRequestsWriterQos,
+                                          PlanRequestsReaderQos),
+      Spec<idl::PlanResultMsgPubSubType>(kPlanResultsTopic, PlanResultsWriterQos,
+                                         PlanResultsReaderQos),
+      Spec<idl::RobotDescriptionMsgPubSubType>(kRobotDescriptionTopic, RobotDescriptionWriterQos,
+                                               RobotDescriptionReaderQos),
+      Spec<idl::WorldMapMsgPubSubType>(kWorldMapTopic, WorldMapWriterQos, WorldMapReaderQos),
+      Spec<idl::ChatMsgPubSubType>(kChatTopic, ChatWriterQos, ChatReaderQos, /*keyed=*/false),
+      Spec<idl::ExecutorStatusMsgPubSubType>(kExecutorStatusTopic, ExecutorStatusWriterQos,
+                                             ExecutorStatusReaderQos),
+      Spec<idl::RobotStateMsgPubSubType>(kRobotStateTopic, RobotStateWriterQos,
+                                         RobotStateReaderQos),
   };
   return kSpecs;
 }
@@ -397,35 +406,9 @@ Bridge::Bridge(const BridgeOptions& options) {
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const TopicSpec& s = specs[i];
     const auto id = static_cast<std::int16_t>(kFirstLinkId + 2 * i);
-    const std::string topic = s.topic;
-    const double period = topic == kRobotStateTopic ? state_period : 0;
-    if (topic == kEStopTopic || topic == kExecutorCommandsTopic) {
-      relays_.push_back(MakeRelay<idl::ExecutorCommandMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kLinkStatsTopic) {
-      relays_.push_back(MakeRelay<idl::LinkStatsMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kFixturesTopic) {
-      relays_.push_back(MakeRelay<idl::FixtureMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kActivityTopic) {
-      relays_.push_back(MakeRelay<idl::ActivityMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kFactsTopic) {
-      relays_.push_back(MakeRelay<idl::FactMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kPlanRequestsTopic) {
-      relays_.push_back(MakeRelay<idl::PlanRequestMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kPlanResultsTopic) {
-      relays_.push_back(MakeRelay<idl::PlanResultMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kRobotDescriptionTopic) {
-      relays_.push_back(MakeRelay<idl::RobotDescriptionMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kWorldMapTopic) {
-      relays_.push_back(MakeRelay<idl::WorldMapMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kChatTopic) {
-      relays_.push_back(MakeRelay<idl::ChatMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kExecutorStatusTopic) {
-      relays_.push_back(MakeRelay<idl::ExecutorStatusMsgPubSubType>(*local_, *link_, s, id, 0));
-    } else if (topic == kRobotStateTopic) {
-      relays_.push_back(MakeRelay<idl::RobotStateMsgPubSubType>(*local_, *link_, s, id, period));
-    } else {
-      throw std::logic_error("no relay for " + topic);
-    }
+    // Only the robot state is decimated towards the link.
+    const double period = std::string(s.topic) == kRobotStateTopic ? state_period : 0;
+    relays_.push_back(s.make(*local_, *link_, s, id, period));
   }
   ticker_ = std::thread([this] { Tick(); });
 }
