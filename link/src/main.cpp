@@ -140,13 +140,7 @@ int main(int argc, char** argv) {
                  "id)")
       ->type_name("TAG");
   app.add_option_function<std::string>(
-         "--gateway",
-         [&](const std::string& v) {
-           if (v != "on" && v != "off") {
-             throw std::invalid_argument("--gateway must be on or off (got '" + v + "')");
-           }
-           gateway = v == "on";
-         },
+         "--gateway", [&](const std::string& v) { gateway = jig::link::ParseGateway(v); },
          "on: one jig-bridge per side is its only participant across the link, every process\n"
          "of a side on the side's own loopback and --domain (default off: every process's\n"
          "own participant crosses)")

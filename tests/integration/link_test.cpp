@@ -245,6 +245,8 @@ TEST(JigLinkTest, RefusesBadInputClearlyAndLeavesNothingBehind) {
        "jig-link: --period must be a number in [1, 86400] (got 'soon')"},
       {{"drc-bad", "--period", "10", "--", "true"},
        "jig-link: --period applies to an alternating profile (drc); 'drc-bad' is steady"},
+      {{"drc-bad", "--gateway", "maybe", "--", "true"},
+       "jig-link: --gateway must be on or off (got 'maybe')"},
       {{"drc-bad"}, "jig-link: a COMMAND after -- is required"},
   };
   int n = 0;

@@ -123,13 +123,7 @@ int main(int argc, char** argv) {
          "seconds each state of an alternating link (drc) lasts (default: the profile's, 60)")
       ->type_name("S");
   app.add_option_function<std::string>(
-         "--gateway",
-         [&](const std::string& v) {
-           if (v != "on" && v != "off") {
-             throw std::invalid_argument("--gateway must be on or off (got '" + v + "')");
-           }
-           options.gateway = v == "on";
-         },
+         "--gateway", [&](const std::string& v) { options.gateway = jig::link::ParseGateway(v); },
          "on a shaped link, one jig-bridge per side is its only participant across (on, the\n"
          "default), or every process's own participant crosses it (off)")
       ->type_name("on|off");

@@ -68,6 +68,12 @@ Shaper ParseShaper(const std::string& text) {
   throw std::invalid_argument("--shaper must be auto, netem or delay-line (got '" + text + "')");
 }
 
+bool ParseGateway(const std::string& text) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw std::invalid_argument("--gateway must be on or off (got '" + text + "')");
+}
+
 std::string ShaperName(Shaper shaper) {
   switch (shaper) {
     case Shaper::kAuto:

@@ -24,6 +24,10 @@ enum class Shaper { kAuto, kNetem, kDelayLine };
 Shaper ParseShaper(const std::string& text);
 std::string ShaperName(Shaper shaper);
 
+/** `--gateway`'s value: `on` (true) or `off` (false).
+ * @throws std::invalid_argument "--gateway must be on or off (got 'X')" for anything else. */
+bool ParseGateway(const std::string& text);
+
 struct HarnessOptions {
   LinkProfile profile;
   Shaper shaper = Shaper::kAuto;
